@@ -1,0 +1,67 @@
+//! Command-line interface: argument parsing and the glue that calls the library.
+//!
+//! Exit codes: 0 success, 1 a comparison beyond tolerance (`diff`), 2 bad input or usage.
+
+mod check;
+mod run;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::{Parser, Subcommand};
+
+use crate::planner::PlannerKind;
+
+/// planfig: plan robot paths with standard and improved RRT, measure them over seeded runs,
+/// and turn the results into figures and a report.
+#[derive(Debug, Parser)]
+#[command(name = "planfig", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run seeded experiments and write results.json, runs.csv, summary.csv and summary.json.
+    Run(run::RunArgs),
+    /// Validate scene files and print one line per scene.
+    Check(check::CheckArgs),
+}
+
+/// Options shared by the commands that run experiments.
+#[derive(Debug, clap::Args, Clone)]
+pub struct ExperimentArgs {
+    /// Scene files or directories of *.toml scenes.
+    #[arg(value_name = "SCENE_OR_DIR", default_value = "scenes")]
+    pub scenes: Vec<PathBuf>,
+    /// Output directory.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Runs per planner (default: each scene's experiment.runs).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub runs: Option<u32>,
+    /// Experiment seed (default: each scene's experiment.seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Comma-separated planners (default: each scene's experiment.planners).
+    #[arg(long, value_delimiter = ',', value_parser = parse_planner)]
+    pub planners: Option<Vec<PlannerKind>>,
+    /// Worker threads (default: all cores; 1 for the quietest timings).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+}
+
+fn parse_planner(s: &str) -> Result<PlannerKind, String> {
+    s.parse()
+}
+
+/// Parses the command line and runs the command.
+pub fn run() -> Result<ExitCode> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run(args) => run::run(&args),
+        Command::Check(args) => check::check(&args),
+    }
+}

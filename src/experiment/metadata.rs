@@ -1,0 +1,87 @@
+//! Provenance recorded with every result set.
+
+use serde::{Deserialize, Serialize};
+
+/// Where, when and how results were produced.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Metadata {
+    /// planfig version.
+    pub planfig_version: String,
+    /// The command line, as given.
+    pub command_line: Vec<String>,
+    /// UTC date and time, RFC 3339.
+    pub date: String,
+    /// Git commit of the working directory, when it is a git checkout.
+    pub git_commit: Option<String>,
+    /// Machine the runs were made on.
+    pub machine: Machine,
+    /// Worker threads used for the runs.
+    pub threads: usize,
+}
+
+/// The machine class, for honest timing comparisons.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Machine {
+    /// CPU model name (from `/proc/cpuinfo` where available).
+    pub cpu_model: String,
+    /// Logical cores available to the process.
+    pub cores: usize,
+    /// Operating system and architecture.
+    pub os: String,
+}
+
+impl Metadata {
+    /// Metadata for the current process.
+    pub fn collect(threads: usize) -> Metadata {
+        Metadata {
+            planfig_version: env!("CARGO_PKG_VERSION").to_string(),
+            command_line: std::env::args().collect(),
+            date: time::OffsetDateTime::now_utc()
+                .format(&time::format_description::well_known::Rfc3339)
+                .unwrap_or_default(),
+            git_commit: git_commit(),
+            machine: Machine::current(),
+            threads,
+        }
+    }
+}
+
+impl Machine {
+    /// The current machine.
+    pub fn current() -> Machine {
+        let cpu_model = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|s| {
+                s.lines()
+                    .find(|l| l.starts_with("model name"))
+                    .and_then(|l| l.split(':').nth(1))
+                    .map(|m| m.trim().to_string())
+            })
+            .unwrap_or_else(|| "unknown".to_string());
+        let os_name = std::fs::read_to_string("/etc/os-release")
+            .ok()
+            .and_then(|s| {
+                s.lines()
+                    .find_map(|l| l.strip_prefix("PRETTY_NAME="))
+                    .map(|v| v.trim_matches('"').to_string())
+            })
+            .unwrap_or_else(|| std::env::consts::OS.to_string());
+        Machine {
+            cpu_model,
+            cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            os: format!("{os_name} ({})", std::env::consts::ARCH),
+        }
+    }
+}
+
+fn git_commit() -> Option<String> {
+    let out = std::process::Command::new("git")
+        .args(["rev-parse", "--short=12", "HEAD"])
+        .stderr(std::process::Stdio::null())
+        .output()
+        .ok()?;
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+        .filter(|s| !s.is_empty())
+}

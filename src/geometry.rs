@@ -1,0 +1,303 @@
+//! Obstacles and exact collision tests, generic over the dimension.
+//!
+//! Every test is closed: a point *on* an obstacle's boundary is in collision, so a path
+//! reported free keeps a strictly positive distance from every obstacle. Tests are exact
+//! (closest-point distance for balls, slab test for boxes), never sampled, so a free
+//! segment is free at every one of its points.
+
+use nalgebra::SVector;
+
+/// A point or vector in `D`-dimensional space (millimetres in the paper's maps).
+pub type Point<const D: usize> = SVector<f64, D>;
+
+/// An obstacle in `D` dimensions. Balls are circles in 2D and spheres in 3D.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Obstacle<const D: usize> {
+    /// A closed ball: every point within `radius` of `center`.
+    Ball {
+        /// Centre of the ball.
+        center: Point<D>,
+        /// Radius, strictly positive.
+        radius: f64,
+    },
+    /// A closed axis-aligned box `min <= x <= max` on every axis.
+    Box {
+        /// Lower corner.
+        min: Point<D>,
+        /// Upper corner.
+        max: Point<D>,
+    },
+}
+
+impl<const D: usize> Obstacle<D> {
+    /// The obstacle grown by `margin` on every side. Balls grow exactly; boxes grow as boxes,
+    /// which is a conservative superset of the exact rounded Minkowski sum at the corners.
+    pub fn inflated(&self, margin: f64) -> Self {
+        match *self {
+            Obstacle::Ball { center, radius } => Obstacle::Ball {
+                center,
+                radius: radius + margin,
+            },
+            Obstacle::Box { min, max } => Obstacle::Box {
+                min: min.add_scalar(-margin),
+                max: max.add_scalar(margin),
+            },
+        }
+    }
+
+    /// Axis-aligned bounding box `(min, max)` of the obstacle.
+    pub fn aabb(&self) -> (Point<D>, Point<D>) {
+        match *self {
+            Obstacle::Ball { center, radius } => {
+                (center.add_scalar(-radius), center.add_scalar(radius))
+            }
+            Obstacle::Box { min, max } => (min, max),
+        }
+    }
+
+    /// Whether the point lies on or inside the obstacle.
+    pub fn contains(&self, p: &Point<D>) -> bool {
+        match self {
+            Obstacle::Ball { center, radius } => (p - center).norm_squared() <= radius * radius,
+            Obstacle::Box { min, max } => (0..D).all(|i| p[i] >= min[i] && p[i] <= max[i]),
+        }
+    }
+
+    /// Euclidean distance from a point to the obstacle (0 inside).
+    pub fn distance(&self, p: &Point<D>) -> f64 {
+        match self {
+            Obstacle::Ball { center, radius } => ((p - center).norm() - radius).max(0.0),
+            Obstacle::Box { min, max } => {
+                let mut s = 0.0;
+                for i in 0..D {
+                    let d = (min[i] - p[i]).max(p[i] - max[i]).max(0.0);
+                    s += d * d;
+                }
+                s.sqrt()
+            }
+        }
+    }
+
+    /// Whether any point of the closed segment `a`–`b` lies on or inside the obstacle.
+    pub fn intersects_segment(&self, a: &Point<D>, b: &Point<D>) -> bool {
+        match self {
+            Obstacle::Ball { center, radius } => {
+                segment_point_distance_sq(a, b, center) <= radius * radius
+            }
+            Obstacle::Box { min, max } => segment_hits_box(a, b, min, max),
+        }
+    }
+
+    /// Minimum distance between the closed segment `a`–`b` and the obstacle (0 if they touch).
+    pub fn segment_distance(&self, a: &Point<D>, b: &Point<D>) -> f64 {
+        match self {
+            Obstacle::Ball { center, radius } => {
+                (segment_point_distance_sq(a, b, center).sqrt() - radius).max(0.0)
+            }
+            Obstacle::Box { min, max } => {
+                if segment_hits_box(a, b, min, max) {
+                    0.0
+                } else {
+                    segment_box_distance_sq(a, b, min, max).sqrt()
+                }
+            }
+        }
+    }
+}
+
+/// Squared distance from `p` to the closed segment `a`–`b`.
+pub fn segment_point_distance_sq<const D: usize>(a: &Point<D>, b: &Point<D>, p: &Point<D>) -> f64 {
+    let ab = b - a;
+    let len_sq = ab.norm_squared();
+    let t = if len_sq > 0.0 {
+        ((p - a).dot(&ab) / len_sq).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + ab * t - p).norm_squared()
+}
+
+/// Slab test of the closed segment `a`–`b` against the closed box `[min, max]`.
+fn segment_hits_box<const D: usize>(
+    a: &Point<D>,
+    b: &Point<D>,
+    min: &Point<D>,
+    max: &Point<D>,
+) -> bool {
+    let mut t0 = 0.0_f64;
+    let mut t1 = 1.0_f64;
+    for i in 0..D {
+        let d = b[i] - a[i];
+        if d == 0.0 {
+            if a[i] < min[i] || a[i] > max[i] {
+                return false;
+            }
+        } else {
+            let inv = 1.0 / d;
+            let (mut lo, mut hi) = ((min[i] - a[i]) * inv, (max[i] - a[i]) * inv);
+            if lo > hi {
+                std::mem::swap(&mut lo, &mut hi);
+            }
+            t0 = t0.max(lo);
+            t1 = t1.min(hi);
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Squared distance between a segment and a box, exactly: along the segment the squared
+/// distance is a quadratic in `t` between the (at most `2D`) parameters where the segment
+/// crosses a slab plane, so each piece is minimised in closed form.
+fn segment_box_distance_sq<const D: usize>(
+    a: &Point<D>,
+    b: &Point<D>,
+    min: &Point<D>,
+    max: &Point<D>,
+) -> f64 {
+    let d = b - a;
+    let mut ts = vec![0.0, 1.0];
+    for i in 0..D {
+        if d[i] != 0.0 {
+            for bound in [min[i], max[i]] {
+                let t = (bound - a[i]) / d[i];
+                if t > 0.0 && t < 1.0 {
+                    ts.push(t);
+                }
+            }
+        }
+    }
+    ts.sort_by(f64::total_cmp);
+    let mut best = f64::INFINITY;
+    for w in ts.windows(2) {
+        let (t0, t1) = (w[0], w[1]);
+        let tm = 0.5 * (t0 + t1);
+        // Quadratic A t² + B t + C over the axes on which the point is outside the slab.
+        let (mut qa, mut qb, mut qc) = (0.0, 0.0, 0.0);
+        for i in 0..D {
+            let x = a[i] + tm * d[i];
+            let c = if x < min[i] {
+                min[i]
+            } else if x > max[i] {
+                max[i]
+            } else {
+                continue;
+            };
+            let e = a[i] - c;
+            qa += d[i] * d[i];
+            qb += 2.0 * d[i] * e;
+            qc += e * e;
+        }
+        let f = |t: f64| (qa * t + qb) * t + qc;
+        let mut m = f(t0).min(f(t1));
+        if qa > 0.0 {
+            let t = (-qb / (2.0 * qa)).clamp(t0, t1);
+            m = m.min(f(t));
+        }
+        best = best.min(m.max(0.0));
+    }
+    best
+}
+
+/// The free space of a planning problem: a bounding box minus (inflated) obstacles.
+///
+/// Collision checks are counted so that experiments can report `collision_checks`.
+#[derive(Debug, Clone)]
+pub struct World<const D: usize> {
+    /// Lower corner of the map; everything outside the bounds is in collision.
+    pub lower: Point<D>,
+    /// Upper corner of the map.
+    pub upper: Point<D>,
+    /// Obstacles as given in the scene (not inflated); used for clearance metrics.
+    pub obstacles: Vec<Obstacle<D>>,
+    /// Obstacles grown by the clearance margin; used for every collision test.
+    inflated: Vec<Obstacle<D>>,
+    /// Bounding boxes of the inflated obstacles, for a cheap broad phase.
+    boxes: Vec<(Point<D>, Point<D>)>,
+}
+
+impl<const D: usize> World<D> {
+    /// A world with the given bounds, obstacles and safety margin.
+    pub fn new(lower: Point<D>, upper: Point<D>, obstacles: Vec<Obstacle<D>>, clearance: f64) -> Self {
+        let inflated: Vec<_> = obstacles.iter().map(|o| o.inflated(clearance)).collect();
+        let boxes = inflated.iter().map(|o| o.aabb()).collect();
+        World {
+            lower,
+            upper,
+            obstacles,
+            inflated,
+            boxes,
+        }
+    }
+
+    /// Whether the point is inside the bounds (closed).
+    pub fn in_bounds(&self, p: &Point<D>) -> bool {
+        (0..D).all(|i| p[i] >= self.lower[i] && p[i] <= self.upper[i])
+    }
+
+    /// Whether the point is in free space: inside the bounds and outside every inflated obstacle.
+    pub fn point_free(&self, p: &Point<D>) -> bool {
+        self.in_bounds(p) && !self.inflated.iter().any(|o| o.contains(p))
+    }
+
+    /// Whether every point of the segment `a`–`b` is free. The bounds are convex, so checking
+    /// both end points against them covers the whole segment.
+    pub fn segment_free(&self, a: &Point<D>, b: &Point<D>) -> bool {
+        if !self.in_bounds(a) || !self.in_bounds(b) {
+            return false;
+        }
+        let (lo, hi) = (a.inf(b), a.sup(b));
+        for (o, (bmin, bmax)) in self.inflated.iter().zip(&self.boxes) {
+            let overlaps = (0..D).all(|i| lo[i] <= bmax[i] && hi[i] >= bmin[i]);
+            if overlaps && o.intersects_segment(a, b) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Whether every segment of the polyline is free.
+    pub fn polyline_free(&self, points: &[Point<D>]) -> bool {
+        match points {
+            [] => false,
+            [p] => self.point_free(p),
+            _ => points.windows(2).all(|w| self.segment_free(&w[0], &w[1])),
+        }
+    }
+
+    /// Indices of the obstacles whose inflated bounding box overlaps the box `[lo, hi]`.
+    pub fn candidates(&self, lo: &Point<D>, hi: &Point<D>) -> Vec<usize> {
+        (0..self.boxes.len())
+            .filter(|&k| {
+                let (bmin, bmax) = &self.boxes[k];
+                (0..D).all(|i| lo[i] <= bmax[i] && hi[i] >= bmin[i])
+            })
+            .collect()
+    }
+
+    /// Whether the segment is free of the listed inflated obstacles and inside the bounds.
+    pub fn segment_free_among(&self, a: &Point<D>, b: &Point<D>, obstacles: &[usize]) -> bool {
+        self.in_bounds(a)
+            && self.in_bounds(b)
+            && obstacles
+                .iter()
+                .all(|&k| !self.inflated[k].intersects_segment(a, b))
+    }
+
+    /// Smallest distance from the polyline to any (un-inflated) obstacle; infinite when the
+    /// map has no obstacles.
+    pub fn min_clearance(&self, points: &[Point<D>]) -> f64 {
+        let mut best = f64::INFINITY;
+        for o in &self.obstacles {
+            if points.len() == 1 {
+                best = best.min(o.distance(&points[0]));
+            }
+            for w in points.windows(2) {
+                best = best.min(o.segment_distance(&w[0], &w[1]));
+            }
+        }
+        best
+    }
+}

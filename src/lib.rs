@@ -1,0 +1,17 @@
+//! planfig: sampling-based path planning (standard and improved RRT), seeded experiments,
+//! and publication-ready figures and reports.
+//!
+//! The library is organised by domain: [`scene`] (file format and validation),
+//! [`geometry`] (obstacles and exact collision tests), [`planner`] (the two RRT variants),
+//! [`path`] (pruning and B-spline smoothing), [`experiment`] (seeded runs, metrics and
+//! result files). The `planfig` binary is thin glue over these modules ([`cli`]).
+
+#![warn(missing_docs)]
+
+pub mod cli;
+pub mod experiment;
+pub mod fsutil;
+pub mod geometry;
+pub mod path;
+pub mod planner;
+pub mod scene;

@@ -1,0 +1,11 @@
+//! Post-processing of a raw tree path: pruning and quadratic B-spline smoothing.
+
+pub mod bspline;
+pub mod prune;
+
+use crate::geometry::Point;
+
+/// Length of a polyline.
+pub fn polyline_length<const D: usize>(points: &[Point<D>]) -> f64 {
+    points.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
+}
