@@ -10,8 +10,10 @@
 
 pub mod cli;
 pub mod experiment;
+pub mod figure;
 pub mod fsutil;
 pub mod geometry;
 pub mod path;
 pub mod planner;
+pub mod render;
 pub mod scene;

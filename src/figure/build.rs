@@ -1,0 +1,340 @@
+//! Building figures from a scene and replayed runs: which primitives, colours and layout.
+
+use super::model::*;
+use crate::experiment::Replay;
+use crate::planner::PlannerKind;
+use crate::scene::{ObstacleSpec, Scene};
+
+/// Output size options.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FigureOptions {
+    /// Width in pixels at scale 1.
+    pub width: u32,
+    /// Height in pixels at scale 1.
+    pub height: u32,
+    /// Multiplier for pixel size, text and line widths (2 for print resolution).
+    pub scale: f64,
+}
+
+impl Default for FigureOptions {
+    fn default() -> Self {
+        FigureOptions {
+            width: 1600,
+            height: 1200,
+            scale: 1.0,
+        }
+    }
+}
+
+/// Obstacle red, as in the paper.
+pub const OBSTACLE: Rgba = Rgba::hex(0xd62728);
+/// Start marker.
+pub const START: Rgba = Rgba::hex(0x111111);
+/// Goal marker.
+pub const GOAL: Rgba = Rgba::hex(0x1f77b4);
+
+/// The colour of a planner's final path.
+pub fn planner_color(p: PlannerKind) -> Rgba {
+    match p {
+        PlannerKind::Rrt => Rgba::hex(0x404040),
+        PlannerKind::Improved => Rgba::hex(0xff7f0e),
+    }
+}
+
+fn tree_color(p: PlannerKind) -> Rgba {
+    match p {
+        PlannerKind::Rrt => Rgba::hex(0x8c8c8c).alpha(150),
+        PlannerKind::Improved => Rgba::hex(0x6baed6).alpha(170),
+    }
+}
+
+fn p3(v: &[f64]) -> P3 {
+    [v[0], v[1], v.get(2).copied().unwrap_or(0.0)]
+}
+
+fn layout(scene: &Scene, opts: &FigureOptions) -> (u32, u32, f64, PixelRect, PixelRect) {
+    let s = opts.scale;
+    let (w, h) = ((opts.width as f64 * s).round(), (opts.height as f64 * s).round());
+    // Text sizes follow the smaller side so small figures stay legible.
+    let u = s * (opts.width.min(opts.height * 4 / 3) as f64 / 1600.0).clamp(0.4, 4.0);
+    let (left, right, top, bottom) = (130.0 * u, 30.0 * u, 140.0 * u, 120.0 * u);
+    let legend_w = 360.0 * u;
+    let avail = PixelRect {
+        x0: left,
+        y0: top,
+        x1: (w - right - legend_w - 30.0 * u).max(left + 10.0),
+        y1: (h - bottom).max(top + 10.0),
+    };
+    let area = if scene.dim == 2 {
+        // Equal scale on both axes: a map must not be distorted.
+        let (bw, bh) = (
+            scene.bounds_max[0] - scene.bounds_min[0],
+            scene.bounds_max[1] - scene.bounds_min[1],
+        );
+        let k = (avail.width() / bw).min(avail.height() / bh);
+        let (pw, ph) = (bw * k, bh * k);
+        let x0 = avail.x0 + 0.5 * (avail.width() - pw);
+        let y0 = avail.y0 + 0.5 * (avail.height() - ph);
+        PixelRect {
+            x0,
+            y0,
+            x1: x0 + pw,
+            y1: y0 + ph,
+        }
+    } else {
+        avail
+    };
+    let legend = PixelRect {
+        x0: w - right - legend_w,
+        y0: top,
+        x1: w - right,
+        y1: h - bottom,
+    };
+    (w as u32, h as u32, u, area, legend)
+}
+
+fn view_for(scene: &Scene, area: PixelRect) -> View {
+    if scene.dim == 2 {
+        View::Ortho2 {
+            x: (scene.bounds_min[0], scene.bounds_max[0]),
+            y: (scene.bounds_min[1], scene.bounds_max[1]),
+            area,
+        }
+    } else {
+        let f = &scene.figure;
+        perspective_view(
+            (p3(&scene.bounds_min), p3(&scene.bounds_max)),
+            f.azimuth,
+            f.elevation,
+            f.distance,
+            area,
+        )
+    }
+}
+
+fn obstacle_items(scene: &Scene) -> Vec<Item> {
+    let stroke = Rgba::hex(0x8b1a1a);
+    scene
+        .obstacles
+        .iter()
+        .map(|o| match (o, scene.dim) {
+            (ObstacleSpec::Ball { center, radius }, 2) => Item::Disc {
+                center: p3(center),
+                radius: *radius,
+                fill: OBSTACLE.alpha(220),
+                stroke,
+            },
+            (ObstacleSpec::Box { min, max }, 2) => Item::Rect {
+                min: p3(min),
+                max: p3(max),
+                fill: OBSTACLE.alpha(220),
+                stroke,
+            },
+            (ObstacleSpec::Ball { center, radius }, _) => Item::Sphere {
+                center: p3(center),
+                radius: *radius,
+                color: OBSTACLE,
+            },
+            (ObstacleSpec::Box { min, max }, _) => Item::Cuboid {
+                min: p3(min),
+                max: p3(max),
+                color: OBSTACLE,
+            },
+        })
+        .collect()
+}
+
+fn endpoint_items(scene: &Scene, u: f64) -> Vec<Item> {
+    vec![
+        Item::Markers {
+            points: vec![p3(&scene.start)],
+            color: START,
+            size_px: (22.0 * u) as f32,
+            shape: MarkerShape::Circle,
+            outline: Some(Rgba::hex(0xffffff)),
+        },
+        Item::Markers {
+            points: vec![p3(&scene.goal)],
+            color: GOAL,
+            size_px: (22.0 * u) as f32,
+            shape: MarkerShape::Square,
+            outline: Some(Rgba::hex(0xffffff)),
+        },
+    ]
+}
+
+fn points(path: &Option<Vec<Vec<f64>>>) -> Vec<P3> {
+    path.iter().flatten().map(|p| p3(p)).collect()
+}
+
+fn fmt_metrics(r: &crate::experiment::RunRecord) -> String {
+    match (r.length_smoothed, r.path_nodes_pruned) {
+        (Some(l), Some(n)) => format!(
+            "{}: smoothed {:.2} mm, {} path nodes, {} tree nodes",
+            r.planner.label(),
+            l,
+            n,
+            r.tree_nodes
+        ),
+        _ => format!("{}: no path in {} iterations", r.planner.label(), r.iterations),
+    }
+}
+
+/// The figure of one planner's run: obstacles, tree, raw path, pruned nodes, spline.
+pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> Figure {
+    let (width, height, u, area, legend_area) = layout(scene, opts);
+    let r = &replay.record;
+    let planner = r.planner;
+    let mut items = obstacle_items(scene);
+    let segments: Vec<(P3, P3)> = (1..replay.tree_nodes.len())
+        .map(|i| {
+            let parent = replay.tree_parents[i] as usize;
+            (p3(&replay.tree_nodes[parent]), p3(&replay.tree_nodes[i]))
+        })
+        .collect();
+    let tree_w = (1.6 * u) as f32;
+    let raw_w = (2.4 * u) as f32;
+    let smooth_w = (6.0 * u) as f32;
+    items.push(Item::Segments {
+        segments,
+        color: tree_color(planner),
+        width_px: tree_w,
+    });
+    items.push(Item::Markers {
+        points: replay.tree_nodes.iter().map(|p| p3(p)).collect(),
+        color: tree_color(planner),
+        size_px: (5.0 * u) as f32,
+        shape: MarkerShape::Circle,
+        outline: None,
+    });
+    let mut legend = vec![
+        LegendEntry {
+            label: "Obstacle".into(),
+            swatch: Swatch::Fill(OBSTACLE),
+        },
+        LegendEntry {
+            label: format!("Search tree ({} nodes)", replay.tree_nodes.len()),
+            swatch: Swatch::Line(tree_color(planner), tree_w.max(2.0)),
+        },
+    ];
+    if r.success {
+        items.push(Item::Polyline {
+            points: points(&r.path_raw),
+            color: Rgba::hex(0x222222),
+            width_px: raw_w,
+        });
+        items.push(Item::Polyline {
+            points: points(&r.path_smoothed),
+            color: planner_color(planner),
+            width_px: smooth_w,
+        });
+        items.push(Item::Markers {
+            points: points(&r.path_pruned),
+            color: Rgba::hex(0xffffff),
+            size_px: (13.0 * u) as f32,
+            shape: MarkerShape::Circle,
+            outline: Some(planner_color(planner)),
+        });
+        legend.push(LegendEntry {
+            label: format!("Raw path ({:.1} mm)", r.length_raw.unwrap_or(f64::NAN)),
+            swatch: Swatch::Line(Rgba::hex(0x222222), raw_w),
+        });
+        legend.push(LegendEntry {
+            label: format!("Pruned nodes ({})", r.path_nodes_pruned.unwrap_or(0)),
+            swatch: Swatch::Marker(planner_color(planner), MarkerShape::Circle),
+        });
+        legend.push(LegendEntry {
+            label: format!("B-spline ({:.1} mm)", r.length_smoothed.unwrap_or(f64::NAN)),
+            swatch: Swatch::Line(planner_color(planner), smooth_w),
+        });
+    }
+    items.extend(endpoint_items(scene, u));
+    legend.push(LegendEntry {
+        label: "Start".into(),
+        swatch: Swatch::Marker(START, MarkerShape::Circle),
+    });
+    legend.push(LegendEntry {
+        label: "Goal".into(),
+        swatch: Swatch::Marker(GOAL, MarkerShape::Square),
+    });
+    Figure {
+        name: format!("{}-{}", scene.name, planner.name()),
+        title: format!("{} — {}", scene.title, planner.label()),
+        subtitle: format!("run {}, seed {} · {}", r.run, r.seed, fmt_metrics(r)),
+        width,
+        height,
+        scale: u,
+        view: view_for(scene, area),
+        items,
+        legend,
+        axis_labels: axis_labels(scene.dim),
+        legend_area,
+    }
+}
+
+/// Both planners' final smoothed paths over the obstacles (the paper's Figures 3 and 6–8).
+pub fn compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -> Figure {
+    let (width, height, u, area, legend_area) = layout(scene, opts);
+    let mut items = obstacle_items(scene);
+    let mut legend = vec![LegendEntry {
+        label: "Obstacle".into(),
+        swatch: Swatch::Fill(OBSTACLE),
+    }];
+    let w = (6.0 * u) as f32;
+    for rep in replays {
+        let r = &rep.record;
+        if r.success {
+            items.push(Item::Polyline {
+                points: points(&r.path_smoothed),
+                color: planner_color(r.planner),
+                width_px: w,
+            });
+            legend.push(LegendEntry {
+                label: format!("{} ({:.1} mm)", r.planner.label(), r.length_smoothed.unwrap_or(f64::NAN)),
+                swatch: Swatch::Line(planner_color(r.planner), w),
+            });
+        } else {
+            legend.push(LegendEntry {
+                label: format!("{}: no path", r.planner.label()),
+                swatch: Swatch::Line(planner_color(r.planner), w),
+            });
+        }
+    }
+    items.extend(endpoint_items(scene, u));
+    legend.push(LegendEntry {
+        label: "Start".into(),
+        swatch: Swatch::Marker(START, MarkerShape::Circle),
+    });
+    legend.push(LegendEntry {
+        label: "Goal".into(),
+        swatch: Swatch::Marker(GOAL, MarkerShape::Square),
+    });
+    let run = replays.first().map_or(0, |r| r.record.run);
+    let seed = replays.first().map_or(0, |r| r.record.seed);
+    Figure {
+        name: format!("{}-compare", scene.name),
+        title: format!("{} — smoothed paths", scene.title),
+        subtitle: format!("run {run}, seed {seed} · straight line {:.2} mm", scene.straight_line()),
+        width,
+        height,
+        scale: u,
+        view: view_for(scene, area),
+        items,
+        legend,
+        axis_labels: axis_labels(scene.dim),
+        legend_area,
+    }
+}
+
+fn axis_labels(dim: usize) -> [String; 3] {
+    let z = if dim == 3 { "z (mm)" } else { "" };
+    ["x (mm)".into(), "y (mm)".into(), z.into()]
+}
+
+/// The three figures of a scene: `<scene>-rrt`, `<scene>-improved`, `<scene>-compare`
+/// (planners the replays cover).
+pub fn scene_figures(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -> Vec<Figure> {
+    let mut out: Vec<Figure> = replays.iter().map(|r| planner_figure(scene, r, opts)).collect();
+    out.push(compare_figure(scene, replays, opts));
+    out
+}
