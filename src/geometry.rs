@@ -220,7 +220,12 @@ pub struct World<const D: usize> {
 
 impl<const D: usize> World<D> {
     /// A world with the given bounds, obstacles and safety margin.
-    pub fn new(lower: Point<D>, upper: Point<D>, obstacles: Vec<Obstacle<D>>, clearance: f64) -> Self {
+    pub fn new(
+        lower: Point<D>,
+        upper: Point<D>,
+        obstacles: Vec<Obstacle<D>>,
+        clearance: f64,
+    ) -> Self {
         let inflated: Vec<_> = obstacles.iter().map(|o| o.inflated(clearance)).collect();
         let boxes = inflated.iter().map(|o| o.aabb()).collect();
         World {

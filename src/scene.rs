@@ -297,10 +297,7 @@ impl Ctx<'_> {
 
     fn vector(&self, item: &str, v: &[f64], dim: usize) -> Result<(), SceneError> {
         if v.len() != dim {
-            return Err(self.err(
-                item,
-                format!("has {} components but dim = {dim}", v.len()),
-            ));
+            return Err(self.err(item, format!("has {} components but dim = {dim}", v.len())));
         }
         for (i, x) in v.iter().enumerate() {
             self.finite(&format!("{item}[{i}]"), *x)?;
@@ -381,7 +378,10 @@ fn validate(raw: RawScene, path: &Path) -> Result<Scene, SceneError> {
     if !valid_name(&raw.name) {
         return Err(cx.err(
             "name",
-            format!("{:?} must match [a-z0-9][a-z0-9-]* (lowercase letters, digits, '-')", raw.name),
+            format!(
+                "{:?} must match [a-z0-9][a-z0-9-]* (lowercase letters, digits, '-')",
+                raw.name
+            ),
         ));
     }
     let dim = raw.dim;
@@ -450,7 +450,11 @@ fn validate(raw: RawScene, path: &Path) -> Result<Scene, SceneError> {
     if let Some(paper) = &raw.paper {
         for (who, v) in [("rrt", &paper.rrt), ("improved", &paper.improved)] {
             if let Some(v) = v {
-                for (field, x) in [("time_s", v.time_s), ("length", v.length), ("nodes", v.nodes)] {
+                for (field, x) in [
+                    ("time_s", v.time_s),
+                    ("length", v.length),
+                    ("nodes", v.nodes),
+                ] {
                     if let Some(x) = x {
                         cx.positive(&format!("paper.{who}.{field}"), x)?;
                     }
@@ -463,7 +467,10 @@ fn validate(raw: RawScene, path: &Path) -> Result<Scene, SceneError> {
     cx.finite("figure.elevation", f.elevation)?;
     cx.positive("figure.distance", f.distance)?;
     if f.elevation.abs() >= 90.0 {
-        return Err(cx.err("figure.elevation", format!("must be between -90 and 90, got {}", f.elevation)));
+        return Err(cx.err(
+            "figure.elevation",
+            format!("must be between -90 and 90, got {}", f.elevation),
+        ));
     }
 
     let scene = Scene {
@@ -493,10 +500,16 @@ fn validate_obstacle(
 ) -> Result<ObstacleSpec, SceneError> {
     let item = format!("obstacle[{n}]");
     let not_for = |field: &str, shape: &str| {
-        cx.err(format!("{item}.{field}"), format!("does not apply to a {shape}"))
+        cx.err(
+            format!("{item}.{field}"),
+            format!("does not apply to a {shape}"),
+        )
     };
     let missing = |field: &str, shape: &str| {
-        cx.err(format!("{item}.{field}"), format!("is required for a {shape}"))
+        cx.err(
+            format!("{item}.{field}"),
+            format!("is required for a {shape}"),
+        )
     };
     match o.shape.as_str() {
         "circle" | "sphere" => {
@@ -562,7 +575,11 @@ fn check_endpoints(cx: &Ctx, scene: &Scene) -> Result<(), SceneError> {
                 .iter()
                 .position(|o| o.inflated(scene.planner.clearance).contains(&p))
             {
-                let how = if inflated { " (inflated by planner.clearance)" } else { "" };
+                let how = if inflated {
+                    " (inflated by planner.clearance)"
+                } else {
+                    ""
+                };
                 return Err(cx.err(item, format!("{v:?} is inside obstacle[{k}]{how}")));
             }
         }

@@ -63,11 +63,20 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     let results = execute(args)?;
     output::write_results(&args.out, &results)?;
     for s in results.summaries() {
-        let len = s.stat("length_smoothed").map_or("-".into(), |st| format!("{:.2}", st.mean));
-        let t = s.stat("time_s").map_or("-".into(), |st| format!("{:.1}", st.median * 1e6));
+        let len = s
+            .stat("length_smoothed")
+            .map_or("-".into(), |st| format!("{:.2}", st.mean));
+        let t = s
+            .stat("time_s")
+            .map_or("-".into(), |st| format!("{:.1}", st.median * 1e6));
         eprintln!(
             "{:<20} {:<9} {}/{} solved, median time {} µs, mean smoothed length {} mm",
-            s.scene, s.planner.name(), s.successes, s.runs, t, len
+            s.scene,
+            s.planner.name(),
+            s.successes,
+            s.runs,
+            t,
+            len
         );
     }
     eprintln!("wrote {}", args.out.join("results.json").display());

@@ -166,7 +166,12 @@ impl Results {
                     .filter(|r| r.scene == scene.name && r.planner == planner)
                     .collect();
                 if !runs.is_empty() {
-                    out.push(summary::summarize(&scene.name, planner, scene.straight_line(), &runs));
+                    out.push(summary::summarize(
+                        &scene.name,
+                        planner,
+                        scene.straight_line(),
+                        &runs,
+                    ));
                 }
             }
         }
@@ -198,7 +203,11 @@ pub fn plan_for(scene: &Scene, opts: &RunOptions) -> (Vec<PlannerKind>, u32, u64
 
 /// Runs every scene × planner × run on the current rayon pool; `progress` is called once
 /// per finished run (from worker threads).
-pub fn run_all(scenes: &[Scene], opts: &RunOptions, progress: &(dyn Fn() + Sync)) -> Vec<RunRecord> {
+pub fn run_all(
+    scenes: &[Scene],
+    opts: &RunOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<RunRecord> {
     let mut jobs = Vec::new();
     for (i, scene) in scenes.iter().enumerate() {
         let (planners, runs, seed) = plan_for(scene, opts);

@@ -68,7 +68,9 @@ pub fn runs_csv(results: &Results) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(RUN_COLUMNS)?;
     for r in &results.runs {
-        let sl = results.scene(&r.scene).map_or(f64::NAN, |s| s.straight_line());
+        let sl = results
+            .scene(&r.scene)
+            .map_or(f64::NAN, |s| s.straight_line());
         w.write_record(run_row(r, sl))?;
     }
     Ok(w.into_inner()?)

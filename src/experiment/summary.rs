@@ -120,7 +120,12 @@ fn metric(r: &RunRecord, name: &str) -> Option<f64> {
 }
 
 /// Summarises the records of one scene and planner.
-pub fn summarize(scene: &str, planner: PlannerKind, straight_line: f64, runs: &[&RunRecord]) -> Summary {
+pub fn summarize(
+    scene: &str,
+    planner: PlannerKind,
+    straight_line: f64,
+    runs: &[&RunRecord],
+) -> Summary {
     let successes = runs.iter().filter(|r| r.success).count();
     let metrics = METRICS
         .iter()

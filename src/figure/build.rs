@@ -54,7 +54,10 @@ fn p3(v: &[f64]) -> P3 {
 
 fn layout(scene: &Scene, opts: &FigureOptions) -> (u32, u32, f64, PixelRect, PixelRect) {
     let s = opts.scale;
-    let (w, h) = ((opts.width as f64 * s).round(), (opts.height as f64 * s).round());
+    let (w, h) = (
+        (opts.width as f64 * s).round(),
+        (opts.height as f64 * s).round(),
+    );
     // Text sizes follow the smaller side so small figures stay legible.
     let u = s * (opts.width.min(opts.height * 4 / 3) as f64 / 1600.0).clamp(0.4, 4.0);
     let (left, right, top, bottom) = (130.0 * u, 30.0 * u, 140.0 * u, 120.0 * u);
@@ -176,7 +179,11 @@ fn fmt_metrics(r: &crate::experiment::RunRecord) -> String {
             n,
             r.tree_nodes
         ),
-        _ => format!("{}: no path in {} iterations", r.planner.label(), r.iterations),
+        _ => format!(
+            "{}: no path in {} iterations",
+            r.planner.label(),
+            r.iterations
+        ),
     }
 }
 
@@ -290,7 +297,11 @@ pub fn compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -
                 width_px: w,
             });
             legend.push(LegendEntry {
-                label: format!("{} ({:.1} mm)", r.planner.label(), r.length_smoothed.unwrap_or(f64::NAN)),
+                label: format!(
+                    "{} ({:.1} mm)",
+                    r.planner.label(),
+                    r.length_smoothed.unwrap_or(f64::NAN)
+                ),
                 swatch: Swatch::Line(planner_color(r.planner), w),
             });
         } else {
@@ -314,7 +325,10 @@ pub fn compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -
     Figure {
         name: format!("{}-compare", scene.name),
         title: format!("{} — smoothed paths", scene.title),
-        subtitle: format!("run {run}, seed {seed} · straight line {:.2} mm", scene.straight_line()),
+        subtitle: format!(
+            "run {run}, seed {seed} · straight line {:.2} mm",
+            scene.straight_line()
+        ),
         width,
         height,
         scale: u,
@@ -334,7 +348,10 @@ fn axis_labels(dim: usize) -> [String; 3] {
 /// The three figures of a scene: `<scene>-rrt`, `<scene>-improved`, `<scene>-compare`
 /// (planners the replays cover).
 pub fn scene_figures(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -> Vec<Figure> {
-    let mut out: Vec<Figure> = replays.iter().map(|r| planner_figure(scene, r, opts)).collect();
+    let mut out: Vec<Figure> = replays
+        .iter()
+        .map(|r| planner_figure(scene, r, opts))
+        .collect();
     out.push(compare_figure(scene, replays, opts));
     out
 }

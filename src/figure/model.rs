@@ -233,7 +233,10 @@ impl View {
             View::Perspective { eye, .. } => {
                 // Project a small offset perpendicular to the view ray.
                 let to = Vector3::from(p) - Vector3::from(*eye);
-                let side = to.cross(&Vector3::z()).try_normalize(1e-12).unwrap_or(Vector3::x());
+                let side = to
+                    .cross(&Vector3::z())
+                    .try_normalize(1e-12)
+                    .unwrap_or(Vector3::x());
                 let q = Vector3::from(p) + side;
                 let (a, b) = (self.project(p), self.project([q.x, q.y, q.z]));
                 ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
@@ -248,10 +251,22 @@ impl View {
         let (w, h) = (width as f64, height as f64);
         // pixel → NDC: x_ndc = 2x/w − 1, y_ndc = 1 − 2y/h.
         let pix_to_ndc = Matrix4::new(
-            2.0 / w, 0.0, 0.0, -1.0, //
-            0.0, -2.0 / h, 0.0, 1.0, //
-            0.0, 0.0, 1.0, 0.0, //
-            0.0, 0.0, 0.0, 1.0,
+            2.0 / w,
+            0.0,
+            0.0,
+            -1.0, //
+            0.0,
+            -2.0 / h,
+            0.0,
+            1.0, //
+            0.0,
+            0.0,
+            1.0,
+            0.0, //
+            0.0,
+            0.0,
+            0.0,
+            1.0,
         );
         let m = match self {
             View::Ortho2 { .. } => {
@@ -259,10 +274,22 @@ impl View {
                 let ex = self.project([1.0, 0.0, 0.0]);
                 let ey = self.project([0.0, 1.0, 0.0]);
                 let to_pixel = Matrix4::new(
-                    ex[0] - o[0], ey[0] - o[0], 0.0, o[0], //
-                    ex[1] - o[1], ey[1] - o[1], 0.0, o[1], //
-                    0.0, 0.0, 0.0, 0.5, //
-                    0.0, 0.0, 0.0, 1.0,
+                    ex[0] - o[0],
+                    ey[0] - o[0],
+                    0.0,
+                    o[0], //
+                    ex[1] - o[1],
+                    ey[1] - o[1],
+                    0.0,
+                    o[1], //
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.5, //
+                    0.0,
+                    0.0,
+                    0.0,
+                    1.0,
                 );
                 pix_to_ndc * to_pixel
             }
@@ -329,7 +356,13 @@ impl Figure {
 
 /// Builds a perspective view of `bounds` seen from azimuth/elevation (degrees) at
 /// `distance` × the bounds' diagonal, fitted into `area` keeping the aspect ratio.
-pub fn perspective_view(bounds: (P3, P3), azimuth: f64, elevation: f64, distance: f64, area: PixelRect) -> View {
+pub fn perspective_view(
+    bounds: (P3, P3),
+    azimuth: f64,
+    elevation: f64,
+    distance: f64,
+    area: PixelRect,
+) -> View {
     let (lo, hi) = (Vector3::from(bounds.0), Vector3::from(bounds.1));
     let center = (lo + hi) * 0.5;
     let diag = (hi - lo).norm();

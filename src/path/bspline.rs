@@ -106,7 +106,9 @@ fn sample_and_verify<const D: usize>(world: &World<D>, ctrl: &[Point<D>]) -> Sam
         let mut n = 1usize;
         let mut pts;
         loop {
-            pts = (1..=n).map(|i| eval_span(span, i as f64 / n as f64)).collect::<Vec<_>>();
+            pts = (1..=n)
+                .map(|i| eval_span(span, i as f64 / n as f64))
+                .collect::<Vec<_>>();
             let mut sampled = (pts[0] - start).norm();
             sampled += polyline_length(&pts);
             if sampled >= exact * (1.0 - LENGTH_TOLERANCE) || n >= 4096 {

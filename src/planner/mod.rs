@@ -189,12 +189,12 @@ pub fn plan<const D: usize>(
         }
         // Standard extension; for the improved planner also the fallback that keeps it
         // probabilistically complete when the goal-pulled stride collides.
-        if q_new.is_none() {
-            if let Some(c) = rrt::extend(&q_near, &q_rand, params.step) {
-                checks += 1;
-                if world.segment_free(&q_near, &c) {
-                    q_new = Some(c);
-                }
+        if q_new.is_none()
+            && let Some(c) = rrt::extend(&q_near, &q_rand, params.step)
+        {
+            checks += 1;
+            if world.segment_free(&q_near, &c) {
+                q_new = Some(c);
             }
         }
         let Some(q_new) = q_new else { continue };

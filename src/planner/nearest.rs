@@ -68,7 +68,11 @@ impl<const D: usize> NearestIndex<D> {
     pub fn nearest(&self, nodes: &[Point<D>], q: &Point<D>) -> usize {
         if let Some(kd) = &self.kd {
             let arr: [f64; D] = (*q).into();
-            return kd.query(&arr).nearest_one::<SquaredEuclidean<f64>>().execute().item as usize;
+            return kd
+                .query(&arr)
+                .nearest_one::<SquaredEuclidean<f64>>()
+                .execute()
+                .item as usize;
         }
         linear_nearest(nodes, q)
     }

@@ -1,0 +1,177 @@
+//! Planner behaviour on the shipped scenes and on hand-made worlds.
+
+use std::path::Path;
+
+use nalgebra::SVector;
+use planfig::experiment::{self, replay, run_one, seed::run_rng};
+use planfig::geometry::{Obstacle, World};
+use planfig::path::{polyline_length, prune::prune};
+use planfig::planner::{PlannerKind, plan};
+use planfig::scene::{PlannerParams, Scene};
+
+fn shipped() -> Vec<Scene> {
+    planfig::scene::load_all(&[Path::new("scenes").to_path_buf()]).expect("shipped scenes are valid")
+}
+
+#[test]
+fn both_planners_solve_every_shipped_scene_for_100_seeds() {
+    for scene in shipped() {
+        for planner in PlannerKind::ALL {
+            for seed in 0..100 {
+                let r = run_one(&scene, planner, 0, seed);
+                assert!(r.success, "{} {planner} seed {seed} failed after {} iterations", scene.name, r.iterations);
+                assert_eq!(r.smoothed_collision_free, Some(true), "{} {planner} seed {seed}", scene.name);
+                let raw = r.path_raw.as_ref().unwrap();
+                assert_eq!(raw.first().unwrap(), &scene.start);
+                assert_eq!(raw.last().unwrap(), &scene.goal, "the goal is the last node, exactly");
+                let sm = r.path_smoothed.as_ref().unwrap();
+                assert_eq!(sm.first().unwrap(), &scene.start);
+                assert_eq!(sm.last().unwrap(), &scene.goal);
+                let (lr, lp, ls) = (r.length_raw.unwrap(), r.length_pruned.unwrap(), r.length_smoothed.unwrap());
+                let sl = scene.straight_line();
+                assert!(lp <= lr + 1e-9 && ls <= lp + 1e-9, "{lr} {lp} {ls}");
+                assert!(ls >= sl - 1e-9, "no path is shorter than the straight line");
+                assert!(r.min_clearance.unwrap() > 0.0);
+            }
+        }
+    }
+}
+
+#[test]
+fn same_seed_gives_identical_trees_and_paths() {
+    for scene in shipped() {
+        for planner in PlannerKind::ALL {
+            let a = replay(&scene, planner, 3, 42);
+            let b = replay(&scene, planner, 3, 42);
+            assert_eq!(a.tree_nodes, b.tree_nodes);
+            assert_eq!(a.tree_parents, b.tree_parents);
+            let (mut ra, mut rb) = (a.record, b.record);
+            for r in [&mut ra, &mut rb] {
+                r.plan_time_s = 0.0;
+                r.post_time_s = 0.0;
+                r.time_s = 0.0;
+            }
+            assert_eq!(ra, rb);
+            let c = replay(&scene, planner, 4, 42);
+            assert_ne!(c.tree_nodes, a.tree_nodes, "different runs draw different streams");
+        }
+    }
+}
+
+#[test]
+fn run_streams_are_portable_chacha8() {
+    use rand::Rng;
+    // Pinned first outputs: any change of RNG or seeding scheme breaks reproducibility.
+    let mut rng = run_rng(1, PlannerKind::Improved, 0);
+    let first = rng.next_u64();
+    assert_eq!(first, 0x546a_768e_304f_f33a, "ChaCha8 stream of (seed 1, improved, run 0) changed");
+    let mut again = run_rng(1, PlannerKind::Improved, 0);
+    assert_eq!(first, again.next_u64());
+    let mut other = run_rng(1, PlannerKind::Rrt, 0);
+    assert_ne!(first, other.next_u64());
+}
+
+fn open_world(obstacles: Vec<Obstacle<2>>) -> World<2> {
+    World::new(SVector::from([0.0, 0.0]), SVector::from([100.0, 100.0]), obstacles, 0.0)
+}
+
+#[test]
+fn improved_step_stays_within_the_documented_range() {
+    let params = PlannerParams {
+        k_schedule: planfig::scene::KSchedule::Constant,
+        ..PlannerParams::default()
+    };
+    let (s, k) = (params.step, params.k);
+    let near = SVector::from([10.0, 10.0]);
+    let goal = SVector::from([90.0, 90.0]);
+    for i in 0..360 {
+        let a = (i as f64).to_radians();
+        let rand = near + SVector::from([a.cos(), a.sin()]) * 30.0;
+        let q = planfig::planner::improved::extend(&near, &rand, &goal, &params).unwrap();
+        let step = (q - near).norm();
+        assert!(step >= (1.0 - k).abs() * s - 1e-9 && step <= (1.0 + k) * s + 1e-9, "step {step}");
+    }
+}
+
+#[test]
+fn improved_is_complete_behind_a_wall() {
+    // The goal sits right behind a wall facing the start: the goal-pulled stride always
+    // hits the wall, so only the random fallback extension can get around it.
+    let world = open_world(vec![Obstacle::Box {
+        min: SVector::from([40.0, 10.0]),
+        max: SVector::from([45.0, 95.0]),
+    }]);
+    let params = PlannerParams::default();
+    for seed in 0..20 {
+        let mut rng = run_rng(seed, PlannerKind::Improved, 0);
+        let out = plan(
+            PlannerKind::Improved,
+            &world,
+            SVector::from([20.0, 50.0]),
+            SVector::from([60.0, 50.0]),
+            &params,
+            &mut rng,
+        );
+        let path = out.path.expect("improved RRT must get around the wall");
+        assert!(world.polyline_free(&path));
+    }
+}
+
+#[test]
+fn unsolvable_query_is_a_failed_run_not_an_error() {
+    // The goal is enclosed by a ring of boxes.
+    let walls = vec![
+        Obstacle::Box { min: SVector::from([60.0, 60.0]), max: SVector::from([90.0, 62.0]) },
+        Obstacle::Box { min: SVector::from([60.0, 88.0]), max: SVector::from([90.0, 90.0]) },
+        Obstacle::Box { min: SVector::from([60.0, 60.0]), max: SVector::from([62.0, 90.0]) },
+        Obstacle::Box { min: SVector::from([88.0, 60.0]), max: SVector::from([90.0, 90.0]) },
+    ];
+    let world = open_world(walls);
+    let params = PlannerParams {
+        max_iterations: 2000,
+        ..PlannerParams::default()
+    };
+    for kind in PlannerKind::ALL {
+        let mut rng = run_rng(7, kind, 0);
+        let out = plan(kind, &world, SVector::from([10.0, 10.0]), SVector::from([75.0, 75.0]), &params, &mut rng);
+        assert!(out.path.is_none());
+        assert_eq!(out.iterations, 2000);
+    }
+}
+
+#[test]
+fn pruning_never_lengthens_and_stays_free() {
+    for scene in shipped().into_iter().filter(|s| s.dim == 2) {
+        let world = scene.world::<2>();
+        for seed in 0..50 {
+            let mut rng = run_rng(seed, PlannerKind::Rrt, 0);
+            let out = plan(
+                PlannerKind::Rrt,
+                &world,
+                planfig::scene::to_point(&scene.start),
+                planfig::scene::to_point(&scene.goal),
+                &scene.planner,
+                &mut rng,
+            );
+            let raw = out.path.unwrap();
+            let (pruned, _) = prune(&world, &raw);
+            assert!(polyline_length(&pruned) <= polyline_length(&raw) + 1e-9);
+            assert!(world.polyline_free(&pruned));
+            assert!(pruned.len() <= raw.len());
+            assert_eq!(pruned.first(), raw.first());
+            assert_eq!(pruned.last(), raw.last());
+        }
+    }
+}
+
+#[test]
+fn improved_needs_fewer_tree_nodes_than_standard() {
+    // The gravitational pull is the point of the paper: check it holds on average.
+    for scene in shipped() {
+        let mean = |p| {
+            (0..50).map(|r| experiment::run_one(&scene, p, r, 1).tree_nodes as f64).sum::<f64>() / 50.0
+        };
+        let (rrt, imp) = (mean(PlannerKind::Rrt), mean(PlannerKind::Improved));
+        assert!(imp < rrt, "{}: improved {imp} vs rrt {rrt} tree nodes", scene.name);
+    }
+}
