@@ -6,6 +6,7 @@
 //! segment is free at every one of its points.
 
 use nalgebra::SVector;
+use smallvec::SmallVec;
 
 /// A point or vector in `D`-dimensional space (millimetres in the paper's maps).
 pub type Point<const D: usize> = SVector<f64, D>;
@@ -158,7 +159,7 @@ fn segment_box_distance_sq<const D: usize>(
     max: &Point<D>,
 ) -> f64 {
     let d = b - a;
-    let mut ts = vec![0.0, 1.0];
+    let mut ts: SmallVec<[f64; 16]> = smallvec::smallvec![0.0, 1.0];
     for i in 0..D {
         if d[i] != 0.0 {
             for bound in [min[i], max[i]] {
@@ -169,7 +170,7 @@ fn segment_box_distance_sq<const D: usize>(
             }
         }
     }
-    ts.sort_by(f64::total_cmp);
+    ts.sort_unstable_by(f64::total_cmp);
     let mut best = f64::INFINITY;
     for w in ts.windows(2) {
         let (t0, t1) = (w[0], w[1]);
@@ -292,15 +293,25 @@ impl<const D: usize> World<D> {
     }
 
     /// Smallest distance from the polyline to any (un-inflated) obstacle; infinite when the
-    /// map has no obstacles.
+    /// map has no obstacles. Exact segment distances are computed only where the distance
+    /// between bounding boxes could beat the best found so far.
     pub fn min_clearance(&self, points: &[Point<D>]) -> f64 {
         let mut best = f64::INFINITY;
-        for o in &self.obstacles {
-            if points.len() == 1 {
-                best = best.min(o.distance(&points[0]));
-            }
-            for w in points.windows(2) {
-                best = best.min(o.segment_distance(&w[0], &w[1]));
+        let raw_boxes: Vec<_> = self.obstacles.iter().map(|o| o.aabb()).collect();
+        if points.len() == 1 {
+            return self.obstacles.iter().map(|o| o.distance(&points[0])).fold(best, f64::min);
+        }
+        for w in points.windows(2) {
+            let (lo, hi) = (w[0].inf(&w[1]), w[0].sup(&w[1]));
+            for (o, (bmin, bmax)) in self.obstacles.iter().zip(&raw_boxes) {
+                let mut gap = 0.0;
+                for i in 0..D {
+                    let g = (bmin[i] - hi[i]).max(lo[i] - bmax[i]).max(0.0);
+                    gap += g * g;
+                }
+                if gap < best * best {
+                    best = best.min(o.segment_distance(&w[0], &w[1]));
+                }
             }
         }
         best

@@ -34,7 +34,52 @@ fn to_vecs<const D: usize>(points: &[Point<D>]) -> Vec<Vec<f64>> {
     points.iter().map(|p| p.as_slice().to_vec()).collect()
 }
 
-/// Runs one seeded planning query with post-processing, in `D` dimensions.
+/// A solved query before metrics: the planner's outcome and the post-processed paths.
+#[derive(Debug, Clone)]
+pub struct Solved<const D: usize> {
+    /// The planner's tree, raw path and counters.
+    pub outcome: planner::PlanOutcome<D>,
+    /// Pruned path, pruning's collision tests, and the smoothed path (on success).
+    pub post: Option<(Vec<Point<D>>, u64, bspline::Smoothed<D>)>,
+    /// Tree growth time, seconds.
+    pub plan_time_s: f64,
+    /// Pruning + smoothing time, seconds.
+    pub post_time_s: f64,
+}
+
+/// Plans, prunes and smooths one seeded query: exactly the work the timings cover.
+pub fn solve<const D: usize>(
+    scene: &Scene,
+    world: &World<D>,
+    planner: PlannerKind,
+    run: u32,
+    seed: u64,
+) -> Solved<D> {
+    let mut rng = seed::run_rng(seed, planner, run);
+    let (start, goal) = (to_point::<D>(&scene.start), to_point::<D>(&scene.goal));
+    let t0 = Instant::now();
+    let outcome = planner::plan(planner, world, start, goal, &scene.planner, &mut rng);
+    let plan_time_s = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let post = outcome.path.as_ref().map(|raw| {
+        let (pruned, checks) = prune::prune(world, raw);
+        let smoothed = bspline::smooth(world, &pruned);
+        (pruned, checks, smoothed)
+    });
+    let post_time_s = if post.is_some() {
+        t1.elapsed().as_secs_f64()
+    } else {
+        0.0
+    };
+    Solved {
+        outcome,
+        post,
+        plan_time_s,
+        post_time_s,
+    }
+}
+
+/// Runs one seeded planning query with post-processing and computes its metrics.
 pub fn run_in<const D: usize>(
     scene: &Scene,
     world: &World<D>,
@@ -42,12 +87,12 @@ pub fn run_in<const D: usize>(
     run: u32,
     seed: u64,
 ) -> (RunRecord, Tree<D>) {
-    let mut rng = seed::run_rng(seed, planner, run);
-    let (start, goal) = (to_point::<D>(&scene.start), to_point::<D>(&scene.goal));
-
-    let t0 = Instant::now();
-    let outcome = planner::plan(planner, world, start, goal, &scene.planner, &mut rng);
-    let plan_time_s = t0.elapsed().as_secs_f64();
+    let Solved {
+        outcome,
+        post,
+        plan_time_s,
+        post_time_s,
+    } = solve(scene, world, planner, run, seed);
 
     let mut record = RunRecord {
         scene: scene.name.clone(),
@@ -74,12 +119,7 @@ pub fn run_in<const D: usize>(
         path_pruned: None,
         path_smoothed: None,
     };
-    if let Some(raw) = &outcome.path {
-        let t1 = Instant::now();
-        let (pruned, prune_checks) = prune::prune(world, raw);
-        let smoothed = bspline::smooth(world, &pruned);
-        let post_time_s = t1.elapsed().as_secs_f64();
-
+    if let (Some(raw), Some((pruned, prune_checks, smoothed))) = (&outcome.path, post) {
         record.collision_checks += prune_checks;
         record.post_time_s = post_time_s;
         record.time_s = plan_time_s + post_time_s;

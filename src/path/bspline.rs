@@ -63,8 +63,8 @@ pub fn span_length<const D: usize>(b: [&Point<D>; 3]) -> f64 {
 }
 
 /// Samples per span needed for the sampled polyline to be within this fraction of the
-/// exact length (well inside the 0.1 % the report promises).
-const LENGTH_TOLERANCE: f64 = 2e-4;
+/// exact length (half of the 0.1 % planfig promises).
+const LENGTH_TOLERANCE: f64 = 5e-4;
 /// Corner-tightening rounds before giving up and falling back to the polyline.
 const MAX_REPAIRS: u32 = 24;
 
@@ -103,14 +103,17 @@ fn sample_and_verify<const D: usize>(world: &World<D>, ctrl: &[Point<D>]) -> Sam
             continue;
         }
         let start = eval_span(span, 0.0);
-        let mut n = 1usize;
-        let mut pts;
+        // First guess from the turning angle θ between the two edges: a polyline of n
+        // chords over a turn θ is short by about (θ/n)²/24 of the length.
+        let (e0, e1) = (span[1] - span[0], span[2] - span[1]);
+        let cos = e0.dot(&e1) / (e0.norm() * e1.norm()).max(f64::MIN_POSITIVE);
+        let theta = cos.clamp(-1.0, 1.0).acos();
+        let mut n = ((theta / (24.0 * LENGTH_TOLERANCE).sqrt()).ceil() as usize).max(1);
+        let mut pts = Vec::new();
         loop {
-            pts = (1..=n)
-                .map(|i| eval_span(span, i as f64 / n as f64))
-                .collect::<Vec<_>>();
-            let mut sampled = (pts[0] - start).norm();
-            sampled += polyline_length(&pts);
+            pts.clear();
+            pts.extend((1..=n).map(|i| eval_span(span, i as f64 / n as f64)));
+            let sampled = (pts[0] - start).norm() + polyline_length(&pts);
             if sampled >= exact * (1.0 - LENGTH_TOLERANCE) || n >= 4096 {
                 break;
             }

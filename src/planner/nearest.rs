@@ -10,7 +10,7 @@ use kiddo::{MutableKdTree, SquaredEuclidean};
 use crate::geometry::Point;
 
 /// Tree size at which the k-d tree replaces the linear scan.
-pub const KD_TREE_THRESHOLD: usize = 256;
+pub const KD_TREE_THRESHOLD: usize = 32;
 
 /// Nearest-neighbour index over the nodes of a growing tree.
 pub struct NearestIndex<const D: usize> {
