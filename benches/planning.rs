@@ -17,7 +17,12 @@ use rand_chacha::ChaCha8Rng;
 
 fn bench_plans(c: &mut Criterion) {
     let mut group = c.benchmark_group("plan+prune+smooth");
-    for name in ["paper-2d", "paper-3d-env1", "paper-3d-env2", "paper-3d-env3"] {
+    for name in [
+        "paper-2d",
+        "paper-3d-env1",
+        "paper-3d-env2",
+        "paper-3d-env3",
+    ] {
         let scene = Scene::load(Path::new(&format!("scenes/{name}.toml"))).expect("shipped scene");
         for planner in PlannerKind::ALL {
             let id = BenchmarkId::new(planner.name(), name);
@@ -29,7 +34,11 @@ fn bench_plans(c: &mut Criterion) {
                     group.bench_function(id, |b| {
                         b.iter(|| {
                             run = run.wrapping_add(1);
-                            black_box(solve(&scene, &world, planner, run, 1).post.map(|p| p.2.length))
+                            black_box(
+                                solve(&scene, &world, planner, run, 1)
+                                    .post
+                                    .map(|p| p.2.length),
+                            )
                         })
                     });
                 }
@@ -38,7 +47,11 @@ fn bench_plans(c: &mut Criterion) {
                     group.bench_function(id, |b| {
                         b.iter(|| {
                             run = run.wrapping_add(1);
-                            black_box(solve(&scene, &world, planner, run, 1).post.map(|p| p.2.length))
+                            black_box(
+                                solve(&scene, &world, planner, run, 1)
+                                    .post
+                                    .map(|p| p.2.length),
+                            )
                         })
                     });
                 }

@@ -299,7 +299,11 @@ impl<const D: usize> World<D> {
         let mut best = f64::INFINITY;
         let raw_boxes: Vec<_> = self.obstacles.iter().map(|o| o.aabb()).collect();
         if points.len() == 1 {
-            return self.obstacles.iter().map(|o| o.distance(&points[0])).fold(best, f64::min);
+            return self
+                .obstacles
+                .iter()
+                .map(|o| o.distance(&points[0]))
+                .fold(best, f64::min);
         }
         for w in points.windows(2) {
             let (lo, hi) = (w[0].inf(&w[1]), w[0].sup(&w[1]));

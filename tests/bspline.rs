@@ -97,10 +97,17 @@ fn colliding_corner_is_repaired() {
         }],
         0.0,
     );
-    let ctrl = vec![SVector::from([20.0, 5.0]), SVector::from([20.0, 80.0]), SVector::from([95.0, 80.0])];
+    let ctrl = vec![
+        SVector::from([20.0, 5.0]),
+        SVector::from([20.0, 80.0]),
+        SVector::from([95.0, 80.0]),
+    ];
     assert!(world.polyline_free(&ctrl));
     let s = smooth(&world, &ctrl);
-    assert!(s.repairs > 0, "the plain spline cuts the corner and must be repaired");
+    assert!(
+        s.repairs > 0,
+        "the plain spline cuts the corner and must be repaired"
+    );
     assert!(s.collision_free && !s.fallback);
     assert!(world.polyline_free(&s.points));
 }

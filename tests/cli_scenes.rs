@@ -56,12 +56,27 @@ fn the_issue_schema_is_accepted_and_runs() {
     let dir = tempfile::tempdir().unwrap();
     let scene = write_scene(dir.path(), GOOD);
     let out = planfig(&["check", scene.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(String::from_utf8_lossy(&out.stdout).contains("ok"));
 
     let out_dir = dir.path().join("out");
-    let out = planfig(&["run", scene.to_str().unwrap(), "--out", out_dir.to_str().unwrap(), "--threads", "1"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = planfig(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--threads",
+        "1",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     for f in ["results.json", "runs.csv", "summary.csv", "summary.json"] {
         assert!(out_dir.join(f).is_file(), "{f} missing");
     }
@@ -70,10 +85,27 @@ fn the_issue_schema_is_accepted_and_runs() {
     let runs = json["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 6);
     for key in [
-        "scene", "planner", "run", "seed", "success", "iterations", "tree_nodes", "collision_checks",
-        "plan_time_s", "post_time_s", "time_s", "path_nodes_raw", "path_nodes_pruned", "length_raw",
-        "length_pruned", "length_smoothed", "smoothed_collision_free", "min_clearance", "path_raw",
-        "path_pruned", "path_smoothed",
+        "scene",
+        "planner",
+        "run",
+        "seed",
+        "success",
+        "iterations",
+        "tree_nodes",
+        "collision_checks",
+        "plan_time_s",
+        "post_time_s",
+        "time_s",
+        "path_nodes_raw",
+        "path_nodes_pruned",
+        "length_raw",
+        "length_pruned",
+        "length_smoothed",
+        "smoothed_collision_free",
+        "min_clearance",
+        "path_raw",
+        "path_pruned",
+        "path_smoothed",
     ] {
         assert!(runs[0].get(key).is_some(), "results.json run lacks {key}");
     }
@@ -84,7 +116,13 @@ fn the_issue_schema_is_accepted_and_runs() {
     let csv = std::fs::read_to_string(out_dir.join("runs.csv")).unwrap();
     assert_eq!(csv.lines().count(), 7);
     let summary = std::fs::read_to_string(out_dir.join("summary.csv")).unwrap();
-    assert!(summary.lines().next().unwrap().contains("length_smoothed_median"));
+    assert!(
+        summary
+            .lines()
+            .next()
+            .unwrap()
+            .contains("length_smoothed_median")
+    );
     assert_eq!(summary.lines().count(), 3);
 }
 
@@ -95,16 +133,32 @@ fn overrides_and_determinism_through_the_cli() {
     let run = |name: &str| {
         let o = dir.path().join(name);
         let out = planfig(&[
-            "run", scene.to_str().unwrap(), "--out", o.to_str().unwrap(), "--runs", "4", "--seed", "9",
-            "--planners", "improved",
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            o.to_str().unwrap(),
+            "--runs",
+            "4",
+            "--seed",
+            "9",
+            "--planners",
+            "improved",
         ]);
         assert!(out.status.success());
-        let v: serde_json::Value = serde_json::from_slice(&std::fs::read(o.join("results.json")).unwrap()).unwrap();
+        let v: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(o.join("results.json")).unwrap()).unwrap();
         v["runs"]
             .as_array()
             .unwrap()
             .iter()
-            .map(|r| (r["planner"].clone(), r["seed"].clone(), r["path_smoothed"].clone(), r["tree_nodes"].clone()))
+            .map(|r| {
+                (
+                    r["planner"].clone(),
+                    r["seed"].clone(),
+                    r["path_smoothed"].clone(),
+                    r["tree_nodes"].clone(),
+                )
+            })
             .collect::<Vec<_>>()
     };
     let (a, b) = (run("a"), run("b"));
@@ -130,63 +184,132 @@ fn rejects_edits(edits: &[(&str, &str)], expected: &[&str]) {
     let out = planfig(&["check", scene.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr).to_string();
     assert_eq!(out.status.code(), Some(2), "check exit code; stderr: {err}");
-    assert!(err.contains("scene.toml"), "error does not name the file: {err}");
+    assert!(
+        err.contains("scene.toml"),
+        "error does not name the file: {err}"
+    );
     for e in expected {
         assert!(err.contains(e), "error lacks {e:?}: {err}");
     }
     assert!(!err.contains("panicked"), "{err}");
 
     let out_dir = dir.path().join("out");
-    let out = planfig(&["run", scene.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    let out = planfig(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(!out_dir.exists(), "a rejected scene must not produce output");
+    assert!(
+        !out_dir.exists(),
+        "a rejected scene must not produce output"
+    );
 }
 
 #[test]
 fn wrong_vector_length() {
-    rejects("start = [10.0, 15.0]", "start = [10.0, 15.0, 3.0]", &["start", "3 components but dim = 2"]);
+    rejects(
+        "start = [10.0, 15.0]",
+        "start = [10.0, 15.0, 3.0]",
+        &["start", "3 components but dim = 2"],
+    );
 }
 
 #[test]
 fn non_finite_numbers() {
-    rejects("radius = 10.0", "radius = nan", &["obstacle[0].radius", "finite"]);
-    rejects("goal = [80.0, 80.0]", "goal = [inf, 80.0]", &["goal[0]", "finite"]);
+    rejects(
+        "radius = 10.0",
+        "radius = nan",
+        &["obstacle[0].radius", "finite"],
+    );
+    rejects(
+        "goal = [80.0, 80.0]",
+        "goal = [inf, 80.0]",
+        &["goal[0]", "finite"],
+    );
 }
 
 #[test]
 fn min_not_below_max() {
-    rejects("max = [60.0, 60.0]", "max = [60.0, 20.0]", &["obstacle[1]", "axis 1"]);
-    rejects("max = [100.0, 100.0]", "max = [0.0, 100.0]", &["bounds", "axis 0"]);
+    rejects(
+        "max = [60.0, 60.0]",
+        "max = [60.0, 20.0]",
+        &["obstacle[1]", "axis 1"],
+    );
+    rejects(
+        "max = [100.0, 100.0]",
+        "max = [0.0, 100.0]",
+        &["bounds", "axis 0"],
+    );
 }
 
 #[test]
 fn non_positive_radius_or_step() {
-    rejects("radius = 10.0", "radius = -1.0", &["obstacle[0].radius", "positive"]);
+    rejects(
+        "radius = 10.0",
+        "radius = -1.0",
+        &["obstacle[0].radius", "positive"],
+    );
     rejects("step = 20.0", "step = 0.0", &["planner.step", "positive"]);
 }
 
 #[test]
 fn start_or_goal_outside_bounds_or_in_an_obstacle() {
-    rejects("start = [10.0, 15.0]", "start = [-5.0, 15.0]", &["start", "outside the bounds"]);
-    rejects("goal = [80.0, 80.0]", "goal = [55.0, 40.0]", &["goal", "inside obstacle[1]"]);
+    rejects(
+        "start = [10.0, 15.0]",
+        "start = [-5.0, 15.0]",
+        &["start", "outside the bounds"],
+    );
+    rejects(
+        "goal = [80.0, 80.0]",
+        "goal = [55.0, 40.0]",
+        &["goal", "inside obstacle[1]"],
+    );
     // Outside the circle (distance 11.2 > 10) but inside it once inflated by 2.
     rejects_edits(
-        &[("start = [10.0, 15.0]", "start = [40.0, 35.0]"), ("clearance = 0.0", "clearance = 2.0")],
-        &["start", "inside obstacle[0] (inflated by planner.clearance)"],
+        &[
+            ("start = [10.0, 15.0]", "start = [40.0, 35.0]"),
+            ("clearance = 0.0", "clearance = 2.0"),
+        ],
+        &[
+            "start",
+            "inside obstacle[0] (inflated by planner.clearance)",
+        ],
     );
 }
 
 #[test]
 fn unknown_shape_field_or_planner() {
-    rejects("shape = \"circle\"", "shape = \"triangle\"", &["obstacle[0].shape", "unknown shape \"triangle\""]);
-    rejects("k = 1.5", "k = 1.5\nspeed = 3.0", &["unknown field", "speed"]);
-    rejects("planners = [\"rrt\", \"improved\"]", "planners = [\"rrt\", \"rrt-star\"]", &["experiment.planners[1]", "rrt-star"]);
-    rejects("radius = 10.0", "radius = 10.0\nmin = [1.0, 1.0]", &["obstacle[0].min", "does not apply to a circle"]);
+    rejects(
+        "shape = \"circle\"",
+        "shape = \"triangle\"",
+        &["obstacle[0].shape", "unknown shape \"triangle\""],
+    );
+    rejects(
+        "k = 1.5",
+        "k = 1.5\nspeed = 3.0",
+        &["unknown field", "speed"],
+    );
+    rejects(
+        "planners = [\"rrt\", \"improved\"]",
+        "planners = [\"rrt\", \"rrt-star\"]",
+        &["experiment.planners[1]", "rrt-star"],
+    );
+    rejects(
+        "radius = 10.0",
+        "radius = 10.0\nmin = [1.0, 1.0]",
+        &["obstacle[0].min", "does not apply to a circle"],
+    );
 }
 
 #[test]
 fn bad_name() {
-    rejects("name = \"tiny\"", "name = \"Tiny Map/../x\"", &["name", "[a-z0-9][a-z0-9-]*"]);
+    rejects(
+        "name = \"tiny\"",
+        "name = \"Tiny Map/../x\"",
+        &["name", "[a-z0-9][a-z0-9-]*"],
+    );
 }
 
 #[test]
@@ -206,8 +329,18 @@ fn bad_usage_exits_2() {
 #[test]
 fn shipped_scenes_check_ok() {
     let out = planfig(&["check", "scenes"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().filter(|l| l.starts_with("ok ")).count(), 4);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter(|l| l.starts_with("ok "))
+            .count(),
+        4
+    );
 }
 
 #[test]
@@ -215,10 +348,27 @@ fn a_failed_run_keeps_earlier_outputs() {
     let dir = tempfile::tempdir().unwrap();
     let scene = write_scene(dir.path(), GOOD);
     let out_dir = dir.path().join("out");
-    assert!(planfig(&["run", scene.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]).status.success());
+    assert!(
+        planfig(&[
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap()
+        ])
+        .status
+        .success()
+    );
     let before = std::fs::read(out_dir.join("results.json")).unwrap();
-    let bad = write_scene(dir.path(), &GOOD.replacen("radius = 10.0", "radius = 0.0", 1));
-    let out = planfig(&["run", bad.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    let bad = write_scene(
+        dir.path(),
+        &GOOD.replacen("radius = 10.0", "radius = 0.0", 1),
+    );
+    let out = planfig(&[
+        "run",
+        bad.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(std::fs::read(out_dir.join("results.json")).unwrap(), before);
 }

@@ -13,7 +13,9 @@ fn pt3() -> impl Strategy<Value = Point<3>> + Clone {
     (0.0..100.0f64, 0.0..100.0f64, 0.0..100.0f64).prop_map(|(x, y, z)| SVector::from([x, y, z]))
 }
 
-fn obstacle<const D: usize>(p: impl Strategy<Value = Point<D>> + Clone) -> impl Strategy<Value = Obstacle<D>> {
+fn obstacle<const D: usize>(
+    p: impl Strategy<Value = Point<D>> + Clone,
+) -> impl Strategy<Value = Obstacle<D>> {
     prop_oneof![
         (p.clone(), 1.0..30.0f64).prop_map(|(center, radius)| Obstacle::Ball { center, radius }),
         (p, prop::array::uniform::<_, D>(1.0..40.0f64)).prop_map(|(min, ext)| Obstacle::Box {
@@ -37,11 +39,18 @@ fn sampled<const D: usize>(o: &Obstacle<D>, a: &Point<D>, b: &Point<D>) -> (bool
     (hit, best)
 }
 
-fn check_against_sampling<const D: usize>(o: Obstacle<D>, a: Point<D>, b: Point<D>) -> Result<(), TestCaseError> {
+fn check_against_sampling<const D: usize>(
+    o: Obstacle<D>,
+    a: Point<D>,
+    b: Point<D>,
+) -> Result<(), TestCaseError> {
     let exact = o.intersects_segment(&a, &b);
     let (hit, sampled_dist) = sampled(&o, &a, &b);
     // A sampled point inside means the exact test must report the hit.
-    prop_assert!(!hit || exact, "sampling found a hit the exact test missed: {o:?} {a} {b}");
+    prop_assert!(
+        !hit || exact,
+        "sampling found a hit the exact test missed: {o:?} {a} {b}"
+    );
     let d = o.segment_distance(&a, &b);
     if exact {
         prop_assert_eq!(d, 0.0);
@@ -51,8 +60,14 @@ fn check_against_sampling<const D: usize>(o: Obstacle<D>, a: Point<D>, b: Point<
     // The exact distance is a lower bound on every sample's, and close to the best one:
     // samples are at most len/n apart along the segment.
     let spacing = (b - a).norm() / 4000.0;
-    prop_assert!(d <= sampled_dist + 1e-9, "exact {d} > sampled {sampled_dist}");
-    prop_assert!(sampled_dist - d <= spacing + 1e-9, "exact {d} far below sampled {sampled_dist}");
+    prop_assert!(
+        d <= sampled_dist + 1e-9,
+        "exact {d} > sampled {sampled_dist}"
+    );
+    prop_assert!(
+        sampled_dist - d <= spacing + 1e-9,
+        "exact {d} far below sampled {sampled_dist}"
+    );
     Ok(())
 }
 
@@ -115,18 +130,29 @@ fn boundary_touch_is_a_collision() {
     };
     // Tangent at (40, 50): the closed ball includes its boundary.
     assert!(ball.intersects_segment(&SVector::from([40.0, 0.0]), &SVector::from([40.0, 100.0])));
-    assert!(!ball.intersects_segment(&SVector::from([39.999, 0.0]), &SVector::from([39.999, 100.0])));
+    assert!(!ball.intersects_segment(
+        &SVector::from([39.999, 0.0]),
+        &SVector::from([39.999, 100.0])
+    ));
     let bx = Obstacle::Box {
         min: SVector::from([10.0, 10.0]),
         max: SVector::from([20.0, 20.0]),
     };
     assert!(bx.intersects_segment(&SVector::from([0.0, 20.0]), &SVector::from([30.0, 20.0])));
-    assert!(!bx.intersects_segment(&SVector::from([0.0, 20.001]), &SVector::from([30.0, 20.001])));
+    assert!(!bx.intersects_segment(
+        &SVector::from([0.0, 20.001]),
+        &SVector::from([30.0, 20.001])
+    ));
 }
 
 #[test]
 fn outside_bounds_is_in_collision() {
-    let world = World::<2>::new(SVector::from([0.0, 0.0]), SVector::from([100.0, 100.0]), vec![], 0.0);
+    let world = World::<2>::new(
+        SVector::from([0.0, 0.0]),
+        SVector::from([100.0, 100.0]),
+        vec![],
+        0.0,
+    );
     assert!(!world.point_free(&SVector::from([-0.1, 50.0])));
     assert!(!world.segment_free(&SVector::from([50.0, 50.0]), &SVector::from([50.0, 100.5])));
     assert!(world.segment_free(&SVector::from([0.0, 0.0]), &SVector::from([100.0, 100.0])));
@@ -140,6 +166,22 @@ fn clearance_inflates_obstacles() {
     }];
     let a = SVector::from([38.0, 0.0]);
     let b = SVector::from([38.0, 100.0]);
-    assert!(World::new(SVector::from([0.0, 0.0]), SVector::from([100.0, 100.0]), obs.clone(), 0.0).segment_free(&a, &b));
-    assert!(!World::new(SVector::from([0.0, 0.0]), SVector::from([100.0, 100.0]), obs, 2.5).segment_free(&a, &b));
+    assert!(
+        World::new(
+            SVector::from([0.0, 0.0]),
+            SVector::from([100.0, 100.0]),
+            obs.clone(),
+            0.0
+        )
+        .segment_free(&a, &b)
+    );
+    assert!(
+        !World::new(
+            SVector::from([0.0, 0.0]),
+            SVector::from([100.0, 100.0]),
+            obs,
+            2.5
+        )
+        .segment_free(&a, &b)
+    );
 }

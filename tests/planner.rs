@@ -10,7 +10,8 @@ use planfig::planner::{PlannerKind, plan};
 use planfig::scene::{PlannerParams, Scene};
 
 fn shipped() -> Vec<Scene> {
-    planfig::scene::load_all(&[Path::new("scenes").to_path_buf()]).expect("shipped scenes are valid")
+    planfig::scene::load_all(&[Path::new("scenes").to_path_buf()])
+        .expect("shipped scenes are valid")
 }
 
 #[test]
@@ -19,15 +20,32 @@ fn both_planners_solve_every_shipped_scene_for_100_seeds() {
         for planner in PlannerKind::ALL {
             for seed in 0..100 {
                 let r = run_one(&scene, planner, 0, seed);
-                assert!(r.success, "{} {planner} seed {seed} failed after {} iterations", scene.name, r.iterations);
-                assert_eq!(r.smoothed_collision_free, Some(true), "{} {planner} seed {seed}", scene.name);
+                assert!(
+                    r.success,
+                    "{} {planner} seed {seed} failed after {} iterations",
+                    scene.name, r.iterations
+                );
+                assert_eq!(
+                    r.smoothed_collision_free,
+                    Some(true),
+                    "{} {planner} seed {seed}",
+                    scene.name
+                );
                 let raw = r.path_raw.as_ref().unwrap();
                 assert_eq!(raw.first().unwrap(), &scene.start);
-                assert_eq!(raw.last().unwrap(), &scene.goal, "the goal is the last node, exactly");
+                assert_eq!(
+                    raw.last().unwrap(),
+                    &scene.goal,
+                    "the goal is the last node, exactly"
+                );
                 let sm = r.path_smoothed.as_ref().unwrap();
                 assert_eq!(sm.first().unwrap(), &scene.start);
                 assert_eq!(sm.last().unwrap(), &scene.goal);
-                let (lr, lp, ls) = (r.length_raw.unwrap(), r.length_pruned.unwrap(), r.length_smoothed.unwrap());
+                let (lr, lp, ls) = (
+                    r.length_raw.unwrap(),
+                    r.length_pruned.unwrap(),
+                    r.length_smoothed.unwrap(),
+                );
                 let sl = scene.straight_line();
                 assert!(lp <= lr + 1e-9 && ls <= lp + 1e-9, "{lr} {lp} {ls}");
                 assert!(ls >= sl - 1e-9, "no path is shorter than the straight line");
@@ -53,7 +71,10 @@ fn same_seed_gives_identical_trees_and_paths() {
             }
             assert_eq!(ra, rb);
             let c = replay(&scene, planner, 4, 42);
-            assert_ne!(c.tree_nodes, a.tree_nodes, "different runs draw different streams");
+            assert_ne!(
+                c.tree_nodes, a.tree_nodes,
+                "different runs draw different streams"
+            );
         }
     }
 }
@@ -64,7 +85,10 @@ fn run_streams_are_portable_chacha8() {
     // Pinned first outputs: any change of RNG or seeding scheme breaks reproducibility.
     let mut rng = run_rng(1, PlannerKind::Improved, 0);
     let first = rng.next_u64();
-    assert_eq!(first, 0x546a_768e_304f_f33a, "ChaCha8 stream of (seed 1, improved, run 0) changed");
+    assert_eq!(
+        first, 0x546a_768e_304f_f33a,
+        "ChaCha8 stream of (seed 1, improved, run 0) changed"
+    );
     let mut again = run_rng(1, PlannerKind::Improved, 0);
     assert_eq!(first, again.next_u64());
     let mut other = run_rng(1, PlannerKind::Rrt, 0);
@@ -72,7 +96,12 @@ fn run_streams_are_portable_chacha8() {
 }
 
 fn open_world(obstacles: Vec<Obstacle<2>>) -> World<2> {
-    World::new(SVector::from([0.0, 0.0]), SVector::from([100.0, 100.0]), obstacles, 0.0)
+    World::new(
+        SVector::from([0.0, 0.0]),
+        SVector::from([100.0, 100.0]),
+        obstacles,
+        0.0,
+    )
 }
 
 #[test]
@@ -89,7 +118,10 @@ fn improved_step_stays_within_the_documented_range() {
         let rand = near + SVector::from([a.cos(), a.sin()]) * 30.0;
         let q = planfig::planner::improved::extend(&near, &rand, &goal, &params).unwrap();
         let step = (q - near).norm();
-        assert!(step >= (1.0 - k).abs() * s - 1e-9 && step <= (1.0 + k) * s + 1e-9, "step {step}");
+        assert!(
+            step >= (1.0 - k).abs() * s - 1e-9 && step <= (1.0 + k) * s + 1e-9,
+            "step {step}"
+        );
     }
 }
 
@@ -121,10 +153,22 @@ fn improved_is_complete_behind_a_wall() {
 fn unsolvable_query_is_a_failed_run_not_an_error() {
     // The goal is enclosed by a ring of boxes.
     let walls = vec![
-        Obstacle::Box { min: SVector::from([60.0, 60.0]), max: SVector::from([90.0, 62.0]) },
-        Obstacle::Box { min: SVector::from([60.0, 88.0]), max: SVector::from([90.0, 90.0]) },
-        Obstacle::Box { min: SVector::from([60.0, 60.0]), max: SVector::from([62.0, 90.0]) },
-        Obstacle::Box { min: SVector::from([88.0, 60.0]), max: SVector::from([90.0, 90.0]) },
+        Obstacle::Box {
+            min: SVector::from([60.0, 60.0]),
+            max: SVector::from([90.0, 62.0]),
+        },
+        Obstacle::Box {
+            min: SVector::from([60.0, 88.0]),
+            max: SVector::from([90.0, 90.0]),
+        },
+        Obstacle::Box {
+            min: SVector::from([60.0, 60.0]),
+            max: SVector::from([62.0, 90.0]),
+        },
+        Obstacle::Box {
+            min: SVector::from([88.0, 60.0]),
+            max: SVector::from([90.0, 90.0]),
+        },
     ];
     let world = open_world(walls);
     let params = PlannerParams {
@@ -133,7 +177,14 @@ fn unsolvable_query_is_a_failed_run_not_an_error() {
     };
     for kind in PlannerKind::ALL {
         let mut rng = run_rng(7, kind, 0);
-        let out = plan(kind, &world, SVector::from([10.0, 10.0]), SVector::from([75.0, 75.0]), &params, &mut rng);
+        let out = plan(
+            kind,
+            &world,
+            SVector::from([10.0, 10.0]),
+            SVector::from([75.0, 75.0]),
+            &params,
+            &mut rng,
+        );
         assert!(out.path.is_none());
         assert_eq!(out.iterations, 2000);
     }
@@ -169,9 +220,16 @@ fn improved_needs_fewer_tree_nodes_than_standard() {
     // The gravitational pull is the point of the paper: check it holds on average.
     for scene in shipped() {
         let mean = |p| {
-            (0..50).map(|r| experiment::run_one(&scene, p, r, 1).tree_nodes as f64).sum::<f64>() / 50.0
+            (0..50)
+                .map(|r| experiment::run_one(&scene, p, r, 1).tree_nodes as f64)
+                .sum::<f64>()
+                / 50.0
         };
         let (rrt, imp) = (mean(PlannerKind::Rrt), mean(PlannerKind::Improved));
-        assert!(imp < rrt, "{}: improved {imp} vs rrt {rrt} tree nodes", scene.name);
+        assert!(
+            imp < rrt,
+            "{}: improved {imp} vs rrt {rrt} tree nodes",
+            scene.name
+        );
     }
 }
