@@ -16,4 +16,5 @@ pub mod geometry;
 pub mod path;
 pub mod planner;
 pub mod render;
+pub mod report;
 pub mod scene;

@@ -3,6 +3,8 @@
 //! Exit codes: 0 success, 1 a comparison beyond tolerance (`diff`), 2 bad input or usage.
 
 mod check;
+pub mod figures;
+pub mod report;
 mod run;
 
 use std::path::PathBuf;
@@ -28,6 +30,10 @@ enum Command {
     Run(run::RunArgs),
     /// Validate scene files and print one line per scene.
     Check(check::CheckArgs),
+    /// Rebuild charts, report.html and manifest.json from saved results.
+    Report(report::ReportArgs),
+    /// Run experiments, render figures and build the report (run + render + report).
+    Figures(figures::FiguresArgs),
 }
 
 /// Options shared by the commands that run experiments.
@@ -63,5 +69,7 @@ pub fn run() -> Result<ExitCode> {
     match cli.command {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => check::check(&args),
+        Command::Report(args) => report::report(&args),
+        Command::Figures(args) => figures::figures(&args),
     }
 }

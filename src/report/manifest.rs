@@ -1,0 +1,165 @@
+//! `manifest.json`: every artifact of an output directory with its kind, scene, planner,
+//! renderer, size and SHA-256, for CI artifact upload and integrity checks.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+/// What an artifact is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ArtifactKind {
+    /// `results.json`.
+    Results,
+    /// `runs.csv`, `summary.csv`.
+    Csv,
+    /// `summary.json`.
+    Summary,
+    /// A chart under `charts/`.
+    Chart,
+    /// A figure under `figures/`.
+    Figure,
+    /// `report.html`.
+    Report,
+}
+
+/// One written file.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ArtifactInfo {
+    /// Path relative to the output directory, `/`-separated.
+    pub path: String,
+    /// What it is.
+    pub kind: ArtifactKind,
+    /// Scene it belongs to, if any.
+    pub scene: Option<String>,
+    /// Planner it shows, if exactly one.
+    pub planner: Option<String>,
+    /// Renderer that drew it (`plotters`, `wgpu`), for images.
+    pub renderer: Option<String>,
+    /// GPU adapter, when a GPU renderer drew it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adapter: Option<String>,
+    /// Size in bytes.
+    pub bytes: u64,
+    /// SHA-256 of the contents, lowercase hex.
+    pub sha256: String,
+}
+
+impl ArtifactInfo {
+    /// An artifact with the given contents (size and hash computed from them).
+    pub fn new(path: &str, kind: ArtifactKind, contents: &[u8]) -> ArtifactInfo {
+        ArtifactInfo {
+            path: path.to_string(),
+            kind,
+            scene: None,
+            planner: None,
+            renderer: None,
+            adapter: None,
+            bytes: contents.len() as u64,
+            sha256: sha256_hex(contents),
+        }
+    }
+
+    /// An artifact read back from `dir/rel`.
+    pub fn from_file(dir: &Path, rel: &str, kind: ArtifactKind) -> Result<ArtifactInfo> {
+        let path = dir.join(rel);
+        let bytes = std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
+        Ok(ArtifactInfo::new(rel, kind, &bytes))
+    }
+
+    /// With its scene.
+    pub fn with_scene(mut self, scene: &str) -> ArtifactInfo {
+        self.scene = Some(scene.to_string());
+        self
+    }
+
+    /// With its planner.
+    pub fn with_planner(mut self, planner: &str) -> ArtifactInfo {
+        self.planner = Some(planner.to_string());
+        self
+    }
+
+    /// With the renderer (and adapter) that drew it.
+    pub fn with_renderer(mut self, renderer: &str, adapter: Option<&str>) -> ArtifactInfo {
+        self.renderer = Some(renderer.to_string());
+        self.adapter = adapter.map(str::to_string);
+        self
+    }
+}
+
+/// The renderer that drew the figures, for the report's provenance.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RenderInfo {
+    /// Renderer name (`plotters`, `wgpu`).
+    pub renderer: String,
+    /// GPU adapter description, when a GPU drew them.
+    pub adapter: Option<String>,
+}
+
+impl RenderInfo {
+    /// The renderer of the first figure artifact that names one.
+    pub fn from_artifacts(artifacts: &[ArtifactInfo]) -> Option<RenderInfo> {
+        artifacts
+            .iter()
+            .filter(|a| a.kind == ArtifactKind::Figure)
+            .find_map(|a| {
+                Some(RenderInfo {
+                    renderer: a.renderer.clone()?,
+                    adapter: a.adapter.clone(),
+                })
+            })
+    }
+}
+
+/// The contents of `manifest.json`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// planfig version that wrote the manifest.
+    pub planfig_version: String,
+    /// Renderer of the figures, when known.
+    pub render: Option<RenderInfo>,
+    /// Every artifact (the manifest itself excluded).
+    pub artifacts: Vec<ArtifactInfo>,
+}
+
+impl Manifest {
+    /// The artifact at a relative path.
+    pub fn get(&self, path: &str) -> Option<&ArtifactInfo> {
+        self.artifacts.iter().find(|a| a.path == path)
+    }
+
+    /// Reads a manifest; `None` when it is missing or unreadable (it is only used to carry
+    /// renderer information forward, never trusted for hashes).
+    pub fn read(path: &Path) -> Option<Manifest> {
+        serde_json::from_slice(&std::fs::read(path).ok()?).ok()
+    }
+}
+
+/// SHA-256 of `bytes` as lowercase hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sha256_of_known_input() {
+        assert_eq!(
+            sha256_hex(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
+
+    #[test]
+    fn kinds_serialise_lowercase() {
+        let a = ArtifactInfo::new("charts/x.png", ArtifactKind::Chart, b"")
+            .with_renderer("plotters", None);
+        let j = serde_json::to_string(&a).unwrap();
+        assert!(j.contains(r#""kind":"chart""#), "{j}");
+        assert!(!j.contains("adapter"), "{j}");
+    }
+}

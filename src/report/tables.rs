@@ -1,0 +1,240 @@
+//! The paper comparison tables (the paper's Table 1 and its 2D comparison), computed from
+//! results: the paper's values beside ours and the relative changes both show.
+//!
+//! Everything here is derived from [`Results`]; the scene names are never consulted, so any
+//! scene set works. A scene without `[paper]` values has only our columns filled.
+
+use crate::experiment::{Results, Summary};
+use crate::planner::PlannerKind;
+use crate::scene::PaperValue;
+
+use super::format::relative_change;
+
+/// A quantity compared with the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Metric {
+    /// Mean running time: ours is planning + post-processing (`time_s`), the paper's is
+    /// its MATLAB time.
+    Time,
+    /// Mean number of path nodes: ours after pruning (`path_nodes_pruned`).
+    Nodes,
+    /// Mean path length: ours after B-spline smoothing (`length_smoothed`).
+    Length,
+}
+
+impl Metric {
+    /// Column heading.
+    pub fn heading(self) -> &'static str {
+        match self {
+            Metric::Time => "Running time",
+            Metric::Nodes => "Path nodes",
+            Metric::Length => "Path length (mm)",
+        }
+    }
+
+    /// The paper's value of this metric.
+    pub fn paper(self, v: &PaperValue) -> Option<f64> {
+        match self {
+            Metric::Time => v.time_s,
+            Metric::Nodes => v.nodes,
+            Metric::Length => v.length,
+        }
+    }
+
+    /// Our value of this metric (the mean of the compared stage).
+    pub fn ours(self, m: &Measured) -> Option<f64> {
+        match self {
+            Metric::Time => m.time_mean,
+            Metric::Nodes => m.nodes_pruned_mean,
+            Metric::Length => m.length_smoothed_mean,
+        }
+    }
+}
+
+/// Our means for one planner on one scene (`None` where no run produced the metric).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measured {
+    /// Mean `time_s` over all runs (planning + post-processing), seconds.
+    pub time_mean: Option<f64>,
+    /// Mean pruned node count over successful runs.
+    pub nodes_pruned_mean: Option<f64>,
+    /// Mean raw tree-path node count over successful runs.
+    pub nodes_raw_mean: Option<f64>,
+    /// Mean smoothed length over successful runs, mm.
+    pub length_smoothed_mean: Option<f64>,
+    /// Mean pruned length over successful runs, mm.
+    pub length_pruned_mean: Option<f64>,
+    /// Mean raw length over successful runs, mm.
+    pub length_raw_mean: Option<f64>,
+}
+
+impl Measured {
+    /// The means of a summary.
+    pub fn of(s: &Summary) -> Measured {
+        let mean = |m: &str| s.stat(m).map(|st| st.mean);
+        Measured {
+            time_mean: mean("time_s"),
+            nodes_pruned_mean: mean("path_nodes_pruned"),
+            nodes_raw_mean: mean("path_nodes_raw"),
+            length_smoothed_mean: mean("length_smoothed"),
+            length_pruned_mean: mean("length_pruned"),
+            length_raw_mean: mean("length_raw"),
+        }
+    }
+}
+
+/// One planner's row in a scene's table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerRow {
+    /// The planner.
+    pub planner: PlannerKind,
+    /// Runs made.
+    pub runs: usize,
+    /// Runs that found a path.
+    pub successes: usize,
+    /// Our means.
+    pub ours: Measured,
+    /// The paper's values for this planner, if the scene has them.
+    pub paper: Option<PaperValue>,
+}
+
+/// The relative change improved RRT makes against standard RRT for one metric, in percent
+/// (`(improved − standard) / standard × 100`; negative is a reduction).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Change {
+    /// The metric.
+    pub metric: Metric,
+    /// Computed from the paper's two values.
+    pub paper: Option<f64>,
+    /// Computed from our two means.
+    pub ours: Option<f64>,
+}
+
+/// One scene's block of a comparison table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneTable {
+    /// Scene name.
+    pub scene: String,
+    /// Scene title (unescaped; escape before use in HTML).
+    pub title: String,
+    /// Dimension.
+    pub dim: usize,
+    /// Straight-line start–goal distance, mm.
+    pub straight_line: f64,
+    /// One row per planner that ran, in the paper's order.
+    pub rows: Vec<PlannerRow>,
+    /// Improved vs standard per metric; empty unless both planners ran.
+    pub changes: Vec<Change>,
+}
+
+impl SceneTable {
+    /// The row of a planner.
+    pub fn row(&self, planner: PlannerKind) -> Option<&PlannerRow> {
+        self.rows.iter().find(|r| r.planner == planner)
+    }
+
+    /// The change for a metric.
+    pub fn change(&self, metric: Metric) -> Option<&Change> {
+        self.changes.iter().find(|c| c.metric == metric)
+    }
+
+    /// Whether the scene carries any paper value.
+    pub fn has_paper(&self) -> bool {
+        self.rows.iter().any(|r| r.paper.is_some())
+    }
+}
+
+/// A table: the scenes of one dimension and the metrics it compares.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// Dimension of its scenes.
+    pub dim: usize,
+    /// Metrics shown (time and length always; nodes in 3D, as in the paper's Table 1, or
+    /// wherever the paper gives node counts).
+    pub metrics: Vec<Metric>,
+    /// The scenes, in results order.
+    pub scenes: Vec<SceneTable>,
+}
+
+/// Every scene's comparison block, in results order.
+pub fn scene_tables(results: &Results) -> Vec<SceneTable> {
+    let summaries = results.summaries();
+    results
+        .scenes
+        .iter()
+        .map(|scene| {
+            let rows: Vec<PlannerRow> = summaries
+                .iter()
+                .filter(|s| s.scene == scene.name)
+                .map(|s| PlannerRow {
+                    planner: s.planner,
+                    runs: s.runs,
+                    successes: s.successes,
+                    ours: Measured::of(s),
+                    paper: scene.paper.as_ref().and_then(|p| match s.planner {
+                        PlannerKind::Rrt => p.rrt,
+                        PlannerKind::Improved => p.improved,
+                    }),
+                })
+                .collect();
+            let mut table = SceneTable {
+                scene: scene.name.clone(),
+                title: scene.title.clone(),
+                dim: scene.dim,
+                straight_line: scene.straight_line(),
+                rows,
+                changes: Vec::new(),
+            };
+            if let (Some(rrt), Some(imp)) = (
+                table.row(PlannerKind::Rrt).cloned(),
+                table.row(PlannerKind::Improved).cloned(),
+            ) {
+                table.changes = [Metric::Time, Metric::Nodes, Metric::Length]
+                    .into_iter()
+                    .map(|metric| Change {
+                        metric,
+                        paper: rrt
+                            .paper
+                            .zip(imp.paper)
+                            .and_then(|(a, b)| Some((metric.paper(&a)?, metric.paper(&b)?)))
+                            .and_then(|(a, b)| relative_change(a, b)),
+                        ours: metric
+                            .ours(&rrt.ours)
+                            .zip(metric.ours(&imp.ours))
+                            .and_then(|(a, b)| relative_change(a, b)),
+                    })
+                    .collect();
+            }
+            table
+        })
+        .collect()
+}
+
+/// The scene blocks grouped into one table per dimension, 3D first (the paper's Table 1),
+/// then 2D.
+pub fn tables(results: &Results) -> Vec<Table> {
+    let all = scene_tables(results);
+    let mut dims: Vec<usize> = all.iter().map(|t| t.dim).collect();
+    dims.sort_unstable_by(|a, b| b.cmp(a));
+    dims.dedup();
+    dims.into_iter()
+        .map(|dim| {
+            let scenes: Vec<SceneTable> = all.iter().filter(|t| t.dim == dim).cloned().collect();
+            let paper_nodes = scenes.iter().any(|t| {
+                t.rows
+                    .iter()
+                    .any(|r| r.paper.is_some_and(|p| p.nodes.is_some()))
+            });
+            let metrics = if dim == 3 || paper_nodes {
+                vec![Metric::Time, Metric::Nodes, Metric::Length]
+            } else {
+                vec![Metric::Time, Metric::Length]
+            };
+            Table {
+                dim,
+                metrics,
+                scenes,
+            }
+        })
+        .collect()
+}
