@@ -113,7 +113,9 @@ impl Axis {
 
     /// The label of a tick at position `p`.
     pub fn label(&self, p: f64) -> String {
+        // Snap away float noise (10^-3 may come out as 0.000999…), which would pick a unit.
         let v = if self.log { 10f64.powf(p) } else { p };
+        let v: f64 = format!("{v:.10e}").parse().unwrap_or(v);
         match (self.quantity, self.log) {
             (Quantity::Time, true) => {
                 let u = TimeUnit::for_seconds(v);
@@ -609,10 +611,11 @@ mod tests {
 
     #[test]
     fn log_axis_ticks_are_decades_and_labels_carry_units() {
-        let a = Axis::fit("running time", "", Quantity::Time, &[2e-5, 3e-3], true);
+        let a = Axis::fit("running time", "", Quantity::Time, &[2e-6, 3e-3], true);
         assert!(a.log);
         let labels: Vec<String> = a.ticks.iter().map(|t| a.label(*t)).collect();
-        assert_eq!(labels, ["100 µs", "1 ms"]);
+        assert_eq!(labels, ["10 µs", "100 µs", "1 ms"]);
+        assert_eq!(a.title(), "running time (log scale)");
     }
 
     #[test]
