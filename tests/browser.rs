@@ -1,6 +1,6 @@
 //! Opens a generated report in headless Chromium: every image must decode (natural size
-//! > 0), the page must fetch nothing, must not overflow a phone-sized viewport, and a
-//! screenshot is taken (kept under `target/browser-shots/` for a human to look at).
+//! above zero), the page must fetch nothing and must not overflow a phone-sized viewport,
+//! and a screenshot is taken (kept under `target/browser-shots/` for a human to look at).
 //!
 //! Skipped (with a message) when Chromium is not on PATH, unless `PLANFIG_REQUIRE_BROWSER=1`.
 
@@ -41,7 +41,11 @@ fn planfig(args: &[&str]) {
         .args(args)
         .output()
         .expect("planfig runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 /// Runs Chromium headless with the isolation flags, killing it after 90 s.
@@ -81,7 +85,10 @@ fn chromium(bin: &Path, profile: &Path, extra: &[String], url: &str) -> String {
         }
         std::thread::sleep(Duration::from_millis(50));
     }
-    reader.join().expect("reader thread").expect("chromium stdout is UTF-8")
+    reader
+        .join()
+        .expect("reader thread")
+        .expect("chromium stdout is UTF-8")
 }
 
 struct Probe {
@@ -104,8 +111,14 @@ fn probe(bin: &Path, tmp: &Path, html: &str, name: &str, window: &str) -> Probe 
         ],
         &format!("file://{}", page.display()),
     );
-    let start = dom.rfind("PROBE-IMAGES ").expect("probe output in the DOM dump");
-    let rest = &dom[start..dom[start..].find(" PROBE-END").map(|e| start + e).expect("probe end")];
+    let start = dom
+        .rfind("PROBE-IMAGES ")
+        .expect("probe output in the DOM dump");
+    let rest = &dom[start
+        ..dom[start..]
+            .find(" PROBE-END")
+            .map(|e| start + e)
+            .expect("probe end")];
     let field = |tag: &str| -> &str {
         let a = rest.find(tag).unwrap() + tag.len();
         let b = rest[a..].find(" PROBE-").map_or(rest.len(), |b| a + b);
@@ -119,8 +132,15 @@ fn probe(bin: &Path, tmp: &Path, html: &str, name: &str, window: &str) -> Probe 
             (w.parse().unwrap(), h.parse().unwrap())
         })
         .collect();
-    let fetched = field("PROBE-FETCHED ").split(' ').next().unwrap().parse().unwrap();
-    let mut width = field("PROBE-WIDTH ").split(' ').map(|s| s.parse::<u32>().unwrap());
+    let fetched = field("PROBE-FETCHED ")
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let mut width = field("PROBE-WIDTH ")
+        .split(' ')
+        .map(|s| s.parse::<u32>().unwrap());
     Probe {
         sizes,
         fetched,
@@ -141,13 +161,24 @@ fn report_renders_in_chromium() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("out");
     let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    planfig(&["run", scenes.to_str().unwrap(), "--runs", "3", "--out", dir.to_str().unwrap()]);
+    planfig(&[
+        "run",
+        scenes.to_str().unwrap(),
+        "--runs",
+        "3",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     // A figure file as the renderer would leave it, so figure embedding is exercised too.
     std::fs::create_dir_all(dir.join("figures")).unwrap();
     image::RgbImage::from_pixel(64, 48, image::Rgb([214, 39, 40]))
         .save(dir.join("figures/paper-2d-rrt.png"))
         .unwrap();
-    planfig(&["report", "--results", dir.join("results.json").to_str().unwrap()]);
+    planfig(&[
+        "report",
+        "--results",
+        dir.join("results.json").to_str().unwrap(),
+    ]);
     let report = dir.join("report.html");
     let html = std::fs::read_to_string(&report).unwrap();
     let img_tags = html.matches("<img ").count();
@@ -156,8 +187,15 @@ fn report_renders_in_chromium() {
     // Every image decodes and nothing is fetched, at desktop width.
     let desk = probe(&bin, tmp.path(), &html, "desktop", "1280,2000");
     assert_eq!(desk.sizes.len(), img_tags);
-    assert!(desk.sizes.iter().all(|&(w, h)| w > 0 && h > 0), "{:?}", desk.sizes);
-    assert!(desk.sizes.contains(&(64, 48)), "the figure decodes at its size");
+    assert!(
+        desk.sizes.iter().all(|&(w, h)| w > 0 && h > 0),
+        "{:?}",
+        desk.sizes
+    );
+    assert!(
+        desk.sizes.contains(&(64, 48)),
+        "the figure decodes at its size"
+    );
     assert_eq!(desk.fetched, 0, "the report fetched a resource");
 
     // On a phone the page must not scroll sideways (wide tables scroll inside their box).
@@ -177,7 +215,10 @@ fn report_renders_in_chromium() {
     );
     let control = probe(&bin, tmp.path(), &bad, "control", "1280,2000");
     assert!(control.fetched >= 1, "probe misses external fetches");
-    assert!(control.sizes.contains(&(0, 0)), "probe misses broken images");
+    assert!(
+        control.sizes.contains(&(0, 0)),
+        "probe misses broken images"
+    );
 
     // Screenshot of the report itself (no probe), kept for inspection.
     let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/browser-shots");
@@ -187,7 +228,10 @@ fn report_renders_in_chromium() {
     chromium(
         &bin,
         &tmp.path().join("profile-shot"),
-        &[format!("--screenshot={}", shot.display()), "--window-size=1280,2000".into()],
+        &[
+            format!("--screenshot={}", shot.display()),
+            "--window-size=1280,2000".into(),
+        ],
         &format!("file://{}", report.display()),
     );
     let img = image::open(&shot).expect("screenshot decodes").to_rgb8();
@@ -195,5 +239,9 @@ fn report_renders_in_chromium() {
     let mut colours: Vec<[u8; 3]> = img.pixels().step_by(97).map(|p| p.0).collect();
     colours.sort_unstable();
     colours.dedup();
-    assert!(colours.len() > 20, "screenshot looks blank ({} colours)", colours.len());
+    assert!(
+        colours.len() > 20,
+        "screenshot looks blank ({} colours)",
+        colours.len()
+    );
 }

@@ -40,8 +40,19 @@ fn s(p: &Path) -> &str {
 
 /// `run` with few runs on the shipped scenes, then `report`.
 fn run_and_report(dir: &Path) -> String {
-    ok(&planfig(&["run", s(&scenes_dir()), "--runs", "3", "--out", s(dir)]));
-    ok(&planfig(&["report", "--results", s(&dir.join("results.json"))]));
+    ok(&planfig(&[
+        "run",
+        s(&scenes_dir()),
+        "--runs",
+        "3",
+        "--out",
+        s(dir),
+    ]));
+    ok(&planfig(&[
+        "report",
+        "--results",
+        s(&dir.join("results.json")),
+    ]));
     std::fs::read_to_string(dir.join("report.html")).expect("report.html written")
 }
 
@@ -62,20 +73,40 @@ fn report_embeds_every_chart_and_fetches_nothing() {
     // 4 shipped scenes × 3 charts × (PNG + SVG).
     assert_eq!(charts.len(), 4 * 3 * 2, "{charts:?}");
     for png in charts.iter().filter(|p| p.extension().unwrap() == "png") {
-        let uri = format!("data:image/png;base64,{}", STANDARD.encode(std::fs::read(png).unwrap()));
+        let uri = format!(
+            "data:image/png;base64,{}",
+            STANDARD.encode(std::fs::read(png).unwrap())
+        );
         assert!(html.contains(&uri), "{} is not embedded", png.display());
     }
-    for needle in ["http://", "https://", "<script", "url(", "@import", "src=\"file:", "src=\"/"] {
+    for needle in [
+        "http://",
+        "https://",
+        "<script",
+        "url(",
+        "@import",
+        "src=\"file:",
+        "src=\"/",
+    ] {
         assert!(!html.contains(needle), "report contains {needle:?}");
     }
     let srcs = html.matches(" src=\"").count();
     let data_srcs = html.matches(" src=\"data:image/").count();
     assert_eq!(srcs, data_srcs, "every src is an image data URI");
-    for section in ["id=\"summary\"", "id=\"scenes\"", "id=\"tables\"", "id=\"method\"", "id=\"provenance\""] {
+    for section in [
+        "id=\"summary\"",
+        "id=\"scenes\"",
+        "id=\"tables\"",
+        "id=\"method\"",
+        "id=\"provenance\"",
+    ] {
         assert!(html.contains(section), "missing section {section}");
     }
     // The paper's 2D improved-RRT length is below the straight line and must be flagged.
-    assert!(html.contains("93.96 ⚠ &lt; 95.52"), "2D paper length not flagged");
+    assert!(
+        html.contains("93.96 ⚠ &lt; 95.52"),
+        "2D paper length not flagged"
+    );
     // The paper's Table 1 changes, computed from the scene files' values.
     assert!(html.contains("−84.67\u{a0}%") && html.contains("−27.33\u{a0}%"));
 }
@@ -89,17 +120,31 @@ fn manifest_hashes_match_files() {
     for a in &manifest.artifacts {
         let bytes = std::fs::read(tmp.path().join(&a.path)).unwrap();
         assert_eq!(a.bytes, bytes.len() as u64, "{}", a.path);
-        let sha: String = Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect();
+        let sha: String = Sha256::digest(&bytes)
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
         assert_eq!(a.sha256, sha, "{}", a.path);
     }
     let listed: Vec<&str> = manifest.artifacts.iter().map(|a| a.path.as_str()).collect();
-    for f in ["results.json", "runs.csv", "summary.csv", "summary.json", "report.html"] {
+    for f in [
+        "results.json",
+        "runs.csv",
+        "summary.csv",
+        "summary.json",
+        "report.html",
+    ] {
         assert!(listed.contains(&f), "{f} not in manifest");
     }
     for c in chart_files(tmp.path()) {
         let rel = format!("charts/{}", c.file_name().unwrap().to_str().unwrap());
-        let a = manifest.get(&rel).unwrap_or_else(|| panic!("{rel} not in manifest"));
-        assert_eq!(a.scene.as_deref(), Some(rel[7..].rsplitn(2, '-').nth(1).unwrap()));
+        let a = manifest
+            .get(&rel)
+            .unwrap_or_else(|| panic!("{rel} not in manifest"));
+        assert_eq!(
+            a.scene.as_deref(),
+            Some(rel[7..].rsplit_once('-').unwrap().0)
+        );
     }
 }
 
@@ -107,12 +152,25 @@ fn manifest_hashes_match_files() {
 fn report_is_deterministic() {
     let tmp = tempfile::tempdir().unwrap();
     run_and_report(tmp.path());
-    let first: Vec<Vec<u8>> = chart_files(tmp.path()).iter().map(|p| std::fs::read(p).unwrap()).collect();
+    let first: Vec<Vec<u8>> = chart_files(tmp.path())
+        .iter()
+        .map(|p| std::fs::read(p).unwrap())
+        .collect();
     let html1 = std::fs::read(tmp.path().join("report.html")).unwrap();
-    ok(&planfig(&["report", "--results", s(&tmp.path().join("results.json"))]));
-    let second: Vec<Vec<u8>> = chart_files(tmp.path()).iter().map(|p| std::fs::read(p).unwrap()).collect();
+    ok(&planfig(&[
+        "report",
+        "--results",
+        s(&tmp.path().join("results.json")),
+    ]));
+    let second: Vec<Vec<u8>> = chart_files(tmp.path())
+        .iter()
+        .map(|p| std::fs::read(p).unwrap())
+        .collect();
     assert_eq!(first, second);
-    assert_eq!(html1, std::fs::read(tmp.path().join("report.html")).unwrap());
+    assert_eq!(
+        html1,
+        std::fs::read(tmp.path().join("report.html")).unwrap()
+    );
 }
 
 #[test]
@@ -126,9 +184,18 @@ fn failing_report_leaves_previous_report_intact() {
         let out = planfig(&["report", "--results", s(&results), "--out", s(tmp.path())]);
         assert_eq!(out.status.code(), Some(2));
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.starts_with("planfig: error:") && err.contains(s(&results)), "{err}");
-        assert_eq!(std::fs::read_to_string(tmp.path().join("report.html")).unwrap(), before);
-        assert_eq!(std::fs::read(tmp.path().join("manifest.json")).unwrap(), manifest_before);
+        assert!(
+            err.starts_with("planfig: error:") && err.contains(s(&results)),
+            "{err}"
+        );
+        assert_eq!(
+            std::fs::read_to_string(tmp.path().join("report.html")).unwrap(),
+            before
+        );
+        assert_eq!(
+            std::fs::read(tmp.path().join("manifest.json")).unwrap(),
+            manifest_before
+        );
     }
 }
 
@@ -162,7 +229,14 @@ fn scene_title_is_escaped() {
     let scene = tmp.path().join("evil.toml");
     std::fs::write(&scene, MALICIOUS).unwrap();
     let out = tmp.path().join("out");
-    ok(&planfig(&["figures", s(&scene), "--out", s(&out), "--renderer", "plotters"]));
+    ok(&planfig(&[
+        "figures",
+        s(&scene),
+        "--out",
+        s(&out),
+        "--renderer",
+        "plotters",
+    ]));
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(!html.contains("<script"), "unescaped title");
     assert!(html.contains("&lt;script&gt;alert(1)&lt;/script&gt;"));
@@ -199,16 +273,30 @@ fn existing_figures_are_embedded_and_listed() {
     let png = tiny_png();
     std::fs::create_dir_all(tmp.path().join("figures")).unwrap();
     std::fs::write(tmp.path().join("figures/map-2d-rrt.png"), &png).unwrap();
-    std::fs::write(tmp.path().join("figures/map-2d-compare.svg"), br#"<svg xmlns="http://www.w3.org/2000/svg" width="4" height="4"/>"#).unwrap();
+    std::fs::write(
+        tmp.path().join("figures/map-2d-compare.svg"),
+        br#"<svg xmlns="http://www.w3.org/2000/svg" width="4" height="4"/>"#,
+    )
+    .unwrap();
     std::fs::write(tmp.path().join("figures/map-2d-improved.png"), b"not a png").unwrap();
-    ok(&planfig(&["report", "--results", s(&tmp.path().join("results.json"))]));
+    ok(&planfig(&[
+        "report",
+        "--results",
+        s(&tmp.path().join("results.json")),
+    ]));
     let html = std::fs::read_to_string(tmp.path().join("report.html")).unwrap();
     assert!(html.contains(&format!("data:image/png;base64,{}", STANDARD.encode(&png))));
     assert!(html.contains("data:image/svg+xml;base64,"));
-    assert!(!html.contains(&STANDARD.encode(b"not a png")), "a broken file must not be embedded");
+    assert!(
+        !html.contains(&STANDARD.encode(b"not a png")),
+        "a broken file must not be embedded"
+    );
     let m = Manifest::read(&tmp.path().join("manifest.json")).unwrap();
     let fig = m.get("figures/map-2d-rrt.png").expect("figure listed");
-    assert_eq!((fig.scene.as_deref(), fig.planner.as_deref()), (Some("map-2d"), Some("rrt")));
+    assert_eq!(
+        (fig.scene.as_deref(), fig.planner.as_deref()),
+        (Some("map-2d"), Some("rrt"))
+    );
     assert_eq!(m.get("figures/map-2d-compare.svg").unwrap().planner, None);
 }
 
@@ -244,7 +332,13 @@ start = [0.0, 0.0]
 goal = [3.0, 4.0]
 "#;
 
-fn record(scene: &str, planner: PlannerKind, run: u32, time_s: f64, path: Option<(usize, f64)>) -> RunRecord {
+fn record(
+    scene: &str,
+    planner: PlannerKind,
+    run: u32,
+    time_s: f64,
+    path: Option<(usize, f64)>,
+) -> RunRecord {
     RunRecord {
         scene: scene.into(),
         planner,
@@ -318,8 +412,15 @@ fn improvements_are_computed_from_the_numbers() {
     let c = |t: &planfig::report::tables::SceneTable, m: Metric| *t.change(m).unwrap();
     // Paper 2D: (0.39 − 1.76) / 1.76 = −77.84 %; (93.96 − 108.86) / 108.86 = −13.69 %.
     assert_eq!(percent(c(t2, Metric::Time).paper.unwrap()), "−77.84\u{a0}%");
-    assert_eq!(percent(c(t2, Metric::Length).paper.unwrap()), "−13.69\u{a0}%");
-    assert_eq!(c(t2, Metric::Nodes).paper, None, "the paper gives no 2D node counts");
+    assert_eq!(
+        percent(c(t2, Metric::Length).paper.unwrap()),
+        "−13.69\u{a0}%"
+    );
+    assert_eq!(
+        c(t2, Metric::Nodes).paper,
+        None,
+        "the paper gives no 2D node counts"
+    );
     assert!((c(t2, Metric::Time).ours.unwrap() + 75.0).abs() < 1e-9);
     assert!((c(t2, Metric::Length).ours.unwrap() + 10.0).abs() < 1e-9);
     // Failed runs count in time but not in path metrics.
@@ -330,11 +431,20 @@ fn improvements_are_computed_from_the_numbers() {
 
     let t3 = &tables[1];
     assert_eq!(percent(c(t3, Metric::Time).paper.unwrap()), "−84.67\u{a0}%");
-    assert_eq!(percent(c(t3, Metric::Length).paper.unwrap()), "−27.33\u{a0}%");
-    assert_eq!(percent(c(t3, Metric::Nodes).paper.unwrap()), "−90.28\u{a0}%");
+    assert_eq!(
+        percent(c(t3, Metric::Length).paper.unwrap()),
+        "−27.33\u{a0}%"
+    );
+    assert_eq!(
+        percent(c(t3, Metric::Nodes).paper.unwrap()),
+        "−90.28\u{a0}%"
+    );
     assert_eq!(percent(c(t3, Metric::Time).ours.unwrap()), "−75.00\u{a0}%");
     assert_eq!(percent(c(t3, Metric::Nodes).ours.unwrap()), "−25.00\u{a0}%");
-    assert_eq!(percent(c(t3, Metric::Length).ours.unwrap()), "−25.00\u{a0}%");
+    assert_eq!(
+        percent(c(t3, Metric::Length).ours.unwrap()),
+        "−25.00\u{a0}%"
+    );
 
     // A scene without [paper] has only our values.
     let t0 = &tables[2];
@@ -346,8 +456,10 @@ fn improvements_are_computed_from_the_numbers() {
 #[test]
 fn lengths_below_the_straight_line_are_flagged() {
     let v = violations(&hand_built());
-    let found: Vec<(&str, PlannerKind, LengthSource)> =
-        v.iter().map(|x| (x.scene.as_str(), x.planner, x.source)).collect();
+    let found: Vec<(&str, PlannerKind, LengthSource)> = v
+        .iter()
+        .map(|x| (x.scene.as_str(), x.planner, x.source))
+        .collect();
     assert_eq!(
         found,
         vec![
@@ -364,10 +476,17 @@ fn lengths_below_the_straight_line_are_flagged() {
 fn report_of_hand_built_results_shows_flags_and_failures() {
     let tmp = tempfile::tempdir().unwrap();
     output::write_results(tmp.path(), &hand_built()).unwrap();
-    ok(&planfig(&["report", "--results", s(&tmp.path().join("results.json"))]));
+    ok(&planfig(&[
+        "report",
+        "--results",
+        s(&tmp.path().join("results.json")),
+    ]));
     let html = std::fs::read_to_string(tmp.path().join("report.html")).unwrap();
     assert!(html.contains("93.96 ⚠ &lt; 95.52"));
-    assert!(html.contains("class=\"alert error\""), "our impossible length is an error");
+    assert!(
+        html.contains("class=\"alert error\""),
+        "our impossible length is an error"
+    );
     assert!(html.contains("found no path in 1 of 2 runs on map-2d"));
     assert!(html.contains("Improved RRT</td><td>1/2</td>"));
 }
@@ -377,9 +496,15 @@ fn charts_count_failed_runs_and_pick_log_scale() {
     let r = hand_built();
     let all = charts::all_charts(&r).unwrap();
     assert_eq!(all.len(), 3 * 3);
-    assert!(all.iter().all(|c| c.png.starts_with(b"\x89PNG") && c.svg.contains("<svg")));
+    assert!(
+        all.iter()
+            .all(|c| c.png.starts_with(b"\x89PNG") && c.svg.contains("<svg"))
+    );
     let length = all.iter().find(|c| c.stem() == "map-2d-length").unwrap();
-    assert!(length.svg.contains("Improved RRT (1/2 solved)"), "legend counts failed runs");
+    assert!(
+        length.svg.contains("Improved RRT (1/2 solved)"),
+        "legend counts failed runs"
+    );
     assert!(charts::needs_log(&[vec![1.0, 2.0], vec![20.0, 30.0]]));
     assert!(!charts::needs_log(&[vec![1.0, 2.0], vec![9.0, 10.0]]));
     let time = all.iter().find(|c| c.stem() == "env1-time").unwrap();

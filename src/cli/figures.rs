@@ -40,7 +40,11 @@ pub struct FiguresArgs {
 /// For now it renders nothing and returns an empty list; the integrator wires it to the
 /// renderer (`crate::render`). The report embeds whatever figure files exist under
 /// `out_dir/figures/`, whoever wrote them.
-pub fn render_figures(results: &Results, out_dir: &Path, renderer: RendererChoice) -> Result<Vec<ArtifactInfo>> {
+pub fn render_figures(
+    results: &Results,
+    out_dir: &Path,
+    renderer: RendererChoice,
+) -> Result<Vec<ArtifactInfo>> {
     let _ = (results, out_dir, renderer);
     Ok(Vec::new())
 }

@@ -22,15 +22,21 @@ pub struct ReportArgs {
 impl ReportArgs {
     /// The output directory in effect.
     pub fn out_dir(&self) -> PathBuf {
-        self.out.clone().unwrap_or_else(|| match self.results.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        })
+        self.out
+            .clone()
+            .unwrap_or_else(|| match self.results.parent() {
+                Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+                _ => PathBuf::from("."),
+            })
     }
 }
 
 /// Writes the report for `results` into `dir` and prints where it went.
-pub fn write_and_announce(results: &crate::experiment::Results, dir: &Path, opts: &ReportOptions) -> Result<()> {
+pub fn write_and_announce(
+    results: &crate::experiment::Results,
+    dir: &Path,
+    opts: &ReportOptions,
+) -> Result<()> {
     let manifest = report::write_report(results, dir, opts)?;
     let charts = manifest
         .artifacts

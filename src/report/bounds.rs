@@ -94,9 +94,17 @@ pub fn violations(results: &Results) -> Vec<BoundViolation> {
                 .iter()
                 .filter(|r| r.scene == scene.name && r.planner == planner)
                 .collect();
-            for source in [LengthSource::Raw, LengthSource::Pruned, LengthSource::Smoothed] {
+            for source in [
+                LengthSource::Raw,
+                LengthSource::Pruned,
+                LengthSource::Smoothed,
+            ] {
                 let values: Vec<f64> = runs.iter().filter_map(|r| source.of(r)).collect();
-                let bad: Vec<f64> = values.iter().copied().filter(|&l| below(l, bound)).collect();
+                let bad: Vec<f64> = values
+                    .iter()
+                    .copied()
+                    .filter(|&l| below(l, bound))
+                    .collect();
                 if let Some(min) = bad.iter().copied().min_by(f64::total_cmp) {
                     out.push(BoundViolation {
                         scene: scene.name.clone(),

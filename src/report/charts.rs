@@ -9,7 +9,9 @@ use anyhow::Result;
 use plotters::style::RGBColor;
 use rayon::prelude::*;
 
-use super::plot::{Axis, BoxGroup, BoxPanel, BoxSpec, LineSeries, LineSpec, Marker, Quantity, RefLine, render};
+use super::plot::{
+    Axis, BoxGroup, BoxPanel, BoxSpec, LineSeries, LineSpec, Marker, Quantity, RefLine, render,
+};
 use crate::experiment::{Results, RunRecord, Stats};
 use crate::figure::build::planner_color;
 use crate::planner::PlannerKind;
@@ -89,7 +91,12 @@ impl PlannerRuns<'_> {
     }
 
     fn label(&self) -> String {
-        format!("{} ({}/{} solved)", self.planner.label(), self.solved(), self.runs.len())
+        format!(
+            "{} ({}/{} solved)",
+            self.planner.label(),
+            self.solved(),
+            self.runs.len()
+        )
     }
 
     fn times(&self) -> Vec<f64> {
@@ -118,7 +125,11 @@ fn planner_runs<'a>(results: &'a Results, scene: &str) -> Vec<PlannerRuns<'a>> {
 
 /// Whether the groups' medians differ by more than [`LOG_RATIO`] (all must be positive).
 pub fn needs_log(groups: &[Vec<f64>]) -> bool {
-    let medians: Vec<f64> = groups.iter().filter_map(|g| Stats::of(g)).map(|s| s.median).collect();
+    let medians: Vec<f64> = groups
+        .iter()
+        .filter_map(|g| Stats::of(g))
+        .map(|s| s.median)
+        .collect();
     if medians.len() < 2 || medians.iter().any(|m| *m <= 0.0 || !m.is_finite()) {
         return false;
     }
@@ -150,10 +161,20 @@ fn time_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
     let per: Vec<Vec<f64>> = groups.iter().map(|g| g.times()).collect();
     let all: Vec<f64> = per.concat();
     LineSpec {
-        caption: format!("{}: running time per run ({})", scene.name, runs_caption(groups)),
+        caption: format!(
+            "{}: running time per run ({})",
+            scene.name,
+            runs_caption(groups)
+        ),
         x_title: "run index".into(),
         x_range: x_range(groups),
-        y: Axis::fit("running time, planning + post-processing", "", Quantity::Time, &all, needs_log(&per)),
+        y: Axis::fit(
+            "running time, planning + post-processing",
+            "",
+            Quantity::Time,
+            &all,
+            needs_log(&per),
+        ),
         series: groups
             .iter()
             .map(|g| LineSeries {
@@ -163,7 +184,11 @@ fn time_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
                     .runs
                     .iter()
                     .map(|r| {
-                        let m = if r.success { Marker::Dot } else { Marker::Cross };
+                        let m = if r.success {
+                            Marker::Dot
+                        } else {
+                            Marker::Cross
+                        };
                         (f64::from(r.run), Some(r.time_s), m)
                     })
                     .collect(),
@@ -183,7 +208,10 @@ fn paper_length(scene: &Scene, p: PlannerKind) -> Option<f64> {
 }
 
 fn length_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
-    let per: Vec<Vec<f64>> = groups.iter().map(|g| g.values(|r| r.length_smoothed)).collect();
+    let per: Vec<Vec<f64>> = groups
+        .iter()
+        .map(|g| g.values(|r| r.length_smoothed))
+        .collect();
     let sl = scene.straight_line();
     let mut refs = vec![RefLine {
         label: format!("straight line {sl:.2} mm (lower bound)"),
@@ -203,10 +231,20 @@ fn length_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
     all.extend(refs.iter().map(|r| r.value));
     let failed: usize = groups.iter().map(|g| g.runs.len() - g.solved()).sum();
     LineSpec {
-        caption: format!("{}: smoothed path length per run ({})", scene.name, runs_caption(groups)),
+        caption: format!(
+            "{}: smoothed path length per run ({})",
+            scene.name,
+            runs_caption(groups)
+        ),
         x_title: "run index".into(),
         x_range: x_range(groups),
-        y: Axis::fit("smoothed path length", "mm", Quantity::Plain, &all, needs_log(&per)),
+        y: Axis::fit(
+            "smoothed path length",
+            "mm",
+            Quantity::Plain,
+            &all,
+            needs_log(&per),
+        ),
         series: groups
             .iter()
             .map(|g| LineSeries {
@@ -231,11 +269,23 @@ fn length_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
 fn box_chart(scene: &Scene, groups: &[PlannerRuns]) -> BoxSpec {
     type Getter = fn(&RunRecord) -> Option<f64>;
     let metrics: [(&str, &str, &'static str, Quantity, Getter); 3] = [
-        ("running time (all runs)", "time", "", Quantity::Time, |r| Some(r.time_s)),
-        ("path nodes after pruning (solved runs)", "nodes", "", Quantity::Count, |r| {
-            r.path_nodes_pruned.map(|n| n as f64)
+        ("running time (all runs)", "time", "", Quantity::Time, |r| {
+            Some(r.time_s)
         }),
-        ("smoothed path length (solved runs)", "length", "mm", Quantity::Plain, |r| r.length_smoothed),
+        (
+            "path nodes after pruning (solved runs)",
+            "nodes",
+            "",
+            Quantity::Count,
+            |r| r.path_nodes_pruned.map(|n| n as f64),
+        ),
+        (
+            "smoothed path length (solved runs)",
+            "length",
+            "mm",
+            Quantity::Plain,
+            |r| r.length_smoothed,
+        ),
     ];
     let panels = metrics
         .iter()
@@ -259,7 +309,10 @@ fn box_chart(scene: &Scene, groups: &[PlannerRuns]) -> BoxSpec {
     BoxSpec {
         caption: format!("{}: distributions ({})", scene.name, runs_caption(groups)),
         panels,
-        legend: groups.iter().map(|g| (g.label(), color(g.planner))).collect(),
+        legend: groups
+            .iter()
+            .map(|g| (g.label(), color(g.planner)))
+            .collect(),
     }
 }
 

@@ -103,7 +103,8 @@ pub fn find(dir: &Path, scenes: &[Scene]) -> Result<Vec<FigureFile>> {
                 if !path.is_file() {
                     continue;
                 }
-                let bytes = std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
+                let bytes = std::fs::read(&path)
+                    .with_context(|| format!("cannot read {}", path.display()))?;
                 out.push(FigureFile {
                     scene: scene.name.clone(),
                     variant,

@@ -101,7 +101,13 @@ fn scene_paragraph(t: &SceneTable) -> Paragraph {
         .map(|r| format!("{} solved {}/{}", r.planner.label(), r.successes, r.runs))
         .collect();
     Paragraph {
-        lead: format!("{} ({}, {}D): {}.", t.title, t.scene, t.dim, solved.join(", ")),
+        lead: format!(
+            "{} ({}, {}D): {}.",
+            t.title,
+            t.scene,
+            t.dim,
+            solved.join(", ")
+        ),
         points: [Metric::Time, Metric::Nodes, Metric::Length]
             .into_iter()
             .filter_map(|m| metric_sentence(t, m))
@@ -185,9 +191,9 @@ pub fn findings(
         });
     }
     for s in summaries.iter().filter(|s| s.successes < s.runs) {
-        let max_it = results
-            .scene(&s.scene)
-            .map_or(String::new(), |sc| format!(" (max_iterations = {})", sc.planner.max_iterations));
+        let max_it = results.scene(&s.scene).map_or(String::new(), |sc| {
+            format!(" (max_iterations = {})", sc.planner.max_iterations)
+        });
         alerts.push(Alert {
             level: Level::Note,
             text: format!(
@@ -200,12 +206,18 @@ pub fn findings(
             ),
         });
     }
-    alerts.sort_by(|a, b| b.level.cmp(&a.level));
-    let valid: usize = summaries.iter().map(|s| s.successes - s.invalid_smoothed).sum();
+    alerts.sort_by_key(|a| std::cmp::Reverse(a.level));
+    let valid: usize = summaries
+        .iter()
+        .map(|s| s.successes - s.invalid_smoothed)
+        .sum();
     let solved: usize = summaries.iter().map(|s| s.successes).sum();
     let mut paragraphs: Vec<Paragraph> = tables.iter().map(scene_paragraph).collect();
     if let Some(lead) = overall(tables) {
-        paragraphs.push(Paragraph { lead, points: Vec::new() });
+        paragraphs.push(Paragraph {
+            lead,
+            points: Vec::new(),
+        });
     }
     paragraphs.push(Paragraph {
         lead: format!("{valid} of {solved} smoothed paths were verified collision-free."),

@@ -71,7 +71,11 @@ pub fn time(seconds: f64) -> String {
 
 /// A duration in the given unit, three significant digits, e.g. `0.0412 s`.
 pub fn time_in(seconds: f64, unit: TimeUnit) -> String {
-    format!("{}\u{a0}{}", sig3(seconds * unit.per_second()), unit.symbol())
+    format!(
+        "{}\u{a0}{}",
+        sig3(seconds * unit.per_second()),
+        unit.symbol()
+    )
 }
 
 /// A fixed-decimals number with a true minus sign.
@@ -143,7 +147,10 @@ mod tests {
     fn percentages_have_signs() {
         let p = relative_change(6.72, 1.03).unwrap();
         assert_eq!(percent(p), "−84.67\u{a0}%");
-        assert_eq!(percent(relative_change(100.0, 103.1).unwrap()), "+3.10\u{a0}%");
+        assert_eq!(
+            percent(relative_change(100.0, 103.1).unwrap()),
+            "+3.10\u{a0}%"
+        );
         assert_eq!(percent(-0.001), "0.00\u{a0}%");
         assert_eq!(relative_change(0.0, 1.0), None);
     }

@@ -100,7 +100,9 @@ fn data_uri(mime: &str, bytes: &[u8]) -> String {
 }
 
 fn img(out: &mut String, mime: &str, bytes: &[u8], alt: &str, size: Option<(u32, u32)>) {
-    let dims = size.map_or(String::new(), |(w, h)| format!(" width=\"{w}\" height=\"{h}\""));
+    let dims = size.map_or(String::new(), |(w, h)| {
+        format!(" width=\"{w}\" height=\"{h}\"")
+    });
     let _ = write!(
         out,
         "<img src=\"{}\" alt=\"{}\"{dims}>",
@@ -150,7 +152,11 @@ fn summary(out: &mut String, d: &ReportData) {
             Level::Warning => "Warning: ",
             Level::Note => "",
         };
-        let _ = write!(out, "<div class=\"alert {class}\"><strong>{tag}</strong>{}</div>", escape(&a.text));
+        let _ = write!(
+            out,
+            "<div class=\"alert {class}\"><strong>{tag}</strong>{}</div>",
+            escape(&a.text)
+        );
     }
     if !d.findings.alerts.iter().any(|a| a.level == Level::Error) {
         out.push_str(
@@ -197,7 +203,9 @@ fn scenes(out: &mut String, d: &ReportData) {
         for f in &figs {
             // One image per variant: PNG when both exist.
             let better = f.format == ImageFormat::Svg
-                && figs.iter().any(|g| g.variant == f.variant && g.format == ImageFormat::Png);
+                && figs
+                    .iter()
+                    .any(|g| g.variant == f.variant && g.format == ImageFormat::Png);
             if !better && !shown.contains(&f.variant) {
                 shown.push(f.variant);
             }
@@ -216,8 +224,19 @@ fn scenes(out: &mut String, d: &ReportData) {
                     v => format!("{v}: both planners' paths"),
                 };
                 out.push_str("<figure>");
-                img(out, f.format.mime(), &f.bytes, &format!("{}, {what}", sc.name), png_size(&f.bytes));
-                let _ = write!(out, "<figcaption>{} ({})</figcaption></figure>", escape(&what), escape(&f.rel_path));
+                img(
+                    out,
+                    f.format.mime(),
+                    &f.bytes,
+                    &format!("{}, {what}", sc.name),
+                    png_size(&f.bytes),
+                );
+                let _ = write!(
+                    out,
+                    "<figcaption>{} ({})</figcaption></figure>",
+                    escape(&what),
+                    escape(&f.rel_path)
+                );
             }
             out.push_str("</div>");
         } else {
@@ -292,8 +311,14 @@ fn provenance(out: &mut String, d: &ReportData) {
     let cmd: Vec<String> = m.command_line.iter().map(|a| shell_quote(a)).collect();
     let rows: Vec<(&str, String)> = vec![
         ("planfig version (results)", m.planfig_version.clone()),
-        ("planfig version (report)", env!("CARGO_PKG_VERSION").to_string()),
-        ("git commit", m.git_commit.clone().unwrap_or_else(|| "unknown".into())),
+        (
+            "planfig version (report)",
+            env!("CARGO_PKG_VERSION").to_string(),
+        ),
+        (
+            "git commit",
+            m.git_commit.clone().unwrap_or_else(|| "unknown".into()),
+        ),
         ("command line", cmd.join(" ")),
         ("date (UTC)", m.date.clone()),
         ("CPU", m.machine.cpu_model.clone()),
@@ -302,7 +327,10 @@ fn provenance(out: &mut String, d: &ReportData) {
         ("worker threads", m.threads.to_string()),
         (
             "figure renderer",
-            d.render.map_or_else(|| "unknown (figures not rendered by this command)".into(), |r| r.renderer.clone()),
+            d.render.map_or_else(
+                || "unknown (figures not rendered by this command)".into(),
+                |r| r.renderer.clone(),
+            ),
         ),
         (
             "GPU adapter",
@@ -310,7 +338,10 @@ fn provenance(out: &mut String, d: &ReportData) {
                 .and_then(|r| r.adapter.clone())
                 .unwrap_or_else(|| "none".into()),
         ),
-        ("charts", "plotters (PNG and SVG, embedded DejaVu Sans)".into()),
+        (
+            "charts",
+            "plotters (PNG and SVG, embedded DejaVu Sans)".into(),
+        ),
     ];
     out.push_str("<section id=\"provenance\"><h2>Provenance</h2><dl class=\"prov\">");
     for (k, v) in rows {

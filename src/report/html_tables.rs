@@ -50,14 +50,22 @@ fn ours_cell(metric: Metric, v: Option<f64>) -> String {
 }
 
 /// One comparison table (all scenes of one dimension).
-pub fn comparison_table(out: &mut String, number: usize, table: &Table, violations: &[BoundViolation]) {
+pub fn comparison_table(
+    out: &mut String,
+    number: usize,
+    table: &Table,
+    violations: &[BoundViolation],
+) {
     let caption = if table.dim == 3 {
         format!(
             "Table {number}. {}D environments (the paper's Table 1): the paper's values beside ours.",
             table.dim
         )
     } else {
-        format!("Table {number}. {}D comparison: the paper's values beside ours.", table.dim)
+        format!(
+            "Table {number}. {}D comparison: the paper's values beside ours.",
+            table.dim
+        )
     };
     let _ = write!(
         out,
@@ -108,12 +116,24 @@ fn scene_rows(out: &mut String, table: &Table, st: &SceneTable, violations: &[Bo
             let pv = r.paper.and_then(|p| m.paper(&p));
             let (mut paper, mut ours) = (paper_cell(*m, pv), ours_cell(*m, m.ours(&r.ours)));
             if *m == Metric::Length {
-                paper = flagged(paper, violates(violations, &st.scene, r.planner, true), st.straight_line);
-                ours = flagged(ours, violates(violations, &st.scene, r.planner, false), st.straight_line);
+                paper = flagged(
+                    paper,
+                    violates(violations, &st.scene, r.planner, true),
+                    st.straight_line,
+                );
+                ours = flagged(
+                    ours,
+                    violates(violations, &st.scene, r.planner, false),
+                    st.straight_line,
+                );
             }
             let _ = write!(out, "<td>{paper}</td><td>{ours}</td>");
             if *m == Metric::Length {
-                let _ = write!(out, "<td>{}</td>", opt(r.ours.length_raw_mean, |x| fixed(x, 2)));
+                let _ = write!(
+                    out,
+                    "<td>{}</td>",
+                    opt(r.ours.length_raw_mean, |x| fixed(x, 2))
+                );
             }
         }
         out.push_str("</tr>");
@@ -121,7 +141,9 @@ fn scene_rows(out: &mut String, table: &Table, st: &SceneTable, violations: &[Bo
     if st.changes.is_empty() {
         return;
     }
-    out.push_str("<tr class=\"change\"><td class=\"l wrap\" colspan=\"2\">change, improved vs standard</td>");
+    out.push_str(
+        "<tr class=\"change\"><td class=\"l wrap\" colspan=\"2\">change, improved vs standard</td>",
+    );
     for m in &table.metrics {
         let c = st.change(*m);
         let _ = write!(
@@ -134,7 +156,10 @@ fn scene_rows(out: &mut String, table: &Table, st: &SceneTable, violations: &[Bo
             let raw = st
                 .row(PlannerKind::Rrt)
                 .and_then(|a| a.ours.length_raw_mean)
-                .zip(st.row(PlannerKind::Improved).and_then(|b| b.ours.length_raw_mean))
+                .zip(
+                    st.row(PlannerKind::Improved)
+                        .and_then(|b| b.ours.length_raw_mean),
+                )
                 .and_then(|(a, b)| relative_change(a, b));
             let _ = write!(out, "<td>{}</td>", opt(raw, percent));
         }
@@ -209,7 +234,10 @@ pub fn scene_stats(out: &mut String, summaries: &[&Summary]) {
                 }
             };
             let head = if i == 0 {
-                format!("<td class=\"l\" rowspan=\"{}\">{label}</td>", summaries.len())
+                format!(
+                    "<td class=\"l\" rowspan=\"{}\">{label}</td>",
+                    summaries.len()
+                )
             } else {
                 String::new()
             };
@@ -283,8 +311,16 @@ pub fn parameters(out: &mut String, results: &Results) {
             dflt(p.goal_tolerance.is_some()),
             p.clearance,
             p.max_iterations,
-            if counts.is_empty() { "0".into() } else { counts.join(" / ") },
-            if seeds.is_empty() { "–".into() } else { seeds.join(", ") },
+            if counts.is_empty() {
+                "0".into()
+            } else {
+                counts.join(" / ")
+            },
+            if seeds.is_empty() {
+                "–".into()
+            } else {
+                seeds.join(", ")
+            },
         );
     }
     out.push_str("</tbody></table></div>");

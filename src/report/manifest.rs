@@ -65,7 +65,8 @@ impl ArtifactInfo {
     /// An artifact read back from `dir/rel`.
     pub fn from_file(dir: &Path, rel: &str, kind: ArtifactKind) -> Result<ArtifactInfo> {
         let path = dir.join(rel);
-        let bytes = std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
+        let bytes =
+            std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
         Ok(ArtifactInfo::new(rel, kind, &bytes))
     }
 
@@ -139,7 +140,10 @@ impl Manifest {
 
 /// SHA-256 of `bytes` as lowercase hex.
 pub fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
 }
 
 #[cfg(test)]

@@ -72,7 +72,12 @@ pub struct Built {
 
 /// Computes the charts and the page for `results`, embedding the figures under
 /// `dir/figures/`. Writes nothing.
-pub fn build(results: &Results, dir: &Path, opts: &ReportOptions, previous: Option<&Manifest>) -> Result<Built> {
+pub fn build(
+    results: &Results,
+    dir: &Path,
+    opts: &ReportOptions,
+    previous: Option<&Manifest>,
+) -> Result<Built> {
     validate(results)?;
     let charts = charts::all_charts(results)?;
     let figures = figures::find(dir, &results.scenes)?;
@@ -92,7 +97,8 @@ pub fn build(results: &Results, dir: &Path, opts: &ReportOptions, previous: Opti
         });
     let summaries = results.summaries();
     let tables = tables::tables(results);
-    let scene_tables: Vec<tables::SceneTable> = tables.iter().flat_map(|t| t.scenes.clone()).collect();
+    let scene_tables: Vec<tables::SceneTable> =
+        tables.iter().flat_map(|t| t.scenes.clone()).collect();
     let violations = bounds::violations(results);
     let findings = findings::findings(results, &summaries, &scene_tables, &violations);
     let html = html::render(&html::ReportData {
@@ -113,7 +119,11 @@ pub fn build(results: &Results, dir: &Path, opts: &ReportOptions, previous: Opti
     })
 }
 
-fn figure_artifact(f: &figures::FigureFile, opts: &ReportOptions, previous: Option<&Manifest>) -> ArtifactInfo {
+fn figure_artifact(
+    f: &figures::FigureFile,
+    opts: &ReportOptions,
+    previous: Option<&Manifest>,
+) -> ArtifactInfo {
     let mut a = ArtifactInfo::new(&f.rel_path, ArtifactKind::Figure, &f.bytes).with_scene(&f.scene);
     if let Some(p) = f.planner {
         a = a.with_planner(p);
@@ -149,8 +159,12 @@ pub fn write_report(results: &Results, dir: &Path, opts: &ReportOptions) -> Resu
         // Anything else the figures step wrote (re-hashed from disk).
         if !artifacts.iter().any(|b| b.path == a.path) && dir.join(&a.path).is_file() {
             let mut b = ArtifactInfo::from_file(dir, &a.path, a.kind)?;
-            (b.scene, b.planner, b.renderer, b.adapter) =
-                (a.scene.clone(), a.planner.clone(), a.renderer.clone(), a.adapter.clone());
+            (b.scene, b.planner, b.renderer, b.adapter) = (
+                a.scene.clone(),
+                a.planner.clone(),
+                a.renderer.clone(),
+                a.adapter.clone(),
+            );
             artifacts.push(b);
         }
     }
@@ -166,7 +180,11 @@ pub fn write_report(results: &Results, dir: &Path, opts: &ReportOptions) -> Resu
         }
     }
     write_atomic(&dir.join("report.html"), built.html.as_bytes())?;
-    artifacts.push(ArtifactInfo::new("report.html", ArtifactKind::Report, built.html.as_bytes()));
+    artifacts.push(ArtifactInfo::new(
+        "report.html",
+        ArtifactKind::Report,
+        built.html.as_bytes(),
+    ));
     let manifest = Manifest {
         planfig_version: env!("CARGO_PKG_VERSION").to_string(),
         render: built.render,

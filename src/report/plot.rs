@@ -47,7 +47,13 @@ pub struct Axis {
 impl Axis {
     /// Fits an axis to `values` (non-finite values, and non-positive ones on a log axis,
     /// are ignored).
-    pub fn fit(name: &str, plain_unit: &'static str, quantity: Quantity, values: &[f64], log: bool) -> Axis {
+    pub fn fit(
+        name: &str,
+        plain_unit: &'static str,
+        quantity: Quantity,
+        values: &[f64],
+        log: bool,
+    ) -> Axis {
         let log = log && values.iter().any(|v| v.is_finite() && *v > 0.0);
         let pos: Vec<f64> = values
             .iter()
@@ -56,7 +62,9 @@ impl Axis {
             .collect();
         let (mut lo, mut hi) = pos
             .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
         if !lo.is_finite() {
             (lo, hi) = (0.0, 1.0);
         }
@@ -75,14 +83,20 @@ impl Axis {
             RangedCoordf64::from(range.clone()).key_points(7)
         };
         if quantity == Quantity::Count {
-            let whole: Vec<f64> = ticks.iter().copied().filter(|t| {
-                let v = if log { 10f64.powf(*t) } else { *t };
-                (v - v.round()).abs() < 1e-9
-            }).collect();
+            let whole: Vec<f64> = ticks
+                .iter()
+                .copied()
+                .filter(|t| {
+                    let v = if log { 10f64.powf(*t) } else { *t };
+                    (v - v.round()).abs() < 1e-9
+                })
+                .collect();
             if whole.len() >= 2 {
                 ticks = whole;
             } else if !log {
-                ticks = (range.start.ceil() as i64..=range.end.floor() as i64).map(|v| v as f64).collect();
+                ticks = (range.start.ceil() as i64..=range.end.floor() as i64)
+                    .map(|v| v as f64)
+                    .collect();
             }
         }
         let max_abs = values
@@ -131,7 +145,9 @@ impl Axis {
     pub fn title(&self) -> String {
         let unit = match (self.quantity, self.log) {
             (Quantity::Time, false) => Some(self.unit.symbol()),
-            (Quantity::Plain | Quantity::Count, _) if !self.plain_unit.is_empty() => Some(self.plain_unit),
+            (Quantity::Plain | Quantity::Count, _) if !self.plain_unit.is_empty() => {
+                Some(self.plain_unit)
+            }
             _ => None,
         };
         match (unit, self.log) {
@@ -166,7 +182,11 @@ fn log_ticks(range: &Range<f64>) -> Vec<f64> {
         }
         out
     };
-    for mults in [&[1.0][..], &[1.0, 2.0, 5.0], &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]] {
+    for mults in [
+        &[1.0][..],
+        &[1.0, 2.0, 5.0],
+        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
+    ] {
         let t = inside(mults);
         if t.len() >= 3 {
             return t;
@@ -285,7 +305,11 @@ impl Ranged for Ticked {
 
     fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
         let span = self.range.end - self.range.start;
-        let f = if span > 0.0 { (value - self.range.start) / span } else { 0.5 };
+        let f = if span > 0.0 {
+            (value - self.range.start) / span
+        } else {
+            0.5
+        };
         (f64::from(limit.0) + f * f64::from(limit.1 - limit.0)).round() as i32
     }
 
@@ -359,7 +383,10 @@ fn draw_marker<DB: DrawingBackend>(
 }
 
 /// Draws legend entries left to right, wrapping to a second row.
-fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[(String, Glyph)]) -> Result<()> {
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, Glyph)],
+) -> Result<()> {
     let style = font(17);
     let (w, _) = area.dim_in_pixel();
     let (mut x, mut y) = (70i32, 8i32);
@@ -374,23 +401,35 @@ fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[(St
         let cy = y + 9;
         match glyph {
             Glyph::Line(c, m) => {
-                area.draw(&PathElement::new(vec![(x, cy), (x + 26, cy)], c.stroke_width(2)))
-                    .map_err(err)?;
+                area.draw(&PathElement::new(
+                    vec![(x, cy), (x + 26, cy)],
+                    c.stroke_width(2),
+                ))
+                .map_err(err)?;
                 if let Some(m) = m {
                     draw_marker(area, (x + 13, cy), *c, *m)?;
                 }
             }
             Glyph::Dashed(c) => {
                 for s in [0, 10, 20] {
-                    area.draw(&PathElement::new(vec![(x + s, cy), (x + s + 6, cy)], c.stroke_width(2)))
-                        .map_err(err)?;
+                    area.draw(&PathElement::new(
+                        vec![(x + s, cy), (x + s + 6, cy)],
+                        c.stroke_width(2),
+                    ))
+                    .map_err(err)?;
                 }
             }
             Glyph::Swatch(c) => {
-                area.draw(&Rectangle::new([(x + 4, cy - 7), (x + 22, cy + 7)], c.mix(0.35).filled()))
-                    .map_err(err)?;
-                area.draw(&Rectangle::new([(x + 4, cy - 7), (x + 22, cy + 7)], c.stroke_width(2)))
-                    .map_err(err)?;
+                area.draw(&Rectangle::new(
+                    [(x + 4, cy - 7), (x + 22, cy + 7)],
+                    c.mix(0.35).filled(),
+                ))
+                .map_err(err)?;
+                area.draw(&Rectangle::new(
+                    [(x + 4, cy - 7), (x + 22, cy + 7)],
+                    c.stroke_width(2),
+                ))
+                .map_err(err)?;
             }
             Glyph::Note => {}
         }
@@ -460,7 +499,10 @@ impl Draw for LineSpec {
             segments.push(segment);
             for seg in segments.into_iter().filter(|s| s.len() > 1) {
                 chart
-                    .draw_series(std::iter::once(PathElement::new(seg, s.color.stroke_width(2))))
+                    .draw_series(std::iter::once(PathElement::new(
+                        seg,
+                        s.color.stroke_width(2),
+                    )))
                     .map_err(err)?;
             }
             let at = |want: Marker| {
@@ -483,7 +525,11 @@ impl Draw for LineSpec {
         for r in &self.refs {
             entries.push((r.label.clone(), Glyph::Dashed(r.color)));
         }
-        if self.series.iter().any(|s| s.points.iter().any(|p| p.2 == Marker::Cross)) {
+        if self
+            .series
+            .iter()
+            .any(|s| s.points.iter().any(|p| p.2 == Marker::Cross))
+        {
             entries.push(("failed run".into(), Glyph::Line(TEXT, Some(Marker::Cross))));
         }
         for n in &self.notes {
@@ -512,7 +558,11 @@ fn box_stats(values: &[f64]) -> Option<BoxStats> {
     let [_, q1, _, q3, _] = q.values().map(f64::from);
     let iqr = q3 - q1;
     let (lf, hf) = (q1 - 1.5 * iqr, q3 + 1.5 * iqr);
-    let inside: Vec<f64> = values.iter().copied().filter(|v| *v >= lf && *v <= hf).collect();
+    let inside: Vec<f64> = values
+        .iter()
+        .copied()
+        .filter(|v| *v >= lf && *v <= hf)
+        .collect();
     let low = inside.iter().copied().fold(f64::INFINITY, f64::min);
     let high = inside.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     Some(BoxStats {
@@ -521,7 +571,11 @@ fn box_stats(values: &[f64]) -> Option<BoxStats> {
         q3,
         low: if low.is_finite() { low } else { q1 },
         high: if high.is_finite() { high } else { q3 },
-        outliers: values.iter().copied().filter(|v| *v < lf || *v > hf).collect(),
+        outliers: values
+            .iter()
+            .copied()
+            .filter(|v| *v < lf || *v > hf)
+            .collect(),
     })
 }
 
@@ -546,7 +600,11 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &BoxPane
         .x_label_formatter(&|v| {
             let i = v.round();
             if (v - i).abs() < 1e-6 && i >= 0.0 {
-                panel.groups.get(i as usize).map(|g| g.label.clone()).unwrap_or_default()
+                panel
+                    .groups
+                    .get(i as usize)
+                    .map(|g| g.label.clone())
+                    .unwrap_or_default()
             } else {
                 String::new()
             }
@@ -559,20 +617,28 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &BoxPane
         .draw()
         .map_err(err)?;
     for (i, g) in panel.groups.iter().enumerate() {
-        let Some(b) = box_stats(&g.values) else { continue };
+        let Some(b) = box_stats(&g.values) else {
+            continue;
+        };
         let x = i as f64;
         let p = |v: f64| y.pos(v).unwrap_or(y.range.start);
         let (w, cap) = (0.28, 0.12);
         let style = g.color.stroke_width(2);
         chart
             .draw_series([
-                Rectangle::new([(x - w, p(b.q1)), (x + w, p(b.q3))], g.color.mix(0.25).filled()),
+                Rectangle::new(
+                    [(x - w, p(b.q1)), (x + w, p(b.q3))],
+                    g.color.mix(0.25).filled(),
+                ),
                 Rectangle::new([(x - w, p(b.q1)), (x + w, p(b.q3))], style),
             ])
             .map_err(err)?;
         chart
             .draw_series([
-                PathElement::new(vec![(x - w, p(b.median)), (x + w, p(b.median))], g.color.stroke_width(4)),
+                PathElement::new(
+                    vec![(x - w, p(b.median)), (x + w, p(b.median))],
+                    g.color.stroke_width(4),
+                ),
                 PathElement::new(vec![(x, p(b.q3)), (x, p(b.high))], style),
                 PathElement::new(vec![(x, p(b.q1)), (x, p(b.low))], style),
                 PathElement::new(vec![(x - cap, p(b.high)), (x + cap, p(b.high))], style),
@@ -580,7 +646,11 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &BoxPane
             ])
             .map_err(err)?;
         chart
-            .draw_series(b.outliers.iter().map(|&v| Circle::new((x, p(v)), 3, g.color.stroke_width(1))))
+            .draw_series(
+                b.outliers
+                    .iter()
+                    .map(|&v| Circle::new((x, p(v)), 3, g.color.stroke_width(1))),
+            )
             .map_err(err)?;
     }
     Ok(())
