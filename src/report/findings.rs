@@ -70,7 +70,7 @@ fn metric_sentence(t: &SceneTable, metric: Metric) -> Option<String> {
         Metric::Time => (
             "Mean running time (planning + post-processing)",
             format!("{} vs {}", time(b), time(a)),
-            paper_vals.map(|(pa, pb)| format!("{pb} s vs {pa} s")),
+            paper_vals.map(|(pa, pb)| format!("{pb}\u{a0}s vs {pa}\u{a0}s")),
         ),
         Metric::Nodes => (
             "Mean pruned path nodes",
@@ -79,8 +79,8 @@ fn metric_sentence(t: &SceneTable, metric: Metric) -> Option<String> {
         ),
         Metric::Length => (
             "Mean smoothed path length",
-            format!("{b:.2} mm vs {a:.2} mm"),
-            paper_vals.map(|(pa, pb)| format!("{pb} mm vs {pa} mm")),
+            format!("{b:.2}\u{a0}mm vs {a:.2}\u{a0}mm"),
+            paper_vals.map(|(pa, pb)| format!("{pb}\u{a0}mm vs {pa}\u{a0}mm")),
         ),
     };
     let paper = match (paper, c.paper) {

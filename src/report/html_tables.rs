@@ -36,7 +36,7 @@ fn violates(v: &[BoundViolation], scene: &str, planner: PlannerKind, paper: bool
 
 fn paper_cell(metric: Metric, v: Option<f64>) -> String {
     opt(v, |x| match metric {
-        Metric::Time => format!("{x} s"),
+        Metric::Time => format!("{x}\u{a0}s"),
         _ => format!("{x}"),
     })
 }
