@@ -510,3 +510,25 @@ fn charts_count_failed_runs_and_pick_log_scale() {
     let time = all.iter().find(|c| c.stem() == "env1-time").unwrap();
     assert!(!time.svg.contains("log scale"), "medians differ by 4x only");
 }
+
+#[test]
+fn report_out_may_differ_from_the_results_directory() {
+    let tmp = tempfile::tempdir().unwrap();
+    output::write_results(tmp.path(), &hand_built()).unwrap();
+    let other = tmp.path().join("elsewhere");
+    ok(&planfig(&[
+        "report",
+        "--results",
+        s(&tmp.path().join("results.json")),
+        "--out",
+        s(&other),
+    ]));
+    assert!(other.join("report.html").is_file());
+    assert!(!tmp.path().join("report.html").exists());
+    let m = Manifest::read(&other.join("manifest.json")).unwrap();
+    assert!(
+        m.get("results.json").is_none(),
+        "results.json is not in --out"
+    );
+    assert!(m.get("charts/env1-box.svg").is_some());
+}
