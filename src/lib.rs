@@ -9,6 +9,7 @@
 #![warn(missing_docs)]
 
 pub mod cli;
+pub mod diff;
 pub mod experiment;
 pub mod figure;
 pub mod fsutil;

@@ -3,6 +3,8 @@
 //! Exit codes: 0 success, 1 a comparison beyond tolerance (`diff`), 2 bad input or usage.
 
 mod check;
+mod diff;
+mod render;
 mod run;
 
 use std::path::PathBuf;
@@ -28,6 +30,10 @@ enum Command {
     Run(run::RunArgs),
     /// Validate scene files and print one line per scene.
     Check(check::CheckArgs),
+    /// Replay each scene's seeded run and write its figures to OUT/figures/.
+    Render(render::RenderArgs),
+    /// Compare two PNGs (or two folders of PNGs) perceptually; exit 1 beyond tolerance.
+    Diff(diff::DiffArgs),
 }
 
 /// Options shared by the commands that run experiments.
@@ -63,5 +69,7 @@ pub fn run() -> Result<ExitCode> {
     match cli.command {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => check::check(&args),
+        Command::Render(args) => render::run(&args),
+        Command::Diff(args) => diff::run(&args),
     }
 }

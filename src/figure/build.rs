@@ -230,10 +230,10 @@ pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> F
         });
         items.push(Item::Markers {
             points: points(&r.path_pruned),
-            color: Rgba::hex(0xffffff),
+            color: planner_color(planner),
             size_px: (13.0 * u) as f32,
             shape: MarkerShape::Circle,
-            outline: Some(planner_color(planner)),
+            outline: Some(Rgba::hex(0xffffff)),
         });
         legend.push(LegendEntry {
             label: format!("Raw path ({:.1} mm)", r.length_raw.unwrap_or(f64::NAN)),

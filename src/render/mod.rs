@@ -6,8 +6,16 @@
 //! full figure size (transparent where nothing is drawn, clipped to the plot area), which
 //! is composited over the chrome. The plotters renderer draws the same geometry directly.
 
+pub mod chrome;
+pub mod compose;
 pub mod font;
+pub mod plotters;
 pub mod wgpu;
+
+pub use compose::{
+    Format, NO_GPU_ENV, RenderedFigure, RendererChoice, Session, compose_png, composite,
+    encode_png, plotters_png, plotters_rgb, plotters_svg, render_scene,
+};
 
 use crate::figure::Figure;
 

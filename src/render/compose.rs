@@ -1,0 +1,339 @@
+//! Putting a figure together: chrome underlay, geometry (plotters, or a
+//! [`GeometryRenderer`]'s premultiplied RGBA image composited over the underlay), chrome
+//! overlay, PNG encoding; plus the per-process [`Session`] that picks the renderer and the
+//! scene-level [`render_scene`].
+
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+
+use ::plotters::prelude::{BitMapBackend, DrawingBackend, SVGBackend};
+use anyhow::Context;
+use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+use image::{ImageEncoder, RgbImage, RgbaImage};
+
+use super::chrome::{self, TextMode};
+use super::plotters::{Canvas, draw_err, draw_geometry, draw_geometry_rgb};
+use super::{GeometryRenderer, RenderError, wgpu};
+use crate::experiment;
+use crate::figure::{Figure, FigureOptions, scene_figures};
+use crate::planner::PlannerKind;
+use crate::scene::Scene;
+
+/// Environment variable: when set to `1`, `auto` behaves as if no GPU adapter existed and
+/// `wgpu` fails (used to test the fallback).
+pub const NO_GPU_ENV: &str = "PLANFIG_NO_GPU";
+
+/// Which geometry renderer to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RendererChoice {
+    /// wgpu when an adapter is available, otherwise plotters.
+    Auto,
+    /// wgpu; an error when no adapter is available.
+    Wgpu,
+    /// plotters (CPU) only.
+    Plotters,
+}
+
+impl std::str::FromStr for RendererChoice {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "auto" => Ok(RendererChoice::Auto),
+            "wgpu" => Ok(RendererChoice::Wgpu),
+            "plotters" => Ok(RendererChoice::Plotters),
+            _ => Err(format!(
+                "unknown renderer {s:?} (expected auto, wgpu or plotters)"
+            )),
+        }
+    }
+}
+
+/// Output image format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// PNG (RGB8).
+    Png,
+    /// SVG (always drawn by plotters).
+    Svg,
+}
+
+impl Format {
+    /// File extension without the dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Png => "png",
+            Format::Svg => "svg",
+        }
+    }
+}
+
+impl std::str::FromStr for Format {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "png" => Ok(Format::Png),
+            "svg" => Ok(Format::Svg),
+            _ => Err(format!("unknown format {s:?} (expected png or svg)")),
+        }
+    }
+}
+
+/// A rendered figure.
+#[derive(Debug, Clone)]
+pub struct RenderedFigure {
+    /// The encoded file (PNG or SVG).
+    pub bytes: Vec<u8>,
+    /// Which renderer drew the geometry (`plotters` or `wgpu (<adapter>)`).
+    pub renderer_name: String,
+}
+
+/// Encodes an RGB8 buffer as PNG (fast deflate, adaptive filters; deterministic).
+pub fn encode_png(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>, RenderError> {
+    let mut out = Vec::new();
+    PngEncoder::new_with_quality(
+        Cursor::new(&mut out),
+        CompressionType::Fast,
+        FilterType::Adaptive,
+    )
+    .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)
+    .map_err(|e| RenderError::Encode(e.to_string()))?;
+    Ok(out)
+}
+
+fn size_of(fig: &Figure) -> Result<usize, RenderError> {
+    if fig.width == 0 || fig.height == 0 {
+        return Err(RenderError::Draw(format!(
+            "empty figure size {}x{}",
+            fig.width, fig.height
+        )));
+    }
+    Ok(fig.width as usize * fig.height as usize * 3)
+}
+
+/// The chrome underlay as an RGB image of the figure's size.
+pub fn underlay_rgb(fig: &Figure) -> Result<RgbImage, RenderError> {
+    let mut buf = vec![255u8; size_of(fig)?];
+    draw_on_buffer(&mut buf, fig, |db| {
+        chrome::draw_underlay(db, fig, TextMode::Raster)
+    })?;
+    RgbImage::from_raw(fig.width, fig.height, buf)
+        .ok_or_else(|| RenderError::Draw("buffer size".into()))
+}
+
+fn draw_on_buffer(
+    buf: &mut [u8],
+    fig: &Figure,
+    f: impl FnOnce(&mut BitMapBackend<'_>) -> Result<(), RenderError>,
+) -> Result<(), RenderError> {
+    let mut db = BitMapBackend::with_buffer(buf, (fig.width, fig.height));
+    f(&mut db)?;
+    db.present().map_err(draw_err)
+}
+
+/// Composites a premultiplied RGBA image over an RGB image of the same size, in place.
+pub fn composite(under: &mut RgbImage, over: &RgbaImage) -> Result<(), RenderError> {
+    if under.dimensions() != over.dimensions() {
+        return Err(RenderError::Gpu(format!(
+            "geometry image is {}x{}, figure is {}x{}",
+            over.width(),
+            over.height(),
+            under.width(),
+            under.height()
+        )));
+    }
+    for (u, o) in under.pixels_mut().zip(over.pixels()) {
+        let inv = 255 - u32::from(o[3]);
+        for c in 0..3 {
+            let v = u32::from(o[c]) + (u32::from(u[c]) * inv + 127) / 255;
+            u[c] = v.min(255) as u8;
+        }
+    }
+    Ok(())
+}
+
+/// Full PNG from a geometry renderer's premultiplied RGBA image: underlay, composite,
+/// overlay, encode.
+pub fn compose_png(fig: &Figure, geometry: &RgbaImage) -> Result<Vec<u8>, RenderError> {
+    let mut img = underlay_rgb(fig)?;
+    composite(&mut img, geometry)?;
+    let mut buf = img.into_raw();
+    draw_on_buffer(&mut buf, fig, |db| {
+        chrome::draw_overlay(db, fig, TextMode::Raster)
+    })?;
+    encode_png(fig.width, fig.height, &buf)
+}
+
+/// The figure drawn entirely by plotters, as an RGB image.
+pub fn plotters_rgb(fig: &Figure) -> Result<RgbImage, RenderError> {
+    let mut buf = vec![255u8; size_of(fig)?];
+    draw_on_buffer(&mut buf, fig, |db| {
+        chrome::draw_underlay(db, fig, TextMode::Raster)
+    })?;
+    draw_geometry_rgb(&mut buf, fig)?;
+    draw_on_buffer(&mut buf, fig, |db| {
+        chrome::draw_overlay(db, fig, TextMode::Raster)
+    })?;
+    RgbImage::from_raw(fig.width, fig.height, buf)
+        .ok_or_else(|| RenderError::Draw("buffer size".into()))
+}
+
+/// The figure drawn entirely by plotters, as PNG bytes (byte-identical across runs).
+pub fn plotters_png(fig: &Figure) -> Result<Vec<u8>, RenderError> {
+    let img = plotters_rgb(fig)?;
+    encode_png(fig.width, fig.height, img.as_raw())
+}
+
+/// The figure as an SVG document (plotters).
+pub fn plotters_svg(fig: &Figure) -> Result<String, RenderError> {
+    size_of(fig)?;
+    let mut s = String::new();
+    {
+        let mut db = SVGBackend::with_string(&mut s, (fig.width, fig.height));
+        chrome::draw_underlay(&mut db, fig, TextMode::Svg)?;
+        let cv = Canvas {
+            ox: 0.0,
+            oy: 0.0,
+            ss: 1.0,
+            clip: fig.view.area(),
+        };
+        draw_geometry(&mut db, fig, &cv)?;
+        chrome::draw_overlay(&mut db, fig, TextMode::Svg)?;
+        db.present().map_err(draw_err)?;
+    }
+    Ok(s)
+}
+
+/// Rendering state for one process: the GPU renderer if one is in use, and why.
+pub struct Session {
+    gpu: Option<Box<dyn GeometryRenderer>>,
+    description: String,
+}
+
+impl std::fmt::Debug for Session {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Session")
+            .field("description", &self.description)
+            .finish()
+    }
+}
+
+fn no_gpu_forced() -> bool {
+    std::env::var(NO_GPU_ENV).is_ok_and(|v| v == "1")
+}
+
+fn open_wgpu() -> Result<Box<dyn GeometryRenderer>, RenderError> {
+    if no_gpu_forced() {
+        return Err(RenderError::NoAdapter(format!("{NO_GPU_ENV}=1 is set")));
+    }
+    Ok(Box::new(wgpu::WgpuRenderer::new()?))
+}
+
+impl Session {
+    /// Picks the renderer and prints on stderr which one is used and why. `Auto` falls back
+    /// to plotters when no wgpu adapter opens; `Wgpu` without an adapter is an error.
+    pub fn new(choice: RendererChoice) -> Result<Session, RenderError> {
+        let s = Session::quiet(choice)?;
+        eprintln!("planfig: renderer: {}", s.description);
+        Ok(s)
+    }
+
+    /// Like [`Session::new`] without printing.
+    pub fn quiet(choice: RendererChoice) -> Result<Session, RenderError> {
+        let (gpu, description) = match choice {
+            RendererChoice::Plotters => (
+                None,
+                "plotters (requested with --renderer plotters)".to_string(),
+            ),
+            RendererChoice::Wgpu => {
+                let g = open_wgpu()?;
+                let d = format!(
+                    "wgpu on {} (requested with --renderer wgpu)",
+                    g.adapter_name()
+                );
+                (Some(g), d)
+            }
+            RendererChoice::Auto => match open_wgpu() {
+                Ok(g) => {
+                    let d = format!("wgpu on {} (auto: adapter found)", g.adapter_name());
+                    (Some(g), d)
+                }
+                Err(e) => (None, format!("plotters (auto: wgpu unavailable: {e})")),
+            },
+        };
+        Ok(Session { gpu, description })
+    }
+
+    /// Which renderer is in use and why (what [`Session::new`] printed).
+    pub fn description(&self) -> &str {
+        &self.description
+    }
+
+    /// Whether geometry currently goes to the GPU.
+    pub fn uses_gpu(&self) -> bool {
+        self.gpu.is_some()
+    }
+
+    /// Renders one figure. SVG always uses plotters. If the GPU renderer fails, a warning
+    /// goes to stderr and this and every later figure use plotters.
+    pub fn render(&mut self, fig: &Figure, format: Format) -> Result<RenderedFigure, RenderError> {
+        if format == Format::Svg {
+            return Ok(RenderedFigure {
+                bytes: plotters_svg(fig)?.into_bytes(),
+                renderer_name: "plotters".into(),
+            });
+        }
+        if let Some(gpu) = self.gpu.as_mut() {
+            let name = format!("wgpu ({})", gpu.adapter_name());
+            match gpu.render_geometry(fig).and_then(|g| compose_png(fig, &g)) {
+                Ok(bytes) => {
+                    return Ok(RenderedFigure {
+                        bytes,
+                        renderer_name: name,
+                    });
+                }
+                Err(e @ (RenderError::Gpu(_) | RenderError::NoAdapter(_))) => {
+                    eprintln!(
+                        "planfig: warning: wgpu failed on {} ({e}); using plotters for it and all remaining figures",
+                        fig.name
+                    );
+                    self.gpu = None;
+                    self.description = format!("plotters (wgpu failed mid-run: {e})");
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(RenderedFigure {
+            bytes: plotters_png(fig)?,
+            renderer_name: "plotters".into(),
+        })
+    }
+}
+
+/// Replays both planners' run `run` of a scene (with `seed`, else the scene's experiment
+/// seed), builds its figures and writes `<out_dir>/<figure name>.<png|svg>` atomically.
+/// Returns the written paths.
+pub fn render_scene(
+    session: &mut Session,
+    scene: &Scene,
+    run: u32,
+    seed: Option<u64>,
+    opts: &FigureOptions,
+    format: Format,
+    out_dir: &Path,
+) -> anyhow::Result<Vec<PathBuf>> {
+    let seed = seed.unwrap_or(scene.experiment.seed);
+    let replays: Vec<_> = PlannerKind::ALL
+        .iter()
+        .map(|&p| experiment::replay(scene, p, run, seed))
+        .collect();
+    let mut written = Vec::new();
+    for fig in scene_figures(scene, &replays, opts) {
+        let r = session
+            .render(&fig, format)
+            .with_context(|| format!("cannot render figure {}", fig.name))?;
+        let path = out_dir.join(format!("{}.{}", fig.name, format.extension()));
+        crate::fsutil::write_atomic(&path, &r.bytes)?;
+        written.push(path);
+    }
+    Ok(written)
+}
