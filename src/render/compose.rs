@@ -263,6 +263,14 @@ impl Session {
         Ok(Session { gpu, description })
     }
 
+    /// A session that sends geometry to the given renderer (tests, custom renderers).
+    pub fn with_renderer(renderer: Box<dyn GeometryRenderer>, description: impl Into<String>) -> Session {
+        Session {
+            gpu: Some(renderer),
+            description: description.into(),
+        }
+    }
+
     /// Which renderer is in use and why (what [`Session::new`] printed).
     pub fn description(&self) -> &str {
         &self.description
