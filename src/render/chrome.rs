@@ -432,7 +432,8 @@ fn axes_3d<DB: DrawingBackend>(
     for axis in 0..3 {
         let (e0, e1) = axis_edge(v, &b, axis);
         let (vals, step) = &tick_sets[axis];
-        let out_dir = |p: [f64; 2]| {
+        // Screen normal of the edge, pointing away from the box centre.
+        let n = {
             let mid = pr([
                 0.5 * (e0[0] + e1[0]),
                 0.5 * (e0[1] + e1[1]),
@@ -446,14 +447,12 @@ fn axes_3d<DB: DrawingBackend>(
             if n[0] * (mid[0] - center[0]) + n[1] * (mid[1] - center[1]) < 0.0 {
                 n = [-n[0], -n[1]];
             }
-            let _ = p;
             n
         };
         for &val in vals {
             let mut w = e0;
             w[axis] = val;
             let p = pr(w);
-            let n = out_dir(p);
             line(
                 db,
                 (p[0], p[1]),
@@ -478,7 +477,6 @@ fn axes_3d<DB: DrawingBackend>(
         let mut mid = e0;
         mid[axis] = 0.5 * (b.0[axis] + b.1[axis]);
         let p = pr(mid);
-        let n = out_dir(p);
         let text = &fig.axis_labels[axis];
         let lw = t.width(db, text, lsize, false)?;
         let reach = 58.0 * u + 0.5 * (lw * n[0].abs() + 0.75 * lsize * n[1].abs());

@@ -264,7 +264,10 @@ impl Session {
     }
 
     /// A session that sends geometry to the given renderer (tests, custom renderers).
-    pub fn with_renderer(renderer: Box<dyn GeometryRenderer>, description: impl Into<String>) -> Session {
+    pub fn with_renderer(
+        renderer: Box<dyn GeometryRenderer>,
+        description: impl Into<String>,
+    ) -> Session {
         Session {
             gpu: Some(renderer),
             description: description.into(),

@@ -830,17 +830,21 @@ pub fn draw_geometry_rgb(buf: &mut [u8], fig: &Figure) -> Result<(), RenderError
         db.present().map_err(draw_err)?;
     }
     let n = (s * s) as u32;
+    let mut acc = vec![0u32; rw * 3];
     for y in 0..rh {
-        for x in 0..rw {
-            for ch in 0..3 {
-                let mut sum = 0u32;
-                for dy in 0..s {
-                    for dx in 0..s {
-                        sum += u32::from(sub[((y * s + dy) * sw + x * s + dx) * 3 + ch]);
-                    }
-                }
-                buf[((y0 + y) * w + x0 + x) * 3 + ch] = ((sum + n / 2) / n) as u8;
+        acc.iter_mut().for_each(|v| *v = 0);
+        for dy in 0..s {
+            let row = &sub[(y * s + dy) * sw * 3..(y * s + dy + 1) * sw * 3];
+            for (x, px) in row.chunks_exact(3).enumerate() {
+                let a = &mut acc[(x / s) * 3..(x / s) * 3 + 3];
+                a[0] += u32::from(px[0]);
+                a[1] += u32::from(px[1]);
+                a[2] += u32::from(px[2]);
             }
+        }
+        let dst = &mut buf[((y0 + y) * w + x0) * 3..((y0 + y) * w + x1) * 3];
+        for (d, a) in dst.iter_mut().zip(&acc) {
+            *d = ((a + n / 2) / n) as u8;
         }
     }
     Ok(())

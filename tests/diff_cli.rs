@@ -1,0 +1,202 @@
+//! `planfig diff`: exit codes, messages, difference images and folder mode.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use image::{Rgb, RgbImage};
+
+fn planfig(args: &[&Path]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_planfig"))
+        .arg("diff")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// A figure-like test image: white, a grid, a few filled shapes and a diagonal line.
+fn picture(w: u32, h: u32) -> RgbImage {
+    RgbImage::from_fn(w, h, |x, y| {
+        let (xf, yf) = (x as f64 / w as f64, y as f64 / h as f64);
+        if (xf - 0.3).powi(2) + (yf - 0.4).powi(2) < 0.02 {
+            Rgb([214, 39, 40])
+        } else if (0.6..0.8).contains(&xf) && (0.2..0.7).contains(&yf) {
+            Rgb([31, 119, 180])
+        } else if ((xf - yf).abs()) < 0.01 {
+            Rgb([40, 40, 40])
+        } else if x % 40 == 0 || y % 40 == 0 {
+            Rgb([220, 220, 220])
+        } else {
+            Rgb([255, 255, 255])
+        }
+    })
+}
+
+fn save(img: &RgbImage, path: &Path) {
+    img.save(path).unwrap();
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+#[test]
+fn identical_images_exit_0() {
+    let d = tempfile::tempdir().unwrap();
+    let (a, b) = (d.path().join("a.png"), d.path().join("b.png"));
+    save(&picture(400, 300), &a);
+    save(&picture(400, 300), &b);
+    let o = planfig(&[&a, &b]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(text(&o).contains("score 0.000000"), "{}", text(&o));
+}
+
+#[test]
+fn visibly_altered_image_exits_1_and_writes_the_difference() {
+    let d = tempfile::tempdir().unwrap();
+    let (a, b, diff) = (
+        d.path().join("a.png"),
+        d.path().join("b.png"),
+        d.path().join("out/diff.png"),
+    );
+    let base = picture(400, 300);
+    let mut altered = base.clone();
+    // Move the blue box: a change anyone would see.
+    for y in 60..210 {
+        for x in 240..320 {
+            altered.put_pixel(x, y, Rgb([255, 255, 255]));
+            altered.put_pixel(x - 200, y + 40, Rgb([31, 119, 180]));
+        }
+    }
+    save(&base, &a);
+    save(&altered, &b);
+    let o = Command::new(env!("CARGO_BIN_EXE_planfig"))
+        .arg("diff")
+        .args([&a, &b])
+        .arg("--diff-out")
+        .arg(&diff)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("DIFFERENT"), "{}", text(&o));
+    let img = image::open(&diff).unwrap().to_rgb8();
+    assert_eq!(img.dimensions(), (400, 300));
+    // The changed region is brighter in the difference image than an unchanged corner.
+    let lum = |p: &Rgb<u8>| p.0.iter().map(|&c| u32::from(c)).sum::<u32>();
+    assert!(lum(img.get_pixel(280, 130)) > lum(img.get_pixel(390, 290)) + 100);
+    // A loose tolerance accepts the same pair.
+    let o = Command::new(env!("CARGO_BIN_EXE_planfig"))
+        .arg("diff")
+        .args([&a, &b])
+        .args(["--tolerance", "0.9"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+}
+
+#[test]
+fn small_change_is_within_default_tolerance() {
+    let d = tempfile::tempdir().unwrap();
+    let (a, b) = (d.path().join("a.png"), d.path().join("b.png"));
+    let base = picture(400, 300);
+    let mut nudged = base.clone();
+    // Anti-aliasing-like noise: a few pixels off by a little.
+    for i in 0..50 {
+        let p = nudged.get_pixel_mut(i * 7 % 400, i * 13 % 300);
+        p.0 = p.0.map(|c| c.saturating_sub(6));
+    }
+    save(&base, &a);
+    save(&nudged, &b);
+    let o = planfig(&[&a, &b]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+}
+
+#[test]
+fn size_mismatch_exits_2() {
+    let d = tempfile::tempdir().unwrap();
+    let (a, b) = (d.path().join("a.png"), d.path().join("b.png"));
+    save(&picture(400, 300), &a);
+    save(&picture(200, 150), &b);
+    let o = planfig(&[&a, &b]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(
+        text(&o).contains("sizes differ: 400x300 vs 200x150"),
+        "{}",
+        text(&o)
+    );
+}
+
+#[test]
+fn unreadable_input_exits_2() {
+    let d = tempfile::tempdir().unwrap();
+    let (a, bad, none) = (
+        d.path().join("a.png"),
+        d.path().join("bad.png"),
+        d.path().join("none.png"),
+    );
+    save(&picture(40, 30), &a);
+    std::fs::write(&bad, b"this is not a PNG").unwrap();
+    for other in [&bad, &none] {
+        let o = planfig(&[&a, other]);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        assert!(text(&o).contains("cannot read"), "{}", text(&o));
+        assert!(!text(&o).contains("panicked"), "{}", text(&o));
+    }
+}
+
+#[test]
+fn folder_mode_reports_missing_and_extra() {
+    let d = tempfile::tempdir().unwrap();
+    let (e, a) = (d.path().join("expected"), d.path().join("actual"));
+    std::fs::create_dir_all(&e).unwrap();
+    std::fs::create_dir_all(&a).unwrap();
+    save(&picture(100, 80), &e.join("one.png"));
+    save(&picture(100, 80), &a.join("one.png"));
+    save(&picture(100, 80), &e.join("two.png"));
+    save(&picture(100, 80), &a.join("three.png"));
+    std::fs::write(a.join("notes.txt"), "ignored").unwrap();
+    let o = planfig(&[&e, &a]);
+    let out = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{out}");
+    assert!(
+        out.lines()
+            .any(|l| l.starts_with("two.png") && l.contains("missing")),
+        "{out}"
+    );
+    assert!(
+        out.lines()
+            .any(|l| l.starts_with("three.png") && l.contains("extra")),
+        "{out}"
+    );
+    assert!(
+        out.lines()
+            .any(|l| l.starts_with("one.png") && l.contains("identical")),
+        "{out}"
+    );
+    assert!(!out.contains("notes.txt"), "{out}");
+}
+
+#[test]
+fn folder_mode_identical_exits_0() {
+    let d = tempfile::tempdir().unwrap();
+    let (e, a) = (d.path().join("expected"), d.path().join("actual"));
+    for dir in [&e, &a] {
+        std::fs::create_dir_all(dir).unwrap();
+        save(&picture(100, 80), &dir.join("one.png"));
+        save(&picture(120, 90), &dir.join("two.png"));
+    }
+    let o = planfig(&[&e, &a]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+}
+
+#[test]
+fn folder_against_file_exits_2() {
+    let d = tempfile::tempdir().unwrap();
+    let f = d.path().join("a.png");
+    save(&picture(40, 30), &f);
+    let o = planfig(&[d.path(), &f]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+}
