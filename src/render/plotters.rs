@@ -649,6 +649,81 @@ fn visible_runs(
     out
 }
 
+/// An obstacle's primitives with its depth and (for boxes and spheres) its shape.
+struct Solid {
+    depth: f64,
+    shape: Option<Occluder>,
+    prims: Vec<Prim>,
+}
+
+/// A plane `n·x = d` with `a` on the side `n·x ≥ d` and `b` on the other, if the two
+/// convex shapes are disjoint.
+fn separating_plane(a: &Occluder, b: &Occluder) -> Option<(Vector3<f64>, f64)> {
+    let closest = |lo: &Vector3<f64>, hi: &Vector3<f64>, c: &Vector3<f64>| {
+        Vector3::new(
+            c.x.clamp(lo.x, hi.x),
+            c.y.clamp(lo.y, hi.y),
+            c.z.clamp(lo.z, hi.z),
+        )
+    };
+    match (a, b) {
+        (Occluder::Box(alo, ahi), Occluder::Box(blo, bhi)) => (0..3).find_map(|k| {
+            let mut n = Vector3::zeros();
+            if alo[k] >= bhi[k] {
+                n[k] = 1.0;
+                Some((n, bhi[k]))
+            } else if ahi[k] <= blo[k] {
+                n[k] = -1.0;
+                Some((n, -blo[k]))
+            } else {
+                None
+            }
+        }),
+        (Occluder::Ball(ca, ra), Occluder::Ball(cb, rb)) => {
+            let n = (ca - cb).try_normalize(1e-12)?;
+            ((ca - cb).norm() >= ra + rb).then(|| (n, n.dot(cb) + rb))
+        }
+        (Occluder::Ball(c, r), Occluder::Box(lo, hi)) => {
+            let q = closest(lo, hi, c);
+            let n = (c - q).try_normalize(1e-12)?;
+            ((c - q).norm() >= *r).then(|| (n, n.dot(&q)))
+        }
+        (Occluder::Box(..), Occluder::Ball(..)) => separating_plane(b, a).map(|(n, d)| (-n, -d)),
+    }
+}
+
+/// Drawing order of the obstacles: `a` after `b` whenever a plane separates them and the
+/// eye is on `a`'s side (then `b` cannot hide any of `a`); otherwise, and to break ties or
+/// cycles, farthest first.
+fn solid_order(solids: &[Solid], eye: &Vector3<f64>) -> Vec<usize> {
+    let n = solids.len();
+    // after[i][j]: i must be drawn after j.
+    let mut after = vec![vec![false; n]; n];
+    for i in 0..n {
+        for j in 0..n {
+            if let (true, Some(a), Some(b)) = (i != j, &solids[i].shape, &solids[j].shape) {
+                if let Some((nrm, d)) = separating_plane(a, b) {
+                    after[i][j] = nrm.dot(eye) > d;
+                }
+            }
+        }
+    }
+    let mut done = vec![false; n];
+    let mut out = Vec::with_capacity(n);
+    let farthest = |cands: &mut dyn Iterator<Item = usize>| {
+        cands.max_by(|&a, &b| solids[a].depth.total_cmp(&solids[b].depth).then(b.cmp(&a)))
+    };
+    while out.len() < n {
+        let ready =
+            farthest(&mut (0..n).filter(|&i| !done[i] && (0..n).all(|j| done[j] || !after[i][j])));
+        let pick = ready.or_else(|| farthest(&mut (0..n).filter(|&i| !done[i])));
+        let Some(i) = pick else { break };
+        done[i] = true;
+        out.push(i);
+    }
+    out
+}
+
 /// Primitives of a 3D figure, depth-sorted (see the module docs).
 fn prims_3d(fig: &Figure) -> Vec<Prim> {
     let v = &fig.view;
@@ -673,7 +748,7 @@ fn prims_3d(fig: &Figure) -> Vec<Prim> {
             _ => None,
         })
         .collect();
-    let mut solids: Vec<(f64, Vec<Prim>)> = Vec::new();
+    let mut solids: Vec<Solid> = Vec::new();
     let mut lines: Vec<(f64, Prim)> = Vec::new();
     let mut marks: Vec<(f64, Vec<Prim>)> = Vec::new();
     let pr = |p: P3| xy(v.project(p));
@@ -692,27 +767,46 @@ fn prims_3d(fig: &Figure) -> Vec<Prim> {
     for item in &fig.items {
         match item {
             Item::Cuboid { min, max, color } => {
-                for (d, f) in cuboid_faces(v, *min, *max, *color) {
-                    solids.push((d, vec![f]));
-                }
+                let c = [
+                    0.5 * (min[0] + max[0]),
+                    0.5 * (min[1] + max[1]),
+                    0.5 * (min[2] + max[2]),
+                ];
+                solids.push(Solid {
+                    depth: v.project(c)[2],
+                    shape: Some(Occluder::Box(Vector3::from(*min), Vector3::from(*max))),
+                    prims: cuboid_faces(v, *min, *max, *color)
+                        .into_iter()
+                        .map(|f| f.1)
+                        .collect(),
+                });
             }
             Item::Sphere {
                 center,
                 radius,
                 color,
             } => {
-                solids.push((
-                    v.project(*center)[2],
-                    sphere_prims(v, *center, *radius, *color),
-                ));
+                solids.push(Solid {
+                    depth: v.project(*center)[2],
+                    shape: Some(Occluder::Ball(Vector3::from(*center), *radius)),
+                    prims: sphere_prims(v, *center, *radius, *color),
+                });
             }
             Item::Disc { center, .. } => {
                 let d = v.project(*center)[2];
-                solids.push((d, prims_2d_item(fig, item)));
+                solids.push(Solid {
+                    depth: d,
+                    shape: None,
+                    prims: prims_2d_item(fig, item),
+                });
             }
             Item::Rect { min, max, .. } => {
                 let mid = [0.5 * (min[0] + max[0]), 0.5 * (min[1] + max[1]), min[2]];
-                solids.push((v.project(mid)[2], prims_2d_item(fig, item)));
+                solids.push(Solid {
+                    depth: v.project(mid)[2],
+                    shape: None,
+                    prims: prims_2d_item(fig, item),
+                });
             }
             Item::Segments {
                 segments,
@@ -756,10 +850,13 @@ fn prims_3d(fig: &Figure) -> Vec<Prim> {
         }
     }
     // Far (depth 1) first; stable sorts keep the display-list order among equal depths.
-    solids.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let order = solid_order(&solids, &eye);
     lines.sort_by(|a, b| b.0.total_cmp(&a.0));
     marks.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let mut out: Vec<Prim> = solids.into_iter().flat_map(|s| s.1).collect();
+    let mut out: Vec<Prim> = order
+        .into_iter()
+        .flat_map(|i| solids[i].prims.clone())
+        .collect();
     out.extend(lines.into_iter().map(|l| l.1));
     out.extend(marks.into_iter().flat_map(|m| m.1));
     out
@@ -901,6 +998,33 @@ mod tests {
             / 2.0;
         assert!((area - 25.0).abs() < 1e-9, "area {area}");
         assert!(clip_polygon(&[[20.0, 20.0], [30.0, 20.0], [30.0, 30.0]], &rect()).is_empty());
+    }
+
+    #[test]
+    fn separated_obstacles_are_ordered_by_visibility_not_centre_depth() {
+        let eye = Vector3::new(100.0, 0.0, 0.0);
+        let solid = |lo: [f64; 3], hi: [f64; 3]| {
+            let (lo, hi) = (Vector3::from(lo), Vector3::from(hi));
+            Solid {
+                depth: ((lo + hi) * 0.5 - eye).norm(),
+                shape: Some(Occluder::Box(lo, hi)),
+                prims: Vec::new(),
+            }
+        };
+        // A long wall whose centre is farther from the eye than the small box behind it.
+        let wall = solid([10.0, 0.0, -5.0], [11.0, 200.0, 5.0]);
+        let small = solid([0.0, 0.0, -1.0], [1.0, 2.0, 1.0]);
+        assert!(wall.depth > small.depth);
+        assert_eq!(solid_order(&[wall, small], &eye), vec![1, 0]);
+        // A sphere in front of a box (eye side) is drawn after it, whatever the order given.
+        // (Its stated depth is deliberately wrong: the separating plane decides.)
+        let ball = Solid {
+            depth: 1000.0,
+            shape: Some(Occluder::Ball(Vector3::new(50.0, 0.0, 0.0), 5.0)),
+            prims: Vec::new(),
+        };
+        let boxed = solid([0.0, -10.0, -10.0], [10.0, 10.0, 10.0]);
+        assert_eq!(solid_order(&[ball, boxed], &eye), vec![1, 0]);
     }
 
     #[test]
