@@ -195,11 +195,22 @@ pub fn golden_dir() -> PathBuf {
 /// `<name>-actual.png` and `<name>-difference.png` beside the golden and returns a message
 /// with the score.
 pub fn check_golden(name: &str, actual_png: &[u8], tolerance: f64) -> Result<(), String> {
-    let dir = golden_dir();
+    let bless = std::env::var(BLESS_ENV).is_ok_and(|v| v == "1");
+    check_golden_in(&golden_dir(), name, actual_png, tolerance, bless)
+}
+
+/// [`check_golden`] against `<dir>/<name>.png`; `bless` (re)writes the golden instead.
+pub fn check_golden_in(
+    dir: &Path,
+    name: &str,
+    actual_png: &[u8],
+    tolerance: f64,
+    bless: bool,
+) -> Result<(), String> {
     let golden = dir.join(format!("{name}.png"));
     let actual = decode_png(actual_png, Path::new(name))
         .map_err(|e| format!("golden {name}: actual image: {e}"))?;
-    if std::env::var(BLESS_ENV).is_ok_and(|v| v == "1") {
+    if bless {
         write_atomic(&golden, actual_png).map_err(|e| format!("golden {name}: {e:#}"))?;
         eprintln!("blessed {}", golden.display());
         return Ok(());
@@ -286,6 +297,41 @@ mod tests {
         // The difference image shows the change brighter than the unchanged corner.
         let lum = |p: &Rgb<u8>| u32::from(p[0]) + u32::from(p[1]) + u32::from(p[2]);
         assert!(lum(c.difference.get_pixel(20, 20)) > lum(c.difference.get_pixel(60, 45)));
+    }
+
+    fn png(img: &RgbImage) -> Vec<u8> {
+        encode_png(img.width(), img.height(), img.as_raw()).unwrap()
+    }
+
+    #[test]
+    fn golden_lifecycle() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let a = png(&pattern(64, 48));
+        let missing = check_golden_in(d, "g", &a, DEFAULT_TOLERANCE, false).unwrap_err();
+        assert!(
+            missing.contains("missing") && missing.contains("PLANFIG_BLESS=1"),
+            "{missing}"
+        );
+        check_golden_in(d, "g", &a, DEFAULT_TOLERANCE, true).unwrap();
+        assert!(d.join("g.png").exists());
+        check_golden_in(d, "g", &a, DEFAULT_TOLERANCE, false).unwrap();
+        assert!(!d.join("g-actual.png").exists());
+        let mut changed = pattern(64, 48);
+        for y in 0..48 {
+            for x in 0..32 {
+                changed.put_pixel(x, y, Rgb([0, 0, 0]));
+            }
+        }
+        let err = check_golden_in(d, "g", &png(&changed), DEFAULT_TOLERANCE, false).unwrap_err();
+        assert!(
+            err.contains("score") && err.contains("exceeds tolerance"),
+            "{err}"
+        );
+        assert!(d.join("g-actual.png").exists() && d.join("g-difference.png").exists());
+        let small = png(&pattern(32, 24));
+        let err = check_golden_in(d, "g", &small, DEFAULT_TOLERANCE, false).unwrap_err();
+        assert!(err.contains("sizes differ: 64x48 vs 32x24"), "{err}");
     }
 
     #[test]
