@@ -9,7 +9,7 @@
 
 use ::plotters::prelude::DrawingBackend;
 use ::plotters::style::text_anchor::{HPos, Pos, VPos};
-use ::plotters::style::{Color, FontStyle, FontTransform, IntoFont, TextStyle};
+use ::plotters::style::{Color, FontDesc, FontFamily, FontStyle, FontTransform, TextStyle};
 
 use super::RenderError;
 use super::font;
@@ -54,11 +54,16 @@ impl Text {
         align: Align,
         rotate: bool,
     ) -> TextStyle<'static> {
-        let font = (font::FAMILY, size).into_font().style(if bold {
-            FontStyle::Bold
-        } else {
-            FontStyle::Normal
-        });
+        // The style must be given at creation: FontDesc::style() keeps the regular face.
+        let font = FontDesc::new(
+            FontFamily::Name(font::FAMILY),
+            size,
+            if bold {
+                FontStyle::Bold
+            } else {
+                FontStyle::Normal
+            },
+        );
         let font = if rotate {
             font.transform(FontTransform::Rotate270)
         } else {

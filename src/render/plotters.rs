@@ -545,10 +545,12 @@ fn sphere_prims(v: &View, center: P3, radius: f64, base: Rgba) -> Vec<Prim> {
                     p[1] += dy / l * 0.4;
                 }
             }
+            let fill = scale_rgb(base, model::shade([n.x, n.y, n.z]));
             out.push(Prim::Poly {
                 pts,
-                fill: scale_rgb(base, model::shade([n.x, n.y, n.z])),
-                stroke: None,
+                fill,
+                // A hairline of the same colour hides anti-aliasing seams in SVG viewers.
+                stroke: Some((fill, 0.5)),
             });
         }
     }
