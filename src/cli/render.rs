@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 
 use crate::figure::FigureOptions;
 use crate::render::{self, Format, RendererChoice, Session};
@@ -83,7 +83,12 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
     // Validate everything before anything is written.
     let opts = args.figure_options()?;
     let scenes = scene::load_all(&args.scenes)?;
-    let mut session = Session::new(args.renderer)?;
+    let mut session = Session::new(args.renderer).with_context(|| match args.renderer {
+        RendererChoice::Wgpu => {
+            "--renderer wgpu needs a GPU adapter (use --renderer auto or plotters)"
+        }
+        _ => "cannot set up rendering",
+    })?;
     let dir = args.out.join("figures");
     let mut count = 0;
     for s in &scenes {

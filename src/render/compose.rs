@@ -348,3 +348,40 @@ pub fn render_scene(
     }
     Ok(written)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn premultiplied_over() {
+        let mut under = RgbImage::from_pixel(2, 1, image::Rgb([200, 100, 0]));
+        let mut over = RgbaImage::new(2, 1);
+        // Half-transparent white, premultiplied: (128, 128, 128, 128).
+        over.put_pixel(0, 0, image::Rgba([128, 128, 128, 128]));
+        composite(&mut under, &over).unwrap();
+        assert_eq!(under.get_pixel(0, 0).0, [128 + 100, 128 + 50, 128]);
+        assert_eq!(
+            under.get_pixel(1, 0).0,
+            [200, 100, 0],
+            "transparent leaves the chrome"
+        );
+        let wrong = RgbaImage::new(3, 1);
+        assert!(matches!(
+            composite(&mut under, &wrong),
+            Err(RenderError::Gpu(_))
+        ));
+    }
+
+    #[test]
+    fn choices_parse() {
+        assert_eq!("auto".parse::<RendererChoice>(), Ok(RendererChoice::Auto));
+        assert_eq!("svg".parse::<Format>(), Ok(Format::Svg));
+        assert!(
+            "vulkan"
+                .parse::<RendererChoice>()
+                .unwrap_err()
+                .contains("auto, wgpu or plotters")
+        );
+    }
+}
