@@ -47,7 +47,7 @@ fn parse<T: std::str::FromStr<Err = String>>(s: &str) -> Result<T, String> {
 }
 
 /// Largest figure accepted, in pixels (width × height × scale²).
-const MAX_PIXELS: f64 = 100.0e6;
+const MAX_PIXELS: f64 = 36.0e6;
 
 impl RenderArgs {
     /// The figure size options, validated.
