@@ -434,6 +434,7 @@ fn axes_3d<DB: DrawingBackend>(
     ]);
     let size = text_px(20.0, u, 12.0);
     let lsize = text_px(24.0, u, 13.0);
+    let mut placed: Vec<[f64; 4]> = Vec::new();
     for axis in 0..3 {
         let (e0, e1) = axis_edge(v, &b, axis);
         let (vals, step) = &tick_sets[axis];
@@ -469,15 +470,22 @@ fn axes_3d<DB: DrawingBackend>(
             let lw = t.width(db, &label, size, false)?;
             // Place the label's centre far enough out that its box clears the tick.
             let reach = 14.0 * u + 0.5 * (lw * n[0].abs() + 0.75 * size * n[1].abs());
-            t.draw(
-                db,
-                &label,
-                (p[0] + n[0] * reach, p[1] + n[1] * reach),
-                size,
-                false,
-                INK,
-                Align::Center,
-            )?;
+            let at = (p[0] + n[0] * reach, p[1] + n[1] * reach);
+            // Skip a label that would collide with one already drawn (e.g. the shared 0
+            // at the corner where two axes meet).
+            let rect = [
+                at.0 - lw / 2.0 - 2.0,
+                at.1 - 0.5 * size,
+                at.0 + lw / 2.0 + 2.0,
+                at.1 + 0.5 * size,
+            ];
+            if placed.iter().any(|r: &[f64; 4]| {
+                r[0] < rect[2] && rect[0] < r[2] && r[1] < rect[3] && rect[1] < r[3]
+            }) {
+                continue;
+            }
+            placed.push(rect);
+            t.draw(db, &label, at, size, false, INK, Align::Center)?;
         }
         let mut mid = e0;
         mid[axis] = 0.5 * (b.0[axis] + b.1[axis]);
