@@ -13,7 +13,7 @@ build:
 	$(CARGO) build --release --locked
 
 figures: build
-	./target/release/planfig run $(SCENES) --out $(OUT)
+	./target/release/planfig figures $(SCENES) --out $(OUT)
 
 test:
 	$(CARGO) fmt --all -- --check

@@ -3,22 +3,15 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 
 use super::ExperimentArgs;
-use crate::experiment::{Results, output};
-use crate::report::{ArtifactInfo, ReportOptions};
-
-/// Which renderer draws the figures' geometry.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum RendererChoice {
-    /// wgpu when an adapter is available, else plotters.
-    Auto,
-    /// plotters (CPU) only.
-    Plotters,
-    /// wgpu only; fails without an adapter.
-    Wgpu,
-}
+use crate::experiment::{self, Results, output};
+use crate::figure::{FigureOptions, scene_figures};
+use crate::fsutil::write_atomic;
+use crate::planner::PlannerKind;
+use crate::render::{Format, RendererChoice, Session};
+use crate::report::{ArtifactInfo, ArtifactKind, ReportOptions};
 
 /// Arguments of `planfig figures`.
 #[derive(Debug, clap::Args)]
@@ -26,36 +19,90 @@ pub struct FiguresArgs {
     /// Experiment options (scenes, --out, --runs, --seed, ...).
     #[command(flatten)]
     pub experiment: ExperimentArgs,
-    /// Renderer for the figures.
-    #[arg(long, value_enum, default_value = "auto")]
+    /// Geometry renderer: auto (wgpu if an adapter opens, else plotters), wgpu or plotters.
+    /// PLANFIG_NO_GPU=1 makes auto act as if no adapter existed.
+    #[arg(long, default_value = "auto", value_parser = parse_renderer)]
     pub renderer: RendererChoice,
 }
 
-/// INTEGRATION HOOK: renders `<scene>-rrt`, `<scene>-improved` and `<scene>-compare` into
-/// `out_dir/figures/` and returns one [`ArtifactInfo`] per file written (kind `Figure`, with
-/// scene, planner and renderer/adapter set, e.g. via
-/// `ArtifactInfo::from_file(out_dir, "figures/x-rrt.png", ArtifactKind::Figure)?
-/// .with_scene(..).with_planner(..).with_renderer("wgpu", Some(adapter))`).
-///
-/// For now it renders nothing and returns an empty list; the integrator wires it to the
-/// renderer (`crate::render`). The report embeds whatever figure files exist under
-/// `out_dir/figures/`, whoever wrote them.
+fn parse_renderer(s: &str) -> Result<RendererChoice, String> {
+    s.parse()
+}
+
+/// Renders `<scene>-rrt`, `<scene>-improved` and `<scene>-compare` of run 0 (with the seed
+/// the results were produced with) into `out_dir/figures/` and returns one [`ArtifactInfo`]
+/// per file, recording which renderer and adapter drew it.
 pub fn render_figures(
+    session: &mut Session,
     results: &Results,
     out_dir: &Path,
-    renderer: RendererChoice,
 ) -> Result<Vec<ArtifactInfo>> {
-    let _ = (results, out_dir, renderer);
-    Ok(Vec::new())
+    let opts = FigureOptions::default();
+    let mut artifacts = Vec::new();
+    for scene in &results.scenes {
+        let runs: Vec<_> = results
+            .runs
+            .iter()
+            .filter(|r| r.scene == scene.name)
+            .collect();
+        let seed = runs.first().map_or(scene.experiment.seed, |r| r.seed);
+        let replays: Vec<_> = PlannerKind::ALL
+            .into_iter()
+            .filter(|p| runs.iter().any(|r| r.planner == *p))
+            .map(|p| experiment::replay(scene, p, 0, seed))
+            .collect();
+        if replays.is_empty() {
+            continue;
+        }
+        for fig in scene_figures(scene, &replays, &opts) {
+            let rendered = session
+                .render(&fig, Format::Png)
+                .with_context(|| format!("cannot render figure {}", fig.name))?;
+            let rel = format!("figures/{}.png", fig.name);
+            write_atomic(&out_dir.join(&rel), &rendered.bytes)?;
+            let planner = fig
+                .name
+                .strip_prefix(&format!("{}-", scene.name))
+                .unwrap_or("compare")
+                .to_string();
+            // `renderer_name` is `plotters` or `wgpu (<adapter>)`.
+            let (name, adapter) = match rendered.renderer_name.split_once(" (") {
+                Some((n, a)) => (n.to_string(), Some(a.trim_end_matches(')').to_string())),
+                None => (rendered.renderer_name.clone(), None),
+            };
+            artifacts.push(
+                ArtifactInfo::from_file(out_dir, &rel, ArtifactKind::Figure)?
+                    .with_scene(&scene.name)
+                    .with_planner(&planner)
+                    .with_renderer(&name, adapter.as_deref()),
+            );
+        }
+    }
+    eprintln!(
+        "planfig: {} figures in {} ({})",
+        artifacts.len(),
+        out_dir.join("figures").display(),
+        session.description()
+    );
+    Ok(artifacts)
 }
 
 /// `planfig figures`: validates every scene before anything is written, runs, writes the
 /// result files, renders the figures, then the charts, report and manifest.
 pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
+    // Scenes are validated inside `execute` and the renderer is opened first, so bad input
+    // or a missing adapter fails before anything is written.
+    crate::scene::load_all(&args.experiment.scenes)?;
+    let mut session = Session::new(args.renderer).with_context(|| match args.renderer {
+        RendererChoice::Wgpu => {
+            "--renderer wgpu needs a GPU adapter (use --renderer auto or plotters)"
+        }
+        _ => "cannot set up rendering",
+    })?;
     let results = super::run::execute(&args.experiment)?;
     let out = &args.experiment.out;
     output::write_results(out, &results)?;
-    let figure_artifacts = render_figures(&results, out, args.renderer)?;
+    let figure_artifacts = render_figures(&mut session, &results, out)?;
     let opts = ReportOptions {
         render: crate::report::RenderInfo::from_artifacts(&figure_artifacts),
         figure_artifacts,

@@ -3,7 +3,9 @@
 //! Exit codes: 0 success, 1 a comparison beyond tolerance (`diff`), 2 bad input or usage.
 
 mod check;
+mod diff;
 pub mod figures;
+mod render;
 pub mod report;
 mod run;
 
@@ -34,6 +36,10 @@ enum Command {
     Report(report::ReportArgs),
     /// Run experiments, render figures and build the report (run + render + report).
     Figures(figures::FiguresArgs),
+    /// Replay each scene's seeded run and write its figures to OUT/figures/.
+    Render(render::RenderArgs),
+    /// Compare two PNGs (or two folders of PNGs) perceptually; exit 1 beyond tolerance.
+    Diff(diff::DiffArgs),
 }
 
 /// Options shared by the commands that run experiments.
@@ -71,5 +77,7 @@ pub fn run() -> Result<ExitCode> {
         Command::Check(args) => check::check(&args),
         Command::Report(args) => report::report(&args),
         Command::Figures(args) => figures::figures(&args),
+        Command::Render(args) => render::run(&args),
+        Command::Diff(args) => diff::run(&args),
     }
 }
