@@ -703,10 +703,10 @@ fn solid_order(solids: &[Solid], eye: &Vector3<f64>) -> Vec<usize> {
     let mut after = vec![vec![false; n]; n];
     for i in 0..n {
         for j in 0..n {
-            if let (true, Some(a), Some(b)) = (i != j, &solids[i].shape, &solids[j].shape) {
-                if let Some((nrm, d)) = separating_plane(a, b) {
-                    after[i][j] = nrm.dot(eye) > d;
-                }
+            if let (true, Some(a), Some(b)) = (i != j, &solids[i].shape, &solids[j].shape)
+                && let Some((nrm, d)) = separating_plane(a, b)
+            {
+                after[i][j] = nrm.dot(eye) > d;
             }
         }
     }
