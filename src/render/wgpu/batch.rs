@@ -1,0 +1,376 @@
+//! CPU side of the wgpu renderer: turns a figure's display list into per-pipeline instance
+//! arrays and an ordered list of draws (one per item, in `fig.items` order).
+
+use bytemuck::{Pod, Zeroable};
+
+use crate::figure::model::{Figure, Item, MarkerShape, P3, Rgba};
+
+/// One line segment (a tree edge or a polyline piece).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct LineInstance {
+    /// First end point (world).
+    pub p0: [f32; 3],
+    /// Half the drawn width in pixels (at least 0.5).
+    pub half_width: f32,
+    /// Second end point (world).
+    pub p1: [f32; 3],
+    /// Padding.
+    pub _pad: f32,
+    /// Premultiplied colour.
+    pub color: [f32; 4],
+}
+
+/// One marker.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct MarkerInstance {
+    /// Position (world).
+    pub pos: [f32; 3],
+    /// Radius (circle) or half side (square) in pixels.
+    pub radius: f32,
+    /// Premultiplied fill.
+    pub fill: [f32; 4],
+    /// Premultiplied outline (zero when none).
+    pub outline: [f32; 4],
+    /// 0 = circle, 1 = square.
+    pub shape: u32,
+    /// Half the outline width in pixels (0 when none).
+    pub outline_half: f32,
+    /// Padding.
+    pub _pad: [f32; 2],
+}
+
+/// One 2D obstacle (disc or rectangle).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct ShapeInstance {
+    /// Disc: centre; rectangle: lower corner (world).
+    pub a: [f32; 2],
+    /// Disc: `[radius, 0]`; rectangle: upper corner (world).
+    pub b: [f32; 2],
+    /// Premultiplied fill.
+    pub fill: [f32; 4],
+    /// Premultiplied stroke.
+    pub stroke: [f32; 4],
+    /// 0 = disc, 1 = rectangle.
+    pub kind: u32,
+    /// Half the stroke width in pixels.
+    pub stroke_half: f32,
+    /// Padding.
+    pub _pad: [f32; 2],
+}
+
+/// One 3D obstacle: world = `offset + mesh_position * scale`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct MeshInstance {
+    /// Translation (sphere centre; cuboid lower corner).
+    pub offset: [f32; 3],
+    /// Per-axis scale (sphere radius; cuboid size).
+    pub scale: [f32; 3],
+    /// Straight-alpha base colour (shaded, then premultiplied, in the shader).
+    pub color: [f32; 4],
+}
+
+/// Which pipeline (and instance array) a draw uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DrawKind {
+    /// [`LineInstance`]s.
+    Lines,
+    /// [`MarkerInstance`]s.
+    Markers,
+    /// [`ShapeInstance`]s.
+    Shapes,
+    /// [`MeshInstance`]s with the unit sphere mesh.
+    Spheres,
+    /// [`MeshInstance`]s with the unit cube mesh.
+    Cuboids,
+}
+
+/// A contiguous range of instances of one kind.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Draw {
+    /// Pipeline / array.
+    pub kind: DrawKind,
+    /// Instance range within that kind's array.
+    pub instances: std::ops::Range<u32>,
+}
+
+/// Everything one frame uploads: instance arrays plus draws in item order.
+#[derive(Debug, Default, Clone, PartialEq)]
+pub struct Batch {
+    /// Line instances of all line items.
+    pub lines: Vec<LineInstance>,
+    /// Marker instances.
+    pub markers: Vec<MarkerInstance>,
+    /// 2D shapes.
+    pub shapes: Vec<ShapeInstance>,
+    /// Spheres and cuboids (both use the mesh pipeline).
+    pub meshes: Vec<MeshInstance>,
+    /// Draws in `fig.items` order (empty items produce none).
+    pub draws: Vec<Draw>,
+}
+
+/// Stroke width in pixels of obstacle outlines and marker outlines at a figure scale.
+pub fn outline_width_px(scale: f64) -> f32 {
+    (1.5 * scale) as f32
+}
+
+fn f3(p: P3) -> [f32; 3] {
+    [p[0] as f32, p[1] as f32, p[2] as f32]
+}
+
+/// Premultiplied colour, optionally with extra coverage `k` in 0–1.
+fn premul(c: Rgba, k: f32) -> [f32; 4] {
+    let [r, g, b, a] = c.to_f32();
+    let a = a * k;
+    [r * a, g * a, b * a, a]
+}
+
+/// Lines thinner than one pixel are drawn one pixel wide with proportionally less alpha.
+fn line_style(color: Rgba, width_px: f32) -> (f32, [f32; 4]) {
+    let w = width_px.max(0.0);
+    (0.5 * w.max(1.0), premul(color, w.min(1.0)))
+}
+
+impl Batch {
+    /// Builds the batch of a figure.
+    pub fn build(fig: &Figure) -> Batch {
+        let mut b = Batch::default();
+        let outline_half = 0.5 * outline_width_px(fig.scale);
+        for item in &fig.items {
+            match item {
+                Item::Segments {
+                    segments,
+                    color,
+                    width_px,
+                } => {
+                    let (half_width, color) = line_style(*color, *width_px);
+                    let start = b.lines.len();
+                    b.lines
+                        .extend(segments.iter().map(|&(p0, p1)| LineInstance {
+                            p0: f3(p0),
+                            half_width,
+                            p1: f3(p1),
+                            _pad: 0.0,
+                            color,
+                        }));
+                    b.push(DrawKind::Lines, start, b.lines.len());
+                }
+                Item::Polyline {
+                    points,
+                    color,
+                    width_px,
+                } => {
+                    let (half_width, color) = line_style(*color, *width_px);
+                    let start = b.lines.len();
+                    let line = |p0: P3, p1: P3| LineInstance {
+                        p0: f3(p0),
+                        half_width,
+                        p1: f3(p1),
+                        _pad: 0.0,
+                        color,
+                    };
+                    if let [p] = points.as_slice() {
+                        // A single vertex: a round dot.
+                        b.lines.push(line(*p, *p));
+                    }
+                    b.lines.extend(points.windows(2).map(|w| line(w[0], w[1])));
+                    b.push(DrawKind::Lines, start, b.lines.len());
+                }
+                Item::Markers {
+                    points,
+                    color,
+                    size_px,
+                    shape,
+                    outline,
+                } => {
+                    let start = b.markers.len();
+                    let fill = premul(*color, 1.0);
+                    let (outline, half) = match outline {
+                        Some(c) => (premul(*c, 1.0), outline_half),
+                        None => ([0.0; 4], 0.0),
+                    };
+                    let shape = match shape {
+                        MarkerShape::Circle => 0,
+                        MarkerShape::Square => 1,
+                    };
+                    b.markers.extend(points.iter().map(|&p| MarkerInstance {
+                        pos: f3(p),
+                        radius: 0.5 * size_px.max(0.0),
+                        fill,
+                        outline,
+                        shape,
+                        outline_half: half,
+                        _pad: [0.0; 2],
+                    }));
+                    b.push(DrawKind::Markers, start, b.markers.len());
+                }
+                Item::Disc {
+                    center,
+                    radius,
+                    fill,
+                    stroke,
+                } => {
+                    let start = b.shapes.len();
+                    b.shapes.push(ShapeInstance {
+                        a: [center[0] as f32, center[1] as f32],
+                        b: [radius.max(0.0) as f32, 0.0],
+                        fill: premul(*fill, 1.0),
+                        stroke: premul(*stroke, 1.0),
+                        kind: 0,
+                        stroke_half: outline_half,
+                        _pad: [0.0; 2],
+                    });
+                    b.push(DrawKind::Shapes, start, b.shapes.len());
+                }
+                Item::Rect {
+                    min,
+                    max,
+                    fill,
+                    stroke,
+                } => {
+                    let start = b.shapes.len();
+                    b.shapes.push(ShapeInstance {
+                        a: [min[0] as f32, min[1] as f32],
+                        b: [max[0] as f32, max[1] as f32],
+                        fill: premul(*fill, 1.0),
+                        stroke: premul(*stroke, 1.0),
+                        kind: 1,
+                        stroke_half: outline_half,
+                        _pad: [0.0; 2],
+                    });
+                    b.push(DrawKind::Shapes, start, b.shapes.len());
+                }
+                Item::Sphere {
+                    center,
+                    radius,
+                    color,
+                } => {
+                    let start = b.meshes.len();
+                    let r = radius.max(0.0) as f32;
+                    b.meshes.push(MeshInstance {
+                        offset: f3(*center),
+                        scale: [r; 3],
+                        color: color.to_f32(),
+                    });
+                    b.push(DrawKind::Spheres, start, b.meshes.len());
+                }
+                Item::Cuboid { min, max, color } => {
+                    let start = b.meshes.len();
+                    b.meshes.push(MeshInstance {
+                        offset: f3(*min),
+                        scale: f3([max[0] - min[0], max[1] - min[1], max[2] - min[2]]),
+                        color: color.to_f32(),
+                    });
+                    b.push(DrawKind::Cuboids, start, b.meshes.len());
+                }
+            }
+        }
+        b
+    }
+
+    fn push(&mut self, kind: DrawKind, start: usize, end: usize) {
+        if end > start {
+            self.draws.push(Draw {
+                kind,
+                instances: start as u32..end as u32,
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::figure::model::{PixelRect, View};
+
+    fn fig(items: Vec<Item>) -> Figure {
+        let area = PixelRect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 100.0,
+            y1: 100.0,
+        };
+        Figure {
+            name: "t".into(),
+            title: String::new(),
+            subtitle: String::new(),
+            width: 100,
+            height: 100,
+            scale: 2.0,
+            view: View::Ortho2 {
+                x: (0.0, 1.0),
+                y: (0.0, 1.0),
+                area,
+            },
+            items,
+            legend: vec![],
+            axis_labels: Default::default(),
+            legend_area: area,
+        }
+    }
+
+    #[test]
+    fn draws_follow_item_order_and_skip_empty_items() {
+        let red = Rgba::hex(0xff0000);
+        let f = fig(vec![
+            Item::Disc {
+                center: [0.5, 0.5, 0.0],
+                radius: 0.1,
+                fill: red,
+                stroke: red,
+            },
+            Item::Segments {
+                segments: vec![],
+                color: red,
+                width_px: 1.0,
+            },
+            Item::Polyline {
+                points: vec![[0.0; 3], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]],
+                color: red,
+                width_px: 4.0,
+            },
+            Item::Markers {
+                points: vec![[0.0; 3]; 3],
+                color: red,
+                size_px: 10.0,
+                shape: MarkerShape::Square,
+                outline: None,
+            },
+        ]);
+        let b = Batch::build(&f);
+        let kinds: Vec<DrawKind> = b.draws.iter().map(|d| d.kind).collect();
+        assert_eq!(
+            kinds,
+            [DrawKind::Shapes, DrawKind::Lines, DrawKind::Markers]
+        );
+        assert_eq!(
+            b.draws[1].instances,
+            0..2,
+            "a 3-point polyline has 2 segments"
+        );
+        assert_eq!(b.draws[2].instances, 0..3);
+        assert_eq!(b.markers[0].shape, 1);
+        assert_eq!(b.markers[0].radius, 5.0);
+        assert_eq!(b.lines[0].half_width, 2.0);
+        assert_eq!(b.shapes[0].stroke_half, 0.5 * outline_width_px(2.0));
+    }
+
+    #[test]
+    fn colours_are_premultiplied_and_thin_lines_fade() {
+        let c = Rgba(255, 0, 0, 51);
+        let f = fig(vec![Item::Segments {
+            segments: vec![([0.0; 3], [1.0; 3])],
+            color: c,
+            width_px: 0.5,
+        }]);
+        let l = Batch::build(&f).lines[0];
+        assert_eq!(l.half_width, 0.5, "drawn one pixel wide");
+        let a = 0.2 * 0.5;
+        assert!((l.color[3] - a).abs() < 1e-6);
+        assert!((l.color[0] - a).abs() < 1e-6);
+        assert_eq!(l.color[1], 0.0);
+    }
+}
