@@ -416,3 +416,17 @@ fn golden_3d_env1_improved() {
     let img = r.render_geometry(&figs[1]).expect("renders");
     check_golden("wgpu-paper-3d-env1-improved", &img);
 }
+
+#[test]
+fn bad_sizes_are_errors_and_the_renderer_survives_them() {
+    let Some(mut r) = renderer() else { return };
+    let mut fig = depth_figure(true);
+    fig.width = 0;
+    assert!(matches!(r.render_geometry(&fig), Err(RenderError::Gpu(_))));
+    fig.width = 1 << 20;
+    let err = r.render_geometry(&fig).expect_err("too large");
+    assert!(err.to_string().contains("outside"), "{err}");
+    // Still usable afterwards.
+    let img = r.render_geometry(&depth_figure(true)).expect("renders");
+    assert_eq!(img.dimensions(), (320, 240));
+}

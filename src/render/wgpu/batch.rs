@@ -82,8 +82,9 @@ pub enum DrawKind {
     Markers,
     /// [`ShapeInstance`]s.
     Shapes,
-    /// [`MeshInstance`]s with the unit sphere mesh.
-    Spheres,
+    /// [`MeshInstance`]s with the unit sphere mesh of this level of detail
+    /// (index into [`super::mesh::SPHERE_LODS`]).
+    Spheres(usize),
     /// [`MeshInstance`]s with the unit cube mesh.
     Cuboids,
 }
@@ -255,7 +256,8 @@ impl Batch {
                         scale: [r; 3],
                         color: color.to_f32(),
                     });
-                    b.push(DrawKind::Spheres, start, b.meshes.len());
+                    let lod = super::mesh::sphere_lod(radius * fig.view.pixels_per_unit(*center));
+                    b.push(DrawKind::Spheres(lod), start, b.meshes.len());
                 }
                 Item::Cuboid { min, max, color } => {
                     let start = b.meshes.len();

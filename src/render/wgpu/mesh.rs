@@ -1,14 +1,25 @@
-//! Static meshes for 3D obstacles: a finely tessellated unit UV sphere (chosen over a ray-cast
-//! impostor: rasterised triangles get exact depth and MSAA edges for free; with 96 × 48
-//! segments the silhouette deviates from a true circle by < 0.2 px at 300 px radius) and
-//! a unit cube with per-face normals (flat shading).
+//! Static meshes for 3D obstacles: unit UV spheres at a few levels of detail (chosen over a
+//! ray-cast impostor: rasterised triangles get exact depth and MSAA edges for free; each
+//! sphere uses the coarsest level whose silhouette stays within [`MAX_SILHOUETTE_ERROR_PX`]
+//! of a true circle) and a unit cube with per-face normals (flat shading).
 
 use bytemuck::{Pod, Zeroable};
 
-/// Sphere segments around the z axis.
-pub const SPHERE_SEGMENTS: u32 = 96;
-/// Sphere rings from pole to pole.
-pub const SPHERE_RINGS: u32 = 48;
+/// Sphere levels of detail: segments around the z axis (rings pole to pole are half).
+pub const SPHERE_LODS: [u32; 5] = [16, 32, 64, 128, 256];
+
+/// Largest allowed distance in pixels between a tessellated silhouette and the circle.
+pub const MAX_SILHOUETTE_ERROR_PX: f64 = 0.2;
+
+/// Index into [`SPHERE_LODS`] of the coarsest sphere mesh for a projected radius in pixels.
+pub fn sphere_lod(radius_px: f64) -> usize {
+    SPHERE_LODS
+        .iter()
+        .position(|&seg| {
+            radius_px * (1.0 - (std::f64::consts::PI / seg as f64).cos()) <= MAX_SILHOUETTE_ERROR_PX
+        })
+        .unwrap_or(SPHERE_LODS.len() - 1)
+}
 
 /// A mesh vertex: position and unit normal.
 #[repr(C)]
@@ -20,11 +31,13 @@ pub struct MeshVertex {
     pub normal: [f32; 3],
 }
 
-/// Triangle list of the unit sphere centred at the origin (normal = position).
-pub fn unit_sphere() -> Vec<MeshVertex> {
+/// Triangle list of the unit sphere centred at the origin (normal = position) with
+/// `segments` segments and `segments / 2` rings.
+pub fn unit_sphere(segments: u32) -> Vec<MeshVertex> {
+    let rings = (segments / 2).max(2);
     let point = |seg: u32, ring: u32| {
-        let theta = std::f64::consts::PI * ring as f64 / SPHERE_RINGS as f64;
-        let phi = std::f64::consts::TAU * seg as f64 / SPHERE_SEGMENTS as f64;
+        let theta = std::f64::consts::PI * ring as f64 / rings as f64;
+        let phi = std::f64::consts::TAU * seg as f64 / segments as f64;
         let p = [
             (theta.sin() * phi.cos()) as f32,
             (theta.sin() * phi.sin()) as f32,
@@ -32,9 +45,9 @@ pub fn unit_sphere() -> Vec<MeshVertex> {
         ];
         MeshVertex { pos: p, normal: p }
     };
-    let mut out = Vec::with_capacity((SPHERE_SEGMENTS * SPHERE_RINGS * 6) as usize);
-    for ring in 0..SPHERE_RINGS {
-        for seg in 0..SPHERE_SEGMENTS {
+    let mut out = Vec::with_capacity((segments * rings * 6) as usize);
+    for ring in 0..rings {
+        for seg in 0..segments {
             let (a, b) = (point(seg, ring), point(seg + 1, ring));
             let (c, d) = (point(seg, ring + 1), point(seg + 1, ring + 1));
             out.extend([a, c, d, a, d, b]);
@@ -76,12 +89,21 @@ mod tests {
 
     #[test]
     fn sphere_vertices_are_on_the_unit_sphere() {
-        let s = unit_sphere();
-        assert_eq!(s.len() as u32, SPHERE_SEGMENTS * SPHERE_RINGS * 6);
+        let s = unit_sphere(16);
+        assert_eq!(s.len(), 16 * 8 * 6);
         for v in &s {
             let r = v.pos.iter().map(|c| c * c).sum::<f32>().sqrt();
             assert!((r - 1.0).abs() < 1e-5, "radius {r}");
         }
+    }
+
+    #[test]
+    fn sphere_detail_grows_with_size() {
+        assert_eq!(sphere_lod(1.0), 0);
+        assert!(sphere_lod(100.0) > sphere_lod(10.0));
+        assert_eq!(sphere_lod(1e9), SPHERE_LODS.len() - 1);
+        let seg = SPHERE_LODS[sphere_lod(150.0)] as f64;
+        assert!(150.0 * (1.0 - (std::f64::consts::PI / seg).cos()) <= MAX_SILHOUETTE_ERROR_PX);
     }
 
     #[test]

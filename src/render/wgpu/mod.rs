@@ -169,7 +169,8 @@ pub struct WgpuRenderer {
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     mesh_vertices: wgpu::Buffer,
-    sphere_vertices: std::ops::Range<u32>,
+    /// Vertex ranges of the sphere levels of detail in `mesh_vertices`.
+    sphere_vertices: Vec<std::ops::Range<u32>>,
     cube_vertices: std::ops::Range<u32>,
     lines: GrowBuffer,
     markers: GrowBuffer,
@@ -180,6 +181,21 @@ pub struct WgpuRenderer {
     uncaptured: Arc<Mutex<Vec<String>>>,
     /// Set when the device is lost.
     lost: Arc<Mutex<Option<String>>>,
+}
+
+/// Requests an adapter, Vulkan first (lavapipe included) and GL only when Vulkan has
+/// none, so that a machine without a display server never initialises EGL needlessly.
+/// `WGPU_BACKEND` (e.g. `gl`) overrides the choice.
+fn open_adapter() -> Result<wgpu::Adapter, RenderError> {
+    let request = |backends: wgpu::Backends| {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = backends;
+        let instance = wgpu::Instance::new(desc.with_env());
+        pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
+    };
+    request(wgpu::Backends::VULKAN)
+        .or_else(|_| request(wgpu::Backends::GL))
+        .map_err(|e| RenderError::NoAdapter(e.to_string()))
 }
 
 fn gpu_disabled() -> bool {
@@ -195,11 +211,7 @@ impl WgpuRenderer {
         if gpu_disabled() {
             return Err(RenderError::NoAdapter(format!("disabled by {NO_GPU_ENV}")));
         }
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        let adapter =
-            pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
-                .map_err(|e| RenderError::NoAdapter(e.to_string()))?;
+        let adapter = open_adapter()?;
         let multisampled = |format| {
             adapter
                 .get_texture_format_features(format)
@@ -251,10 +263,14 @@ impl WgpuRenderer {
                 resource: globals.as_entire_binding(),
             }],
         });
-        let mut vertices = mesh::unit_sphere();
-        let sphere_vertices = 0..vertices.len() as u32;
-        vertices.extend(mesh::unit_cube());
-        let cube_vertices = sphere_vertices.end..vertices.len() as u32;
+        let mut vertices = mesh::unit_cube();
+        let cube_vertices = 0..vertices.len() as u32;
+        let mut sphere_vertices = Vec::new();
+        for segments in mesh::SPHERE_LODS {
+            let start = vertices.len() as u32;
+            vertices.extend(mesh::unit_sphere(segments));
+            sphere_vertices.push(start..vertices.len() as u32);
+        }
         let mesh_vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("planfig meshes"),
             contents: bytemuck::cast_slice(&vertices),
@@ -373,13 +389,16 @@ impl WgpuRenderer {
                         },
                     },
                 })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &t.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
+                // 2D draws in painter's order: no depth buffer to clear.
+                depth_stencil_attachment: fig.is_3d().then(|| {
+                    wgpu::RenderPassDepthStencilAttachment {
+                        view: &t.depth,
+                        depth_ops: Some(wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(1.0),
+                            store: wgpu::StoreOp::Discard,
+                        }),
+                        stencil_ops: None,
+                    }
                 }),
                 timestamp_writes: None,
                 occlusion_query_set: None,
@@ -396,20 +415,19 @@ impl WgpuRenderer {
                         DrawKind::Lines => (&p.lines[d3], &self.lines),
                         DrawKind::Markers => (&p.markers[d3], &self.markers),
                         DrawKind::Shapes => (&p.shapes, &self.shapes),
-                        DrawKind::Spheres | DrawKind::Cuboids => (&p.mesh, &self.meshes),
+                        DrawKind::Spheres(_) | DrawKind::Cuboids => (&p.mesh, &self.meshes),
                     };
                     let Some(buffer) = &buffer.buffer else {
                         continue;
                     };
                     pass.set_pipeline(pipeline);
                     match draw.kind {
-                        DrawKind::Spheres | DrawKind::Cuboids => {
+                        DrawKind::Spheres(_) | DrawKind::Cuboids => {
                             pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
                             pass.set_vertex_buffer(1, buffer.slice(..));
-                            let vertices = if draw.kind == DrawKind::Spheres {
-                                self.sphere_vertices.clone()
-                            } else {
-                                self.cube_vertices.clone()
+                            let vertices = match draw.kind {
+                                DrawKind::Spheres(lod) => self.sphere_vertices[lod].clone(),
+                                _ => self.cube_vertices.clone(),
                             };
                             pass.draw(vertices, range);
                         }

@@ -22,8 +22,8 @@ pub const DEPTH_FORMAT: TextureFormat = TextureFormat::Depth32Float;
 /// How a pipeline uses the depth buffer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Depth {
-    /// 2D: painter's order only (compare always, no writes).
-    Flat,
+    /// 2D: painter's order only, no depth attachment (saves clearing it).
+    None,
     /// 3D overlays (lines, markers): hidden behind obstacles, but do not hide each other.
     Test,
     /// 3D solids: depth tested and written.
@@ -34,13 +34,13 @@ enum Depth {
 pub struct Pipelines {
     /// Layout of bind group 0 (the globals uniform).
     pub globals_layout: BindGroupLayout,
-    /// Lines: `[2D, 3D]`.
+    /// Lines: `[2D (no depth attachment), 3D]`.
     pub lines: [RenderPipeline; 2],
-    /// Markers: `[2D, 3D]`.
+    /// Markers: `[2D (no depth attachment), 3D]`.
     pub markers: [RenderPipeline; 2],
-    /// 2D discs and rectangles.
+    /// 2D discs and rectangles (no depth attachment).
     pub shapes: RenderPipeline,
-    /// 3D spheres and cuboids.
+    /// 3D spheres and cuboids (depth tested and written).
     pub mesh: RenderPipeline,
 }
 
@@ -107,13 +107,10 @@ impl Pipelines {
                     buffers: stage.buffers,
                 },
                 primitive: PrimitiveState::default(),
-                depth_stencil: Some(DepthStencilState {
+                depth_stencil: (depth != Depth::None).then(|| DepthStencilState {
                     format: DEPTH_FORMAT,
                     depth_write_enabled: Some(depth == Depth::TestWrite),
-                    depth_compare: Some(match depth {
-                        Depth::Flat => CompareFunction::Always,
-                        Depth::Test | Depth::TestWrite => CompareFunction::LessEqual,
-                    }),
+                    depth_compare: Some(CompareFunction::LessEqual),
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
@@ -226,14 +223,14 @@ impl Pipelines {
 
         Pipelines {
             lines: [
-                make(&lines, Depth::Flat, "planfig lines 2d"),
+                make(&lines, Depth::None, "planfig lines 2d"),
                 make(&lines, Depth::Test, "planfig lines 3d"),
             ],
             markers: [
-                make(&markers, Depth::Flat, "planfig markers 2d"),
+                make(&markers, Depth::None, "planfig markers 2d"),
                 make(&markers, Depth::Test, "planfig markers 3d"),
             ],
-            shapes: make(&shapes, Depth::Flat, "planfig shapes"),
+            shapes: make(&shapes, Depth::None, "planfig shapes"),
             mesh: make(&mesh, Depth::TestWrite, "planfig mesh"),
             globals_layout,
         }
