@@ -390,7 +390,7 @@ impl WgpuRenderer {
                     },
                 })],
                 // 2D draws in painter's order: no depth buffer to clear.
-                depth_stencil_attachment: fig.is_3d().then(|| {
+                depth_stencil_attachment: fig.is_3d().then_some(
                     wgpu::RenderPassDepthStencilAttachment {
                         view: &t.depth,
                         depth_ops: Some(wgpu::Operations {
@@ -398,8 +398,8 @@ impl WgpuRenderer {
                             store: wgpu::StoreOp::Discard,
                         }),
                         stencil_ops: None,
-                    }
-                }),
+                    },
+                ),
                 timestamp_writes: None,
                 occlusion_query_set: None,
                 multiview_mask: None,
