@@ -187,6 +187,11 @@ fn bench(c: &mut Criterion) {
     c.bench_function("png_fast_1600x1200_only", |b| {
         b.iter(|| png(black_box(&img)))
     });
+    r.set_msaa_2d(true);
+    c.bench_function("wgpu_2d_1600x1200_msaa4_png", |b| {
+        b.iter(|| black_box(png(&r.render_geometry(black_box(&fig)).expect("renders"))))
+    });
+    r.set_msaa_2d(false);
     for (name, fig) in [
         ("wgpu_2d_1600x1200_png", figure_2d()),
         ("wgpu_3d_1600x1200_png", figure_3d()),

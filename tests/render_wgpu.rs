@@ -430,3 +430,24 @@ fn bad_sizes_are_errors_and_the_renderer_survives_them() {
     let img = r.render_geometry(&depth_figure(true)).expect("renders");
     assert_eq!(img.dimensions(), (320, 240));
 }
+
+#[test]
+fn msaa_in_2d_changes_nothing_visible() {
+    let Some(mut r) = renderer() else { return };
+    let (_, figs) = figures("paper-2d.toml");
+    let single = r.render_geometry(&figs[0]).expect("renders");
+    r.set_msaa_2d(true);
+    let msaa = r.render_geometry(&figs[0]).expect("renders");
+    let worst = single
+        .pixels()
+        .zip(msaa.pixels())
+        .map(|(a, b)| {
+            (0..4)
+                .map(|c| (a[c] as i32 - b[c] as i32).abs())
+                .max()
+                .unwrap_or(0)
+        })
+        .max()
+        .unwrap_or(0);
+    assert!(worst <= 2, "MSAA changes a 2D pixel by {worst}");
+}

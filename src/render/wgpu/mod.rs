@@ -2,10 +2,13 @@
 //!
 //! One instance, adapter and device are opened in [`WgpuRenderer::new`] and reused for
 //! every figure; pipelines are built once, render targets only when the figure size
-//! changes. Each figure is drawn in `fig.items` order into a 4× MSAA `Rgba8Unorm` target
-//! (colours stay in sRGB byte space, premultiplied, blend `One, OneMinusSrcAlpha`) with a
-//! `Depth32Float` buffer (tested and written by 3D solids; ignored in 2D), clipped to the
-//! plot area by a scissor rectangle, resolved and read back into an [`image::RgbaImage`].
+//! changes. Each figure is drawn in `fig.items` order into an `Rgba8Unorm` target (colours
+//! stay in sRGB byte space, premultiplied, blend `One, OneMinusSrcAlpha`), clipped to the
+//! plot area by a scissor rectangle, and read back into an [`image::RgbaImage`]. 3D figures
+//! use 4× MSAA with a resolve target and a `Depth32Float` buffer (tested by everything,
+//! written by the solids); 2D figures draw in painter's order without a depth buffer and,
+//! by default, single-sampled, since all 2D primitives anti-alias analytically (see
+//! [`WgpuRenderer::set_msaa_2d`]).
 //!
 //! Primitives: lines are screen-space capsules (one instance per segment, round caps so
 //! polyline joints have no gaps), markers and 2D obstacles are signed-distance quads with
@@ -165,7 +168,13 @@ pub struct WgpuRenderer {
     queue: wgpu::Queue,
     info: wgpu::AdapterInfo,
     samples: u32,
+    /// Whether 2D figures are multisampled too (their primitives are anti-aliased
+    /// analytically, so this only costs time).
+    msaa_2d: bool,
+    /// Pipelines for `samples`-fold MSAA (3D, and 2D when `msaa_2d`).
     pipelines: Pipelines,
+    /// Single-sampled pipelines (2D by default).
+    pipelines_single: Pipelines,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     mesh_vertices: wgpu::Buffer,
@@ -248,7 +257,9 @@ impl WgpuRenderer {
         // Build everything device-wide inside an error scope so a broken driver reports
         // an error instead of failing later.
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let pipelines = Pipelines::new(&device, samples);
+        let globals_layout = Pipelines::globals_layout(&device);
+        let pipelines = Pipelines::new(&device, &globals_layout, samples);
+        let pipelines_single = Pipelines::new(&device, &globals_layout, 1);
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("planfig globals"),
             size: size_of::<Globals>() as u64,
@@ -257,7 +268,7 @@ impl WgpuRenderer {
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("planfig globals"),
-            layout: &pipelines.globals_layout,
+            layout: &globals_layout,
             entries: &[wgpu::BindGroupEntry {
                 binding: 0,
                 resource: globals.as_entire_binding(),
@@ -284,7 +295,9 @@ impl WgpuRenderer {
             queue,
             info: adapter.get_info(),
             samples,
+            msaa_2d: false,
             pipelines,
+            pipelines_single,
             globals,
             bind_group,
             mesh_vertices,
@@ -303,6 +316,14 @@ impl WgpuRenderer {
     /// MSAA sample count in use (4, or 1 where the adapter cannot multisample).
     pub fn sample_count(&self) -> u32 {
         self.samples
+    }
+
+    /// Whether 2D figures are drawn with MSAA as well. Off by default: every 2D primitive
+    /// (lines, markers, discs, rectangles) computes its own anti-aliased coverage, so the
+    /// output is the same up to rounding, and multisampling is the most expensive part of
+    /// a frame on software adapters (lavapipe).
+    pub fn set_msaa_2d(&mut self, on: bool) {
+        self.msaa_2d = on;
     }
 
     fn check_device(&self) -> Result<(), RenderError> {
@@ -370,9 +391,10 @@ impl WgpuRenderer {
                 label: Some("planfig"),
             });
         {
-            let (view, resolve_target) = match &t.msaa {
-                Some(msaa) => (msaa, Some(&t.resolve_view)),
-                None => (&t.resolve_view, None),
+            let multisample = fig.is_3d() || self.msaa_2d;
+            let (view, resolve_target) = match (&t.msaa, multisample) {
+                (Some(msaa), true) => (msaa, Some(&t.resolve_view)),
+                _ => (&t.resolve_view, None),
             };
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("planfig geometry"),
@@ -408,7 +430,11 @@ impl WgpuRenderer {
                 pass.set_scissor_rect(x, y, w, h);
                 pass.set_bind_group(0, &self.bind_group, &[]);
                 let d3 = usize::from(fig.is_3d());
-                let p = &self.pipelines;
+                let p = if resolve_target.is_some() {
+                    &self.pipelines
+                } else {
+                    &self.pipelines_single
+                };
                 for draw in &batch.draws {
                     let range = draw.instances.clone();
                     let (pipeline, buffer) = match draw.kind {

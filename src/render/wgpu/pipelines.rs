@@ -32,8 +32,6 @@ enum Depth {
 
 /// All pipelines of the renderer.
 pub struct Pipelines {
-    /// Layout of bind group 0 (the globals uniform).
-    pub globals_layout: BindGroupLayout,
     /// Lines: `[2D (no depth attachment), 3D]`.
     pub lines: [RenderPipeline; 2],
     /// Markers: `[2D (no depth attachment), 3D]`.
@@ -76,9 +74,9 @@ struct Stage<'a> {
 }
 
 impl Pipelines {
-    /// Compiles the shaders and builds every pipeline for `samples`-fold MSAA.
-    pub fn new(device: &Device, samples: u32) -> Pipelines {
-        let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+    /// The layout of bind group 0: the `Globals` uniform block.
+    pub fn globals_layout(device: &Device) -> BindGroupLayout {
+        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("planfig globals"),
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
@@ -90,10 +88,14 @@ impl Pipelines {
                 },
                 count: None,
             }],
-        });
+        })
+    }
+
+    /// Compiles the shaders and builds every pipeline for `samples`-fold MSAA.
+    pub fn new(device: &Device, globals_layout: &BindGroupLayout, samples: u32) -> Pipelines {
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("planfig layout"),
-            bind_group_layouts: &[Some(&globals_layout)],
+            bind_group_layouts: &[Some(globals_layout)],
             immediate_size: 0,
         });
         let make = |stage: &Stage<'_>, depth: Depth, label: &str| {
@@ -232,7 +234,6 @@ impl Pipelines {
             ],
             shapes: make(&shapes, Depth::None, "planfig shapes"),
             mesh: make(&mesh, Depth::TestWrite, "planfig mesh"),
-            globals_layout,
         }
     }
 }
