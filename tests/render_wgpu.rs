@@ -451,3 +451,21 @@ fn msaa_in_2d_changes_nothing_visible() {
         .unwrap_or(0);
     assert!(worst <= 2, "MSAA changes a 2D pixel by {worst}");
 }
+
+#[test]
+fn every_bundled_scene_renders() {
+    let Some(mut r) = renderer() else { return };
+    for name in [
+        "paper-2d",
+        "paper-3d-env1",
+        "paper-3d-env2",
+        "paper-3d-env3",
+    ] {
+        let (scene, figs) = figures(&format!("{name}.toml"));
+        for fig in &figs {
+            let img = r.render_geometry(fig).expect("renders");
+            check_frame(fig, &img);
+            check_endpoints(&scene, fig, &img);
+        }
+    }
+}
