@@ -631,4 +631,32 @@ mod tests {
         });
         assert_eq!(scissor(&empty), None);
     }
+
+    #[test]
+    fn a_destroyed_device_gives_errors_not_panics() {
+        let Ok(mut r) = WgpuRenderer::new() else {
+            println!("SKIP: no wgpu adapter");
+            return;
+        };
+        let mut fig = fig_with_area(PixelRect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 100.0,
+            y1: 80.0,
+        });
+        fig.items.push(crate::figure::model::Item::Polyline {
+            points: vec![[0.1, 0.1, 0.0], [0.9, 0.9, 0.0]],
+            color: crate::figure::model::Rgba::hex(0x000000),
+            width_px: 3.0,
+        });
+        let img = r.render_geometry(&fig).expect("renders before");
+        assert!(img.pixels().any(|p| p[3] > 0));
+        r.device.destroy();
+        for _ in 0..2 {
+            match r.render_geometry(&fig) {
+                Err(RenderError::Gpu(msg)) => assert!(!msg.is_empty()),
+                other => panic!("expected a GPU error, got {other:?}"),
+            }
+        }
+    }
 }
