@@ -469,3 +469,47 @@ fn every_bundled_scene_renders() {
         }
     }
 }
+
+#[test]
+fn geometry_is_clipped_to_the_plot_area() {
+    let Some(mut r) = renderer() else { return };
+    let area = PixelRect {
+        x0: 20.0,
+        y0: 10.0,
+        x1: 180.0,
+        y1: 90.0,
+    };
+    let mut fig = depth_figure(true);
+    fig.width = 200;
+    fig.height = 100;
+    fig.view = View::Ortho2 {
+        x: (0.0, 160.0),
+        y: (0.0, 80.0),
+        area,
+    };
+    // A big marker on the area's lower-left corner and a line leaving it on the right.
+    fig.items = vec![
+        Item::Markers {
+            points: vec![[0.0, 0.0, 0.0]],
+            color: Rgba::hex(0x0000ff),
+            size_px: 30.0,
+            shape: MarkerShape::Circle,
+            outline: None,
+        },
+        Item::Segments {
+            segments: vec![([100.0, 40.0, 0.0], [400.0, 40.0, 0.0])],
+            color: Rgba::hex(0x000000),
+            width_px: 4.0,
+        },
+    ];
+    let img = r.render_geometry(&fig).expect("renders");
+    let (inside, outside) = coverage_in_out(&img, area);
+    assert_eq!(outside, 0, "drawn outside the plot area");
+    assert!(inside > 150, "{inside} px inside");
+    assert_eq!(img.get_pixel(22, 88)[3], 255, "marker quarter inside");
+    assert_eq!(
+        img.get_pixel(179, 50)[3],
+        255,
+        "line reaches the area's edge"
+    );
+}

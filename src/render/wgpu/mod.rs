@@ -316,7 +316,8 @@ impl WgpuRenderer {
         })
     }
 
-    /// MSAA sample count in use (4, or 1 where the adapter cannot multisample).
+    /// MSAA sample count of 3D figures (and of 2D ones after [`Self::set_msaa_2d`]): 4, or 1
+    /// where the adapter cannot multisample.
     pub fn sample_count(&self) -> u32 {
         self.samples
     }
