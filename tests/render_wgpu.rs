@@ -279,6 +279,7 @@ fn device_is_reused_across_sizes_and_output_is_deterministic() {
     let again = r.render_geometry(&figs2[1]).expect("renders");
     assert!(first == again, "same figure, same renderer: same pixels");
     assert!(first != other);
+    println!("adapter: {}", r.adapter_name());
     assert!(!r.adapter_name().is_empty());
 }
 
