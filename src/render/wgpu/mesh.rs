@@ -31,34 +31,58 @@ pub struct MeshVertex {
     pub normal: [f32; 3],
 }
 
-/// Triangle list of the unit sphere centred at the origin (normal = position) with
-/// `segments` segments and `segments / 2` rings.
-pub fn unit_sphere(segments: u32) -> Vec<MeshVertex> {
-    let rings = (segments / 2).max(2);
-    let point = |seg: u32, ring: u32| {
-        let theta = std::f64::consts::PI * ring as f64 / rings as f64;
-        let phi = std::f64::consts::TAU * seg as f64 / segments as f64;
-        let p = [
-            (theta.sin() * phi.cos()) as f32,
-            (theta.sin() * phi.sin()) as f32,
-            theta.cos() as f32,
-        ];
-        MeshVertex { pos: p, normal: p }
-    };
-    let mut out = Vec::with_capacity((segments * rings * 6) as usize);
-    for ring in 0..rings {
-        for seg in 0..segments {
-            let (a, b) = (point(seg, ring), point(seg + 1, ring));
-            let (c, d) = (point(seg, ring + 1), point(seg + 1, ring + 1));
-            out.extend([a, c, d, a, d, b]);
-        }
-    }
-    out
+/// An indexed triangle mesh.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Mesh {
+    /// Vertices.
+    pub vertices: Vec<MeshVertex>,
+    /// Triangle list indices into `vertices`.
+    pub indices: Vec<u32>,
 }
 
-/// Triangle list of the unit cube `[0, 1]³` with outward face normals.
-pub fn unit_cube() -> Vec<MeshVertex> {
-    let mut out = Vec::with_capacity(36);
+impl Mesh {
+    /// Appends `other`, returning the index range of its triangles in `self.indices`.
+    pub fn append(&mut self, other: &Mesh) -> std::ops::Range<u32> {
+        let base = self.vertices.len() as u32;
+        let start = self.indices.len() as u32;
+        self.vertices.extend_from_slice(&other.vertices);
+        self.indices.extend(other.indices.iter().map(|i| i + base));
+        start..self.indices.len() as u32
+    }
+}
+
+/// The unit sphere centred at the origin (normal = position) with `segments` segments
+/// and `segments / 2` rings, indexed so shared vertices are shaded once.
+pub fn unit_sphere(segments: u32) -> Mesh {
+    let rings = (segments / 2).max(2);
+    let mut vertices = Vec::with_capacity(((segments + 1) * (rings + 1)) as usize);
+    for ring in 0..=rings {
+        let theta = std::f64::consts::PI * ring as f64 / rings as f64;
+        for seg in 0..=segments {
+            let phi = std::f64::consts::TAU * seg as f64 / segments as f64;
+            let p = [
+                (theta.sin() * phi.cos()) as f32,
+                (theta.sin() * phi.sin()) as f32,
+                theta.cos() as f32,
+            ];
+            vertices.push(MeshVertex { pos: p, normal: p });
+        }
+    }
+    let at = |seg: u32, ring: u32| ring * (segments + 1) + seg;
+    let mut indices = Vec::with_capacity((segments * rings * 6) as usize);
+    for ring in 0..rings {
+        for seg in 0..segments {
+            let (a, b) = (at(seg, ring), at(seg + 1, ring));
+            let (c, d) = (at(seg, ring + 1), at(seg + 1, ring + 1));
+            indices.extend([a, c, d, a, d, b]);
+        }
+    }
+    Mesh { vertices, indices }
+}
+
+/// The unit cube `[0, 1]³` with outward face normals (4 vertices per face).
+pub fn unit_cube() -> Mesh {
+    let mut out = Mesh::default();
     for axis in 0..3 {
         for side in [0.0f32, 1.0] {
             let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
@@ -77,7 +101,9 @@ pub fn unit_cube() -> Vec<MeshVertex> {
                 corner(1.0, 1.0),
                 corner(0.0, 1.0),
             ];
-            out.extend([q[0], q[1], q[2], q[0], q[2], q[3]]);
+            let base = out.vertices.len() as u32;
+            out.vertices.extend(q);
+            out.indices.extend([0, 1, 2, 0, 2, 3].map(|i| base + i));
         }
     }
     out
@@ -90,8 +116,9 @@ mod tests {
     #[test]
     fn sphere_vertices_are_on_the_unit_sphere() {
         let s = unit_sphere(16);
-        assert_eq!(s.len(), 16 * 8 * 6);
-        for v in &s {
+        assert_eq!(s.indices.len(), 16 * 8 * 6);
+        assert!(s.indices.iter().all(|&i| (i as usize) < s.vertices.len()));
+        for v in &s.vertices {
             let r = v.pos.iter().map(|c| c * c).sum::<f32>().sqrt();
             assert!((r - 1.0).abs() < 1e-5, "radius {r}");
         }
@@ -109,8 +136,12 @@ mod tests {
     #[test]
     fn cube_faces_lie_on_their_normals_side() {
         let c = unit_cube();
-        assert_eq!(c.len(), 36);
-        for v in &c {
+        assert_eq!(c.indices.len(), 36);
+        let mut m = Mesh::default();
+        assert_eq!(m.append(&c), 0..36);
+        assert_eq!(m.append(&c), 36..72);
+        assert_eq!(m.indices[36], 24, "appended indices are rebased");
+        for v in &c.vertices {
             let axis = v.normal.iter().position(|n| *n != 0.0).unwrap();
             let expect = if v.normal[axis] > 0.0 { 1.0 } else { 0.0 };
             assert_eq!(v.pos[axis], expect);

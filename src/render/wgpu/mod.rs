@@ -178,9 +178,10 @@ pub struct WgpuRenderer {
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     mesh_vertices: wgpu::Buffer,
-    /// Vertex ranges of the sphere levels of detail in `mesh_vertices`.
-    sphere_vertices: Vec<std::ops::Range<u32>>,
-    cube_vertices: std::ops::Range<u32>,
+    mesh_indices: wgpu::Buffer,
+    /// Index ranges of the sphere levels of detail in `mesh_indices`.
+    sphere_indices: Vec<std::ops::Range<u32>>,
+    cube_indices: std::ops::Range<u32>,
     lines: GrowBuffer,
     markers: GrowBuffer,
     shapes: GrowBuffer,
@@ -277,18 +278,21 @@ impl WgpuRenderer {
                 resource: globals.as_entire_binding(),
             }],
         });
-        let mut vertices = mesh::unit_cube();
-        let cube_vertices = 0..vertices.len() as u32;
-        let mut sphere_vertices = Vec::new();
-        for segments in mesh::SPHERE_LODS {
-            let start = vertices.len() as u32;
-            vertices.extend(mesh::unit_sphere(segments));
-            sphere_vertices.push(start..vertices.len() as u32);
-        }
+        let mut meshes = mesh::Mesh::default();
+        let cube_indices = meshes.append(&mesh::unit_cube());
+        let sphere_indices = mesh::SPHERE_LODS
+            .iter()
+            .map(|&segments| meshes.append(&mesh::unit_sphere(segments)))
+            .collect();
         let mesh_vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("planfig meshes"),
-            contents: bytemuck::cast_slice(&vertices),
+            label: Some("planfig mesh vertices"),
+            contents: bytemuck::cast_slice(&meshes.vertices),
             usage: wgpu::BufferUsages::VERTEX,
+        });
+        let mesh_indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("planfig mesh indices"),
+            contents: bytemuck::cast_slice(&meshes.indices),
+            usage: wgpu::BufferUsages::INDEX,
         });
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(RenderError::NoAdapter(format!("device setup failed: {e}")));
@@ -304,8 +308,9 @@ impl WgpuRenderer {
             globals,
             bind_group,
             mesh_vertices,
-            sphere_vertices,
-            cube_vertices,
+            mesh_indices,
+            sphere_indices,
+            cube_indices,
             lines: GrowBuffer::default(),
             markers: GrowBuffer::default(),
             shapes: GrowBuffer::default(),
@@ -455,11 +460,15 @@ impl WgpuRenderer {
                         DrawKind::Spheres(_) | DrawKind::Cuboids => {
                             pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
                             pass.set_vertex_buffer(1, buffer.slice(..));
-                            let vertices = match draw.kind {
-                                DrawKind::Spheres(lod) => self.sphere_vertices[lod].clone(),
-                                _ => self.cube_vertices.clone(),
+                            pass.set_index_buffer(
+                                self.mesh_indices.slice(..),
+                                wgpu::IndexFormat::Uint32,
+                            );
+                            let indices = match draw.kind {
+                                DrawKind::Spheres(lod) => self.sphere_indices[lod].clone(),
+                                _ => self.cube_indices.clone(),
                             };
-                            pass.draw(vertices, range);
+                            pass.draw_indexed(indices, 0, range);
                         }
                         _ => {
                             pass.set_vertex_buffer(0, buffer.slice(..));
