@@ -1,0 +1,150 @@
+//! Static meshes for 3D obstacles: unit UV spheres at a few levels of detail (chosen over a
+//! ray-cast impostor: rasterised triangles get exact depth and MSAA edges for free; each
+//! sphere uses the coarsest level whose silhouette stays within [`MAX_SILHOUETTE_ERROR_PX`]
+//! of a true circle) and a unit cube with per-face normals (flat shading).
+
+use bytemuck::{Pod, Zeroable};
+
+/// Sphere levels of detail: segments around the z axis (rings pole to pole are half).
+pub const SPHERE_LODS: [u32; 5] = [16, 32, 64, 128, 256];
+
+/// Largest allowed distance in pixels between a tessellated silhouette and the circle.
+pub const MAX_SILHOUETTE_ERROR_PX: f64 = 0.2;
+
+/// Index into [`SPHERE_LODS`] of the coarsest sphere mesh for a projected radius in pixels.
+pub fn sphere_lod(radius_px: f64) -> usize {
+    SPHERE_LODS
+        .iter()
+        .position(|&seg| {
+            radius_px * (1.0 - (std::f64::consts::PI / seg as f64).cos()) <= MAX_SILHOUETTE_ERROR_PX
+        })
+        .unwrap_or(SPHERE_LODS.len() - 1)
+}
+
+/// A mesh vertex: position and unit normal.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct MeshVertex {
+    /// Position.
+    pub pos: [f32; 3],
+    /// Unit normal.
+    pub normal: [f32; 3],
+}
+
+/// An indexed triangle mesh.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Mesh {
+    /// Vertices.
+    pub vertices: Vec<MeshVertex>,
+    /// Triangle list indices into `vertices`.
+    pub indices: Vec<u32>,
+}
+
+impl Mesh {
+    /// Appends `other`, returning the index range of its triangles in `self.indices`.
+    pub fn append(&mut self, other: &Mesh) -> std::ops::Range<u32> {
+        let base = self.vertices.len() as u32;
+        let start = self.indices.len() as u32;
+        self.vertices.extend_from_slice(&other.vertices);
+        self.indices.extend(other.indices.iter().map(|i| i + base));
+        start..self.indices.len() as u32
+    }
+}
+
+/// The unit sphere centred at the origin (normal = position) with `segments` segments
+/// and `segments / 2` rings, indexed so shared vertices are shaded once.
+pub fn unit_sphere(segments: u32) -> Mesh {
+    let rings = (segments / 2).max(2);
+    let mut vertices = Vec::with_capacity(((segments + 1) * (rings + 1)) as usize);
+    for ring in 0..=rings {
+        let theta = std::f64::consts::PI * ring as f64 / rings as f64;
+        for seg in 0..=segments {
+            let phi = std::f64::consts::TAU * seg as f64 / segments as f64;
+            let p = [
+                (theta.sin() * phi.cos()) as f32,
+                (theta.sin() * phi.sin()) as f32,
+                theta.cos() as f32,
+            ];
+            vertices.push(MeshVertex { pos: p, normal: p });
+        }
+    }
+    let at = |seg: u32, ring: u32| ring * (segments + 1) + seg;
+    let mut indices = Vec::with_capacity((segments * rings * 6) as usize);
+    for ring in 0..rings {
+        for seg in 0..segments {
+            let (a, b) = (at(seg, ring), at(seg + 1, ring));
+            let (c, d) = (at(seg, ring + 1), at(seg + 1, ring + 1));
+            indices.extend([a, c, d, a, d, b]);
+        }
+    }
+    Mesh { vertices, indices }
+}
+
+/// The unit cube `[0, 1]³` with outward face normals (4 vertices per face).
+pub fn unit_cube() -> Mesh {
+    let mut out = Mesh::default();
+    for axis in 0..3 {
+        for side in [0.0f32, 1.0] {
+            let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+            let mut normal = [0.0; 3];
+            normal[axis] = if side == 0.0 { -1.0 } else { 1.0 };
+            let corner = |a: f32, b: f32| {
+                let mut p = [0.0; 3];
+                p[axis] = side;
+                p[u] = a;
+                p[v] = b;
+                MeshVertex { pos: p, normal }
+            };
+            let q = [
+                corner(0.0, 0.0),
+                corner(1.0, 0.0),
+                corner(1.0, 1.0),
+                corner(0.0, 1.0),
+            ];
+            let base = out.vertices.len() as u32;
+            out.vertices.extend(q);
+            out.indices.extend([0, 1, 2, 0, 2, 3].map(|i| base + i));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sphere_vertices_are_on_the_unit_sphere() {
+        let s = unit_sphere(16);
+        assert_eq!(s.indices.len(), 16 * 8 * 6);
+        assert!(s.indices.iter().all(|&i| (i as usize) < s.vertices.len()));
+        for v in &s.vertices {
+            let r = v.pos.iter().map(|c| c * c).sum::<f32>().sqrt();
+            assert!((r - 1.0).abs() < 1e-5, "radius {r}");
+        }
+    }
+
+    #[test]
+    fn sphere_detail_grows_with_size() {
+        assert_eq!(sphere_lod(1.0), 0);
+        assert!(sphere_lod(100.0) > sphere_lod(10.0));
+        assert_eq!(sphere_lod(1e9), SPHERE_LODS.len() - 1);
+        let seg = SPHERE_LODS[sphere_lod(150.0)] as f64;
+        assert!(150.0 * (1.0 - (std::f64::consts::PI / seg).cos()) <= MAX_SILHOUETTE_ERROR_PX);
+    }
+
+    #[test]
+    fn cube_faces_lie_on_their_normals_side() {
+        let c = unit_cube();
+        assert_eq!(c.indices.len(), 36);
+        let mut m = Mesh::default();
+        assert_eq!(m.append(&c), 0..36);
+        assert_eq!(m.append(&c), 36..72);
+        assert_eq!(m.indices[36], 24, "appended indices are rebased");
+        for v in &c.vertices {
+            let axis = v.normal.iter().position(|n| *n != 0.0).unwrap();
+            let expect = if v.normal[axis] > 0.0 { 1.0 } else { 0.0 };
+            assert_eq!(v.pos[axis], expect);
+        }
+    }
+}
