@@ -193,7 +193,7 @@ fn bench(c: &mut Criterion) {
     });
     r.set_msaa_2d(false);
     for (name, fig) in [
-        ("wgpu_2d_1600x1200_png", figure_2d()),
+        ("wgpu_2d_1600x1200_no_msaa_png", figure_2d()),
         ("wgpu_3d_1600x1200_png", figure_3d()),
     ] {
         c.bench_function(name, |b| {

@@ -436,6 +436,7 @@ fn bad_sizes_are_errors_and_the_renderer_survives_them() {
 fn msaa_in_2d_changes_nothing_visible() {
     let Some(mut r) = renderer() else { return };
     let (_, figs) = figures("paper-2d.toml");
+    r.set_msaa_2d(false);
     let single = r.render_geometry(&figs[0]).expect("renders");
     r.set_msaa_2d(true);
     let msaa = r.render_geometry(&figs[0]).expect("renders");

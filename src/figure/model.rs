@@ -158,7 +158,7 @@ impl PixelRect {
 }
 
 /// Directional light for 3D shading: unit vector toward the light, and ambient share.
-pub const LIGHT_DIR: [f64; 3] = [-0.35, -0.55, 0.76];
+pub const LIGHT_DIR: [f64; 3] = [0.5, -0.4, 0.75];
 /// Ambient share of the shading (the rest is Lambertian).
 pub const AMBIENT: f64 = 0.35;
 

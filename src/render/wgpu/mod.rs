@@ -6,9 +6,10 @@
 //! stay in sRGB byte space, premultiplied, blend `One, OneMinusSrcAlpha`), clipped to the
 //! plot area by a scissor rectangle, and read back into an [`image::RgbaImage`]. 3D figures
 //! use 4× MSAA with a resolve target and a `Depth32Float` buffer (tested by everything,
-//! written by the solids); 2D figures draw in painter's order without a depth buffer and,
-//! by default, single-sampled, since all 2D primitives anti-alias analytically (see
-//! [`WgpuRenderer::set_msaa_2d`]).
+//! written by the solids); 2D figures draw in painter's order without a depth buffer, also
+//! at 4× MSAA by default (every 2D primitive also anti-aliases analytically, so
+//! [`WgpuRenderer::set_msaa_2d`]`(false)` trades no visible quality for speed on software
+//! adapters).
 //!
 //! Primitives: lines are screen-space capsules (one instance per segment, round caps so
 //! polyline joints have no gaps), markers and 2D obstacles are signed-distance quads with
@@ -302,7 +303,7 @@ impl WgpuRenderer {
             queue,
             info: adapter.get_info(),
             samples,
-            msaa_2d: false,
+            msaa_2d: true,
             pipelines,
             pipelines_single,
             globals,
@@ -327,10 +328,10 @@ impl WgpuRenderer {
         self.samples
     }
 
-    /// Whether 2D figures are drawn with MSAA as well. Off by default: every 2D primitive
-    /// (lines, markers, discs, rectangles) computes its own anti-aliased coverage, so the
-    /// output is the same up to rounding, and multisampling is the most expensive part of
-    /// a frame on software adapters (lavapipe).
+    /// Whether 2D figures are drawn with MSAA as well (on by default). Every 2D primitive
+    /// (lines, markers, discs, rectangles) also computes its own anti-aliased coverage, so
+    /// turning it off changes pixels only by rounding, and multisampling is the most
+    /// expensive part of a frame on software adapters (lavapipe).
     pub fn set_msaa_2d(&mut self, on: bool) {
         self.msaa_2d = on;
     }
@@ -553,6 +554,21 @@ impl WgpuRenderer {
     }
 }
 
+/// Makes every pixel outside the scissor rectangle transparent. The scissor already clips on
+/// conforming drivers; lavapipe's multisampled rasteriser leaks partial coverage one column
+/// past the left scissor edge, so the clip is enforced on the read-back image as well.
+fn clear_outside_plot_area(fig: &Figure, image: &mut image::RgbaImage) {
+    let Some([x, y, w, h]) = scissor(fig) else {
+        image.pixels_mut().for_each(|p| *p = image::Rgba([0; 4]));
+        return;
+    };
+    for (px, py, p) in image.enumerate_pixels_mut() {
+        if px < x || px >= x + w || py < y || py >= y + h {
+            *p = image::Rgba([0; 4]);
+        }
+    }
+}
+
 /// The plot area as a scissor rectangle `[x, y, w, h]` clamped to the image, or `None`
 /// when it is empty.
 fn scissor(fig: &Figure) -> Option<[u32; 4]> {
@@ -595,7 +611,9 @@ impl GeometryRenderer for WgpuRenderer {
             return Err(RenderError::Gpu(errors.join("; ")));
         }
         self.check_device()?;
-        image
+        let mut image = image?;
+        clear_outside_plot_area(fig, &mut image);
+        Ok(image)
     }
 }
 
