@@ -11,8 +11,8 @@ use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use planfig::figure::model::{
     Figure, Item, MarkerShape, P3, PixelRect, Rgba, View, perspective_view,
 };
-use planfig::render::GeometryRenderer;
 use planfig::render::wgpu::WgpuRenderer;
+use planfig::render::{GeometryRenderer, compose_png};
 
 /// Deterministic pseudo-random numbers in 0–1 (SplitMix64).
 struct Rng(u64);
@@ -200,6 +200,20 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let img = r.render_geometry(black_box(&fig)).expect("renders");
                 black_box(png(&img))
+            })
+        });
+    }
+    // What `planfig render --renderer wgpu` writes: GPU geometry composited over the
+    // plotters chrome (title, axes, legend), encoded as the final PNG.
+    r.set_msaa_2d(true);
+    for (name, fig) in [
+        ("wgpu_figure_2d_1600x1200_composited_png", figure_2d()),
+        ("wgpu_figure_3d_1600x1200_composited_png", figure_3d()),
+    ] {
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                let img = r.render_geometry(black_box(&fig)).expect("renders");
+                black_box(compose_png(&fig, &img).expect("composites"))
             })
         });
     }
