@@ -65,9 +65,13 @@ pub fn render_figures(
                 .strip_prefix(&format!("{}-", scene.name))
                 .unwrap_or("compare")
                 .to_string();
-            // `renderer_name` is `plotters` or `wgpu (<adapter>)`.
-            let (name, adapter) = match rendered.renderer_name.split_once(" (") {
-                Some((n, a)) => (n.to_string(), Some(a.trim_end_matches(')').to_string())),
+            // `renderer_name` is `plotters` or `wgpu (<adapter>)`; adapters contain parentheses.
+            let (name, adapter) = match rendered
+                .renderer_name
+                .strip_prefix("wgpu (")
+                .and_then(|a| a.strip_suffix(')'))
+            {
+                Some(a) => ("wgpu".to_string(), Some(a.to_string())),
                 None => (rendered.renderer_name.clone(), None),
             };
             artifacts.push(
