@@ -9,11 +9,33 @@ use std::path::Path;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
 use planfig::experiment::solve;
+use planfig::geometry::World;
 use planfig::planner::PlannerKind;
 use planfig::planner::nearest::{NearestIndex, linear_nearest};
 use planfig::scene::Scene;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+
+/// Every iteration is a different seeded run, so the time is a median over runs.
+fn bench_solve<const D: usize>(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    id: BenchmarkId,
+    scene: &Scene,
+    world: &World<D>,
+    planner: PlannerKind,
+) {
+    let mut run = 0u32;
+    group.bench_function(id, |b| {
+        b.iter(|| {
+            run = run.wrapping_add(1);
+            black_box(
+                solve(scene, world, planner, run, 1)
+                    .post
+                    .map(|p| p.2.length),
+            )
+        })
+    });
+}
 
 fn bench_plans(c: &mut Criterion) {
     let mut group = c.benchmark_group("plan+prune+smooth");
@@ -26,35 +48,9 @@ fn bench_plans(c: &mut Criterion) {
         let scene = Scene::load(Path::new(&format!("scenes/{name}.toml"))).expect("shipped scene");
         for planner in PlannerKind::ALL {
             let id = BenchmarkId::new(planner.name(), name);
-            // Every iteration is a different seeded run, so the time is a median over runs.
-            let mut run = 0u32;
             match scene.dim {
-                2 => {
-                    let world = scene.world::<2>();
-                    group.bench_function(id, |b| {
-                        b.iter(|| {
-                            run = run.wrapping_add(1);
-                            black_box(
-                                solve(&scene, &world, planner, run, 1)
-                                    .post
-                                    .map(|p| p.2.length),
-                            )
-                        })
-                    });
-                }
-                _ => {
-                    let world = scene.world::<3>();
-                    group.bench_function(id, |b| {
-                        b.iter(|| {
-                            run = run.wrapping_add(1);
-                            black_box(
-                                solve(&scene, &world, planner, run, 1)
-                                    .post
-                                    .map(|p| p.2.length),
-                            )
-                        })
-                    });
-                }
+                2 => bench_solve(&mut group, id, &scene, &scene.world::<2>(), planner),
+                _ => bench_solve(&mut group, id, &scene, &scene.world::<3>(), planner),
             }
         }
     }

@@ -166,6 +166,19 @@ fn endpoint_items(scene: &Scene, u: f64) -> Vec<Item> {
     ]
 }
 
+/// Start and goal markers, drawn last so nothing hides them, with their legend entries.
+fn add_endpoints(scene: &Scene, u: f64, items: &mut Vec<Item>, legend: &mut Vec<LegendEntry>) {
+    items.extend(endpoint_items(scene, u));
+    legend.push(LegendEntry {
+        label: "Start".into(),
+        swatch: Swatch::Marker(START, MarkerShape::Circle),
+    });
+    legend.push(LegendEntry {
+        label: "Goal".into(),
+        swatch: Swatch::Marker(GOAL, MarkerShape::Square),
+    });
+}
+
 fn points(path: &Option<Vec<Vec<f64>>>) -> Vec<P3> {
     path.iter().flatten().map(|p| p3(p)).collect()
 }
@@ -255,15 +268,7 @@ pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> F
             swatch: Swatch::Line(planner_color(planner), smooth_w),
         });
     }
-    items.extend(endpoint_items(scene, u));
-    legend.push(LegendEntry {
-        label: "Start".into(),
-        swatch: Swatch::Marker(START, MarkerShape::Circle),
-    });
-    legend.push(LegendEntry {
-        label: "Goal".into(),
-        swatch: Swatch::Marker(GOAL, MarkerShape::Square),
-    });
+    add_endpoints(scene, u, &mut items, &mut legend);
     Figure {
         name: format!("{}-{}", scene.name, planner.name()),
         title: format!("{} — {}", scene.title, planner.label()),
@@ -311,15 +316,7 @@ pub fn compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -
             });
         }
     }
-    items.extend(endpoint_items(scene, u));
-    legend.push(LegendEntry {
-        label: "Start".into(),
-        swatch: Swatch::Marker(START, MarkerShape::Circle),
-    });
-    legend.push(LegendEntry {
-        label: "Goal".into(),
-        swatch: Swatch::Marker(GOAL, MarkerShape::Square),
-    });
+    add_endpoints(scene, u, &mut items, &mut legend);
     let run = replays.first().map_or(0, |r| r.record.run);
     let seed = replays.first().map_or(0, |r| r.record.seed);
     Figure {
