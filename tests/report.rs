@@ -507,6 +507,8 @@ fn charts_count_failed_runs_and_pick_log_scale() {
     );
     assert!(charts::needs_log(&[vec![1.0, 2.0], vec![20.0, 30.0]]));
     assert!(!charts::needs_log(&[vec![1.0, 2.0], vec![9.0, 10.0]]));
+    // One slow outlier among fast runs also asks for a log axis.
+    assert!(charts::needs_log(&[vec![1.0, 1.2, 40.0], vec![1.1, 1.3]]));
     let time = all.iter().find(|c| c.stem() == "env1-time").unwrap();
     assert!(!time.svg.contains("log scale"), "medians differ by 4x only");
 }

@@ -24,6 +24,8 @@ pub const BOX_SIZE: (u32, u32) = (1200, 520);
 
 /// Planners whose medians differ by more than this factor get a log scale.
 pub const LOG_RATIO: f64 = 10.0;
+/// Value span (max / min over all runs) beyond which a chart uses a log axis anyway.
+pub const OUTLIER_RATIO: f64 = 30.0;
 
 /// Which chart.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -123,19 +125,25 @@ fn planner_runs<'a>(results: &'a Results, scene: &str) -> Vec<PlannerRuns<'a>> {
         .collect()
 }
 
-/// Whether the groups' medians differ by more than [`LOG_RATIO`] (all must be positive).
+/// Whether a log axis reads better: the groups' medians differ by more than [`LOG_RATIO`],
+/// or the values span more than [`OUTLIER_RATIO`] (a few slow runs would otherwise squash
+/// every other run against the axis). All values must be positive.
 pub fn needs_log(groups: &[Vec<f64>]) -> bool {
+    let all: Vec<f64> = groups.concat();
+    if all.is_empty() || all.iter().any(|v| *v <= 0.0 || !v.is_finite()) {
+        return false;
+    }
+    let span = |v: &[f64]| {
+        let max = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let min = v.iter().copied().fold(f64::INFINITY, f64::min);
+        max / min
+    };
     let medians: Vec<f64> = groups
         .iter()
         .filter_map(|g| Stats::of(g))
         .map(|s| s.median)
         .collect();
-    if medians.len() < 2 || medians.iter().any(|m| *m <= 0.0 || !m.is_finite()) {
-        return false;
-    }
-    let max = medians.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let min = medians.iter().copied().fold(f64::INFINITY, f64::min);
-    max / min > LOG_RATIO
+    (medians.len() >= 2 && span(&medians) > LOG_RATIO) || span(&all) > OUTLIER_RATIO
 }
 
 fn runs_caption(groups: &[PlannerRuns]) -> String {
