@@ -68,7 +68,7 @@ fn metric_sentence(t: &SceneTable, metric: Metric) -> Option<String> {
         .and_then(|(x, y)| Some((metric.paper(&x)?, metric.paper(&y)?)));
     let (what, ours_vals, paper) = match metric {
         Metric::Time => (
-            "Mean running time (planning + post-processing)",
+            "Median running time (planning + post-processing; the paper gives means)",
             format!("{} vs {}", time(b), time(a)),
             paper_vals.map(|(pa, pb)| format!("{pb}\u{a0}s vs {pa}\u{a0}s")),
         ),
@@ -126,7 +126,7 @@ fn overall(tables: &[SceneTable]) -> Option<String> {
             .count()
     };
     Some(format!(
-        "Across {} scene(s) with both planners, improved RRT had the lower mean running time on {}, \
+        "Across {} scene(s) with both planners, improved RRT had the lower median running time on {}, \
          fewer pruned path nodes on {} and the shorter mean smoothed path on {}.",
         both.len(),
         count(Metric::Time),

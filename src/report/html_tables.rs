@@ -171,11 +171,13 @@ fn scene_rows(out: &mut String, table: &Table, st: &SceneTable, violations: &[Bo
 pub fn definitions(out: &mut String) {
     out.push_str(
         "<dl class=\"defs\">\
-<dt>Running time</dt><dd><em>Ours</em>: mean over all runs (failed ones included) of the wall time of one \
+<dt>Running time</dt><dd><em>Ours</em>: median over all runs (failed ones included) of the wall time of one \
 planning query plus its post-processing (pruning, B-spline smoothing and its collision verification), \
 measured in Rust on the machine under Provenance (<code>time_s = plan_time_s + post_time_s</code>). \
 <em>Paper</em>: the mean running time the paper reports, measured in MATLAB on its own machine. The absolute \
-times are not comparable across languages and machines; compare the relative changes.</dd>\
+times are not comparable across languages and machines; compare the relative changes. We report the median \
+because a run of microseconds that the operating system preempts once reads as milliseconds; the means are \
+in the summary statistics.</dd>\
 <dt>Path nodes</dt><dd><em>Ours</em>: mean number of nodes of the <strong>pruned</strong> path (start and \
 goal included) over solved runs (<code>path_nodes_pruned</code>). <em>Paper</em>: its \"number of path \
 nodes\".</dd>\

@@ -13,8 +13,8 @@ use super::format::relative_change;
 /// A quantity compared with the paper.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Metric {
-    /// Mean running time: ours is planning + post-processing (`time_s`), the paper's is
-    /// its MATLAB time.
+    /// Running time: ours is the median planning + post-processing time (`time_s`), the
+    /// paper's its mean MATLAB time.
     Time,
     /// Mean number of path nodes: ours after pruning (`path_nodes_pruned`).
     Nodes,
@@ -41,21 +41,23 @@ impl Metric {
         }
     }
 
-    /// Our value of this metric (the mean of the compared stage).
+    /// Our value of this metric (the median time, or the mean of the compared stage).
     pub fn ours(self, m: &Measured) -> Option<f64> {
         match self {
-            Metric::Time => m.time_mean,
+            Metric::Time => m.time_median,
             Metric::Nodes => m.nodes_pruned_mean,
             Metric::Length => m.length_smoothed_mean,
         }
     }
 }
 
-/// Our means for one planner on one scene (`None` where no run produced the metric).
+/// Our values for one planner on one scene (`None` where no run produced the metric).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Measured {
-    /// Mean `time_s` over all runs (planning + post-processing), seconds.
-    pub time_mean: Option<f64>,
+    /// Median `time_s` over all runs (planning + post-processing), seconds. The median, not
+    /// the mean: a run of microseconds that the OS preempts once reads as milliseconds, and
+    /// one such run would dominate the mean of a hundred.
+    pub time_median: Option<f64>,
     /// Mean pruned node count over successful runs.
     pub nodes_pruned_mean: Option<f64>,
     /// Mean raw tree-path node count over successful runs.
@@ -69,11 +71,11 @@ pub struct Measured {
 }
 
 impl Measured {
-    /// The means of a summary.
+    /// The values of a summary.
     pub fn of(s: &Summary) -> Measured {
         let mean = |m: &str| s.stat(m).map(|st| st.mean);
         Measured {
-            time_mean: mean("time_s"),
+            time_median: s.stat("time_s").map(|st| st.median),
             nodes_pruned_mean: mean("path_nodes_pruned"),
             nodes_raw_mean: mean("path_nodes_raw"),
             length_smoothed_mean: mean("length_smoothed"),
