@@ -3,7 +3,7 @@
 //! `PLANFIG_REQUIRE_WGPU=1` is set, which turns a missing adapter into a failure.
 //! `PLANFIG_BLESS=1` rewrites the golden images in `tests/golden/wgpu-*.png`.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use image::{Rgba as Px, RgbaImage};
 use planfig::experiment::replay;
@@ -356,50 +356,19 @@ fn no_gpu_env_disables_the_renderer() {
 // ---------------------------------------------------------------------------------------
 // Golden images.
 
-/// Compares `img` with `tests/golden/<name>.png` (rewritten when `PLANFIG_BLESS=1`). On a
-/// mismatch writes `<name>-actual.png` and `<name>-difference.png` beside the golden.
-fn check_golden(name: &str, img: &RgbaImage) {
-    let dir = root().join("tests/golden");
-    let golden = dir.join(format!("{name}.png"));
-    if std::env::var("PLANFIG_BLESS").is_ok_and(|v| v == "1") {
-        std::fs::create_dir_all(&dir).expect("golden dir");
-        img.save(&golden).expect("write golden");
-        return;
-    }
-    let want = image::open(&golden)
-        .unwrap_or_else(|e| {
-            panic!(
-                "{}: {e} (run with PLANFIG_BLESS=1 to create)",
-                golden.display()
-            )
-        })
-        .into_rgba8();
-    assert_eq!(want.dimensions(), img.dimensions(), "{name}: size");
-    let sim = image_compare::rgba_hybrid_compare(&want, img).expect("same size");
-    // Pixels that differ visibly (anti-aliasing differs a little between GPUs).
-    let bad = want
-        .pixels()
-        .zip(img.pixels())
-        .filter(|(a, b)| (0..4).any(|c| (a[c] as i32 - b[c] as i32).abs() > 48))
-        .count();
-    let bad_share = bad as f64 / (img.width() * img.height()) as f64;
-    if sim.score < 0.99 || bad_share > 0.002 {
-        let write = |suffix: &str, image: &image::DynamicImage| {
-            let _ = image.save(sibling(&golden, name, suffix));
-        };
-        write("actual", &image::DynamicImage::ImageRgba8(img.clone()));
-        write("difference", &sim.image.to_color_map());
-        panic!(
-            "{name}: score {:.4} (need ≥ 0.99), {bad} pixels ({:.3}%) differ by > 48; see {}",
-            sim.score,
-            bad_share * 100.0,
-            sibling(&golden, name, "difference").display()
-        );
-    }
-}
+/// Tolerance of the wgpu goldens on planfig's perceptual score (0 = identical). Lavapipe
+/// reproduces its output exactly; the margin absorbs anti-aliasing differences of other
+/// adapters without letting a misplaced primitive through.
+const WGPU_GOLDEN_TOLERANCE: f64 = 0.005;
 
-fn sibling(golden: &Path, name: &str, suffix: &str) -> PathBuf {
-    golden.with_file_name(format!("{name}-{suffix}.png"))
+/// Compares the figure as planfig writes it (wgpu geometry composited over the chrome) with
+/// `tests/golden/<name>.png` through [`planfig::diff::check_golden`]: `PLANFIG_BLESS=1`
+/// rewrites it, a mismatch writes `<name>-actual.png` and `<name>-difference.png`.
+fn check_golden(name: &str, fig: &Figure, geometry: &RgbaImage) {
+    let png = planfig::render::compose_png(fig, geometry).expect("composites");
+    if let Err(msg) = planfig::diff::check_golden(name, &png, WGPU_GOLDEN_TOLERANCE) {
+        panic!("{msg}");
+    }
 }
 
 #[test]
@@ -407,7 +376,7 @@ fn golden_2d_improved() {
     let Some(mut r) = renderer() else { return };
     let (_, figs) = figures("paper-2d.toml");
     let img = r.render_geometry(&figs[1]).expect("renders");
-    check_golden("wgpu-paper-2d-improved", &img);
+    check_golden("wgpu-paper-2d-improved", &figs[1], &img);
 }
 
 #[test]
@@ -415,7 +384,7 @@ fn golden_3d_env1_improved() {
     let Some(mut r) = renderer() else { return };
     let (_, figs) = figures("paper-3d-env1.toml");
     let img = r.render_geometry(&figs[1]).expect("renders");
-    check_golden("wgpu-paper-3d-env1-improved", &img);
+    check_golden("wgpu-paper-3d-env1-improved", &figs[1], &img);
 }
 
 #[test]
