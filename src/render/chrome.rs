@@ -194,6 +194,11 @@ pub fn ticks(lo: f64, hi: f64, n: usize) -> (Vec<f64>, f64) {
     ((first..=last).map(|i| i as f64 * step).collect(), step)
 }
 
+/// How many ticks an axis `len_px` long gets when each needs `spacing_px`, between 2 and `max`.
+pub fn tick_count(len_px: f64, spacing_px: f64, max: usize) -> usize {
+    ((len_px / spacing_px).floor() as usize).clamp(2, max)
+}
+
 /// A tick label with as many decimals as the step needs.
 pub fn tick_label(v: f64, step: f64) -> String {
     let decimals = if step >= 1.0 {
@@ -273,8 +278,9 @@ fn axes_2d<DB: DrawingBackend>(
     let v = &fig.view;
     let size = text_px(22.0, u, 12.0);
     let tick_len = 8.0 * u;
-    let (xt, xs) = ticks(xr.0, xr.1, 6);
-    let (yt, ys) = ticks(yr.0, yr.1, 6);
+    // As many ticks as fit: labels need room on a short axis of an elongated map.
+    let (xt, xs) = ticks(xr.0, xr.1, tick_count(a.width(), 90.0 * u, 6));
+    let (yt, ys) = ticks(yr.0, yr.1, tick_count(a.height(), 50.0 * u, 6));
     let gw = (1.0 * u).max(1.0);
     for &tx in &xt {
         let px = v.project([tx, yr.0, 0.0])[0];
@@ -407,7 +413,14 @@ fn axes_3d<DB: DrawingBackend>(
     let z0 = b.0[2];
     let mut tick_sets = Vec::new();
     for axis in 0..3 {
-        tick_sets.push(ticks(b.0[axis], b.1[axis], 5));
+        let (e0, e1) = axis_edge(v, &b, axis);
+        let (p, q) = (pr(e0), pr(e1));
+        let len = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+        tick_sets.push(ticks(
+            b.0[axis],
+            b.1[axis],
+            tick_count(len, 70.0 * fig.scale, 5),
+        ));
     }
     for &tx in &tick_sets[0].0 {
         let (p, q) = (pr([tx, b.0[1], z0]), pr([tx, b.1[1], z0]));
@@ -641,6 +654,13 @@ fn legend<DB: DrawingBackend>(db: &mut DB, fig: &Figure, t: &Text) -> Result<(),
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tick_count_fits_the_axis_length() {
+        assert_eq!(tick_count(940.0, 90.0, 6), 6);
+        assert_eq!(tick_count(200.0, 50.0, 6), 4);
+        assert_eq!(tick_count(40.0, 50.0, 6), 2);
+    }
 
     #[test]
     fn nice_ticks() {
