@@ -166,6 +166,17 @@ fn endpoint_items(scene: &Scene, u: f64) -> Vec<Item> {
     ]
 }
 
+/// The obstacle legend entry, when the scene has obstacles.
+fn obstacle_legend(scene: &Scene) -> Vec<LegendEntry> {
+    if scene.obstacles.is_empty() {
+        return Vec::new();
+    }
+    vec![LegendEntry {
+        label: "Obstacle".into(),
+        swatch: Swatch::Fill(OBSTACLE),
+    }]
+}
+
 /// Start and goal markers, drawn last so nothing hides them, with their legend entries.
 fn add_endpoints(scene: &Scene, u: f64, items: &mut Vec<Item>, legend: &mut Vec<LegendEntry>) {
     items.extend(endpoint_items(scene, u));
@@ -227,16 +238,11 @@ pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> F
         shape: MarkerShape::Circle,
         outline: None,
     });
-    let mut legend = vec![
-        LegendEntry {
-            label: "Obstacle".into(),
-            swatch: Swatch::Fill(OBSTACLE),
-        },
-        LegendEntry {
-            label: format!("Search tree ({} nodes)", replay.tree_nodes.len()),
-            swatch: Swatch::Line(tree_color(planner), tree_w.max(2.0)),
-        },
-    ];
+    let mut legend = obstacle_legend(scene);
+    legend.push(LegendEntry {
+        label: format!("Search tree ({} nodes)", replay.tree_nodes.len()),
+        swatch: Swatch::Line(tree_color(planner), tree_w.max(2.0)),
+    });
     if r.success {
         items.push(Item::Polyline {
             points: points(&r.path_raw),
@@ -288,10 +294,7 @@ pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> F
 pub fn compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -> Figure {
     let (width, height, u, area, legend_area) = layout(scene, opts);
     let mut items = obstacle_items(scene);
-    let mut legend = vec![LegendEntry {
-        label: "Obstacle".into(),
-        swatch: Swatch::Fill(OBSTACLE),
-    }];
+    let mut legend = obstacle_legend(scene);
     let w = (6.0 * u) as f32;
     for rep in replays {
         let r = &rep.record;
