@@ -3,14 +3,13 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 
 use super::ExperimentArgs;
-use crate::experiment::{self, Results, output};
-use crate::figure::{FigureOptions, scene_figures};
-use crate::fsutil::write_atomic;
+use crate::experiment::{Results, output};
+use crate::figure::FigureOptions;
 use crate::planner::PlannerKind;
-use crate::render::{Format, RendererChoice, Session};
+use crate::render::{Format, RendererChoice, Session, render_scene};
 use crate::report::{ArtifactInfo, ArtifactKind, ReportOptions};
 
 /// Arguments of `planfig figures`.
@@ -46,39 +45,32 @@ pub fn render_figures(
             .filter(|r| r.scene == scene.name)
             .collect();
         let seed = runs.first().map_or(scene.experiment.seed, |r| r.seed);
-        let replays: Vec<_> = PlannerKind::ALL
+        let planners: Vec<PlannerKind> = PlannerKind::ALL
             .into_iter()
             .filter(|p| runs.iter().any(|r| r.planner == *p))
-            .map(|p| experiment::replay(scene, p, 0, seed))
             .collect();
-        if replays.is_empty() {
+        if planners.is_empty() {
             continue;
         }
-        for fig in scene_figures(scene, &replays, &opts) {
-            let rendered = session
-                .render(&fig, Format::Png)
-                .with_context(|| format!("cannot render figure {}", fig.name))?;
-            let rel = format!("figures/{}.png", fig.name);
-            write_atomic(&out_dir.join(&rel), &rendered.bytes)?;
-            let planner = fig
+        let dir = out_dir.join("figures");
+        for f in render_scene(session, scene, &planners, 0, seed, &opts, Format::Png, &dir)? {
+            let rel = format!("figures/{}.png", f.name);
+            let planner = f
                 .name
                 .strip_prefix(&format!("{}-", scene.name))
                 .unwrap_or("compare")
                 .to_string();
             // `renderer_name` is `plotters` or `wgpu (<adapter>)`; adapters contain parentheses.
-            let (name, adapter) = match rendered
-                .renderer_name
-                .strip_prefix("wgpu (")
-                .and_then(|a| a.strip_suffix(')'))
-            {
-                Some(a) => ("wgpu".to_string(), Some(a.to_string())),
-                None => (rendered.renderer_name.clone(), None),
+            let r = &f.rendered.renderer_name;
+            let (name, adapter) = match r.strip_prefix("wgpu (").and_then(|a| a.strip_suffix(')')) {
+                Some(a) => ("wgpu", Some(a)),
+                None => (r.as_str(), None),
             };
             artifacts.push(
-                ArtifactInfo::from_file(out_dir, &rel, ArtifactKind::Figure)?
+                ArtifactInfo::new(&rel, ArtifactKind::Figure, &f.rendered.bytes)
                     .with_scene(&scene.name)
                     .with_planner(&planner)
-                    .with_renderer(&name, adapter.as_deref()),
+                    .with_renderer(name, adapter),
             );
         }
     }
@@ -94,16 +86,11 @@ pub fn render_figures(
 /// `planfig figures`: validates every scene before anything is written, runs, writes the
 /// result files, renders the figures, then the charts, report and manifest.
 pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
-    // Scenes are validated inside `execute` and the renderer is opened first, so bad input
-    // or a missing adapter fails before anything is written.
-    crate::scene::load_all(&args.experiment.scenes)?;
-    let mut session = Session::new(args.renderer).with_context(|| match args.renderer {
-        RendererChoice::Wgpu => {
-            "--renderer wgpu needs a GPU adapter (use --renderer auto or plotters)"
-        }
-        _ => "cannot set up rendering",
-    })?;
-    let results = super::run::execute(&args.experiment)?;
+    // Scenes are validated and the renderer is opened first, so bad input or a missing
+    // adapter fails before anything is written.
+    let scenes = crate::scene::load_all(&args.experiment.scenes)?;
+    let mut session = super::open_session(args.renderer)?;
+    let results = super::run::execute(scenes, &args.experiment)?;
     let out = &args.experiment.out;
     output::write_results(out, &results)?;
     let figure_artifacts = render_figures(&mut session, &results, out)?;

@@ -65,6 +65,19 @@ pub struct ExperimentArgs {
     pub threads: Option<u16>,
 }
 
+/// Opens the rendering session for `--renderer`, with the CLI's explanation when
+/// `--renderer wgpu` finds no adapter.
+fn open_session(choice: crate::render::RendererChoice) -> Result<crate::render::Session> {
+    use crate::render::{RendererChoice, Session};
+    use anyhow::Context;
+    Session::new(choice).with_context(|| match choice {
+        RendererChoice::Wgpu => {
+            "--renderer wgpu needs a GPU adapter (use --renderer auto or plotters)"
+        }
+        _ => "cannot set up rendering",
+    })
+}
+
 fn parse_planner(s: &str) -> Result<PlannerKind, String> {
     s.parse()
 }

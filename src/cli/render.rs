@@ -3,10 +3,11 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 
 use crate::figure::FigureOptions;
-use crate::render::{self, Format, RendererChoice, Session};
+use crate::planner::PlannerKind;
+use crate::render::{self, Format, RendererChoice};
 use crate::scene;
 
 /// Arguments of `planfig render`.
@@ -83,25 +84,22 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
     // Validate everything before anything is written.
     let opts = args.figure_options()?;
     let scenes = scene::load_all(&args.scenes)?;
-    let mut session = Session::new(args.renderer).with_context(|| match args.renderer {
-        RendererChoice::Wgpu => {
-            "--renderer wgpu needs a GPU adapter (use --renderer auto or plotters)"
-        }
-        _ => "cannot set up rendering",
-    })?;
+    let mut session = super::open_session(args.renderer)?;
     let dir = args.out.join("figures");
     let mut count = 0;
     for s in &scenes {
-        for path in render::render_scene(
+        let seed = args.seed.unwrap_or(s.experiment.seed);
+        for f in render::render_scene(
             &mut session,
             s,
+            &PlannerKind::ALL,
             args.run,
-            args.seed,
+            seed,
             &opts,
             args.format,
             &dir,
         )? {
-            eprintln!("wrote {}", path.display());
+            eprintln!("wrote {}", f.path.display());
             count += 1;
         }
     }

@@ -6,7 +6,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::ExperimentArgs;
 use crate::experiment::{self, Metadata, Results, RunOptions, output};
-use crate::scene;
+use crate::scene::{self, Scene};
 
 /// Arguments of `planfig run`.
 pub type RunArgs = ExperimentArgs;
@@ -22,10 +22,8 @@ impl ExperimentArgs {
     }
 }
 
-/// Loads and validates every scene, then runs them all on a pool of `--threads` workers.
-pub fn execute(args: &ExperimentArgs) -> Result<Results> {
-    // Validate everything before anything runs or is written.
-    let scenes = scene::load_all(&args.scenes)?;
+/// Runs every (already validated) scene on a pool of `--threads` workers.
+pub fn execute(scenes: Vec<Scene>, args: &ExperimentArgs) -> Result<Results> {
     let opts = args.options();
     let total: u64 = scenes
         .iter()
@@ -60,7 +58,8 @@ pub fn execute(args: &ExperimentArgs) -> Result<Results> {
 
 /// `planfig run`.
 pub fn run(args: &RunArgs) -> Result<ExitCode> {
-    let results = execute(args)?;
+    // Validate everything before anything runs or is written.
+    let results = execute(scene::load_all(&args.scenes)?, args)?;
     output::write_results(&args.out, &results)?;
     for s in results.summaries() {
         let len = s

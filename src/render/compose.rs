@@ -320,31 +320,46 @@ impl Session {
     }
 }
 
-/// Replays both planners' run `run` of a scene (with `seed`, else the scene's experiment
-/// seed), builds its figures and writes `<out_dir>/<figure name>.<png|svg>` atomically.
-/// Returns the written paths.
+/// One figure written by [`render_scene`].
+#[derive(Debug, Clone)]
+pub struct WrittenFigure {
+    /// Where it was written.
+    pub path: PathBuf,
+    /// Figure name (file stem), e.g. `paper-2d-rrt`.
+    pub name: String,
+    /// The encoded bytes and the renderer that drew them.
+    pub rendered: RenderedFigure,
+}
+
+/// Replays run `run` of each planner (with `seed`), builds the scene's figures and writes
+/// `<out_dir>/<figure name>.<png|svg>` atomically.
+#[allow(clippy::too_many_arguments)]
 pub fn render_scene(
     session: &mut Session,
     scene: &Scene,
+    planners: &[PlannerKind],
     run: u32,
-    seed: Option<u64>,
+    seed: u64,
     opts: &FigureOptions,
     format: Format,
     out_dir: &Path,
-) -> anyhow::Result<Vec<PathBuf>> {
-    let seed = seed.unwrap_or(scene.experiment.seed);
-    let replays: Vec<_> = PlannerKind::ALL
+) -> anyhow::Result<Vec<WrittenFigure>> {
+    let replays: Vec<_> = planners
         .iter()
         .map(|&p| experiment::replay(scene, p, run, seed))
         .collect();
     let mut written = Vec::new();
     for fig in scene_figures(scene, &replays, opts) {
-        let r = session
+        let rendered = session
             .render(&fig, format)
             .with_context(|| format!("cannot render figure {}", fig.name))?;
         let path = out_dir.join(format!("{}.{}", fig.name, format.extension()));
-        crate::fsutil::write_atomic(&path, &r.bytes)?;
-        written.push(path);
+        crate::fsutil::write_atomic(&path, &rendered.bytes)?;
+        written.push(WrittenFigure {
+            path,
+            name: fig.name,
+            rendered,
+        });
     }
     Ok(written)
 }

@@ -13,8 +13,8 @@ pub mod plotters;
 pub mod wgpu;
 
 pub use compose::{
-    Format, NO_GPU_ENV, RenderedFigure, RendererChoice, Session, compose_png, composite,
-    encode_png, plotters_png, plotters_rgb, plotters_svg, render_scene,
+    Format, NO_GPU_ENV, RenderedFigure, RendererChoice, Session, WrittenFigure, compose_png,
+    composite, encode_png, plotters_png, plotters_rgb, plotters_svg, render_scene,
 };
 
 use crate::figure::Figure;
