@@ -217,6 +217,8 @@ pub struct World<const D: usize> {
     inflated: Vec<Obstacle<D>>,
     /// Bounding boxes of the inflated obstacles, for a cheap broad phase.
     boxes: Vec<(Point<D>, Point<D>)>,
+    /// Bounding boxes of the obstacles as given, for the clearance broad phase.
+    raw_boxes: Vec<(Point<D>, Point<D>)>,
 }
 
 impl<const D: usize> World<D> {
@@ -229,12 +231,14 @@ impl<const D: usize> World<D> {
     ) -> Self {
         let inflated: Vec<_> = obstacles.iter().map(|o| o.inflated(clearance)).collect();
         let boxes = inflated.iter().map(|o| o.aabb()).collect();
+        let raw_boxes = obstacles.iter().map(|o| o.aabb()).collect();
         World {
             lower,
             upper,
             obstacles,
             inflated,
             boxes,
+            raw_boxes,
         }
     }
 
@@ -297,7 +301,6 @@ impl<const D: usize> World<D> {
     /// between bounding boxes could beat the best found so far.
     pub fn min_clearance(&self, points: &[Point<D>]) -> f64 {
         let mut best = f64::INFINITY;
-        let raw_boxes: Vec<_> = self.obstacles.iter().map(|o| o.aabb()).collect();
         if points.len() == 1 {
             return self
                 .obstacles
@@ -307,7 +310,7 @@ impl<const D: usize> World<D> {
         }
         for w in points.windows(2) {
             let (lo, hi) = (w[0].inf(&w[1]), w[0].sup(&w[1]));
-            for (o, (bmin, bmax)) in self.obstacles.iter().zip(&raw_boxes) {
+            for (o, (bmin, bmax)) in self.obstacles.iter().zip(&self.raw_boxes) {
                 let mut gap = 0.0;
                 for i in 0..D {
                     let g = (bmin[i] - hi[i]).max(lo[i] - bmax[i]).max(0.0);
