@@ -52,7 +52,44 @@ fn p3(v: &[f64]) -> P3 {
     [v[0], v[1], v.get(2).copied().unwrap_or(0.0)]
 }
 
-fn layout(scene: &Scene, opts: &FigureOptions) -> (u32, u32, f64, PixelRect, PixelRect) {
+/// Where things go in a figure of a scene: image size, text scale, plot and legend areas.
+struct Layout {
+    width: u32,
+    height: u32,
+    /// Text and line scale.
+    u: f64,
+    area: PixelRect,
+    legend_area: PixelRect,
+}
+
+impl Layout {
+    /// The figure with this layout, the scene's view and axis labels, and the content.
+    fn figure(
+        self,
+        scene: &Scene,
+        name: String,
+        title: String,
+        subtitle: String,
+        items: Vec<Item>,
+        legend: Vec<LegendEntry>,
+    ) -> Figure {
+        Figure {
+            name,
+            title,
+            subtitle,
+            width: self.width,
+            height: self.height,
+            scale: self.u,
+            view: view_for(scene, self.area),
+            items,
+            legend,
+            axis_labels: axis_labels(scene.dim),
+            legend_area: self.legend_area,
+        }
+    }
+}
+
+fn layout(scene: &Scene, opts: &FigureOptions) -> Layout {
     let s = opts.scale;
     let (w, h) = (
         (opts.width as f64 * s).round(),
@@ -93,7 +130,13 @@ fn layout(scene: &Scene, opts: &FigureOptions) -> (u32, u32, f64, PixelRect, Pix
         x1: w - right,
         y1: h - bottom,
     };
-    (w as u32, h as u32, u, area, legend)
+    Layout {
+        width: w as u32,
+        height: h as u32,
+        u,
+        area,
+        legend_area: legend,
+    }
 }
 
 fn view_for(scene: &Scene, area: PixelRect) -> View {
@@ -213,7 +256,8 @@ fn fmt_metrics(r: &crate::experiment::RunRecord) -> String {
 
 /// The figure of one planner's run: obstacles, tree, raw path, pruned nodes, spline.
 pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> Figure {
-    let (width, height, u, area, legend_area) = layout(scene, opts);
+    let lay = layout(scene, opts);
+    let u = lay.u;
     let r = &replay.record;
     let planner = r.planner;
     let mut items = obstacle_items(scene);
@@ -275,24 +319,20 @@ pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> F
         });
     }
     add_endpoints(scene, u, &mut items, &mut legend);
-    Figure {
-        name: format!("{}-{}", scene.name, planner.name()),
-        title: format!("{} — {}", scene.title, planner.label()),
-        subtitle: format!("run {}, seed {} · {}", r.run, r.seed, fmt_metrics(r)),
-        width,
-        height,
-        scale: u,
-        view: view_for(scene, area),
+    lay.figure(
+        scene,
+        format!("{}-{}", scene.name, planner.name()),
+        format!("{} — {}", scene.title, planner.label()),
+        format!("run {}, seed {} · {}", r.run, r.seed, fmt_metrics(r)),
         items,
         legend,
-        axis_labels: axis_labels(scene.dim),
-        legend_area,
-    }
+    )
 }
 
 /// Both planners' final smoothed paths over the obstacles (the paper's Figures 3 and 6–8).
 pub fn compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -> Figure {
-    let (width, height, u, area, legend_area) = layout(scene, opts);
+    let lay = layout(scene, opts);
+    let u = lay.u;
     let mut items = obstacle_items(scene);
     let mut legend = obstacle_legend(scene);
     let w = (6.0 * u) as f32;
@@ -322,22 +362,17 @@ pub fn compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -
     add_endpoints(scene, u, &mut items, &mut legend);
     let run = replays.first().map_or(0, |r| r.record.run);
     let seed = replays.first().map_or(0, |r| r.record.seed);
-    Figure {
-        name: format!("{}-compare", scene.name),
-        title: format!("{} — smoothed paths", scene.title),
-        subtitle: format!(
+    lay.figure(
+        scene,
+        format!("{}-compare", scene.name),
+        format!("{} — smoothed paths", scene.title),
+        format!(
             "run {run}, seed {seed} · straight line {:.2} mm",
             scene.straight_line()
         ),
-        width,
-        height,
-        scale: u,
-        view: view_for(scene, area),
         items,
         legend,
-        axis_labels: axis_labels(scene.dim),
-        legend_area,
-    }
+    )
 }
 
 fn axis_labels(dim: usize) -> [String; 3] {
