@@ -142,7 +142,11 @@ pub fn run_in<const D: usize>(
 
 /// Runs one seeded query on a scene of any supported dimension.
 pub fn run_one(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> RunRecord {
-    replay(scene, planner, run, seed).record
+    match scene.dim {
+        2 => run_in(scene, &scene.world::<2>(), planner, run, seed).0,
+        3 => run_in(scene, &scene.world::<3>(), planner, run, seed).0,
+        d => unreachable!("scene dimension {d} passed validation"),
+    }
 }
 
 /// Runs one seeded query and keeps the tree (determinism makes storing trees unnecessary).
