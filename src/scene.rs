@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Obstacle, Point, World};
+use crate::planner::PlannerParams;
 
 /// Planners known to planfig, by their scene/CLI name.
 pub const PLANNERS: [&str; 2] = ["rrt", "improved"];
@@ -42,72 +43,6 @@ pub enum SceneError {
         /// What is wrong with it.
         problem: String,
     },
-}
-
-/// `[planner]` parameters. Every field is optional in the file; defaults are documented here.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
-pub struct PlannerParams {
-    /// S, the extension step in millimetres (paper: 20 in 2D). Default 20.
-    pub step: f64,
-    /// k, the gravitational coefficient of eq. 3 (paper: 1.5). Default 1.5.
-    pub k: f64,
-    /// Connect to the goal when a new node is within this distance and the segment is free.
-    /// Default: equal to `step`.
-    pub goal_tolerance: Option<f64>,
-    /// Give up after this many iterations (samples). Default 100000.
-    pub max_iterations: u64,
-    /// Safety margin: obstacles are inflated by this for every collision test. Default 0.
-    pub clearance: f64,
-    /// How k is adjusted from the distance to the goal: `"linear"` (default) scales k by
-    /// `min(1, ‖q_goal − q_near‖ / k_radius)`; `"constant"` keeps k fixed.
-    pub k_schedule: KSchedule,
-    /// Distance below which the linear schedule starts to reduce k. Default: `2 × step`.
-    pub k_radius: Option<f64>,
-}
-
-impl Default for PlannerParams {
-    fn default() -> Self {
-        PlannerParams {
-            step: 20.0,
-            k: 1.5,
-            goal_tolerance: None,
-            max_iterations: 100_000,
-            clearance: 0.0,
-            k_schedule: KSchedule::Linear,
-            k_radius: None,
-        }
-    }
-}
-
-impl PlannerParams {
-    /// The goal tolerance in effect (defaults to the step).
-    pub fn goal_tolerance(&self) -> f64 {
-        self.goal_tolerance.unwrap_or(self.step)
-    }
-
-    /// The k-schedule radius in effect (defaults to twice the step).
-    pub fn k_radius(&self) -> f64 {
-        self.k_radius.unwrap_or(2.0 * self.step)
-    }
-
-    /// The gravitational coefficient used at distance `dist` from the goal.
-    pub fn k_at(&self, dist: f64) -> f64 {
-        match self.k_schedule {
-            KSchedule::Constant => self.k,
-            KSchedule::Linear => self.k * (dist / self.k_radius()).min(1.0),
-        }
-    }
-}
-
-/// Schedule of the gravitational coefficient (see [`PlannerParams::k_schedule`]).
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-pub enum KSchedule {
-    /// k scaled linearly down to 0 inside `k_radius` of the goal.
-    Linear,
-    /// k fixed everywhere.
-    Constant,
 }
 
 /// `[experiment]` parameters.
@@ -198,6 +133,7 @@ struct RawObstacle {
 struct RawScene {
     name: String,
     title: Option<String>,
+    units: Option<String>,
     dim: usize,
     bounds: RawBounds,
     start: Vec<f64>,
@@ -240,6 +176,10 @@ pub struct Scene {
     pub name: String,
     /// Human-readable title (defaults to the name).
     pub title: String,
+    /// Length unit of every coordinate, shown in axis labels, tables and findings
+    /// (default `"mm"`).
+    #[serde(default = "default_units")]
+    pub units: String,
     /// Dimension of the space.
     pub dim: usize,
     /// Lower corner of the map.
@@ -304,6 +244,11 @@ impl Ctx<'_> {
         }
         Ok(())
     }
+}
+
+/// The default length unit.
+pub fn default_units() -> String {
+    "mm".to_string()
 }
 
 /// Whether `name` matches `[a-z0-9][a-z0-9-]*`.
@@ -475,6 +420,7 @@ fn validate(raw: RawScene, path: &Path) -> Result<Scene, SceneError> {
 
     let scene = Scene {
         title: raw.title.unwrap_or_else(|| raw.name.clone()),
+        units: raw.units.unwrap_or_else(default_units),
         name: raw.name,
         dim,
         bounds_min: raw.bounds.min,

@@ -6,8 +6,9 @@ use nalgebra::SVector;
 use planfig::experiment::{self, replay, run_one, seed::run_rng};
 use planfig::geometry::{Obstacle, World};
 use planfig::path::{polyline_length, prune::prune};
+use planfig::planner::PlannerParams;
 use planfig::planner::{PlannerKind, plan};
-use planfig::scene::{PlannerParams, Scene};
+use planfig::scene::Scene;
 
 fn shipped() -> Vec<Scene> {
     planfig::scene::load_all(&[Path::new("scenes").to_path_buf()])
@@ -107,7 +108,7 @@ fn open_world(obstacles: Vec<Obstacle<2>>) -> World<2> {
 #[test]
 fn improved_step_stays_within_the_documented_range() {
     let params = PlannerParams {
-        k_schedule: planfig::scene::KSchedule::Constant,
+        k_schedule: planfig::planner::KSchedule::Constant,
         ..PlannerParams::default()
     };
     let (s, k) = (params.step, params.k);

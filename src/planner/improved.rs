@@ -7,11 +7,11 @@
 //! so the step runs between `|1 − k|·S` and `(1 + k)·S`: long strides when the random
 //! sample agrees with the goal direction, short ones when it does not. `k(d)` follows the
 //! scene's `k_schedule` in the distance `d = ‖q_goal − q_near‖` (see
-//! [`crate::scene::PlannerParams::k_at`]), so the pull and the stride shrink near the goal
+//! [`crate::planner::PlannerParams::k_at`]), so the pull and the stride shrink near the goal
 //! instead of overshooting it.
 
+use super::PlannerParams;
 use crate::geometry::Point;
-use crate::scene::PlannerParams;
 
 /// The goal-pulled candidate `q_near + S·d'`, or `None` when `d'` is degenerate (the sample
 /// coincides with the node, or the two unit terms cancel).

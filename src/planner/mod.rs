@@ -8,6 +8,7 @@
 
 pub mod improved;
 pub mod nearest;
+pub mod params;
 pub mod rrt;
 
 use std::fmt;
@@ -17,8 +18,8 @@ use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point, World};
-use crate::scene::PlannerParams;
 use nearest::NearestIndex;
+pub use params::{KSchedule, PlannerParams};
 
 /// Which planner to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]

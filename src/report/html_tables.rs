@@ -4,8 +4,8 @@
 use std::fmt::Write;
 
 use crate::experiment::{Results, Summary};
+use crate::planner::KSchedule;
 use crate::planner::PlannerKind;
-use crate::scene::KSchedule;
 
 use super::bounds::{BoundViolation, LengthSource};
 use super::format::{escape, fixed, percent, relative_change, time};

@@ -1,0 +1,75 @@
+//! `[planner]` parameters shared by every planner: step, goal tolerance, budgets, the
+//! gravitational coefficient of eq. 3 and its schedule.
+
+use serde::{Deserialize, Serialize};
+
+/// `[planner]` parameters. Every field is optional in the file; defaults are documented here.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlannerParams {
+    /// S, the extension step in millimetres (paper: 20 in 2D). Default 20.
+    pub step: f64,
+    /// k, the gravitational coefficient of eq. 3 (paper: 1.5). Default 1.5.
+    pub k: f64,
+    /// Connect to the goal when a new node is within this distance and the segment is free.
+    /// Default: equal to `step`.
+    pub goal_tolerance: Option<f64>,
+    /// Give up after this many iterations (samples). Default 100000.
+    pub max_iterations: u64,
+    /// Give up after this much wall-clock time, in seconds (a run that reaches it fails,
+    /// like one that reaches `max_iterations`). Default: no time limit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_time_s: Option<f64>,
+    /// Safety margin: obstacles are inflated by this for every collision test. Default 0.
+    pub clearance: f64,
+    /// How k is adjusted from the distance to the goal: `"linear"` (default) scales k by
+    /// `min(1, ‖q_goal − q_near‖ / k_radius)`; `"constant"` keeps k fixed.
+    pub k_schedule: KSchedule,
+    /// Distance below which the linear schedule starts to reduce k. Default: `2 × step`.
+    pub k_radius: Option<f64>,
+}
+
+impl Default for PlannerParams {
+    fn default() -> Self {
+        PlannerParams {
+            step: 20.0,
+            k: 1.5,
+            goal_tolerance: None,
+            max_iterations: 100_000,
+            max_time_s: None,
+            clearance: 0.0,
+            k_schedule: KSchedule::Linear,
+            k_radius: None,
+        }
+    }
+}
+
+impl PlannerParams {
+    /// The goal tolerance in effect (defaults to the step).
+    pub fn goal_tolerance(&self) -> f64 {
+        self.goal_tolerance.unwrap_or(self.step)
+    }
+
+    /// The k-schedule radius in effect (defaults to twice the step).
+    pub fn k_radius(&self) -> f64 {
+        self.k_radius.unwrap_or(2.0 * self.step)
+    }
+
+    /// The gravitational coefficient used at distance `dist` from the goal.
+    pub fn k_at(&self, dist: f64) -> f64 {
+        match self.k_schedule {
+            KSchedule::Constant => self.k,
+            KSchedule::Linear => self.k * (dist / self.k_radius()).min(1.0),
+        }
+    }
+}
+
+/// Schedule of the gravitational coefficient (see [`PlannerParams::k_schedule`]).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum KSchedule {
+    /// k scaled linearly down to 0 inside `k_radius` of the goal.
+    Linear,
+    /// k fixed everywhere.
+    Constant,
+}
