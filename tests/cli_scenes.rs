@@ -96,6 +96,12 @@ fn the_issue_schema_is_accepted_and_runs() {
         "plan_time_s",
         "post_time_s",
         "time_s",
+        "status",
+        "path",
+    ] {
+        assert!(runs[0].get(key).is_some(), "results.json run lacks {key}");
+    }
+    for key in [
         "path_nodes_raw",
         "path_nodes_pruned",
         "length_raw",
@@ -107,8 +113,17 @@ fn the_issue_schema_is_accepted_and_runs() {
         "path_pruned",
         "path_smoothed",
     ] {
-        assert!(runs[0].get(key).is_some(), "results.json run lacks {key}");
+        assert!(
+            runs[0]["path"].get(key).is_some(),
+            "results.json run.path lacks {key}"
+        );
     }
+    // summary.json: metrics keyed by name, as pandas and jq users expect.
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out_dir.join("summary.json")).unwrap()).unwrap();
+    let median = &summary[0]["metrics"]["time_s"]["median"];
+    assert!(median.as_f64().unwrap() > 0.0, "{median}");
+    assert!(summary[0]["metrics"]["length_smoothed"]["mean"].is_f64());
     let m = &json["metadata"];
     for key in ["planfig_version", "command_line", "date", "machine"] {
         assert!(m.get(key).is_some(), "metadata lacks {key}");

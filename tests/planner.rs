@@ -26,31 +26,27 @@ fn both_planners_solve_every_shipped_scene_for_100_seeds() {
                     "{} {planner} seed {seed} failed after {} iterations",
                     scene.name, r.iterations
                 );
-                assert_eq!(
-                    r.smoothed_collision_free,
-                    Some(true),
+                let p = r.path.as_ref().expect("a solved run has a path");
+                assert!(
+                    p.smoothed_collision_free,
                     "{} {planner} seed {seed}",
                     scene.name
                 );
-                let raw = r.path_raw.as_ref().unwrap();
+                let raw = &p.path_raw;
                 assert_eq!(raw.first().unwrap(), &scene.start);
                 assert_eq!(
                     raw.last().unwrap(),
                     &scene.goal,
                     "the goal is the last node, exactly"
                 );
-                let sm = r.path_smoothed.as_ref().unwrap();
+                let sm = &p.path_smoothed;
                 assert_eq!(sm.first().unwrap(), &scene.start);
                 assert_eq!(sm.last().unwrap(), &scene.goal);
-                let (lr, lp, ls) = (
-                    r.length_raw.unwrap(),
-                    r.length_pruned.unwrap(),
-                    r.length_smoothed.unwrap(),
-                );
+                let (lr, lp, ls) = (p.length_raw, p.length_pruned, p.length_smoothed);
                 let sl = scene.straight_line();
                 assert!(lp <= lr + 1e-9 && ls <= lp + 1e-9, "{lr} {lp} {ls}");
                 assert!(ls >= sl - 1e-9, "no path is shorter than the straight line");
-                assert!(r.min_clearance.unwrap() > 0.0);
+                assert!(p.min_clearance.unwrap() > 0.0);
             }
         }
     }
@@ -62,8 +58,7 @@ fn same_seed_gives_identical_trees_and_paths() {
         for planner in PlannerKind::ALL {
             let a = replay(&scene, planner, 3, 42);
             let b = replay(&scene, planner, 3, 42);
-            assert_eq!(a.tree_nodes, b.tree_nodes);
-            assert_eq!(a.tree_parents, b.tree_parents);
+            assert_eq!(a.trees, b.trees);
             let (mut ra, mut rb) = (a.record, b.record);
             for r in [&mut ra, &mut rb] {
                 r.plan_time_s = 0.0;
@@ -72,10 +67,7 @@ fn same_seed_gives_identical_trees_and_paths() {
             }
             assert_eq!(ra, rb);
             let c = replay(&scene, planner, 4, 42);
-            assert_ne!(
-                c.tree_nodes, a.tree_nodes,
-                "different runs draw different streams"
-            );
+            assert_ne!(c.trees, a.trees, "different runs draw different streams");
         }
     }
 }

@@ -184,7 +184,7 @@ fn gpu_failure_falls_back_to_plotters_for_the_rest() {
     let mut s = Session::with_renderer(Box::new(LostDevice), "test");
     assert!(s.uses_gpu());
     let r = s.render(&fig, Format::Png).unwrap();
-    assert_eq!(r.renderer_name, "plotters");
+    assert_eq!(r.renderer.to_string(), "plotters");
     assert_eq!(r.bytes, plotters_png(&fig).unwrap());
     assert!(!s.uses_gpu());
     assert!(
@@ -199,7 +199,7 @@ fn composited_empty_geometry_is_the_chrome() {
     let fig = figure("paper-3d-env1.toml", "-rrt");
     let mut s = Session::with_renderer(Box::new(Empty), "empty");
     let r = s.render(&fig, Format::Png).unwrap();
-    assert_eq!(r.renderer_name, "wgpu (empty)");
+    assert_eq!(r.renderer.to_string(), "wgpu (empty)");
     let mut bare = fig.clone();
     bare.items.clear();
     assert_eq!(r.bytes, plotters_png(&bare).unwrap());
@@ -214,7 +214,7 @@ fn svg_never_uses_the_gpu() {
     let fig = figure("paper-2d.toml", "-compare");
     let mut s = Session::with_renderer(Box::new(LostDevice), "test");
     let r = s.render(&fig, Format::Svg).unwrap();
-    assert_eq!(r.renderer_name, "plotters");
+    assert_eq!(r.renderer.to_string(), "plotters");
     assert!(String::from_utf8(r.bytes).unwrap().contains("<svg"));
     assert!(
         s.uses_gpu(),

@@ -1,15 +1,17 @@
 //! End-to-end and unit tests of `planfig report` / `planfig figures` and the report tables.
 
 use std::path::{Path, PathBuf};
+
 use std::process::{Command, Output};
 
 use base64::Engine;
 use base64::engine::general_purpose::STANDARD;
-use planfig::experiment::{Metadata, Results, RunRecord, metadata::Machine, output};
+use planfig::experiment::{Metadata, PathMetrics, Results, RunRecord, metadata::Machine};
+use planfig::planner::PlanStatus;
 use planfig::planner::PlannerKind;
 use planfig::report::bounds::{LengthSource, violations};
 use planfig::report::format::percent;
-use planfig::report::tables::{Metric, scene_tables};
+use planfig::report::tables::{PaperMetric, scene_tables};
 use planfig::report::{Manifest, charts};
 use planfig::scene::Scene;
 use sha2::{Digest, Sha256};
@@ -204,7 +206,7 @@ fn report_rejects_results_with_unsafe_scene_names() {
     let tmp = tempfile::tempdir().unwrap();
     let mut r = hand_built();
     r.scenes[0].name = "../evil".into();
-    output::write_results(tmp.path(), &r).unwrap();
+    write_results(tmp.path(), &r).unwrap();
     let out = planfig(&["report", "--results", s(&tmp.path().join("results.json"))]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("scenes[0].name"));
@@ -256,48 +258,64 @@ fn figures_rejects_a_bad_scene_before_writing() {
     assert!(!out.exists(), "nothing may be written");
 }
 
-/// A 1×1 PNG made with the image crate.
-fn tiny_png() -> Vec<u8> {
-    let mut v = Vec::new();
-    image::RgbImage::from_pixel(3, 2, image::Rgb([200, 10, 10]))
-        .write_to(&mut std::io::Cursor::new(&mut v), image::ImageFormat::Png)
-        .unwrap();
-    v
+/// Writes the four result files of `r` into `dir` (as `planfig run` would).
+fn write_results(dir: &Path, r: &Results) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    for (name, bytes) in planfig::experiment::output::result_files(r)? {
+        std::fs::write(dir.join(name), bytes)?;
+    }
+    Ok(())
 }
 
 #[test]
-fn existing_figures_are_embedded_and_listed() {
+fn figures_come_from_the_record_and_stale_ones_are_dropped() {
     let tmp = tempfile::tempdir().unwrap();
-    let r = hand_built();
-    output::write_results(tmp.path(), &r).unwrap();
-    let png = tiny_png();
+    let mut r = hand_built();
+    // A recorded tree for the rrt figure run of map-2d; none for the others.
+    r.figure_runs.push(planfig::experiment::FigureRun {
+        scene: "map-2d".into(),
+        planner: PlannerKind::Rrt,
+        run: 0,
+        trees: vec![planfig::experiment::RecordedTree {
+            nodes: vec![vec![10.0, 15.0], vec![40.0, 50.0], vec![80.0, 80.0]],
+            parents: vec![0, 0, 1],
+        }],
+    });
+    write_results(tmp.path(), &r).unwrap();
+    // A figure a previous generation listed, which this record no longer produces.
     std::fs::create_dir_all(tmp.path().join("figures")).unwrap();
-    std::fs::write(tmp.path().join("figures/map-2d-rrt.png"), &png).unwrap();
+    std::fs::write(tmp.path().join("figures/env1-rrt.png"), b"old").unwrap();
     std::fs::write(
-        tmp.path().join("figures/map-2d-compare.svg"),
-        br#"<svg xmlns="http://www.w3.org/2000/svg" width="4" height="4"/>"#,
+        tmp.path().join("manifest.json"),
+        r#"{"planfig_version":"0","render":null,"artifacts":[{"path":"figures/env1-rrt.png","kind":"figure","scene":"env1","planner":"rrt","renderer":"plotters","bytes":3,"sha256":"x"}]}"#,
     )
     .unwrap();
-    std::fs::write(tmp.path().join("figures/map-2d-improved.png"), b"not a png").unwrap();
+    // A file planfig never wrote is left alone.
+    std::fs::write(tmp.path().join("figures/notes.txt"), b"mine").unwrap();
     ok(&planfig(&[
         "report",
         "--results",
         s(&tmp.path().join("results.json")),
+        "--renderer",
+        "plotters",
     ]));
-    let html = std::fs::read_to_string(tmp.path().join("report.html")).unwrap();
-    assert!(html.contains(&format!("data:image/png;base64,{}", STANDARD.encode(&png))));
-    assert!(html.contains("data:image/svg+xml;base64,"));
-    assert!(
-        !html.contains(&STANDARD.encode(b"not a png")),
-        "a broken file must not be embedded"
-    );
     let m = Manifest::read(&tmp.path().join("manifest.json")).unwrap();
     let fig = m.get("figures/map-2d-rrt.png").expect("figure listed");
     assert_eq!(
-        (fig.scene.as_deref(), fig.planner.as_deref()),
-        (Some("map-2d"), Some("rrt"))
+        (fig.scene.as_deref(), fig.planner),
+        (Some("map-2d"), Some(PlannerKind::Rrt))
     );
-    assert_eq!(m.get("figures/map-2d-compare.svg").unwrap().planner, None);
+    assert_eq!(m.get("figures/map-2d-compare.png").unwrap().planner, None);
+    let png = std::fs::read(tmp.path().join("figures/map-2d-rrt.png")).unwrap();
+    let html = std::fs::read_to_string(tmp.path().join("report.html")).unwrap();
+    assert!(html.contains(&format!("data:image/png;base64,{}", STANDARD.encode(&png))));
+    assert!(
+        m.get("figures/env1-rrt.png").is_none()
+            && !tmp.path().join("figures/env1-rrt.png").exists(),
+        "a superseded figure is removed"
+    );
+    assert!(tmp.path().join("figures/notes.txt").exists());
+    assert!(m.get("figures/notes.txt").is_none());
 }
 
 // ---- hand-built results with known numbers ----
@@ -345,24 +363,31 @@ fn record(
         run,
         seed: 7,
         success: path.is_some(),
+        status: if path.is_some() {
+            PlanStatus::Solved
+        } else {
+            PlanStatus::MaxIterations
+        },
         iterations: 10,
         tree_nodes: 11,
         collision_checks: 20,
         plan_time_s: time_s * 0.75,
         post_time_s: time_s * 0.25,
         time_s,
-        path_nodes_raw: path.map(|(n, _)| n + 3),
-        path_nodes_pruned: path.map(|(n, _)| n),
-        length_raw: path.map(|(_, l)| l + 20.0),
-        length_pruned: path.map(|(_, l)| l + 1.0),
-        length_smoothed: path.map(|(_, l)| l),
-        smoothed_collision_free: path.map(|_| true),
-        smoothing_repairs: path.map(|_| 0),
-        smoothing_fallback: path.map(|_| false),
-        min_clearance: path.map(|_| 1.0),
-        path_raw: None,
-        path_pruned: None,
-        path_smoothed: None,
+        path: path.map(|(n, l)| PathMetrics {
+            path_nodes_raw: n + 3,
+            path_nodes_pruned: n,
+            length_raw: l + 20.0,
+            length_pruned: l + 1.0,
+            length_smoothed: l,
+            smoothed_collision_free: true,
+            smoothing_repairs: 0,
+            smoothing_fallback: false,
+            min_clearance: Some(1.0),
+            path_raw: vec![],
+            path_pruned: vec![],
+            path_smoothed: vec![],
+        }),
     }
 }
 
@@ -387,6 +412,7 @@ fn hand_built() -> Results {
         record("no-paper", Improved, 0, 0.01, Some((2, 5.0))),
     ];
     Results {
+        figure_runs: vec![],
         metadata: Metadata {
             planfig_version: "test".into(),
             command_line: vec!["planfig".into(), "run".into()],
@@ -398,6 +424,7 @@ fn hand_built() -> Results {
                 os: "test os".into(),
             },
             threads: 1,
+            time_limited: false,
         },
         scenes,
         runs,
@@ -409,20 +436,23 @@ fn improvements_are_computed_from_the_numbers() {
     let tables = scene_tables(&hand_built());
     let t2 = &tables[0];
     assert_eq!(t2.scene, "map-2d");
-    let c = |t: &planfig::report::tables::SceneTable, m: Metric| *t.change(m).unwrap();
+    let c = |t: &planfig::report::tables::SceneTable, m: PaperMetric| *t.change(m).unwrap();
     // Paper 2D: (0.39 − 1.76) / 1.76 = −77.84 %; (93.96 − 108.86) / 108.86 = −13.69 %.
-    assert_eq!(percent(c(t2, Metric::Time).paper.unwrap()), "−77.84\u{a0}%");
     assert_eq!(
-        percent(c(t2, Metric::Length).paper.unwrap()),
+        percent(c(t2, PaperMetric::Time).paper.unwrap()),
+        "−77.84\u{a0}%"
+    );
+    assert_eq!(
+        percent(c(t2, PaperMetric::Length).paper.unwrap()),
         "−13.69\u{a0}%"
     );
     assert_eq!(
-        c(t2, Metric::Nodes).paper,
+        c(t2, PaperMetric::Nodes).paper,
         None,
         "the paper gives no 2D node counts"
     );
-    assert!((c(t2, Metric::Time).ours.unwrap() + 75.0).abs() < 1e-9);
-    assert!((c(t2, Metric::Length).ours.unwrap() + 10.0).abs() < 1e-9);
+    assert!((c(t2, PaperMetric::Time).ours.unwrap() + 75.0).abs() < 1e-9);
+    assert!((c(t2, PaperMetric::Length).ours.unwrap() + 10.0).abs() < 1e-9);
     // Failed runs count in time but not in path metrics.
     let imp = t2.row(PlannerKind::Improved).unwrap();
     assert_eq!((imp.runs, imp.successes), (2, 1));
@@ -430,19 +460,28 @@ fn improvements_are_computed_from_the_numbers() {
     assert_eq!(imp.ours.length_raw_mean, Some(119.0));
 
     let t3 = &tables[1];
-    assert_eq!(percent(c(t3, Metric::Time).paper.unwrap()), "−84.67\u{a0}%");
     assert_eq!(
-        percent(c(t3, Metric::Length).paper.unwrap()),
+        percent(c(t3, PaperMetric::Time).paper.unwrap()),
+        "−84.67\u{a0}%"
+    );
+    assert_eq!(
+        percent(c(t3, PaperMetric::Length).paper.unwrap()),
         "−27.33\u{a0}%"
     );
     assert_eq!(
-        percent(c(t3, Metric::Nodes).paper.unwrap()),
+        percent(c(t3, PaperMetric::Nodes).paper.unwrap()),
         "−90.28\u{a0}%"
     );
-    assert_eq!(percent(c(t3, Metric::Time).ours.unwrap()), "−75.00\u{a0}%");
-    assert_eq!(percent(c(t3, Metric::Nodes).ours.unwrap()), "−25.00\u{a0}%");
     assert_eq!(
-        percent(c(t3, Metric::Length).ours.unwrap()),
+        percent(c(t3, PaperMetric::Time).ours.unwrap()),
+        "−75.00\u{a0}%"
+    );
+    assert_eq!(
+        percent(c(t3, PaperMetric::Nodes).ours.unwrap()),
+        "−25.00\u{a0}%"
+    );
+    assert_eq!(
+        percent(c(t3, PaperMetric::Length).ours.unwrap()),
         "−25.00\u{a0}%"
     );
 
@@ -450,7 +489,10 @@ fn improvements_are_computed_from_the_numbers() {
     let t0 = &tables[2];
     assert!(!t0.has_paper());
     assert!(t0.changes.iter().all(|c| c.paper.is_none()));
-    assert_eq!(percent(c(t0, Metric::Length).ours.unwrap()), "+2.04\u{a0}%");
+    assert_eq!(
+        percent(c(t0, PaperMetric::Length).ours.unwrap()),
+        "+2.04\u{a0}%"
+    );
 }
 
 #[test]
@@ -475,7 +517,7 @@ fn lengths_below_the_straight_line_are_flagged() {
 #[test]
 fn report_of_hand_built_results_shows_flags_and_failures() {
     let tmp = tempfile::tempdir().unwrap();
-    output::write_results(tmp.path(), &hand_built()).unwrap();
+    write_results(tmp.path(), &hand_built()).unwrap();
     ok(&planfig(&[
         "report",
         "--results",
@@ -516,7 +558,7 @@ fn charts_count_failed_runs_and_pick_log_scale() {
 #[test]
 fn report_out_may_differ_from_the_results_directory() {
     let tmp = tempfile::tempdir().unwrap();
-    output::write_results(tmp.path(), &hand_built()).unwrap();
+    write_results(tmp.path(), &hand_built()).unwrap();
     let other = tmp.path().join("elsewhere");
     ok(&planfig(&[
         "report",

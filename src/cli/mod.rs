@@ -60,9 +60,14 @@ pub struct ExperimentArgs {
     /// Comma-separated planners (default: each scene's experiment.planners).
     #[arg(long, value_delimiter = ',', value_parser = parse_planner)]
     pub planners: Option<Vec<PlannerKind>>,
-    /// Worker threads (default: all cores; 1 for the quietest timings).
+    /// Worker threads (default: all cores; 1 for the quietest timings; at most 4 × the
+    /// cores).
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
+    /// Per-run wall-clock limit in seconds (default: each scene's planner.max_time_s); a
+    /// run that reaches it fails, like one that reaches max_iterations.
+    #[arg(long, value_name = "SECONDS")]
+    pub max_time: Option<f64>,
 }
 
 /// Opens the rendering session for `--renderer`, with the CLI's explanation when
@@ -79,6 +84,10 @@ fn open_session(choice: crate::render::RendererChoice) -> Result<crate::render::
 }
 
 fn parse_planner(s: &str) -> Result<PlannerKind, String> {
+    s.parse()
+}
+
+fn parse_renderer(s: &str) -> Result<crate::render::RendererChoice, String> {
     s.parse()
 }
 

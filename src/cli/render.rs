@@ -5,9 +5,11 @@ use std::process::ExitCode;
 
 use anyhow::{Result, bail};
 
+use crate::experiment::{self, RunOptions};
 use crate::figure::FigureOptions;
-use crate::planner::PlannerKind;
+use crate::fsutil::OutputDir;
 use crate::render::{self, Format, RendererChoice};
+use crate::report;
 use crate::scene;
 
 /// Arguments of `planfig render`.
@@ -81,31 +83,34 @@ impl RenderArgs {
 
 /// `planfig render`.
 pub fn run(args: &RenderArgs) -> Result<ExitCode> {
-    // Validate everything before anything is written.
+    // Validate everything and take the output folder before anything is drawn.
     let opts = args.figure_options()?;
     let scenes = scene::load_all(&args.scenes)?;
     let mut session = super::open_session(args.renderer)?;
-    let dir = args.out.join("figures");
-    let mut count = 0;
+    let out = OutputDir::begin(&args.out)?;
+    let mut figures = Vec::new();
     for s in &scenes {
         let seed = args.seed.unwrap_or(s.experiment.seed);
-        for f in render::render_scene(
+        let (planners, _, _) = experiment::plan_for(s, &RunOptions::default());
+        figures.extend(render::render_scene(
             &mut session,
             s,
-            &PlannerKind::ALL,
+            &planners,
             args.run,
             seed,
             &opts,
             args.format,
-            &dir,
-        )? {
-            eprintln!("wrote {}", f.path.display());
-            count += 1;
-        }
+        )?);
+    }
+    report::write_generation(out.path(), &report::figure_artifacts(&figures), &[])?;
+    out.commit()?;
+    for f in &figures {
+        eprintln!("wrote {}", args.out.join(&f.rel_path).display());
     }
     eprintln!(
-        "planfig: {count} figures in {} ({})",
-        dir.display(),
+        "planfig: {} figures in {} ({})",
+        figures.len(),
+        args.out.join("figures").display(),
         session.description()
     );
     Ok(ExitCode::SUCCESS)

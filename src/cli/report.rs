@@ -1,4 +1,5 @@
-//! `planfig report`: rebuild the charts, `report.html` and `manifest.json` from saved results.
+//! `planfig report`: redraw the figures from the recorded figure runs and rebuild the
+//! charts, `report.html` and `manifest.json` from saved results; nothing is planned again.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -6,7 +7,10 @@ use std::process::ExitCode;
 use anyhow::Result;
 
 use crate::experiment::output;
-use crate::report::{self, ReportOptions};
+use crate::figure::FigureOptions;
+use crate::fsutil::OutputDir;
+use crate::render::{Format, RendererChoice, render_results};
+use crate::report::{self, ArtifactKind, Manifest};
 
 /// Arguments of `planfig report`.
 #[derive(Debug, clap::Args)]
@@ -17,6 +21,9 @@ pub struct ReportArgs {
     /// Output directory (default: the directory of --results).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Geometry renderer for the figures: auto, wgpu or plotters.
+    #[arg(long, default_value = "auto", value_parser = super::parse_renderer)]
+    pub renderer: RendererChoice,
 }
 
 impl ReportArgs {
@@ -31,34 +38,46 @@ impl ReportArgs {
     }
 }
 
-/// Writes the report for `results` into `dir` and prints where it went.
-pub fn write_and_announce(
-    results: &crate::experiment::Results,
-    dir: &Path,
-    opts: &ReportOptions,
-) -> Result<()> {
-    let manifest = report::write_report(results, dir, opts)?;
-    let charts = manifest
-        .artifacts
-        .iter()
-        .filter(|a| a.kind == report::ArtifactKind::Chart)
-        .count();
-    let figures = manifest
-        .artifacts
-        .iter()
-        .filter(|a| a.kind == report::ArtifactKind::Figure)
-        .count();
+/// Prints what a generation holds.
+pub fn announce(dir: &Path, manifest: &Manifest, renderer: &str) {
+    let count = |k: ArtifactKind| manifest.artifacts.iter().filter(|a| a.kind == k).count();
     eprintln!(
-        "wrote {} ({charts} chart files, {figures} figure files embedded or listed) and {}",
+        "planfig: {} figures in {} ({renderer})",
+        count(ArtifactKind::Figure),
+        dir.join("figures").display()
+    );
+    eprintln!(
+        "wrote {} ({} chart files) and {}",
         dir.join("report.html").display(),
+        count(ArtifactKind::Chart),
         dir.join("manifest.json").display()
     );
-    Ok(())
 }
 
 /// `planfig report`.
 pub fn report(args: &ReportArgs) -> Result<ExitCode> {
     let results = output::read_results(&args.results)?;
-    write_and_announce(&results, &args.out_dir(), &ReportOptions::default())?;
+    let mut session = super::open_session(args.renderer)?;
+    let dir = args.out_dir();
+    let out = OutputDir::begin(&dir)?;
+    let figures = render_results(
+        &mut session,
+        &results,
+        &FigureOptions::default(),
+        Format::Png,
+    )?;
+    let mut artifacts = report::figure_artifacts(&figures);
+    artifacts.extend(report::report_artifacts(&results, &figures)?);
+    let manifest = report::write_generation(
+        out.path(),
+        &artifacts,
+        &[
+            ArtifactKind::Figure,
+            ArtifactKind::Chart,
+            ArtifactKind::Report,
+        ],
+    )?;
+    out.commit()?;
+    announce(&dir, &manifest, session.description());
     Ok(ExitCode::SUCCESS)
 }

@@ -1,40 +1,68 @@
 use std::io::IsTerminal;
 use std::process::ExitCode;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::ExperimentArgs;
-use crate::experiment::{self, Metadata, Results, RunOptions, output};
+use crate::experiment::{self, MAX_RUNS, Metadata, Metric, Results, RunOptions};
+use crate::fsutil::OutputDir;
+use crate::report::{self, ArtifactKind};
 use crate::scene::{self, Scene};
 
 /// Arguments of `planfig run`.
 pub type RunArgs = ExperimentArgs;
 
+/// Most worker threads per core (more only adds contention).
+pub const THREADS_PER_CORE: usize = 4;
+
 impl ExperimentArgs {
-    /// The overrides these arguments make.
-    pub fn options(&self) -> RunOptions {
-        RunOptions {
+    /// The overrides these arguments make, validated.
+    pub fn options(&self) -> Result<RunOptions> {
+        if let Some(t) = self.max_time
+            && !(t.is_finite() && t > 0.0)
+        {
+            bail!("--max-time must be a positive number of seconds, got {t}");
+        }
+        Ok(RunOptions {
             runs: self.runs,
             seed: self.seed,
             planners: self.planners.clone(),
+            max_time_s: self.max_time,
+        })
+    }
+
+    /// The worker-thread count in effect: `--threads` (or all cores), capped at
+    /// [`THREADS_PER_CORE`] × the cores and at the number of runs; says so when it caps.
+    pub fn threads(&self, runs: u64) -> usize {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let cap = (THREADS_PER_CORE * cores).min(usize::try_from(runs.max(1)).unwrap_or(1));
+        match self.threads.map(usize::from) {
+            Some(t) if t > cap => {
+                eprintln!(
+                    "planfig: note: --threads {t} capped at {cap} ({THREADS_PER_CORE} × {cores} cores, {runs} runs)"
+                );
+                cap
+            }
+            Some(t) => t,
+            None => cores.min(cap),
         }
     }
 }
 
-/// Runs every (already validated) scene on a pool of `--threads` workers.
+/// Runs every (already validated) scene on a pool of worker threads.
 pub fn execute(scenes: Vec<Scene>, args: &ExperimentArgs) -> Result<Results> {
-    let opts = args.options();
-    let total: u64 = scenes
-        .iter()
-        .map(|s| {
-            let (p, runs, _) = experiment::plan_for(s, &opts);
-            p.len() as u64 * u64::from(runs)
-        })
-        .sum();
-    let threads = args.threads.map_or(0, usize::from);
+    let opts = args.options()?;
+    let scenes: Vec<Scene> = scenes.iter().map(|s| opts.apply(s)).collect();
+    let total = experiment::total_runs(&scenes, &opts);
+    if total > MAX_RUNS {
+        bail!(
+            "{total} runs requested (scenes × planners × runs); one command makes at most {MAX_RUNS}: \
+             lower --runs or split the scenes"
+        );
+    }
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
+        .num_threads(args.threads(total))
         .build()
         .context("cannot start worker threads")?;
     let bar = if std::io::stderr().is_terminal() {
@@ -47,29 +75,29 @@ pub fn execute(scenes: Vec<Scene>, args: &ExperimentArgs) -> Result<Results> {
     } else {
         ProgressBar::hidden()
     };
-    let runs = pool.install(|| experiment::run_all(&scenes, &opts, &|| bar.inc(1)));
+    let (runs, figure_runs) = pool.install(|| experiment::run_all(&scenes, &opts, &|| bar.inc(1)));
     bar.finish_and_clear();
+    let time_limited = scenes.iter().any(|s| s.planner.max_time_s.is_some());
     Ok(Results {
-        metadata: Metadata::collect(pool.current_num_threads()),
+        metadata: Metadata::collect(pool.current_num_threads(), time_limited),
         scenes,
         runs,
+        figure_runs,
     })
 }
 
-/// `planfig run`.
-pub fn run(args: &RunArgs) -> Result<ExitCode> {
-    // Validate everything before anything runs or is written.
-    let results = execute(scene::load_all(&args.scenes)?, args)?;
-    output::write_results(&args.out, &results)?;
+/// Prints one line per scene × planner.
+pub fn announce(results: &Results) {
     for s in results.summaries() {
+        let units = results.scene(&s.scene).map_or("", |sc| sc.units.as_str());
         let len = s
-            .stat("length_smoothed")
+            .stat(Metric::LengthSmoothed)
             .map_or("-".into(), |st| format!("{:.2}", st.mean));
         let t = s
-            .stat("time_s")
+            .stat(Metric::TimeS)
             .map_or("-".into(), |st| format!("{:.1}", st.median * 1e6));
         eprintln!(
-            "{:<20} {:<9} {}/{} solved, median time {} µs, mean smoothed length {} mm",
+            "{:<20} {:<9} {}/{} solved, median time {} µs, mean smoothed length {} {units}",
             s.scene,
             s.planner.name(),
             s.successes,
@@ -78,6 +106,19 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
             len
         );
     }
+}
+
+/// `planfig run`.
+pub fn run(args: &RunArgs) -> Result<ExitCode> {
+    // Validate everything and take the output folder before anything runs.
+    let scenes = scene::load_all(&args.scenes)?;
+    args.options()?;
+    let out = OutputDir::begin(&args.out)?;
+    let results = execute(scenes, args)?;
+    let artifacts = report::result_artifacts(&results)?;
+    report::write_generation(out.path(), &artifacts, &ArtifactKind::ALL)?;
+    out.commit()?;
+    announce(&results);
     eprintln!("wrote {}", args.out.join("results.json").display());
     Ok(ExitCode::SUCCESS)
 }

@@ -11,12 +11,17 @@ pub struct Metadata {
     pub command_line: Vec<String>,
     /// UTC date and time, RFC 3339.
     pub date: String,
-    /// Git commit of the working directory, when it is a git checkout.
+    /// planfig's own build commit (recorded when it was built from its git checkout;
+    /// `-dirty` when that checkout had uncommitted changes), else `null`.
     pub git_commit: Option<String>,
     /// Machine the runs were made on.
     pub machine: Machine,
     /// Worker threads used for the runs.
     pub threads: usize,
+    /// A wall-clock limit (`max_time_s`) applied to the runs: they are then not
+    /// bit-reproducible (how far a run gets depends on the machine and its load).
+    #[serde(default)]
+    pub time_limited: bool,
 }
 
 /// The machine class, for honest timing comparisons.
@@ -32,16 +37,17 @@ pub struct Machine {
 
 impl Metadata {
     /// Metadata for the current process.
-    pub fn collect(threads: usize) -> Metadata {
+    pub fn collect(threads: usize, time_limited: bool) -> Metadata {
         Metadata {
             planfig_version: env!("CARGO_PKG_VERSION").to_string(),
             command_line: std::env::args().collect(),
             date: time::OffsetDateTime::now_utc()
                 .format(&time::format_description::well_known::Rfc3339)
                 .unwrap_or_default(),
-            git_commit: git_commit(),
+            git_commit: option_env!("PLANFIG_GIT_COMMIT").map(str::to_string),
             machine: Machine::current(),
             threads,
+            time_limited,
         }
     }
 }
@@ -72,16 +78,4 @@ impl Machine {
             os: format!("{os_name} ({})", std::env::consts::ARCH),
         }
     }
-}
-
-fn git_commit() -> Option<String> {
-    let out = std::process::Command::new("git")
-        .args(["rev-parse", "--short=12", "HEAD"])
-        .stderr(std::process::Stdio::null())
-        .output()
-        .ok()?;
-    out.status
-        .success()
-        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
-        .filter(|s| !s.is_empty())
 }

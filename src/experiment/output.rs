@@ -4,121 +4,92 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 
-use super::summary::{METRICS, Summary};
-use super::{Results, RunRecord};
-use crate::fsutil::write_atomic;
+use serde::Serialize;
 
-/// Scalar columns of `runs.csv`, in order.
-pub const RUN_COLUMNS: [&str; 21] = [
-    "scene",
-    "planner",
-    "run",
-    "seed",
-    "success",
-    "iterations",
-    "tree_nodes",
-    "collision_checks",
-    "plan_time_s",
-    "post_time_s",
-    "time_s",
-    "path_nodes_raw",
-    "path_nodes_pruned",
-    "length_raw",
-    "length_pruned",
-    "length_smoothed",
-    "smoothed_collision_free",
-    "smoothing_repairs",
-    "smoothing_fallback",
-    "min_clearance",
-    "straight_line",
-];
+use super::Results;
+use super::record::RunRow;
+use super::summary::{Metric, Stats, Summary};
 
-fn opt<T: ToString>(v: Option<T>) -> String {
-    v.map(|x| x.to_string()).unwrap_or_default()
-}
-
-fn run_row(r: &RunRecord, straight_line: f64) -> Vec<String> {
-    vec![
-        r.scene.clone(),
-        r.planner.to_string(),
-        r.run.to_string(),
-        r.seed.to_string(),
-        r.success.to_string(),
-        r.iterations.to_string(),
-        r.tree_nodes.to_string(),
-        r.collision_checks.to_string(),
-        r.plan_time_s.to_string(),
-        r.post_time_s.to_string(),
-        r.time_s.to_string(),
-        opt(r.path_nodes_raw),
-        opt(r.path_nodes_pruned),
-        opt(r.length_raw),
-        opt(r.length_pruned),
-        opt(r.length_smoothed),
-        opt(r.smoothed_collision_free),
-        opt(r.smoothing_repairs),
-        opt(r.smoothing_fallback),
-        opt(r.min_clearance),
-        straight_line.to_string(),
-    ]
-}
-
-/// `runs.csv` contents.
+/// `runs.csv` contents: one [`RunRow`] per run.
 pub fn runs_csv(results: &Results) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(RUN_COLUMNS)?;
     for r in &results.runs {
         let sl = results
             .scene(&r.scene)
             .map_or(f64::NAN, |s| s.straight_line());
-        w.write_record(run_row(r, sl))?;
+        w.serialize(RunRow::new(r, sl))?;
     }
     Ok(w.into_inner()?)
 }
 
-/// `summary.csv` contents: one row per scene × planner, `<metric>_<stat>` columns.
-pub fn summary_csv(summaries: &[Summary]) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header: Vec<String> = [
-        "scene",
-        "planner",
-        "runs",
-        "successes",
-        "success_rate",
-        "invalid_smoothed",
-        "smoothing_fallbacks",
-        "straight_line",
-        "min_clearance",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    for m in METRICS {
-        for s in ["mean", "median", "min", "max", "std"] {
-            header.push(format!("{m}_{s}"));
+/// The scalar columns of a `summary.csv` row before the per-metric statistics.
+#[derive(Debug, Serialize)]
+struct SummaryPrefix<'a> {
+    scene: &'a str,
+    planner: &'static str,
+    runs: usize,
+    successes: usize,
+    success_rate: f64,
+    invalid_smoothed: usize,
+    smoothing_fallbacks: usize,
+    straight_line: f64,
+    min_clearance: Option<f64>,
+}
+
+impl<'a> SummaryPrefix<'a> {
+    fn new(s: &'a Summary) -> Self {
+        SummaryPrefix {
+            scene: &s.scene,
+            planner: s.planner.name(),
+            runs: s.runs,
+            successes: s.successes,
+            success_rate: s.success_rate,
+            invalid_smoothed: s.invalid_smoothed,
+            smoothing_fallbacks: s.smoothing_fallbacks,
+            straight_line: s.straight_line,
+            min_clearance: s.min_clearance,
         }
     }
-    w.write_record(&header)?;
-    for s in summaries {
-        let mut row = vec![
-            s.scene.clone(),
-            s.planner.to_string(),
-            s.runs.to_string(),
-            s.successes.to_string(),
-            s.success_rate.to_string(),
-            s.invalid_smoothed.to_string(),
-            s.smoothing_fallbacks.to_string(),
-            s.straight_line.to_string(),
-            opt(s.min_clearance),
-        ];
-        for m in METRICS {
+}
+
+/// The header and the row csv derives from a serialisable struct.
+fn csv_record<T: Serialize>(v: &T) -> Result<(csv::StringRecord, csv::StringRecord)> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.serialize(v)?;
+    let bytes = w.into_inner()?;
+    let mut r = csv::Reader::from_reader(bytes.as_slice());
+    let header = r.headers()?.clone();
+    let row = r.records().next().context("csv wrote no row")??;
+    Ok((header, row))
+}
+
+/// `summary.csv` contents: one row per scene × planner; the columns of [`SummaryPrefix`]
+/// then `<metric>_<stat>` for every [`Metric`] and every statistic of [`Stats`].
+pub fn summary_csv(summaries: &[Summary]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for (i, s) in summaries.iter().enumerate() {
+        let (header, mut row) = csv_record(&SummaryPrefix::new(s))?;
+        if i == 0 {
+            let mut h = header;
+            for m in Metric::ALL {
+                for stat in Stats::FIELDS {
+                    h.push_field(&format!("{m}_{stat}"));
+                }
+            }
+            w.write_record(&h)?;
+        }
+        for m in Metric::ALL {
             match s.stat(m) {
                 Some(st) => {
-                    for v in [st.mean, st.median, st.min, st.max, st.std] {
-                        row.push(v.to_string());
+                    for v in st.values() {
+                        row.push_field(&v.to_string());
                     }
                 }
-                None => row.extend(std::iter::repeat_n(String::new(), 5)),
+                None => {
+                    for _ in Stats::FIELDS {
+                        row.push_field("");
+                    }
+                }
             }
         }
         w.write_record(&row)?;
@@ -126,19 +97,21 @@ pub fn summary_csv(summaries: &[Summary]) -> Result<Vec<u8>> {
     Ok(w.into_inner()?)
 }
 
-/// Writes all four result files into `dir`, each atomically.
-pub fn write_results(dir: &Path, results: &Results) -> Result<()> {
+/// The four result files and their contents: `results.json`, `runs.csv`, `summary.csv`,
+/// `summary.json`.
+pub fn result_files(results: &Results) -> Result<Vec<(&'static str, Vec<u8>)>> {
     let summaries = results.summaries();
     let json = serde_json::to_vec(results).context("cannot serialise results")?;
-    write_atomic(&dir.join("results.json"), &json)?;
-    write_atomic(&dir.join("runs.csv"), &runs_csv(results)?)?;
-    write_atomic(&dir.join("summary.csv"), &summary_csv(&summaries)?)?;
     let sj = serde_json::to_vec_pretty(&summaries).context("cannot serialise summary")?;
-    write_atomic(&dir.join("summary.json"), &sj)?;
-    Ok(())
+    Ok(vec![
+        ("results.json", json),
+        ("runs.csv", runs_csv(results)?),
+        ("summary.csv", summary_csv(&summaries)?),
+        ("summary.json", sj),
+    ])
 }
 
-/// Reads a `results.json` written by [`write_results`].
+/// Reads a `results.json` written from [`result_files`].
 pub fn read_results(path: &Path) -> Result<Results> {
     let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
     serde_json::from_slice(&bytes)

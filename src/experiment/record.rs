@@ -2,11 +2,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::planner::PlannerKind;
+use crate::planner::{PlanStatus, PlannerKind};
 
 /// Everything measured in one seeded run of one planner on one scene.
 ///
-/// Path metrics are `None` (JSON `null`) when the run found no path: a failed run is data.
+/// The path metrics live in one [`PathMetrics`], present exactly when the run found a
+/// path (`success`); a failed run is data, with `"path": null` in `results.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunRecord {
     /// Scene name.
@@ -17,8 +18,10 @@ pub struct RunRecord {
     pub run: u32,
     /// Experiment seed; the run's stream is derived from (seed, planner, run).
     pub seed: u64,
-    /// A path was found within `max_iterations`.
+    /// A path was found (always equal to `path.is_some()`).
     pub success: bool,
+    /// Why the planner stopped: `solved`, `max_iterations` or `max_time`.
+    pub status: PlanStatus,
     /// Samples drawn.
     pub iterations: u64,
     /// Nodes in the tree at the end (goal included on success).
@@ -31,29 +34,126 @@ pub struct RunRecord {
     pub post_time_s: f64,
     /// `plan_time_s + post_time_s`.
     pub time_s: f64,
+    /// The path and its metrics, when one was found.
+    pub path: Option<PathMetrics>,
+}
+
+/// The path of a successful run and what was measured on it. Lengths are in the scene's
+/// units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PathMetrics {
     /// Nodes of the raw tree path, start and goal included.
-    pub path_nodes_raw: Option<usize>,
+    pub path_nodes_raw: usize,
     /// Nodes of the pruned path (the paper's "number of path nodes").
-    pub path_nodes_pruned: Option<usize>,
-    /// Length of the raw tree path, mm.
-    pub length_raw: Option<f64>,
-    /// Length of the pruned polyline, mm.
-    pub length_pruned: Option<f64>,
-    /// Exact length of the smoothed B-spline (or of the polyline on fallback), mm.
-    pub length_smoothed: Option<f64>,
+    pub path_nodes_pruned: usize,
+    /// Length of the raw tree path.
+    pub length_raw: f64,
+    /// Length of the pruned polyline.
+    pub length_pruned: f64,
+    /// Exact length of the smoothed B-spline (or of the polyline on fallback).
+    pub length_smoothed: f64,
     /// Every sampled segment of `path_smoothed` was verified free.
-    pub smoothed_collision_free: Option<bool>,
+    pub smoothed_collision_free: bool,
     /// Control points inserted to repair colliding spans.
-    pub smoothing_repairs: Option<u32>,
+    pub smoothing_repairs: u32,
     /// Smoothing could not be repaired; `path_smoothed` is the pruned polyline.
-    pub smoothing_fallback: Option<bool>,
-    /// Smallest distance from the smoothed path to an obstacle (not inflated), mm; `null`
+    pub smoothing_fallback: bool,
+    /// Smallest distance from the smoothed path to an obstacle (not inflated); `None`
     /// when the map has no obstacles.
     pub min_clearance: Option<f64>,
     /// Raw tree path.
-    pub path_raw: Option<Vec<Vec<f64>>>,
+    pub path_raw: Vec<Vec<f64>>,
     /// Pruned path.
-    pub path_pruned: Option<Vec<Vec<f64>>>,
+    pub path_pruned: Vec<Vec<f64>>,
     /// Sampled smoothed path.
-    pub path_smoothed: Option<Vec<Vec<f64>>>,
+    pub path_smoothed: Vec<Vec<f64>>,
+}
+
+impl RunRecord {
+    /// Whether `success` agrees with the presence of the path (a hand-edited results file
+    /// may break this).
+    pub fn is_consistent(&self) -> bool {
+        self.success == self.path.is_some() && (self.status == PlanStatus::Solved) == self.success
+    }
+}
+
+/// One row of `runs.csv`: the record's scalars, path metrics flattened (empty when the
+/// run failed), plus the scene's straight-line distance.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunRow<'a> {
+    /// Scene name.
+    pub scene: &'a str,
+    /// Planner name.
+    pub planner: &'static str,
+    /// Run index.
+    pub run: u32,
+    /// Experiment seed.
+    pub seed: u64,
+    /// A path was found.
+    pub success: bool,
+    /// Why the planner stopped.
+    pub status: PlanStatus,
+    /// Samples drawn.
+    pub iterations: u64,
+    /// Tree nodes.
+    pub tree_nodes: usize,
+    /// Segment collision tests.
+    pub collision_checks: u64,
+    /// Tree growth time, seconds.
+    pub plan_time_s: f64,
+    /// Post-processing time, seconds.
+    pub post_time_s: f64,
+    /// Total time, seconds.
+    pub time_s: f64,
+    /// Raw path nodes.
+    pub path_nodes_raw: Option<usize>,
+    /// Pruned path nodes.
+    pub path_nodes_pruned: Option<usize>,
+    /// Raw length.
+    pub length_raw: Option<f64>,
+    /// Pruned length.
+    pub length_pruned: Option<f64>,
+    /// Smoothed length.
+    pub length_smoothed: Option<f64>,
+    /// Smoothed path verified free.
+    pub smoothed_collision_free: Option<bool>,
+    /// Smoothing repairs.
+    pub smoothing_repairs: Option<u32>,
+    /// Smoothing fell back to the polyline.
+    pub smoothing_fallback: Option<bool>,
+    /// Smallest clearance of the smoothed path.
+    pub min_clearance: Option<f64>,
+    /// Straight-line start–goal distance of the scene.
+    pub straight_line: f64,
+}
+
+impl<'a> RunRow<'a> {
+    /// The CSV row of a record.
+    pub fn new(r: &'a RunRecord, straight_line: f64) -> RunRow<'a> {
+        let p = r.path.as_ref();
+        RunRow {
+            scene: &r.scene,
+            planner: r.planner.name(),
+            run: r.run,
+            seed: r.seed,
+            success: r.success,
+            status: r.status,
+            iterations: r.iterations,
+            tree_nodes: r.tree_nodes,
+            collision_checks: r.collision_checks,
+            plan_time_s: r.plan_time_s,
+            post_time_s: r.post_time_s,
+            time_s: r.time_s,
+            path_nodes_raw: p.map(|p| p.path_nodes_raw),
+            path_nodes_pruned: p.map(|p| p.path_nodes_pruned),
+            length_raw: p.map(|p| p.length_raw),
+            length_pruned: p.map(|p| p.length_pruned),
+            length_smoothed: p.map(|p| p.length_smoothed),
+            smoothed_collision_free: p.map(|p| p.smoothed_collision_free),
+            smoothing_repairs: p.map(|p| p.smoothing_repairs),
+            smoothing_fallback: p.map(|p| p.smoothing_fallback),
+            min_clearance: p.and_then(|p| p.min_clearance),
+            straight_line,
+        }
+    }
 }

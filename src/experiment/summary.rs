@@ -1,5 +1,7 @@
 //! Summary statistics per scene × planner.
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 use super::record::RunRecord;
@@ -23,6 +25,15 @@ pub struct Stats {
 }
 
 impl Stats {
+    /// The statistics written to `summary.csv` (as `<metric>_<field>`), in order; the same
+    /// as [`Stats::values`].
+    pub const FIELDS: [&'static str; 5] = ["mean", "median", "min", "max", "std"];
+
+    /// The values of [`Stats::FIELDS`], in order.
+    pub fn values(&self) -> [f64; 5] {
+        [self.mean, self.median, self.min, self.max, self.std]
+    }
+
     /// Statistics of the values, or `None` when there are none.
     pub fn of(values: &[f64]) -> Option<Stats> {
         if values.is_empty() {
@@ -53,19 +64,128 @@ impl Stats {
     }
 }
 
-/// The metrics summarised, by name (the `summary.csv` column prefixes).
-pub const METRICS: [&str; 10] = [
-    "time_s",
-    "plan_time_s",
-    "post_time_s",
-    "iterations",
-    "tree_nodes",
-    "path_nodes_raw",
-    "path_nodes_pruned",
-    "length_raw",
-    "length_pruned",
-    "length_smoothed",
-];
+/// What a metric counts, which decides its unit and how it is printed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MetricUnit {
+    /// Wall-clock seconds (printed in an automatically chosen time unit).
+    Seconds,
+    /// A whole number (iterations, nodes).
+    Count,
+    /// A length in the scene's units.
+    Length,
+}
+
+/// A metric summarised per scene × planner. Its serde name is the `runs.csv` column and
+/// the key in `summary.json`'s `metrics` object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// Plan + post-processing time.
+    TimeS,
+    /// Tree growth time.
+    PlanTimeS,
+    /// Pruning and smoothing time.
+    PostTimeS,
+    /// Samples drawn.
+    Iterations,
+    /// Tree nodes at the end.
+    TreeNodes,
+    /// Raw path nodes.
+    PathNodesRaw,
+    /// Pruned path nodes.
+    PathNodesPruned,
+    /// Raw path length.
+    LengthRaw,
+    /// Pruned path length.
+    LengthPruned,
+    /// Smoothed path length.
+    LengthSmoothed,
+}
+
+impl Metric {
+    /// Every metric, in `summary.csv` column order.
+    pub const ALL: [Metric; 10] = [
+        Metric::TimeS,
+        Metric::PlanTimeS,
+        Metric::PostTimeS,
+        Metric::Iterations,
+        Metric::TreeNodes,
+        Metric::PathNodesRaw,
+        Metric::PathNodesPruned,
+        Metric::LengthRaw,
+        Metric::LengthPruned,
+        Metric::LengthSmoothed,
+    ];
+
+    /// The column / key name (`time_s`, `length_smoothed`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::TimeS => "time_s",
+            Metric::PlanTimeS => "plan_time_s",
+            Metric::PostTimeS => "post_time_s",
+            Metric::Iterations => "iterations",
+            Metric::TreeNodes => "tree_nodes",
+            Metric::PathNodesRaw => "path_nodes_raw",
+            Metric::PathNodesPruned => "path_nodes_pruned",
+            Metric::LengthRaw => "length_raw",
+            Metric::LengthPruned => "length_pruned",
+            Metric::LengthSmoothed => "length_smoothed",
+        }
+    }
+
+    /// A short human description, for tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            Metric::TimeS => "time",
+            Metric::PlanTimeS => "plan time",
+            Metric::PostTimeS => "post-processing time",
+            Metric::Iterations => "iterations",
+            Metric::TreeNodes => "tree nodes",
+            Metric::PathNodesRaw => "path nodes, raw",
+            Metric::PathNodesPruned => "path nodes, pruned",
+            Metric::LengthRaw => "length, raw",
+            Metric::LengthPruned => "length, pruned",
+            Metric::LengthSmoothed => "length, smoothed",
+        }
+    }
+
+    /// What it counts.
+    pub fn unit(self) -> MetricUnit {
+        match self {
+            Metric::TimeS | Metric::PlanTimeS | Metric::PostTimeS => MetricUnit::Seconds,
+            Metric::Iterations
+            | Metric::TreeNodes
+            | Metric::PathNodesRaw
+            | Metric::PathNodesPruned => MetricUnit::Count,
+            Metric::LengthRaw | Metric::LengthPruned | Metric::LengthSmoothed => MetricUnit::Length,
+        }
+    }
+
+    /// The metric's value in a run; `None` for path metrics of a failed run. Time and
+    /// count metrics are defined for every run.
+    pub fn of(self, r: &RunRecord) -> Option<f64> {
+        let p = r.path.as_ref();
+        match self {
+            Metric::TimeS => Some(r.time_s),
+            Metric::PlanTimeS => Some(r.plan_time_s),
+            Metric::PostTimeS => Some(r.post_time_s),
+            Metric::Iterations => Some(r.iterations as f64),
+            Metric::TreeNodes => Some(r.tree_nodes as f64),
+            Metric::PathNodesRaw => p.map(|p| p.path_nodes_raw as f64),
+            Metric::PathNodesPruned => p.map(|p| p.path_nodes_pruned as f64),
+            Metric::LengthRaw => p.map(|p| p.length_raw),
+            Metric::LengthPruned => p.map(|p| p.length_pruned),
+            Metric::LengthSmoothed => p.map(|p| p.length_smoothed),
+        }
+    }
+}
+
+impl std::fmt::Display for Metric {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
 
 /// Summary of one planner on one scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -86,36 +206,18 @@ pub struct Summary {
     pub smoothing_fallbacks: usize,
     /// Straight-line distance start–goal, a lower bound on every length.
     pub straight_line: f64,
-    /// Statistics per metric, in [`METRICS`] order; time metrics over all runs, path
-    /// metrics over successful runs.
-    pub metrics: Vec<(String, Option<Stats>)>,
+    /// Statistics per metric, keyed by metric name (`metrics["time_s"]["median"]`); time
+    /// and count metrics over all runs, path metrics over successful runs; `null` when no
+    /// run has the metric.
+    pub metrics: BTreeMap<Metric, Option<Stats>>,
     /// Smallest clearance over successful runs.
     pub min_clearance: Option<f64>,
 }
 
 impl Summary {
-    /// Statistics of a metric by name.
-    pub fn stat(&self, metric: &str) -> Option<Stats> {
-        self.metrics
-            .iter()
-            .find(|(m, _)| m == metric)
-            .and_then(|(_, s)| *s)
-    }
-}
-
-fn metric(r: &RunRecord, name: &str) -> Option<f64> {
-    match name {
-        "time_s" => Some(r.time_s),
-        "plan_time_s" => Some(r.plan_time_s),
-        "post_time_s" => Some(r.post_time_s),
-        "iterations" => Some(r.iterations as f64),
-        "tree_nodes" => Some(r.tree_nodes as f64),
-        "path_nodes_raw" => r.path_nodes_raw.map(|x| x as f64),
-        "path_nodes_pruned" => r.path_nodes_pruned.map(|x| x as f64),
-        "length_raw" => r.length_raw,
-        "length_pruned" => r.length_pruned,
-        "length_smoothed" => r.length_smoothed,
-        _ => None,
+    /// Statistics of a metric.
+    pub fn stat(&self, metric: Metric) -> Option<Stats> {
+        self.metrics.get(&metric).copied().flatten()
     }
 }
 
@@ -127,11 +229,11 @@ pub fn summarize(
     runs: &[&RunRecord],
 ) -> Summary {
     let successes = runs.iter().filter(|r| r.success).count();
-    let metrics = METRICS
+    let metrics = Metric::ALL
         .iter()
-        .map(|m| {
-            let vals: Vec<f64> = runs.iter().filter_map(|r| metric(r, m)).collect();
-            (m.to_string(), Stats::of(&vals))
+        .map(|&m| {
+            let vals: Vec<f64> = runs.iter().filter_map(|r| m.of(r)).collect();
+            (m, Stats::of(&vals))
         })
         .collect();
     Summary {
@@ -146,17 +248,17 @@ pub fn summarize(
         },
         invalid_smoothed: runs
             .iter()
-            .filter(|r| r.success && r.smoothed_collision_free != Some(true))
+            .filter(|r| r.path.as_ref().is_some_and(|p| !p.smoothed_collision_free))
             .count(),
         smoothing_fallbacks: runs
             .iter()
-            .filter(|r| r.smoothing_fallback == Some(true))
+            .filter(|r| r.path.as_ref().is_some_and(|p| p.smoothing_fallback))
             .count(),
         straight_line,
         metrics,
         min_clearance: runs
             .iter()
-            .filter_map(|r| r.min_clearance)
+            .filter_map(|r| r.path.as_ref()?.min_clearance)
             .min_by(f64::total_cmp),
     }
 }

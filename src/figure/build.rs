@@ -1,5 +1,6 @@
 //! Building figures from a scene and replayed runs: which primitives, colours and layout.
 
+use super::id::{BuiltFigure, FigureId, FigureKind};
 use super::model::*;
 use crate::experiment::Replay;
 use crate::planner::PlannerKind;
@@ -83,7 +84,7 @@ impl Layout {
             view: view_for(scene, self.area),
             items,
             legend,
-            axis_labels: axis_labels(scene.dim),
+            axis_labels: axis_labels(scene.dim, &scene.units),
             legend_area: self.legend_area,
         }
     }
@@ -233,20 +234,20 @@ fn add_endpoints(scene: &Scene, u: f64, items: &mut Vec<Item>, legend: &mut Vec<
     });
 }
 
-fn points(path: &Option<Vec<Vec<f64>>>) -> Vec<P3> {
-    path.iter().flatten().map(|p| p3(p)).collect()
+fn points(path: &[Vec<f64>]) -> Vec<P3> {
+    path.iter().map(|p| p3(p)).collect()
 }
 
-fn fmt_metrics(r: &crate::experiment::RunRecord) -> String {
-    match (r.length_smoothed, r.path_nodes_pruned) {
-        (Some(l), Some(n)) => format!(
-            "{}: smoothed {:.2} mm, {} path nodes, {} tree nodes",
+fn fmt_metrics(r: &crate::experiment::RunRecord, units: &str) -> String {
+    match &r.path {
+        Some(p) => format!(
+            "{}: smoothed {:.2} {units}, {} path nodes, {} tree nodes",
             r.planner.label(),
-            l,
-            n,
+            p.length_smoothed,
+            p.path_nodes_pruned,
             r.tree_nodes
         ),
-        _ => format!(
+        None => format!(
             "{}: no path in {} iterations",
             r.planner.label(),
             r.iterations
@@ -260,12 +261,19 @@ pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> F
     let u = lay.u;
     let r = &replay.record;
     let planner = r.planner;
+    let units = &scene.units;
     let mut items = obstacle_items(scene);
-    let segments: Vec<(P3, P3)> = (1..replay.tree_nodes.len())
-        .map(|i| {
-            let parent = replay.tree_parents[i] as usize;
-            (p3(&replay.tree_nodes[parent]), p3(&replay.tree_nodes[i]))
+    let segments: Vec<(P3, P3)> = replay
+        .trees
+        .iter()
+        .flat_map(|t| {
+            (1..t.nodes.len()).map(|i| (p3(&t.nodes[t.parents[i] as usize]), p3(&t.nodes[i])))
         })
+        .collect();
+    let tree_nodes: Vec<P3> = replay
+        .trees
+        .iter()
+        .flat_map(|t| t.nodes.iter().map(|p| p3(p)))
         .collect();
     let tree_w = (1.6 * u) as f32;
     let raw_w = (2.4 * u) as f32;
@@ -276,7 +284,7 @@ pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> F
         width_px: tree_w,
     });
     items.push(Item::Markers {
-        points: replay.tree_nodes.iter().map(|p| p3(p)).collect(),
+        points: tree_nodes.clone(),
         color: tree_color(planner),
         size_px: (5.0 * u) as f32,
         shape: MarkerShape::Circle,
@@ -284,37 +292,37 @@ pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> F
     });
     let mut legend = obstacle_legend(scene);
     legend.push(LegendEntry {
-        label: format!("Search tree ({} nodes)", replay.tree_nodes.len()),
+        label: format!("Search tree ({} nodes)", tree_nodes.len()),
         swatch: Swatch::Line(tree_color(planner), tree_w.max(2.0)),
     });
-    if r.success {
+    if let Some(p) = &r.path {
         items.push(Item::Polyline {
-            points: points(&r.path_raw),
+            points: points(&p.path_raw),
             color: Rgba::hex(0x222222),
             width_px: raw_w,
         });
         items.push(Item::Polyline {
-            points: points(&r.path_smoothed),
+            points: points(&p.path_smoothed),
             color: planner_color(planner),
             width_px: smooth_w,
         });
         items.push(Item::Markers {
-            points: points(&r.path_pruned),
+            points: points(&p.path_pruned),
             color: planner_color(planner),
             size_px: (13.0 * u) as f32,
             shape: MarkerShape::Circle,
             outline: Some(Rgba::hex(0xffffff)),
         });
         legend.push(LegendEntry {
-            label: format!("Raw path ({:.1} mm)", r.length_raw.unwrap_or(f64::NAN)),
+            label: format!("Raw path ({:.1} {units})", p.length_raw),
             swatch: Swatch::Line(Rgba::hex(0x222222), raw_w),
         });
         legend.push(LegendEntry {
-            label: format!("Pruned nodes ({})", r.path_nodes_pruned.unwrap_or(0)),
+            label: format!("Pruned nodes ({})", p.path_nodes_pruned),
             swatch: Swatch::Marker(planner_color(planner), MarkerShape::Circle),
         });
         legend.push(LegendEntry {
-            label: format!("B-spline ({:.1} mm)", r.length_smoothed.unwrap_or(f64::NAN)),
+            label: format!("B-spline ({:.1} {units})", p.length_smoothed),
             swatch: Swatch::Line(planner_color(planner), smooth_w),
         });
     }
@@ -323,7 +331,7 @@ pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> F
         scene,
         format!("{}-{}", scene.name, planner.name()),
         format!("{} — {}", scene.title, planner.label()),
-        format!("run {}, seed {} · {}", r.run, r.seed, fmt_metrics(r)),
+        format!("run {}, seed {} · {}", r.run, r.seed, fmt_metrics(r, units)),
         items,
         legend,
     )
@@ -338,17 +346,18 @@ pub fn compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -
     let w = (6.0 * u) as f32;
     for rep in replays {
         let r = &rep.record;
-        if r.success {
+        if let Some(p) = &r.path {
             items.push(Item::Polyline {
-                points: points(&r.path_smoothed),
+                points: points(&p.path_smoothed),
                 color: planner_color(r.planner),
                 width_px: w,
             });
             legend.push(LegendEntry {
                 label: format!(
-                    "{} ({:.1} mm)",
+                    "{} ({:.1} {})",
                     r.planner.label(),
-                    r.length_smoothed.unwrap_or(f64::NAN)
+                    p.length_smoothed,
+                    scene.units
                 ),
                 swatch: Swatch::Line(planner_color(r.planner), w),
             });
@@ -367,26 +376,56 @@ pub fn compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -
         format!("{}-compare", scene.name),
         format!("{} — smoothed paths", scene.title),
         format!(
-            "run {run}, seed {seed} · straight line {:.2} mm",
-            scene.straight_line()
+            "run {run}, seed {seed} · straight line {:.2} {}",
+            scene.straight_line(),
+            scene.units
         ),
         items,
         legend,
     )
 }
 
-fn axis_labels(dim: usize) -> [String; 3] {
-    let z = if dim == 3 { "z (mm)" } else { "" };
-    ["x (mm)".into(), "y (mm)".into(), z.into()]
+fn axis_labels(dim: usize, units: &str) -> [String; 3] {
+    let z = if dim == 3 {
+        format!("z ({units})")
+    } else {
+        String::new()
+    };
+    [format!("x ({units})"), format!("y ({units})"), z]
 }
 
-/// The three figures of a scene: `<scene>-rrt`, `<scene>-improved`, `<scene>-compare`
-/// (planners the replays cover).
+/// The figures of a scene: one per planner the replays cover (`<scene>-<planner>`), then
+/// `<scene>-compare`.
 pub fn scene_figures(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -> Vec<Figure> {
-    let mut out: Vec<Figure> = replays
+    scene_figure_set(scene, replays, opts)
+        .into_iter()
+        .map(|f| f.figure)
+        .collect()
+}
+
+/// The figures of a scene with their identities, in report order: one per planner the
+/// replays cover, then the comparison.
+pub fn scene_figure_set(
+    scene: &Scene,
+    replays: &[Replay],
+    opts: &FigureOptions,
+) -> Vec<BuiltFigure> {
+    let mut out: Vec<BuiltFigure> = replays
         .iter()
-        .map(|r| planner_figure(scene, r, opts))
+        .map(|r| BuiltFigure {
+            id: FigureId {
+                scene: scene.name.clone(),
+                kind: FigureKind::Planner(r.record.planner),
+            },
+            figure: planner_figure(scene, r, opts),
+        })
         .collect();
-    out.push(compare_figure(scene, replays, opts));
+    out.push(BuiltFigure {
+        id: FigureId {
+            scene: scene.name.clone(),
+            kind: FigureKind::Compare,
+        },
+        figure: compare_figure(scene, replays, opts),
+    });
     out
 }

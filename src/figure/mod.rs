@@ -2,7 +2,9 @@
 //! ([`build`]).
 
 pub mod build;
+pub mod id;
 pub mod model;
 
-pub use build::{FigureOptions, scene_figures};
+pub use build::{FigureOptions, scene_figure_set, scene_figures};
+pub use id::{BuiltFigure, FigureId, FigureKind};
 pub use model::{Figure, Item, View};

@@ -104,13 +104,31 @@ impl<const D: usize> Tree<D> {
     }
 }
 
+/// How a planning query ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanStatus {
+    /// A path was found.
+    Solved,
+    /// `max_iterations` samples were drawn without a path.
+    MaxIterations,
+    /// The wall-clock limit `max_time_s` was reached without a path.
+    MaxTime,
+}
+
+/// How many iterations pass between two looks at the clock under a time limit (a look
+/// costs about as much as a short iteration).
+pub const CLOCK_EVERY: u64 = 16;
+
 /// What one planning query produced.
 #[derive(Debug, Clone)]
 pub struct PlanOutcome<const D: usize> {
     /// The tree grown (including the goal node on success).
     pub tree: Tree<D>,
-    /// Raw tree path from start to goal, or `None` after `max_iterations`.
+    /// Raw tree path from start to goal, or `None` when a limit was reached.
     pub path: Option<Vec<Point<D>>>,
+    /// Why the query ended.
+    pub status: PlanStatus,
     /// Samples drawn.
     pub iterations: u64,
     /// Segment collision tests performed.
@@ -154,6 +172,7 @@ pub fn plan<const D: usize>(
         PlanOutcome {
             tree,
             path: Some(path),
+            status: PlanStatus::Solved,
             iterations,
             collision_checks: checks,
         }
@@ -163,6 +182,7 @@ pub fn plan<const D: usize>(
         if start == goal {
             return PlanOutcome {
                 path: Some(vec![start]),
+                status: PlanStatus::Solved,
                 tree,
                 iterations: 0,
                 collision_checks: checks,
@@ -172,7 +192,22 @@ pub fn plan<const D: usize>(
     }
 
     let span = world.upper - world.lower;
+    let deadline = params.max_time_s.and_then(|s| {
+        std::time::Instant::now().checked_add(std::time::Duration::try_from_secs_f64(s).ok()?)
+    });
     for it in 1..=params.max_iterations {
+        if let Some(deadline) = deadline
+            && it % CLOCK_EVERY == 0
+            && std::time::Instant::now() >= deadline
+        {
+            return PlanOutcome {
+                tree,
+                path: None,
+                status: PlanStatus::MaxTime,
+                iterations: it - 1,
+                collision_checks: checks,
+            };
+        }
         let q_rand = world.lower + span.map(|s| s * rng.random::<f64>());
         let near_i = index.nearest(&tree.nodes, &q_rand);
         let q_near = tree.nodes[near_i];
@@ -211,6 +246,7 @@ pub fn plan<const D: usize>(
     PlanOutcome {
         tree,
         path: None,
+        status: PlanStatus::MaxIterations,
         iterations: params.max_iterations,
         collision_checks: checks,
     }

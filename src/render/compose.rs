@@ -4,7 +4,6 @@
 //! scene-level [`render_scene`].
 
 use std::io::Cursor;
-use std::path::{Path, PathBuf};
 
 use ::plotters::prelude::{BitMapBackend, DrawingBackend, SVGBackend};
 use anyhow::Context;
@@ -15,7 +14,7 @@ use super::chrome::{self, TextMode};
 use super::plotters::{Canvas, draw_err, draw_geometry, draw_geometry_rgb};
 use super::{GeometryRenderer, RenderError, wgpu};
 use crate::experiment;
-use crate::figure::{Figure, FigureOptions, scene_figures};
+use crate::figure::{BuiltFigure, Figure, FigureId, FigureOptions, scene_figure_set};
 use crate::planner::PlannerKind;
 use crate::scene::Scene;
 
@@ -78,13 +77,61 @@ impl std::str::FromStr for Format {
     }
 }
 
+/// The renderer that drew a figure's geometry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RendererKind {
+    /// plotters, on the CPU.
+    Plotters,
+    /// wgpu, on a GPU adapter.
+    Wgpu,
+}
+
+impl RendererKind {
+    /// `plotters` or `wgpu`.
+    pub fn name(self) -> &'static str {
+        match self {
+            RendererKind::Plotters => "plotters",
+            RendererKind::Wgpu => "wgpu",
+        }
+    }
+}
+
+/// Which renderer, and on which adapter, drew a figure.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub struct RendererInfo {
+    /// The renderer.
+    pub renderer: RendererKind,
+    /// The GPU adapter, when wgpu drew it.
+    pub adapter: Option<String>,
+}
+
+impl RendererInfo {
+    /// plotters.
+    pub fn plotters() -> RendererInfo {
+        RendererInfo {
+            renderer: RendererKind::Plotters,
+            adapter: None,
+        }
+    }
+}
+
+impl std::fmt::Display for RendererInfo {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.adapter {
+            Some(a) => write!(f, "{} ({a})", self.renderer.name()),
+            None => f.write_str(self.renderer.name()),
+        }
+    }
+}
+
 /// A rendered figure.
 #[derive(Debug, Clone)]
 pub struct RenderedFigure {
     /// The encoded file (PNG or SVG).
     pub bytes: Vec<u8>,
-    /// Which renderer drew the geometry (`plotters` or `wgpu (<adapter>)`).
-    pub renderer_name: String,
+    /// Which renderer drew the geometry.
+    pub renderer: RendererInfo,
 }
 
 /// Encodes an RGB8 buffer as PNG (fast deflate, adaptive filters; deterministic).
@@ -290,17 +337,17 @@ impl Session {
         if format == Format::Svg {
             return Ok(RenderedFigure {
                 bytes: plotters_svg(fig)?.into_bytes(),
-                renderer_name: "plotters".into(),
+                renderer: RendererInfo::plotters(),
             });
         }
         if let Some(gpu) = self.gpu.as_mut() {
-            let name = format!("wgpu ({})", gpu.adapter_name());
+            let renderer = RendererInfo {
+                renderer: RendererKind::Wgpu,
+                adapter: Some(gpu.adapter_name()),
+            };
             match gpu.render_geometry(fig).and_then(|g| compose_png(fig, &g)) {
                 Ok(bytes) => {
-                    return Ok(RenderedFigure {
-                        bytes,
-                        renderer_name: name,
-                    });
+                    return Ok(RenderedFigure { bytes, renderer });
                 }
                 Err(e @ (RenderError::Gpu(_) | RenderError::NoAdapter(_))) => {
                     eprintln!(
@@ -315,24 +362,71 @@ impl Session {
         }
         Ok(RenderedFigure {
             bytes: plotters_png(fig)?,
-            renderer_name: "plotters".into(),
+            renderer: RendererInfo::plotters(),
         })
     }
 }
 
-/// One figure written by [`render_scene`].
+/// A figure rendered to a file's bytes, with its identity; nothing is written yet.
 #[derive(Debug, Clone)]
-pub struct WrittenFigure {
-    /// Where it was written.
-    pub path: PathBuf,
-    /// Figure name (file stem), e.g. `paper-2d-rrt`.
-    pub name: String,
+pub struct FigureFile {
+    /// Which figure.
+    pub id: FigureId,
+    /// Its format.
+    pub format: Format,
+    /// Path relative to the output folder: `figures/<stem>.<ext>`.
+    pub rel_path: String,
     /// The encoded bytes and the renderer that drew them.
     pub rendered: RenderedFigure,
 }
 
-/// Replays run `run` of each planner (with `seed`), builds the scene's figures and writes
-/// `<out_dir>/<figure name>.<png|svg>` atomically.
+/// Renders built figures in memory.
+pub fn render_set(
+    session: &mut Session,
+    figures: Vec<BuiltFigure>,
+    format: Format,
+) -> anyhow::Result<Vec<FigureFile>> {
+    figures
+        .into_iter()
+        .map(|BuiltFigure { id, figure }| {
+            let rendered = session
+                .render(&figure, format)
+                .with_context(|| format!("cannot render figure {}", figure.name))?;
+            Ok(FigureFile {
+                rel_path: format!("figures/{}.{}", id.stem(), format.extension()),
+                id,
+                format,
+                rendered,
+            })
+        })
+        .collect()
+}
+
+/// Renders the figures of every scene of a result set from its recorded figure runs
+/// (nothing is planned again).
+pub fn render_results(
+    session: &mut Session,
+    results: &experiment::Results,
+    opts: &FigureOptions,
+    format: Format,
+) -> anyhow::Result<Vec<FigureFile>> {
+    let mut out = Vec::new();
+    for scene in &results.scenes {
+        let replays = results.replays(&scene.name);
+        if replays.is_empty() {
+            continue;
+        }
+        out.extend(render_set(
+            session,
+            scene_figure_set(scene, &replays, opts),
+            format,
+        )?);
+    }
+    Ok(out)
+}
+
+/// Replays run `run` of each planner (with `seed`) and renders the scene's figures
+/// (`planfig render`, which works from scenes rather than results).
 #[allow(clippy::too_many_arguments)]
 pub fn render_scene(
     session: &mut Session,
@@ -342,26 +436,12 @@ pub fn render_scene(
     seed: u64,
     opts: &FigureOptions,
     format: Format,
-    out_dir: &Path,
-) -> anyhow::Result<Vec<WrittenFigure>> {
+) -> anyhow::Result<Vec<FigureFile>> {
     let replays: Vec<_> = planners
         .iter()
         .map(|&p| experiment::replay(scene, p, run, seed))
         .collect();
-    let mut written = Vec::new();
-    for fig in scene_figures(scene, &replays, opts) {
-        let rendered = session
-            .render(&fig, format)
-            .with_context(|| format!("cannot render figure {}", fig.name))?;
-        let path = out_dir.join(format!("{}.{}", fig.name, format.extension()));
-        crate::fsutil::write_atomic(&path, &rendered.bytes)?;
-        written.push(WrittenFigure {
-            path,
-            name: fig.name,
-            rendered,
-        });
-    }
-    Ok(written)
+    render_set(session, scene_figure_set(scene, &replays, opts), format)
 }
 
 #[cfg(test)]

@@ -13,8 +13,9 @@ pub mod plotters;
 pub mod wgpu;
 
 pub use compose::{
-    Format, NO_GPU_ENV, RenderedFigure, RendererChoice, Session, WrittenFigure, compose_png,
-    composite, encode_png, plotters_png, plotters_rgb, plotters_svg, render_scene,
+    FigureFile, Format, NO_GPU_ENV, RenderedFigure, RendererChoice, RendererInfo, RendererKind,
+    Session, compose_png, composite, encode_png, plotters_png, plotters_rgb, plotters_svg,
+    render_results, render_scene, render_set,
 };
 
 use crate::figure::Figure;

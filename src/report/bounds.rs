@@ -2,7 +2,7 @@
 //! shorter than the straight segment between them, so any reported length below it (ours
 //! or the paper's) is flagged.
 
-use crate::experiment::{Results, RunRecord};
+use crate::experiment::{Metric, Results, RunRecord};
 use crate::planner::PlannerKind;
 
 /// Relative slack for floating-point noise: a length counts as below the bound only when
@@ -36,9 +36,9 @@ impl LengthSource {
     fn of(self, r: &RunRecord) -> Option<f64> {
         match self {
             LengthSource::Paper => None,
-            LengthSource::Raw => r.length_raw,
-            LengthSource::Pruned => r.length_pruned,
-            LengthSource::Smoothed => r.length_smoothed,
+            LengthSource::Raw => Metric::LengthRaw.of(r),
+            LengthSource::Pruned => Metric::LengthPruned.of(r),
+            LengthSource::Smoothed => Metric::LengthSmoothed.of(r),
         }
     }
 }

@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use super::plot::{
     Axis, BoxGroup, BoxPanel, BoxSpec, LineSeries, LineSpec, Marker, Quantity, RefLine, render,
 };
-use crate::experiment::{Results, RunRecord, Stats};
+use crate::experiment::{Metric, Results, RunRecord, Stats};
 use crate::figure::build::planner_color;
 use crate::planner::PlannerKind;
 use crate::scene::Scene;
@@ -218,7 +218,7 @@ fn paper_length(scene: &Scene, p: PlannerKind) -> Option<f64> {
 fn length_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
     let per: Vec<Vec<f64>> = groups
         .iter()
-        .map(|g| g.values(|r| r.length_smoothed))
+        .map(|g| g.values(|r| Metric::LengthSmoothed.of(r)))
         .collect();
     let sl = scene.straight_line();
     let mut refs = vec![RefLine {
@@ -261,7 +261,7 @@ fn length_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
                 points: g
                     .runs
                     .iter()
-                    .map(|r| (f64::from(r.run), r.length_smoothed, Marker::Dot))
+                    .map(|r| (f64::from(r.run), Metric::LengthSmoothed.of(r), Marker::Dot))
                     .collect(),
             })
             .collect(),
@@ -285,14 +285,14 @@ fn box_chart(scene: &Scene, groups: &[PlannerRuns]) -> BoxSpec {
             "nodes",
             "",
             Quantity::Count,
-            |r| r.path_nodes_pruned.map(|n| n as f64),
+            |r| Metric::PathNodesPruned.of(r),
         ),
         (
             "smoothed path length (solved runs)",
             "length",
             "mm",
             Quantity::Plain,
-            |r| r.length_smoothed,
+            |r| Metric::LengthSmoothed.of(r),
         ),
     ];
     let panels = metrics

@@ -1,18 +1,6 @@
-//! Finding the figure files a `figures` run left under `DIR/figures/`:
-//! `<scene>-rrt`, `<scene>-improved` and `<scene>-compare`, as `.png` and/or `.svg`.
+//! Embedding figure images: formats, MIME types, sniffing and PNG sizes.
 
-use std::path::Path;
-
-use anyhow::{Context, Result};
-
-use crate::scene::Scene;
-
-/// The figure variants per scene, in report order, with the planner each shows.
-pub const VARIANTS: [(&str, Option<&str>); 3] = [
-    ("rrt", Some("rrt")),
-    ("improved", Some("improved")),
-    ("compare", None),
-];
+use crate::render::Format;
 
 /// An image format the report can embed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -24,6 +12,14 @@ pub enum ImageFormat {
 }
 
 impl ImageFormat {
+    /// The format of a rendered figure.
+    pub fn of(f: Format) -> ImageFormat {
+        match f {
+            Format::Png => ImageFormat::Png,
+            Format::Svg => ImageFormat::Svg,
+        }
+    }
+
     /// File extension.
     pub fn ext(self) -> &'static str {
         match self {
@@ -53,35 +49,6 @@ impl ImageFormat {
     }
 }
 
-/// A figure file found on disk.
-#[derive(Debug, Clone)]
-pub struct FigureFile {
-    /// Scene name.
-    pub scene: String,
-    /// Variant (`rrt`, `improved`, `compare`).
-    pub variant: &'static str,
-    /// Planner shown, for single-planner figures.
-    pub planner: Option<&'static str>,
-    /// Format.
-    pub format: ImageFormat,
-    /// Path relative to the output directory.
-    pub rel_path: String,
-    /// Contents.
-    pub bytes: Vec<u8>,
-}
-
-impl FigureFile {
-    /// Whether the contents are a valid image of its format.
-    pub fn embeddable(&self) -> bool {
-        self.format.sniff(&self.bytes)
-    }
-
-    /// Pixel size from a PNG header.
-    pub fn png_size(&self) -> Option<(u32, u32)> {
-        png_size(&self.bytes)
-    }
-}
-
 /// Width and height from a PNG's IHDR chunk.
 pub fn png_size(bytes: &[u8]) -> Option<(u32, u32)> {
     if !ImageFormat::Png.sniff(bytes) || bytes.len() < 24 || &bytes[12..16] != b"IHDR" {
@@ -89,32 +56,4 @@ pub fn png_size(bytes: &[u8]) -> Option<(u32, u32)> {
     }
     let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
     Some((be(16), be(20)))
-}
-
-/// Every figure file of the scenes present under `dir/figures/`, in scene, variant, format
-/// order. Scene names must already be validated (they become file names).
-pub fn find(dir: &Path, scenes: &[Scene]) -> Result<Vec<FigureFile>> {
-    let mut out = Vec::new();
-    for scene in scenes {
-        for (variant, planner) in VARIANTS {
-            for format in [ImageFormat::Png, ImageFormat::Svg] {
-                let rel = format!("figures/{}-{variant}.{}", scene.name, format.ext());
-                let path = dir.join(&rel);
-                if !path.is_file() {
-                    continue;
-                }
-                let bytes = std::fs::read(&path)
-                    .with_context(|| format!("cannot read {}", path.display()))?;
-                out.push(FigureFile {
-                    scene: scene.name.clone(),
-                    variant,
-                    planner,
-                    format,
-                    rel_path: rel,
-                    bytes,
-                });
-            }
-        }
-    }
-    Ok(out)
 }

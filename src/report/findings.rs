@@ -9,7 +9,7 @@ use crate::planner::PlannerKind;
 
 use super::bounds::{BoundViolation, LengthSource};
 use super::format::{percent, time};
-use super::tables::{Metric, SceneTable};
+use super::tables::{PaperMetric, SceneTable};
 
 /// How serious an alert is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -57,7 +57,7 @@ fn agreement(ours: f64, paper: Option<f64>) -> &'static str {
     }
 }
 
-fn metric_sentence(t: &SceneTable, metric: Metric) -> Option<String> {
+fn metric_sentence(t: &SceneTable, metric: PaperMetric) -> Option<String> {
     let (rrt, imp) = (t.row(PlannerKind::Rrt)?, t.row(PlannerKind::Improved)?);
     let (a, b) = (metric.ours(&rrt.ours)?, metric.ours(&imp.ours)?);
     let c = t.change(metric)?;
@@ -67,17 +67,17 @@ fn metric_sentence(t: &SceneTable, metric: Metric) -> Option<String> {
         .zip(imp.paper)
         .and_then(|(x, y)| Some((metric.paper(&x)?, metric.paper(&y)?)));
     let (what, ours_vals, paper) = match metric {
-        Metric::Time => (
+        PaperMetric::Time => (
             "Median running time (planning + post-processing; the paper gives means)",
             format!("{} vs {}", time(b), time(a)),
             paper_vals.map(|(pa, pb)| format!("{pb}\u{a0}s vs {pa}\u{a0}s")),
         ),
-        Metric::Nodes => (
+        PaperMetric::Nodes => (
             "Mean pruned path nodes",
             format!("{b:.2} vs {a:.2}"),
             paper_vals.map(|(pa, pb)| format!("{pb} vs {pa}")),
         ),
-        Metric::Length => (
+        PaperMetric::Length => (
             "Mean smoothed path length",
             format!("{b:.2}\u{a0}mm vs {a:.2}\u{a0}mm"),
             paper_vals.map(|(pa, pb)| format!("{pb}\u{a0}mm vs {pa}\u{a0}mm")),
@@ -108,7 +108,7 @@ fn scene_paragraph(t: &SceneTable) -> Paragraph {
             t.dim,
             solved.join(", ")
         ),
-        points: [Metric::Time, Metric::Nodes, Metric::Length]
+        points: [PaperMetric::Time, PaperMetric::Nodes, PaperMetric::Length]
             .into_iter()
             .filter_map(|m| metric_sentence(t, m))
             .collect(),
@@ -120,7 +120,7 @@ fn overall(tables: &[SceneTable]) -> Option<String> {
     if both.is_empty() {
         return None;
     }
-    let count = |m: Metric| {
+    let count = |m: PaperMetric| {
         both.iter()
             .filter(|t| t.change(m).and_then(|c| c.ours).is_some_and(|c| c < 0.0))
             .count()
@@ -129,9 +129,9 @@ fn overall(tables: &[SceneTable]) -> Option<String> {
         "Across {} scene(s) with both planners, improved RRT had the lower median running time on {}, \
          fewer pruned path nodes on {} and the shorter mean smoothed path on {}.",
         both.len(),
-        count(Metric::Time),
-        count(Metric::Nodes),
-        count(Metric::Length)
+        count(PaperMetric::Time),
+        count(PaperMetric::Nodes),
+        count(PaperMetric::Length)
     ))
 }
 

@@ -1,6 +1,8 @@
 //! Number formatting shared by the charts, tables and sentences: time units chosen from the
 //! data, percentages with a true minus sign, and HTML escaping.
 
+use crate::experiment::{Metric, MetricUnit};
+
 /// A unit for displaying durations.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TimeUnit {
@@ -84,6 +86,16 @@ pub fn fixed(v: f64, decimals: usize) -> String {
         return "–".to_string();
     }
     minus(&format!("{v:.decimals$}"))
+}
+
+/// A metric's value as tables print it: times in an automatic unit, lengths with two
+/// decimals, counts with one (they are means).
+pub fn metric_value(m: Metric, v: f64) -> String {
+    match m.unit() {
+        MetricUnit::Seconds => time(v),
+        MetricUnit::Length => fixed(v, 2),
+        MetricUnit::Count => fixed(v, 1),
+    }
 }
 
 /// A percentage with two decimals and an explicit sign, e.g. `−84.67 %` or `+3.10 %` (the

@@ -9,13 +9,14 @@ use base64::engine::general_purpose::STANDARD;
 
 use super::bounds::BoundViolation;
 use super::charts::Chart;
-use super::figures::{FigureFile, ImageFormat, png_size};
+use super::figures::{ImageFormat, png_size};
 use super::findings::{Findings, Level};
 use super::format::escape;
 use super::html_tables::{comparison_table, definitions, parameters, scene_stats};
-use super::manifest::RenderInfo;
 use super::tables::Table;
 use crate::experiment::{Results, Summary};
+use crate::figure::FigureKind;
+use crate::render::{FigureFile, Format, RendererInfo};
 
 /// Everything the page shows, computed beforehand.
 pub struct ReportData<'a> {
@@ -34,7 +35,7 @@ pub struct ReportData<'a> {
     /// Figure files found.
     pub figures: &'a [FigureFile],
     /// Renderer of the figures, when known.
-    pub render: Option<&'a RenderInfo>,
+    pub render: Option<&'a RendererInfo>,
 }
 
 const CSS: &str = r#"
@@ -186,50 +187,42 @@ fn scenes(out: &mut String, d: &ReportData) {
         let _ = write!(
             out,
             "<article id=\"scene-{name}\"><h3>{}</h3><p class=\"meta\"><code>{name}</code> · {}D · {} \
-             obstacle(s) · start {:?} → goal {:?} · straight line {:.2} mm</p>",
+             obstacle(s) · start {:?} → goal {:?} · straight line {:.2} {}</p>",
             escape(&sc.title),
             sc.dim,
             sc.obstacles.len(),
             sc.start,
             sc.goal,
-            sc.straight_line()
+            sc.straight_line(),
+            escape(&sc.units)
         );
-        let figs: Vec<&FigureFile> = d
-            .figures
-            .iter()
-            .filter(|f| f.scene == sc.name && f.embeddable())
-            .collect();
-        let mut shown = Vec::new();
-        for f in &figs {
-            // One image per variant: PNG when both exist.
-            let better = f.format == ImageFormat::Svg
-                && figs
-                    .iter()
-                    .any(|g| g.variant == f.variant && g.format == ImageFormat::Png);
-            if !better && !shown.contains(&f.variant) {
-                shown.push(f.variant);
+        // One image per figure: PNG when both formats were drawn.
+        let mut figs: Vec<&FigureFile> = Vec::new();
+        for f in d.figures.iter().filter(|f| f.id.scene == sc.name) {
+            if !ImageFormat::of(f.format).sniff(&f.rendered.bytes) {
+                continue;
+            }
+            match figs.iter_mut().find(|g| g.id == f.id) {
+                Some(g) if f.format == Format::Png => *g = f,
+                Some(_) => {}
+                None => figs.push(f),
             }
         }
-        if !shown.is_empty() {
+        if !figs.is_empty() {
             out.push_str("<div class=\"figs\">");
-            for variant in &shown {
-                let f = figs
-                    .iter()
-                    .filter(|f| f.variant == *variant)
-                    .min_by_key(|f| f.format != ImageFormat::Png)
-                    .expect("variant was found");
-                let what = match f.variant {
-                    "rrt" => "standard RRT: tree and path".to_string(),
-                    "improved" => "improved RRT: tree and path".to_string(),
-                    v => format!("{v}: both planners' paths"),
+            for f in &figs {
+                let what = match f.id.kind {
+                    FigureKind::Planner(p) => format!("{}: tree and path", p.label()),
+                    FigureKind::Compare => "every planner's smoothed path".to_string(),
                 };
+                let format = ImageFormat::of(f.format);
                 out.push_str("<figure>");
                 img(
                     out,
-                    f.format.mime(),
-                    &f.bytes,
+                    format.mime(),
+                    &f.rendered.bytes,
                     &format!("{}, {what}", sc.name),
-                    png_size(&f.bytes),
+                    png_size(&f.rendered.bytes),
                 );
                 let _ = write!(
                     out,
@@ -240,7 +233,7 @@ fn scenes(out: &mut String, d: &ReportData) {
             }
             out.push_str("</div>");
         } else {
-            out.push_str("<p class=\"meta\">No figures under <code>figures/</code> for this scene (run <code>planfig figures</code>).</p>");
+            out.push_str("<p class=\"meta\">No figures for this scene (run <code>planfig figures</code>).</p>");
         }
         out.push_str("<div class=\"charts\">");
         for c in d.charts.iter().filter(|c| c.scene == sc.name) {
@@ -255,7 +248,7 @@ fn scenes(out: &mut String, d: &ReportData) {
         }
         out.push_str("</div><h4>Summary statistics</h4>");
         let sums: Vec<&Summary> = d.summaries.iter().filter(|s| s.scene == sc.name).collect();
-        scene_stats(out, &sums);
+        scene_stats(out, &sums, &sc.units);
         out.push_str("</article>");
     }
     out.push_str("</section>");
@@ -329,7 +322,7 @@ fn provenance(out: &mut String, d: &ReportData) {
             "figure renderer",
             d.render.map_or_else(
                 || "unknown (figures not rendered by this command)".into(),
-                |r| r.renderer.clone(),
+                |r| r.renderer.name().to_string(),
             ),
         ),
         (

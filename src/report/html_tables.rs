@@ -3,13 +3,13 @@
 
 use std::fmt::Write;
 
-use crate::experiment::{Results, Summary};
+use crate::experiment::{Metric, MetricUnit, Results, Summary};
 use crate::planner::KSchedule;
 use crate::planner::PlannerKind;
 
 use super::bounds::{BoundViolation, LengthSource};
-use super::format::{escape, fixed, percent, relative_change, time};
-use super::tables::{Metric, SceneTable, Table};
+use super::format::{escape, fixed, metric_value, percent, relative_change, time};
+use super::tables::{PaperMetric, SceneTable, Table};
 
 fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
     v.map_or_else(|| "–".to_string(), f)
@@ -34,18 +34,18 @@ fn violates(v: &[BoundViolation], scene: &str, planner: PlannerKind, paper: bool
     })
 }
 
-fn paper_cell(metric: Metric, v: Option<f64>) -> String {
+fn paper_cell(metric: PaperMetric, v: Option<f64>) -> String {
     opt(v, |x| match metric {
-        Metric::Time => format!("{x}\u{a0}s"),
+        PaperMetric::Time => format!("{x}\u{a0}s"),
         _ => format!("{x}"),
     })
 }
 
-fn ours_cell(metric: Metric, v: Option<f64>) -> String {
+fn ours_cell(metric: PaperMetric, v: Option<f64>) -> String {
     opt(v, |x| match metric {
-        Metric::Time => time(x),
-        Metric::Nodes => fixed(x, 2),
-        Metric::Length => fixed(x, 2),
+        PaperMetric::Time => time(x),
+        PaperMetric::Nodes => fixed(x, 2),
+        PaperMetric::Length => fixed(x, 2),
     })
 }
 
@@ -75,13 +75,13 @@ pub fn comparison_table(
         escape(&caption)
     );
     for m in &table.metrics {
-        let span = if *m == Metric::Length { 3 } else { 2 };
+        let span = if *m == PaperMetric::Length { 3 } else { 2 };
         let _ = write!(out, "<th colspan=\"{span}\">{}</th>", escape(m.heading()));
     }
     out.push_str("</tr><tr>");
     for m in &table.metrics {
         out.push_str("<th>paper</th><th>ours</th>");
-        if *m == Metric::Length {
+        if *m == PaperMetric::Length {
             out.push_str("<th>ours, raw</th>");
         }
     }
@@ -115,7 +115,7 @@ fn scene_rows(out: &mut String, table: &Table, st: &SceneTable, violations: &[Bo
         for m in &table.metrics {
             let pv = r.paper.and_then(|p| m.paper(&p));
             let (mut paper, mut ours) = (paper_cell(*m, pv), ours_cell(*m, m.ours(&r.ours)));
-            if *m == Metric::Length {
+            if *m == PaperMetric::Length {
                 paper = flagged(
                     paper,
                     violates(violations, &st.scene, r.planner, true),
@@ -128,7 +128,7 @@ fn scene_rows(out: &mut String, table: &Table, st: &SceneTable, violations: &[Bo
                 );
             }
             let _ = write!(out, "<td>{paper}</td><td>{ours}</td>");
-            if *m == Metric::Length {
+            if *m == PaperMetric::Length {
                 let _ = write!(
                     out,
                     "<td>{}</td>",
@@ -152,7 +152,7 @@ fn scene_rows(out: &mut String, table: &Table, st: &SceneTable, violations: &[Bo
             opt(c.and_then(|c| c.paper), percent),
             opt(c.and_then(|c| c.ours), percent)
         );
-        if *m == Metric::Length {
+        if *m == PaperMetric::Length {
             let raw = st
                 .row(PlannerKind::Rrt)
                 .and_then(|a| a.ours.length_raw_mean)
@@ -194,11 +194,13 @@ flagged ⚠.</dd></dl>",
 }
 
 /// Outcome and summary statistics of one scene.
-pub fn scene_stats(out: &mut String, summaries: &[&Summary]) {
-    out.push_str(
+pub fn scene_stats(out: &mut String, summaries: &[&Summary], units: &str) {
+    let _ = write!(
+        out,
         "<div class=\"scroll\"><table class=\"stats\"><thead><tr><th class=\"l\">Planner</th><th>Solved</th>\
          <th>Success rate</th><th>Invalid smoothed paths</th><th>Smoothing fallbacks</th>\
-         <th>Min clearance (mm)</th></tr></thead><tbody>",
+         <th>Min clearance ({})</th></tr></thead><tbody>",
+        escape(units)
     );
     for s in summaries {
         let invalid = if s.invalid_smoothed > 0 {
@@ -223,18 +225,14 @@ pub fn scene_stats(out: &mut String, summaries: &[&Summary]) {
          <th class=\"l\">Planner</th><th>n</th><th>mean</th><th>median</th><th>min</th><th>max</th>\
          <th>std</th></tr></thead><tbody>",
     );
-    for (metric, label) in METRIC_LABELS {
+    for metric in Metric::ALL {
+        let label = match metric.unit() {
+            MetricUnit::Length => format!("{} ({})", metric.label(), escape(units)),
+            _ => metric.label().to_string(),
+        };
         for (i, s) in summaries.iter().enumerate() {
             let Some(st) = s.stat(metric) else { continue };
-            let f = |v: f64| {
-                if metric.ends_with("time_s") {
-                    time(v)
-                } else if metric.starts_with("length") {
-                    fixed(v, 2)
-                } else {
-                    fixed(v, 1)
-                }
-            };
+            let f = |v: f64| metric_value(metric, v);
             let head = if i == 0 {
                 format!(
                     "<td class=\"l\" rowspan=\"{}\">{label}</td>",
@@ -258,19 +256,6 @@ pub fn scene_stats(out: &mut String, summaries: &[&Summary]) {
     }
     out.push_str("</tbody></table></div>");
 }
-
-const METRIC_LABELS: [(&str, &str); 10] = [
-    ("time_s", "running time (plan + post)"),
-    ("plan_time_s", "planning time"),
-    ("post_time_s", "post-processing time"),
-    ("iterations", "iterations (samples)"),
-    ("tree_nodes", "tree nodes"),
-    ("path_nodes_raw", "path nodes, raw"),
-    ("path_nodes_pruned", "path nodes, pruned"),
-    ("length_raw", "length, raw (mm)"),
-    ("length_pruned", "length, pruned (mm)"),
-    ("length_smoothed", "length, smoothed (mm)"),
-];
 
 /// The per-scene planner parameters, with runs and seeds as actually used.
 pub fn parameters(out: &mut String, results: &Results) {

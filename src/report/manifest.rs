@@ -3,9 +3,11 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
+
+use crate::planner::PlannerKind;
+use crate::render::{RendererInfo, RendererKind};
 
 /// What an artifact is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -25,6 +27,18 @@ pub enum ArtifactKind {
     Report,
 }
 
+impl ArtifactKind {
+    /// Every kind.
+    pub const ALL: [ArtifactKind; 6] = [
+        ArtifactKind::Results,
+        ArtifactKind::Csv,
+        ArtifactKind::Summary,
+        ArtifactKind::Chart,
+        ArtifactKind::Figure,
+        ArtifactKind::Report,
+    ];
+}
+
 /// One written file.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ArtifactInfo {
@@ -35,9 +49,9 @@ pub struct ArtifactInfo {
     /// Scene it belongs to, if any.
     pub scene: Option<String>,
     /// Planner it shows, if exactly one.
-    pub planner: Option<String>,
+    pub planner: Option<PlannerKind>,
     /// Renderer that drew it (`plotters`, `wgpu`), for images.
-    pub renderer: Option<String>,
+    pub renderer: Option<RendererKind>,
     /// GPU adapter, when a GPU renderer drew it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub adapter: Option<String>,
@@ -62,14 +76,6 @@ impl ArtifactInfo {
         }
     }
 
-    /// An artifact read back from `dir/rel`.
-    pub fn from_file(dir: &Path, rel: &str, kind: ArtifactKind) -> Result<ArtifactInfo> {
-        let path = dir.join(rel);
-        let bytes =
-            std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
-        Ok(ArtifactInfo::new(rel, kind, &bytes))
-    }
-
     /// With its scene.
     pub fn with_scene(mut self, scene: &str) -> ArtifactInfo {
         self.scene = Some(scene.to_string());
@@ -77,40 +83,24 @@ impl ArtifactInfo {
     }
 
     /// With its planner.
-    pub fn with_planner(mut self, planner: &str) -> ArtifactInfo {
-        self.planner = Some(planner.to_string());
+    pub fn with_planner(mut self, planner: PlannerKind) -> ArtifactInfo {
+        self.planner = Some(planner);
         self
     }
 
     /// With the renderer (and adapter) that drew it.
-    pub fn with_renderer(mut self, renderer: &str, adapter: Option<&str>) -> ArtifactInfo {
-        self.renderer = Some(renderer.to_string());
-        self.adapter = adapter.map(str::to_string);
+    pub fn with_renderer(mut self, r: RendererInfo) -> ArtifactInfo {
+        self.renderer = Some(r.renderer);
+        self.adapter = r.adapter;
         self
     }
-}
 
-/// The renderer that drew the figures, for the report's provenance.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct RenderInfo {
-    /// Renderer name (`plotters`, `wgpu`).
-    pub renderer: String,
-    /// GPU adapter description, when a GPU drew them.
-    pub adapter: Option<String>,
-}
-
-impl RenderInfo {
-    /// The renderer of the first figure artifact that names one.
-    pub fn from_artifacts(artifacts: &[ArtifactInfo]) -> Option<RenderInfo> {
-        artifacts
-            .iter()
-            .filter(|a| a.kind == ArtifactKind::Figure)
-            .find_map(|a| {
-                Some(RenderInfo {
-                    renderer: a.renderer.clone()?,
-                    adapter: a.adapter.clone(),
-                })
-            })
+    /// The renderer that drew it, when recorded.
+    pub fn renderer_info(&self) -> Option<RendererInfo> {
+        Some(RendererInfo {
+            renderer: self.renderer?,
+            adapter: self.adapter.clone(),
+        })
     }
 }
 
@@ -120,19 +110,33 @@ pub struct Manifest {
     /// planfig version that wrote the manifest.
     pub planfig_version: String,
     /// Renderer of the figures, when known.
-    pub render: Option<RenderInfo>,
+    pub render: Option<RendererInfo>,
     /// Every artifact (the manifest itself excluded).
     pub artifacts: Vec<ArtifactInfo>,
 }
 
 impl Manifest {
+    /// The manifest of these artifacts, written by this planfig; the figures' renderer is
+    /// that of the first figure.
+    pub fn new(artifacts: Vec<ArtifactInfo>) -> Manifest {
+        let render = artifacts
+            .iter()
+            .filter(|a| a.kind == ArtifactKind::Figure)
+            .find_map(ArtifactInfo::renderer_info);
+        Manifest {
+            planfig_version: env!("CARGO_PKG_VERSION").to_string(),
+            render,
+            artifacts,
+        }
+    }
+
     /// The artifact at a relative path.
     pub fn get(&self, path: &str) -> Option<&ArtifactInfo> {
         self.artifacts.iter().find(|a| a.path == path)
     }
 
-    /// Reads a manifest; `None` when it is missing or unreadable (it is only used to carry
-    /// renderer information forward, never trusted for hashes).
+    /// Reads a manifest; `None` when it is missing or unreadable (it is only used to know
+    /// what an earlier generation wrote, never trusted for hashes).
     pub fn read(path: &Path) -> Option<Manifest> {
         serde_json::from_slice(&std::fs::read(path).ok()?).ok()
     }
@@ -161,7 +165,7 @@ mod tests {
     #[test]
     fn kinds_serialise_lowercase() {
         let a = ArtifactInfo::new("charts/x.png", ArtifactKind::Chart, b"")
-            .with_renderer("plotters", None);
+            .with_renderer(RendererInfo::plotters());
         let j = serde_json::to_string(&a).unwrap();
         assert!(j.contains(r#""kind":"chart""#), "{j}");
         assert!(!j.contains("adapter"), "{j}");

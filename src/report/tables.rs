@@ -4,7 +4,7 @@
 //! Everything here is derived from [`Results`]; the scene names are never consulted, so any
 //! scene set works. A scene without `[paper]` values has only our columns filled.
 
-use crate::experiment::{Results, Summary};
+use crate::experiment::{Metric, Results, Summary};
 use crate::planner::PlannerKind;
 use crate::scene::PaperValue;
 
@@ -12,7 +12,7 @@ use super::format::relative_change;
 
 /// A quantity compared with the paper.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Metric {
+pub enum PaperMetric {
     /// Running time: ours is the median planning + post-processing time (`time_s`), the
     /// paper's its mean MATLAB time.
     Time,
@@ -22,31 +22,31 @@ pub enum Metric {
     Length,
 }
 
-impl Metric {
+impl PaperMetric {
     /// Column heading.
     pub fn heading(self) -> &'static str {
         match self {
-            Metric::Time => "Running time",
-            Metric::Nodes => "Path nodes",
-            Metric::Length => "Path length (mm)",
+            PaperMetric::Time => "Running time",
+            PaperMetric::Nodes => "Path nodes",
+            PaperMetric::Length => "Path length (mm)",
         }
     }
 
     /// The paper's value of this metric.
     pub fn paper(self, v: &PaperValue) -> Option<f64> {
         match self {
-            Metric::Time => v.time_s,
-            Metric::Nodes => v.nodes,
-            Metric::Length => v.length,
+            PaperMetric::Time => v.time_s,
+            PaperMetric::Nodes => v.nodes,
+            PaperMetric::Length => v.length,
         }
     }
 
     /// Our value of this metric (the median time, or the mean of the compared stage).
     pub fn ours(self, m: &Measured) -> Option<f64> {
         match self {
-            Metric::Time => m.time_median,
-            Metric::Nodes => m.nodes_pruned_mean,
-            Metric::Length => m.length_smoothed_mean,
+            PaperMetric::Time => m.time_median,
+            PaperMetric::Nodes => m.nodes_pruned_mean,
+            PaperMetric::Length => m.length_smoothed_mean,
         }
     }
 }
@@ -73,14 +73,14 @@ pub struct Measured {
 impl Measured {
     /// The values of a summary.
     pub fn of(s: &Summary) -> Measured {
-        let mean = |m: &str| s.stat(m).map(|st| st.mean);
+        let mean = |m: Metric| s.stat(m).map(|st| st.mean);
         Measured {
-            time_median: s.stat("time_s").map(|st| st.median),
-            nodes_pruned_mean: mean("path_nodes_pruned"),
-            nodes_raw_mean: mean("path_nodes_raw"),
-            length_smoothed_mean: mean("length_smoothed"),
-            length_pruned_mean: mean("length_pruned"),
-            length_raw_mean: mean("length_raw"),
+            time_median: s.stat(Metric::TimeS).map(|st| st.median),
+            nodes_pruned_mean: mean(Metric::PathNodesPruned),
+            nodes_raw_mean: mean(Metric::PathNodesRaw),
+            length_smoothed_mean: mean(Metric::LengthSmoothed),
+            length_pruned_mean: mean(Metric::LengthPruned),
+            length_raw_mean: mean(Metric::LengthRaw),
         }
     }
 }
@@ -105,7 +105,7 @@ pub struct PlannerRow {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Change {
     /// The metric.
-    pub metric: Metric,
+    pub metric: PaperMetric,
     /// Computed from the paper's two values.
     pub paper: Option<f64>,
     /// Computed from our two means.
@@ -136,7 +136,7 @@ impl SceneTable {
     }
 
     /// The change for a metric.
-    pub fn change(&self, metric: Metric) -> Option<&Change> {
+    pub fn change(&self, metric: PaperMetric) -> Option<&Change> {
         self.changes.iter().find(|c| c.metric == metric)
     }
 
@@ -153,7 +153,7 @@ pub struct Table {
     pub dim: usize,
     /// Metrics shown (time and length always; nodes in 3D, as in the paper's Table 1, or
     /// wherever the paper gives node counts).
-    pub metrics: Vec<Metric>,
+    pub metrics: Vec<PaperMetric>,
     /// The scenes, in results order.
     pub scenes: Vec<SceneTable>,
 }
@@ -191,7 +191,7 @@ pub fn scene_tables(results: &Results) -> Vec<SceneTable> {
                 table.row(PlannerKind::Rrt).cloned(),
                 table.row(PlannerKind::Improved).cloned(),
             ) {
-                table.changes = [Metric::Time, Metric::Nodes, Metric::Length]
+                table.changes = [PaperMetric::Time, PaperMetric::Nodes, PaperMetric::Length]
                     .into_iter()
                     .map(|metric| Change {
                         metric,
@@ -228,9 +228,9 @@ pub fn tables(results: &Results) -> Vec<Table> {
                     .any(|r| r.paper.is_some_and(|p| p.nodes.is_some()))
             });
             let metrics = if dim == 3 || paper_nodes {
-                vec![Metric::Time, Metric::Nodes, Metric::Length]
+                vec![PaperMetric::Time, PaperMetric::Nodes, PaperMetric::Length]
             } else {
-                vec![Metric::Time, Metric::Length]
+                vec![PaperMetric::Time, PaperMetric::Length]
             };
             Table {
                 dim,

@@ -1,10 +1,13 @@
 //! Atomic file output: write to a temporary file in the target directory, then rename, so
 //! an interrupted or failed command never leaves a half-written or truncated artifact.
 
+pub mod outdir;
+
 use std::io::Write;
 use std::path::Path;
 
 use anyhow::{Context, Result};
+pub use outdir::{OutputDir, OutputError};
 
 /// Writes `bytes` to `path` atomically, creating the parent directory if needed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {

@@ -1,0 +1,258 @@
+//! Running seeded queries: plan, prune, smooth, measure; one query or a whole experiment on
+//! the current rayon pool.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::record::{PathMetrics, RunRecord};
+use super::{FigureRun, RecordedTree, Replay, RunOptions, seed};
+use crate::geometry::{Point, World};
+use crate::path::{bspline, polyline_length, prune};
+use crate::planner::{self, PlannerKind, Tree};
+use crate::scene::{Scene, to_point};
+
+fn to_vecs<const D: usize>(points: &[Point<D>]) -> Vec<Vec<f64>> {
+    points.iter().map(|p| p.as_slice().to_vec()).collect()
+}
+
+impl RecordedTree {
+    /// The record of a planner's tree.
+    pub fn of<const D: usize>(tree: &Tree<D>) -> RecordedTree {
+        RecordedTree {
+            nodes: to_vecs(&tree.nodes),
+            parents: tree.parents.clone(),
+        }
+    }
+}
+
+/// A solved query before metrics: the planner's outcome and the post-processed paths.
+#[derive(Debug, Clone)]
+pub struct Solved<const D: usize> {
+    /// The planner's tree, raw path and counters.
+    pub outcome: planner::PlanOutcome<D>,
+    /// Pruned path, pruning's collision tests, and the smoothed path (on success).
+    pub post: Option<(Vec<Point<D>>, u64, bspline::Smoothed<D>)>,
+    /// Tree growth time, seconds.
+    pub plan_time_s: f64,
+    /// Pruning + smoothing time, seconds.
+    pub post_time_s: f64,
+}
+
+/// Plans, prunes and smooths one seeded query: exactly the work the timings cover.
+pub fn solve<const D: usize>(
+    scene: &Scene,
+    world: &World<D>,
+    planner: PlannerKind,
+    run: u32,
+    seed: u64,
+) -> Solved<D> {
+    let mut rng = seed::run_rng(seed, planner, run);
+    let (start, goal) = (to_point::<D>(&scene.start), to_point::<D>(&scene.goal));
+    let t0 = Instant::now();
+    let outcome = planner::plan(planner, world, start, goal, &scene.planner, &mut rng);
+    let plan_time_s = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let post = outcome.path.as_ref().map(|raw| {
+        let (pruned, checks) = prune::prune(world, raw);
+        let smoothed = bspline::smooth(world, &pruned);
+        (pruned, checks, smoothed)
+    });
+    let post_time_s = if post.is_some() {
+        t1.elapsed().as_secs_f64()
+    } else {
+        0.0
+    };
+    Solved {
+        outcome,
+        post,
+        plan_time_s,
+        post_time_s,
+    }
+}
+
+/// Runs one seeded planning query with post-processing and computes its metrics.
+pub fn run_in<const D: usize>(
+    scene: &Scene,
+    world: &World<D>,
+    planner: PlannerKind,
+    run: u32,
+    seed: u64,
+) -> (RunRecord, Tree<D>) {
+    let Solved {
+        outcome,
+        post,
+        plan_time_s,
+        post_time_s,
+    } = solve(scene, world, planner, run, seed);
+
+    let mut record = RunRecord {
+        scene: scene.name.clone(),
+        planner,
+        run,
+        seed,
+        success: false,
+        status: outcome.status,
+        iterations: outcome.iterations,
+        tree_nodes: outcome.tree.nodes.len(),
+        collision_checks: outcome.collision_checks,
+        plan_time_s,
+        post_time_s: 0.0,
+        time_s: plan_time_s,
+        path: None,
+    };
+    if let (Some(raw), Some((pruned, prune_checks, smoothed))) = (&outcome.path, post) {
+        record.collision_checks += prune_checks;
+        record.post_time_s = post_time_s;
+        record.time_s = plan_time_s + post_time_s;
+        let clearance = world.min_clearance(&smoothed.points);
+        record.success = true;
+        record.path = Some(PathMetrics {
+            path_nodes_raw: raw.len(),
+            path_nodes_pruned: pruned.len(),
+            length_raw: polyline_length(raw),
+            length_pruned: polyline_length(&pruned),
+            length_smoothed: smoothed.length,
+            smoothed_collision_free: smoothed.collision_free,
+            smoothing_repairs: smoothed.repairs,
+            smoothing_fallback: smoothed.fallback,
+            min_clearance: clearance.is_finite().then_some(clearance),
+            path_raw: to_vecs(raw),
+            path_pruned: to_vecs(&pruned),
+            path_smoothed: to_vecs(&smoothed.points),
+        });
+    }
+    (record, outcome.tree)
+}
+
+/// Runs one seeded query on a scene of any supported dimension.
+pub fn run_one(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> RunRecord {
+    replay(scene, planner, run, seed).record
+}
+
+/// Runs one seeded query and keeps its tree, for figures of a scene that has no recorded
+/// results (`planfig render`).
+pub fn replay(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> Replay {
+    fn go<const D: usize>(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> Replay {
+        let world = scene.world::<D>();
+        let (record, tree) = run_in(scene, &world, planner, run, seed);
+        Replay {
+            record,
+            trees: vec![RecordedTree::of(&tree)],
+        }
+    }
+    match scene.dim {
+        2 => go::<2>(scene, planner, run, seed),
+        3 => go::<3>(scene, planner, run, seed),
+        d => unreachable!("scene dimension {d} passed validation"),
+    }
+}
+
+/// One planned job.
+#[derive(Debug, Clone, Copy)]
+struct Job {
+    scene: usize,
+    planner: PlannerKind,
+    run: u32,
+    seed: u64,
+}
+
+/// The jobs of an experiment, enumerated lazily (scene, planner, run order) so that memory
+/// does not grow with the run count before the first run finishes.
+struct Jobs {
+    /// Per scene: planners, runs, seed, and the index of its first job.
+    scenes: Vec<(Vec<PlannerKind>, u32, u64, u64)>,
+    total: u64,
+}
+
+impl Jobs {
+    fn new(scenes: &[Scene], opts: &RunOptions) -> Jobs {
+        let mut total = 0u64;
+        let scenes = scenes
+            .iter()
+            .map(|s| {
+                let (planners, runs, seed) = super::plan_for(s, opts);
+                let first = total;
+                total += planners.len() as u64 * u64::from(runs);
+                (planners, runs, seed, first)
+            })
+            .collect();
+        Jobs { scenes, total }
+    }
+
+    fn get(&self, i: u64) -> Job {
+        let scene = self.scenes.partition_point(|s| s.3 <= i) - 1;
+        let (planners, runs, seed, first) = &self.scenes[scene];
+        let k = i - first;
+        Job {
+            scene,
+            planner: planners[(k / u64::from(*runs)) as usize],
+            run: (k % u64::from(*runs)) as u32,
+            seed: *seed,
+        }
+    }
+}
+
+/// Total number of runs an experiment makes.
+pub fn total_runs(scenes: &[Scene], opts: &RunOptions) -> u64 {
+    Jobs::new(scenes, opts).total
+}
+
+/// Runs every scene × planner × run on the current rayon pool; `progress` is called once
+/// per finished run (from worker threads). Returns the records in scene, planner, run
+/// order and the recorded trees of each planner's figure run (run 0).
+pub fn run_all(
+    scenes: &[Scene],
+    opts: &RunOptions,
+    progress: &(dyn Fn() + Sync),
+) -> (Vec<RunRecord>, Vec<FigureRun>) {
+    let jobs = Jobs::new(scenes, opts);
+    // Worlds are built once per scene and shared by the workers.
+    enum AnyWorld {
+        D2(World<2>),
+        D3(World<3>),
+    }
+    let worlds: Vec<AnyWorld> = scenes
+        .iter()
+        .map(|s| match s.dim {
+            2 => AnyWorld::D2(s.world::<2>()),
+            _ => AnyWorld::D3(s.world::<3>()),
+        })
+        .collect();
+    let total = usize::try_from(jobs.total).expect("run count is capped at MAX_RUNS");
+    let done: Vec<(RunRecord, Option<RecordedTree>)> = (0..total)
+        .into_par_iter()
+        .with_min_len(8)
+        .map(|i| {
+            let j = jobs.get(i as u64);
+            let scene = &scenes[j.scene];
+            let keep = j.run == super::FIGURE_RUN;
+            let (record, tree) = match &worlds[j.scene] {
+                AnyWorld::D2(w) => {
+                    let (r, t) = run_in(scene, w, j.planner, j.run, j.seed);
+                    (r, keep.then(|| RecordedTree::of(&t)))
+                }
+                AnyWorld::D3(w) => {
+                    let (r, t) = run_in(scene, w, j.planner, j.run, j.seed);
+                    (r, keep.then(|| RecordedTree::of(&t)))
+                }
+            };
+            progress();
+            (record, tree)
+        })
+        .collect();
+    let mut records = Vec::with_capacity(done.len());
+    let mut figure_runs = Vec::new();
+    for (record, tree) in done {
+        if let Some(tree) = tree {
+            figure_runs.push(FigureRun {
+                scene: record.scene.clone(),
+                planner: record.planner,
+                run: record.run,
+                trees: vec![tree],
+            });
+        }
+        records.push(record);
+    }
+    (records, figure_runs)
+}

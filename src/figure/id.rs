@@ -1,0 +1,51 @@
+//! Figure identities: which scene, which planner or comparison. They travel with the
+//! rendered bytes to the report and the manifest, so no layer recovers them from file
+//! names.
+
+use super::model::Figure;
+use crate::planner::PlannerKind;
+
+/// What a figure shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum FigureKind {
+    /// One planner's figure run: tree, raw path, pruned nodes, smoothed path.
+    Planner(PlannerKind),
+    /// Every planner's smoothed path of its figure run.
+    Compare,
+}
+
+/// Which figure of which scene.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FigureId {
+    /// Scene name.
+    pub scene: String,
+    /// What it shows.
+    pub kind: FigureKind,
+}
+
+impl FigureId {
+    /// The planner shown, for single-planner figures.
+    pub fn planner(&self) -> Option<PlannerKind> {
+        match self.kind {
+            FigureKind::Planner(p) => Some(p),
+            FigureKind::Compare => None,
+        }
+    }
+
+    /// The file stem: `<scene>-<planner>` or `<scene>-compare`.
+    pub fn stem(&self) -> String {
+        match self.kind {
+            FigureKind::Planner(p) => format!("{}-{}", self.scene, p.name()),
+            FigureKind::Compare => format!("{}-compare", self.scene),
+        }
+    }
+}
+
+/// A built figure with its identity.
+#[derive(Debug, Clone)]
+pub struct BuiltFigure {
+    /// Which figure it is.
+    pub id: FigureId,
+    /// The display list.
+    pub figure: Figure,
+}
