@@ -36,17 +36,12 @@ pub const GOAL: Rgba = Rgba::hex(0x1f77b4);
 
 /// The colour of a planner's final path.
 pub fn planner_color(p: PlannerKind) -> Rgba {
-    match p {
-        PlannerKind::Rrt => Rgba::hex(0x404040),
-        PlannerKind::Improved => Rgba::hex(0xff7f0e),
-    }
+    Rgba::hex(p.info().color)
 }
 
 fn tree_color(p: PlannerKind) -> Rgba {
-    match p {
-        PlannerKind::Rrt => Rgba::hex(0x8c8c8c).alpha(150),
-        PlannerKind::Improved => Rgba::hex(0x6baed6).alpha(170),
-    }
+    let (c, a) = p.info().tree_color;
+    Rgba::hex(c).alpha(a)
 }
 
 fn p3(v: &[f64]) -> P3 {

@@ -9,10 +9,8 @@
 pub mod improved;
 pub mod nearest;
 pub mod params;
+pub mod registry;
 pub mod rrt;
-
-use std::fmt;
-use std::str::FromStr;
 
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
@@ -20,62 +18,7 @@ use serde::{Deserialize, Serialize};
 use crate::geometry::{Point, World};
 use nearest::NearestIndex;
 pub use params::{KSchedule, PlannerParams};
-
-/// Which planner to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]
-#[serde(rename_all = "lowercase")]
-pub enum PlannerKind {
-    /// Standard RRT with a fixed step (paper §2.1).
-    Rrt,
-    /// Improved RRT with the gravitational pull of eq. 3 (paper §2.2).
-    Improved,
-}
-
-impl PlannerKind {
-    /// Both planners, in the paper's order.
-    pub const ALL: [PlannerKind; 2] = [PlannerKind::Rrt, PlannerKind::Improved];
-
-    /// The name used in scenes, on the command line and in output files.
-    pub fn name(self) -> &'static str {
-        match self {
-            PlannerKind::Rrt => "rrt",
-            PlannerKind::Improved => "improved",
-        }
-    }
-
-    /// The name used in figures and tables.
-    pub fn label(self) -> &'static str {
-        match self {
-            PlannerKind::Rrt => "Standard RRT",
-            PlannerKind::Improved => "Improved RRT",
-        }
-    }
-
-    /// A stable number mixed into each run's seed.
-    pub fn stream_id(self) -> u64 {
-        match self {
-            PlannerKind::Rrt => 1,
-            PlannerKind::Improved => 2,
-        }
-    }
-}
-
-impl fmt::Display for PlannerKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for PlannerKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "rrt" => Ok(PlannerKind::Rrt),
-            "improved" => Ok(PlannerKind::Improved),
-            other => Err(format!("unknown planner {other:?}; known: rrt, improved")),
-        }
-    }
-}
+pub use registry::{PlannerInfo, PlannerKind, REGISTRY, Stopping};
 
 /// A search tree: node positions and, for every node but the root, its parent.
 #[derive(Debug, Clone, PartialEq)]

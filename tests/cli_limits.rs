@@ -1,0 +1,166 @@
+//! Limits that keep hostile or careless requests bounded: the run count, the worker
+//! threads and the per-run wall-clock budget.
+
+use std::path::Path;
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+fn planfig(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_planfig"))
+        .args(args)
+        .env("PLANFIG_NO_GPU", "1")
+        .output()
+        .expect("run planfig")
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// A wall across the whole map: no path exists.
+const WALLED: &str = r#"
+name = "walled"
+dim = 2
+bounds = { min = [0.0, 0.0], max = [100.0, 100.0] }
+start = [10.0, 50.0]
+goal = [90.0, 50.0]
+[[obstacle]]
+shape = "box"
+min = [45.0, -1.0]
+max = [55.0, 101.0]
+[planner]
+max_iterations = 100000000
+[experiment]
+runs = 1
+planners = ["rrt"]
+"#;
+
+#[test]
+fn huge_run_counts_are_refused_up_front_and_leave_no_output() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let t = Instant::now();
+    let o = planfig(&[
+        "run",
+        "scenes/paper-2d.toml",
+        "--runs",
+        "100000000",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("at most 200000"), "{err}");
+    assert!(
+        t.elapsed() < Duration::from_secs(20),
+        "refused before any work"
+    );
+    assert!(!out.exists());
+    // Negative control: a count under the limit runs.
+    let o = planfig(&[
+        "run",
+        "scenes/paper-2d.toml",
+        "--runs",
+        "3",
+        "--out",
+        s(&out),
+    ]);
+    assert!(o.status.success());
+}
+
+#[test]
+fn absurd_thread_counts_are_capped_and_said() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let o = planfig(&[
+        "run",
+        "scenes/paper-2d.toml",
+        "--runs",
+        "4",
+        "--threads",
+        "65535",
+        "--out",
+        s(&out),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("--threads 65535 capped at"), "{err}");
+    let r: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    let threads = r["metadata"]["threads"].as_u64().unwrap();
+    let cores = std::thread::available_parallelism().unwrap().get() as u64;
+    assert!(threads <= 4 * cores && threads <= 8, "{threads}");
+    // Negative control: a sane count is used as given, without a note.
+    let o = planfig(&[
+        "run",
+        "scenes/paper-2d.toml",
+        "--runs",
+        "4",
+        "--threads",
+        "1",
+        "--out",
+        s(&out),
+    ]);
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("capped"));
+}
+
+#[test]
+fn the_time_budget_ends_an_unsolvable_run_as_a_failure() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = tmp.path().join("walled.toml");
+    std::fs::write(&scene, WALLED).unwrap();
+    let out = tmp.path().join("out");
+    let t = Instant::now();
+    let o = planfig(&["run", s(&scene), "--max-time", "0.3", "--out", s(&out)]);
+    let took = t.elapsed();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(took < Duration::from_secs(10), "took {took:?}");
+    let r: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    let run = &r["runs"][0];
+    assert_eq!(run["success"], false);
+    assert_eq!(run["status"], "max_time");
+    assert!(run["path"].is_null());
+    let plan = run["plan_time_s"].as_f64().unwrap();
+    assert!((0.3..2.0).contains(&plan), "{plan}");
+    assert_eq!(r["metadata"]["time_limited"], true);
+    assert_eq!(r["scenes"][0]["planner"]["max_time_s"], 0.3);
+    // The scene's own field works the same way.
+    std::fs::write(
+        &scene,
+        WALLED.replace("[planner]", "[planner]\nmax_time_s = 0.2"),
+    )
+    .unwrap();
+    let o = planfig(&["run", s(&scene), "--out", s(&out)]);
+    assert!(o.status.success());
+    let r: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    assert_eq!(r["runs"][0]["status"], "max_time");
+    // Negative control: without a budget the same scene stops at max_iterations instead.
+    std::fs::write(&scene, WALLED.replace("100000000", "2000")).unwrap();
+    let o = planfig(&["run", s(&scene), "--out", s(&out)]);
+    assert!(o.status.success());
+    let r: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    assert_eq!(r["runs"][0]["status"], "max_iterations");
+    assert_eq!(r["metadata"]["time_limited"], false);
+}
+
+#[test]
+fn a_bad_time_budget_is_refused() {
+    for bad in ["0", "-1", "nan", "inf"] {
+        let o = planfig(&[
+            "run",
+            "scenes/paper-2d.toml",
+            "--max-time",
+            bad,
+            "--out",
+            "/nonexistent/x",
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains("--max-time"),
+            "{bad}"
+        );
+    }
+}
