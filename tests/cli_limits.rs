@@ -149,11 +149,11 @@ fn the_time_budget_ends_an_unsolvable_run_as_a_failure() {
 #[test]
 fn a_bad_time_budget_is_refused() {
     for bad in ["0", "-1", "nan", "inf"] {
+        let arg = format!("--max-time={bad}");
         let o = planfig(&[
             "run",
             "scenes/paper-2d.toml",
-            "--max-time",
-            bad,
+            &arg,
             "--out",
             "/nonexistent/x",
         ]);
