@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Obstacle, Point, World};
-use crate::planner::PlannerParams;
+use crate::planner::{PlannerKind, PlannerParams};
 
 /// Planners known to planfig, by their scene/CLI name.
 pub const PLANNERS: [&str; 2] = ["rrt", "improved"];
@@ -79,15 +79,9 @@ pub struct PaperValue {
     pub nodes: Option<f64>,
 }
 
-/// `[paper]`: the paper's reported values for this map, shown beside ours in the report.
-#[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct PaperValues {
-    /// Standard RRT.
-    pub rrt: Option<PaperValue>,
-    /// Improved RRT.
-    pub improved: Option<PaperValue>,
-}
+/// `[paper]`: the paper's reported values for this map, by planner (`rrt = { ... }`),
+/// shown beside ours in the report.
+pub type PaperValues = std::collections::BTreeMap<PlannerKind, PaperValue>;
 
 /// `[figure]`: optional camera settings for 3D figures.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -302,6 +296,11 @@ impl Scene {
         )
     }
 
+    /// The paper's values for a planner on this map, if the scene gives them.
+    pub fn paper_value(&self, planner: PlannerKind) -> Option<PaperValue> {
+        self.paper.as_ref()?.get(&planner).copied()
+    }
+
     /// Straight-line distance from start to goal: a lower bound on any path's length.
     pub fn straight_line(&self) -> f64 {
         self.start
@@ -393,16 +392,14 @@ fn validate(raw: RawScene, path: &Path) -> Result<Scene, SceneError> {
         }
     }
     if let Some(paper) = &raw.paper {
-        for (who, v) in [("rrt", &paper.rrt), ("improved", &paper.improved)] {
-            if let Some(v) = v {
-                for (field, x) in [
-                    ("time_s", v.time_s),
-                    ("length", v.length),
-                    ("nodes", v.nodes),
-                ] {
-                    if let Some(x) = x {
-                        cx.positive(&format!("paper.{who}.{field}"), x)?;
-                    }
+        for (who, v) in paper {
+            for (field, x) in [
+                ("time_s", v.time_s),
+                ("length", v.length),
+                ("nodes", v.nodes),
+            ] {
+                if let Some(x) = x {
+                    cx.positive(&format!("paper.{who}.{field}"), x)?;
                 }
             }
         }

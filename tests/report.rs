@@ -488,7 +488,7 @@ fn improvements_are_computed_from_the_numbers() {
     // A scene without [paper] has only our values.
     let t0 = &tables[2];
     assert!(!t0.has_paper());
-    assert!(t0.changes.iter().all(|c| c.paper.is_none()));
+    assert!(t0.comparisons[0].changes.iter().all(|c| c.paper.is_none()));
     assert_eq!(
         percent(c(t0, PaperMetric::Length).ours.unwrap()),
         "+2.04\u{a0}%"
@@ -575,4 +575,57 @@ fn report_out_may_differ_from_the_results_directory() {
         "results.json is not in --out"
     );
     assert!(m.get("charts/env1-box.svg").is_some());
+}
+
+#[test]
+fn units_are_used_everywhere_instead_of_mm() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = tmp.path().join("metres.toml");
+    let text = std::fs::read_to_string("scenes/paper-2d.toml")
+        .unwrap()
+        .replacen("name = \"paper-2d\"", "name = \"metres\"\nunits = \"m\"", 1);
+    std::fs::write(&scene, &text).unwrap();
+    let out = tmp.path().join("out");
+    ok(&planfig(&[
+        "figures",
+        s(&scene),
+        "--out",
+        s(&out),
+        "--runs",
+        "3",
+        "--renderer",
+        "plotters",
+    ]));
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains("straight line 95.52 m<"),
+        "units in the scene header"
+    );
+    assert!(
+        html.contains("Path length (m)"),
+        "units in the table heading"
+    );
+    assert!(
+        html.contains("length, smoothed (m)"),
+        "units in the statistics"
+    );
+    for chart in ["metres-length.svg", "metres-box.svg"] {
+        let svg = std::fs::read_to_string(out.join("charts").join(chart)).unwrap();
+        assert!(svg.contains("(m)"), "{chart} axis carries the unit");
+        assert!(!svg.contains("mm"), "{chart} still says mm");
+    }
+    // Negative control: the shipped scene (default units) says mm.
+    let out2 = tmp.path().join("out2");
+    ok(&planfig(&[
+        "figures",
+        "scenes/paper-2d.toml",
+        "--out",
+        s(&out2),
+        "--runs",
+        "3",
+        "--renderer",
+        "plotters",
+    ]));
+    let html = std::fs::read_to_string(out2.join("report.html")).unwrap();
+    assert!(html.contains("Path length (mm)"));
 }

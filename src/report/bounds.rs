@@ -72,10 +72,7 @@ pub fn violations(results: &Results) -> Vec<BoundViolation> {
     for scene in &results.scenes {
         let bound = scene.straight_line();
         for planner in PlannerKind::ALL {
-            let paper = scene.paper.as_ref().and_then(|p| match planner {
-                PlannerKind::Rrt => p.rrt,
-                PlannerKind::Improved => p.improved,
-            });
+            let paper = scene.paper_value(planner);
             if let Some(len) = paper.and_then(|p| p.length)
                 && below(len, bound)
             {

@@ -208,11 +208,7 @@ fn time_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
 }
 
 fn paper_length(scene: &Scene, p: PlannerKind) -> Option<f64> {
-    let v = scene.paper.as_ref()?;
-    match p {
-        PlannerKind::Rrt => v.rrt?.length,
-        PlannerKind::Improved => v.improved?.length,
-    }
+    scene.paper_value(p)?.length
 }
 
 fn length_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
@@ -222,14 +218,18 @@ fn length_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
         .collect();
     let sl = scene.straight_line();
     let mut refs = vec![RefLine {
-        label: format!("straight line {sl:.2} mm (lower bound)"),
+        label: format!("straight line {sl:.2} {} (lower bound)", scene.units),
         color: BOUND_COLOR,
         value: sl,
     }];
     for g in groups {
         if let Some(len) = paper_length(scene, g.planner) {
             refs.push(RefLine {
-                label: format!("paper mean, {}: {len:.2} mm", g.planner.label()),
+                label: format!(
+                    "paper mean, {}: {len:.2} {}",
+                    g.planner.label(),
+                    scene.units
+                ),
                 color: color(g.planner),
                 value: len,
             });
@@ -248,7 +248,7 @@ fn length_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
         x_range: x_range(groups),
         y: Axis::fit(
             "smoothed path length",
-            "mm",
+            &scene.units,
             Quantity::Plain,
             &all,
             needs_log(&per),
@@ -276,7 +276,7 @@ fn length_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
 
 fn box_chart(scene: &Scene, groups: &[PlannerRuns]) -> BoxSpec {
     type Getter = fn(&RunRecord) -> Option<f64>;
-    let metrics: [(&str, &str, &'static str, Quantity, Getter); 3] = [
+    let metrics: [(&str, &str, &str, Quantity, Getter); 3] = [
         ("running time (all runs)", "time", "", Quantity::Time, |r| {
             Some(r.time_s)
         }),
@@ -290,7 +290,7 @@ fn box_chart(scene: &Scene, groups: &[PlannerRuns]) -> BoxSpec {
         (
             "smoothed path length (solved runs)",
             "length",
-            "mm",
+            &scene.units,
             Quantity::Plain,
             |r| Metric::LengthSmoothed.of(r),
         ),

@@ -9,7 +9,7 @@ use crate::planner::PlannerKind;
 
 use super::bounds::{BoundViolation, LengthSource};
 use super::format::{percent, time};
-use super::tables::{PaperMetric, SceneTable};
+use super::tables::{Comparison, PaperMetric, SceneTable};
 
 /// How serious an alert is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -57,10 +57,11 @@ fn agreement(ours: f64, paper: Option<f64>) -> &'static str {
     }
 }
 
-fn metric_sentence(t: &SceneTable, metric: PaperMetric) -> Option<String> {
-    let (rrt, imp) = (t.row(PlannerKind::Rrt)?, t.row(PlannerKind::Improved)?);
+fn metric_sentence(t: &SceneTable, cmp: &Comparison, metric: PaperMetric) -> Option<String> {
+    let (rrt, imp) = (t.row(cmp.baseline)?, t.row(cmp.planner)?);
     let (a, b) = (metric.ours(&rrt.ours)?, metric.ours(&imp.ours)?);
-    let c = t.change(metric)?;
+    let c = cmp.change(metric)?;
+    let u = &t.units;
     let ours = c.ours?;
     let paper_vals = rrt
         .paper
@@ -79,8 +80,8 @@ fn metric_sentence(t: &SceneTable, metric: PaperMetric) -> Option<String> {
         ),
         PaperMetric::Length => (
             "Mean smoothed path length",
-            format!("{b:.2}\u{a0}mm vs {a:.2}\u{a0}mm"),
-            paper_vals.map(|(pa, pb)| format!("{pb}\u{a0}mm vs {pa}\u{a0}mm")),
+            format!("{b:.2}\u{a0}{u} vs {a:.2}\u{a0}{u}"),
+            paper_vals.map(|(pa, pb)| format!("{pb}\u{a0}{u} vs {pa}\u{a0}{u}")),
         ),
     };
     let paper = match (paper, c.paper) {
@@ -88,7 +89,9 @@ fn metric_sentence(t: &SceneTable, metric: PaperMetric) -> Option<String> {
         _ => String::new(),
     };
     Some(format!(
-        "{what}, improved vs standard: {ours_vals}, {}{paper}{}.",
+        "{what}, {} vs {}: {ours_vals}, {}{paper}{}.",
+        cmp.planner.label(),
+        cmp.baseline.label(),
         percent(ours),
         agreement(ours, c.paper)
     ))
@@ -108,37 +111,57 @@ fn scene_paragraph(t: &SceneTable) -> Paragraph {
             t.dim,
             solved.join(", ")
         ),
-        points: [PaperMetric::Time, PaperMetric::Nodes, PaperMetric::Length]
-            .into_iter()
-            .filter_map(|m| metric_sentence(t, m))
+        points: t
+            .comparisons
+            .iter()
+            .flat_map(|cmp| {
+                [PaperMetric::Time, PaperMetric::Nodes, PaperMetric::Length]
+                    .into_iter()
+                    .filter_map(move |m| metric_sentence(t, cmp, m))
+            })
             .collect(),
     }
 }
 
-fn overall(tables: &[SceneTable]) -> Option<String> {
-    let both: Vec<&SceneTable> = tables.iter().filter(|t| !t.changes.is_empty()).collect();
-    if both.is_empty() {
-        return None;
+fn overall(tables: &[SceneTable]) -> Vec<String> {
+    // Per (planner, baseline) pair, over the scenes where both ran.
+    let mut pairs: Vec<(PlannerKind, PlannerKind)> = Vec::new();
+    for c in tables.iter().flat_map(|t| &t.comparisons) {
+        if !pairs.contains(&(c.planner, c.baseline)) {
+            pairs.push((c.planner, c.baseline));
+        }
     }
-    let count = |m: PaperMetric| {
-        both.iter()
-            .filter(|t| t.change(m).and_then(|c| c.ours).is_some_and(|c| c < 0.0))
-            .count()
-    };
-    Some(format!(
-        "Across {} scene(s) with both planners, improved RRT had the lower median running time on {}, \
-         fewer pruned path nodes on {} and the shorter mean smoothed path on {}.",
-        both.len(),
-        count(PaperMetric::Time),
-        count(PaperMetric::Nodes),
-        count(PaperMetric::Length)
-    ))
+    pairs
+        .into_iter()
+        .map(|(planner, baseline)| {
+            let cmps: Vec<&Comparison> = tables
+                .iter()
+                .flat_map(|t| &t.comparisons)
+                .filter(|c| c.planner == planner && c.baseline == baseline)
+                .collect();
+            let count = |m: PaperMetric| {
+                cmps.iter()
+                    .filter(|c| c.change(m).and_then(|c| c.ours).is_some_and(|c| c < 0.0))
+                    .count()
+            };
+            format!(
+                "Across {} scene(s) with both, {} had a lower median running time than {} on {}, \
+                 fewer pruned path nodes on {} and the shorter mean smoothed path on {}.",
+                cmps.len(),
+                planner.label(),
+                baseline.label(),
+                count(PaperMetric::Time),
+                count(PaperMetric::Nodes),
+                count(PaperMetric::Length)
+            )
+        })
+        .collect()
 }
 
-fn violation_text(v: &BoundViolation) -> String {
+fn violation_text(v: &BoundViolation, u: &str) -> String {
     match v.source {
         LengthSource::Paper => format!(
-            "On {}, {} for {} ({:.2} mm) is below the {:.2} mm straight-line distance from start to \
+            "On {}, {} for {} ({:.2} {u}) is below the {:.2} {u} straight-line distance from start to \
              goal, which no path can be shorter than.",
             v.scene,
             v.source.describe(),
@@ -147,8 +170,8 @@ fn violation_text(v: &BoundViolation) -> String {
             v.straight_line
         ),
         _ => format!(
-            "On {}, {} for {} is below the {:.2} mm straight-line distance in {} of {} runs \
-             (shortest {:.4} mm): a length computation is wrong.",
+            "On {}, {} for {} is below the {:.2} {u} straight-line distance in {} of {} runs \
+             (shortest {:.4} {u}): a length computation is wrong.",
             v.scene,
             v.source.describe(),
             v.planner.label(),
@@ -187,13 +210,20 @@ pub fn findings(
             } else {
                 Level::Error
             },
-            text: violation_text(v),
+            text: violation_text(v, results.scene(&v.scene).map_or("", |s| s.units.as_str())),
         });
     }
     for s in summaries.iter().filter(|s| s.successes < s.runs) {
-        let max_it = results.scene(&s.scene).map_or(String::new(), |sc| {
-            format!(" (max_iterations = {})", sc.planner.max_iterations)
-        });
+        let max_it =
+            results
+                .scene(&s.scene)
+                .map_or(String::new(), |sc| match sc.planner.max_time_s {
+                    Some(t) => format!(
+                        " (max_iterations = {}, max_time_s = {t})",
+                        sc.planner.max_iterations
+                    ),
+                    None => format!(" (max_iterations = {})", sc.planner.max_iterations),
+                });
         alerts.push(Alert {
             level: Level::Note,
             text: format!(
@@ -213,7 +243,7 @@ pub fn findings(
         .sum();
     let solved: usize = summaries.iter().map(|s| s.successes).sum();
     let mut paragraphs: Vec<Paragraph> = tables.iter().map(scene_paragraph).collect();
-    if let Some(lead) = overall(tables) {
+    for lead in overall(tables) {
         paragraphs.push(Paragraph {
             lead,
             points: Vec::new(),

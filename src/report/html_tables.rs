@@ -76,7 +76,11 @@ pub fn comparison_table(
     );
     for m in &table.metrics {
         let span = if *m == PaperMetric::Length { 3 } else { 2 };
-        let _ = write!(out, "<th colspan=\"{span}\">{}</th>", escape(m.heading()));
+        let _ = write!(
+            out,
+            "<th colspan=\"{span}\">{}</th>",
+            escape(&m.heading(table.units()))
+        );
     }
     out.push_str("</tr><tr>");
     for m in &table.metrics {
@@ -93,16 +97,17 @@ pub fn comparison_table(
 }
 
 fn scene_rows(out: &mut String, table: &Table, st: &SceneTable, violations: &[BoundViolation]) {
-    let rows = st.rows.len() + usize::from(!st.changes.is_empty());
+    let rows = st.rows.len() + st.comparisons.len();
     for (i, r) in st.rows.iter().enumerate() {
         out.push_str("<tr>");
         if i == 0 {
             let _ = write!(
                 out,
-                "<td class=\"l scene\" rowspan=\"{rows}\"><a href=\"#scene-{0}\">{1}</a><br><small>{0}; straight line {2:.2} mm</small></td>",
+                "<td class=\"l scene\" rowspan=\"{rows}\"><a href=\"#scene-{0}\">{1}</a><br><small>{0}; straight line {2:.2} {3}</small></td>",
                 escape(&st.scene),
                 escape(&st.title),
-                st.straight_line
+                st.straight_line,
+                escape(&st.units)
             );
         }
         let _ = write!(
@@ -138,33 +143,32 @@ fn scene_rows(out: &mut String, table: &Table, st: &SceneTable, violations: &[Bo
         }
         out.push_str("</tr>");
     }
-    if st.changes.is_empty() {
-        return;
-    }
-    out.push_str(
-        "<tr class=\"change\"><td class=\"l wrap\" colspan=\"2\">change, improved vs standard</td>",
-    );
-    for m in &table.metrics {
-        let c = st.change(*m);
+    for cmp in &st.comparisons {
         let _ = write!(
             out,
-            "<td>{}</td><td>{}</td>",
-            opt(c.and_then(|c| c.paper), percent),
-            opt(c.and_then(|c| c.ours), percent)
+            "<tr class=\"change\"><td class=\"l wrap\" colspan=\"2\">change, {} vs {}</td>",
+            cmp.planner.label(),
+            cmp.baseline.label()
         );
-        if *m == PaperMetric::Length {
-            let raw = st
-                .row(PlannerKind::Rrt)
-                .and_then(|a| a.ours.length_raw_mean)
-                .zip(
-                    st.row(PlannerKind::Improved)
-                        .and_then(|b| b.ours.length_raw_mean),
-                )
-                .and_then(|(a, b)| relative_change(a, b));
-            let _ = write!(out, "<td>{}</td>", opt(raw, percent));
+        for m in &table.metrics {
+            let c = cmp.change(*m);
+            let _ = write!(
+                out,
+                "<td>{}</td><td>{}</td>",
+                opt(c.and_then(|c| c.paper), percent),
+                opt(c.and_then(|c| c.ours), percent)
+            );
+            if *m == PaperMetric::Length {
+                let raw = st
+                    .row(cmp.baseline)
+                    .and_then(|a| a.ours.length_raw_mean)
+                    .zip(st.row(cmp.planner).and_then(|b| b.ours.length_raw_mean))
+                    .and_then(|(a, b)| relative_change(a, b));
+                let _ = write!(out, "<td>{}</td>", opt(raw, percent));
+            }
         }
+        out.push_str("</tr>");
     }
-    out.push_str("</tr>");
 }
 
 /// The definitions of the comparison columns.
@@ -181,7 +185,7 @@ in the summary statistics.</dd>\
 <dt>Path nodes</dt><dd><em>Ours</em>: mean number of nodes of the <strong>pruned</strong> path (start and \
 goal included) over solved runs (<code>path_nodes_pruned</code>). <em>Paper</em>: its \"number of path \
 nodes\".</dd>\
-<dt>Path length</dt><dd><em>Ours</em>: mean length in mm of the <strong>smoothed</strong> path (the exact \
+<dt>Path length</dt><dd><em>Ours</em>: mean length, in the scene's units, of the <strong>smoothed</strong> path (the exact \
 length of the clamped quadratic B-spline, or of the pruned polyline where smoothing fell back) over solved \
 runs (<code>length_smoothed</code>); <em>ours, raw</em>: the tree path before pruning \
 (<code>length_raw</code>). <em>Paper</em>: the mean path length it reports for its final path.</dd>\
@@ -280,10 +284,11 @@ pub fn parameters(out: &mut String, results: &Results) {
         seeds.dedup();
         let seeds: Vec<String> = seeds.iter().map(u64::to_string).collect();
         let dflt = |set: bool| if set { "" } else { " <small>(default)</small>" };
+        let u = escape(&sc.units);
         let _ = write!(
             out,
-            "<tr><td class=\"l\">{}</td><td>{}</td><td>{} mm</td><td>{}</td><td>{}</td><td>{} mm{}</td>\
-             <td>{} mm{}</td><td>{} mm</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            "<tr><td class=\"l\">{}</td><td>{}</td><td>{} {u}</td><td>{}</td><td>{}</td><td>{} {u}{}</td>\
+             <td>{} {u}{}</td><td>{} {u}</td><td>{}{}</td><td>{}</td><td>{}</td></tr>",
             escape(&sc.name),
             sc.dim,
             p.step,
@@ -298,6 +303,8 @@ pub fn parameters(out: &mut String, results: &Results) {
             dflt(p.goal_tolerance.is_some()),
             p.clearance,
             p.max_iterations,
+            p.max_time_s
+                .map_or(String::new(), |t| format!(" <small>(or {t} s)</small>")),
             if counts.is_empty() {
                 "0".into()
             } else {

@@ -31,7 +31,7 @@ pub struct Axis {
     /// Axis title without unit, e.g. `running time`.
     pub name: String,
     /// Unit shown in the title for plain quantities, e.g. `mm`.
-    pub plain_unit: &'static str,
+    pub plain_unit: String,
     /// What is measured.
     pub quantity: Quantity,
     /// Log10 scale (positions are `log10(value)`).
@@ -49,7 +49,7 @@ impl Axis {
     /// are ignored).
     pub fn fit(
         name: &str,
-        plain_unit: &'static str,
+        plain_unit: &str,
         quantity: Quantity,
         values: &[f64],
         log: bool,
@@ -105,7 +105,7 @@ impl Axis {
             .fold(0.0_f64, |m, v| m.max(v.abs()));
         Axis {
             name: name.to_string(),
-            plain_unit,
+            plain_unit: plain_unit.to_string(),
             quantity,
             log,
             unit: TimeUnit::for_seconds(max_abs),
@@ -146,7 +146,7 @@ impl Axis {
         let unit = match (self.quantity, self.log) {
             (Quantity::Time, false) => Some(self.unit.symbol()),
             (Quantity::Plain | Quantity::Count, _) if !self.plain_unit.is_empty() => {
-                Some(self.plain_unit)
+                Some(self.plain_unit.as_str())
             }
             _ => None,
         };

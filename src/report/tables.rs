@@ -23,12 +23,13 @@ pub enum PaperMetric {
 }
 
 impl PaperMetric {
-    /// Column heading.
-    pub fn heading(self) -> &'static str {
-        match self {
-            PaperMetric::Time => "Running time",
-            PaperMetric::Nodes => "Path nodes",
-            PaperMetric::Length => "Path length (mm)",
+    /// Column heading; lengths carry the unit when the table's scenes share one.
+    pub fn heading(self, units: Option<&str>) -> String {
+        match (self, units) {
+            (PaperMetric::Time, _) => "Running time".into(),
+            (PaperMetric::Nodes, _) => "Path nodes".into(),
+            (PaperMetric::Length, Some(u)) => format!("Path length ({u})"),
+            (PaperMetric::Length, None) => "Path length".into(),
         }
     }
 
@@ -62,11 +63,11 @@ pub struct Measured {
     pub nodes_pruned_mean: Option<f64>,
     /// Mean raw tree-path node count over successful runs.
     pub nodes_raw_mean: Option<f64>,
-    /// Mean smoothed length over successful runs, mm.
+    /// Mean smoothed length over successful runs.
     pub length_smoothed_mean: Option<f64>,
-    /// Mean pruned length over successful runs, mm.
+    /// Mean pruned length over successful runs.
     pub length_pruned_mean: Option<f64>,
-    /// Mean raw length over successful runs, mm.
+    /// Mean raw length over successful runs.
     pub length_raw_mean: Option<f64>,
 }
 
@@ -100,8 +101,8 @@ pub struct PlannerRow {
     pub paper: Option<PaperValue>,
 }
 
-/// The relative change improved RRT makes against standard RRT for one metric, in percent
-/// (`(improved − standard) / standard × 100`; negative is a reduction).
+/// The relative change a planner makes against the scene's baseline planner for one
+/// metric, in percent (`(planner − baseline) / baseline × 100`; negative is a reduction).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Change {
     /// The metric.
@@ -121,12 +122,32 @@ pub struct SceneTable {
     pub title: String,
     /// Dimension.
     pub dim: usize,
-    /// Straight-line start–goal distance, mm.
+    /// Straight-line start–goal distance, in the scene's units.
     pub straight_line: f64,
-    /// One row per planner that ran, in the paper's order.
+    /// The scene's length unit.
+    pub units: String,
+    /// One row per planner that ran, in registry order.
     pub rows: Vec<PlannerRow>,
-    /// Improved vs standard per metric; empty unless both planners ran.
+    /// Every other planner against the baseline (the first planner that ran).
+    pub comparisons: Vec<Comparison>,
+}
+
+/// One planner against the scene's baseline planner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comparison {
+    /// The planner compared.
+    pub planner: PlannerKind,
+    /// The planner it is compared with.
+    pub baseline: PlannerKind,
+    /// Per metric.
     pub changes: Vec<Change>,
+}
+
+impl Comparison {
+    /// The change for a metric.
+    pub fn change(&self, metric: PaperMetric) -> Option<&Change> {
+        self.changes.iter().find(|c| c.metric == metric)
+    }
 }
 
 impl SceneTable {
@@ -135,9 +156,10 @@ impl SceneTable {
         self.rows.iter().find(|r| r.planner == planner)
     }
 
-    /// The change for a metric.
+    /// The change for a metric in the first comparison (for scenes with two planners, the
+    /// only one).
     pub fn change(&self, metric: PaperMetric) -> Option<&Change> {
-        self.changes.iter().find(|c| c.metric == metric)
+        self.comparisons.first()?.change(metric)
     }
 
     /// Whether the scene carries any paper value.
@@ -158,6 +180,17 @@ pub struct Table {
     pub scenes: Vec<SceneTable>,
 }
 
+impl Table {
+    /// The length unit of its scenes, when they all share one.
+    pub fn units(&self) -> Option<&str> {
+        let first = self.scenes.first()?.units.as_str();
+        self.scenes
+            .iter()
+            .all(|t| t.units == first)
+            .then_some(first)
+    }
+}
+
 /// Every scene's comparison block, in results order.
 pub fn scene_tables(results: &Results) -> Vec<SceneTable> {
     let summaries = results.summaries();
@@ -173,43 +206,47 @@ pub fn scene_tables(results: &Results) -> Vec<SceneTable> {
                     runs: s.runs,
                     successes: s.successes,
                     ours: Measured::of(s),
-                    paper: scene.paper.as_ref().and_then(|p| match s.planner {
-                        PlannerKind::Rrt => p.rrt,
-                        PlannerKind::Improved => p.improved,
-                    }),
+                    paper: scene.paper_value(s.planner),
                 })
                 .collect();
-            let mut table = SceneTable {
+            let comparisons = match rows.split_first() {
+                Some((base, others)) => others.iter().map(|r| compare(base, r)).collect(),
+                None => Vec::new(),
+            };
+            SceneTable {
                 scene: scene.name.clone(),
                 title: scene.title.clone(),
                 dim: scene.dim,
                 straight_line: scene.straight_line(),
+                units: scene.units.clone(),
                 rows,
-                changes: Vec::new(),
-            };
-            if let (Some(rrt), Some(imp)) = (
-                table.row(PlannerKind::Rrt).cloned(),
-                table.row(PlannerKind::Improved).cloned(),
-            ) {
-                table.changes = [PaperMetric::Time, PaperMetric::Nodes, PaperMetric::Length]
-                    .into_iter()
-                    .map(|metric| Change {
-                        metric,
-                        paper: rrt
-                            .paper
-                            .zip(imp.paper)
-                            .and_then(|(a, b)| Some((metric.paper(&a)?, metric.paper(&b)?)))
-                            .and_then(|(a, b)| relative_change(a, b)),
-                        ours: metric
-                            .ours(&rrt.ours)
-                            .zip(metric.ours(&imp.ours))
-                            .and_then(|(a, b)| relative_change(a, b)),
-                    })
-                    .collect();
+                comparisons,
             }
-            table
         })
         .collect()
+}
+
+/// `row` against `base`, per metric, for the paper's values and ours.
+fn compare(base: &PlannerRow, row: &PlannerRow) -> Comparison {
+    Comparison {
+        planner: row.planner,
+        baseline: base.planner,
+        changes: [PaperMetric::Time, PaperMetric::Nodes, PaperMetric::Length]
+            .into_iter()
+            .map(|metric| Change {
+                metric,
+                paper: base
+                    .paper
+                    .zip(row.paper)
+                    .and_then(|(a, b)| Some((metric.paper(&a)?, metric.paper(&b)?)))
+                    .and_then(|(a, b)| relative_change(a, b)),
+                ours: metric
+                    .ours(&base.ours)
+                    .zip(metric.ours(&row.ours))
+                    .and_then(|(a, b)| relative_change(a, b)),
+            })
+            .collect(),
+    }
 }
 
 /// The scene blocks grouped into one table per dimension, 3D first (the paper's Table 1),
