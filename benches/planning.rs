@@ -31,7 +31,7 @@ fn bench_solve<const D: usize>(
             black_box(
                 solve(scene, world, planner, run, 1)
                     .post
-                    .map(|p| p.2.length),
+                    .map(|p| p.smoothed.length),
             )
         })
     });

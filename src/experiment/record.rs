@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::planner::{PlanStatus, PlannerKind};
+use crate::planner::{PlanStatus, PlannerKind, TracePoint};
 
 /// Everything measured in one seeded run of one planner on one scene.
 ///
@@ -34,6 +34,13 @@ pub struct RunRecord {
     pub post_time_s: f64,
     /// `plan_time_s + post_time_s`.
     pub time_s: f64,
+    /// Seconds from the start of planning to the first solution; `null` when unsolved.
+    pub first_solution_time_s: Option<f64>,
+    /// Length of the first solution (the raw tree path); `null` when unsolved.
+    pub first_solution_length: Option<f64>,
+    /// `[time_s, iteration, best_length]` at every improvement of the planner's best
+    /// solution, plus one final entry (`best_length` is `null` while unsolved).
+    pub cost_trace: Vec<TracePoint>,
     /// The path and its metrics, when one was found.
     pub path: Option<PathMetrics>,
 }
@@ -50,6 +57,8 @@ pub struct PathMetrics {
     pub length_raw: f64,
     /// Length of the pruned polyline.
     pub length_pruned: f64,
+    /// Length after the shortcut stage; `null` when the stage is off.
+    pub length_shortcut: Option<f64>,
     /// Exact length of the smoothed B-spline (or of the polyline on fallback).
     pub length_smoothed: f64,
     /// Every sampled segment of `path_smoothed` was verified free.
@@ -105,6 +114,10 @@ pub struct RunRow<'a> {
     pub post_time_s: f64,
     /// Total time, seconds.
     pub time_s: f64,
+    /// Time to the first solution, seconds.
+    pub first_solution_time_s: Option<f64>,
+    /// Length of the first solution.
+    pub first_solution_length: Option<f64>,
     /// Raw path nodes.
     pub path_nodes_raw: Option<usize>,
     /// Pruned path nodes.
@@ -113,6 +126,8 @@ pub struct RunRow<'a> {
     pub length_raw: Option<f64>,
     /// Pruned length.
     pub length_pruned: Option<f64>,
+    /// Length after shortcutting.
+    pub length_shortcut: Option<f64>,
     /// Smoothed length.
     pub length_smoothed: Option<f64>,
     /// Smoothed path verified free.
@@ -144,10 +159,13 @@ impl<'a> RunRow<'a> {
             plan_time_s: r.plan_time_s,
             post_time_s: r.post_time_s,
             time_s: r.time_s,
+            first_solution_time_s: r.first_solution_time_s,
+            first_solution_length: r.first_solution_length,
             path_nodes_raw: p.map(|p| p.path_nodes_raw),
             path_nodes_pruned: p.map(|p| p.path_nodes_pruned),
             length_raw: p.map(|p| p.length_raw),
             length_pruned: p.map(|p| p.length_pruned),
+            length_shortcut: p.and_then(|p| p.length_shortcut),
             length_smoothed: p.map(|p| p.length_smoothed),
             smoothed_collision_free: p.map(|p| p.smoothed_collision_free),
             smoothing_repairs: p.map(|p| p.smoothing_repairs),

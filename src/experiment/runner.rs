@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use super::record::{PathMetrics, RunRecord};
 use super::{FigureRun, RecordedTree, Replay, RunOptions, seed};
 use crate::geometry::{Point, World};
-use crate::path::{bspline, polyline_length, prune};
+use crate::path::{PostProcessed, polyline_length, post_process};
 use crate::planner::{self, PlannerKind, Tree};
 use crate::scene::{Scene, to_point};
 
@@ -32,7 +32,7 @@ pub struct Solved<const D: usize> {
     /// The planner's tree, raw path and counters.
     pub outcome: planner::PlanOutcome<D>,
     /// Pruned path, pruning's collision tests, and the smoothed path (on success).
-    pub post: Option<(Vec<Point<D>>, u64, bspline::Smoothed<D>)>,
+    pub post: Option<PostProcessed<D>>,
     /// Tree growth time, seconds.
     pub plan_time_s: f64,
     /// Pruning + smoothing time, seconds.
@@ -53,11 +53,11 @@ pub fn solve<const D: usize>(
     let outcome = planner::plan(planner, world, start, goal, &scene.planner, &mut rng);
     let plan_time_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let post = outcome.path.as_ref().map(|raw| {
-        let (pruned, checks) = prune::prune(world, raw);
-        let smoothed = bspline::smooth(world, &pruned);
-        (pruned, checks, smoothed)
-    });
+    // The stages draw from the run's stream after the planner (shortcut attempts).
+    let post = outcome
+        .path
+        .as_ref()
+        .map(|raw| post_process(world, raw, &scene.planner.post, &mut rng));
     let post_time_s = if post.is_some() {
         t1.elapsed().as_secs_f64()
     } else {
@@ -78,7 +78,7 @@ pub fn run_in<const D: usize>(
     planner: PlannerKind,
     run: u32,
     seed: u64,
-) -> (RunRecord, Tree<D>) {
+) -> (RunRecord, Vec<Tree<D>>) {
     let Solved {
         outcome,
         post,
@@ -94,15 +94,24 @@ pub fn run_in<const D: usize>(
         success: false,
         status: outcome.status,
         iterations: outcome.iterations,
-        tree_nodes: outcome.tree.nodes.len(),
+        tree_nodes: outcome.tree_nodes(),
         collision_checks: outcome.collision_checks,
         plan_time_s,
         post_time_s: 0.0,
         time_s: plan_time_s,
+        first_solution_time_s: outcome.first_solution.map(|f| f.time_s),
+        first_solution_length: outcome.first_solution.map(|f| f.length),
+        cost_trace: outcome.cost_trace.clone(),
         path: None,
     };
-    if let (Some(raw), Some((pruned, prune_checks, smoothed))) = (&outcome.path, post) {
-        record.collision_checks += prune_checks;
+    if let (Some(raw), Some(post)) = (&outcome.path, post) {
+        let PostProcessed {
+            pruned,
+            shortcut,
+            smoothed,
+            checks,
+        } = post;
+        record.collision_checks += checks;
         record.post_time_s = post_time_s;
         record.time_s = plan_time_s + post_time_s;
         let clearance = world.min_clearance(&smoothed.points);
@@ -112,6 +121,7 @@ pub fn run_in<const D: usize>(
             path_nodes_pruned: pruned.len(),
             length_raw: polyline_length(raw),
             length_pruned: polyline_length(&pruned),
+            length_shortcut: shortcut.as_deref().map(polyline_length),
             length_smoothed: smoothed.length,
             smoothed_collision_free: smoothed.collision_free,
             smoothing_repairs: smoothed.repairs,
@@ -122,7 +132,7 @@ pub fn run_in<const D: usize>(
             path_smoothed: to_vecs(&smoothed.points),
         });
     }
-    (record, outcome.tree)
+    (record, outcome.trees)
 }
 
 /// Runs one seeded query on a scene of any supported dimension.
@@ -135,10 +145,10 @@ pub fn run_one(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> RunR
 pub fn replay(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> Replay {
     fn go<const D: usize>(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> Replay {
         let world = scene.world::<D>();
-        let (record, tree) = run_in(scene, &world, planner, run, seed);
+        let (record, trees) = run_in(scene, &world, planner, run, seed);
         Replay {
             record,
-            trees: vec![RecordedTree::of(&tree)],
+            trees: trees.iter().map(RecordedTree::of).collect(),
         }
     }
     match scene.dim {
@@ -220,7 +230,7 @@ pub fn run_all(
         })
         .collect();
     let total = usize::try_from(jobs.total).expect("run count is capped at MAX_RUNS");
-    let done: Vec<(RunRecord, Option<RecordedTree>)> = (0..total)
+    let done: Vec<(RunRecord, Option<Vec<RecordedTree>>)> = (0..total)
         .into_par_iter()
         .with_min_len(8)
         .map(|i| {
@@ -230,11 +240,11 @@ pub fn run_all(
             let (record, tree) = match &worlds[j.scene] {
                 AnyWorld::D2(w) => {
                     let (r, t) = run_in(scene, w, j.planner, j.run, j.seed);
-                    (r, keep.then(|| RecordedTree::of(&t)))
+                    (r, keep.then(|| t.iter().map(RecordedTree::of).collect()))
                 }
                 AnyWorld::D3(w) => {
                     let (r, t) = run_in(scene, w, j.planner, j.run, j.seed);
-                    (r, keep.then(|| RecordedTree::of(&t)))
+                    (r, keep.then(|| t.iter().map(RecordedTree::of).collect()))
                 }
             };
             progress();
@@ -243,13 +253,13 @@ pub fn run_all(
         .collect();
     let mut records = Vec::with_capacity(done.len());
     let mut figure_runs = Vec::new();
-    for (record, tree) in done {
-        if let Some(tree) = tree {
+    for (record, trees) in done {
+        if let Some(trees) = trees {
             figure_runs.push(FigureRun {
                 scene: record.scene.clone(),
                 planner: record.planner,
                 run: record.run,
-                trees: vec![tree],
+                trees,
             });
         }
         records.push(record);

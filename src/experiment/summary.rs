@@ -99,13 +99,19 @@ pub enum Metric {
     LengthRaw,
     /// Pruned path length.
     LengthPruned,
+    /// Path length after shortcutting.
+    LengthShortcut,
     /// Smoothed path length.
     LengthSmoothed,
+    /// Time to the first solution.
+    FirstSolutionTimeS,
+    /// Length of the first solution.
+    FirstSolutionLength,
 }
 
 impl Metric {
     /// Every metric, in `summary.csv` column order.
-    pub const ALL: [Metric; 10] = [
+    pub const ALL: [Metric; 13] = [
         Metric::TimeS,
         Metric::PlanTimeS,
         Metric::PostTimeS,
@@ -115,7 +121,10 @@ impl Metric {
         Metric::PathNodesPruned,
         Metric::LengthRaw,
         Metric::LengthPruned,
+        Metric::LengthShortcut,
         Metric::LengthSmoothed,
+        Metric::FirstSolutionTimeS,
+        Metric::FirstSolutionLength,
     ];
 
     /// The column / key name (`time_s`, `length_smoothed`, ...).
@@ -130,7 +139,10 @@ impl Metric {
             Metric::PathNodesPruned => "path_nodes_pruned",
             Metric::LengthRaw => "length_raw",
             Metric::LengthPruned => "length_pruned",
+            Metric::LengthShortcut => "length_shortcut",
             Metric::LengthSmoothed => "length_smoothed",
+            Metric::FirstSolutionTimeS => "first_solution_time_s",
+            Metric::FirstSolutionLength => "first_solution_length",
         }
     }
 
@@ -146,24 +158,34 @@ impl Metric {
             Metric::PathNodesPruned => "path nodes, pruned",
             Metric::LengthRaw => "length, raw",
             Metric::LengthPruned => "length, pruned",
+            Metric::LengthShortcut => "length, shortcut",
             Metric::LengthSmoothed => "length, smoothed",
+            Metric::FirstSolutionTimeS => "time to first solution",
+            Metric::FirstSolutionLength => "length, first solution",
         }
     }
 
     /// What it counts.
     pub fn unit(self) -> MetricUnit {
         match self {
-            Metric::TimeS | Metric::PlanTimeS | Metric::PostTimeS => MetricUnit::Seconds,
+            Metric::TimeS | Metric::PlanTimeS | Metric::PostTimeS | Metric::FirstSolutionTimeS => {
+                MetricUnit::Seconds
+            }
             Metric::Iterations
             | Metric::TreeNodes
             | Metric::PathNodesRaw
             | Metric::PathNodesPruned => MetricUnit::Count,
-            Metric::LengthRaw | Metric::LengthPruned | Metric::LengthSmoothed => MetricUnit::Length,
+            Metric::LengthRaw
+            | Metric::LengthPruned
+            | Metric::LengthShortcut
+            | Metric::LengthSmoothed
+            | Metric::FirstSolutionLength => MetricUnit::Length,
         }
     }
 
-    /// The metric's value in a run; `None` for path metrics of a failed run. Time and
-    /// count metrics are defined for every run.
+    /// The metric's value in a run; `None` for path metrics of a failed run (and for the
+    /// shortcut length when the stage is off). Time and count metrics are defined for every
+    /// run.
     pub fn of(self, r: &RunRecord) -> Option<f64> {
         let p = r.path.as_ref();
         match self {
@@ -176,7 +198,10 @@ impl Metric {
             Metric::PathNodesPruned => p.map(|p| p.path_nodes_pruned as f64),
             Metric::LengthRaw => p.map(|p| p.length_raw),
             Metric::LengthPruned => p.map(|p| p.length_pruned),
+            Metric::LengthShortcut => p.and_then(|p| p.length_shortcut),
             Metric::LengthSmoothed => p.map(|p| p.length_smoothed),
+            Metric::FirstSolutionTimeS => r.first_solution_time_s,
+            Metric::FirstSolutionLength => r.first_solution_length,
         }
     }
 }

@@ -83,6 +83,21 @@ pub struct Smoothed<const D: usize> {
     pub fallback: bool,
 }
 
+impl<const D: usize> Smoothed<D> {
+    /// The polyline itself, verified, as the "smoothed" path of a pipeline without the
+    /// B-spline stage.
+    pub fn polyline(world: &World<D>, path: &[Point<D>]) -> Smoothed<D> {
+        let points = path.to_vec();
+        Smoothed {
+            length: polyline_length(&points),
+            collision_free: world.polyline_free(&points),
+            points,
+            repairs: 0,
+            fallback: false,
+        }
+    }
+}
+
 struct Sampled<const D: usize> {
     points: Vec<Point<D>>,
     length: f64,
@@ -150,14 +165,7 @@ fn sample_and_verify<const D: usize>(world: &World<D>, ctrl: &[Point<D>]) -> Sam
 /// [`MAX_REPAIRS`] rounds it falls back to the polyline itself and says so.
 pub fn smooth<const D: usize>(world: &World<D>, pruned: &[Point<D>]) -> Smoothed<D> {
     if pruned.len() < 3 {
-        let points = pruned.to_vec();
-        return Smoothed {
-            length: polyline_length(&points),
-            collision_free: world.polyline_free(&points),
-            points,
-            repairs: 0,
-            fallback: false,
-        };
+        return Smoothed::polyline(world, pruned);
     }
     let mut ctrl = pruned.to_vec();
     let mut repairs = 0;

@@ -1,9 +1,81 @@
-//! Post-processing of a raw tree path: pruning and quadratic B-spline smoothing.
+//! Post-processing of a raw path: pruning, partial shortcutting and quadratic B-spline
+//! smoothing, run as a pipeline of [`PostStage`]s.
 
 pub mod bspline;
 pub mod prune;
+pub mod shortcut;
 
-use crate::geometry::Point;
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::{Point, World};
+
+/// One post-processing stage (`[planner] post`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PostStage {
+    /// Greedy line-of-sight pruning of the vertices ([`prune`]).
+    Prune,
+    /// Partial shortcutting at arbitrary positions ([`shortcut`]).
+    Shortcut,
+    /// Clamped quadratic B-spline, verified ([`bspline`]); must be the last stage.
+    Bspline,
+}
+
+/// The paper's pipeline: prune, then B-spline.
+pub fn default_post() -> Vec<PostStage> {
+    vec![PostStage::Prune, PostStage::Bspline]
+}
+
+/// What the post-processing made of a raw path.
+#[derive(Debug, Clone)]
+pub struct PostProcessed<const D: usize> {
+    /// After pruning (the raw path when the stage is off).
+    pub pruned: Vec<Point<D>>,
+    /// After shortcutting, when the stage ran.
+    pub shortcut: Option<Vec<Point<D>>>,
+    /// The final path: the B-spline, or the last polyline when that stage is off.
+    pub smoothed: bspline::Smoothed<D>,
+    /// Collision tests made by pruning and shortcutting.
+    pub checks: u64,
+}
+
+/// Runs the stages in order on a free raw path.
+pub fn post_process<const D: usize>(
+    world: &World<D>,
+    raw: &[Point<D>],
+    stages: &[PostStage],
+    rng: &mut impl Rng,
+) -> PostProcessed<D> {
+    let mut current = raw.to_vec();
+    let mut pruned = None;
+    let mut short = None;
+    let mut smoothed = None;
+    let mut checks = 0;
+    for stage in stages {
+        match stage {
+            PostStage::Prune => {
+                let (p, c) = prune::prune(world, &current);
+                checks += c;
+                current = p;
+                pruned = Some(current.clone());
+            }
+            PostStage::Shortcut => {
+                let (p, c) = shortcut::shortcut(world, &current, rng);
+                checks += c;
+                current = p;
+                short = Some(current.clone());
+            }
+            PostStage::Bspline => smoothed = Some(bspline::smooth(world, &current)),
+        }
+    }
+    PostProcessed {
+        pruned: pruned.unwrap_or_else(|| raw.to_vec()),
+        shortcut: short,
+        smoothed: smoothed.unwrap_or_else(|| bspline::Smoothed::polyline(world, &current)),
+        checks,
+    }
+}
 
 /// Length of a polyline.
 pub fn polyline_length<const D: usize>(points: &[Point<D>]) -> f64 {

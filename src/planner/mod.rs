@@ -1,35 +1,50 @@
-//! The two planners of the paper, sharing one generic growth loop.
+//! The planners, sharing the collision checker, the nearest-neighbour index, the budget
+//! and the seed scheme, generic over the dimension.
 //!
-//! Both grow a tree from the start by uniform sampling in the bounds and nearest-node
-//! search (eq. 1); they differ only in how a node is extended toward a sample
-//! ([`rrt::extend`] vs [`improved::extend`]). Both finish when a new node is within
-//! `goal_tolerance` of the goal and the segment to it is free; the goal becomes the last
-//! node, exactly.
+//! - `rrt` and `improved` (the paper's, [`grow`]) grow one tree from the start by uniform
+//!   sampling and nearest-node extension (eq. 1); they differ only in how a node is
+//!   extended ([`rrt::extend`] vs [`improved::extend`]) and stop at the first solution.
+//! - `rrt-connect` ([`connect`]) grows a tree from each end and connects them.
+//! - `rrt-star` and `informed-rrt-star` ([`star`]) choose parents and rewire, and improve
+//!   the solution until their budget ends.
 
+pub mod budget;
+pub mod connect;
+pub mod grow;
 pub mod improved;
+pub mod informed;
 pub mod nearest;
 pub mod params;
 pub mod registry;
 pub mod rrt;
+pub mod star;
 
-use rand::{Rng, RngExt};
+use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point, World};
-use nearest::NearestIndex;
+pub use budget::{Budget, TracePoint};
 pub use params::{KSchedule, PlannerParams};
 pub use registry::{PlannerInfo, PlannerKind, REGISTRY, Stopping};
 
 /// A search tree: node positions and, for every node but the root, its parent.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tree<const D: usize> {
-    /// Node positions; node 0 is the start.
+    /// Node positions; node 0 is the root.
     pub nodes: Vec<Point<D>>,
     /// `parents[i]` is the parent of node `i`; the root is its own parent.
     pub parents: Vec<u32>,
 }
 
 impl<const D: usize> Tree<D> {
+    /// A tree holding only its root.
+    pub fn rooted(root: Point<D>) -> Tree<D> {
+        Tree {
+            nodes: vec![root],
+            parents: vec![0],
+        }
+    }
+
     /// Tree edges as `(parent, child)` position pairs.
     pub fn edges(&self) -> impl Iterator<Item = (Point<D>, Point<D>)> + '_ {
         (1..self.nodes.len()).map(|i| (self.nodes[self.parents[i] as usize], self.nodes[i]))
@@ -51,24 +66,34 @@ impl<const D: usize> Tree<D> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PlanStatus {
-    /// A path was found.
+    /// A path was found (for anytime planners: the budget ended with one).
     Solved,
-    /// `max_iterations` samples were drawn without a path.
+    /// The iteration limit (`max_iterations`, or `budget_iterations` for anytime
+    /// planners) ended the query without a path.
     MaxIterations,
-    /// The wall-clock limit `max_time_s` was reached without a path.
+    /// The time limit (`max_time_s`, or `budget_time_s`) ended the query without a path.
     MaxTime,
 }
 
-/// How many iterations pass between two looks at the clock under a time limit (a look
-/// costs about as much as a short iteration).
-pub const CLOCK_EVERY: u64 = 16;
+/// The first solution of a query.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FirstSolution {
+    /// Seconds from the start of the query.
+    pub time_s: f64,
+    /// Iteration that found it.
+    pub iteration: u64,
+    /// Its length.
+    pub length: f64,
+}
 
 /// What one planning query produced.
 #[derive(Debug, Clone)]
 pub struct PlanOutcome<const D: usize> {
-    /// The tree grown (including the goal node on success).
-    pub tree: Tree<D>,
-    /// Raw tree path from start to goal, or `None` when a limit was reached.
+    /// The trees grown: one for most planners, start and goal trees for `rrt-connect`; the
+    /// final (rewired, pruned) tree for the RRT* family.
+    pub trees: Vec<Tree<D>>,
+    /// Raw path from start to goal (the planner's own final path), or `None` when a limit
+    /// ended the query first.
     pub path: Option<Vec<Point<D>>>,
     /// Why the query ended.
     pub status: PlanStatus,
@@ -76,6 +101,24 @@ pub struct PlanOutcome<const D: usize> {
     pub iterations: u64,
     /// Segment collision tests performed.
     pub collision_checks: u64,
+    /// The first solution found.
+    pub first_solution: Option<FirstSolution>,
+    /// The best length at every improvement, plus one final entry.
+    pub cost_trace: Vec<TracePoint>,
+}
+
+impl<const D: usize> PlanOutcome<D> {
+    /// Nodes over all trees.
+    pub fn tree_nodes(&self) -> usize {
+        self.trees.iter().map(|t| t.nodes.len()).sum()
+    }
+}
+
+/// A uniform sample in the world's bounds.
+pub fn uniform_sample<const D: usize>(world: &World<D>, rng: &mut impl Rng) -> Point<D> {
+    use rand::RngExt;
+    let span = world.upper - world.lower;
+    world.lower + span.map(|s| s * rng.random::<f64>())
 }
 
 /// Plans from `start` to `goal` in `world` with the chosen planner.
@@ -87,110 +130,13 @@ pub fn plan<const D: usize>(
     params: &PlannerParams,
     rng: &mut impl Rng,
 ) -> PlanOutcome<D> {
-    let tol = params.goal_tolerance();
-    let mut tree = Tree {
-        nodes: vec![start],
-        parents: vec![0],
-    };
-    let mut index = NearestIndex::<D>::default();
-    let mut checks = 0u64;
-
-    let reaches_goal = |p: &Point<D>, checks: &mut u64| {
-        (p - goal).norm() <= tol && {
-            *checks += 1;
-            world.segment_free(p, &goal)
+    let budget = Budget::start(params, kind.info().stopping);
+    match kind {
+        PlannerKind::Rrt | PlannerKind::Improved => {
+            grow::plan(kind, world, start, goal, params, &budget, rng)
         }
-    };
-
-    let finish = |mut tree: Tree<D>, from: usize, iterations, checks| {
-        // A node that landed exactly on the goal is the goal; do not add it twice.
-        let last = if tree.nodes[from] == goal {
-            from
-        } else {
-            tree.nodes.push(goal);
-            tree.parents.push(from as u32);
-            tree.nodes.len() - 1
-        };
-        let path = tree.path_to(last);
-        PlanOutcome {
-            tree,
-            path: Some(path),
-            status: PlanStatus::Solved,
-            iterations,
-            collision_checks: checks,
-        }
-    };
-
-    if start == goal || reaches_goal(&start, &mut checks) {
-        if start == goal {
-            return PlanOutcome {
-                path: Some(vec![start]),
-                status: PlanStatus::Solved,
-                tree,
-                iterations: 0,
-                collision_checks: checks,
-            };
-        }
-        return finish(tree, 0, 0, checks);
-    }
-
-    let span = world.upper - world.lower;
-    let deadline = params.max_time_s.and_then(|s| {
-        std::time::Instant::now().checked_add(std::time::Duration::try_from_secs_f64(s).ok()?)
-    });
-    for it in 1..=params.max_iterations {
-        if let Some(deadline) = deadline
-            && it % CLOCK_EVERY == 0
-            && std::time::Instant::now() >= deadline
-        {
-            return PlanOutcome {
-                tree,
-                path: None,
-                status: PlanStatus::MaxTime,
-                iterations: it - 1,
-                collision_checks: checks,
-            };
-        }
-        let q_rand = world.lower + span.map(|s| s * rng.random::<f64>());
-        let near_i = index.nearest(&tree.nodes, &q_rand);
-        let q_near = tree.nodes[near_i];
-
-        let pulled = match kind {
-            PlannerKind::Rrt => None,
-            PlannerKind::Improved => improved::extend(&q_near, &q_rand, &goal, params),
-        };
-        let mut q_new = None;
-        if let Some(c) = pulled {
-            checks += 1;
-            if world.segment_free(&q_near, &c) {
-                q_new = Some(c);
-            }
-        }
-        // Standard extension; for the improved planner also the fallback that keeps it
-        // probabilistically complete when the goal-pulled stride collides.
-        if q_new.is_none()
-            && let Some(c) = rrt::extend(&q_near, &q_rand, params.step)
-        {
-            checks += 1;
-            if world.segment_free(&q_near, &c) {
-                q_new = Some(c);
-            }
-        }
-        let Some(q_new) = q_new else { continue };
-
-        tree.nodes.push(q_new);
-        tree.parents.push(near_i as u32);
-        index.inserted(&tree.nodes);
-        let new_i = tree.nodes.len() - 1;
-        if reaches_goal(&q_new, &mut checks) {
-            return finish(tree, new_i, it, checks);
-        }
-    }
-    PlanOutcome {
-        tree,
-        path: None,
-        status: PlanStatus::MaxIterations,
-        iterations: params.max_iterations,
-        collision_checks: checks,
+        PlannerKind::RrtConnect => connect::plan(world, start, goal, params, &budget, rng),
+        PlannerKind::RrtStar => star::plan(false, world, start, goal, params, &budget, rng),
+        PlannerKind::InformedRrtStar => star::plan(true, world, start, goal, params, &budget, rng),
     }
 }

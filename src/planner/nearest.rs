@@ -78,6 +78,25 @@ impl<const D: usize> NearestIndex<D> {
     }
 }
 
+impl<const D: usize> NearestIndex<D> {
+    /// The `k` nodes nearest to `q` (all nodes when there are fewer), in no particular
+    /// order, into `out`.
+    pub fn k_nearest(&self, nodes: &[Point<D>], q: &Point<D>, k: usize, out: &mut Vec<usize>) {
+        out.clear();
+        if k >= nodes.len() {
+            out.extend(0..nodes.len());
+            return;
+        }
+        let mut d: Vec<(f64, usize)> = nodes
+            .iter()
+            .enumerate()
+            .map(|(i, p)| ((p - q).norm_squared(), i))
+            .collect();
+        d.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        out.extend(d[..k].iter().map(|x| x.1));
+    }
+}
+
 /// Linear scan for the nearest point.
 pub fn linear_nearest<const D: usize>(nodes: &[Point<D>], q: &Point<D>) -> usize {
     let mut best = 0;

@@ -3,6 +3,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::path::{PostStage, default_post};
+
+/// The default `budget_iterations` of anytime planners.
+pub const DEFAULT_BUDGET_ITERATIONS: u64 = 2000;
+
 /// `[planner]` parameters. Every field is optional in the file; defaults are documented here.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
@@ -20,6 +25,15 @@ pub struct PlannerParams {
     /// like one that reaches `max_iterations`). Default: no time limit.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_time_s: Option<f64>,
+    /// Iterations an anytime planner (`rrt-star`, `informed-rrt-star`) runs: deterministic.
+    /// Default 2000.
+    pub budget_iterations: u64,
+    /// Wall-clock seconds an anytime planner runs at most (then not bit-reproducible).
+    /// Default: none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub budget_time_s: Option<f64>,
+    /// Post-processing stages, in order (default `["prune", "bspline"]`, the paper's).
+    pub post: Vec<PostStage>,
     /// Safety margin: obstacles are inflated by this for every collision test. Default 0.
     pub clearance: f64,
     /// How k is adjusted from the distance to the goal: `"linear"` (default) scales k by
@@ -37,6 +51,9 @@ impl Default for PlannerParams {
             goal_tolerance: None,
             max_iterations: 100_000,
             max_time_s: None,
+            budget_iterations: DEFAULT_BUDGET_ITERATIONS,
+            budget_time_s: None,
+            post: default_post(),
             clearance: 0.0,
             k_schedule: KSchedule::Linear,
             k_radius: None,

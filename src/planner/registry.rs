@@ -16,6 +16,15 @@ pub enum PlannerKind {
     /// Improved RRT with the gravitational pull of eq. 3 (paper §2.2).
     #[serde(rename = "improved")]
     Improved,
+    /// Bidirectional RRT with the CONNECT heuristic (Kuffner & LaValle 2000).
+    #[serde(rename = "rrt-connect")]
+    RrtConnect,
+    /// RRT* (Karaman & Frazzoli 2011), anytime.
+    #[serde(rename = "rrt-star")]
+    RrtStar,
+    /// Informed RRT* (Gammell et al. 2014/2018), anytime.
+    #[serde(rename = "informed-rrt-star")]
+    InformedRrtStar,
 }
 
 /// How a planner decides it is done.
@@ -47,7 +56,7 @@ pub struct PlannerInfo {
 }
 
 /// Every planner, in the order reports list them.
-pub const REGISTRY: [PlannerInfo; 2] = [
+pub const REGISTRY: [PlannerInfo; 5] = [
     PlannerInfo {
         kind: PlannerKind::Rrt,
         name: "rrt",
@@ -65,6 +74,33 @@ pub const REGISTRY: [PlannerInfo; 2] = [
         color: 0xff7f0e,
         tree_color: (0x6baed6, 170),
         stopping: Stopping::FirstSolution,
+    },
+    PlannerInfo {
+        kind: PlannerKind::RrtConnect,
+        name: "rrt-connect",
+        label: "RRT-Connect",
+        stream_id: 3,
+        color: 0x009e73,
+        tree_color: (0x66c2a5, 160),
+        stopping: Stopping::FirstSolution,
+    },
+    PlannerInfo {
+        kind: PlannerKind::RrtStar,
+        name: "rrt-star",
+        label: "RRT*",
+        stream_id: 4,
+        color: 0x0072b2,
+        tree_color: (0x9ecae1, 150),
+        stopping: Stopping::Anytime,
+    },
+    PlannerInfo {
+        kind: PlannerKind::InformedRrtStar,
+        name: "informed-rrt-star",
+        label: "Informed RRT*",
+        stream_id: 5,
+        color: 0xcc79a7,
+        tree_color: (0xd4b9da, 160),
+        stopping: Stopping::Anytime,
     },
 ];
 

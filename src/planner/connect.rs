@@ -1,0 +1,185 @@
+//! RRT-Connect (Kuffner & LaValle 2000): one tree grows from the start and one from the
+//! goal; each iteration extends one tree toward a uniform sample (EXTEND) and then pulls
+//! the other toward the new node in repeated steps (CONNECT) until it reaches it or is
+//! blocked. The trees swap roles every iteration; the first connection ends the query.
+//! No goal bias and no goal tolerance: the trees meet exactly.
+
+use rand::Rng;
+
+use super::budget::{Budget, Trace};
+use super::nearest::NearestIndex;
+use super::{FirstSolution, PlanOutcome, PlanStatus, PlannerParams, Tree, rrt, uniform_sample};
+use crate::geometry::{Point, World};
+use crate::path::polyline_length;
+
+/// A tree with its nearest-neighbour index.
+struct Growing<const D: usize> {
+    tree: Tree<D>,
+    index: NearestIndex<D>,
+}
+
+/// What one EXTEND step did.
+enum Step {
+    /// The target was reached; the new node is the target.
+    Reached,
+    /// A node was added toward the target.
+    Advanced,
+    /// Nothing was added (blocked, or already there).
+    Trapped,
+}
+
+impl<const D: usize> Growing<D> {
+    fn new(root: Point<D>) -> Self {
+        let tree = Tree::rooted(root);
+        let mut index = NearestIndex::default();
+        index.inserted(&tree.nodes);
+        Growing { tree, index }
+    }
+
+    fn last(&self) -> usize {
+        self.tree.nodes.len() - 1
+    }
+
+    /// EXTEND toward `q` from the nearest node by at most `step`.
+    fn extend(&mut self, world: &World<D>, q: &Point<D>, step: f64, checks: &mut u64) -> Step {
+        let near_i = self.index.nearest(&self.tree.nodes, q);
+        let q_near = self.tree.nodes[near_i];
+        // `None`: the target is already a node; nothing is added.
+        let Some(q_new) = rrt::extend(&q_near, q, step) else {
+            return Step::Trapped;
+        };
+        *checks += 1;
+        if !world.segment_free(&q_near, &q_new) {
+            return Step::Trapped;
+        }
+        self.tree.nodes.push(q_new);
+        self.tree.parents.push(near_i as u32);
+        self.index.inserted(&self.tree.nodes);
+        if q_new == *q {
+            Step::Reached
+        } else {
+            Step::Advanced
+        }
+    }
+
+    /// CONNECT: EXTEND toward `q` until it is reached or blocked.
+    fn connect(&mut self, world: &World<D>, q: &Point<D>, step: f64, checks: &mut u64) -> Step {
+        if self.tree.nodes[self.index.nearest(&self.tree.nodes, q)] == *q {
+            return Step::Reached;
+        }
+        loop {
+            match self.extend(world, q, step, checks) {
+                Step::Advanced => continue,
+                other => return other,
+            }
+        }
+    }
+
+    /// The index of the node at exactly `q` reached by the last step.
+    fn node_at(&self, q: &Point<D>) -> usize {
+        let last = self.last();
+        if self.tree.nodes[last] == *q {
+            last
+        } else {
+            self.index.nearest(&self.tree.nodes, q)
+        }
+    }
+}
+
+/// Plans with RRT-Connect until the trees connect or a limit of `budget` ends the query.
+pub fn plan<const D: usize>(
+    world: &World<D>,
+    start: Point<D>,
+    goal: Point<D>,
+    params: &PlannerParams,
+    budget: &Budget,
+    rng: &mut impl Rng,
+) -> PlanOutcome<D> {
+    let mut from_start = Growing::new(start);
+    let mut from_goal = Growing::new(goal);
+    let mut checks = 0u64;
+    let finish =
+        |a: Growing<D>, b: Growing<D>, path: Option<Vec<Point<D>>>, status, iterations, checks| {
+            let mut trace = Trace::default();
+            if let Some(p) = &path {
+                trace.improve(budget, iterations, polyline_length(p));
+            }
+            let first_solution = trace.first().map(|t| FirstSolution {
+                time_s: t.time_s(),
+                iteration: t.iteration(),
+                length: t.best_length().unwrap_or(0.0),
+            });
+            PlanOutcome {
+                trees: vec![a.tree, b.tree],
+                path,
+                status,
+                iterations,
+                collision_checks: checks,
+                first_solution,
+                cost_trace: trace.finish(budget, iterations),
+            }
+        };
+    if start == goal {
+        let path = Some(vec![start]);
+        return finish(from_start, from_goal, path, PlanStatus::Solved, 0, checks);
+    }
+    // The straight connection first: it costs one check and is the optimum when free.
+    checks += 1;
+    if world.segment_free(&start, &goal) {
+        let path = Some(vec![start, goal]);
+        return finish(from_start, from_goal, path, PlanStatus::Solved, 0, checks);
+    }
+
+    let step = params.step;
+    for it in 1..=budget.iterations {
+        if budget.out_of_time(it) {
+            return finish(
+                from_start,
+                from_goal,
+                None,
+                PlanStatus::MaxTime,
+                it - 1,
+                checks,
+            );
+        }
+        let q_rand = uniform_sample(world, rng);
+        // Odd iterations extend the start tree, even ones the goal tree.
+        let start_turn = it % 2 == 1;
+        let (a, b) = if start_turn {
+            (&mut from_start, &mut from_goal)
+        } else {
+            (&mut from_goal, &mut from_start)
+        };
+        if matches!(a.extend(world, &q_rand, step, &mut checks), Step::Trapped) {
+            continue;
+        }
+        let q_new = a.tree.nodes[a.last()];
+        if matches!(b.connect(world, &q_new, step, &mut checks), Step::Reached) {
+            let (ia, ib) = (a.last(), b.node_at(&q_new));
+            let (mut to_a, mut to_b) = (a.tree.path_to(ia), b.tree.path_to(ib));
+            to_b.pop(); // the meeting point is the last node of both paths
+            to_b.reverse();
+            to_a.extend(to_b);
+            if !start_turn {
+                to_a.reverse();
+            }
+            return finish(
+                from_start,
+                from_goal,
+                Some(to_a),
+                PlanStatus::Solved,
+                it,
+                checks,
+            );
+        }
+    }
+    let n = budget.iterations;
+    finish(
+        from_start,
+        from_goal,
+        None,
+        PlanStatus::MaxIterations,
+        n,
+        checks,
+    )
+}

@@ -1,0 +1,152 @@
+//! The paper's two planners, sharing one growth loop: standard RRT (§2.1) and the improved
+//! RRT with the gravitational pull of eq. 3 (§2.2).
+//!
+//! Both grow a tree from the start by uniform sampling in the bounds and nearest-node search
+//! (eq. 1); they differ only in how a node is extended toward a sample ([`rrt::extend`] vs
+//! [`improved::extend`]). Both finish when a new node is within `goal_tolerance` of the
+//! goal and the segment to it is free; the goal becomes the last node, exactly.
+
+use rand::Rng;
+
+use super::budget::{Budget, Trace};
+use super::nearest::NearestIndex;
+use super::{
+    FirstSolution, PlanOutcome, PlanStatus, PlannerKind, PlannerParams, Tree, improved, rrt,
+    uniform_sample,
+};
+use crate::geometry::{Point, World};
+use crate::path::polyline_length;
+
+/// A finished query: the tree, the path (if any) and its bookkeeping.
+fn outcome<const D: usize>(
+    tree: Tree<D>,
+    path: Option<Vec<Point<D>>>,
+    status: PlanStatus,
+    iterations: u64,
+    checks: u64,
+    budget: &Budget,
+) -> PlanOutcome<D> {
+    let mut trace = Trace::default();
+    if let Some(p) = &path {
+        trace.improve(budget, iterations, polyline_length(p));
+    }
+    let first_solution = trace.first().map(|t| FirstSolution {
+        time_s: t.time_s(),
+        iteration: t.iteration(),
+        length: t.best_length().unwrap_or(0.0),
+    });
+    PlanOutcome {
+        trees: vec![tree],
+        path,
+        status,
+        iterations,
+        collision_checks: checks,
+        first_solution,
+        cost_trace: trace.finish(budget, iterations),
+    }
+}
+
+/// Plans with `rrt` or `improved` until the first solution or a limit of `budget`.
+pub fn plan<const D: usize>(
+    kind: PlannerKind,
+    world: &World<D>,
+    start: Point<D>,
+    goal: Point<D>,
+    params: &PlannerParams,
+    budget: &Budget,
+    rng: &mut impl Rng,
+) -> PlanOutcome<D> {
+    let tol = params.goal_tolerance();
+    let mut tree = Tree::rooted(start);
+    let mut index = NearestIndex::<D>::default();
+    let mut checks = 0u64;
+
+    let reaches_goal = |p: &Point<D>, checks: &mut u64| {
+        (p - goal).norm() <= tol && {
+            *checks += 1;
+            world.segment_free(p, &goal)
+        }
+    };
+
+    let finish = |mut tree: Tree<D>, from: usize, iterations, checks| {
+        // A node that landed exactly on the goal is the goal; do not add it twice.
+        let last = if tree.nodes[from] == goal {
+            from
+        } else {
+            tree.nodes.push(goal);
+            tree.parents.push(from as u32);
+            tree.nodes.len() - 1
+        };
+        let path = tree.path_to(last);
+        outcome(
+            tree,
+            Some(path),
+            PlanStatus::Solved,
+            iterations,
+            checks,
+            budget,
+        )
+    };
+
+    if start == goal {
+        return outcome(
+            tree,
+            Some(vec![start]),
+            PlanStatus::Solved,
+            0,
+            checks,
+            budget,
+        );
+    }
+    if reaches_goal(&start, &mut checks) {
+        return finish(tree, 0, 0, checks);
+    }
+
+    for it in 1..=budget.iterations {
+        if budget.out_of_time(it) {
+            return outcome(tree, None, PlanStatus::MaxTime, it - 1, checks, budget);
+        }
+        let q_rand = uniform_sample(world, rng);
+        let near_i = index.nearest(&tree.nodes, &q_rand);
+        let q_near = tree.nodes[near_i];
+
+        let pulled = match kind {
+            PlannerKind::Improved => improved::extend(&q_near, &q_rand, &goal, params),
+            _ => None,
+        };
+        let mut q_new = None;
+        if let Some(c) = pulled {
+            checks += 1;
+            if world.segment_free(&q_near, &c) {
+                q_new = Some(c);
+            }
+        }
+        // Standard extension; for the improved planner also the fallback that keeps it
+        // probabilistically complete when the goal-pulled stride collides.
+        if q_new.is_none()
+            && let Some(c) = rrt::extend(&q_near, &q_rand, params.step)
+        {
+            checks += 1;
+            if world.segment_free(&q_near, &c) {
+                q_new = Some(c);
+            }
+        }
+        let Some(q_new) = q_new else { continue };
+
+        tree.nodes.push(q_new);
+        tree.parents.push(near_i as u32);
+        index.inserted(&tree.nodes);
+        let new_i = tree.nodes.len() - 1;
+        if reaches_goal(&q_new, &mut checks) {
+            return finish(tree, new_i, it, checks);
+        }
+    }
+    outcome(
+        tree,
+        None,
+        PlanStatus::MaxIterations,
+        budget.iterations,
+        checks,
+        budget,
+    )
+}

@@ -1,0 +1,354 @@
+//! RRT* (Karaman & Frazzoli 2011) and Informed RRT* (Gammell et al. 2014/2018), anytime:
+//! they improve the solution until their budget ends.
+//!
+//! Each iteration steers from the nearest node toward a sample by at most `step`, then
+//! looks at the k nearest nodes, `k = ⌈k_rrt · ln(n + 1)⌉` with
+//! `k_rrt = 1.1 · 2^(d+1) · e · (1 + 1/d)` (OMPL's k-nearest rule and rewire factor), picks
+//! the parent of least cost-to-come among them (delayed collision checking: candidates
+//! in cost order, the first free one wins) and rewires every neighbour that the new node
+//! reaches more cheaply. Samples are uniform in the bounds with a goal bias of
+//! [`GOAL_BIAS`]. A node within `goal_tolerance` of the goal with a free segment to it is
+//! a solution; the best is tracked as rewiring lowers costs.
+//!
+//! Informed RRT*, once a solution of cost `c_best` exists, samples uniformly in the prolate
+//! hyperspheroid of [`super::informed`] (intersected with the bounds by rejection), and
+//! prunes the tree whenever `c_best` has improved by more than [`PRUNE_IMPROVEMENT`]: a
+//! node whose admissible estimate `‖x − start‖ + ‖x − goal‖` exceeds `c_best` cannot be
+//! on a better path and is removed, unless a node that can is below it.
+
+use rand::{Rng, RngExt};
+use smallvec::SmallVec;
+
+use super::budget::{Budget, Trace};
+use super::informed::InformedSampler;
+use super::nearest::NearestIndex;
+use super::{FirstSolution, PlanOutcome, PlannerParams, Tree, rrt, uniform_sample};
+use crate::geometry::{Point, World};
+
+/// Probability of sampling the goal itself (OMPL's RRT* default).
+pub const GOAL_BIAS: f64 = 0.05;
+
+/// Informed RRT* prunes when the best cost has improved by more than this fraction since
+/// the last pruning (OMPL's default).
+pub const PRUNE_IMPROVEMENT: f64 = 0.05;
+
+/// Rejection tries for an informed sample inside the bounds before falling back to a
+/// uniform sample.
+const INFORMED_TRIES: usize = 100;
+
+/// `k_rrt = 1.1 · 2^(d+1) · e · (1 + 1/d)`.
+pub fn k_rrt(d: usize) -> f64 {
+    1.1 * 2f64.powi(d as i32 + 1) * std::f64::consts::E * (1.0 + 1.0 / d as f64)
+}
+
+/// Neighbours looked at when the tree has `n` nodes: `⌈k_rrt · ln(n + 1)⌉`, at most `n`.
+pub fn k_nearest_count(d: usize, n: usize) -> usize {
+    ((k_rrt(d) * ((n + 1) as f64).ln()).ceil() as usize).clamp(1, n.max(1))
+}
+
+/// The tree of the RRT* family: positions, parents, costs-to-come and children.
+struct StarTree<const D: usize> {
+    nodes: Vec<Point<D>>,
+    parents: Vec<u32>,
+    cost: Vec<f64>,
+    children: Vec<SmallVec<[u32; 4]>>,
+    index: NearestIndex<D>,
+}
+
+impl<const D: usize> StarTree<D> {
+    fn new(root: Point<D>) -> Self {
+        let mut t = StarTree {
+            nodes: vec![root],
+            parents: vec![0],
+            cost: vec![0.0],
+            children: vec![SmallVec::new()],
+            index: NearestIndex::default(),
+        };
+        t.index.inserted(&t.nodes);
+        t
+    }
+
+    fn push(&mut self, p: Point<D>, parent: usize, cost: f64) -> usize {
+        self.nodes.push(p);
+        self.parents.push(parent as u32);
+        self.cost.push(cost);
+        self.children.push(SmallVec::new());
+        let i = self.nodes.len() - 1;
+        self.children[parent].push(i as u32);
+        self.index.inserted(&self.nodes);
+        i
+    }
+
+    /// Gives `child` the parent `parent` with cost `cost`, updating the subtree's costs.
+    fn reparent(&mut self, child: usize, parent: usize, cost: f64) {
+        let old = self.parents[child] as usize;
+        if let Some(pos) = self.children[old].iter().position(|&c| c as usize == child) {
+            self.children[old].swap_remove(pos);
+        }
+        self.parents[child] = parent as u32;
+        self.children[parent].push(child as u32);
+        let delta = cost - self.cost[child];
+        let mut stack: SmallVec<[u32; 32]> = smallvec::smallvec![child as u32];
+        while let Some(i) = stack.pop() {
+            let i = i as usize;
+            self.cost[i] += delta;
+            stack.extend(self.children[i].iter().copied());
+        }
+    }
+
+    /// Keeps the nodes marked in `keep` (and every ancestor of one), renumbered in order;
+    /// returns the new index of every old node. (Rewiring gives old nodes newer parents,
+    /// so parents are not always before their children.)
+    fn retain(&mut self, keep: &mut [bool]) -> Vec<Option<u32>> {
+        keep[0] = true;
+        let mut marked = vec![false; keep.len()];
+        for i in 0..keep.len() {
+            if !keep[i] || marked[i] {
+                continue;
+            }
+            let mut j = i;
+            while !marked[j] {
+                marked[j] = true;
+                j = self.parents[j] as usize;
+            }
+        }
+        let mut map = vec![None; self.nodes.len()];
+        let mut next = 0u32;
+        for (i, m) in marked.iter().enumerate() {
+            if *m {
+                map[i] = Some(next);
+                next += 1;
+            }
+        }
+        let n = next as usize;
+        let mut t = StarTree {
+            nodes: Vec::with_capacity(n),
+            parents: Vec::with_capacity(n),
+            cost: Vec::with_capacity(n),
+            children: vec![SmallVec::new(); n],
+            index: NearestIndex::default(),
+        };
+        for i in 0..self.nodes.len() {
+            let Some(new) = map[i] else { continue };
+            let parent = map[self.parents[i] as usize].expect("ancestors are kept");
+            t.nodes.push(self.nodes[i]);
+            t.parents.push(parent);
+            t.cost.push(self.cost[i]);
+            if new != parent {
+                t.children[parent as usize].push(new);
+            }
+            t.index.inserted(&t.nodes);
+        }
+        *self = t;
+        map
+    }
+
+    fn tree(self) -> Tree<D> {
+        Tree {
+            nodes: self.nodes,
+            parents: self.parents,
+        }
+    }
+}
+
+/// Plans with RRT* (`informed = false`) or Informed RRT* until the budget ends.
+pub fn plan<const D: usize>(
+    informed: bool,
+    world: &World<D>,
+    start: Point<D>,
+    goal: Point<D>,
+    params: &PlannerParams,
+    budget: &Budget,
+    rng: &mut impl Rng,
+) -> PlanOutcome<D> {
+    let tol = params.goal_tolerance();
+    let step = params.step;
+    let mut t = StarTree::new(start);
+    let mut checks = 0u64;
+    let mut trace = Trace::default();
+    // Nodes with a free segment to the goal within the tolerance.
+    let mut at_goal: Vec<u32> = Vec::new();
+    let mut best: Option<(usize, f64)> = None;
+    let sampler = if informed {
+        InformedSampler::new(&start, &goal)
+    } else {
+        None
+    };
+    let mut pruned_at = f64::INFINITY;
+    let mut near: Vec<usize> = Vec::new();
+    let mut candidates: Vec<(f64, usize)> = Vec::new();
+
+    let goal_cost = |t: &StarTree<D>, i: usize| t.cost[i] + (t.nodes[i] - goal).norm();
+    // The start may already see the goal.
+    if start == goal
+        || (start - goal).norm() <= tol && {
+            checks += 1;
+            world.segment_free(&start, &goal)
+        }
+    {
+        at_goal.push(0);
+        best = Some((0, goal_cost(&t, 0)));
+        trace.improve(budget, 0, goal_cost(&t, 0));
+    }
+
+    let mut iterations = 0;
+    let mut timed_out = false;
+    for it in 1..=budget.iterations {
+        if budget.out_of_time(it) {
+            timed_out = true;
+            break;
+        }
+        iterations = it;
+        let q_rand = match (&sampler, best) {
+            (Some(s), Some((_, c_best))) => {
+                let mut q = None;
+                for _ in 0..INFORMED_TRIES {
+                    let x = s.sample(c_best, rng);
+                    if world.in_bounds(&x) {
+                        q = Some(x);
+                        break;
+                    }
+                }
+                q.unwrap_or_else(|| uniform_sample(world, rng))
+            }
+            _ => {
+                if rng.random::<f64>() < GOAL_BIAS {
+                    goal
+                } else {
+                    uniform_sample(world, rng)
+                }
+            }
+        };
+        let near_i = t.index.nearest(&t.nodes, &q_rand);
+        let q_near = t.nodes[near_i];
+        let Some(q_new) = rrt::extend(&q_near, &q_rand, step) else {
+            continue;
+        };
+        checks += 1;
+        if !world.segment_free(&q_near, &q_new) {
+            continue;
+        }
+
+        // Choose the parent of least cost among the k nearest.
+        let k = k_nearest_count(D, t.nodes.len());
+        t.index.k_nearest(&t.nodes, &q_new, k, &mut near);
+        candidates.clear();
+        candidates.extend(
+            near.iter()
+                .map(|&i| (t.cost[i] + (t.nodes[i] - q_new).norm(), i)),
+        );
+        candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut parent = (t.cost[near_i] + (q_near - q_new).norm(), near_i);
+        for &(c, i) in &candidates {
+            if c >= parent.0 {
+                break;
+            }
+            checks += 1;
+            if world.segment_free(&t.nodes[i], &q_new) {
+                parent = (c, i);
+                break;
+            }
+        }
+        let new_i = t.push(q_new, parent.1, parent.0);
+
+        // Rewire the neighbours the new node reaches more cheaply.
+        let mut changed = false;
+        for &i in &near {
+            if i == parent.1 {
+                continue;
+            }
+            let c = parent.0 + (t.nodes[i] - q_new).norm();
+            if c < t.cost[i] {
+                checks += 1;
+                if world.segment_free(&q_new, &t.nodes[i]) {
+                    t.reparent(i, new_i, c);
+                    changed = true;
+                }
+            }
+        }
+
+        if (q_new - goal).norm() <= tol && {
+            checks += 1;
+            world.segment_free(&q_new, &goal)
+        } {
+            at_goal.push(new_i as u32);
+            changed = true;
+        }
+        if changed && !at_goal.is_empty() {
+            let (bi, bc) = at_goal
+                .iter()
+                .map(|&i| (i as usize, goal_cost(&t, i as usize)))
+                .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+                .expect("not empty");
+            // Costs only fall, so the minimum never exceeds the previous best.
+            best = Some((bi, bc));
+            trace.improve(budget, it, bc);
+        }
+
+        // Informed pruning.
+        if sampler.is_some()
+            && let Some((_, c_best)) = best
+            && c_best < pruned_at * (1.0 - PRUNE_IMPROVEMENT)
+        {
+            pruned_at = c_best;
+            let mut keep: Vec<bool> = t
+                .nodes
+                .iter()
+                .map(|x| (x - start).norm() + (x - goal).norm() <= c_best)
+                .collect();
+            for &g in &at_goal {
+                keep[g as usize] = true;
+            }
+            let map = t.retain(&mut keep);
+            at_goal = at_goal.iter().filter_map(|&g| map[g as usize]).collect();
+            best = best.map(|(i, c)| (map[i].expect("the best node is kept") as usize, c));
+        }
+    }
+
+    let path = best.map(|(i, _)| {
+        let mut p = {
+            let mut path = vec![t.nodes[i]];
+            let mut j = i;
+            while j != 0 {
+                j = t.parents[j] as usize;
+                path.push(t.nodes[j]);
+            }
+            path.reverse();
+            path
+        };
+        if p.last() != Some(&goal) {
+            p.push(goal);
+        }
+        p
+    });
+    let status = budget.end_status(path.is_some(), timed_out);
+    let first_solution = trace.first().map(|f| FirstSolution {
+        time_s: f.time_s(),
+        iteration: f.iteration(),
+        length: f.best_length().unwrap_or(0.0),
+    });
+    PlanOutcome {
+        trees: vec![t.tree()],
+        path,
+        status,
+        iterations,
+        collision_checks: checks,
+        first_solution,
+        cost_trace: trace.finish(budget, iterations),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn k_rule_matches_ompl() {
+        // d = 2: 1.1 · 8 · e · 1.5
+        assert!((k_rrt(2) - 1.1 * 8.0 * std::f64::consts::E * 1.5).abs() < 1e-12);
+        assert_eq!(k_nearest_count(2, 1), 1);
+        let n = 1000;
+        let k = k_nearest_count(2, n);
+        assert_eq!(k, (k_rrt(2) * 1001f64.ln()).ceil() as usize);
+    }
+}
