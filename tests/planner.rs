@@ -15,9 +15,26 @@ fn shipped() -> Vec<Scene> {
         .expect("shipped scenes are valid")
 }
 
+/// The closed collision check of the scene's world on a recorded path.
+fn polyline_free(scene: &Scene, path: &[Vec<f64>]) -> bool {
+    fn go<const D: usize>(scene: &Scene, path: &[Vec<f64>]) -> bool {
+        let pts: Vec<SVector<f64, D>> = path
+            .iter()
+            .map(|p| SVector::<f64, D>::from_column_slice(p))
+            .collect();
+        scene.world::<D>().polyline_free(&pts)
+    }
+    match scene.dim {
+        2 => go::<2>(scene, path),
+        _ => go::<3>(scene, path),
+    }
+}
+
 #[test]
-fn both_planners_solve_every_shipped_scene_for_100_seeds() {
-    for scene in shipped() {
+fn every_planner_solves_every_shipped_scene_for_100_seeds() {
+    for mut scene in shipped() {
+        // A short anytime budget: this test is about solving and valid paths.
+        scene.planner.budget_iterations = 300;
         for planner in PlannerKind::ALL {
             for seed in 0..100 {
                 let r = run_one(&scene, planner, 0, seed);
@@ -47,6 +64,17 @@ fn both_planners_solve_every_shipped_scene_for_100_seeds() {
                 assert!(lp <= lr + 1e-9 && ls <= lp + 1e-9, "{lr} {lp} {ls}");
                 assert!(ls >= sl - 1e-9, "no path is shorter than the straight line");
                 assert!(p.min_clearance.unwrap() > 0.0);
+                for (what, path) in [
+                    ("raw", &p.path_raw),
+                    ("pruned", &p.path_pruned),
+                    ("smoothed", &p.path_smoothed),
+                ] {
+                    assert!(
+                        polyline_free(&scene, path),
+                        "{} {planner} seed {seed}: the {what} path collides",
+                        scene.name
+                    );
+                }
             }
         }
     }
@@ -59,13 +87,12 @@ fn same_seed_gives_identical_trees_and_paths() {
             let a = replay(&scene, planner, 3, 42);
             let b = replay(&scene, planner, 3, 42);
             assert_eq!(a.trees, b.trees);
-            let (mut ra, mut rb) = (a.record, b.record);
-            for r in [&mut ra, &mut rb] {
-                r.plan_time_s = 0.0;
-                r.post_time_s = 0.0;
-                r.time_s = 0.0;
-            }
-            assert_eq!(ra, rb);
+            assert_eq!(a.record.without_timings(), b.record.without_timings());
+            assert_ne!(
+                a.record.cost_trace[0].time_s(),
+                0.0,
+                "negative control: the timings themselves are recorded"
+            );
             let c = replay(&scene, planner, 4, 42);
             assert_ne!(c.trees, a.trees, "different runs draw different streams");
         }

@@ -68,6 +68,14 @@ pub struct ExperimentArgs {
     /// run that reaches it fails, like one that reaches max_iterations.
     #[arg(long, value_name = "SECONDS")]
     pub max_time: Option<f64>,
+    /// Iterations of the anytime planners (rrt-star, informed-rrt-star) (default: each
+    /// scene's planner.budget_iterations).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub budget_iterations: Option<u64>,
+    /// Wall-clock budget of the anytime planners in seconds (default: each scene's
+    /// planner.budget_time_s); results are then not bit-reproducible.
+    #[arg(long, value_name = "SECONDS")]
+    pub budget_time: Option<f64>,
 }
 
 /// Opens the rendering session for `--renderer`, with the CLI's explanation when

@@ -19,16 +19,23 @@ pub const THREADS_PER_CORE: usize = 4;
 impl ExperimentArgs {
     /// The overrides these arguments make, validated.
     pub fn options(&self) -> Result<RunOptions> {
-        if let Some(t) = self.max_time
-            && !(t.is_finite() && t > 0.0)
-        {
-            bail!("--max-time must be a positive number of seconds, got {t}");
+        for (flag, v) in [
+            ("--max-time", self.max_time),
+            ("--budget-time", self.budget_time),
+        ] {
+            if let Some(t) = v
+                && !(t.is_finite() && t > 0.0)
+            {
+                bail!("{flag} must be a positive number of seconds, got {t}");
+            }
         }
         Ok(RunOptions {
             runs: self.runs,
             seed: self.seed,
             planners: self.planners.clone(),
             max_time_s: self.max_time,
+            budget_iterations: self.budget_iterations,
+            budget_time_s: self.budget_time,
         })
     }
 
@@ -77,7 +84,14 @@ pub fn execute(scenes: Vec<Scene>, args: &ExperimentArgs) -> Result<Results> {
     };
     let (runs, figure_runs) = pool.install(|| experiment::run_all(&scenes, &opts, &|| bar.inc(1)));
     bar.finish_and_clear();
-    let time_limited = scenes.iter().any(|s| s.planner.max_time_s.is_some());
+    let time_limited = scenes.iter().any(|s| {
+        let (planners, _, _) = experiment::plan_for(s, &opts);
+        planners.iter().any(|p| {
+            s.planner.max_time_s.is_some()
+                || p.info().stopping == crate::planner::Stopping::Anytime
+                    && s.planner.budget_time_s.is_some()
+        })
+    });
     Ok(Results {
         metadata: Metadata::collect(pool.current_num_threads(), time_limited),
         scenes,

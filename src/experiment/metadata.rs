@@ -18,8 +18,9 @@ pub struct Metadata {
     pub machine: Machine,
     /// Worker threads used for the runs.
     pub threads: usize,
-    /// A wall-clock limit (`max_time_s`) applied to the runs: they are then not
-    /// bit-reproducible (how far a run gets depends on the machine and its load).
+    /// A wall-clock limit (`max_time_s`, or `budget_time_s` for an anytime planner) applied
+    /// to the runs: they are then not bit-reproducible (how far a run gets depends on the
+    /// machine and its load).
     #[serde(default)]
     pub time_limited: bool,
 }

@@ -67,6 +67,10 @@ pub struct RunOptions {
     pub planners: Option<Vec<PlannerKind>>,
     /// Per-run wall-clock limit instead of the scene's `planner.max_time_s`.
     pub max_time_s: Option<f64>,
+    /// Anytime iteration budget instead of the scene's `planner.budget_iterations`.
+    pub budget_iterations: Option<u64>,
+    /// Anytime time budget instead of the scene's `planner.budget_time_s`.
+    pub budget_time_s: Option<f64>,
 }
 
 impl RunOptions {
@@ -75,6 +79,12 @@ impl RunOptions {
         let mut s = scene.clone();
         if let Some(t) = self.max_time_s {
             s.planner.max_time_s = Some(t);
+        }
+        if let Some(n) = self.budget_iterations {
+            s.planner.budget_iterations = n;
+        }
+        if let Some(t) = self.budget_time_s {
+            s.planner.budget_time_s = Some(t);
         }
         s
     }

@@ -79,6 +79,20 @@ pub struct PathMetrics {
 }
 
 impl RunRecord {
+    /// The record with every wall-clock field zeroed: what must be identical between two
+    /// runs of the same scene, seed and options (without a time budget).
+    pub fn without_timings(&self) -> RunRecord {
+        let mut r = self.clone();
+        r.plan_time_s = 0.0;
+        r.post_time_s = 0.0;
+        r.time_s = 0.0;
+        r.first_solution_time_s = r.first_solution_time_s.map(|_| 0.0);
+        for t in &mut r.cost_trace {
+            t.0 = 0.0;
+        }
+        r
+    }
+
     /// Whether `success` agrees with the presence of the path (a hand-edited results file
     /// may break this).
     pub fn is_consistent(&self) -> bool {
