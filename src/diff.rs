@@ -38,6 +38,22 @@ pub enum DiffError {
         /// Actual image size.
         actual: (u32, u32),
     },
+    /// Two image files have different sizes (both named).
+    #[error(
+        "sizes differ: {} is {}x{} but {} is {}x{}",
+        .expected_path.display(), .expected.0, .expected.1,
+        .actual_path.display(), .actual.0, .actual.1
+    )]
+    FileSizeMismatch {
+        /// The expected file.
+        expected_path: PathBuf,
+        /// Its size.
+        expected: (u32, u32),
+        /// The actual file.
+        actual_path: PathBuf,
+        /// Its size.
+        actual: (u32, u32),
+    },
     /// The comparison itself failed.
     #[error("comparison failed: {0}")]
     Compare(String),
@@ -121,10 +137,21 @@ pub fn compare_images(expected: &RgbImage, actual: &RgbImage) -> Result<Comparis
     Ok(Comparison { score, difference })
 }
 
-/// Compares two image files.
+/// Compares two image files; a size mismatch names both files.
 pub fn compare_files(expected: &Path, actual: &Path) -> Result<Comparison, DiffError> {
     let (e, a) = (load_image(expected)?, load_image(actual)?);
-    compare_images(&e, &a)
+    compare_images(&e, &a).map_err(|err| match err {
+        DiffError::SizeMismatch {
+            expected: es,
+            actual: as_,
+        } => DiffError::FileSizeMismatch {
+            expected_path: expected.to_path_buf(),
+            expected: es,
+            actual_path: actual.to_path_buf(),
+            actual: as_,
+        },
+        other => other,
+    })
 }
 
 /// One compared pair of a folder comparison.

@@ -4,6 +4,12 @@
 //! reported free keeps a strictly positive distance from every obstacle. Tests are exact
 //! (closest-point distance for balls, slab test for boxes), never sampled, so a free
 //! segment is free at every one of its points.
+//!
+//! Ball tests compare squared distances, which is exact and fast while the squares are normal
+//! floating-point numbers; where a square overflows or underflows (radii beyond about 1e154
+//! or below 1e-154, or coordinates that far apart) the distance is recomputed from scaled
+//! coordinates instead, so `inf <= inf` can never report a far point as inside. Scenes keep
+//! every coordinate within ±1e12 ([`crate::scene::limits`]), so planning never takes that path.
 
 use nalgebra::SVector;
 use smallvec::SmallVec;
@@ -59,7 +65,11 @@ impl<const D: usize> Obstacle<D> {
     /// Whether the point lies on or inside the obstacle.
     pub fn contains(&self, p: &Point<D>) -> bool {
         match self {
-            Obstacle::Ball { center, radius } => (p - center).norm_squared() <= radius * radius,
+            Obstacle::Ball { center, radius } => {
+                within((p - center).norm_squared(), *radius, || {
+                    robust_norm(&(p - center))
+                })
+            }
             Obstacle::Box { min, max } => (0..D).all(|i| p[i] >= min[i] && p[i] <= max[i]),
         }
     }
@@ -67,14 +77,10 @@ impl<const D: usize> Obstacle<D> {
     /// Euclidean distance from a point to the obstacle (0 inside).
     pub fn distance(&self, p: &Point<D>) -> f64 {
         match self {
-            Obstacle::Ball { center, radius } => ((p - center).norm() - radius).max(0.0),
+            Obstacle::Ball { center, radius } => (robust_norm(&(p - center)) - radius).max(0.0),
             Obstacle::Box { min, max } => {
-                let mut s = 0.0;
-                for i in 0..D {
-                    let d = (min[i] - p[i]).max(p[i] - max[i]).max(0.0);
-                    s += d * d;
-                }
-                s.sqrt()
+                let gap = Point::<D>::from_fn(|i, _| (min[i] - p[i]).max(p[i] - max[i]).max(0.0));
+                robust_norm(&gap)
             }
         }
     }
@@ -83,7 +89,9 @@ impl<const D: usize> Obstacle<D> {
     pub fn intersects_segment(&self, a: &Point<D>, b: &Point<D>) -> bool {
         match self {
             Obstacle::Ball { center, radius } => {
-                segment_point_distance_sq(a, b, center) <= radius * radius
+                within(segment_point_distance_sq(a, b, center), *radius, || {
+                    segment_point_distance(a, b, center)
+                })
             }
             Obstacle::Box { min, max } => segment_hits_box(a, b, min, max),
         }
@@ -93,17 +101,79 @@ impl<const D: usize> Obstacle<D> {
     pub fn segment_distance(&self, a: &Point<D>, b: &Point<D>) -> f64 {
         match self {
             Obstacle::Ball { center, radius } => {
-                (segment_point_distance_sq(a, b, center).sqrt() - radius).max(0.0)
+                (segment_point_distance(a, b, center) - radius).max(0.0)
             }
             Obstacle::Box { min, max } => {
                 if segment_hits_box(a, b, min, max) {
-                    0.0
-                } else {
-                    segment_box_distance_sq(a, b, min, max).sqrt()
+                    return 0.0;
                 }
+                let d2 = segment_box_distance_sq(a, b, min, max);
+                if d2.is_normal() {
+                    return d2.sqrt();
+                }
+                // Overflowed or underflowed: the same computation on coordinates scaled by
+                // their largest magnitude.
+                let m = largest([a, b, min, max]);
+                if m == 0.0 || !m.is_finite() {
+                    return d2.sqrt();
+                }
+                segment_box_distance_sq(&(a / m), &(b / m), &(min / m), &(max / m)).sqrt() * m
             }
         }
     }
+}
+
+/// Whether a distance whose square is `d2` (computed directly) is at most `radius`: the
+/// squares are compared when `d2` is finite and `radius²` normal (an underflowed `d2` is then
+/// still correctly below `radius²`); otherwise `distance()`, computed without squaring large
+/// or tiny numbers, is compared with `radius`.
+#[inline]
+fn within(d2: f64, radius: f64, distance: impl FnOnce() -> f64) -> bool {
+    let r2 = radius * radius;
+    if d2.is_finite() && r2.is_normal() {
+        d2 <= r2
+    } else {
+        distance() <= radius
+    }
+}
+
+/// The largest coordinate magnitude of the points.
+fn largest<const D: usize, const N: usize>(points: [&Point<D>; N]) -> f64 {
+    points.iter().fold(0.0_f64, |m, p| m.max(p.amax()))
+}
+
+/// Euclidean norm that neither overflows nor underflows: the plain square root of the sum of
+/// squares where that is a normal number, else the norm of the vector scaled by its largest
+/// component.
+pub fn robust_norm<const D: usize>(v: &Point<D>) -> f64 {
+    let n2 = v.norm_squared();
+    if n2.is_normal() {
+        return n2.sqrt();
+    }
+    let m = v.amax();
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    (v / m).norm() * m
+}
+
+/// Distance from `p` to the closed segment `a`–`b`, without overflow or underflow (see
+/// [`robust_norm`]).
+pub fn segment_point_distance<const D: usize>(a: &Point<D>, b: &Point<D>, p: &Point<D>) -> f64 {
+    let d2 = segment_point_distance_sq(a, b, p);
+    if d2.is_normal() {
+        return d2.sqrt();
+    }
+    let m = largest([a, b, p]);
+    if m == 0.0 || !m.is_finite() {
+        // All zero, or infinite coordinates (which no scene has): nothing to rescale.
+        return if d2.is_nan() {
+            f64::INFINITY
+        } else {
+            d2.sqrt()
+        };
+    }
+    segment_point_distance_sq(&(a / m), &(b / m), &(p / m)).sqrt() * m
 }
 
 /// Squared distance from `p` to the closed segment `a`–`b`.
@@ -316,7 +386,9 @@ impl<const D: usize> World<D> {
                     let g = (bmin[i] - hi[i]).max(lo[i] - bmax[i]).max(0.0);
                     gap += g * g;
                 }
-                if gap < best * best {
+                // `best * best` is infinite before the first distance (and if it overflowed):
+                // then every obstacle is measured.
+                if gap < best * best || best * best == f64::INFINITY {
                     best = best.min(o.segment_distance(&w[0], &w[1]));
                 }
             }

@@ -1,15 +1,24 @@
 //! Scene files: TOML parsing, validation and conversion to a [`World`].
 //!
 //! A scene is parsed into a raw serde structure first (unknown fields rejected) and then
-//! validated item by item, so that every error names the file, the item and the problem.
+//! validated item by item ([`validate`]), so that every error names the file, the item and the
+//! problem. [`files`] reads scene files (regular files only, at most [`MAX_SCENE_BYTES`]) and
+//! expands directories; [`check_all`] applies every rule to a list of inputs, and is what both
+//! `planfig check` and the commands that run ([`load_all`]) use.
 
-use std::fmt;
+mod files;
+pub mod limits;
+mod shapes;
+mod validate;
+
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Obstacle, Point, World};
 use crate::planner::PlannerParams;
+
+pub use files::{MAX_SCENE_BYTES, check_all, collect_scene_paths, load_all};
 
 /// Planners known to planfig, by their scene/CLI name.
 pub const PLANNERS: [&str; 2] = ["rrt", "improved"];
@@ -18,12 +27,12 @@ pub const PLANNERS: [&str; 2] = ["rrt", "improved"];
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     /// The file could not be read.
-    #[error("{path}: cannot read: {source}")]
+    #[error("{path}: cannot read: {error}")]
     Io {
         /// The scene file.
         path: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
+        /// The underlying error (part of the message, so not also a `source`).
+        error: std::io::Error,
     },
     /// TOML syntax error or a field of the wrong type or name (includes line and column).
     #[error("{path}: {message}")]
@@ -32,6 +41,37 @@ pub enum SceneError {
         path: PathBuf,
         /// The parser's message, with line and column.
         message: String,
+    },
+    /// The path is not a regular file (a FIFO, a device, a directory, ...): reading it could
+    /// block or never end.
+    #[error("{path}: cannot read: {kind}, not a regular file")]
+    NotAFile {
+        /// The scene file.
+        path: PathBuf,
+        /// What it is instead, e.g. `a FIFO`.
+        kind: String,
+    },
+    /// A symbolic link whose target does not exist or that loops.
+    #[error("{path}: cannot read: dangling or looping symbolic link (to {}): {error}", .target.display())]
+    BrokenLink {
+        /// The link.
+        path: PathBuf,
+        /// What the link points to.
+        target: PathBuf,
+        /// Why it cannot be followed.
+        error: std::io::Error,
+    },
+    /// The file is larger than [`MAX_SCENE_BYTES`].
+    #[error(
+        "{path}: cannot read: {size} bytes is larger than the limit of {limit} bytes for a scene file"
+    )]
+    TooLarge {
+        /// The scene file.
+        path: PathBuf,
+        /// Its size in bytes (or the number read before giving up).
+        size: u64,
+        /// The limit.
+        limit: u64,
     },
     /// The TOML is well formed but a value is not acceptable.
     #[error("{path}: {item}: {problem}")]
@@ -205,47 +245,6 @@ pub struct Scene {
     pub source: PathBuf,
 }
 
-struct Ctx<'a> {
-    path: &'a Path,
-}
-
-impl Ctx<'_> {
-    fn err(&self, item: impl fmt::Display, problem: impl fmt::Display) -> SceneError {
-        SceneError::Invalid {
-            path: self.path.to_path_buf(),
-            item: item.to_string(),
-            problem: problem.to_string(),
-        }
-    }
-
-    fn finite(&self, item: &str, v: f64) -> Result<(), SceneError> {
-        if v.is_finite() {
-            Ok(())
-        } else {
-            Err(self.err(item, format!("must be a finite number, got {v}")))
-        }
-    }
-
-    fn positive(&self, item: &str, v: f64) -> Result<(), SceneError> {
-        self.finite(item, v)?;
-        if v > 0.0 {
-            Ok(())
-        } else {
-            Err(self.err(item, format!("must be positive, got {v}")))
-        }
-    }
-
-    fn vector(&self, item: &str, v: &[f64], dim: usize) -> Result<(), SceneError> {
-        if v.len() != dim {
-            return Err(self.err(item, format!("has {} components but dim = {dim}", v.len())));
-        }
-        for (i, x) in v.iter().enumerate() {
-            self.finite(&format!("{item}[{i}]"), *x)?;
-        }
-        Ok(())
-    }
-}
-
 /// The default length unit.
 pub fn default_units() -> String {
     "mm".to_string()
@@ -259,12 +258,10 @@ pub fn valid_name(name: &str) -> bool {
 }
 
 impl Scene {
-    /// Reads and validates a scene file.
+    /// Reads and validates a scene file: a regular file (symbolic links followed) of at most
+    /// [`MAX_SCENE_BYTES`] of UTF-8 text.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = files::read_scene_text(path)?;
         Scene::parse(&text, path)
     }
 
@@ -274,7 +271,7 @@ impl Scene {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().replace('\n', "\n  "),
         })?;
-        validate(raw, path)
+        validate::validate(raw, path)
     }
 
     /// The scene as a `D`-dimensional world. `D` must equal [`Scene::dim`].
@@ -316,276 +313,4 @@ impl Scene {
 /// Converts a validated coordinate list to a point.
 pub fn to_point<const D: usize>(v: &[f64]) -> Point<D> {
     Point::<D>::from_column_slice(v)
-}
-
-fn validate(raw: RawScene, path: &Path) -> Result<Scene, SceneError> {
-    let cx = Ctx { path };
-    if !valid_name(&raw.name) {
-        return Err(cx.err(
-            "name",
-            format!(
-                "{:?} must match [a-z0-9][a-z0-9-]* (lowercase letters, digits, '-')",
-                raw.name
-            ),
-        ));
-    }
-    let dim = raw.dim;
-    if dim != 2 && dim != 3 {
-        return Err(cx.err("dim", format!("must be 2 or 3, got {dim}")));
-    }
-    cx.vector("bounds.min", &raw.bounds.min, dim)?;
-    cx.vector("bounds.max", &raw.bounds.max, dim)?;
-    for i in 0..dim {
-        if raw.bounds.min[i] >= raw.bounds.max[i] {
-            return Err(cx.err(
-                "bounds",
-                format!(
-                    "min must be below max on every axis, but axis {i} has min {} >= max {}",
-                    raw.bounds.min[i], raw.bounds.max[i]
-                ),
-            ));
-        }
-    }
-    cx.vector("start", &raw.start, dim)?;
-    cx.vector("goal", &raw.goal, dim)?;
-
-    let mut obstacles = Vec::with_capacity(raw.obstacle.len());
-    for (n, o) in raw.obstacle.into_iter().enumerate() {
-        obstacles.push(validate_obstacle(&cx, n, o, dim)?);
-    }
-
-    let p = &raw.planner;
-    cx.positive("planner.step", p.step)?;
-    cx.finite("planner.k", p.k)?;
-    if p.k < 0.0 {
-        return Err(cx.err("planner.k", format!("must not be negative, got {}", p.k)));
-    }
-    if let Some(t) = p.goal_tolerance {
-        cx.positive("planner.goal_tolerance", t)?;
-    }
-    if let Some(r) = p.k_radius {
-        cx.positive("planner.k_radius", r)?;
-    }
-    if p.max_iterations == 0 {
-        return Err(cx.err("planner.max_iterations", "must be at least 1"));
-    }
-    cx.finite("planner.clearance", p.clearance)?;
-    if p.clearance < 0.0 {
-        return Err(cx.err(
-            "planner.clearance",
-            format!("must not be negative, got {}", p.clearance),
-        ));
-    }
-
-    let e = &raw.experiment;
-    if e.runs == 0 {
-        return Err(cx.err("experiment.runs", "must be at least 1"));
-    }
-    if e.planners.is_empty() {
-        return Err(cx.err("experiment.planners", "must name at least one planner"));
-    }
-    for (i, name) in e.planners.iter().enumerate() {
-        if !PLANNERS.contains(&name.as_str()) {
-            return Err(cx.err(
-                format!("experiment.planners[{i}]"),
-                format!("unknown planner {name:?}; known: {}", PLANNERS.join(", ")),
-            ));
-        }
-    }
-    if let Some(paper) = &raw.paper {
-        for (who, v) in [("rrt", &paper.rrt), ("improved", &paper.improved)] {
-            if let Some(v) = v {
-                for (field, x) in [
-                    ("time_s", v.time_s),
-                    ("length", v.length),
-                    ("nodes", v.nodes),
-                ] {
-                    if let Some(x) = x {
-                        cx.positive(&format!("paper.{who}.{field}"), x)?;
-                    }
-                }
-            }
-        }
-    }
-    let f = &raw.figure;
-    cx.finite("figure.azimuth", f.azimuth)?;
-    cx.finite("figure.elevation", f.elevation)?;
-    cx.positive("figure.distance", f.distance)?;
-    if f.elevation.abs() >= 90.0 {
-        return Err(cx.err(
-            "figure.elevation",
-            format!("must be between -90 and 90, got {}", f.elevation),
-        ));
-    }
-
-    let scene = Scene {
-        title: raw.title.unwrap_or_else(|| raw.name.clone()),
-        units: raw.units.unwrap_or_else(default_units),
-        name: raw.name,
-        dim,
-        bounds_min: raw.bounds.min,
-        bounds_max: raw.bounds.max,
-        start: raw.start,
-        goal: raw.goal,
-        obstacles,
-        planner: raw.planner,
-        experiment: raw.experiment,
-        paper: raw.paper,
-        figure: raw.figure,
-        source: path.to_path_buf(),
-    };
-    check_endpoints(&cx, &scene)?;
-    Ok(scene)
-}
-
-fn validate_obstacle(
-    cx: &Ctx,
-    n: usize,
-    o: RawObstacle,
-    dim: usize,
-) -> Result<ObstacleSpec, SceneError> {
-    let item = format!("obstacle[{n}]");
-    let not_for = |field: &str, shape: &str| {
-        cx.err(
-            format!("{item}.{field}"),
-            format!("does not apply to a {shape}"),
-        )
-    };
-    let missing = |field: &str, shape: &str| {
-        cx.err(
-            format!("{item}.{field}"),
-            format!("is required for a {shape}"),
-        )
-    };
-    match o.shape.as_str() {
-        "circle" | "sphere" => {
-            let shape = o.shape.as_str();
-            let want = if shape == "circle" { 2 } else { 3 };
-            if dim != want {
-                return Err(cx.err(
-                    format!("{item}.shape"),
-                    format!("a {shape} needs dim = {want}, but the scene has dim = {dim}"),
-                ));
-            }
-            if o.min.is_some() {
-                return Err(not_for("min", shape));
-            }
-            if o.max.is_some() {
-                return Err(not_for("max", shape));
-            }
-            let center = o.center.ok_or_else(|| missing("center", shape))?;
-            let radius = o.radius.ok_or_else(|| missing("radius", shape))?;
-            cx.vector(&format!("{item}.center"), &center, dim)?;
-            cx.positive(&format!("{item}.radius"), radius)?;
-            Ok(ObstacleSpec::Ball { center, radius })
-        }
-        "box" => {
-            if o.center.is_some() {
-                return Err(not_for("center", "box"));
-            }
-            if o.radius.is_some() {
-                return Err(not_for("radius", "box"));
-            }
-            let min = o.min.ok_or_else(|| missing("min", "box"))?;
-            let max = o.max.ok_or_else(|| missing("max", "box"))?;
-            cx.vector(&format!("{item}.min"), &min, dim)?;
-            cx.vector(&format!("{item}.max"), &max, dim)?;
-            for i in 0..dim {
-                if min[i] >= max[i] {
-                    return Err(cx.err(
-                        &item,
-                        format!("min must be below max on every axis, but axis {i} has min {} >= max {}", min[i], max[i]),
-                    ));
-                }
-            }
-            Ok(ObstacleSpec::Box { min, max })
-        }
-        other => Err(cx.err(
-            format!("{item}.shape"),
-            format!("unknown shape {other:?}; known: circle (dim 2), sphere (dim 3), box"),
-        )),
-    }
-}
-
-fn check_endpoints(cx: &Ctx, scene: &Scene) -> Result<(), SceneError> {
-    fn check<const D: usize>(cx: &Ctx, scene: &Scene) -> Result<(), SceneError> {
-        let world = scene.world::<D>();
-        let inflated = scene.planner.clearance > 0.0;
-        for (item, v) in [("start", &scene.start), ("goal", &scene.goal)] {
-            let p = to_point::<D>(v);
-            if !world.in_bounds(&p) {
-                return Err(cx.err(item, format!("{v:?} is outside the bounds")));
-            }
-            if let Some(k) = world
-                .obstacles
-                .iter()
-                .position(|o| o.inflated(scene.planner.clearance).contains(&p))
-            {
-                let how = if inflated {
-                    " (inflated by planner.clearance)"
-                } else {
-                    ""
-                };
-                return Err(cx.err(item, format!("{v:?} is inside obstacle[{k}]{how}")));
-            }
-        }
-        Ok(())
-    }
-    match scene.dim {
-        2 => check::<2>(cx, scene),
-        3 => check::<3>(cx, scene),
-        _ => unreachable!("dim validated above"),
-    }
-}
-
-/// Collects scene files from paths: files are taken as they are, directories contribute
-/// their `*.toml` files in name order.
-pub fn collect_scene_paths(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, SceneError> {
-    let mut out = Vec::new();
-    for input in inputs {
-        if input.is_dir() {
-            let entries = std::fs::read_dir(input).map_err(|source| SceneError::Io {
-                path: input.clone(),
-                source,
-            })?;
-            let mut found: Vec<PathBuf> = entries
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
-                .collect();
-            found.sort();
-            if found.is_empty() {
-                return Err(SceneError::Invalid {
-                    path: input.clone(),
-                    item: "directory".into(),
-                    problem: "contains no *.toml scene files".into(),
-                });
-            }
-            out.extend(found);
-        } else {
-            out.push(input.clone());
-        }
-    }
-    Ok(out)
-}
-
-/// Loads every scene, failing on the first invalid one, and rejects duplicate names (they
-/// would overwrite each other's output files).
-pub fn load_all(inputs: &[PathBuf]) -> Result<Vec<Scene>, SceneError> {
-    let mut scenes: Vec<Scene> = Vec::new();
-    for path in collect_scene_paths(inputs)? {
-        let scene = Scene::load(&path)?;
-        if let Some(prev) = scenes.iter().find(|s| s.name == scene.name) {
-            return Err(SceneError::Invalid {
-                path,
-                item: "name".into(),
-                problem: format!(
-                    "{:?} is already used by {}; scene names must be unique",
-                    scene.name,
-                    prev.source.display()
-                ),
-            });
-        }
-        scenes.push(scene);
-    }
-    Ok(scenes)
 }

@@ -122,11 +122,107 @@ fn size_mismatch_exits_2() {
     save(&picture(200, 150), &b);
     let o = planfig(&[&a, &b]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
-    assert!(
-        text(&o).contains("sizes differ: 400x300 vs 200x150"),
-        "{}",
-        text(&o)
+    // Both files are named, each with its size.
+    let want = format!(
+        "sizes differ: {} is 400x300 but {} is 200x150",
+        a.display(),
+        b.display()
     );
+    assert!(text(&o).contains(&want), "{}", text(&o));
+    // Folder mode names both files too.
+    let (e, f) = (d.path().join("e"), d.path().join("f"));
+    for (dir, w, h) in [(&e, 400, 300), (&f, 200, 150)] {
+        std::fs::create_dir_all(dir).unwrap();
+        save(&picture(w, h), &dir.join("one.png"));
+    }
+    let o = planfig(&[&e, &f]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    let want = format!(
+        "{} is 400x300 but {} is 200x150",
+        e.join("one.png").display(),
+        f.join("one.png").display()
+    );
+    assert!(text(&o).contains(&want), "{}", text(&o));
+}
+
+fn diff_out(args: &[&Path], out: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_planfig"))
+        .arg("diff")
+        .args(args)
+        .arg("--diff-out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn diff_out_onto_an_input_file_is_refused() {
+    let d = tempfile::tempdir().unwrap();
+    let (a, b) = (d.path().join("a.png"), d.path().join("b.png"));
+    save(&picture(120, 90), &a);
+    let mut changed = picture(120, 90);
+    changed.put_pixel(5, 5, Rgb([0, 0, 0]));
+    save(&changed, &b);
+    let (before_a, before_b) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    // The same file by another spelling (`sub/../b.png`) and through a symbolic link.
+    std::fs::create_dir(d.path().join("sub")).unwrap();
+    let link = d.path().join("link.png");
+    std::os::unix::fs::symlink(&a, &link).unwrap();
+    for (out, role) in [
+        (a.clone(), "expected"),
+        (d.path().join("sub/../b.png"), "actual"),
+        (link, "expected"),
+    ] {
+        let o = diff_out(&[&a, &b], &out);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        assert!(
+            text(&o).contains("--diff-out") && text(&o).contains(&format!("is the {role} image")),
+            "{}",
+            text(&o)
+        );
+    }
+    assert_eq!(
+        std::fs::read(&a).unwrap(),
+        before_a,
+        "expected image changed"
+    );
+    assert_eq!(std::fs::read(&b).unwrap(), before_b, "actual image changed");
+    // Negative control: a difference image elsewhere is written as before.
+    let elsewhere = d.path().join("sub/difference.png");
+    let o = diff_out(&[&a, &b], &elsewhere);
+    assert_ne!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(elsewhere.is_file());
+}
+
+#[test]
+fn diff_out_folder_equal_to_an_input_folder_is_refused() {
+    let d = tempfile::tempdir().unwrap();
+    let (e, a) = (d.path().join("expected"), d.path().join("actual"));
+    for dir in [&e, &a] {
+        std::fs::create_dir_all(dir).unwrap();
+        save(&picture(100, 80), &dir.join("one.png"));
+    }
+    for (out, role) in [
+        (e.clone(), "expected"),
+        (d.path().join("./actual"), "actual"),
+    ] {
+        let o = diff_out(&[&e, &a], &out);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        assert!(
+            text(&o).contains(&format!("is the {role} folder")),
+            "{}",
+            text(&o)
+        );
+        assert!(
+            !out.join("one-difference.png").exists(),
+            "nothing may be written into an input folder"
+        );
+    }
+    // Negative control: another folder receives the difference images.
+    let diffs = d.path().join("diffs");
+    let o = diff_out(&[&e, &a], &diffs);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(diffs.join("one-difference.png").is_file());
 }
 
 #[test]

@@ -1,9 +1,12 @@
+//! `planfig check`: validate scenes with exactly the rules the running commands apply.
+
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
 
-use crate::scene::{Scene, collect_scene_paths};
+use super::output;
+use crate::scene::check_all;
 
 /// Arguments of `planfig check`.
 #[derive(Debug, clap::Args)]
@@ -13,22 +16,32 @@ pub struct CheckArgs {
     paths: Vec<PathBuf>,
 }
 
-/// Validates every scene, printing `ok` lines on stdout and errors on stderr; exit 2 if any
-/// scene is invalid.
+/// Two decimals, or three significant digits for lengths too small for two decimals.
+fn length(v: f64) -> String {
+    if v == 0.0 || v >= 0.01 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
+/// Validates every scene (including unique names across all of them), printing an `ok` line
+/// per valid scene on stdout and every error on stderr; exit 2 if any scene is invalid.
 pub fn check(args: &CheckArgs) -> Result<ExitCode> {
     let mut bad = 0;
-    for path in collect_scene_paths(&args.paths)? {
-        match Scene::load(&path) {
-            Ok(s) => println!(
-                "ok {}: {} ({}D, {} obstacles, start–goal {:.2} mm)",
-                path.display(),
+    for result in check_all(&args.paths) {
+        match result {
+            Ok(s) => output::line(format_args!(
+                "ok {}: {} ({}D, {} obstacles, start–goal {} {})",
+                s.source.display(),
                 s.name,
                 s.dim,
                 s.obstacles.len(),
-                s.straight_line()
-            ),
+                length(s.straight_line()),
+                s.units
+            ))?,
             Err(e) => {
-                eprintln!("planfig: error: {e}");
+                output::error_line(format_args!("planfig: error: {e}"));
                 bad += 1;
             }
         }

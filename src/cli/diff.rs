@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 
+use super::output;
 use crate::diff::{self, Comparison, DEFAULT_TOLERANCE};
 use crate::fsutil::write_atomic;
 use crate::render::encode_png;
@@ -33,6 +34,41 @@ fn write_difference(path: &Path, c: &Comparison) -> Result<()> {
     write_atomic(path, &png).with_context(|| format!("cannot write {}", path.display()))
 }
 
+/// `path` made absolute with every symbolic link resolved; for a path that does not exist
+/// yet, its (resolved) parent joined with its file name. `None` when not even that resolves.
+fn resolved(path: &Path) -> Option<PathBuf> {
+    if let Ok(p) = path.canonicalize() {
+        return Some(p);
+    }
+    let parent = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    Some(parent.canonicalize().ok()?.join(path.file_name()?))
+}
+
+/// Refuses a `--diff-out` that resolves to one of the inputs: writing the difference there
+/// would overwrite the expected or actual image (or, in folder mode, add files to a compared
+/// folder).
+fn refuse_input_as_output(args: &DiffArgs, what: &str) -> Result<()> {
+    let Some(out) = &args.diff_out else {
+        return Ok(());
+    };
+    let Some(resolved_out) = resolved(out) else {
+        return Ok(());
+    };
+    for (role, input) in [("expected", &args.expected), ("actual", &args.actual)] {
+        if resolved(input).is_some_and(|r| r == resolved_out) {
+            bail!(
+                "--diff-out {} is the {role} {what} {}; write the difference elsewhere",
+                out.display(),
+                input.display()
+            );
+        }
+    }
+    Ok(())
+}
+
 fn verdict(c: &Comparison, tolerance: f64) -> &'static str {
     if c.score == 0.0 {
         "identical"
@@ -54,15 +90,16 @@ pub fn run(args: &DiffArgs) -> Result<ExitCode> {
     let tol = args.tolerance;
     match (args.expected.is_dir(), args.actual.is_dir()) {
         (false, false) => {
+            refuse_input_as_output(args, "image")?;
             let c = diff::compare_files(&args.expected, &args.actual)?;
             if let Some(p) = &args.diff_out {
                 write_difference(p, &c)?;
             }
-            println!(
+            output::line(format_args!(
                 "score {:.6} (tolerance {tol}): {}",
                 c.score,
                 verdict(&c, tol)
-            );
+            ))?;
             Ok(if c.within(tol) {
                 ExitCode::SUCCESS
             } else {
@@ -84,12 +121,18 @@ pub fn run(args: &DiffArgs) -> Result<ExitCode> {
 }
 
 fn folders(args: &DiffArgs, tol: f64) -> Result<ExitCode> {
+    refuse_input_as_output(args, "folder")?;
     let r = diff::compare_dirs(&args.expected, &args.actual)?;
     let (mut bad_input, mut different) = (false, false);
     for p in &r.pairs {
         match &p.result {
             Ok(c) => {
-                println!("{:<40} score {:.6}: {}", p.name, c.score, verdict(c, tol));
+                output::line(format_args!(
+                    "{:<40} score {:.6}: {}",
+                    p.name,
+                    c.score,
+                    verdict(c, tol)
+                ))?;
                 different |= !c.within(tol);
                 if let Some(dir) = &args.diff_out {
                     let stem = p.name.trim_end_matches(".png").trim_end_matches(".PNG");
@@ -97,28 +140,31 @@ fn folders(args: &DiffArgs, tol: f64) -> Result<ExitCode> {
                 }
             }
             Err(e) => {
-                eprintln!("planfig: error: {}: {e}", p.name);
+                output::error_line(format_args!("planfig: error: {}: {e}", p.name));
                 bad_input = true;
             }
         }
     }
     for m in &r.missing {
-        println!("{m:<40} missing from {}", args.actual.display());
+        output::line(format_args!(
+            "{m:<40} missing from {}",
+            args.actual.display()
+        ))?;
     }
     for x in &r.extra {
-        println!(
+        output::line(format_args!(
             "{x:<40} extra in {} (not in {})",
             args.actual.display(),
             args.expected.display()
-        );
+        ))?;
     }
     different |= !r.missing.is_empty() || !r.extra.is_empty();
-    println!(
+    output::line(format_args!(
         "{} compared, {} missing, {} extra (tolerance {tol})",
         r.pairs.len(),
         r.missing.len(),
         r.extra.len()
-    );
+    ))?;
     Ok(if bad_input {
         ExitCode::from(2)
     } else if different {

@@ -5,6 +5,7 @@
 mod check;
 mod diff;
 pub mod figures;
+pub mod output;
 mod render;
 pub mod report;
 mod run;
@@ -13,7 +14,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 
 use crate::planner::PlannerKind;
 
@@ -82,9 +83,37 @@ fn parse_planner(s: &str) -> Result<PlannerKind, String> {
     s.parse()
 }
 
+/// `--planners` names each planner at most once (a repeated one would run every run twice).
+fn check_planners(planners: Option<&[PlannerKind]>) -> Result<(), String> {
+    let planners = planners.unwrap_or_default();
+    for (i, p) in planners.iter().enumerate() {
+        if planners[..i].contains(p) {
+            return Err(format!(
+                "invalid value for '--planners <PLANNERS>': {p} is listed twice; name each planner once"
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Parses the command line and runs the command.
 pub fn run() -> Result<ExitCode> {
     let cli = Cli::parse();
+    let (sub, planners) = match &cli.command {
+        Command::Run(a) => ("run", a.planners.as_deref()),
+        Command::Figures(a) => ("figures", a.experiment.planners.as_deref()),
+        _ => ("", None),
+    };
+    if let Err(msg) = check_planners(planners) {
+        // A usage error like clap's own: message, the subcommand's usage, exit status 2.
+        let mut cmd = Cli::command();
+        cmd.build();
+        let kind = clap::error::ErrorKind::ValueValidation;
+        match cmd.find_subcommand_mut(sub) {
+            Some(s) => s.error(kind, msg).exit(),
+            None => cmd.error(kind, msg).exit(),
+        }
+    }
     match cli.command {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => check::check(&args),

@@ -1,0 +1,338 @@
+//! Validation of a parsed scene, item by item: every error names the file, the item and the
+//! problem, and states the limit it broke (see [`super::limits`]).
+
+use std::fmt;
+use std::path::Path;
+
+use super::limits::*;
+use super::shapes::{check_endpoints, validate_obstacle};
+use super::{PLANNERS, RawScene, Scene, SceneError, default_units, valid_name};
+
+/// Where errors are reported: the scene file.
+pub(super) struct Ctx<'a> {
+    path: &'a Path,
+}
+
+impl Ctx<'_> {
+    pub(super) fn err(&self, item: impl fmt::Display, problem: impl fmt::Display) -> SceneError {
+        SceneError::Invalid {
+            path: self.path.to_path_buf(),
+            item: item.to_string(),
+            problem: problem.to_string(),
+        }
+    }
+
+    pub(super) fn finite(&self, item: &str, v: f64) -> Result<(), SceneError> {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(self.err(item, format!("must be a finite number, got {v}")))
+        }
+    }
+
+    pub(super) fn positive(&self, item: &str, v: f64) -> Result<(), SceneError> {
+        self.finite(item, v)?;
+        if v > 0.0 {
+            Ok(())
+        } else {
+            Err(self.err(item, format!("must be positive, got {v}")))
+        }
+    }
+
+    /// Finite and at most [`MAX_COORD`] in magnitude.
+    pub(super) fn coordinate(&self, item: &str, v: f64) -> Result<(), SceneError> {
+        self.finite(item, v)?;
+        if v.abs() <= MAX_COORD {
+            Ok(())
+        } else {
+            Err(self.err(
+                item,
+                format!(
+                    "{v:e} is too large: coordinates, radii and clearances must be within \
+                     ±{MAX_COORD:e} (so that squared distances cannot overflow)"
+                ),
+            ))
+        }
+    }
+
+    pub(super) fn vector(&self, item: &str, v: &[f64], dim: usize) -> Result<(), SceneError> {
+        if v.len() != dim {
+            return Err(self.err(item, format!("has {} components but dim = {dim}", v.len())));
+        }
+        for (i, x) in v.iter().enumerate() {
+            self.coordinate(&format!("{item}[{i}]"), *x)?;
+        }
+        Ok(())
+    }
+
+    /// A length relative to the bounds' diagonal, within [`MIN_STEP_RATIO`, `MAX_STEP_RATIO`].
+    fn relative(&self, item: &str, v: f64, diag: f64) -> Result<(), SceneError> {
+        self.positive(item, v)?;
+        let (lo, hi) = (diag * MIN_STEP_RATIO, diag * MAX_STEP_RATIO);
+        if v < lo || v > hi {
+            return Err(self.err(
+                item,
+                format!(
+                    "{v:e} is out of range for a map whose diagonal is {diag:e}: it must be \
+                     between {MIN_STEP_RATIO:e} and {MAX_STEP_RATIO:e} × the diagonal \
+                     ({lo:e} to {hi:e})"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Free text shown in figures, SVG and HTML: no control characters but (when
+    /// `allow_layout`) tab and newline, and no characters XML forbids.
+    fn text(&self, item: &str, s: &str, allow_layout: bool) -> Result<(), SceneError> {
+        let bad = s.chars().enumerate().find(|&(_, c)| {
+            let layout = allow_layout && (c == '\t' || c == '\n');
+            (c.is_control() && !layout) || c == '\u{FFFE}' || c == '\u{FFFF}'
+        });
+        match bad {
+            None => Ok(()),
+            Some((i, c)) => {
+                let allowed = if allow_layout {
+                    "only tab and newline are allowed"
+                } else {
+                    "none are allowed"
+                };
+                Err(self.err(
+                    item,
+                    format!(
+                        "contains the control character U+{:04X} at character {}; {allowed}",
+                        u32::from(c),
+                        i + 1
+                    ),
+                ))
+            }
+        }
+    }
+}
+
+fn validate_name(cx: &Ctx, name: &str) -> Result<(), SceneError> {
+    let n = name.chars().count();
+    if n > MAX_NAME_CHARS {
+        return Err(cx.err(
+            "name",
+            format!(
+                "is {n} characters long; at most {MAX_NAME_CHARS} are allowed (it is part of \
+                 every output file name)"
+            ),
+        ));
+    }
+    if !valid_name(name) {
+        return Err(cx.err(
+            "name",
+            format!("{name:?} must match [a-z0-9][a-z0-9-]* (lowercase letters, digits, '-')"),
+        ));
+    }
+    Ok(())
+}
+
+fn validate_units(cx: &Ctx, units: &str) -> Result<(), SceneError> {
+    cx.text("units", units, false)?;
+    let n = units.chars().count();
+    if n == 0 || n > MAX_UNITS_CHARS {
+        return Err(cx.err(
+            "units",
+            format!("must be 1 to {MAX_UNITS_CHARS} characters long, got {n}"),
+        ));
+    }
+    if units.trim().is_empty() {
+        return Err(cx.err("units", "must not be only whitespace"));
+    }
+    Ok(())
+}
+
+/// Checks the bounds and returns their diagonal.
+fn validate_bounds(cx: &Ctx, min: &[f64], max: &[f64], dim: usize) -> Result<f64, SceneError> {
+    cx.vector("bounds.min", min, dim)?;
+    cx.vector("bounds.max", max, dim)?;
+    let mut diag_sq = 0.0;
+    for i in 0..dim {
+        let (lo, hi) = (min[i], max[i]);
+        if lo >= hi {
+            return Err(cx.err(
+                "bounds",
+                format!(
+                    "min must be below max on every axis, but axis {i} has min {lo} >= max {hi}"
+                ),
+            ));
+        }
+        let width = hi - lo;
+        let needed = MIN_WIDTH.max(MIN_RELATIVE_WIDTH * lo.abs().max(hi.abs()));
+        if width < needed {
+            return Err(cx.err(
+                "bounds",
+                format!(
+                    "axis {i} is only {width:e} wide (from {lo} to {hi}), too narrow to plan \
+                     and draw: it must be at least {MIN_WIDTH:e} and at least \
+                     {MIN_RELATIVE_WIDTH:e} × its largest coordinate magnitude, here {needed:e}"
+                ),
+            ));
+        }
+        diag_sq += width * width;
+    }
+    Ok(diag_sq.sqrt())
+}
+
+fn validate_planner(cx: &Ctx, raw: &RawScene, diag: f64) -> Result<(), SceneError> {
+    let p = &raw.planner;
+    cx.relative("planner.step", p.step, diag)?;
+    cx.finite("planner.k", p.k)?;
+    if p.k < 0.0 || p.k > MAX_K {
+        return Err(cx.err(
+            "planner.k",
+            format!("must be between 0 and {MAX_K}, got {}", p.k),
+        ));
+    }
+    if let Some(t) = p.goal_tolerance {
+        cx.relative("planner.goal_tolerance", t, diag)?;
+    }
+    if let Some(r) = p.k_radius {
+        cx.positive("planner.k_radius", r)?;
+    }
+    if p.max_iterations == 0 || p.max_iterations > MAX_ITERATIONS {
+        return Err(cx.err(
+            "planner.max_iterations",
+            format!(
+                "must be between 1 and {MAX_ITERATIONS} (the tree is held in memory), got {}",
+                p.max_iterations
+            ),
+        ));
+    }
+    if let Some(t) = p.max_time_s {
+        cx.positive("planner.max_time_s", t)?;
+        if t > MAX_TIME_S {
+            return Err(cx.err(
+                "planner.max_time_s",
+                format!("must be at most {MAX_TIME_S:e} seconds, got {t:e}"),
+            ));
+        }
+    }
+    cx.coordinate("planner.clearance", p.clearance)?;
+    if p.clearance < 0.0 {
+        return Err(cx.err(
+            "planner.clearance",
+            format!("must not be negative, got {}", p.clearance),
+        ));
+    }
+    Ok(())
+}
+
+fn validate_experiment(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError> {
+    let e = &raw.experiment;
+    if e.runs == 0 {
+        return Err(cx.err("experiment.runs", "must be at least 1"));
+    }
+    if e.planners.is_empty() {
+        return Err(cx.err("experiment.planners", "must name at least one planner"));
+    }
+    for (i, name) in e.planners.iter().enumerate() {
+        let item = format!("experiment.planners[{i}]");
+        if !PLANNERS.contains(&name.as_str()) {
+            return Err(cx.err(
+                item,
+                format!("unknown planner {name:?}; known: {}", PLANNERS.join(", ")),
+            ));
+        }
+        if let Some(j) = e.planners[..i].iter().position(|n| n == name) {
+            return Err(cx.err(
+                item,
+                format!("{name:?} is already listed as experiment.planners[{j}]; each planner may appear once"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn validate_paper_and_figure(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError> {
+    if let Some(paper) = &raw.paper {
+        for (who, v) in [("rrt", &paper.rrt), ("improved", &paper.improved)] {
+            let Some(v) = v else { continue };
+            for (field, x) in [
+                ("time_s", v.time_s),
+                ("length", v.length),
+                ("nodes", v.nodes),
+            ] {
+                let Some(x) = x else { continue };
+                let item = format!("paper.{who}.{field}");
+                cx.positive(&item, x)?;
+                if x > MAX_COORD {
+                    return Err(cx.err(
+                        item,
+                        format!(
+                            "must be at most {MAX_COORD:e} (it is drawn on a chart), got {x:e}"
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    let f = &raw.figure;
+    cx.finite("figure.azimuth", f.azimuth)?;
+    cx.finite("figure.elevation", f.elevation)?;
+    if f.elevation.abs() >= 90.0 {
+        return Err(cx.err(
+            "figure.elevation",
+            format!("must be between -90 and 90, got {}", f.elevation),
+        ));
+    }
+    cx.positive("figure.distance", f.distance)?;
+    if f.distance <= MIN_FIGURE_DISTANCE || f.distance > MAX_FIGURE_DISTANCE {
+        return Err(cx.err(
+            "figure.distance",
+            format!(
+                "must be greater than {MIN_FIGURE_DISTANCE} and at most {MAX_FIGURE_DISTANCE} \
+                 (× the bounds' diagonal) for the map to be drawn, got {}",
+                f.distance
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Validates a parsed scene; `path` is used in error messages.
+pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneError> {
+    let cx = Ctx { path };
+    validate_name(&cx, &raw.name)?;
+    if let Some(t) = &raw.title {
+        cx.text("title", t, true)?;
+    }
+    if let Some(u) = &raw.units {
+        validate_units(&cx, u)?;
+    }
+    let dim = raw.dim;
+    if dim != 2 && dim != 3 {
+        return Err(cx.err("dim", format!("must be 2 or 3, got {dim}")));
+    }
+    let diag = validate_bounds(&cx, &raw.bounds.min, &raw.bounds.max, dim)?;
+    cx.vector("start", &raw.start, dim)?;
+    cx.vector("goal", &raw.goal, dim)?;
+    let mut obstacles = Vec::with_capacity(raw.obstacle.len());
+    for (n, o) in std::mem::take(&mut raw.obstacle).into_iter().enumerate() {
+        obstacles.push(validate_obstacle(&cx, n, o, dim)?);
+    }
+    validate_planner(&cx, &raw, diag)?;
+    validate_experiment(&cx, &raw)?;
+    validate_paper_and_figure(&cx, &raw)?;
+    let scene = Scene {
+        title: raw.title.unwrap_or_else(|| raw.name.clone()),
+        units: raw.units.unwrap_or_else(default_units),
+        name: raw.name,
+        dim,
+        bounds_min: raw.bounds.min,
+        bounds_max: raw.bounds.max,
+        start: raw.start,
+        goal: raw.goal,
+        obstacles,
+        planner: raw.planner,
+        experiment: raw.experiment,
+        paper: raw.paper,
+        figure: raw.figure,
+        source: path.to_path_buf(),
+    };
+    check_endpoints(&cx, &scene)?;
+    Ok(scene)
+}
