@@ -157,8 +157,9 @@ pub fn robust_norm<const D: usize>(v: &Point<D>) -> f64 {
     (v / m).norm() * m
 }
 
-/// Distance from `p` to the closed segment `a`–`b`, without overflow or underflow (see
-/// [`robust_norm`]).
+/// Distance from `p` to the closed segment `a`–`b`, without overflow or underflow: where the
+/// squared distance is not a normal number, the closest point is found in coordinates scaled
+/// by their largest magnitude and the offset measured with [`robust_norm`].
 pub fn segment_point_distance<const D: usize>(a: &Point<D>, b: &Point<D>, p: &Point<D>) -> f64 {
     let d2 = segment_point_distance_sq(a, b, p);
     if d2.is_normal() {
@@ -173,7 +174,15 @@ pub fn segment_point_distance<const D: usize>(a: &Point<D>, b: &Point<D>, p: &Po
             d2.sqrt()
         };
     }
-    segment_point_distance_sq(&(a / m), &(b / m), &(p / m)).sqrt() * m
+    let (a, b, p) = (a / m, b / m, p / m);
+    let ab = b - a;
+    let len_sq = ab.norm_squared();
+    let t = if len_sq > 0.0 {
+        ((p - a).dot(&ab) / len_sq).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    robust_norm(&(a + ab * t - p)) * m
 }
 
 /// Squared distance from `p` to the closed segment `a`–`b`.

@@ -185,3 +185,103 @@ fn clearance_inflates_obstacles() {
         .segment_free(&a, &b)
     );
 }
+
+fn rel_close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * b.abs()
+}
+
+#[test]
+fn a_huge_far_ball_does_not_contain_the_map() {
+    // Squares overflow here: naively `inf <= inf` put the start inside this circle.
+    let (c, r) = (SVector::from([1e200, 1e200]), 1e160);
+    let ball = Obstacle::Ball {
+        center: c,
+        radius: r,
+    };
+    let start = SVector::from([10.0, 10.0]);
+    assert!(!ball.contains(&start));
+    assert!(!ball.intersects_segment(&start, &SVector::from([100.0, 100.0])));
+    let d = 2f64.sqrt() * 1e200;
+    assert!(
+        rel_close(ball.distance(&start), d),
+        "{}",
+        ball.distance(&start)
+    );
+    assert!(rel_close(
+        ball.segment_distance(&start, &SVector::from([0.0, 0.0])),
+        d
+    ));
+    // Controls: points and segments that do reach a ball there (with a radius the
+    // coordinates can resolve: 1e160 is below the spacing of floats near 1e200).
+    let (rc, big) = (
+        5e199,
+        Obstacle::Ball {
+            center: c,
+            radius: 5e199,
+        },
+    );
+    assert!(big.contains(&(c + SVector::from([0.5 * rc, 0.0]))));
+    assert!(!big.contains(&(c + SVector::from([1.01 * rc, 0.0]))));
+    let through = (
+        c - SVector::from([2.0 * rc, 0.0]),
+        c + SVector::from([2.0 * rc, 0.0]),
+    );
+    assert!(big.intersects_segment(&through.0, &through.1));
+    assert_eq!(big.segment_distance(&through.0, &through.1), 0.0);
+    let past = (
+        through.0 + SVector::from([0.0, 1.01 * rc]),
+        through.1 + SVector::from([0.0, 1.01 * rc]),
+    );
+    assert!(!big.intersects_segment(&past.0, &past.1));
+    let world = World::new(
+        SVector::from([0.0, 0.0]),
+        SVector::from([100.0, 100.0]),
+        vec![ball],
+        0.0,
+    );
+    assert!(world.point_free(&start));
+    assert!(rel_close(world.min_clearance(&[start, start]), d - r));
+}
+
+#[test]
+fn a_tiny_ball_is_not_inflated_by_underflow() {
+    // r² and d² underflow to 0 here: naively `0 <= 0` put every nearby point inside.
+    let ball = Obstacle::Ball {
+        center: SVector::from([0.0, 0.0]),
+        radius: 1e-200,
+    };
+    let near = SVector::from([1e-170, 0.0]);
+    assert!(!ball.contains(&near));
+    assert!(!ball.intersects_segment(
+        &SVector::from([-1.0, 1e-170]),
+        &SVector::from([1.0, 1e-170])
+    ));
+    assert!(rel_close(ball.distance(&near), 1e-170 - 1e-200));
+    // Controls: inside and crossing.
+    assert!(ball.contains(&SVector::from([5e-201, 0.0])));
+    assert!(ball.intersects_segment(
+        &SVector::from([-1.0, 5e-201]),
+        &SVector::from([1.0, 5e-201])
+    ));
+}
+
+#[test]
+fn distances_to_far_boxes_stay_finite() {
+    let bx = Obstacle::Box {
+        min: SVector::from([1e200, 1e200, 1e200]),
+        max: SVector::from([2e200, 2e200, 2e200]),
+    };
+    let o = SVector::from([0.0, 0.0, 0.0]);
+    let d = 3f64.sqrt() * 1e200;
+    assert!(rel_close(bx.distance(&o), d), "{}", bx.distance(&o));
+    assert!(rel_close(
+        bx.segment_distance(&o, &SVector::from([1.0, 0.0, 0.0])),
+        d
+    ));
+    // Control: the ordinary range is unchanged.
+    let small = Obstacle::Box {
+        min: SVector::from([1.0, 1.0, 1.0]),
+        max: SVector::from([2.0, 2.0, 2.0]),
+    };
+    assert!(rel_close(small.distance(&o), 3f64.sqrt()));
+}

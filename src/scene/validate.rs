@@ -8,6 +8,12 @@ use super::limits::*;
 use super::shapes::{check_endpoints, validate_obstacle};
 use super::{PLANNERS, RawScene, Scene, SceneError, default_units, valid_name};
 
+/// `v` in scientific notation with at most six significant digits, for messages.
+fn sci(v: f64) -> String {
+    let rounded: f64 = format!("{v:.5e}").parse().unwrap_or(v);
+    format!("{rounded:e}")
+}
+
 /// Where errors are reported: the scene file.
 pub(super) struct Ctx<'a> {
     path: &'a Path,
@@ -48,8 +54,9 @@ impl Ctx<'_> {
             Err(self.err(
                 item,
                 format!(
-                    "{v:e} is too large: coordinates, radii and clearances must be within \
-                     ±{MAX_COORD:e} (so that squared distances cannot overflow)"
+                    "{} is too large: coordinates, radii and clearances must be within \
+                     ±{MAX_COORD:e} (so that squared distances cannot overflow)",
+                    sci(v)
                 ),
             ))
         }
@@ -73,9 +80,12 @@ impl Ctx<'_> {
             return Err(self.err(
                 item,
                 format!(
-                    "{v:e} is out of range for a map whose diagonal is {diag:e}: it must be \
-                     between {MIN_STEP_RATIO:e} and {MAX_STEP_RATIO:e} × the diagonal \
-                     ({lo:e} to {hi:e})"
+                    "{} is out of range for a map whose diagonal is {}: it must be between \
+                     {MIN_STEP_RATIO:e} and {MAX_STEP_RATIO:e} × the diagonal ({} to {})",
+                    sci(v),
+                    sci(diag),
+                    sci(lo),
+                    sci(hi)
                 ),
             ));
         }
@@ -166,9 +176,11 @@ fn validate_bounds(cx: &Ctx, min: &[f64], max: &[f64], dim: usize) -> Result<f64
             return Err(cx.err(
                 "bounds",
                 format!(
-                    "axis {i} is only {width:e} wide (from {lo} to {hi}), too narrow to plan \
-                     and draw: it must be at least {MIN_WIDTH:e} and at least \
-                     {MIN_RELATIVE_WIDTH:e} × its largest coordinate magnitude, here {needed:e}"
+                    "axis {i} is only {} wide (from {lo} to {hi}), too narrow to plan and draw: \
+                     it must be at least {MIN_WIDTH:e} and at least {MIN_RELATIVE_WIDTH:e} × \
+                     its largest coordinate magnitude, here {}",
+                    sci(width),
+                    sci(needed)
                 ),
             ));
         }
@@ -207,7 +219,7 @@ fn validate_planner(cx: &Ctx, raw: &RawScene, diag: f64) -> Result<(), SceneErro
         if t > MAX_TIME_S {
             return Err(cx.err(
                 "planner.max_time_s",
-                format!("must be at most {MAX_TIME_S:e} seconds, got {t:e}"),
+                format!("must be at most {MAX_TIME_S:e} seconds, got {}", sci(t)),
             ));
         }
     }
@@ -263,7 +275,8 @@ fn validate_paper_and_figure(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError>
                     return Err(cx.err(
                         item,
                         format!(
-                            "must be at most {MAX_COORD:e} (it is drawn on a chart), got {x:e}"
+                            "must be at most {MAX_COORD:e} (it is drawn on a chart), got {}",
+                            sci(x)
                         ),
                     ));
                 }
