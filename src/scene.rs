@@ -1,10 +1,11 @@
 //! Scene files: TOML parsing, validation and conversion to a [`World`].
 //!
 //! A scene is parsed into a raw serde structure first (unknown fields rejected) and then
-//! validated item by item ([`validate`]), so that every error names the file, the item and the
-//! problem. [`files`] reads scene files (regular files only, at most [`MAX_SCENE_BYTES`]) and
-//! expands directories; [`check_all`] applies every rule to a list of inputs, and is what both
-//! `planfig check` and the commands that run ([`load_all`]) use.
+//! validated item by item (`scene::validate`, against [`limits`]), so that every error names
+//! the file, the item and the problem. `scene::files` reads scene files (regular files only,
+//! at most [`MAX_SCENE_BYTES`]) and expands directories; [`check_all`] applies every rule to a
+//! list of inputs, and is what both `planfig check` and the commands that run ([`load_all`])
+//! use.
 
 mod files;
 pub mod limits;

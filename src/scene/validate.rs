@@ -252,7 +252,10 @@ fn validate_experiment(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError> {
         if let Some(j) = e.planners[..i].iter().position(|n| n == name) {
             return Err(cx.err(
                 item,
-                format!("{name:?} is already listed as experiment.planners[{j}]; each planner may appear once"),
+                format!(
+                    "{name:?} is already listed as experiment.planners[{j}]; each planner may \
+                     appear once"
+                ),
             ));
         }
     }
