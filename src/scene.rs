@@ -93,6 +93,10 @@ pub struct ExperimentParams {
     pub seed: u64,
     /// Planners to run, by name. Default: every registered planner.
     pub planners: Vec<String>,
+    /// Runs for particular planners instead of `runs` (e.g. `{ rrt-star = 20 }`), so that
+    /// the paper's pair keeps the paper's protocol while costlier planners run fewer.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub runs_by_planner: std::collections::BTreeMap<PlannerKind, u32>,
 }
 
 impl Default for ExperimentParams {
@@ -100,7 +104,11 @@ impl Default for ExperimentParams {
         ExperimentParams {
             runs: 20,
             seed: 1,
-            planners: PlannerKind::ALL.iter().map(|p| p.name().to_string()).collect(),
+            planners: PlannerKind::ALL
+                .iter()
+                .map(|p| p.name().to_string())
+                .collect(),
+            runs_by_planner: std::collections::BTreeMap::new(),
         }
     }
 }

@@ -91,7 +91,8 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
     let mut figures = Vec::new();
     for s in &scenes {
         let seed = args.seed.unwrap_or(s.experiment.seed);
-        let (planners, _, _) = experiment::plan_for(s, &RunOptions::default());
+        let (planners, _) = experiment::plan_for(s, &RunOptions::default());
+        let planners: Vec<_> = planners.into_iter().map(|(p, _)| p).collect();
         figures.extend(render::render_scene(
             &mut session,
             s,

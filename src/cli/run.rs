@@ -85,8 +85,8 @@ pub fn execute(scenes: Vec<Scene>, args: &ExperimentArgs) -> Result<Results> {
     let (runs, figure_runs) = pool.install(|| experiment::run_all(&scenes, &opts, &|| bar.inc(1)));
     bar.finish_and_clear();
     let time_limited = scenes.iter().any(|s| {
-        let (planners, _, _) = experiment::plan_for(s, &opts);
-        planners.iter().any(|p| {
+        let (planners, _) = experiment::plan_for(s, &opts);
+        planners.iter().any(|(p, _)| {
             s.planner.max_time_s.is_some()
                 || p.info().stopping == crate::planner::Stopping::Anytime
                     && s.planner.budget_time_s.is_some()

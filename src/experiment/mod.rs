@@ -163,9 +163,10 @@ impl Results {
     }
 }
 
-/// The planners, runs and seed a scene uses under the given overrides.
-pub fn plan_for(scene: &Scene, opts: &RunOptions) -> (Vec<PlannerKind>, u32, u64) {
-    let planners = opts.planners.clone().unwrap_or_else(|| {
+/// The planners (each with its run count) and the seed a scene uses under the given
+/// overrides; `--runs` overrides every planner's count.
+pub fn plan_for(scene: &Scene, opts: &RunOptions) -> (Vec<(PlannerKind, u32)>, u64) {
+    let planners: Vec<PlannerKind> = opts.planners.clone().unwrap_or_else(|| {
         scene
             .experiment
             .planners
@@ -173,9 +174,18 @@ pub fn plan_for(scene: &Scene, opts: &RunOptions) -> (Vec<PlannerKind>, u32, u64
             .filter_map(|p| p.parse().ok())
             .collect()
     });
+    let runs = |p: &PlannerKind| {
+        opts.runs.unwrap_or_else(|| {
+            scene
+                .experiment
+                .runs_by_planner
+                .get(p)
+                .copied()
+                .unwrap_or(scene.experiment.runs)
+        })
+    };
     (
-        planners,
-        opts.runs.unwrap_or(scene.experiment.runs),
+        planners.iter().map(|p| (*p, runs(p))).collect(),
         opts.seed.unwrap_or(scene.experiment.seed),
     )
 }

@@ -170,35 +170,33 @@ struct Job {
 /// The jobs of an experiment, enumerated lazily (scene, planner, run order) so that memory
 /// does not grow with the run count before the first run finishes.
 struct Jobs {
-    /// Per scene: planners, runs, seed, and the index of its first job.
-    scenes: Vec<(Vec<PlannerKind>, u32, u64, u64)>,
+    /// Per scene × planner: scene index, planner, runs, seed, index of its first job.
+    groups: Vec<(usize, PlannerKind, u32, u64, u64)>,
     total: u64,
 }
 
 impl Jobs {
     fn new(scenes: &[Scene], opts: &RunOptions) -> Jobs {
         let mut total = 0u64;
-        let scenes = scenes
-            .iter()
-            .map(|s| {
-                let (planners, runs, seed) = super::plan_for(s, opts);
-                let first = total;
-                total += planners.len() as u64 * u64::from(runs);
-                (planners, runs, seed, first)
-            })
-            .collect();
-        Jobs { scenes, total }
+        let mut groups = Vec::new();
+        for (i, s) in scenes.iter().enumerate() {
+            let (planners, seed) = super::plan_for(s, opts);
+            for (planner, runs) in planners {
+                groups.push((i, planner, runs, seed, total));
+                total += u64::from(runs);
+            }
+        }
+        Jobs { groups, total }
     }
 
     fn get(&self, i: u64) -> Job {
-        let scene = self.scenes.partition_point(|s| s.3 <= i) - 1;
-        let (planners, runs, seed, first) = &self.scenes[scene];
-        let k = i - first;
+        let g = self.groups.partition_point(|g| g.4 <= i) - 1;
+        let (scene, planner, _, seed, first) = self.groups[g];
         Job {
             scene,
-            planner: planners[(k / u64::from(*runs)) as usize],
-            run: (k % u64::from(*runs)) as u32,
-            seed: *seed,
+            planner,
+            run: (i - first) as u32,
+            seed,
         }
     }
 }

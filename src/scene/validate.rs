@@ -242,6 +242,14 @@ fn validate_experiment(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError> {
     if e.planners.is_empty() {
         return Err(cx.err("experiment.planners", "must name at least one planner"));
     }
+    for (p, n) in &e.runs_by_planner {
+        if *n == 0 {
+            return Err(cx.err(
+                format!("experiment.runs_by_planner.{p}"),
+                "must be at least 1",
+            ));
+        }
+    }
     for (i, name) in e.planners.iter().enumerate() {
         let item = format!("experiment.planners[{i}]");
         if let Err(e) = name.parse::<PlannerKind>() {
