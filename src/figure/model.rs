@@ -3,8 +3,10 @@
 //!
 //! Both renderers draw exactly this. All projection math lives here ([`View::project`],
 //! [`View::clip_matrix`]) so that plotters and wgpu put every primitive on the same pixels.
+//! It uses glam: `f64` matrices and vectors for the projection, `f32` ones for the GPU.
 
-use nalgebra::{Matrix4, Point3, Vector3};
+use glam::dcamera::rh::view::look_at_mat4;
+use glam::{BVec3, DMat4, DVec3, DVec4, Mat4};
 
 /// An sRGB colour with straight (not premultiplied) alpha, each channel 0–255.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -162,11 +164,14 @@ pub const LIGHT_DIR: [f64; 3] = [0.5, -0.4, 0.75];
 /// Ambient share of the shading (the rest is Lambertian).
 pub const AMBIENT: f64 = 0.35;
 
+/// [`LIGHT_DIR`] as a unit vector.
+pub fn light_dir() -> DVec3 {
+    DVec3::from(LIGHT_DIR).normalize()
+}
+
 /// Lambert + ambient shade factor in 0–1 for a world-space unit normal.
 pub fn shade(normal: [f64; 3]) -> f64 {
-    let l = Vector3::from(LIGHT_DIR).normalize();
-    let n = Vector3::from(normal);
-    AMBIENT + (1.0 - AMBIENT) * n.dot(&l).max(0.0)
+    AMBIENT + (1.0 - AMBIENT) * DVec3::from(normal).dot(light_dir()).max(0.0)
 }
 
 /// How world coordinates map to pixels.
@@ -186,7 +191,7 @@ pub enum View {
         /// World bounds shown (wireframe drawn by the chrome).
         bounds: (P3, P3),
         /// World → pixel transform (homogeneous, perspective divide after).
-        world_to_pixel: Matrix4<f64>,
+        world_to_pixel: DMat4,
         /// Eye position in world coordinates (for depth sorting and face culling).
         eye: P3,
         /// Nearest and farthest eye distance of the bounds, for the depth range.
@@ -194,6 +199,11 @@ pub enum View {
         /// Where the plot area is in the image.
         area: PixelRect,
     },
+}
+
+/// A matrix written row by row (the way the maths reads), stored column-major by glam.
+fn from_rows(rows: [[f64; 4]; 4]) -> DMat4 {
+    DMat4::from_cols_array_2d(&rows).transpose()
 }
 
 impl View {
@@ -218,8 +228,8 @@ impl View {
                 depth_range,
                 ..
             } => {
-                let h = world_to_pixel * nalgebra::Vector4::new(p[0], p[1], p[2], 1.0);
-                let d = (Vector3::from(p) - Vector3::from(*eye)).norm();
+                let h = *world_to_pixel * DVec3::from(p).extend(1.0);
+                let d = DVec3::from(p).distance(DVec3::from(*eye));
                 let depth = ((d - depth_range.0) / (depth_range.1 - depth_range.0)).clamp(0.0, 1.0);
                 [h.x / h.w, h.y / h.w, depth]
             }
@@ -232,65 +242,41 @@ impl View {
             View::Ortho2 { x, area, .. } => area.width() / (x.1 - x.0),
             View::Perspective { eye, .. } => {
                 // Project a small offset perpendicular to the view ray.
-                let to = Vector3::from(p) - Vector3::from(*eye);
-                let side = to
-                    .cross(&Vector3::z())
-                    .try_normalize(1e-12)
-                    .unwrap_or(Vector3::x());
-                let q = Vector3::from(p) + side;
-                let (a, b) = (self.project(p), self.project([q.x, q.y, q.z]));
+                let p = DVec3::from(p);
+                let to = p - DVec3::from(*eye);
+                let side = to.cross(DVec3::Z).try_normalize().unwrap_or(DVec3::X);
+                let (a, b) = (
+                    self.project(p.to_array()),
+                    self.project((p + side).to_array()),
+                );
                 ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
             }
         }
     }
 
-    /// World → clip-space matrix for an image of `width × height` pixels, column-major, for
-    /// the GPU: after the perspective divide, NDC x/y land on the pixels of
-    /// [`View::project`], and NDC z is a monotonic depth (near 0, far 1).
-    pub fn clip_matrix(&self, width: u32, height: u32) -> [[f32; 4]; 4] {
-        let (w, h) = (width as f64, height as f64);
+    /// World → clip-space matrix for an image of `width × height` pixels, for the GPU:
+    /// after the perspective divide, NDC x/y land on the pixels of [`View::project`], and
+    /// NDC z is a monotonic depth (near 0, far 1).
+    pub fn clip_matrix(&self, width: u32, height: u32) -> Mat4 {
+        let (w, h) = (f64::from(width), f64::from(height));
         // pixel → NDC: x_ndc = 2x/w − 1, y_ndc = 1 − 2y/h.
-        let pix_to_ndc = Matrix4::new(
-            2.0 / w,
-            0.0,
-            0.0,
-            -1.0, //
-            0.0,
-            -2.0 / h,
-            0.0,
-            1.0, //
-            0.0,
-            0.0,
-            1.0,
-            0.0, //
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-        );
+        let pix_to_ndc = from_rows([
+            [2.0 / w, 0.0, 0.0, -1.0],
+            [0.0, -2.0 / h, 0.0, 1.0],
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ]);
         let m = match self {
             View::Ortho2 { .. } => {
                 let o = self.project([0.0, 0.0, 0.0]);
                 let ex = self.project([1.0, 0.0, 0.0]);
                 let ey = self.project([0.0, 1.0, 0.0]);
-                let to_pixel = Matrix4::new(
-                    ex[0] - o[0],
-                    ey[0] - o[0],
-                    0.0,
-                    o[0], //
-                    ex[1] - o[1],
-                    ey[1] - o[1],
-                    0.0,
-                    o[1], //
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.5, //
-                    0.0,
-                    0.0,
-                    0.0,
-                    1.0,
-                );
+                let to_pixel = from_rows([
+                    [ex[0] - o[0], ey[0] - o[0], 0.0, o[0]],
+                    [ex[1] - o[1], ey[1] - o[1], 0.0, o[1]],
+                    [0.0, 0.0, 0.0, 0.5],
+                    [0.0, 0.0, 0.0, 1.0],
+                ]);
                 pix_to_ndc * to_pixel
             }
             View::Perspective {
@@ -298,25 +284,17 @@ impl View {
                 depth_range,
                 ..
             } => {
-                // world_to_pixel's third row carries view-space depth z_v (w = z_v too);
-                // remap z so that z/w = (z_v − near)/(far − near) · far/z_v-like monotone.
+                // world_to_pixel's last row carries view-space depth z_v (w = z_v); row 2 is
+                // replaced by a·row3 + b so that z/w = a + b/z_v rises from 0 at n to 1 at f.
                 let (n, f) = (depth_range.0 * 0.5, depth_range.1 * 1.5);
-                let mut m = *world_to_pixel;
-                // Row 2 := a·row3 + b so that z/w = a + b/z_v ∈ [0, 1] on [n, f].
                 let a = f / (f - n);
                 let b = -f * n / (f - n);
-                let r3 = m.row(3).into_owned();
-                m.set_row(2, &(r3 * a + nalgebra::RowVector4::new(0.0, 0.0, 0.0, b)));
-                pix_to_ndc * m
+                let mut rows = world_to_pixel.transpose();
+                rows.z_axis = rows.w_axis * a + DVec4::new(0.0, 0.0, 0.0, b);
+                pix_to_ndc * rows.transpose()
             }
         };
-        let mut out = [[0.0f32; 4]; 4];
-        for c in 0..4 {
-            for r in 0..4 {
-                out[c][r] = m[(r, c)] as f32;
-            }
-        }
-        out
+        m.as_mat4()
     }
 }
 
@@ -363,41 +341,33 @@ pub fn perspective_view(
     distance: f64,
     area: PixelRect,
 ) -> View {
-    let (lo, hi) = (Vector3::from(bounds.0), Vector3::from(bounds.1));
+    let (lo, hi) = (DVec3::from(bounds.0), DVec3::from(bounds.1));
     let center = (lo + hi) * 0.5;
-    let diag = (hi - lo).norm();
+    let diag = lo.distance(hi);
     let (az, el) = (azimuth.to_radians(), elevation.to_radians());
-    let dir = Vector3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
+    let dir = DVec3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
     let eye = center + dir * (distance * diag);
-    let view = Matrix4::look_at_rh(&Point3::from(eye), &Point3::from(center), &Vector3::z());
+    let view = look_at_mat4(eye, center, DVec3::Z);
     // A unit-focal perspective: x_p = x_v / −z_v, y_p = y_v / −z_v, w = −z_v.
-    let proj = Matrix4::new(
-        1.0, 0.0, 0.0, 0.0, //
-        0.0, 1.0, 0.0, 0.0, //
-        0.0, 0.0, 0.0, 1.0, //
-        0.0, 0.0, -1.0, 0.0,
-    );
+    let proj = from_rows([
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+        [0.0, 0.0, -1.0, 0.0],
+    ]);
     let pv = proj * view;
     // Fit the projected corners into the area.
-    let corners: Vec<Vector3<f64>> = (0..8)
-        .map(|i| {
-            Vector3::new(
-                if i & 1 == 0 { lo.x } else { hi.x },
-                if i & 2 == 0 { lo.y } else { hi.y },
-                if i & 4 == 0 { lo.z } else { hi.z },
-            )
-        })
-        .collect();
     let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     let (mut dmin, mut dmax) = (f64::MAX, f64::MIN);
-    for c in &corners {
-        let h = pv * c.push(1.0);
+    for i in 0..8 {
+        let c = DVec3::select(BVec3::new(i & 1 != 0, i & 2 != 0, i & 4 != 0), hi, lo);
+        let h = pv * c.extend(1.0);
         let (x, y) = (h.x / h.w, h.y / h.w);
         xmin = xmin.min(x);
         xmax = xmax.max(x);
         ymin = ymin.min(y);
         ymax = ymax.max(y);
-        let d = (c - eye).norm();
+        let d = c.distance(eye);
         dmin = dmin.min(d);
         dmax = dmax.max(d);
     }
@@ -405,16 +375,16 @@ pub fn perspective_view(
     let cx = 0.5 * (area.x0 + area.x1) - s * 0.5 * (xmin + xmax);
     let cy = 0.5 * (area.y0 + area.y1) + s * 0.5 * (ymin + ymax);
     // pixel x = s·x_p + cx, pixel y = −s·y_p + cy (y down), folded into the homogeneous map.
-    let fit = Matrix4::new(
-        s, 0.0, 0.0, cx, //
-        0.0, -s, 0.0, cy, //
-        0.0, 0.0, 1.0, 0.0, //
-        0.0, 0.0, 0.0, 1.0,
-    );
+    let fit = from_rows([
+        [s, 0.0, 0.0, cx],
+        [0.0, -s, 0.0, cy],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]);
     View::Perspective {
         bounds,
         world_to_pixel: fit * pv,
-        eye: [eye.x, eye.y, eye.z],
+        eye: eye.to_array(),
         depth_range: (dmin, dmax),
         area,
     }

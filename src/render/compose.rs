@@ -12,16 +12,12 @@ use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ImageEncoder, RgbImage, RgbaImage};
 
 use super::chrome::{self, TextMode};
-use super::plotters::{Canvas, draw_err, draw_geometry, draw_geometry_rgb};
-use super::{GeometryRenderer, RenderError, wgpu};
+use super::cpu::{Canvas, draw_err, draw_geometry, draw_geometry_rgb};
+use super::{GeometryRenderer, NO_GPU_ENV, RenderError, gpu_disabled_by_env, wgpu};
 use crate::experiment;
 use crate::figure::{Figure, FigureOptions, scene_figures};
 use crate::planner::PlannerKind;
 use crate::scene::Scene;
-
-/// Environment variable: when set to `1`, `auto` behaves as if no GPU adapter existed and
-/// `wgpu` fails (used to test the fallback).
-pub const NO_GPU_ENV: &str = "PLANFIG_NO_GPU";
 
 /// Which geometry renderer to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -217,13 +213,9 @@ impl std::fmt::Debug for Session {
     }
 }
 
-fn no_gpu_forced() -> bool {
-    std::env::var(NO_GPU_ENV).is_ok_and(|v| v == "1")
-}
-
 fn open_wgpu() -> Result<Box<dyn GeometryRenderer>, RenderError> {
-    if no_gpu_forced() {
-        return Err(RenderError::NoAdapter(format!("{NO_GPU_ENV}=1 is set")));
+    if let Some(v) = gpu_disabled_by_env() {
+        return Err(RenderError::NoAdapter(format!("{NO_GPU_ENV}={v} is set")));
     }
     Ok(Box::new(wgpu::WgpuRenderer::new()?))
 }

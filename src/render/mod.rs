@@ -8,16 +8,32 @@
 
 pub mod chrome;
 pub mod compose;
+pub mod cpu;
 pub mod font;
-pub mod plotters;
+pub mod ticks;
 pub mod wgpu;
 
 pub use compose::{
-    Format, NO_GPU_ENV, RenderedFigure, RendererChoice, Session, WrittenFigure, compose_png,
-    composite, encode_png, plotters_png, plotters_rgb, plotters_svg, render_scene,
+    Format, RenderedFigure, RendererChoice, Session, WrittenFigure, compose_png, composite,
+    encode_png, plotters_png, plotters_rgb, plotters_svg, render_scene,
 };
 
 use crate::figure::Figure;
+
+/// Environment variable that disables the GPU renderer: set to anything but empty or `0`,
+/// `--renderer auto` behaves as if no adapter existed and `--renderer wgpu` fails (see
+/// [`gpu_disabled_by_env`]).
+pub const NO_GPU_ENV: &str = "PLANFIG_NO_GPU";
+
+/// The value of [`NO_GPU_ENV`] when it disables the GPU: set, not empty and not `0`.
+/// (`PLANFIG_NO_GPU=1` disables it, `PLANFIG_NO_GPU=0` or an empty value does not.)
+pub fn gpu_disabled_by_env() -> Option<String> {
+    std::env::var(NO_GPU_ENV).ok().filter(|v| disables_gpu(v))
+}
+
+fn disables_gpu(value: &str) -> bool {
+    !value.is_empty() && value != "0"
+}
 
 /// Rendering failed.
 #[derive(Debug, thiserror::Error)]
@@ -42,4 +58,17 @@ pub trait GeometryRenderer {
     fn adapter_name(&self) -> String;
     /// Renders the geometry into a premultiplied RGBA8 image of `fig.width × fig.height`.
     fn render_geometry(&mut self, fig: &Figure) -> Result<image::RgbaImage, RenderError>;
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn no_gpu_values() {
+        for v in ["1", "yes", "true", "00"] {
+            assert!(super::disables_gpu(v), "{v:?}");
+        }
+        for v in ["", "0"] {
+            assert!(!super::disables_gpu(v), "{v:?}");
+        }
+    }
 }

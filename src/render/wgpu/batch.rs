@@ -2,6 +2,7 @@
 //! arrays and an ordered list of draws (one per item, in `fig.items` order).
 
 use bytemuck::{Pod, Zeroable};
+use glam::{Vec2, Vec3, Vec4};
 
 use crate::figure::model::{Figure, Item, MarkerShape, P3, Rgba};
 
@@ -10,15 +11,15 @@ use crate::figure::model::{Figure, Item, MarkerShape, P3, Rgba};
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct LineInstance {
     /// First end point (world).
-    pub p0: [f32; 3],
+    pub p0: Vec3,
     /// Half the drawn width in pixels (at least 0.5).
     pub half_width: f32,
     /// Second end point (world).
-    pub p1: [f32; 3],
+    pub p1: Vec3,
     /// Padding.
     pub _pad: f32,
     /// Premultiplied colour.
-    pub color: [f32; 4],
+    pub color: Vec4,
 }
 
 /// One marker.
@@ -26,13 +27,13 @@ pub struct LineInstance {
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct MarkerInstance {
     /// Position (world).
-    pub pos: [f32; 3],
+    pub pos: Vec3,
     /// Radius (circle) or half side (square) in pixels.
     pub radius: f32,
     /// Premultiplied fill.
-    pub fill: [f32; 4],
+    pub fill: Vec4,
     /// Premultiplied outline (zero when none).
-    pub outline: [f32; 4],
+    pub outline: Vec4,
     /// 0 = circle, 1 = square.
     pub shape: u32,
     /// Half the outline width in pixels (0 when none).
@@ -46,13 +47,13 @@ pub struct MarkerInstance {
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct ShapeInstance {
     /// Disc: centre; rectangle: lower corner (world).
-    pub a: [f32; 2],
+    pub a: Vec2,
     /// Disc: `[radius, 0]`; rectangle: upper corner (world).
-    pub b: [f32; 2],
+    pub b: Vec2,
     /// Premultiplied fill.
-    pub fill: [f32; 4],
+    pub fill: Vec4,
     /// Premultiplied stroke.
-    pub stroke: [f32; 4],
+    pub stroke: Vec4,
     /// 0 = disc, 1 = rectangle.
     pub kind: u32,
     /// Half the stroke width in pixels.
@@ -65,13 +66,23 @@ pub struct ShapeInstance {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct MeshInstance {
+    /// Straight-alpha base colour (shaded, then premultiplied, in the shader); first, so
+    /// that it sits on a 16-byte boundary.
+    pub color: Vec4,
     /// Translation (sphere centre; cuboid lower corner).
-    pub offset: [f32; 3],
+    pub offset: Vec3,
     /// Per-axis scale (sphere radius; cuboid size).
-    pub scale: [f32; 3],
-    /// Straight-alpha base colour (shaded, then premultiplied, in the shader).
-    pub color: [f32; 4],
+    pub scale: Vec3,
+    /// Padding.
+    pub _pad: [f32; 2],
 }
+
+// Instance strides as the vertex layouts in `pipelines.rs` expect them (no hidden padding:
+// `Pod` would not derive otherwise).
+const _: () = assert!(size_of::<LineInstance>() == 48);
+const _: () = assert!(size_of::<MarkerInstance>() == 64);
+const _: () = assert!(size_of::<ShapeInstance>() == 64);
+const _: () = assert!(size_of::<MeshInstance>() == 48);
 
 /// Which pipeline (and instance array) a draw uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -118,19 +129,19 @@ pub fn outline_width_px(scale: f64) -> f32 {
     (1.5 * scale) as f32
 }
 
-fn f3(p: P3) -> [f32; 3] {
-    [p[0] as f32, p[1] as f32, p[2] as f32]
+fn f3(p: P3) -> Vec3 {
+    glam::DVec3::from(p).as_vec3()
 }
 
 /// Premultiplied colour, optionally with extra coverage `k` in 0–1.
-fn premul(c: Rgba, k: f32) -> [f32; 4] {
+fn premul(c: Rgba, k: f32) -> Vec4 {
     let [r, g, b, a] = c.to_f32();
     let a = a * k;
-    [r * a, g * a, b * a, a]
+    Vec4::new(r * a, g * a, b * a, a)
 }
 
 /// Lines thinner than one pixel are drawn one pixel wide with proportionally less alpha.
-fn line_style(color: Rgba, width_px: f32) -> (f32, [f32; 4]) {
+fn line_style(color: Rgba, width_px: f32) -> (f32, Vec4) {
     let w = width_px.max(0.0);
     (0.5 * w.max(1.0), premul(color, w.min(1.0)))
 }
@@ -191,7 +202,7 @@ impl Batch {
                     let fill = premul(*color, 1.0);
                     let (outline, half) = match outline {
                         Some(c) => (premul(*c, 1.0), outline_half),
-                        None => ([0.0; 4], 0.0),
+                        None => (Vec4::ZERO, 0.0),
                     };
                     let shape = match shape {
                         MarkerShape::Circle => 0,
@@ -216,8 +227,8 @@ impl Batch {
                 } => {
                     let start = b.shapes.len();
                     b.shapes.push(ShapeInstance {
-                        a: [center[0] as f32, center[1] as f32],
-                        b: [radius.max(0.0) as f32, 0.0],
+                        a: Vec2::new(center[0] as f32, center[1] as f32),
+                        b: Vec2::new(radius.max(0.0) as f32, 0.0),
                         fill: premul(*fill, 1.0),
                         stroke: premul(*stroke, 1.0),
                         kind: 0,
@@ -234,8 +245,8 @@ impl Batch {
                 } => {
                     let start = b.shapes.len();
                     b.shapes.push(ShapeInstance {
-                        a: [min[0] as f32, min[1] as f32],
-                        b: [max[0] as f32, max[1] as f32],
+                        a: Vec2::new(min[0] as f32, min[1] as f32),
+                        b: Vec2::new(max[0] as f32, max[1] as f32),
                         fill: premul(*fill, 1.0),
                         stroke: premul(*stroke, 1.0),
                         kind: 1,
@@ -252,9 +263,10 @@ impl Batch {
                     let start = b.meshes.len();
                     let r = radius.max(0.0) as f32;
                     b.meshes.push(MeshInstance {
+                        color: Vec4::from(color.to_f32()),
                         offset: f3(*center),
-                        scale: [r; 3],
-                        color: color.to_f32(),
+                        scale: Vec3::splat(r),
+                        _pad: [0.0; 2],
                     });
                     let lod = super::mesh::sphere_lod(radius * fig.view.pixels_per_unit(*center));
                     b.push(DrawKind::Spheres(lod), start, b.meshes.len());
@@ -262,9 +274,10 @@ impl Batch {
                 Item::Cuboid { min, max, color } => {
                     let start = b.meshes.len();
                     b.meshes.push(MeshInstance {
+                        color: Vec4::from(color.to_f32()),
                         offset: f3(*min),
                         scale: f3([max[0] - min[0], max[1] - min[1], max[2] - min[2]]),
-                        color: color.to_f32(),
+                        _pad: [0.0; 2],
                     });
                     b.push(DrawKind::Cuboids, start, b.meshes.len());
                 }

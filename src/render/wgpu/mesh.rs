@@ -4,6 +4,7 @@
 //! of a true circle) and a unit cube with per-face normals (flat shading).
 
 use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
 
 /// Sphere levels of detail: segments around the z axis (rings pole to pole are half).
 pub const SPHERE_LODS: [u32; 5] = [16, 32, 64, 128, 256];
@@ -26,9 +27,9 @@ pub fn sphere_lod(radius_px: f64) -> usize {
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct MeshVertex {
     /// Position.
-    pub pos: [f32; 3],
+    pub pos: Vec3,
     /// Unit normal.
-    pub normal: [f32; 3],
+    pub normal: Vec3,
 }
 
 /// An indexed triangle mesh.
@@ -60,11 +61,11 @@ pub fn unit_sphere(segments: u32) -> Mesh {
         let theta = std::f64::consts::PI * ring as f64 / rings as f64;
         for seg in 0..=segments {
             let phi = std::f64::consts::TAU * seg as f64 / segments as f64;
-            let p = [
+            let p = Vec3::new(
                 (theta.sin() * phi.cos()) as f32,
                 (theta.sin() * phi.sin()) as f32,
                 theta.cos() as f32,
-            ];
+            );
             vertices.push(MeshVertex { pos: p, normal: p });
         }
     }
@@ -86,10 +87,10 @@ pub fn unit_cube() -> Mesh {
     for axis in 0..3 {
         for side in [0.0f32, 1.0] {
             let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
-            let mut normal = [0.0; 3];
+            let mut normal = Vec3::ZERO;
             normal[axis] = if side == 0.0 { -1.0 } else { 1.0 };
             let corner = |a: f32, b: f32| {
-                let mut p = [0.0; 3];
+                let mut p = Vec3::ZERO;
                 p[axis] = side;
                 p[u] = a;
                 p[v] = b;
@@ -119,7 +120,7 @@ mod tests {
         assert_eq!(s.indices.len(), 16 * 8 * 6);
         assert!(s.indices.iter().all(|&i| (i as usize) < s.vertices.len()));
         for v in &s.vertices {
-            let r = v.pos.iter().map(|c| c * c).sum::<f32>().sqrt();
+            let r = v.pos.length();
             assert!((r - 1.0).abs() < 1e-5, "radius {r}");
         }
     }
@@ -142,7 +143,7 @@ mod tests {
         assert_eq!(m.append(&c), 36..72);
         assert_eq!(m.indices[36], 24, "appended indices are rebased");
         for v in &c.vertices {
-            let axis = v.normal.iter().position(|n| *n != 0.0).unwrap();
+            let axis = v.normal.to_array().iter().position(|n| *n != 0.0).unwrap();
             let expect = if v.normal[axis] > 0.0 { 1.0 } else { 0.0 };
             assert_eq!(v.pos[axis], expect);
         }

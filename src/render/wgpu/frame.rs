@@ -1,0 +1,212 @@
+//! Encoding one frame: the uniform block, the instance uploads, the render pass in
+//! display-list order (scissored to the plot area), and the copy into the readback buffer.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec2, Vec4};
+
+use super::WgpuRenderer;
+use super::batch::{Batch, DrawKind};
+use crate::figure::model::{AMBIENT, Figure, View, light_dir};
+
+/// The uniform block shared by all shaders (`Globals` in `shaders/common.wgsl`): 96 bytes,
+/// laid out as WGSL lays out the struct (the matrix and `light` on 16-byte boundaries).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub(super) struct Globals {
+    /// World → clip space ([`View::clip_matrix`]).
+    pub clip: Mat4,
+    /// Image size in pixels.
+    pub viewport: Vec2,
+    /// Pixels per world unit (2D views; 1 in 3D).
+    pub px_per_unit: f32,
+    /// Padding.
+    pub _pad: f32,
+    /// xyz: unit vector toward the light; w: ambient share.
+    pub light: Vec4,
+}
+
+const _: () = assert!(size_of::<Globals>() == 96);
+
+impl Globals {
+    pub(super) fn new(fig: &Figure) -> Globals {
+        let px_per_unit = match &fig.view {
+            View::Ortho2 { .. } => fig.view.pixels_per_unit([0.0; 3]) as f32,
+            View::Perspective { .. } => 1.0,
+        };
+        Globals {
+            clip: fig.view.clip_matrix(fig.width, fig.height),
+            viewport: Vec2::new(fig.width as f32, fig.height as f32),
+            px_per_unit,
+            _pad: 0.0,
+            light: light_dir().as_vec3().extend(AMBIENT as f32),
+        }
+    }
+}
+
+impl WgpuRenderer {
+    /// Records and submits the draw of `fig`, including the copy into the readback buffer.
+    pub(super) fn encode(&mut self, fig: &Figure) {
+        let batch = Batch::build(fig);
+        self.queue
+            .write_buffer(&self.globals, 0, bytemuck::bytes_of(&Globals::new(fig)));
+        let (device, queue) = (&self.device, &self.queue);
+        self.lines.upload(
+            device,
+            queue,
+            bytemuck::cast_slice(&batch.lines),
+            "planfig lines",
+        );
+        self.markers.upload(
+            device,
+            queue,
+            bytemuck::cast_slice(&batch.markers),
+            "planfig markers",
+        );
+        self.shapes.upload(
+            device,
+            queue,
+            bytemuck::cast_slice(&batch.shapes),
+            "planfig shapes",
+        );
+        self.meshes.upload(
+            device,
+            queue,
+            bytemuck::cast_slice(&batch.meshes),
+            "planfig meshes",
+        );
+        let (width, height) = (fig.width, fig.height);
+        self.targets(width, height);
+        let t = self.targets.as_ref().expect("targets exist");
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("planfig"),
+            });
+        {
+            let multisample = fig.is_3d() || self.msaa_2d;
+            let (view, resolve_target) = match (&t.msaa, multisample) {
+                (Some(msaa), true) => (msaa, Some(&t.resolve_view)),
+                _ => (&t.resolve_view, None),
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("planfig geometry"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: if resolve_target.is_some() {
+                            wgpu::StoreOp::Discard
+                        } else {
+                            wgpu::StoreOp::Store
+                        },
+                    },
+                })],
+                // 2D draws in painter's order: no depth buffer to clear.
+                depth_stencil_attachment: fig.is_3d().then_some(
+                    wgpu::RenderPassDepthStencilAttachment {
+                        view: &t.depth,
+                        depth_ops: Some(wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(1.0),
+                            store: wgpu::StoreOp::Discard,
+                        }),
+                        stencil_ops: None,
+                    },
+                ),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if let Some([x, y, w, h]) = scissor(fig) {
+                pass.set_scissor_rect(x, y, w, h);
+                pass.set_bind_group(0, &self.bind_group, &[]);
+                let d3 = usize::from(fig.is_3d());
+                let p = if resolve_target.is_some() {
+                    &self.pipelines
+                } else {
+                    &self.pipelines_single
+                };
+                for draw in &batch.draws {
+                    let range = draw.instances.clone();
+                    let (pipeline, buffer) = match draw.kind {
+                        DrawKind::Lines => (&p.lines[d3], &self.lines),
+                        DrawKind::Markers => (&p.markers[d3], &self.markers),
+                        DrawKind::Shapes => (&p.shapes, &self.shapes),
+                        DrawKind::Spheres(_) | DrawKind::Cuboids => (&p.mesh, &self.meshes),
+                    };
+                    let Some(buffer) = &buffer.buffer else {
+                        continue;
+                    };
+                    pass.set_pipeline(pipeline);
+                    match draw.kind {
+                        DrawKind::Spheres(_) | DrawKind::Cuboids => {
+                            pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
+                            pass.set_vertex_buffer(1, buffer.slice(..));
+                            pass.set_index_buffer(
+                                self.mesh_indices.slice(..),
+                                wgpu::IndexFormat::Uint32,
+                            );
+                            let indices = match draw.kind {
+                                DrawKind::Spheres(lod) => self.sphere_indices[lod].clone(),
+                                _ => self.cube_indices.clone(),
+                            };
+                            pass.draw_indexed(indices, 0, range);
+                        }
+                        _ => {
+                            pass.set_vertex_buffer(0, buffer.slice(..));
+                            pass.draw(0..6, range);
+                        }
+                    }
+                }
+            }
+        }
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &t.resolve,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &t.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(t.padded_bytes_per_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+        self.queue.submit([encoder.finish()]);
+    }
+}
+
+/// Makes every pixel outside the scissor rectangle transparent. The scissor already clips on
+/// conforming drivers; lavapipe's multisampled rasteriser leaks partial coverage one column
+/// past the left scissor edge, so the clip is enforced on the read-back image as well.
+pub(super) fn clear_outside_plot_area(fig: &Figure, image: &mut image::RgbaImage) {
+    let Some([x, y, w, h]) = scissor(fig) else {
+        image.pixels_mut().for_each(|p| *p = image::Rgba([0; 4]));
+        return;
+    };
+    for (px, py, p) in image.enumerate_pixels_mut() {
+        if px < x || px >= x + w || py < y || py >= y + h {
+            *p = image::Rgba([0; 4]);
+        }
+    }
+}
+
+/// The plot area as a scissor rectangle `[x, y, w, h]` clamped to the image, or `None`
+/// when it is empty.
+pub(super) fn scissor(fig: &Figure) -> Option<[u32; 4]> {
+    let a = fig.view.area();
+    let clamp = |v: f64, max: u32| v.round().clamp(0.0, max as f64) as u32;
+    let (x0, x1) = (clamp(a.x0, fig.width), clamp(a.x1, fig.width));
+    let (y0, y1) = (clamp(a.y0, fig.height), clamp(a.y1, fig.height));
+    (x1 > x0 && y1 > y0).then(|| [x0, y0, x1 - x0, y1 - y0])
+}

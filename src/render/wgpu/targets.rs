@@ -1,0 +1,179 @@
+//! Frame memory: vertex buffers that grow with the figure, the size-dependent render
+//! targets, and reading the resolved image back with the 256-byte row alignment.
+
+use std::time::Duration;
+
+use super::WgpuRenderer;
+use super::pipelines::{COLOR_FORMAT, DEPTH_FORMAT};
+use crate::render::RenderError;
+
+/// How long to wait for the GPU to finish one figure before reporting an error.
+const GPU_TIMEOUT: Duration = Duration::from_secs(120);
+
+/// A vertex buffer that grows (to the next power of two) when a frame needs more room.
+#[derive(Default)]
+pub(super) struct GrowBuffer {
+    pub(super) buffer: Option<wgpu::Buffer>,
+}
+
+impl GrowBuffer {
+    pub(super) fn upload(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        bytes: &[u8],
+        label: &str,
+    ) {
+        if bytes.is_empty() {
+            return;
+        }
+        let need = bytes.len() as u64;
+        if self.buffer.as_ref().is_none_or(|b| b.size() < need) {
+            self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: need.next_power_of_two().max(256),
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }));
+        }
+        if let Some(b) = &self.buffer {
+            queue.write_buffer(b, 0, bytes);
+        }
+    }
+}
+
+/// Size-dependent render targets and the readback buffer.
+pub(super) struct Targets {
+    /// Image width in pixels.
+    pub(super) width: u32,
+    /// Image height in pixels.
+    pub(super) height: u32,
+    /// The multisampled colour target (none when the adapter cannot multisample).
+    pub(super) msaa: Option<wgpu::TextureView>,
+    /// The single-sampled colour target that is read back.
+    pub(super) resolve: wgpu::Texture,
+    /// A view of `resolve`.
+    pub(super) resolve_view: wgpu::TextureView,
+    /// The depth buffer (3D figures).
+    pub(super) depth: wgpu::TextureView,
+    /// The buffer `resolve` is copied into for mapping.
+    pub(super) readback: wgpu::Buffer,
+    /// Bytes per row in `readback` (a multiple of 256).
+    pub(super) padded_bytes_per_row: u32,
+}
+
+impl Targets {
+    fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> Targets {
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label, samples, format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let resolve = texture(
+            "planfig resolve",
+            1,
+            COLOR_FORMAT,
+            attach | wgpu::TextureUsages::COPY_SRC,
+        );
+        let msaa = (samples > 1).then(|| {
+            texture("planfig msaa", samples, COLOR_FORMAT, attach).create_view(&Default::default())
+        });
+        let depth = texture("planfig depth", samples, DEPTH_FORMAT, attach)
+            .create_view(&Default::default());
+        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_bytes_per_row = (width * 4).div_ceil(align) * align;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("planfig readback"),
+            size: padded_bytes_per_row as u64 * height as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Targets {
+            width,
+            height,
+            msaa,
+            resolve_view: resolve.create_view(&Default::default()),
+            resolve,
+            depth,
+            readback,
+            padded_bytes_per_row,
+        }
+    }
+}
+
+impl WgpuRenderer {
+    /// The render targets for `width × height`, rebuilt when the size changed.
+    pub(super) fn targets(&mut self, width: u32, height: u32) -> &Targets {
+        if self
+            .targets
+            .as_ref()
+            .is_none_or(|t| (t.width, t.height) != (width, height))
+        {
+            self.targets = Some(Targets::new(&self.device, width, height, self.samples));
+        }
+        self.targets.as_ref().expect("targets were just created")
+    }
+
+    /// Maps the readback buffer and copies it (without row padding) into an image.
+    pub(super) fn read_back(&self) -> Result<image::RgbaImage, RenderError> {
+        let t = self
+            .targets
+            .as_ref()
+            .ok_or_else(|| RenderError::Gpu("no render target".into()))?;
+        let slice = t.readback.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: Some(GPU_TIMEOUT),
+            })
+            .map_err(|e| RenderError::Gpu(format!("waiting for the GPU: {e}")))?;
+        match rx.recv_timeout(Duration::from_secs(1)) {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => {
+                return Err(RenderError::Gpu(format!(
+                    "mapping the readback buffer: {e}"
+                )));
+            }
+            Err(_) => return Err(RenderError::Gpu("readback buffer was never mapped".into())),
+        }
+        let row = t.width as usize * 4;
+        let mut pixels = Vec::with_capacity(row * t.height as usize);
+        {
+            let data = match slice.get_mapped_range() {
+                Ok(d) => d,
+                Err(e) => {
+                    t.readback.unmap();
+                    return Err(RenderError::Gpu(format!(
+                        "reading the readback buffer: {e}"
+                    )));
+                }
+            };
+            for chunk in data
+                .chunks(t.padded_bytes_per_row as usize)
+                .take(t.height as usize)
+            {
+                pixels.extend_from_slice(&chunk[..row]);
+            }
+        }
+        t.readback.unmap();
+        image::RgbaImage::from_raw(t.width, t.height, pixels)
+            .ok_or_else(|| RenderError::Gpu("readback size mismatch".into()))
+    }
+}

@@ -1,0 +1,100 @@
+//! Backend-neutral chart specifications drawn with plotters into PNG and SVG: per-run line
+//! charts ([`line`]) and box-plot panels ([`boxplot`]), with value axes ([`axis`]) that
+//! pick their unit and scale from the data and a legend row below the plot ([`legend`], so
+//! it never hides data). Ticks come from [`crate::render::ticks`] and PNGs from
+//! [`crate::render::encode_png`], as for the figures.
+
+pub mod axis;
+pub mod boxplot;
+mod legend;
+pub mod line;
+
+use std::ops::Range;
+
+use anyhow::{Result, anyhow};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+pub use self::axis::{Axis, Quantity};
+pub use self::boxplot::{BoxGroup, BoxPanel, BoxSpec};
+pub use self::line::{LineSeries, LineSpec, Marker, RefLine};
+use crate::render::{encode_png, font};
+
+/// A linear coordinate (in position space) whose ticks are exactly the given positions.
+#[derive(Debug, Clone)]
+pub(crate) struct Ticked {
+    range: Range<f64>,
+    ticks: Vec<f64>,
+}
+
+impl Ticked {
+    pub(crate) fn new(range: Range<f64>, ticks: Vec<f64>) -> Ticked {
+        Ticked { range, ticks }
+    }
+}
+
+impl Ranged for Ticked {
+    type FormatOption = plotters::coord::ranged1d::DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        let span = self.range.end - self.range.start;
+        let f = if span > 0.0 {
+            (value - self.range.start) / span
+        } else {
+            0.5
+        };
+        (f64::from(limit.0) + f * f64::from(limit.1 - limit.0)).round() as i32
+    }
+
+    fn key_points<Hint: plotters::coord::ranged1d::KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+
+    fn range(&self) -> Range<f64> {
+        self.range.clone()
+    }
+}
+
+pub(crate) const TEXT: RGBColor = RGBColor(0x22, 0x22, 0x22);
+pub(crate) const GRID: RGBColor = RGBColor(0xe3, 0xe3, 0xe3);
+pub(crate) const LEGEND_H: u32 = 62;
+
+pub(crate) fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow!("drawing a chart failed: {e}")
+}
+
+pub(crate) fn font(size: u32) -> TextStyle<'static> {
+    (font::FAMILY, size).into_font().color(&TEXT)
+}
+
+/// Something that draws itself on any plotters backend.
+pub trait Draw {
+    /// Draws onto `root` (already filled white).
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>;
+}
+
+/// Draws `spec` into a PNG (fast compression) and an SVG of `size` pixels.
+pub fn render<T: Draw>(spec: &T, size: (u32, u32)) -> Result<(Vec<u8>, String)> {
+    font::register();
+    let (w, h) = size;
+    let mut rgb = vec![255u8; w as usize * h as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+        spec.draw(&root)?;
+        root.present().map_err(err)?;
+    }
+    let png = encode_png(w, h, &rgb).map_err(|e| anyhow!("encoding a chart PNG failed: {e}"))?;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        spec.draw(&root)?;
+        root.present().map_err(err)?;
+    }
+    Ok((png, svg))
+}
