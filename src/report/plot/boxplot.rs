@@ -6,8 +6,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::axis::Axis;
-use super::legend::{Glyph, draw_legend};
-use super::{Draw, GRID, LEGEND_H, Ticked, err, font};
+use super::legend::{Glyph, draw_legend, legend_height};
+use super::{Draw, GRID, Ticked, err, font};
 
 /// One box of a box-plot panel.
 #[derive(Debug, Clone)]
@@ -162,18 +162,18 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &BoxPane
 impl Draw for BoxSpec {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         root.fill(&WHITE).map_err(err)?;
-        let (_, h) = root.dim_in_pixel();
-        let (top, legend) = root.split_vertically(h - LEGEND_H);
-        let top = top.titled(&self.caption, font(24)).map_err(err)?;
-        let panels = top.split_evenly((1, self.panels.len().max(1)));
-        for (area, panel) in panels.iter().zip(&self.panels) {
-            draw_panel(area, panel)?;
-        }
         let entries: Vec<(String, Glyph)> = self
             .legend
             .iter()
             .map(|(t, c)| (t.clone(), Glyph::Swatch(*c)))
             .collect();
+        let (_, h) = root.dim_in_pixel();
+        let (top, legend) = root.split_vertically(h - legend_height(root, &entries)?);
+        let top = top.titled(&self.caption, font(24)).map_err(err)?;
+        let panels = top.split_evenly((1, self.panels.len().max(1)));
+        for (area, panel) in panels.iter().zip(&self.panels) {
+            draw_panel(area, panel)?;
+        }
         draw_legend(&legend, &entries)
     }
 }

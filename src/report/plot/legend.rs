@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::line::Marker;
-use super::{err, font};
+use super::{LEGEND_H, err, font};
 
 /// A legend-row entry.
 pub(super) enum Glyph {
@@ -31,22 +31,56 @@ pub(super) fn draw_marker<DB: DrawingBackend>(
     }
 }
 
-/// Draws legend entries left to right, wrapping to a second row.
+/// Where the legend entries go, left to right, wrapping to further rows: the top-left
+/// corner of each entry, its glyph width and its total width.
+fn layout<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    width: u32,
+    entries: &[(String, Glyph)],
+) -> Result<Vec<(i32, i32, i32, i32)>> {
+    let style = font(17);
+    let (mut x, mut y) = (70i32, 8i32);
+    let mut out = Vec::with_capacity(entries.len());
+    for (text, glyph) in entries {
+        let (tw, _) = area.estimate_text_size(text, &style).map_err(err)?;
+        let glyph_w = if matches!(glyph, Glyph::Note) { 0 } else { 34 };
+        let need = glyph_w + tw as i32 + 26;
+        if x + need > width as i32 && x > 70 {
+            x = 70;
+            y += ROW_H;
+        }
+        out.push((x, y, glyph_w, need));
+        x += need;
+    }
+    Ok(out)
+}
+
+/// Height between two legend rows.
+const ROW_H: i32 = 26;
+
+/// The height of the legend row(s) under a chart of `root`'s width: [`LEGEND_H`] for up to
+/// two rows, one more row height for each further row.
+pub(super) fn legend_height<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    entries: &[(String, Glyph)],
+) -> Result<u32> {
+    let (w, h) = root.dim_in_pixel();
+    let rows = layout(root, w, entries)?
+        .last()
+        .map_or(1, |e| (e.1 - 8) / ROW_H + 1);
+    let extra = (rows - 2).max(0) as u32 * ROW_H as u32;
+    // Never more than half the chart.
+    Ok((LEGEND_H + extra).min(h / 2))
+}
+
+/// Draws legend entries left to right, wrapping to further rows (see [`legend_height`]).
 pub(super) fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[(String, Glyph)],
 ) -> Result<()> {
     let style = font(17);
     let (w, _) = area.dim_in_pixel();
-    let (mut x, mut y) = (70i32, 8i32);
-    for (text, glyph) in entries {
-        let (tw, _) = area.estimate_text_size(text, &style).map_err(err)?;
-        let glyph_w = if matches!(glyph, Glyph::Note) { 0 } else { 34 };
-        let need = glyph_w + tw as i32 + 26;
-        if x + need > w as i32 && x > 70 {
-            x = 70;
-            y += 26;
-        }
+    for ((text, glyph), (x, y, glyph_w, _)) in entries.iter().zip(layout(area, w, entries)?) {
         let cy = y + 9;
         match glyph {
             Glyph::Line(c, m) => {
@@ -84,7 +118,31 @@ pub(super) fn draw_legend<DB: DrawingBackend>(
         }
         area.draw(&Text::new(text.clone(), (x + glyph_w, y), style.clone()))
             .map_err(err)?;
-        x += need;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn height(entries: usize) -> u32 {
+        crate::render::font::register();
+        let mut svg = String::new();
+        let root = SVGBackend::with_string(&mut svg, (1000, 560)).into_drawing_area();
+        let e: Vec<(String, Glyph)> = (0..entries)
+            .map(|i| (format!("legend entry number {i}"), Glyph::Note))
+            .collect();
+        legend_height(&root, &e).expect("measures")
+    }
+
+    #[test]
+    fn legend_grows_by_a_row_height_beyond_two_rows() {
+        // About four entries fit a 1000-pixel row.
+        assert_eq!(height(1), LEGEND_H);
+        assert_eq!(height(6), LEGEND_H);
+        assert_eq!(height(10), LEGEND_H + ROW_H as u32);
+        assert_eq!(height(0), LEGEND_H);
+        assert_eq!(height(1000), 280, "at most half the chart");
+    }
 }

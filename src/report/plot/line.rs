@@ -8,8 +8,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::axis::{Axis, trim};
-use super::legend::{Glyph, draw_legend};
-use super::{Draw, GRID, LEGEND_H, TEXT, Ticked, err, font};
+use super::legend::{Glyph, draw_legend, legend_height};
+use super::{Draw, GRID, TEXT, Ticked, err, font};
 use crate::render::ticks;
 use crate::report::format::fixed;
 
@@ -66,8 +66,25 @@ pub struct LineSpec {
 impl Draw for LineSpec {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         root.fill(&WHITE).map_err(err)?;
+        let mut entries: Vec<(String, Glyph)> = Vec::new();
+        for s in &self.series {
+            entries.push((s.label.clone(), Glyph::Line(s.color, Some(Marker::Dot))));
+        }
+        for r in &self.refs {
+            entries.push((r.label.clone(), Glyph::Dashed(r.color)));
+        }
+        if self
+            .series
+            .iter()
+            .any(|s| s.points.iter().any(|p| p.2 == Marker::Cross))
+        {
+            entries.push(("failed run".into(), Glyph::Line(TEXT, Some(Marker::Cross))));
+        }
+        for n in &self.notes {
+            entries.push((n.clone(), Glyph::Note));
+        }
         let (_, h) = root.dim_in_pixel();
-        let (plot, legend) = root.split_vertically(h - LEGEND_H);
+        let (plot, legend) = root.split_vertically(h - legend_height(root, &entries)?);
         let y = &self.y;
         let x_ticks: Vec<f64> = ticks::at_most(self.x_range.start, self.x_range.end, 10)
             .values
@@ -140,23 +157,6 @@ impl Draw for LineSpec {
             chart
                 .draw_series(at(Marker::Cross).map(|c| Cross::new(c, 5, s.color.stroke_width(2))))
                 .map_err(err)?;
-        }
-        let mut entries: Vec<(String, Glyph)> = Vec::new();
-        for s in &self.series {
-            entries.push((s.label.clone(), Glyph::Line(s.color, Some(Marker::Dot))));
-        }
-        for r in &self.refs {
-            entries.push((r.label.clone(), Glyph::Dashed(r.color)));
-        }
-        if self
-            .series
-            .iter()
-            .any(|s| s.points.iter().any(|p| p.2 == Marker::Cross))
-        {
-            entries.push(("failed run".into(), Glyph::Line(TEXT, Some(Marker::Cross))));
-        }
-        for n in &self.notes {
-            entries.push((n.clone(), Glyph::Note));
         }
         draw_legend(&legend, &entries)
     }

@@ -1,0 +1,110 @@
+//! Golden images of the report's charts, one per [`ChartKind`], drawn from a fixed
+//! synthetic results set (charts of real runs contain wall-clock times). Charts are plotters
+//! output, byte-identical from run to run, so they are compared byte for byte;
+//! `PLANFIG_BLESS=1 cargo test` rewrites them.
+
+use std::path::Path;
+
+use planfig::diff::check_golden_exact;
+use planfig::experiment::{Metadata, Results, RunRecord, run_one};
+use planfig::planner::PlannerKind;
+use planfig::report::charts::{ChartKind, chart};
+use planfig::scene::Scene;
+
+fn scene() -> Scene {
+    Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper-2d.toml"))
+        .expect("scene loads")
+}
+
+/// Overwrites every value a chart shows with a synthetic one, so that the chart depends
+/// only on this function and the scene file (not on timings, nor on the planners' paths).
+fn synthetic(r: &mut RunRecord, planner: PlannerKind, run: u32) {
+    let i = f64::from(run);
+    // A deterministic wiggle in 0–1.
+    let w = f64::from((run * 7 + 3) % 11) / 10.0;
+    let (time, length, nodes) = match planner {
+        PlannerKind::Rrt => (6.0e-6 + 3.0e-6 * w, 104.0 + 9.0 * w, 3 + (run % 4) as usize),
+        PlannerKind::Improved => (4.0e-6 + 2.0e-6 * w, 101.0 + 6.0 * w, 3 + (run % 3) as usize),
+    };
+    // One slow outlier for the box plot, one failed run for the crosses and gaps.
+    let time = if planner == PlannerKind::Rrt && run == 11 {
+        time * 6.0
+    } else {
+        time
+    };
+    r.plan_time_s = 0.8 * time;
+    r.post_time_s = time - r.plan_time_s;
+    r.time_s = time;
+    let failed = planner == PlannerKind::Improved && run == 5;
+    r.success = !failed;
+    r.path_nodes_pruned = (!failed).then_some(nodes);
+    r.length_smoothed = (!failed).then_some(length + 0.01 * i);
+    if failed {
+        r.path_nodes_raw = None;
+        r.length_raw = None;
+        r.length_pruned = None;
+        r.smoothed_collision_free = None;
+        r.smoothing_repairs = None;
+        r.smoothing_fallback = None;
+        r.min_clearance = None;
+        r.path_raw = None;
+        r.path_pruned = None;
+        r.path_smoothed = None;
+    }
+}
+
+/// 20 runs per planner on the paper's 2D map with synthetic values.
+fn results() -> Results {
+    let scene = scene();
+    let mut runs = Vec::new();
+    for planner in PlannerKind::ALL {
+        for run in 0..20 {
+            let mut r = run_one(&scene, planner, run, scene.experiment.seed);
+            synthetic(&mut r, planner, run);
+            runs.push(r);
+        }
+    }
+    Results {
+        metadata: Metadata::collect(1),
+        scenes: vec![scene],
+        runs,
+    }
+}
+
+fn check(kind: ChartKind) {
+    let results = results();
+    let scene = &results.scenes[0];
+    let drawn = chart(&results, scene, kind)
+        .expect("chart draws")
+        .expect("the scene has runs");
+    let again = chart(&results, scene, kind).unwrap().unwrap();
+    assert!(drawn.png == again.png, "two renders of a chart differ");
+    assert_eq!(drawn.svg, again.svg, "two SVG renders of a chart differ");
+    let name = format!("chart-{}", drawn.stem());
+    if let Err(msg) = check_golden_exact(&name, &drawn.png) {
+        panic!("{msg}");
+    }
+}
+
+#[test]
+fn golden_time_chart() {
+    check(ChartKind::Time);
+}
+
+#[test]
+fn golden_length_chart() {
+    check(ChartKind::Length);
+}
+
+#[test]
+fn golden_box_chart() {
+    check(ChartKind::Box);
+}
+
+#[test]
+fn every_chart_kind_has_a_golden_test() {
+    // Adding a chart kind must add a golden: this list mirrors the tests above.
+    let tested = [ChartKind::Time, ChartKind::Length, ChartKind::Box];
+    assert_eq!(ChartKind::ALL.len(), tested.len());
+    assert!(ChartKind::ALL.iter().all(|k| tested.contains(k)));
+}
