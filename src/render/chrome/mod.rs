@@ -22,10 +22,15 @@ use super::{RenderError, font};
 use crate::figure::Figure;
 use crate::figure::model::{Rgba, View};
 
+/// Text.
 pub(super) const INK: Rgba = Rgba::hex(0x222222);
+/// The subtitle.
 pub(super) const MUTED: Rgba = Rgba::hex(0x555555);
+/// Grid lines.
 pub(super) const GRID: Rgba = Rgba::hex(0xe4e4e4);
+/// The plot frame and tick marks.
 pub(super) const FRAME: Rgba = Rgba::hex(0x444444);
+/// The 3D bounds wireframe.
 pub(super) const WIRE: Rgba = Rgba::hex(0x9a9a9a);
 
 /// A straight line between two figure pixels, rounded to whole pixels.
@@ -41,6 +46,7 @@ pub(super) fn line<DB: DrawingBackend>(
         .map_err(draw_err)
 }
 
+/// The title and, under it, the subtitle, each shrunk to fit the figure's width.
 fn title<DB: DrawingBackend>(db: &mut DB, fig: &Figure, t: &Text) -> Result<(), RenderError> {
     let u = fig.scale;
     let w = f64::from(fig.width);

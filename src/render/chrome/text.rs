@@ -36,6 +36,7 @@ pub(super) struct Text {
 }
 
 impl Text {
+    /// The plotters text style of a size (px), weight, colour, alignment and rotation.
     pub(super) fn style(
         &self,
         size: f64,
@@ -94,6 +95,7 @@ impl Text {
         Ok(f64::from(w))
     }
 
+    /// Draws `s` anchored at (x, y) by `align`, centred vertically on its capitals.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn draw<DB: DrawingBackend>(
         &self,

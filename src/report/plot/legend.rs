@@ -10,9 +10,13 @@ use super::{LEGEND_H, err, font};
 
 /// A legend-row entry.
 pub(super) enum Glyph {
+    /// A short line of a series' colour, with its marker.
     Line(RGBColor, Option<Marker>),
+    /// A dashed line (a reference line).
     Dashed(RGBColor),
+    /// A filled, outlined square (a box-plot group).
     Swatch(RGBColor),
+    /// No glyph: the text is a note.
     Note,
 }
 

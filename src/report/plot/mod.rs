@@ -1,7 +1,7 @@
-//! Backend-neutral chart specifications drawn with plotters into PNG and SVG: per-run line
-//! charts ([`line`]) and box-plot panels ([`boxplot`]), with value axes ([`axis`]) that
-//! pick their unit and scale from the data and a legend row below the plot ([`legend`], so
-//! it never hides data). Ticks come from [`crate::render::ticks`] and PNGs from
+//! Backend-neutral chart specifications drawn with plotters into PNG and SVG: per-run
+//! line charts ([`line`](mod@line)) and box-plot panels ([`boxplot`]), with value axes
+//! ([`axis`]) that pick their unit and scale from the data and a legend row below the plot
+//! (so it never hides data). Ticks come from [`crate::render::ticks`] and PNGs from
 //! [`crate::render::encode_png`], as for the figures.
 
 pub mod axis;
@@ -22,13 +22,13 @@ use crate::render::{encode_png, font};
 
 /// A linear coordinate (in position space) whose ticks are exactly the given positions.
 #[derive(Debug, Clone)]
-pub(crate) struct Ticked {
+struct Ticked {
     range: Range<f64>,
     ticks: Vec<f64>,
 }
 
 impl Ticked {
-    pub(crate) fn new(range: Range<f64>, ticks: Vec<f64>) -> Ticked {
+    fn new(range: Range<f64>, ticks: Vec<f64>) -> Ticked {
         Ticked { range, ticks }
     }
 }
@@ -60,15 +60,20 @@ impl Ranged for Ticked {
     }
 }
 
-pub(crate) const TEXT: RGBColor = RGBColor(0x22, 0x22, 0x22);
-pub(crate) const GRID: RGBColor = RGBColor(0xe3, 0xe3, 0xe3);
-pub(crate) const LEGEND_H: u32 = 62;
+/// Text and axes.
+const TEXT: RGBColor = RGBColor(0x22, 0x22, 0x22);
+/// Grid lines.
+const GRID: RGBColor = RGBColor(0xe3, 0xe3, 0xe3);
+/// Height of the legend row(s) under a chart (two rows; more make it taller).
+const LEGEND_H: u32 = 62;
 
-pub(crate) fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+/// A plotters error as a chart error.
+fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
     anyhow!("drawing a chart failed: {e}")
 }
 
-pub(crate) fn font(size: u32) -> TextStyle<'static> {
+/// The embedded font at `size` px in the text colour.
+fn font(size: u32) -> TextStyle<'static> {
     (font::FAMILY, size).into_font().color(&TEXT)
 }
 
