@@ -13,6 +13,13 @@ use image::{Rgb, RgbImage};
 use crate::fsutil::write_atomic;
 use crate::render::encode_png;
 
+pub mod golden;
+
+pub use golden::{
+    canonical_text, check_golden_exact, check_golden_exact_in, check_golden_text,
+    check_golden_text_in,
+};
+
 /// Default tolerance of `planfig diff` and of golden checks.
 pub const DEFAULT_TOLERANCE: f64 = 0.01;
 

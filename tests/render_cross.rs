@@ -22,6 +22,14 @@ use planfig::scene::Scene;
 
 /// Largest accepted score between the wgpu and plotters renderings of one figure.
 const CROSS_TOLERANCE: f64 = 0.04;
+/// The perceptual score of figures whose search tree is a dense texture of thousands of
+/// hairlines (the RRT* family): structural similarity is sensitive to how each renderer
+/// anti-aliases them, so the score is looser there and the changed-pixel share (which
+/// catches missing content, 6.5–7.9 % in the negative control) is allowed 2 % instead of
+/// 1 %.
+const DENSE_TREE_TOLERANCE: f64 = 0.1;
+/// Changed-pixel share allowed for dense-tree figures.
+const DENSE_CHANGED_TOLERANCE: f64 = 0.02;
 /// Largest accepted share of strongly changed pixels between the two renderings.
 const CHANGED_TOLERANCE: f64 = 0.01;
 
@@ -87,18 +95,27 @@ fn wgpu_and_plotters_agree_on_every_shipped_scene() {
     ] {
         for fig in figures(scene) {
             let (s, changed) = score(&mut r, &fig, &fig);
+            let dense = fig.items.iter().any(|i| {
+                matches!(i, planfig::figure::Item::Segments { segments, .. }
+                    if segments.len() > planfig::figure::build::MARKED_TREE_NODES)
+            });
+            let (tolerance, changed_tolerance) = if dense {
+                (DENSE_TREE_TOLERANCE, DENSE_CHANGED_TOLERANCE)
+            } else {
+                (CROSS_TOLERANCE, CHANGED_TOLERANCE)
+            };
             println!(
                 "{}: cross-renderer score {s:.4}, changed pixels {:.3} %",
                 fig.name,
                 changed * 100.0
             );
             assert!(
-                s <= CROSS_TOLERANCE,
-                "{}: wgpu vs plotters score {s:.4} > {CROSS_TOLERANCE}",
+                s <= tolerance,
+                "{}: wgpu vs plotters score {s:.4} > {tolerance}",
                 fig.name
             );
             assert!(
-                changed <= CHANGED_TOLERANCE,
+                changed <= changed_tolerance,
                 "{}: {:.3} % of pixels differ",
                 fig.name,
                 changed * 100.0

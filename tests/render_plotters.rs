@@ -1,10 +1,10 @@
-//! The plotters renderer: golden images, determinism, SVG, and the renderer selection of
-//! `planfig render` (fallback when no GPU adapter is available).
+//! The plotters renderer: determinism, clipping, SVG, compositing and the renderer
+//! selection of `planfig render` (fallback when no GPU adapter is available). Its golden
+//! images are in `figure_goldens.rs`.
 
 use std::path::Path;
 use std::process::Command;
 
-use planfig::diff::check_golden;
 use planfig::experiment::replay;
 use planfig::figure::{Figure, FigureOptions, scene_figures};
 use planfig::planner::PlannerKind;
@@ -13,9 +13,6 @@ use planfig::render::{
     plotters_svg,
 };
 use planfig::scene::Scene;
-
-/// Goldens are plotters output; allow only sub-pixel floating-point noise across machines.
-const GOLDEN_TOLERANCE: f64 = 0.002;
 
 fn figures(scene: &str, w: u32, h: u32) -> Vec<Figure> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -40,30 +37,6 @@ fn figure(scene: &str, suffix: &str) -> Figure {
         .into_iter()
         .find(|f| f.name.ends_with(suffix))
         .expect("figure exists")
-}
-
-#[test]
-fn golden_2d() {
-    let fig = figure("paper-2d.toml", "-improved");
-    let png = plotters_png(&fig).unwrap();
-    assert!(
-        png.len() < 1_000_000,
-        "golden too large: {} bytes",
-        png.len()
-    );
-    check_golden("paper-2d-improved-800x600", &png, GOLDEN_TOLERANCE).unwrap();
-}
-
-#[test]
-fn golden_3d() {
-    let fig = figure("paper-3d-env1.toml", "-rrt");
-    let png = plotters_png(&fig).unwrap();
-    assert!(
-        png.len() < 1_000_000,
-        "golden too large: {} bytes",
-        png.len()
-    );
-    check_golden("paper-3d-env1-rrt-800x600", &png, GOLDEN_TOLERANCE).unwrap();
 }
 
 #[test]
@@ -259,6 +232,30 @@ fn auto_falls_back_to_plotters_without_gpu() {
         let img = image::open(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         assert_eq!((img.width(), img.height()), (400, 300));
     }
+}
+
+#[test]
+fn any_non_zero_no_gpu_value_disables_the_gpu() {
+    let out = tempfile::tempdir().unwrap();
+    let o = planfig()
+        .args([
+            "render",
+            "scenes/paper-2d.toml",
+            "--renderer",
+            "auto",
+            "--width",
+            "400",
+            "--height",
+            "300",
+            "--out",
+        ])
+        .arg(out.path())
+        .env("PLANFIG_NO_GPU", "yes")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    assert!(stderr.contains("PLANFIG_NO_GPU=yes is set"), "{stderr}");
 }
 
 #[test]

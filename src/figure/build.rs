@@ -39,6 +39,9 @@ pub fn planner_color(p: PlannerKind) -> Rgba {
     Rgba::hex(p.info().color)
 }
 
+/// Trees with more nodes than this are drawn without node markers.
+pub const MARKED_TREE_NODES: usize = 400;
+
 fn tree_color(p: PlannerKind) -> Rgba {
     let (c, a) = p.info().tree_color;
     Rgba::hex(c).alpha(a)
@@ -258,38 +261,46 @@ pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> F
     let planner = r.planner;
     let units = &scene.units;
     let mut items = obstacle_items(scene);
-    let segments: Vec<(P3, P3)> = replay
-        .trees
-        .iter()
-        .flat_map(|t| {
-            (1..t.nodes.len()).map(|i| (p3(&t.nodes[t.parents[i] as usize]), p3(&t.nodes[i])))
-        })
-        .collect();
-    let tree_nodes: Vec<P3> = replay
-        .trees
-        .iter()
-        .flat_map(|t| t.nodes.iter().map(|p| p3(p)))
-        .collect();
     let tree_w = (1.6 * u) as f32;
     let raw_w = (2.4 * u) as f32;
     let smooth_w = (6.0 * u) as f32;
-    items.push(Item::Segments {
-        segments,
-        color: tree_color(planner),
-        width_px: tree_w,
-    });
-    items.push(Item::Markers {
-        points: tree_nodes.clone(),
-        color: tree_color(planner),
-        size_px: (5.0 * u) as f32,
-        shape: MarkerShape::Circle,
-        outline: None,
-    });
     let mut legend = obstacle_legend(scene);
-    legend.push(LegendEntry {
-        label: format!("Search tree ({} nodes)", tree_nodes.len()),
-        swatch: Swatch::Line(tree_color(planner), tree_w.max(2.0)),
-    });
+    let all_nodes: usize = replay.trees.iter().map(|t| t.nodes.len()).sum();
+    let two = replay.trees.len() == 2;
+    for (k, t) in replay.trees.iter().enumerate() {
+        // A second tree (rrt-connect's goal tree) in a darker shade of the planner's.
+        let color = if k == 0 {
+            tree_color(planner)
+        } else {
+            tree_color(planner).darker(0.55)
+        };
+        items.push(Item::Segments {
+            segments: (1..t.nodes.len())
+                .map(|i| (p3(&t.nodes[t.parents[i] as usize]), p3(&t.nodes[i])))
+                .collect(),
+            color,
+            width_px: tree_w,
+        });
+        // Node markers only where they can be told apart (RRT* trees have thousands).
+        if all_nodes <= MARKED_TREE_NODES {
+            items.push(Item::Markers {
+                points: t.nodes.iter().map(|p| p3(p)).collect(),
+                color,
+                size_px: (5.0 * u) as f32,
+                shape: MarkerShape::Circle,
+                outline: None,
+            });
+        }
+        let label = match (two, k) {
+            (true, 0) => format!("Start tree ({} nodes)", t.nodes.len()),
+            (true, _) => format!("Goal tree ({} nodes)", t.nodes.len()),
+            _ => format!("Search tree ({} nodes)", t.nodes.len()),
+        };
+        legend.push(LegendEntry {
+            label,
+            swatch: Swatch::Line(color, tree_w.max(2.0)),
+        });
+    }
     if let Some(p) = &r.path {
         items.push(Item::Polyline {
             points: points(&p.path_raw),
