@@ -67,6 +67,7 @@ fn results() -> Results {
         scenes: vec![scene],
         runs,
         figure_runs: vec![],
+        reference: Default::default(),
     }
 }
 

@@ -417,6 +417,7 @@ fn hand_built() -> Results {
     ];
     Results {
         figure_runs: vec![],
+        reference: Default::default(),
         metadata: Metadata {
             planfig_version: "test".into(),
             command_line: vec!["planfig".into(), "run".into()],

@@ -92,12 +92,15 @@ pub fn execute(scenes: Vec<Scene>, args: &ExperimentArgs) -> Result<Results> {
                     && s.planner.budget_time_s.is_some()
         })
     });
-    Ok(Results {
+    let mut results = Results {
         metadata: Metadata::collect(pool.current_num_threads(), time_limited),
         scenes,
         runs,
         figure_runs,
-    })
+        reference: Default::default(),
+    };
+    results.compute_references();
+    Ok(results)
 }
 
 /// Prints one line per scene × planner.

@@ -4,6 +4,7 @@
 pub mod metadata;
 pub mod output;
 pub mod record;
+pub mod reference;
 pub mod runner;
 pub mod seed;
 pub mod summary;
@@ -14,6 +15,7 @@ use crate::planner::PlannerKind;
 use crate::scene::Scene;
 pub use metadata::Metadata;
 pub use record::{PathMetrics, RunRecord};
+pub use reference::Reference;
 pub use runner::{replay, run_all, run_in, run_one, solve, total_runs};
 pub use summary::{Metric, MetricUnit, Stats, Summary};
 
@@ -100,7 +102,11 @@ pub struct Results {
     /// Every run, ordered by scene, planner, run.
     pub runs: Vec<RunRecord>,
     /// The recorded trees of each scene × planner's figure run.
+    #[serde(default)]
     pub figure_runs: Vec<FigureRun>,
+    /// Each scene's reference path: the exact optimum in 2D, the best found in 3D.
+    #[serde(default)]
+    pub reference: std::collections::BTreeMap<String, Reference>,
 }
 
 impl Results {
@@ -133,6 +139,23 @@ impl Results {
             }
         }
         out
+    }
+
+    /// The reference of a scene, if one is known.
+    pub fn reference_of(&self, scene: &str) -> Option<&Reference> {
+        self.reference.get(scene)
+    }
+
+    /// Computes every scene's reference from the scenes and the runs.
+    pub fn compute_references(&mut self) {
+        self.reference = self
+            .scenes
+            .iter()
+            .filter_map(|s| {
+                let runs = self.runs.iter().filter(|r| r.scene == s.name);
+                Some((s.name.clone(), reference::reference(s, runs)?))
+            })
+            .collect();
     }
 
     /// The scene of that name.

@@ -9,6 +9,7 @@ use anyhow::Result;
 use plotters::style::RGBColor;
 use rayon::prelude::*;
 
+use super::convergence;
 use super::plot::{
     Axis, BoxGroup, BoxPanel, BoxSpec, LineSeries, LineSpec, Marker, Quantity, RefLine, render,
 };
@@ -36,11 +37,21 @@ pub enum ChartKind {
     Length,
     /// Box plots of time, pruned nodes and smoothed length.
     Box,
+    /// Median best length against time (scenes with an anytime planner).
+    Convergence,
+    /// Share of runs solved against time (scenes with an anytime planner).
+    Success,
 }
 
 impl ChartKind {
     /// All charts, in report order.
-    pub const ALL: [ChartKind; 3] = [ChartKind::Time, ChartKind::Length, ChartKind::Box];
+    pub const ALL: [ChartKind; 5] = [
+        ChartKind::Time,
+        ChartKind::Length,
+        ChartKind::Box,
+        ChartKind::Convergence,
+        ChartKind::Success,
+    ];
 
     /// File-name suffix: `<scene>-<suffix>.png`.
     pub fn suffix(self) -> &'static str {
@@ -48,6 +59,8 @@ impl ChartKind {
             ChartKind::Time => "time",
             ChartKind::Length => "length",
             ChartKind::Box => "box",
+            ChartKind::Convergence => "convergence",
+            ChartKind::Success => "success",
         }
     }
 }
@@ -342,6 +355,18 @@ pub fn chart(results: &Results, scene: &Scene, kind: ChartKind) -> Result<Option
         ChartKind::Box => {
             let s = box_chart(scene, &groups);
             (s.caption.clone(), render(&s, BOX_SIZE)?)
+        }
+        ChartKind::Convergence | ChartKind::Success => {
+            if !convergence::has_anytime(results, &scene.name) {
+                return Ok(None);
+            }
+            let spec = if kind == ChartKind::Convergence {
+                convergence::convergence(results, scene)
+            } else {
+                convergence::success(results, scene)
+            };
+            let Some(s) = spec else { return Ok(None) };
+            (s.caption.clone(), render(&s, LINE_SIZE)?)
         }
     };
     Ok(Some(Chart {

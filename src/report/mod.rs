@@ -8,6 +8,7 @@
 
 pub mod bounds;
 pub mod charts;
+pub mod convergence;
 pub mod figures;
 pub mod findings;
 pub mod format;
@@ -16,6 +17,7 @@ pub mod html_tables;
 pub mod manifest;
 pub mod output;
 pub mod plot;
+pub mod stats;
 pub mod tables;
 
 use anyhow::{Result, bail};

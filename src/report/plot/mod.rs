@@ -6,6 +6,7 @@
 
 pub mod axis;
 pub mod boxplot;
+pub mod curve;
 mod legend;
 pub mod line;
 
@@ -17,6 +18,7 @@ use plotters::prelude::*;
 
 pub use self::axis::{Axis, Quantity};
 pub use self::boxplot::{BoxGroup, BoxPanel, BoxSpec};
+pub use self::curve::{Curve, CurveSpec, PointMark};
 pub use self::line::{LineSeries, LineSpec, Marker, RefLine};
 use crate::render::{encode_png, font};
 
