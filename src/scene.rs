@@ -97,6 +97,10 @@ pub struct ExperimentParams {
     /// the paper's pair keeps the paper's protocol while costlier planners run fewer.
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub runs_by_planner: std::collections::BTreeMap<PlannerKind, u32>,
+    /// The planner every other is compared with in tables and findings. Default: the first
+    /// of `planners`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub baseline: Option<PlannerKind>,
 }
 
 impl Default for ExperimentParams {
@@ -109,6 +113,7 @@ impl Default for ExperimentParams {
                 .map(|p| p.name().to_string())
                 .collect(),
             runs_by_planner: std::collections::BTreeMap::new(),
+            baseline: None,
         }
     }
 }

@@ -128,7 +128,8 @@ pub struct SceneTable {
     pub units: String,
     /// One row per planner that ran, in registry order.
     pub rows: Vec<PlannerRow>,
-    /// Every other planner against the baseline (the first planner that ran).
+    /// Every other planner against the baseline (`[experiment] baseline`, or the first
+    /// planner that ran).
     pub comparisons: Vec<Comparison>,
 }
 
@@ -209,8 +210,18 @@ pub fn scene_tables(results: &Results) -> Vec<SceneTable> {
                     paper: scene.paper_value(s.planner),
                 })
                 .collect();
-            let comparisons = match rows.split_first() {
-                Some((base, others)) => others.iter().map(|r| compare(base, r)).collect(),
+            // The scene's baseline when it ran, else the first planner that ran.
+            let base = scene
+                .experiment
+                .baseline
+                .and_then(|b| rows.iter().find(|r| r.planner == b))
+                .or(rows.first());
+            let comparisons = match base {
+                Some(base) => rows
+                    .iter()
+                    .filter(|r| r.planner != base.planner)
+                    .map(|r| compare(base, r))
+                    .collect(),
                 None => Vec::new(),
             };
             SceneTable {

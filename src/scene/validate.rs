@@ -242,6 +242,14 @@ fn validate_experiment(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError> {
     if e.planners.is_empty() {
         return Err(cx.err("experiment.planners", "must name at least one planner"));
     }
+    if let Some(b) = e.baseline
+        && !e.planners.iter().any(|p| p == b.name())
+    {
+        return Err(cx.err(
+            "experiment.baseline",
+            format!("{b} is not one of experiment.planners"),
+        ));
+    }
     for (p, n) in &e.runs_by_planner {
         if *n == 0 {
             return Err(cx.err(
