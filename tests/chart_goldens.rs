@@ -71,8 +71,65 @@ fn results() -> Results {
     }
 }
 
+/// Synthetic anytime results: standard RRT (first solution) and RRT* with made-up cost
+/// traces that fall toward 100, three of 20 RRT* runs solving late and one never.
+fn anytime_results() -> Results {
+    use planfig::planner::{PlanStatus, TracePoint};
+    let mut r = results();
+    r.runs.retain(|x| x.planner == PlannerKind::Rrt);
+    for x in &mut r.runs {
+        let t = x.time_s;
+        let l = x.path.as_ref().map(|p| p.length_raw);
+        x.first_solution_time_s = l.map(|_| 0.8 * t);
+        x.first_solution_length = l;
+        x.cost_trace = vec![TracePoint(0.8 * t, 10, l), TracePoint(t, 10, l)];
+    }
+    let template = r.runs[0].clone();
+    for run in 0..20u32 {
+        let mut x = template.clone();
+        x.planner = PlannerKind::RrtStar;
+        x.run = run;
+        let w = f64::from((run * 7 + 3) % 11) / 10.0;
+        let first = 2.0e-5 * (1.0 + w) * if run < 3 { 20.0 } else { 1.0 };
+        let mut trace = Vec::new();
+        if run != 19 {
+            let mut len = 130.0 + 10.0 * w;
+            let mut t = first;
+            for it in 0..12u64 {
+                trace.push(TracePoint(t, 100 * (it + 1), Some(len)));
+                len = 100.0 + (len - 100.0) * 0.6;
+                t *= 2.0;
+            }
+        }
+        let end = 0.09;
+        let best = trace.last().and_then(|p: &TracePoint| p.best_length());
+        trace.push(TracePoint(end, 2000, best));
+        x.first_solution_time_s = (run != 19).then_some(first);
+        x.first_solution_length = trace.first().and_then(|p| p.best_length());
+        x.cost_trace = trace;
+        if run == 19 {
+            x.success = false;
+            x.status = PlanStatus::MaxIterations;
+            x.path = None;
+        }
+        r.runs.push(x);
+    }
+    r.reference.insert(
+        "paper-2d".into(),
+        planfig::experiment::Reference {
+            length: 99.5,
+            exact: true,
+            path: vec![],
+        },
+    );
+    r
+}
+
 fn check(kind: ChartKind) {
-    let results = results();
+    let results = match kind {
+        ChartKind::Convergence | ChartKind::Success => anytime_results(),
+        _ => results(),
+    };
     let scene = &results.scenes[0];
     let drawn = chart(&results, scene, kind)
         .expect("chart draws")
@@ -102,9 +159,35 @@ fn golden_box_chart() {
 }
 
 #[test]
+fn golden_convergence_chart() {
+    check(ChartKind::Convergence);
+}
+
+#[test]
+fn golden_success_chart() {
+    check(ChartKind::Success);
+}
+
+#[test]
+fn anytime_charts_only_for_scenes_with_an_anytime_planner() {
+    let r = results();
+    for kind in [ChartKind::Convergence, ChartKind::Success] {
+        assert!(chart(&r, &r.scenes[0], kind).unwrap().is_none());
+        let a = anytime_results();
+        assert!(chart(&a, &a.scenes[0], kind).unwrap().is_some());
+    }
+}
+
+#[test]
 fn every_chart_kind_has_a_golden_test() {
     // Adding a chart kind must add a golden: this list mirrors the tests above.
-    let tested = [ChartKind::Time, ChartKind::Length, ChartKind::Box];
+    let tested = [
+        ChartKind::Time,
+        ChartKind::Length,
+        ChartKind::Box,
+        ChartKind::Convergence,
+        ChartKind::Success,
+    ];
     assert_eq!(ChartKind::ALL.len(), tested.len());
     assert!(ChartKind::ALL.iter().all(|k| tested.contains(k)));
 }
