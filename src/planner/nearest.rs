@@ -1,23 +1,51 @@
-//! Nearest-node search that stays fast as the tree grows.
+//! Nearest-node search (eq. 1) that stays logarithmic as the tree grows, and returns
+//! exactly what a linear scan returns.
 //!
 //! Small trees (the common case: improved RRT finishes in tens of nodes) are scanned
-//! linearly, which beats any index at that size. Once the tree passes
-//! [`KD_TREE_THRESHOLD`] nodes, a `kiddo` k-d tree takes over. The threshold was chosen
-//! with `cargo bench --bench planning -- nearest` (see the README).
+//! linearly, which beats any index at that size. Once the tree reaches
+//! [`KD_TREE_THRESHOLD`] nodes, a k-d tree ([`kdtree`]) takes over. The threshold was
+//! chosen with `cargo bench --bench planning -- nearest` (see the README).
+//!
+//! **Exactness.** Both searches return the smallest index among the nodes at minimum
+//! squared distance, computed by the same function ([`dist2`]) in the same floating-point
+//! operations, so switching between them (or changing the threshold, or the thread count)
+//! never changes a planner's tree. The k-d tree only ever skips a subtree whose computed
+//! lower bound is *provably* no smaller than the computed distance of every node in it (see
+//! [`kdtree`]); duplicate and ulp-clustered coordinates are handled like any others.
 
-use kiddo::{MutableKdTree, SquaredEuclidean};
+mod kdtree;
 
 use crate::geometry::Point;
+use kdtree::KdTree;
 
 /// Tree size at which the k-d tree replaces the linear scan.
 pub const KD_TREE_THRESHOLD: usize = 32;
 
+/// Squared Euclidean distance, summed axis by axis in order. Both searches use it, so they
+/// agree to the last bit (for `D` = 2 and 3 it equals nalgebra's `norm_squared`).
+#[inline]
+pub fn dist2<const D: usize>(p: &Point<D>, q: &Point<D>) -> f64 {
+    let mut s = 0.0;
+    for a in 0..D {
+        let d = p[a] - q[a];
+        s += d * d;
+    }
+    s
+}
+
 /// Nearest-neighbour index over the nodes of a growing tree.
+///
+/// Feed it the node list after every push ([`NearestIndex::inserted`]) and ask it with the
+/// same list ([`NearestIndex::nearest`]). Nodes pushed without telling the index are still
+/// found (they are scanned linearly until the next `inserted`), and a list that shrank makes
+/// the index fall back to the linear scan, so a caller's mistake costs time, never a wrong
+/// answer or a panic.
+#[derive(Debug, Clone)]
 pub struct NearestIndex<const D: usize> {
-    kd: Option<MutableKdTree<f64, D>>,
+    tree: Option<KdTree<D>>,
     threshold: usize,
-    /// Set when the k-d tree refused a point; from then on we scan linearly.
-    kd_failed: bool,
+    /// `nodes[..indexed]` are in `tree`.
+    indexed: usize,
 }
 
 impl<const D: usize> Default for NearestIndex<D> {
@@ -30,64 +58,96 @@ impl<const D: usize> NearestIndex<D> {
     /// An index that switches to a k-d tree at `threshold` nodes (`usize::MAX`: never).
     pub fn with_threshold(threshold: usize) -> Self {
         NearestIndex {
-            kd: None,
-            threshold,
-            kd_failed: false,
+            tree: None,
+            threshold: threshold.max(1),
+            indexed: 0,
         }
     }
 
-    /// Records that `nodes[nodes.len() - 1]` was just added.
+    /// Brings the index up to date after nodes were pushed onto `nodes` (normally one:
+    /// `nodes[nodes.len() - 1]`). A list shorter than the last one seen restarts the index.
     pub fn inserted(&mut self, nodes: &[Point<D>]) {
-        let n = nodes.len();
-        if self.kd_failed {
-            return;
+        // Items are stored as u32; nodes past that (never in practice) stay in the tail scan.
+        let n = nodes.len().min(u32::MAX as usize);
+        if n < self.indexed {
+            *self = Self::with_threshold(self.threshold);
         }
-        match &mut self.kd {
-            Some(kd) => {
-                let last = n - 1;
-                if kd.add(&nodes[last].into(), last as u32).is_err() {
-                    self.kd = None;
-                    self.kd_failed = true;
+        match &mut self.tree {
+            Some(tree) => {
+                for (i, p) in nodes.iter().enumerate().take(n).skip(self.indexed) {
+                    tree.insert(*p, i as u32);
                 }
             }
-            None if n >= self.threshold => {
-                let mut kd = MutableKdTree::<f64, D>::default();
-                for (i, p) in nodes.iter().enumerate() {
-                    if kd.add(&(*p).into(), i as u32).is_err() {
-                        self.kd_failed = true;
-                        return;
-                    }
+            None if n >= self.threshold => self.tree = Some(KdTree::build(&nodes[..n])),
+            None => return,
+        }
+        self.indexed = n;
+    }
+
+    /// Index of the node nearest to `q` (eq. 1): the smallest index among the nodes at
+    /// minimum [`dist2`], exactly as [`linear_nearest`]. 0 when `nodes` is empty.
+    pub fn nearest(&self, nodes: &[Point<D>], q: &Point<D>) -> usize {
+        match &self.tree {
+            Some(tree) if self.indexed <= nodes.len() => {
+                let mut best = Best::NONE;
+                tree.search(q, &mut best);
+                for (i, p) in nodes.iter().enumerate().skip(self.indexed) {
+                    best.offer(dist2(p, q), i);
                 }
-                self.kd = Some(kd);
+                best.index
             }
-            None => {}
+            _ => linear_nearest(nodes, q),
         }
     }
 
-    /// Index of the node nearest to `q` (eq. 1); the first one on ties in the linear scan.
-    pub fn nearest(&self, nodes: &[Point<D>], q: &Point<D>) -> usize {
-        if let Some(kd) = &self.kd {
-            let arr: [f64; D] = (*q).into();
-            return kd
-                .query(&arr)
-                .nearest_one::<SquaredEuclidean<f64>>()
-                .execute()
-                .item as usize;
-        }
-        linear_nearest(nodes, q)
+    /// Depth of the k-d tree in levels (0 while the index still scans linearly); for tests
+    /// and benchmarks, to see that it stays logarithmic.
+    pub fn depth(&self) -> usize {
+        self.tree.as_ref().map_or(0, KdTree::depth)
     }
 }
 
-/// Linear scan for the nearest point.
+/// Linear scan for the nearest point: the first index at minimum [`dist2`] (0 when `nodes`
+/// is empty or no distance is below infinity).
 pub fn linear_nearest<const D: usize>(nodes: &[Point<D>], q: &Point<D>) -> usize {
     let mut best = 0;
     let mut best_d = f64::INFINITY;
     for (i, p) in nodes.iter().enumerate() {
-        let d = (p - q).norm_squared();
+        let d = dist2(p, q);
         if d < best_d {
             best_d = d;
             best = i;
         }
     }
     best
+}
+
+/// The best candidate so far, under the linear scan's order: smaller distance first, then
+/// smaller index. Starts as "index 0 at infinity", which is what the scan returns when no
+/// distance is finite.
+#[derive(Debug, Clone, Copy)]
+struct Best {
+    dist: f64,
+    index: usize,
+}
+
+impl Best {
+    const NONE: Best = Best {
+        dist: f64::INFINITY,
+        index: 0,
+    };
+
+    #[inline]
+    fn offer(&mut self, dist: f64, index: usize) {
+        if dist < self.dist || (dist == self.dist && index < self.index) {
+            *self = Best { dist, index };
+        }
+    }
+
+    /// Whether a subtree whose nodes are all at distance `>= bound` and have indices
+    /// `>= first` could still hold a better candidate. NaN bounds are searched.
+    #[inline]
+    fn worth(&self, bound: f64, first: usize) -> bool {
+        !(bound > self.dist || (bound == self.dist && first >= self.index))
+    }
 }
