@@ -18,8 +18,11 @@ mod kdtree;
 use crate::geometry::Point;
 use kdtree::KdTree;
 
-/// Tree size at which the k-d tree replaces the linear scan.
-pub const KD_TREE_THRESHOLD: usize = 32;
+/// Tree size at which the k-d tree replaces the linear scan: where one planner step (insert
+/// a node, query a sample) with the tree costs less than with the scan on uniform 3D and on
+/// clustered nodes (it breaks even near 350 nodes for uniform 2D). Small trees, such as the
+/// ~60-node 3D RRT trees, stay with the scan.
+pub const KD_TREE_THRESHOLD: usize = 256;
 
 /// Squared Euclidean distance, summed axis by axis in order. Both searches use it, so they
 /// agree to the last bit (for `D` = 2 and 3 it equals nalgebra's `norm_squared`).

@@ -21,9 +21,9 @@ use super::{Best, dist2};
 use crate::geometry::Point;
 
 /// Points per leaf before it splits.
-const BUCKET: usize = 8;
+const BUCKET: usize = 16;
 /// A subtree is rebuilt when a child holds more than this share (in %) of its points.
-const ALPHA_PCT: usize = 70;
+const ALPHA_PCT: usize = 75;
 /// Subtrees this small are never rebuilt for balance (leaves still split).
 const MIN_REBUILD: usize = 4 * BUCKET;
 
