@@ -3,15 +3,15 @@
 //!
 //! Small trees (the common case: improved RRT finishes in tens of nodes) are scanned
 //! linearly, which beats any index at that size. Once the tree reaches
-//! [`KD_TREE_THRESHOLD`] nodes, a k-d tree ([`kdtree`]) takes over. The threshold was
-//! chosen with `cargo bench --bench planning -- nearest` (see the README).
+//! [`KD_TREE_THRESHOLD`] nodes, a bucket k-d tree (the private module `kdtree`) takes over.
+//! The threshold was chosen with `cargo bench --bench planning -- nearest` (see the README).
 //!
 //! **Exactness.** Both searches return the smallest index among the nodes at minimum
 //! squared distance, computed by the same function ([`dist2`]) in the same floating-point
 //! operations, so switching between them (or changing the threshold, or the thread count)
 //! never changes a planner's tree. The k-d tree only ever skips a subtree whose computed
 //! lower bound is *provably* no smaller than the computed distance of every node in it (see
-//! [`kdtree`]); duplicate and ulp-clustered coordinates are handled like any others.
+//! `kdtree`); duplicate and ulp-clustered coordinates are handled like any others.
 
 mod kdtree;
 

@@ -17,6 +17,8 @@
 //!   depth stays logarithmic whatever the insertion order (an RRT grows outward, which
 //!   would otherwise degenerate into a chain).
 
+use std::cmp::Ordering;
+
 use super::{Best, dist2};
 use crate::geometry::Point;
 
@@ -108,15 +110,13 @@ impl<const D: usize> KdTree<D> {
                     value,
                     children: [l, r],
                 } => {
-                    id = if p[axis] < value {
-                        l
-                    } else if p[axis] > value {
-                        r
-                    } else if self.nodes[r as usize].len < self.nodes[l as usize].len {
-                        r
-                    } else {
-                        l
+                    let right = match p[axis].partial_cmp(&value) {
+                        Some(Ordering::Greater) => true,
+                        Some(Ordering::Less) => false,
+                        // On the split value (or NaN): the smaller side.
+                        _ => self.nodes[r as usize].len < self.nodes[l as usize].len,
                     };
+                    id = if right { r } else { l };
                 }
             }
         }
