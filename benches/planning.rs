@@ -97,7 +97,8 @@ fn tiny_step<const D: usize>(scene: &str, n: usize) -> NearestData<D> {
         &scene.planner,
         &mut rng,
     )
-    .tree
+    .trees
+    .swap_remove(0)
     .nodes;
     let span = world.upper - world.lower;
     let queries = (0..4096)
@@ -206,9 +207,7 @@ fn bench_tiny_step_plan(c: &mut Criterion) {
                         &scene.planner,
                         &mut rng,
                     )
-                    .tree
-                    .nodes
-                    .len(),
+                    .tree_nodes(),
                 )
             })
         });
