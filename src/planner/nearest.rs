@@ -120,6 +120,18 @@ impl<const D: usize> NearestIndex<D> {
             out.extend(0..nodes.len());
             return;
         }
+        // When k is a large share of the nodes (RRT*'s k grows like ln n), a linear
+        // selection beats the tree walk.
+        if k.saturating_mul(K_LINEAR_FACTOR) >= nodes.len() {
+            let mut d: Vec<(f64, usize)> = nodes
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (dist2(p, q), i))
+                .collect();
+            d.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            out.extend(d[..k].iter().map(|x| x.1));
+            return;
+        }
         let mut heap = KHeap::default();
         match &self.tree {
             Some(tree) if self.indexed <= nodes.len() => {
@@ -137,6 +149,9 @@ impl<const D: usize> NearestIndex<D> {
         out.extend(heap.0.into_iter().map(|e| e.1 as usize));
     }
 }
+
+/// `k_nearest` selects linearly while `k × K_LINEAR_FACTOR` reaches the node count.
+pub const K_LINEAR_FACTOR: usize = 16;
 
 /// A bounded max-heap of `(dist2, index)` holding the `k` smallest pairs seen.
 #[derive(Debug, Default)]
