@@ -16,6 +16,7 @@ pub mod fsutil;
 pub mod geometry;
 pub mod path;
 pub mod planner;
+pub mod reference;
 pub mod render;
 pub mod report;
 pub mod scene;

@@ -1,0 +1,408 @@
+//! The tangent (visibility) graph over start, goal, usable box corners and tangent points on
+//! circles, and Dijkstra over it.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::f64::consts::TAU;
+
+use smallvec::{SmallVec, smallvec};
+
+use super::geom::{Arc, Env, P2, bitangents, point_tangents, unit, wrap};
+use crate::geometry::Obstacle;
+
+/// What a graph node is, and so which obstacles support it.
+#[derive(Debug, Clone)]
+enum Kind {
+    /// The start or the goal; `support` lists the obstacles it touches (within `eps`).
+    Free { support: SmallVec<[usize; 2]> },
+    /// Corner of box `obstacle`; `s` is the corner's outward diagonal (±1, ±1).
+    Corner { obstacle: usize, s: P2 },
+    /// Point of circle `circle` at angle `angle` from its centre.
+    Tangent { circle: usize, angle: f64 },
+}
+
+/// A graph node.
+#[derive(Debug, Clone)]
+struct Node {
+    pos: P2,
+    kind: Kind,
+}
+
+impl Node {
+    /// The obstacles the node lies on, skipped by the pinch test of its edges.
+    fn support(&self) -> SmallVec<[usize; 2]> {
+        match &self.kind {
+            Kind::Free { support } => support.clone(),
+            Kind::Corner { obstacle, .. } => smallvec![*obstacle],
+            Kind::Tangent { circle, .. } => smallvec![*circle],
+        }
+    }
+
+    /// The node moved by `delta` away from its supporting obstacle, for an edge leaving it
+    /// towards `other`: along the circle's outward normal, or for a corner perpendicular to
+    /// the edge on the side away from the box. Free points do not move.
+    fn displaced(&self, other: &P2, delta: f64) -> P2 {
+        match &self.kind {
+            Kind::Free { .. } => self.pos,
+            Kind::Tangent { angle, .. } => self.pos + unit(*angle) * delta,
+            Kind::Corner { s, .. } => {
+                let u = other - self.pos;
+                let mut m = P2::new(-u.y, u.x);
+                if m.dot(s) < 0.0 {
+                    m = -m;
+                }
+                let n = m.norm();
+                if n > 0.0 {
+                    self.pos + m * (delta / n)
+                } else {
+                    self.pos
+                }
+            }
+        }
+    }
+
+    /// False for an edge leaving a corner diagonally away from its box: such a line is not
+    /// tangent to the box there, so no shortest path uses it.
+    fn may_leave_towards(&self, other: &P2) -> bool {
+        match &self.kind {
+            Kind::Corner { s, .. } => {
+                let u = other - self.pos;
+                let n = u.norm();
+                n > 0.0 && !(s.x * u.x > 1e-12 * n && s.y * u.y > 1e-12 * n)
+            }
+            _ => true,
+        }
+    }
+}
+
+/// How an edge runs between its two nodes.
+#[derive(Debug, Clone, Copy)]
+enum Piece {
+    /// A straight segment.
+    Segment,
+    /// An arc of circle `circle`, counter-clockwise from node `a` to node `b`.
+    Arc {
+        circle: usize,
+        start: f64,
+        sweep: f64,
+    },
+}
+
+/// A graph edge between nodes `a` and `b`.
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    a: usize,
+    b: usize,
+    len: f64,
+    piece: Piece,
+}
+
+/// The tangent graph of one query.
+pub(super) struct Graph<'e> {
+    env: &'e Env,
+    nodes: Vec<Node>,
+    edges: Vec<Edge>,
+    /// Per circle obstacle: (angle, node) of the tangent points on it.
+    on_circle: Vec<Vec<(f64, usize)>>,
+}
+
+/// Index of the start node; the goal is node 1.
+const START: usize = 0;
+const GOAL: usize = 1;
+
+impl<'e> Graph<'e> {
+    /// The graph holding only the start and the goal (validated by the caller).
+    pub fn endpoints(env: &'e Env, start: P2, goal: P2) -> Graph<'e> {
+        let mut g = Graph {
+            env,
+            nodes: Vec::new(),
+            edges: Vec::new(),
+            on_circle: vec![Vec::new(); env.obstacles.len()],
+        };
+        for p in [start, goal] {
+            let support = (0..env.obstacles.len())
+                .filter(|&k| env.depth(k, &p) >= -env.eps)
+                .collect();
+            g.nodes.push(Node {
+                pos: p,
+                kind: Kind::Free { support },
+            });
+        }
+        g
+    }
+
+    /// Whether the straight segment from the start to the goal is itself an edge.
+    pub fn straight_line_free(&self) -> bool {
+        self.segment_ok(&self.nodes[START], &self.nodes[GOAL])
+    }
+
+    /// Builds the whole graph for a query whose start and goal have been validated.
+    pub fn build(env: &'e Env, start: P2, goal: P2) -> Graph<'e> {
+        let mut g = Graph::endpoints(env, start, goal);
+        g.add_corners();
+        let points = g.nodes.len();
+        for i in 0..points {
+            for j in i + 1..points {
+                g.try_segment(g.nodes[i].clone(), g.nodes[j].clone(), Some((i, j)));
+            }
+        }
+        let circles: Vec<(usize, P2, f64)> = env
+            .obstacles
+            .iter()
+            .enumerate()
+            .filter_map(|(k, o)| match *o {
+                Obstacle::Ball { center, radius } => Some((k, center, radius)),
+                Obstacle::Box { .. } => None,
+            })
+            .collect();
+        for i in 0..points {
+            let p = g.nodes[i].clone();
+            let is_free = matches!(p.kind, Kind::Free { .. });
+            for &(k, c, r) in &circles {
+                let angles = point_tangents(&p.pos, &c, r, env.eps);
+                // A corner on (or within eps of) a circle is a contact of two obstacles:
+                // no shortest path bends there.
+                if !is_free && angles.len() < 2 {
+                    continue;
+                }
+                for a in angles {
+                    let t = g.tangent_node(k, c, r, a);
+                    g.try_segment(p.clone(), t, Some((i, usize::MAX)));
+                }
+            }
+        }
+        for (x, &(i, ci, ri)) in circles.iter().enumerate() {
+            for &(j, cj, rj) in &circles[x + 1..] {
+                for (ai, aj) in bitangents(&ci, ri, &cj, rj) {
+                    let ti = g.tangent_node(i, ci, ri, ai);
+                    let tj = g.tangent_node(j, cj, rj, aj);
+                    g.try_segment(ti, tj, None);
+                }
+            }
+        }
+        for &(k, c, r) in &circles {
+            g.add_arcs(k, c, r);
+        }
+        g
+    }
+
+    /// Adds the corners of every box that lie within the bounds and inside no other obstacle.
+    fn add_corners(&mut self) {
+        let env = self.env;
+        for (k, o) in env.obstacles.iter().enumerate() {
+            let Obstacle::Box { min, max } = *o else {
+                continue;
+            };
+            for (sx, sy) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                let pos = P2::new(
+                    if sx < 0.0 { min.x } else { max.x },
+                    if sy < 0.0 { min.y } else { max.y },
+                );
+                let buried = (0..env.obstacles.len())
+                    .any(|other| other != k && env.depth(other, &pos) > env.eps);
+                if env.in_bounds(&pos, env.eps) && !buried {
+                    self.nodes.push(Node {
+                        pos,
+                        kind: Kind::Corner {
+                            obstacle: k,
+                            s: P2::new(sx, sy),
+                        },
+                    });
+                }
+            }
+        }
+    }
+
+    /// A (not yet added) node at angle `a` on circle `k`.
+    fn tangent_node(&self, k: usize, c: P2, r: f64, a: f64) -> Node {
+        let angle = wrap(a);
+        Node {
+            pos: c + unit(angle) * r,
+            kind: Kind::Tangent { circle: k, angle },
+        }
+    }
+
+    /// Whether the segment `a`–`b` is an edge: usable directions at corners, and both tests.
+    fn segment_ok(&self, a: &Node, b: &Node) -> bool {
+        let env = self.env;
+        if !a.may_leave_towards(&b.pos) || !b.may_leave_towards(&a.pos) {
+            return false;
+        }
+        if !env.segment_touches_only(&a.pos, &b.pos) {
+            return false;
+        }
+        let mut skip = a.support();
+        skip.extend(b.support());
+        let (da, db) = (
+            a.displaced(&b.pos, env.delta),
+            b.displaced(&a.pos, env.delta),
+        );
+        env.segment_clear(&da, &db, &skip)
+    }
+
+    /// Adds the segment `a`–`b` if it is an edge. `known` gives the indices of nodes
+    /// already in the graph (`usize::MAX` for a node to add on success).
+    fn try_segment(&mut self, a: Node, b: Node, known: Option<(usize, usize)>) {
+        if !self.segment_ok(&a, &b) {
+            return;
+        }
+        let len = (b.pos - a.pos).norm();
+        let (ia, ib) = known.unwrap_or((usize::MAX, usize::MAX));
+        let ia = if ia == usize::MAX { self.push(a) } else { ia };
+        let ib = if ib == usize::MAX { self.push(b) } else { ib };
+        self.edges.push(Edge {
+            a: ia,
+            b: ib,
+            len,
+            piece: Piece::Segment,
+        });
+    }
+
+    /// Appends a node, registering tangent points with their circle.
+    fn push(&mut self, n: Node) -> usize {
+        let i = self.nodes.len();
+        if let Kind::Tangent { circle, angle } = n.kind {
+            self.on_circle[circle].push((angle, i));
+        }
+        self.nodes.push(n);
+        i
+    }
+
+    /// Connects consecutive tangent points around circle `k` by arcs that pass both tests.
+    fn add_arcs(&mut self, k: usize, c: P2, r: f64) {
+        let mut pts = std::mem::take(&mut self.on_circle[k]);
+        pts.sort_by(|x, y| x.0.total_cmp(&y.0));
+        if pts.len() >= 2 {
+            for w in 0..pts.len() {
+                let (a0, i) = pts[w];
+                let (a1, j) = pts[(w + 1) % pts.len()];
+                let sweep = if w + 1 == pts.len() {
+                    a1 + TAU - a0
+                } else {
+                    a1 - a0
+                };
+                let arc = Arc {
+                    center: c,
+                    radius: r,
+                    start: a0,
+                    sweep,
+                };
+                let env = self.env;
+                if env.arc_touches_only(&arc, k) && env.arc_clear(&arc.grown(env.delta), k) {
+                    self.edges.push(Edge {
+                        a: i,
+                        b: j,
+                        len: r * sweep,
+                        piece: Piece::Arc {
+                            circle: k,
+                            start: a0,
+                            sweep,
+                        },
+                    });
+                }
+            }
+        }
+        self.on_circle[k] = pts;
+    }
+
+    /// Number of nodes and edges (for tests).
+    #[cfg(test)]
+    pub fn size(&self) -> (usize, usize) {
+        (self.nodes.len(), self.edges.len())
+    }
+
+    /// Dijkstra from the start to the goal: the length and the edges, in travel order, each
+    /// with the node it was entered from. `None` when the goal is unreachable.
+    pub fn shortest(&self) -> Option<(f64, Vec<(usize, usize)>)> {
+        let n = self.nodes.len();
+        let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for (e, edge) in self.edges.iter().enumerate() {
+            adj[edge.a].push(e);
+            adj[edge.b].push(e);
+        }
+        let mut dist = vec![f64::INFINITY; n];
+        let mut via: Vec<Option<(usize, usize)>> = vec![None; n];
+        let mut heap = BinaryHeap::new();
+        dist[START] = 0.0;
+        heap.push(Item(0.0, START));
+        while let Some(Item(d, u)) = heap.pop() {
+            if d > dist[u] {
+                continue;
+            }
+            if u == GOAL {
+                break;
+            }
+            for &e in &adj[u] {
+                let edge = &self.edges[e];
+                let v = if edge.a == u { edge.b } else { edge.a };
+                let nd = d + edge.len;
+                if nd < dist[v] {
+                    dist[v] = nd;
+                    via[v] = Some((e, u));
+                    heap.push(Item(nd, v));
+                }
+            }
+        }
+        if !dist[GOAL].is_finite() {
+            return None;
+        }
+        let mut steps = Vec::new();
+        let mut at = GOAL;
+        while let Some((e, from)) = via[at] {
+            steps.push((e, from));
+            at = from;
+        }
+        steps.reverse();
+        Some((dist[GOAL], steps))
+    }
+
+    /// The polyline of a route from [`Graph::shortest`]: arcs sampled every `step` radians
+    /// (at least once), every node exactly, consecutive duplicates dropped.
+    pub fn polyline(&self, steps: &[(usize, usize)], step: f64) -> Vec<P2> {
+        let mut out = vec![self.nodes[START].pos];
+        let push = |p: P2, out: &mut Vec<P2>| {
+            if out.last() != Some(&p) {
+                out.push(p);
+            }
+        };
+        for &(e, from) in steps {
+            let edge = &self.edges[e];
+            let to = if edge.a == from { edge.b } else { edge.a };
+            if let Piece::Arc {
+                circle,
+                start,
+                sweep,
+            } = edge.piece
+                && let Obstacle::Ball { center, radius } = self.env.obstacles[circle]
+            {
+                let forward = edge.a == from;
+                let n = (sweep / step).ceil().max(1.0) as usize;
+                for s in 1..n {
+                    let f = s as f64 / n as f64;
+                    let t = if forward { f } else { 1.0 - f };
+                    push(center + unit(start + t * sweep) * radius, &mut out);
+                }
+            }
+            push(self.nodes[to].pos, &mut out);
+        }
+        out
+    }
+}
+
+/// A heap entry ordered by smallest distance first.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Item(f64, usize);
+
+impl Eq for Item {}
+
+impl Ord for Item {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+    }
+}
+
+impl PartialOrd for Item {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
