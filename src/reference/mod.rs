@@ -54,6 +54,7 @@
 
 mod geom;
 mod graph;
+mod route;
 #[cfg(test)]
 mod tests;
 

@@ -195,7 +195,7 @@ fn a_circle_crossing_the_boundary_is_passed_on_the_open_side() {
     let alpha = (rad / d).acos();
     let expect = 2.0 * (d * d - rad * rad).sqrt() + rad * (PI - 2.0 * alpha);
     assert!(close(r.length, expect), "{} vs {expect}", r.length);
-    assert!(r.path.iter().all(|q| q[1] >= 0.0 - 1e-9 && q[1] > 4.0));
+    assert!(r.path.iter().all(|q| q[1] > 4.0), "over the top");
     // A bar from wall to wall (and a circle on it) cuts the map in two.
     let cut = [ball(50.0, 50.0, 20.0), rect(0.0, 45.0, 100.0, 55.0)];
     let r = solve(&cut, p(50.0, 10.0), p(50.0, 90.0));

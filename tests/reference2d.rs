@@ -1,0 +1,373 @@
+//! The exact 2D shortest path against closed forms, a fine grid, a dense visibility graph
+//! checked with planfig's own collision tests, and planfig's RRT paths.
+
+#[path = "reference2d/brute.rs"]
+mod brute;
+
+use std::f64::consts::PI;
+use std::path::Path;
+
+use brute::{Query, check_result, grid16, visibility};
+use planfig::experiment::run_one;
+use planfig::geometry::{Obstacle, Point};
+use planfig::planner::PlannerKind;
+use planfig::reference::{ReferenceError, ShortestPath, shortest_path_2d};
+use planfig::scene::{Scene, to_point};
+use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn p(x: f64, y: f64) -> Point<2> {
+    Point::<2>::new(x, y)
+}
+
+fn ball(x: f64, y: f64, r: f64) -> Obstacle<2> {
+    Obstacle::Ball {
+        center: p(x, y),
+        radius: r,
+    }
+}
+
+fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Obstacle<2> {
+    Obstacle::Box {
+        min: p(x0, y0),
+        max: p(x1, y1),
+    }
+}
+
+/// A query in the square `[-h, h]²`.
+fn square(h: f64, obstacles: Vec<Obstacle<2>>, start: Point<2>, goal: Point<2>) -> Query {
+    Query {
+        lower: p(-h, -h),
+        upper: p(h, h),
+        obstacles,
+        start,
+        goal,
+    }
+}
+
+fn solve(q: &Query) -> Result<ShortestPath, ReferenceError> {
+    shortest_path_2d(q.lower, q.upper, &q.obstacles, q.start, q.goal)
+}
+
+/// Solves, checks the returned path, and compares the length with `expect`.
+fn assert_length(q: &Query, expect: f64) -> ShortestPath {
+    let r = solve(q).expect("a path exists");
+    assert!(
+        (r.length - expect).abs() <= 1e-9 * expect.max(1.0),
+        "length {} but the closed form gives {expect}",
+        r.length
+    );
+    check_result(q, &r).expect("the returned path is consistent");
+    r
+}
+
+#[test]
+fn empty_map_is_the_straight_line() {
+    let q = square(100.0, vec![], p(10.0, 15.0), p(80.0, 80.0));
+    let r = assert_length(&q, (70f64 * 70.0 + 65.0 * 65.0).sqrt());
+    assert_eq!(r.path, vec![[10.0, 15.0], [80.0, 80.0]]);
+}
+
+/// Start and goal at distance `d` on opposite sides of a circle of radius `r`: tangent,
+/// arc, tangent. Each tangent has length √(d² − r²) and touches at `acos(r/d)` from the
+/// line to its end point, so the arc spans `π − 2 acos(r/d)`.
+fn symmetric(d: f64, r: f64) -> f64 {
+    2.0 * (d * d - r * r).sqrt() + r * (PI - 2.0 * (r / d).acos())
+}
+
+#[test]
+fn one_circle_symmetric() {
+    for (d, r) in [(5.0, 2.0), (3.0, 2.9), (40.0, 1.0)] {
+        let q = square(50.0, vec![ball(0.0, 0.0, r)], p(-d, 0.0), p(d, 0.0));
+        assert_length(&q, symmetric(d, r));
+    }
+    // Off-centre: the same configuration moved and rotated by 30°.
+    let (c, u) = (
+        p(7.0, -3.0),
+        p(30f64.to_radians().cos(), 30f64.to_radians().sin()),
+    );
+    let q = square(20.0, vec![ball(c.x, c.y, 2.0)], c - u * 5.0, c + u * 5.0);
+    assert_length(&q, symmetric(5.0, 2.0));
+}
+
+#[test]
+fn one_circle_asymmetric() {
+    // Start at distance 5 on the negative x axis, goal at distance 4 at −20°; circle r = 2.
+    // Below the circle the arc runs from −π + acos(2/5) to −20° − acos(2/4), so it spans
+    // π − 20° − acos(2/5) − acos(1/2) (the way over the top spans 40° more).
+    let r = 2.0;
+    let psi = (-20f64).to_radians();
+    let goal = p(4.0 * psi.cos(), 4.0 * psi.sin());
+    let q = square(10.0, vec![ball(0.0, 0.0, r)], p(-5.0, 0.0), goal);
+    let arc = PI + psi - (r / 5.0).acos() - (r / 4.0).acos();
+    let expect = 21f64.sqrt() + 12f64.sqrt() + r * arc;
+    let res = assert_length(&q, expect);
+    assert!(
+        res.path.iter().all(|v| v[1] <= 1e-9),
+        "goes below the circle"
+    );
+}
+
+#[test]
+fn one_box_one_corner() {
+    // The line from (0, 0) to (6, 2.5) crosses the box; the top-left corner (2, 1) is
+    // the only bend, and the rest of the box stays below the second leg.
+    let b = rect(2.0, -5.0, 4.0, 1.0);
+    let q = square(10.0, vec![b], p(0.0, 0.0), p(6.0, 2.5));
+    let r = assert_length(&q, 5f64.sqrt() + (16.0f64 + 2.25).sqrt());
+    assert_eq!(r.path, vec![[0.0, 0.0], [2.0, 1.0], [6.0, 2.5]]);
+    // Straight across: both top corners and the top edge.
+    let q = square(10.0, vec![b], p(0.0, 0.0), p(6.0, 0.0));
+    assert_length(&q, 2.0 * 5f64.sqrt() + 2.0);
+}
+
+#[test]
+fn two_circles_internal_bitangent() {
+    // Circles of radius r at (∓a, 0); start at the bottom of the left one, goal at the top
+    // of the right one. The S-shaped path runs a quarter-arc less θ = acos(r/a) on each
+    // circle and the internal bitangent of length 2√(a² − r²) between them. Going round
+    // the outside costs πr + 2a instead, which is longer.
+    for (a, r) in [(2.0, 1.0), (1.5, 1.0), (10.0, 3.0)] {
+        let obs = vec![ball(-a, 0.0, r), ball(a, 0.0, r)];
+        let q = square(4.0 * a, obs, p(-a, -r), p(a, r));
+        let theta = (r / a).acos();
+        let expect = 2.0 * r * (PI / 2.0 - theta) + 2.0 * (a * a - r * r).sqrt();
+        assert!(expect < PI * r + 2.0 * a);
+        assert_length(&q, expect);
+    }
+    // Start and goal off the circles, at distance R below and above the centres: the
+    // tangents from them touch at β = acos(r/R) from the vertical, shortening each arc.
+    let (a, r, big_r) = (1.5_f64, 1.0_f64, 1.1_f64);
+    let obs = vec![ball(-a, 0.0, r), ball(a, 0.0, r)];
+    let q = square(6.0, obs, p(-a, -big_r), p(a, big_r));
+    let (theta, beta) = ((r / a).acos(), (r / big_r).acos());
+    let expect = 2.0 * (big_r * big_r - r * r).sqrt()
+        + 2.0 * r * (PI / 2.0 - beta - theta)
+        + 2.0 * (a * a - r * r).sqrt();
+    assert_length(&q, expect);
+}
+
+#[test]
+fn box_and_circle_against_a_fine_grid() {
+    let obs = vec![
+        rect(25.0, 15.0, 45.0, 50.0),
+        ball(60.0, 62.0, 14.0),
+        rect(55.0, 10.0, 62.0, 40.0),
+    ];
+    let q = Query {
+        lower: p(0.0, 0.0),
+        upper: p(100.0, 100.0),
+        obstacles: obs,
+        start: p(10.0, 20.0),
+        goal: p(90.0, 85.0),
+    };
+    let exact = solve(&q).unwrap();
+    check_result(&q, &exact).unwrap();
+    let grid = grid16(&q, 0.5).expect("the grid finds a path");
+    assert!(exact.length <= grid + 1e-9, "{} > {grid}", exact.length);
+    assert!(grid <= exact.length * 1.03, "{grid} vs {}", exact.length);
+    let vis = visibility(&q, 90).expect("the visibility graph finds a path");
+    assert!(
+        exact.length <= vis && vis <= exact.length * 1.002,
+        "{vis} vs {}",
+        exact.length
+    );
+}
+
+fn paper_query() -> (Scene, Query) {
+    let scene = Scene::load(Path::new("scenes/paper-2d.toml")).unwrap();
+    let world = scene.world::<2>();
+    let m = scene.planner.clearance;
+    let q = Query {
+        lower: world.lower,
+        upper: world.upper,
+        obstacles: world.obstacles.iter().map(|o| o.inflated(m)).collect(),
+        start: to_point(&scene.start),
+        goal: to_point(&scene.goal),
+    };
+    (scene, q)
+}
+
+#[test]
+fn paper_map_optimum_bounds_every_rrt_path() {
+    let (scene, q) = paper_query();
+    let exact = solve(&q).unwrap();
+    check_result(&q, &exact).unwrap();
+    assert!(exact.length >= scene.straight_line() - 1e-9);
+    let vis = visibility(&q, 180).unwrap();
+    assert!(exact.length <= vis && vis <= exact.length * 1.001);
+    eprintln!(
+        "paper-2d: optimum {:.4}, straight line {:.4}",
+        exact.length,
+        scene.straight_line()
+    );
+    for planner in PlannerKind::ALL {
+        for seed in 0..10 {
+            let m = run_one(&scene, planner, 0, seed).path.expect("solved");
+            let mut lengths = vec![m.length_raw, m.length_pruned];
+            if m.smoothed_collision_free {
+                lengths.push(m.length_smoothed);
+            }
+            for l in lengths {
+                assert!(exact.length <= l + 1e-9, "{planner} seed {seed}: {l}");
+            }
+        }
+    }
+}
+
+#[test]
+fn paper_map_is_fast() {
+    let (_, q) = paper_query();
+    let t = std::time::Instant::now();
+    let n = 20;
+    for _ in 0..n {
+        solve(&q).unwrap();
+    }
+    let each = t.elapsed().as_secs_f64() / n as f64;
+    eprintln!("paper-2d: {:.3} ms per solve", each * 1e3);
+    assert!(each < 0.1, "{each} s per solve (debug build)");
+}
+
+#[test]
+fn negative_controls_are_caught() {
+    let (_, q) = paper_query();
+    let exact = solve(&q).unwrap();
+    check_result(&q, &exact).unwrap();
+    let vis = visibility(&q, 180).unwrap();
+    // One millimetre too long or too short: the path no longer matches the length, and
+    // a longer value exceeds the length of a verified free polyline.
+    for delta in [1.0, -1.0] {
+        let bad = ShortestPath {
+            length: exact.length + delta,
+            ..exact.clone()
+        };
+        assert!(check_result(&q, &bad).is_err(), "{delta:+} mm not caught");
+    }
+    assert!(
+        exact.length + 1.0 > vis,
+        "the +1 mm value is above a free polyline"
+    );
+    // The straight line passes through obstacles.
+    let straight = ShortestPath {
+        length: (q.goal - q.start).norm(),
+        path: vec![q.start.into(), q.goal.into()],
+    };
+    assert!(
+        check_result(&q, &straight).is_err(),
+        "a colliding path not caught"
+    );
+}
+
+/// A random query: circles and boxes in the 100 × 100 map (some overlapping each other or
+/// the boundary), start (x < 30) and goal (x > 70) drawn from `seed` with clearance ≥ 0.5.
+/// For one seed in three a wall from the bottom edge to the top edge separates them; for
+/// another third the wall has a gap 0.5–5 wide.
+fn random_query(shapes: &[(bool, f64, f64, f64, f64)], seed: u64) -> Option<Query> {
+    let mut obstacles: Vec<_> = shapes
+        .iter()
+        .map(|&(round, x, y, a, b)| {
+            if round {
+                ball(x, y, 3.0 + a * 0.6)
+            } else {
+                rect(x, y, x + 1.0 + a, y + 1.0 + b)
+            }
+        })
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    match seed % 3 {
+        1 => obstacles.push(rect(48.0, 0.0, 52.0, 100.0)),
+        2 => {
+            let (y, w) = (rng.random_range(5.0..90.0), rng.random_range(0.5..5.0));
+            obstacles.push(rect(48.0, 0.0, 52.0, y));
+            obstacles.push(rect(48.0, y + w, 52.0, 100.0));
+        }
+        _ => {}
+    }
+    let mut free = |x0: f64| {
+        (0..1000).find_map(|_| {
+            let c = p(rng.random_range(x0..x0 + 29.0), rng.random_range(1.0..99.0));
+            obstacles.iter().all(|o| o.distance(&c) >= 0.5).then_some(c)
+        })
+    };
+    let (start, goal) = (free(1.0)?, free(70.0)?);
+    Some(Query {
+        lower: p(0.0, 0.0),
+        upper: p(100.0, 100.0),
+        obstacles,
+        start,
+        goal,
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        rng_seed: RngSeed::Fixed(20_240_611),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn optimum_is_consistent_and_never_beaten(
+        shapes in prop::collection::vec(
+            (any::<bool>(), -5.0..95.0f64, -5.0..95.0f64, 0.0..35.0f64, 0.0..35.0f64),
+            1..13,
+        ),
+        seed in any::<u64>(),
+    ) {
+        let Some(q) = random_query(&shapes, seed) else { return Ok(()) };
+        let exact = solve(&q);
+        let vis = visibility(&q, 72);
+        match (&exact, vis) {
+            (Ok(r), Some(v)) => {
+                check_result(&q, r).map_err(TestCaseError::fail)?;
+                prop_assert!(r.length <= v + 1e-9, "exact {} > free polyline {v}", r.length);
+                prop_assert!(v <= r.length * 1.001 + 1e-6, "exact {} far below {v}", r.length);
+            }
+            (Err(ReferenceError::NoPath), None) => {}
+            (e, v) => prop_assert!(false, "exact {e:?} but visibility graph {v:?}"),
+        }
+    }
+}
+
+/// Solve times on random maps of growing size (run with `--release -- --ignored`).
+#[test]
+#[ignore = "timing; run in release"]
+fn timing_on_large_maps() {
+    let (_, q) = paper_query();
+    let t = std::time::Instant::now();
+    for _ in 0..100 {
+        solve(&q).unwrap();
+    }
+    eprintln!("paper-2d: {:.3} ms", t.elapsed().as_secs_f64() * 10.0);
+    for n in [25, 50, 100, 200, 400] {
+        let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
+        let obstacles: Vec<_> = (0..n)
+            .map(|k| {
+                let (x, y) = (rng.random_range(20.0..980.0), rng.random_range(20.0..980.0));
+                if k % 2 == 0 {
+                    ball(x, y, rng.random_range(5.0..20.0))
+                } else {
+                    let (w, h) = (rng.random_range(5.0..30.0), rng.random_range(5.0..30.0));
+                    rect(x, y, x + w, y + h)
+                }
+            })
+            .collect();
+        let q = Query {
+            lower: p(0.0, 0.0),
+            upper: p(1000.0, 1000.0),
+            obstacles,
+            start: p(2.0, 2.0),
+            goal: p(998.0, 998.0),
+        };
+        let t = std::time::Instant::now();
+        let r = solve(&q);
+        eprintln!(
+            "{n} obstacles: {:.1} ms, length {:?}",
+            t.elapsed().as_secs_f64() * 1e3,
+            r.map(|r| r.length)
+        );
+    }
+}
