@@ -263,11 +263,26 @@ fn negative_controls_are_caught() {
 /// A random query: circles and boxes in the 100 × 100 map (some overlapping each other or
 /// the boundary), start (x < 30) and goal (x > 70) drawn from `seed` with clearance ≥ 0.5.
 /// For one seed in three a wall from the bottom edge to the top edge separates them; for
-/// another third the wall has a gap 0.5–5 wide.
-fn random_query(shapes: &[(bool, f64, f64, f64, f64)], seed: u64) -> Option<Query> {
+/// another third the wall has a gap 0.5–5 wide. `None` (the case is skipped) when a gap
+/// between two obstacles or an obstacle and the boundary is narrower than 0.1 (but open):
+/// the visibility graph's polygons cannot pass it.
+///
+/// With `snap`, positions and sizes are rounded to multiples of 5 (plus 4 on sizes), so that
+/// obstacles often touch each other and the boundary exactly: boxes sharing edges, circles
+/// tangent to walls and to boxes.
+fn random_query(shapes: &[(bool, f64, f64, f64, f64)], seed: u64, snap: bool) -> Option<Query> {
     let mut obstacles: Vec<_> = shapes
         .iter()
         .map(|&(round, x, y, a, b)| {
+            if snap {
+                let sn = |v: f64| (v / 5.0).round() * 5.0;
+                let (x, y, w, h) = (sn(x), sn(y), sn(a) + 4.0, sn(b) + 4.0);
+                return if round {
+                    ball(x, y, w)
+                } else {
+                    rect(x, y, x + w, y + h)
+                };
+            }
             if round {
                 ball(x, y, 3.0 + a * 0.6)
             } else {
@@ -292,6 +307,16 @@ fn random_query(shapes: &[(bool, f64, f64, f64, f64)], seed: u64) -> Option<Quer
         })
     };
     let (start, goal) = (free(1.0)?, free(70.0)?);
+    let narrow = |g: f64| g > 0.0 && g < 0.1;
+    let walls = |o: &Obstacle<2>| {
+        let (lo, hi) = o.aabb();
+        [lo.x, lo.y, 100.0 - hi.x, 100.0 - hi.y]
+    };
+    for (i, a) in obstacles.iter().enumerate() {
+        if walls(a).into_iter().any(narrow) || obstacles[..i].iter().any(|b| narrow(gap(a, b))) {
+            return None;
+        }
+    }
     Some(Query {
         lower: p(0.0, 0.0),
         upper: p(100.0, 100.0),
@@ -301,9 +326,53 @@ fn random_query(shapes: &[(bool, f64, f64, f64, f64)], seed: u64) -> Option<Quer
     })
 }
 
+/// Distance between two obstacles (negative or zero when they overlap).
+fn gap(a: &Obstacle<2>, b: &Obstacle<2>) -> f64 {
+    match (a, b) {
+        (Obstacle::Ball { center, radius }, o) | (o, Obstacle::Ball { center, radius }) => {
+            match o {
+                Obstacle::Ball {
+                    center: c,
+                    radius: r,
+                } => (center - c).norm() - radius - r,
+                Obstacle::Box { .. } => o.distance(center) - radius,
+            }
+        }
+        (Obstacle::Box { min, max }, Obstacle::Box { min: m, max: x }) => {
+            let d = (min - x).sup(&(m - max)).map(|v| v.max(0.0));
+            d.norm()
+        }
+    }
+}
+
+/// The exact result is consistent, never longer than the visibility graph's verified free
+/// polyline and within 0.1 % of it; both agree on whether a path exists.
+fn compare_with_visibility(q: &Query) -> Result<(), TestCaseError> {
+    let exact = solve(q);
+    let vis = visibility(q, 72);
+    match (&exact, vis) {
+        (Ok(r), Some(v)) => {
+            check_result(q, r).map_err(TestCaseError::fail)?;
+            prop_assert!(
+                r.length <= v + 1e-9,
+                "exact {} > free polyline {v}",
+                r.length
+            );
+            prop_assert!(
+                v <= r.length * 1.001 + 1e-6,
+                "exact {} far below {v}",
+                r.length
+            );
+        }
+        (Err(ReferenceError::NoPath), None) => {}
+        (e, v) => prop_assert!(false, "exact {e:?} but visibility graph {v:?}"),
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig {
-        cases: 64,
+        cases: 128,
         rng_seed: RngSeed::Fixed(20_240_611),
         failure_persistence: None,
         ..ProptestConfig::default()
@@ -316,58 +385,9 @@ proptest! {
             1..13,
         ),
         seed in any::<u64>(),
+        snap in any::<bool>(),
     ) {
-        let Some(q) = random_query(&shapes, seed) else { return Ok(()) };
-        let exact = solve(&q);
-        let vis = visibility(&q, 72);
-        match (&exact, vis) {
-            (Ok(r), Some(v)) => {
-                check_result(&q, r).map_err(TestCaseError::fail)?;
-                prop_assert!(r.length <= v + 1e-9, "exact {} > free polyline {v}", r.length);
-                prop_assert!(v <= r.length * 1.001 + 1e-6, "exact {} far below {v}", r.length);
-            }
-            (Err(ReferenceError::NoPath), None) => {}
-            (e, v) => prop_assert!(false, "exact {e:?} but visibility graph {v:?}"),
-        }
-    }
-}
-
-/// Solve times on random maps of growing size (run with `--release -- --ignored`).
-#[test]
-#[ignore = "timing; run in release"]
-fn timing_on_large_maps() {
-    let (_, q) = paper_query();
-    let t = std::time::Instant::now();
-    for _ in 0..100 {
-        solve(&q).unwrap();
-    }
-    eprintln!("paper-2d: {:.3} ms", t.elapsed().as_secs_f64() * 10.0);
-    for n in [25, 50, 100, 200, 400] {
-        let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
-        let obstacles: Vec<_> = (0..n)
-            .map(|k| {
-                let (x, y) = (rng.random_range(20.0..980.0), rng.random_range(20.0..980.0));
-                if k % 2 == 0 {
-                    ball(x, y, rng.random_range(5.0..20.0))
-                } else {
-                    let (w, h) = (rng.random_range(5.0..30.0), rng.random_range(5.0..30.0));
-                    rect(x, y, x + w, y + h)
-                }
-            })
-            .collect();
-        let q = Query {
-            lower: p(0.0, 0.0),
-            upper: p(1000.0, 1000.0),
-            obstacles,
-            start: p(2.0, 2.0),
-            goal: p(998.0, 998.0),
-        };
-        let t = std::time::Instant::now();
-        let r = solve(&q);
-        eprintln!(
-            "{n} obstacles: {:.1} ms, length {:?}",
-            t.elapsed().as_secs_f64() * 1e3,
-            r.map(|r| r.length)
-        );
+        let Some(q) = random_query(&shapes, seed, snap) else { return Ok(()) };
+        compare_with_visibility(&q)?;
     }
 }

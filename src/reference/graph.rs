@@ -3,7 +3,7 @@
 
 use std::f64::consts::TAU;
 
-use smallvec::{SmallVec, smallvec};
+use smallvec::SmallVec;
 
 use super::geom::{Arc, Env, P2, bitangents, point_tangents, unit, wrap};
 use crate::geometry::Obstacle;
@@ -27,12 +27,14 @@ pub(super) struct Node {
 }
 
 impl Node {
-    /// The obstacles the node lies on, skipped by the pinch test of its edges.
-    fn support(&self) -> SmallVec<[usize; 2]> {
+    /// The obstacles the pinch test of the node's edges skips: those a start or goal
+    /// touches (it is not displaced). Corners and tangent points are displaced off their
+    /// own obstacle, so the test covers that obstacle too: a segment running along a box
+    /// edge with that box on one side and another obstacle on the other is a crack.
+    fn skipped(&self) -> &[usize] {
         match &self.kind {
-            Kind::Free { support } => support.clone(),
-            Kind::Corner { obstacle, .. } => smallvec![*obstacle],
-            Kind::Tangent { circle, .. } => smallvec![*circle],
+            Kind::Free { support } => support,
+            _ => &[],
         }
     }
 
@@ -185,12 +187,15 @@ impl<'e> Graph<'e> {
     }
 
     /// Adds the corners of every box that lie within the bounds and inside no other obstacle.
+    /// Corners of a box thinner than `eps` that coincide (the tip of a zero-width wall)
+    /// are joined by edges of their actual length, so that a path can turn round the tip.
     fn add_corners(&mut self) {
         let env = self.env;
         for (k, o) in env.obstacles.iter().enumerate() {
             let Obstacle::Box { min, max } = *o else {
                 continue;
             };
+            let first = self.nodes.len();
             for (sx, sy) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
                 let pos = P2::new(
                     if sx < 0.0 { min.x } else { max.x },
@@ -206,6 +211,19 @@ impl<'e> Graph<'e> {
                             s: P2::new(sx, sy),
                         },
                     });
+                }
+            }
+            for a in first..self.nodes.len() {
+                for b in a + 1..self.nodes.len() {
+                    let len = (self.nodes[b].pos - self.nodes[a].pos).norm();
+                    if len <= env.eps {
+                        self.edges.push(Edge {
+                            a,
+                            b,
+                            len,
+                            piece: Piece::Segment,
+                        });
+                    }
                 }
             }
         }
@@ -229,8 +247,8 @@ impl<'e> Graph<'e> {
         if !env.segment_touches_only(&a.pos, &b.pos) {
             return false;
         }
-        let mut skip = a.support();
-        skip.extend(b.support());
+        let mut skip: SmallVec<[usize; 4]> = a.skipped().into();
+        skip.extend_from_slice(b.skipped());
         let (da, db) = (
             a.displaced(&b.pos, env.delta),
             b.displaced(&a.pos, env.delta),

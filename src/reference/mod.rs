@@ -34,11 +34,14 @@
 //!
 //! 1. **touching only**: it stays within the bounds and enters no obstacle's open interior,
 //!    up to the touching tolerance `eps`;
-//! 2. **pinch test**: moved `delta` away from the obstacles it is tangent to (a tangent
-//!    point along the circle's normal, a corner perpendicular to the segment away from its
-//!    box, an arc onto the circle of radius `r + delta`), it meets no *other* closed
-//!    obstacle and stays in the closed bounds. This is what keeps paths out of contacts
-//!    between obstacles while letting them slide along a row of touching boxes.
+//! 2. **pinch test**: moved `delta` off the obstacles at its ends (a tangent point along
+//!    the circle's outward normal, a corner perpendicular to the segment on the side away
+//!    from its box; an arc onto the circle of radius `r + delta`), it meets no closed
+//!    obstacle (an arc: none but its own circle; the start and the goal are not moved, so
+//!    the obstacles they touch are exempt) and stays in the closed bounds. This keeps
+//!    paths out of contacts between obstacles, out of cracks between boxes that share an
+//!    edge and off a boundary that an obstacle touches, while letting them slide along a
+//!    row of touching boxes or round a box nested in a circle.
 //!
 //! Building the graph is O(n³) for n obstacles (O(n²) candidate edges, each tested against
 //! every obstacle after a bounding-box check); Dijkstra is O(E log V). Maps with more than

@@ -168,6 +168,50 @@ fn boxes_sharing_edges_form_one_wall() {
 }
 
 #[test]
+fn no_path_through_the_crack_between_boxes() {
+    // A stands on the bottom edge, B hangs from the top one; they share the segment
+    // y = 50, 40 <= x <= 60, so the map is cut in two along a crack of zero width.
+    let obs = [rect(20.0, 0.0, 60.0, 50.0), rect(40.0, 50.0, 80.0, 100.0)];
+    assert_eq!(
+        solve(&obs, p(10.0, 90.0), p(90.0, 10.0)),
+        Err(ReferenceError::NoPath)
+    );
+    // Raise B by a hair and the gap opens.
+    let obs = [
+        rect(20.0, 0.0, 60.0, 50.0),
+        rect(40.0, 50.0 + 1e-3, 80.0, 100.0),
+    ];
+    let r = solve(&obs, p(10.0, 90.0), p(90.0, 10.0)).unwrap();
+    let expect = 2.0 * (30f64 * 30.0 + 40.0 * 40.0).sqrt() + 20.0;
+    assert!((r.length - expect).abs() < 1e-2, "{} vs {expect}", r.length);
+    // Here the crack (40 <= x <= 50 on y = 50) would be a short cut from B's bottom-left
+    // corner to A's top-right one (103.6); the path must go over B instead.
+    let obs = [rect(20.0, 50.0, 50.0, 80.0), rect(40.0, 0.0, 60.0, 50.0)];
+    let r = solve(&obs, p(10.0, 70.0), p(70.0, 10.0)).unwrap();
+    let expect = 200f64.sqrt() + 30.0 + 1000f64.sqrt() + 1700f64.sqrt();
+    assert!(close(r.length, expect), "{} vs {expect}", r.length);
+}
+
+#[test]
+fn a_box_nested_in_a_circle_does_not_block_its_arc() {
+    // The box's corner touches the circle from inside at 45°, where the optimal arc
+    // (from 25° to 65°) passes.
+    let c = p(50.0, 50.0);
+    let tip = c + unit(PI / 4.0) * 10.0;
+    let circle = ball(50.0, 50.0, 10.0);
+    let nested = rect(50.0, 50.0, tip.x, tip.y);
+    let (s, g) = (
+        c + unit(125f64.to_radians()) * 20.0,
+        c + unit((-35f64).to_radians()) * 20.0,
+    );
+    let expect = 2.0 * 300f64.sqrt() + 10.0 * 40f64.to_radians();
+    for obs in [vec![circle], vec![circle, nested], vec![nested, circle]] {
+        let r = solve(&obs, s, g).unwrap();
+        assert!(close(r.length, expect), "{} vs {expect}", r.length);
+    }
+}
+
+#[test]
 fn a_box_flush_with_the_boundary_blocks_that_side() {
     // The wall stands on the bottom edge: going "under" it along y = 0 is not a path.
     let wall = [rect(45.0, 0.0, 55.0, 60.0)];
