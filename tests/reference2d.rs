@@ -267,7 +267,7 @@ fn negative_controls_are_caught() {
 /// between two obstacles or an obstacle and the boundary is narrower than 0.1 (but open):
 /// the visibility graph's polygons cannot pass it.
 ///
-/// With `snap`, positions and sizes are rounded to multiples of 5 (plus 4 on sizes), so that
+/// With `snap`, positions, radii and box corners are multiples of 5, so that
 /// obstacles often touch each other and the boundary exactly: boxes sharing edges, circles
 /// tangent to walls and to boxes.
 fn random_query(shapes: &[(bool, f64, f64, f64, f64)], seed: u64, snap: bool) -> Option<Query> {
@@ -276,7 +276,7 @@ fn random_query(shapes: &[(bool, f64, f64, f64, f64)], seed: u64, snap: bool) ->
         .map(|&(round, x, y, a, b)| {
             if snap {
                 let sn = |v: f64| (v / 5.0).round() * 5.0;
-                let (x, y, w, h) = (sn(x), sn(y), sn(a) + 4.0, sn(b) + 4.0);
+                let (x, y, w, h) = (sn(x), sn(y), sn(a) + 5.0, sn(b) + 5.0);
                 return if round {
                     ball(x, y, w)
                 } else {

@@ -28,7 +28,9 @@
 //!   of circles. A segment leaving a corner diagonally away from its box is skipped (its
 //!   line is not tangent to the box, so no shortest path uses it);
 //! - **arcs**: between angularly consecutive tangent points on each circle, both ways
-//!   round; a longer arc is a chain of these.
+//!   round; a longer arc is a chain of these;
+//! - the coinciding corners at the tip of a zero-width box are joined, so paths can turn
+//!   round the tip.
 //!
 //! Every segment and arc must pass two tests:
 //!
