@@ -8,13 +8,13 @@ use smallvec::SmallVec;
 use super::geom::{Arc, Env, P2, bitangents, point_tangents, unit, wrap};
 use crate::geometry::Obstacle;
 
-/// What a graph node is, and so which obstacles support it.
+/// What a graph node is.
 #[derive(Debug, Clone)]
 enum Kind {
     /// The start or the goal; `support` lists the obstacles it touches (within `eps`).
     Free { support: SmallVec<[usize; 2]> },
-    /// Corner of box `obstacle`; `s` is the corner's outward diagonal (±1, ±1).
-    Corner { obstacle: usize, s: P2 },
+    /// Corner of a box; `s` is the corner's outward diagonal (±1, ±1).
+    Corner { s: P2 },
     /// Point of circle `circle` at angle `angle` from its centre.
     Tangent { circle: usize, angle: f64 },
 }
@@ -45,7 +45,7 @@ impl Node {
         match &self.kind {
             Kind::Free { .. } => self.pos,
             Kind::Tangent { angle, .. } => self.pos + unit(*angle) * delta,
-            Kind::Corner { s, .. } => {
+            Kind::Corner { s } => {
                 let u = other - self.pos;
                 let mut m = P2::new(-u.y, u.x);
                 if m.dot(s) < 0.0 {
@@ -65,7 +65,7 @@ impl Node {
     /// tangent to the box there, so no shortest path uses it.
     fn may_leave_towards(&self, other: &P2) -> bool {
         match &self.kind {
-            Kind::Corner { s, .. } => {
+            Kind::Corner { s } => {
                 let u = other - self.pos;
                 let n = u.norm();
                 n > 0.0 && !(s.x * u.x > 1e-12 * n && s.y * u.y > 1e-12 * n)
@@ -206,10 +206,7 @@ impl<'e> Graph<'e> {
                 if env.in_bounds(&pos, env.eps) && !buried {
                     self.nodes.push(Node {
                         pos,
-                        kind: Kind::Corner {
-                            obstacle: k,
-                            s: P2::new(sx, sy),
-                        },
+                        kind: Kind::Corner { s: P2::new(sx, sy) },
                     });
                 }
             }
