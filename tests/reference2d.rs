@@ -391,3 +391,44 @@ proptest! {
         compare_with_visibility(&q)?;
     }
 }
+
+/// Solve times on the paper map and on random maps of growing size (run with
+/// `cargo test --release --test reference2d -- --ignored --nocapture`).
+#[test]
+#[ignore = "timing; run in release"]
+fn timing_on_large_maps() {
+    let (_, q) = paper_query();
+    let t = std::time::Instant::now();
+    for _ in 0..100 {
+        solve(&q).unwrap();
+    }
+    eprintln!("paper-2d: {:.3} ms", t.elapsed().as_secs_f64() * 10.0);
+    for n in [25, 50, 100, 200, 400] {
+        let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
+        let obstacles: Vec<_> = (0..n)
+            .map(|k| {
+                let (x, y) = (rng.random_range(20.0..980.0), rng.random_range(20.0..980.0));
+                if k % 2 == 0 {
+                    ball(x, y, rng.random_range(5.0..20.0))
+                } else {
+                    let (w, h) = (rng.random_range(5.0..30.0), rng.random_range(5.0..30.0));
+                    rect(x, y, x + w, y + h)
+                }
+            })
+            .collect();
+        let q = Query {
+            lower: p(0.0, 0.0),
+            upper: p(1000.0, 1000.0),
+            obstacles,
+            start: p(2.0, 2.0),
+            goal: p(998.0, 998.0),
+        };
+        let t = std::time::Instant::now();
+        let r = solve(&q);
+        eprintln!(
+            "{n} obstacles: {:.1} ms, length {:?}",
+            t.elapsed().as_secs_f64() * 1e3,
+            r.map(|r| r.length)
+        );
+    }
+}
