@@ -35,6 +35,9 @@ fn every_planner_solves_every_shipped_scene_for_100_seeds() {
     for mut scene in shipped() {
         // A short anytime budget: this test is about solving and valid paths.
         scene.planner.budget_iterations = 300;
+        let optimum = planfig::experiment::reference::reference(&scene, std::iter::empty())
+            .filter(|r| r.exact);
+        assert_eq!(optimum.is_some(), scene.dim == 2, "exact optimum in 2D");
         for planner in PlannerKind::ALL {
             for seed in 0..100 {
                 let r = run_one(&scene, planner, 0, seed);
@@ -64,6 +67,17 @@ fn every_planner_solves_every_shipped_scene_for_100_seeds() {
                 assert!(lp <= lr + 1e-9 && ls <= lp + 1e-9, "{lr} {lp} {ls}");
                 assert!(ls >= sl - 1e-9, "no path is shorter than the straight line");
                 assert!(p.min_clearance.unwrap() > 0.0);
+                // No path is shorter than the exact optimum (2D) or the straight line.
+                if let Some(opt) = &optimum {
+                    for l in [p.length_raw, p.length_pruned, p.length_smoothed] {
+                        assert!(
+                            l >= opt.length - 1e-9 * opt.length,
+                            "{} {planner} seed {seed}: {l} is shorter than the optimum {}",
+                            scene.name,
+                            opt.length
+                        );
+                    }
+                }
                 for (what, path) in [
                     ("raw", &p.path_raw),
                     ("pruned", &p.path_pruned),

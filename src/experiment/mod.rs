@@ -133,6 +133,7 @@ impl Results {
                         &scene.name,
                         planner,
                         scene.straight_line(),
+                        self.reference_of(&scene.name),
                         &runs,
                     ));
                 }

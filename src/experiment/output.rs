@@ -17,7 +17,8 @@ pub fn runs_csv(results: &Results) -> Result<Vec<u8>> {
         let sl = results
             .scene(&r.scene)
             .map_or(f64::NAN, |s| s.straight_line());
-        w.serialize(RunRow::new(r, sl))?;
+        let reference = results.reference_of(&r.scene).map(|x| x.length);
+        w.serialize(RunRow::new(r, sl, reference))?;
     }
     Ok(w.into_inner()?)
 }
@@ -33,6 +34,8 @@ struct SummaryPrefix<'a> {
     invalid_smoothed: usize,
     smoothing_fallbacks: usize,
     straight_line: f64,
+    reference_length: Option<f64>,
+    reference_exact: Option<bool>,
     min_clearance: Option<f64>,
 }
 
@@ -47,6 +50,8 @@ impl<'a> SummaryPrefix<'a> {
             invalid_smoothed: s.invalid_smoothed,
             smoothing_fallbacks: s.smoothing_fallbacks,
             straight_line: s.straight_line,
+            reference_length: s.reference_length,
+            reference_exact: s.reference_exact,
             min_clearance: s.min_clearance,
         }
     }

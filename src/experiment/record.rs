@@ -154,11 +154,15 @@ pub struct RunRow<'a> {
     pub min_clearance: Option<f64>,
     /// Straight-line start–goal distance of the scene.
     pub straight_line: f64,
+    /// The scene's reference length.
+    pub reference_length: Option<f64>,
+    /// `length_smoothed / reference_length`: 1 is optimal.
+    pub optimality_ratio: Option<f64>,
 }
 
 impl<'a> RunRow<'a> {
     /// The CSV row of a record.
-    pub fn new(r: &'a RunRecord, straight_line: f64) -> RunRow<'a> {
+    pub fn new(r: &'a RunRecord, straight_line: f64, reference: Option<f64>) -> RunRow<'a> {
         let p = r.path.as_ref();
         RunRow {
             scene: &r.scene,
@@ -186,6 +190,10 @@ impl<'a> RunRow<'a> {
             smoothing_fallback: p.map(|p| p.smoothing_fallback),
             min_clearance: p.and_then(|p| p.min_clearance),
             straight_line,
+            reference_length: reference,
+            optimality_ratio: reference
+                .filter(|l| *l > 0.0)
+                .and_then(|l| Some(p?.length_smoothed / l)),
         }
     }
 }

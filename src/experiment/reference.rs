@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::record::RunRecord;
-use crate::scene::Scene;
+use crate::scene::{Scene, to_point};
 
 /// A scene's reference path.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -49,8 +49,29 @@ pub fn reference<'a>(
     exact_2d(scene).or_else(|| best_found(runs))
 }
 
-/// The exact 2D optimum, when it applies.
+/// The exact 2D optimum, when it applies (2D scenes; `None` when the tangent graph is too
+/// large or the input degenerate, and the best found takes over).
 fn exact_2d(scene: &Scene) -> Option<Reference> {
-    let _ = scene;
-    None
+    if scene.dim != 2 {
+        return None;
+    }
+    let world = scene.world::<2>();
+    let inflated: Vec<_> = world
+        .obstacles
+        .iter()
+        .map(|o| o.inflated(scene.planner.clearance))
+        .collect();
+    let sp = crate::reference::shortest_path_2d(
+        world.lower,
+        world.upper,
+        &inflated,
+        to_point::<2>(&scene.start),
+        to_point::<2>(&scene.goal),
+    )
+    .ok()?;
+    Some(Reference {
+        length: sp.length,
+        exact: true,
+        path: sp.path.iter().map(|p| p.to_vec()).collect(),
+    })
 }

@@ -231,6 +231,10 @@ pub struct Summary {
     pub smoothing_fallbacks: usize,
     /// Straight-line distance start–goal, a lower bound on every length.
     pub straight_line: f64,
+    /// The scene's reference length (exact optimum in 2D, best found in 3D).
+    pub reference_length: Option<f64>,
+    /// Whether the reference is the exact optimum.
+    pub reference_exact: Option<bool>,
     /// Statistics per metric, keyed by metric name (`metrics["time_s"]["median"]`); time
     /// and count metrics over all runs, path metrics over successful runs; `null` when no
     /// run has the metric.
@@ -251,6 +255,7 @@ pub fn summarize(
     scene: &str,
     planner: PlannerKind,
     straight_line: f64,
+    reference: Option<&super::Reference>,
     runs: &[&RunRecord],
 ) -> Summary {
     let successes = runs.iter().filter(|r| r.success).count();
@@ -280,6 +285,8 @@ pub fn summarize(
             .filter(|r| r.path.as_ref().is_some_and(|p| p.smoothing_fallback))
             .count(),
         straight_line,
+        reference_length: reference.map(|r| r.length),
+        reference_exact: reference.map(|r| r.exact),
         metrics,
         min_clearance: runs
             .iter()
