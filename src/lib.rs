@@ -11,6 +11,7 @@
 pub mod cli;
 pub mod diff;
 pub mod experiment;
+pub mod export;
 pub mod figure;
 pub mod fsutil;
 pub mod geometry;

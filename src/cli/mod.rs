@@ -4,6 +4,7 @@
 
 mod check;
 mod diff;
+mod export_ompl;
 pub mod figures;
 pub mod output;
 mod render;
@@ -41,6 +42,8 @@ enum Command {
     Render(render::RenderArgs),
     /// Compare two PNGs (or two folders of PNGs) perceptually; exit 1 beyond tolerance.
     Diff(diff::DiffArgs),
+    /// Write one OMPL benchmark log per scene (for ompl_benchmark_statistics.py).
+    ExportOmpl(export_ompl::ExportOmplArgs),
 }
 
 /// Options shared by the commands that run experiments.
@@ -138,5 +141,6 @@ pub fn run() -> Result<ExitCode> {
         Command::Figures(args) => figures::figures(&args),
         Command::Render(args) => render::run(&args),
         Command::Diff(args) => diff::run(&args),
+        Command::ExportOmpl(args) => export_ompl::run(&args),
     }
 }

@@ -45,6 +45,9 @@ pub struct PlannerInfo {
     pub name: &'static str,
     /// Name in figures and tables.
     pub label: &'static str,
+    /// OMPL's name for the planner (`getName()`), without the `geometric_` prefix of its
+    /// benchmark logs; planfig's own planner gets an OMPL-style name of its own.
+    pub ompl_name: &'static str,
     /// A stable number mixed into each run's seed (never reuse one).
     pub stream_id: u64,
     /// Colour of its paths, `0xRRGGBB`, the same in figures, charts and tables.
@@ -61,6 +64,7 @@ pub const REGISTRY: [PlannerInfo; 5] = [
         kind: PlannerKind::Rrt,
         name: "rrt",
         label: "Standard RRT",
+        ompl_name: "RRT",
         stream_id: 1,
         color: 0x404040,
         tree_color: (0x8c8c8c, 150),
@@ -70,6 +74,7 @@ pub const REGISTRY: [PlannerInfo; 5] = [
         kind: PlannerKind::Improved,
         name: "improved",
         label: "Improved RRT",
+        ompl_name: "ImprovedRRT",
         stream_id: 2,
         color: 0xff7f0e,
         tree_color: (0x6baed6, 170),
@@ -79,6 +84,7 @@ pub const REGISTRY: [PlannerInfo; 5] = [
         kind: PlannerKind::RrtConnect,
         name: "rrt-connect",
         label: "RRT-Connect",
+        ompl_name: "RRTConnect",
         stream_id: 3,
         color: 0x009e73,
         tree_color: (0x66c2a5, 160),
@@ -88,6 +94,7 @@ pub const REGISTRY: [PlannerInfo; 5] = [
         kind: PlannerKind::RrtStar,
         name: "rrt-star",
         label: "RRT*",
+        ompl_name: "RRTstar",
         stream_id: 4,
         color: 0x0072b2,
         tree_color: (0x9ecae1, 150),
@@ -97,6 +104,7 @@ pub const REGISTRY: [PlannerInfo; 5] = [
         kind: PlannerKind::InformedRrtStar,
         name: "informed-rrt-star",
         label: "Informed RRT*",
+        ompl_name: "InformedRRTstar",
         stream_id: 5,
         color: 0xcc79a7,
         tree_color: (0xd4b9da, 160),

@@ -1,0 +1,606 @@
+//! `planfig export-ompl`: the OMPL benchmark log of hand-built results, line by line;
+//! refused input; the output folder; and a round trip of a real run through OMPL's own
+//! `ompl_benchmark_statistics` into SQLite.
+//!
+//! The round trip finds the script as `$PLANFIG_OMPL_STATS` (the `ompl_benchmark_statistics`
+//! entry point, or a `.py` script run with `python3`), else in the virtual environment
+//! `.venv-ompl/` of the repository (`python3 -m venv .venv-ompl && .venv-ompl/bin/pip
+//! install ompl`), else on PATH. Without it the test prints `SKIP` and passes, unless
+//! `PLANFIG_REQUIRE_OMPL=1`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use planfig::experiment::output::read_results;
+use planfig::experiment::{Metadata, PathMetrics, Results, RunRecord, metadata::Machine};
+use planfig::export::ompl::{self, ExportError, STATUS_ENUM, planner_name};
+use planfig::planner::{PlanStatus, PlannerKind, TracePoint};
+use planfig::scene::Scene;
+
+const SCENE: &str = r#"
+name = "map-2d"
+dim = 2
+bounds = { min = [0.0, 0.0], max = [100.0, 100.0] }
+start = [0.0, 0.0]
+goal = [30.0, 40.0]
+[planner]
+budget_iterations = 300
+[[obstacle]]
+shape = "box"
+min = [10.0, 10.0]
+max = [20.0, 20.0]
+"#;
+
+fn record(planner: PlannerKind, run: u32, status: PlanStatus) -> RunRecord {
+    let solved = status == PlanStatus::Solved;
+    RunRecord {
+        scene: "map-2d".into(),
+        planner,
+        run,
+        seed: 7,
+        success: solved,
+        status,
+        iterations: 300,
+        tree_nodes: 11,
+        collision_checks: 20,
+        plan_time_s: 0.75,
+        post_time_s: 0.25,
+        time_s: 1.0,
+        first_solution_time_s: solved.then_some(0.5),
+        first_solution_length: solved.then_some(70.0),
+        cost_trace: vec![],
+        path: solved.then(|| PathMetrics {
+            path_nodes_raw: 6,
+            path_nodes_pruned: 3,
+            length_raw: 60.0,
+            length_pruned: 55.0,
+            length_shortcut: None,
+            length_smoothed: 52.5,
+            smoothed_collision_free: true,
+            smoothing_repairs: 1,
+            smoothing_fallback: false,
+            min_clearance: Some(2.0),
+            path_raw: vec![],
+            path_pruned: vec![],
+            path_smoothed: vec![vec![0.0, 0.0], vec![10.0, 20.0], vec![30.0, 40.0]],
+        }),
+    }
+}
+
+/// rrt: one solved and one failed run; improved: only a failed run (time limit); rrt-star:
+/// an improving solved run (two trace entries at the same time) and a failed one.
+fn hand_built() -> Results {
+    use PlannerKind::{Improved, Rrt, RrtStar};
+    let mut star = record(RrtStar, 0, PlanStatus::Solved);
+    star.cost_trace = vec![
+        TracePoint(0.5, 40, Some(70.0)),
+        TracePoint(0.6, 90, Some(65.0)),
+        TracePoint(0.6, 91, Some(60.0)),
+        TracePoint(0.75, 300, Some(60.0)),
+    ];
+    let mut star_failed = record(RrtStar, 1, PlanStatus::MaxIterations);
+    star_failed.cost_trace = vec![TracePoint(0.75, 300, None)];
+    Results {
+        metadata: Metadata {
+            planfig_version: "0.1.0".into(),
+            command_line: vec!["planfig".into(), "run".into()],
+            date: "2026-01-02T03:04:05.678Z".into(),
+            git_commit: Some("abc123".into()),
+            machine: Machine {
+                cpu_model: "Test CPU @ 3.00GHz".into(),
+                cores: 4,
+                os: "test os".into(),
+            },
+            threads: 2,
+            time_limited: false,
+        },
+        scenes: vec![Scene::parse(SCENE, Path::new("test.toml")).unwrap()],
+        // Deliberately out of order: the log sorts planners (registry) and runs (index).
+        runs: vec![
+            star_failed,
+            record(Rrt, 1, PlanStatus::MaxIterations),
+            record(Rrt, 0, PlanStatus::Solved),
+            record(Improved, 0, PlanStatus::MaxTime),
+            star,
+        ],
+        figure_runs: vec![],
+    }
+}
+
+/// The lines of one planner's block, and the lines after it.
+struct Block<'a> {
+    name: &'a str,
+    common: Vec<&'a str>,
+    props: Vec<&'a str>,
+    runs: Vec<&'a str>,
+    progress: Option<(Vec<&'a str>, Vec<&'a str>)>,
+}
+
+/// `"<n> <suffix>"` → n.
+fn count(line: &str, suffix: &str) -> usize {
+    let n = line
+        .strip_suffix(suffix)
+        .unwrap_or_else(|| panic!("{line:?} does not end with {suffix:?}"));
+    n.trim_end().parse().unwrap()
+}
+
+/// Reads a planner block as the script does, checking the count lines.
+fn read_block<'a>(lines: &mut impl Iterator<Item = &'a str>) -> Block<'a> {
+    let mut take = |n: usize| -> Vec<&'a str> {
+        (0..n)
+            .map(|_| lines.next().expect("the log ends early"))
+            .collect()
+    };
+    let name = take(1)[0];
+    let n = count(take(1)[0], " common properties");
+    let common = take(n);
+    let n = count(take(1)[0], " properties for each run");
+    let props = take(n);
+    let n = count(take(1)[0], " runs");
+    let runs = take(n);
+    let l = take(1)[0];
+    let mut progress = None;
+    if l != "." {
+        let n = count(l, " progress properties for each run");
+        let names = take(n);
+        let n = count(take(1)[0], " runs");
+        progress = Some((names, take(n)));
+        assert_eq!(take(1)[0], ".", "a block ends with `.`");
+    }
+    Block {
+        name,
+        common,
+        props,
+        runs,
+        progress,
+    }
+}
+
+/// A run line's values (every value is followed by `; `).
+fn values(line: &str) -> Vec<&str> {
+    let body = line
+        .strip_suffix("; ")
+        .unwrap_or_else(|| panic!("{line:?}: every value ends with `; `"));
+    body.split("; ").collect()
+}
+
+fn value<'a>(block: &Block<'a>, run: usize, prop: &str) -> &'a str {
+    let i = block
+        .props
+        .iter()
+        .position(|p| *p == prop)
+        .unwrap_or_else(|| panic!("{}: no property {prop}", block.name));
+    values(block.runs[run])[i]
+}
+
+#[test]
+fn the_log_matches_the_ompl_format_line_by_line() {
+    let results = hand_built();
+    let text = ompl::format_log(&results, &results.scenes[0]).unwrap();
+    assert!(
+        text.ends_with("\n.\n"),
+        "the log ends with the last block's `.`"
+    );
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.by_ref().take(33).collect();
+    let expected = [
+        "planfig version 0.1.0",
+        "Experiment map-2d",
+        "8 experiment properties",
+        "dimension INTEGER = 2",
+        "git_commit TEXT = abc123",
+        "obstacles INTEGER = 1",
+        "planfig_version TEXT = 0.1.0",
+        "straight_line REAL = 50",
+        "threads INTEGER = 2",
+        "time_limited BOOLEAN = 0",
+        "units TEXT = mm",
+        "Running on Test_CPU_@_3.00GHz",
+        "Starting at 2026-01-02 03:04:05",
+        "<<<|",
+    ];
+    assert_eq!(header[..expected.len()], expected);
+    // Setup block (8 lines), then the CPU block.
+    assert_eq!(header[14], "planfig 0.1.0 (commit abc123)");
+    assert_eq!(header[22], "|>>>");
+    assert_eq!(
+        header[23..29],
+        [
+            "<<<|",
+            "model name: Test CPU @ 3.00GHz",
+            "cores: 4",
+            "os: test os",
+            "threads used: 2",
+            "|>>>"
+        ]
+    );
+    // No time limit: the longest planning time stands in.
+    assert_eq!(
+        header[29..33],
+        [
+            "7 is the random seed",
+            "0.75 seconds per run",
+            "0 MB per run",
+            "2 runs per planner"
+        ]
+    );
+    let rest: Vec<&str> = lines.by_ref().take(4).collect();
+    assert_eq!(
+        rest,
+        [
+            "5 seconds spent to collect the data",
+            "1 enum type",
+            STATUS_ENUM,
+            "3 planners"
+        ]
+    );
+    assert_eq!(STATUS_ENUM.split('|').count(), 11, "status and 10 values");
+    assert_eq!(STATUS_ENUM.split('|').nth(5), Some("Timeout"));
+    assert_eq!(STATUS_ENUM.split('|').nth(7), Some("Exact solution"));
+
+    let rrt = read_block(&mut lines);
+    let improved = read_block(&mut lines);
+    let star = read_block(&mut lines);
+    assert_eq!(lines.next(), None, "nothing after the last planner");
+    assert_eq!(
+        [rrt.name, improved.name, star.name],
+        [
+            "geometric_RRT",
+            "geometric_ImprovedRRT",
+            "geometric_RRTstar"
+        ]
+    );
+
+    // Common properties: `name = value`, sorted, only what the planner uses.
+    assert_eq!(
+        rrt.common,
+        [
+            "clearance = 0",
+            "goal_tolerance = 20",
+            "max_iterations = 100000",
+            "post = prune,bspline",
+            "step = 20"
+        ]
+    );
+    assert!(
+        improved.common.contains(&"k = 1.5"),
+        "{:?}",
+        improved.common
+    );
+    assert!(!rrt.common.iter().any(|c| c.starts_with("k ")));
+    assert!(star.common.contains(&"budget_iterations = 300"));
+
+    // Per-run properties: sorted `name TYPE`, one `; `-terminated value each.
+    for b in [&rrt, &improved, &star] {
+        let mut sorted = b.props.clone();
+        sorted.sort();
+        assert_eq!(b.props, sorted, "{}", b.name);
+        for p in &b.props {
+            let ty = p.rsplit(' ').next().unwrap();
+            assert!(["REAL", "INTEGER", "BOOLEAN", "ENUM"].contains(&ty), "{p}");
+        }
+        for r in &b.runs {
+            assert_eq!(values(r).len(), b.props.len(), "{}: {r:?}", b.name);
+        }
+    }
+    assert_eq!(rrt.props.len(), 24, "{:?}", rrt.props);
+    assert_eq!(rrt.runs.len(), 2);
+    // Run 0 (solved) first, then run 1 (failed: empty fields, status Timeout).
+    assert_eq!(value(&rrt, 0, "run INTEGER"), "0");
+    assert_eq!(value(&rrt, 0, "solved BOOLEAN"), "1");
+    assert_eq!(value(&rrt, 0, "status ENUM"), "6");
+    assert_eq!(value(&rrt, 0, "time REAL"), "0.75");
+    assert_eq!(value(&rrt, 0, "simplification time REAL"), "0.25");
+    assert_eq!(value(&rrt, 0, "solution length REAL"), "60");
+    assert_eq!(value(&rrt, 0, "simplified solution length REAL"), "52.5");
+    assert_eq!(value(&rrt, 0, "simplified solution segments INTEGER"), "2");
+    assert_eq!(value(&rrt, 0, "solution segments INTEGER"), "5");
+    assert_eq!(value(&rrt, 0, "graph states INTEGER"), "11");
+    assert_eq!(value(&rrt, 0, "best cost REAL"), "60");
+    assert_eq!(value(&rrt, 1, "solved BOOLEAN"), "0");
+    assert_eq!(value(&rrt, 1, "status ENUM"), "4");
+    assert_eq!(value(&rrt, 1, "solution length REAL"), "");
+    assert_eq!(value(&rrt, 1, "first solution time REAL"), "");
+    assert_eq!(value(&rrt, 1, "iterations INTEGER"), "300");
+    assert_eq!(value(&rrt, 1, "time limit reached BOOLEAN"), "0");
+    assert!(
+        rrt.progress.is_none(),
+        "first-solution planners have no progress"
+    );
+
+    // A planner whose only run failed lists only the properties a run has (like OMPL).
+    assert!(!improved.props.contains(&"solution length REAL"));
+    assert!(improved.props.contains(&"solved BOOLEAN"));
+    assert_eq!(value(&improved, 0, "time limit reached BOOLEAN"), "1");
+    assert_eq!(value(&improved, 0, "status ENUM"), "4");
+
+    // The anytime planner: final best cost, and progress from the cost trace.
+    assert_eq!(value(&star, 0, "best cost REAL"), "60");
+    assert_eq!(value(&star, 0, "first solution length REAL"), "70");
+    let (names, runs) = star.progress.as_ref().expect("rrt-star has progress");
+    assert_eq!(
+        names,
+        &["best cost REAL", "iterations INTEGER", "time REAL"]
+    );
+    assert_eq!(runs.len(), star.runs.len());
+    // Of the two samples at 0.6 s only the later one is kept.
+    assert_eq!(runs[0], "70,40,0.5,;60,91,0.6,;60,300,0.75,;");
+    assert_eq!(runs[1], "inf,300,0.75,;");
+}
+
+#[test]
+fn a_time_limit_is_written_as_seconds_per_run() {
+    let mut results = hand_built();
+    results.scenes[0].planner.max_time_s = Some(2.0);
+    results.scenes[0].planner.budget_time_s = Some(1.5);
+    let text = ompl::format_log(&results, &results.scenes[0]).unwrap();
+    // rrt, improved: 2 s; rrt-star: min(1.5, 2) s; the largest is written.
+    assert!(text.contains("\n2 seconds per run\n"), "{text}");
+    assert!(text.contains("\ntime_limited BOOLEAN = 1\n"));
+    assert!(text.contains("\nbudget_time_s = 1.5\n"));
+    assert!(text.contains("\nmax_time_s = 2\n"));
+}
+
+#[test]
+fn planner_names_are_ompl_style_and_distinct() {
+    let names: Vec<String> = PlannerKind::ALL.into_iter().map(planner_name).collect();
+    assert_eq!(
+        names,
+        [
+            "geometric_RRT",
+            "geometric_ImprovedRRT",
+            "geometric_RRTConnect",
+            "geometric_RRTstar",
+            "geometric_InformedRRTstar"
+        ]
+    );
+}
+
+#[test]
+fn free_text_cannot_break_the_format() {
+    let mut results = hand_built();
+    results.metadata.machine.cpu_model = "   ".into();
+    results.metadata.command_line = vec!["x\n|>>>\nEvil".into()];
+    results.scenes[0].title = "a\r\nb".into();
+    results.metadata.date = "yesterday, probably".into();
+    let text = ompl::format_log(&results, &results.scenes[0]).unwrap();
+    assert!(text.contains("\nRunning on UNKNOWN\n"), "{text}");
+    assert!(text.contains("\nStarting at yesterday,_probably\n"));
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("|>>>")).count(),
+        2,
+        "only the two block terminators start with |>>>"
+    );
+    assert!(text.contains("\nscene map-2d: a b\n"));
+}
+
+#[test]
+fn bad_results_are_refused_with_typed_errors() {
+    let mut r = hand_built();
+    r.scenes[0].name = "../evil".into();
+    for run in &mut r.runs {
+        run.scene = "../evil".into();
+    }
+    assert!(matches!(ompl::logs(&r), Err(ExportError::BadSceneName(_))));
+
+    let mut r = hand_built();
+    r.runs[2].path = None; // success without a path
+    let e = ompl::logs(&r).unwrap_err();
+    assert!(matches!(e, ExportError::Inconsistent { run: 0, .. }), "{e}");
+
+    let mut r = hand_built();
+    r.runs[0].scene = "elsewhere".into();
+    let e = ompl::logs(&r).unwrap_err();
+    assert!(e.to_string().contains("\"elsewhere\""), "{e}");
+
+    let mut r = hand_built();
+    r.runs.clear();
+    assert!(matches!(ompl::logs(&r), Err(ExportError::NoRuns)));
+    assert!(matches!(
+        ompl::format_log(&r, &r.scenes[0]),
+        Err(ExportError::SceneWithoutRuns(_))
+    ));
+
+    let mut r = hand_built();
+    r.scenes.push(r.scenes[0].clone());
+    assert!(matches!(
+        ompl::logs(&r),
+        Err(ExportError::DuplicateScene(_))
+    ));
+
+    // The control: the unmodified results export.
+    assert_eq!(ompl::logs(&hand_built()).unwrap().len(), 1);
+}
+
+#[test]
+fn the_output_folder_is_replaced_as_a_whole() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("ompl");
+    std::fs::create_dir(&dir).unwrap();
+    std::fs::write(dir.join("old-scene.log"), "stale").unwrap();
+    std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+    let written = ompl::write_logs(&hand_built(), &dir).unwrap();
+    assert_eq!(written, [dir.join("map-2d.log")]);
+    assert!(
+        !dir.join("old-scene.log").exists(),
+        "earlier logs are replaced"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    let text = std::fs::read_to_string(dir.join("map-2d.log")).unwrap();
+    assert_eq!(text, ompl::logs(&hand_built()).unwrap()[0].text);
+    let names: Vec<String> = std::fs::read_dir(tmp.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(!names.iter().any(|n| n.contains("staging")), "{names:?}");
+}
+
+fn planfig(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_planfig"))
+        .args(args)
+        .output()
+        .expect("planfig runs")
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf-8 temp path")
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("ompl");
+    let missing = tmp.path().join("missing.json");
+    let not_results = tmp.path().join("scene.json");
+    std::fs::write(&not_results, "{\"name\": 1}").unwrap();
+    for f in [&missing, &not_results] {
+        let o = planfig(&["export-ompl", s(f), "--out", s(&out)]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(s(f)), "{err}");
+        assert!(!out.exists(), "nothing is written on bad input");
+    }
+    let o = planfig(&["export-ompl", s(&missing)]);
+    assert_eq!(o.status.code(), Some(2), "--out is required");
+}
+
+/// The command that runs `ompl_benchmark_statistics`, if one is installed.
+fn ompl_stats() -> Option<Command> {
+    let command = |p: PathBuf| {
+        if p.extension().is_some_and(|x| x == "py") {
+            let mut c = Command::new("python3");
+            c.arg(p);
+            c
+        } else {
+            Command::new(p)
+        }
+    };
+    if let Some(p) = std::env::var_os("PLANFIG_OMPL_STATS") {
+        return Some(command(PathBuf::from(p)));
+    }
+    let venv =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv-ompl/bin/ompl_benchmark_statistics");
+    if venv.is_file() {
+        return Some(command(venv));
+    }
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .map(|d| d.join("ompl_benchmark_statistics"))
+        .find(|p| p.is_file())
+        .map(command)
+}
+
+/// Row counts of tables in a SQLite database, with python3's sqlite3 module.
+fn row_counts(db: &Path, queries: &[&str]) -> Vec<usize> {
+    let script = "import sqlite3, sys\nc = sqlite3.connect(sys.argv[1])\n\
+                  for q in sys.argv[2:]: print(c.execute(q).fetchone()[0])";
+    let o = Command::new("python3")
+        .arg("-c")
+        .arg(script)
+        .arg(db)
+        .args(queries)
+        .output()
+        .expect("python3 runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8(o.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn a_real_run_round_trips_through_ompl_benchmark_statistics() {
+    let Some(mut stats) = ompl_stats() else {
+        if std::env::var("PLANFIG_REQUIRE_OMPL").as_deref() == Ok("1") {
+            panic!("ompl_benchmark_statistics not found and PLANFIG_REQUIRE_OMPL=1");
+        }
+        println!("SKIP OMPL round trip: ompl_benchmark_statistics not found (pip install ompl)");
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let (out, logs) = (tmp.path().join("out"), tmp.path().join("ompl"));
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper-2d.toml");
+    let o = planfig(&[
+        "run",
+        s(&scene),
+        "--runs",
+        "5",
+        "--planners",
+        "rrt,rrt-star",
+        "--budget-iterations",
+        "200",
+        "--out",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let results_json = out.join("results.json");
+    let o = planfig(&["export-ompl", s(&results_json), "--out", s(&logs)]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let log = logs.join("paper-2d.log");
+    assert!(log.is_file());
+
+    let db = tmp.path().join("bench.db");
+    let o = stats
+        .arg(&log)
+        .arg("-d")
+        .arg(&db)
+        .output()
+        .expect("the script runs");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(!stdout.contains("Ignoring duplicate"), "{stdout}");
+
+    let results = read_results(&results_json).unwrap();
+    let solved = results.runs.iter().filter(|r| r.success).count();
+    // One progress row per distinct time of each rrt-star run's cost trace.
+    let progress: usize = results
+        .runs
+        .iter()
+        .filter(|r| r.planner == PlannerKind::RrtStar)
+        .map(|r| {
+            let mut t: Vec<u64> = r.cost_trace.iter().map(|p| p.time_s().to_bits()).collect();
+            t.dedup();
+            t.len()
+        })
+        .sum();
+    assert!(progress >= 5, "every rrt-star run has a trace");
+    let counts = row_counts(
+        &db,
+        &[
+            "SELECT COUNT(*) FROM experiments WHERE name = 'paper-2d' AND runcount = 5",
+            "SELECT COUNT(*) FROM plannerConfigs",
+            "SELECT COUNT(*) FROM runs",
+            "SELECT COUNT(*) FROM runs WHERE solved = 1 AND status = 6",
+            "SELECT COUNT(*) FROM runs r JOIN plannerConfigs p ON r.plannerid = p.id \
+             WHERE p.name = 'geometric_RRTstar'",
+            "SELECT COUNT(*) FROM progress",
+            "SELECT COUNT(*) FROM progress WHERE time IS NULL OR iterations IS NULL",
+            "SELECT COUNT(*) FROM enums WHERE name = 'status'",
+            "SELECT COUNT(*) FROM bestPlannerConfigs",
+        ],
+    );
+    assert_eq!(counts, [1, 2, 10, solved, 5, progress, 0, 10, 2]);
+
+    // The control: the script does check the counts (a run line short of one value fails).
+    let text = std::fs::read_to_string(&log).unwrap();
+    let broken = text.replacen("\n0; ", "\n", 1);
+    assert_ne!(broken, text);
+    let bad = tmp.path().join("broken.log");
+    std::fs::write(&bad, broken).unwrap();
+    let o = ompl_stats()
+        .unwrap()
+        .arg(&bad)
+        .arg("-d")
+        .arg(tmp.path().join("broken.db"))
+        .output()
+        .expect("the script runs");
+    assert!(!o.status.success(), "a broken log must not be accepted");
+}
