@@ -104,6 +104,7 @@ fn hand_built() -> Results {
             star,
         ],
         figure_runs: vec![],
+        reference: Default::default(),
     }
 }
 
