@@ -308,8 +308,8 @@ fn unknown_shape_field_or_planner() {
     );
     rejects(
         "planners = [\"rrt\", \"improved\"]",
-        "planners = [\"rrt\", \"rrt-star\"]",
-        &["experiment.planners[1]", "rrt-star"],
+        "planners = [\"rrt\", \"rrt-sharp\"]",
+        &["experiment.planners[1]", "rrt-sharp"],
     );
     rejects(
         "radius = 10.0",

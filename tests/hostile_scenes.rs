@@ -315,7 +315,7 @@ fn maps_at_the_limits_plan_and_draw() {
         serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
     for r in results["runs"].as_array().unwrap() {
         assert_eq!(r["success"], true, "{} {} failed", r["scene"], r["planner"]);
-        assert!(r["length_smoothed"].as_f64().unwrap().is_finite());
+        assert!(r["path"]["length_smoothed"].as_f64().unwrap().is_finite());
     }
     for name in ["huge", "tiny", "far"] {
         let png = out.join(format!("figures/{name}-compare.png"));

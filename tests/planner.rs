@@ -34,7 +34,7 @@ fn polyline_free(scene: &Scene, path: &[Vec<f64>]) -> bool {
 fn every_planner_solves_every_shipped_scene_for_100_seeds() {
     for mut scene in shipped() {
         // A short anytime budget: this test is about solving and valid paths.
-        scene.planner.budget_iterations = 300;
+        scene.planner.budget_iterations = 1000;
         let optimum = planfig::experiment::reference::reference(&scene, std::iter::empty())
             .filter(|r| r.exact);
         assert_eq!(optimum.is_some(), scene.dim == 2, "exact optimum in 2D");

@@ -73,7 +73,7 @@ fn report_embeds_every_chart_and_fetches_nothing() {
     let html = run_and_report(tmp.path());
     let charts = chart_files(tmp.path());
     // 4 shipped scenes × 3 charts × (PNG + SVG).
-    assert_eq!(charts.len(), 4 * 3 * 2, "{charts:?}");
+    assert_eq!(charts.len(), 4 * 5 * 2, "{charts:?}");
     for png in charts.iter().filter(|p| p.extension().unwrap() == "png") {
         let uri = format!(
             "data:image/png;base64,{}",
