@@ -52,6 +52,9 @@ fn figures_records_renderer_and_embeds_every_figure() {
             [
                 "figures/paper-2d-rrt.png",
                 "figures/paper-2d-improved.png",
+                "figures/paper-2d-rrt-connect.png",
+                "figures/paper-2d-rrt-star.png",
+                "figures/paper-2d-informed-rrt-star.png",
                 "figures/paper-2d-compare.png"
             ]
         );

@@ -90,6 +90,8 @@ fn figures_args<'a>(out: &'a str, seed: &'a str, runs: &'a str) -> Vec<&'a str> 
         seed,
         "--runs",
         runs,
+        "--planners",
+        "rrt,improved,rrt-connect",
     ]
 }
 
@@ -289,7 +291,7 @@ fn report_redraws_the_figures_of_the_run_that_wrote_the_results() {
         .into_iter()
         .filter(|(p, _)| p.starts_with("figures"))
         .collect();
-    assert_eq!(figures.len(), 12, "two scenes × (five planners + compare)");
+    assert_eq!(figures.len(), 8, "two scenes × (three planners + compare)");
     let copy = tmp.path().join("copy");
     std::fs::create_dir(&copy).unwrap();
     std::fs::copy(out.join("results.json"), copy.join("results.json")).unwrap();
