@@ -85,7 +85,7 @@ fn figures_records_renderer_and_embeds_every_figure() {
         }
         assert_eq!(figs[0]["planner"], "rrt");
         assert!(
-            figs[2]["planner"].is_null(),
+            figs[5]["planner"].is_null(),
             "the comparison figure belongs to no single planner"
         );
         let html = std::fs::read_to_string(out.join("report.html")).unwrap();
