@@ -213,6 +213,8 @@ fn a_second_writer_is_refused_while_the_first_runs() {
             s(&out),
             "--runs",
             "4000",
+            "--planners",
+            "rrt,improved",
         ])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
