@@ -9,7 +9,7 @@ use base64::engine::general_purpose::STANDARD;
 
 use super::bounds::BoundViolation;
 use super::charts::Chart;
-use super::figures::{ImageFormat, png_size};
+use super::figures::{mime, png_size};
 use super::findings::{Findings, Level};
 use super::format::escape;
 use super::html_tables::{comparison_table, definitions, parameters, scene_stats};
@@ -199,9 +199,6 @@ fn scenes(out: &mut String, d: &ReportData) {
         // One image per figure: PNG when both formats were drawn.
         let mut figs: Vec<&FigureFile> = Vec::new();
         for f in d.figures.iter().filter(|f| f.id.scene == sc.name) {
-            if !ImageFormat::of(f.format).sniff(&f.rendered.bytes) {
-                continue;
-            }
             match figs.iter_mut().find(|g| g.id == f.id) {
                 Some(g) if f.format == Format::Png => *g = f,
                 Some(_) => {}
@@ -215,11 +212,10 @@ fn scenes(out: &mut String, d: &ReportData) {
                     FigureKind::Planner(p) => format!("{}: tree and path", p.label()),
                     FigureKind::Compare => "every planner's smoothed path".to_string(),
                 };
-                let format = ImageFormat::of(f.format);
                 out.push_str("<figure>");
                 img(
                     out,
-                    format.mime(),
+                    mime(f.format),
                     &f.rendered.bytes,
                     &format!("{}, {what}", sc.name),
                     png_size(&f.rendered.bytes),
