@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
-use super::{PlanStatus, PlannerParams, Stopping};
+use super::{FirstSolution, PlanStatus, PlannerParams, Stopping};
 
 /// How many iterations pass between two looks at the clock under a time limit (a look
 /// costs about as much as a short iteration).
@@ -18,8 +18,6 @@ pub struct Budget {
     /// Iterations allowed.
     pub iterations: u64,
     deadline: Option<Instant>,
-    /// The iteration limit comes from the anytime budget (`budget_iterations`).
-    anytime: bool,
 }
 
 fn deadline(start: Instant, seconds: Option<f64>) -> Option<Instant> {
@@ -39,7 +37,6 @@ impl Budget {
                 start,
                 iterations: params.max_iterations,
                 deadline: deadline(start, params.max_time_s),
-                anytime: false,
             },
             Stopping::Anytime => {
                 let t = match (params.budget_time_s, params.max_time_s) {
@@ -50,7 +47,6 @@ impl Budget {
                     start,
                     iterations: params.budget_iterations.min(params.max_iterations),
                     deadline: deadline(start, t),
-                    anytime: true,
                 }
             }
         }
@@ -75,11 +71,6 @@ impl Budget {
             (false, true) => PlanStatus::MaxTime,
             (false, false) => PlanStatus::MaxIterations,
         }
-    }
-
-    /// Whether this is an anytime budget.
-    pub fn is_anytime(&self) -> bool {
-        self.anytime
     }
 }
 
@@ -129,9 +120,14 @@ impl Trace {
         self.best
     }
 
-    /// The first entry with a solution.
-    pub fn first(&self) -> Option<TracePoint> {
-        self.points.first().copied()
+    /// The first solution recorded.
+    pub fn first_solution(&self) -> Option<FirstSolution> {
+        let t = self.points.first()?;
+        Some(FirstSolution {
+            time_s: t.time_s(),
+            iteration: t.iteration(),
+            length: t.best_length()?,
+        })
     }
 
     /// The trace, closed with a final entry at `iteration`.

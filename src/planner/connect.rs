@@ -6,11 +6,10 @@
 
 use rand::Rng;
 
-use super::budget::{Budget, Trace};
+use super::budget::Budget;
 use super::nearest::NearestIndex;
-use super::{FirstSolution, PlanOutcome, PlanStatus, PlannerParams, Tree, rrt, uniform_sample};
+use super::{PlanOutcome, PlanStatus, PlannerParams, Tree, rrt, uniform_sample};
 use crate::geometry::{Point, World};
-use crate::path::polyline_length;
 
 /// A tree with its nearest-neighbour index.
 struct Growing<const D: usize> {
@@ -98,27 +97,16 @@ pub fn plan<const D: usize>(
     let mut from_start = Growing::new(start);
     let mut from_goal = Growing::new(goal);
     let mut checks = 0u64;
-    let finish =
-        |a: Growing<D>, b: Growing<D>, path: Option<Vec<Point<D>>>, status, iterations, checks| {
-            let mut trace = Trace::default();
-            if let Some(p) = &path {
-                trace.improve(budget, iterations, polyline_length(p));
-            }
-            let first_solution = trace.first().map(|t| FirstSolution {
-                time_s: t.time_s(),
-                iteration: t.iteration(),
-                length: t.best_length().unwrap_or(0.0),
-            });
-            PlanOutcome {
-                trees: vec![a.tree, b.tree],
-                path,
-                status,
-                iterations,
-                collision_checks: checks,
-                first_solution,
-                cost_trace: trace.finish(budget, iterations),
-            }
-        };
+    let finish = |a: Growing<D>, b: Growing<D>, path, status, iterations, checks| {
+        PlanOutcome::first_solution_only(
+            vec![a.tree, b.tree],
+            path,
+            status,
+            iterations,
+            checks,
+            budget,
+        )
+    };
     if start == goal {
         let path = Some(vec![start]);
         return finish(from_start, from_goal, path, PlanStatus::Solved, 0, checks);

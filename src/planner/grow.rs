@@ -8,16 +8,14 @@
 
 use rand::Rng;
 
-use super::budget::{Budget, Trace};
+use super::budget::Budget;
 use super::nearest::NearestIndex;
 use super::{
-    FirstSolution, PlanOutcome, PlanStatus, PlannerKind, PlannerParams, Tree, improved, rrt,
-    uniform_sample,
+    PlanOutcome, PlanStatus, PlannerKind, PlannerParams, Tree, improved, rrt, uniform_sample,
 };
 use crate::geometry::{Point, World};
-use crate::path::polyline_length;
 
-/// A finished query: the tree, the path (if any) and its bookkeeping.
+/// A finished query of one tree.
 fn outcome<const D: usize>(
     tree: Tree<D>,
     path: Option<Vec<Point<D>>>,
@@ -26,24 +24,7 @@ fn outcome<const D: usize>(
     checks: u64,
     budget: &Budget,
 ) -> PlanOutcome<D> {
-    let mut trace = Trace::default();
-    if let Some(p) = &path {
-        trace.improve(budget, iterations, polyline_length(p));
-    }
-    let first_solution = trace.first().map(|t| FirstSolution {
-        time_s: t.time_s(),
-        iteration: t.iteration(),
-        length: t.best_length().unwrap_or(0.0),
-    });
-    PlanOutcome {
-        trees: vec![tree],
-        path,
-        status,
-        iterations,
-        collision_checks: checks,
-        first_solution,
-        cost_trace: trace.finish(budget, iterations),
-    }
+    PlanOutcome::first_solution_only(vec![tree], path, status, iterations, checks, budget)
 }
 
 /// Plans with `rrt` or `improved` until the first solution or a limit of `budget`.

@@ -60,11 +60,6 @@ impl<const D: usize> InformedSampler<D> {
         })
     }
 
-    /// The straight-line distance between the foci.
-    pub fn c_min(&self) -> f64 {
-        self.c_min
-    }
-
     /// The rotation from the ellipsoid's frame (first axis along start → goal) to the world.
     pub fn rotation(&self) -> &SMatrix<f64, D, D> {
         &self.rotation
@@ -87,48 +82,12 @@ impl<const D: usize> InformedSampler<D> {
         }
         self.rotation * x + self.centre
     }
-
-    /// Whether `p` lies in the hyperspheroid (`‖p − start‖ + ‖p − goal‖ ≤ c_best`), given the
-    /// foci.
-    pub fn contains(start: &Point<D>, goal: &Point<D>, p: &Point<D>, c_best: f64) -> bool {
-        (p - start).norm() + (p - goal).norm() <= c_best
-    }
-}
-
-/// The Lebesgue measure of the unit `d`-ball.
-pub fn unit_ball_volume(d: usize) -> f64 {
-    let h = d as f64 / 2.0;
-    std::f64::consts::PI.powf(h) / gamma_half_integer(d + 2)
-}
-
-/// Γ(n/2) for a positive integer n.
-fn gamma_half_integer(n: usize) -> f64 {
-    // Γ(1/2) = √π, Γ(1) = 1, Γ(x + 1) = x Γ(x).
-    let (mut g, mut x) = if n.is_multiple_of(2) {
-        (1.0, 1.0)
-    } else {
-        (std::f64::consts::PI.sqrt(), 0.5)
-    };
-    while 2.0 * x < n as f64 {
-        g *= x;
-        x += 1.0;
-    }
-    g
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use rand::SeedableRng;
-
-    #[test]
-    fn ball_volumes_match_closed_forms() {
-        use std::f64::consts::PI;
-        assert!((unit_ball_volume(1) - 2.0).abs() < 1e-12);
-        assert!((unit_ball_volume(2) - PI).abs() < 1e-12);
-        assert!((unit_ball_volume(3) - 4.0 / 3.0 * PI).abs() < 1e-12);
-        assert!((unit_ball_volume(4) - PI * PI / 2.0).abs() < 1e-12);
-    }
 
     #[test]
     fn rotation_maps_the_first_axis_onto_start_to_goal() {

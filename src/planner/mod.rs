@@ -108,6 +108,52 @@ pub struct PlanOutcome<const D: usize> {
 }
 
 impl<const D: usize> PlanOutcome<D> {
+    /// A finished query; the first solution and the cost trace come from `trace`.
+    pub fn from_trace(
+        trees: Vec<Tree<D>>,
+        path: Option<Vec<Point<D>>>,
+        status: PlanStatus,
+        iterations: u64,
+        collision_checks: u64,
+        trace: budget::Trace,
+        budget: &Budget,
+    ) -> PlanOutcome<D> {
+        PlanOutcome {
+            trees,
+            path,
+            status,
+            iterations,
+            collision_checks,
+            first_solution: trace.first_solution(),
+            cost_trace: trace.finish(budget, iterations),
+        }
+    }
+
+    /// A finished query of a planner that stops at its first solution: its trace is that
+    /// solution (if any) and the final entry.
+    pub fn first_solution_only(
+        trees: Vec<Tree<D>>,
+        path: Option<Vec<Point<D>>>,
+        status: PlanStatus,
+        iterations: u64,
+        collision_checks: u64,
+        budget: &Budget,
+    ) -> PlanOutcome<D> {
+        let mut trace = budget::Trace::default();
+        if let Some(p) = &path {
+            trace.improve(budget, iterations, crate::path::polyline_length(p));
+        }
+        Self::from_trace(
+            trees,
+            path,
+            status,
+            iterations,
+            collision_checks,
+            trace,
+            budget,
+        )
+    }
+
     /// Nodes over all trees.
     pub fn tree_nodes(&self) -> usize {
         self.trees.iter().map(|t| t.nodes.len()).sum()

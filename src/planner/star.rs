@@ -22,7 +22,7 @@ use smallvec::SmallVec;
 use super::budget::{Budget, Trace};
 use super::informed::InformedSampler;
 use super::nearest::NearestIndex;
-use super::{FirstSolution, PlanOutcome, PlannerParams, Tree, rrt, uniform_sample};
+use super::{PlanOutcome, PlannerParams, Tree, rrt, uniform_sample};
 use crate::geometry::{Point, World};
 
 /// Probability of sampling the goal itself (OMPL's RRT* default).
@@ -305,37 +305,16 @@ pub fn plan<const D: usize>(
         }
     }
 
+    let tree = t.tree();
     let path = best.map(|(i, _)| {
-        let mut p = {
-            let mut path = vec![t.nodes[i]];
-            let mut j = i;
-            while j != 0 {
-                j = t.parents[j] as usize;
-                path.push(t.nodes[j]);
-            }
-            path.reverse();
-            path
-        };
+        let mut p = tree.path_to(i);
         if p.last() != Some(&goal) {
             p.push(goal);
         }
         p
     });
     let status = budget.end_status(path.is_some(), timed_out);
-    let first_solution = trace.first().map(|f| FirstSolution {
-        time_s: f.time_s(),
-        iteration: f.iteration(),
-        length: f.best_length().unwrap_or(0.0),
-    });
-    PlanOutcome {
-        trees: vec![t.tree()],
-        path,
-        status,
-        iterations,
-        collision_checks: checks,
-        first_solution,
-        cost_trace: trace.finish(budget, iterations),
-    }
+    PlanOutcome::from_trace(vec![tree], path, status, iterations, checks, trace, budget)
 }
 
 #[cfg(test)]
