@@ -28,10 +28,10 @@ pub struct FiguresArgs {
 /// builds the charts and the report, and puts the whole folder in place at once.
 pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
     let scenes = crate::scene::load_all(&args.experiment.scenes)?;
-    args.experiment.options()?;
+    let opts = args.experiment.options()?;
     let mut session = super::open_session(args.renderer)?;
     let out = OutputDir::begin(&args.experiment.out)?;
-    let results = super::run::execute(scenes, &args.experiment)?;
+    let results = super::run::execute(scenes, &args.experiment, &opts)?;
     let figures = render_results(
         &mut session,
         &results,

@@ -57,11 +57,11 @@ impl ExperimentArgs {
     }
 }
 
-/// Runs every (already validated) scene on a pool of worker threads.
-pub fn execute(scenes: Vec<Scene>, args: &ExperimentArgs) -> Result<Results> {
-    let opts = args.options()?;
+/// Runs every (already validated) scene with the (validated) overrides on a pool of worker
+/// threads.
+pub fn execute(scenes: Vec<Scene>, args: &ExperimentArgs, opts: &RunOptions) -> Result<Results> {
     let scenes: Vec<Scene> = scenes.iter().map(|s| opts.apply(s)).collect();
-    let total = experiment::total_runs(&scenes, &opts);
+    let total = experiment::total_runs(&scenes, opts);
     if total > MAX_RUNS {
         bail!(
             "{total} runs requested (scenes × planners × runs); one command makes at most {MAX_RUNS}: \
@@ -82,10 +82,10 @@ pub fn execute(scenes: Vec<Scene>, args: &ExperimentArgs) -> Result<Results> {
     } else {
         ProgressBar::hidden()
     };
-    let (runs, figure_runs) = pool.install(|| experiment::run_all(&scenes, &opts, &|| bar.inc(1)));
+    let (runs, figure_runs) = pool.install(|| experiment::run_all(&scenes, opts, &|| bar.inc(1)));
     bar.finish_and_clear();
     let time_limited = scenes.iter().any(|s| {
-        let (planners, _) = experiment::plan_for(s, &opts);
+        let (planners, _) = experiment::plan_for(s, opts);
         planners.iter().any(|(p, _)| {
             s.planner.max_time_s.is_some()
                 || p.info().stopping == crate::planner::Stopping::Anytime
@@ -129,9 +129,9 @@ pub fn announce(results: &Results) {
 pub fn run(args: &RunArgs) -> Result<ExitCode> {
     // Validate everything and take the output folder before anything runs.
     let scenes = scene::load_all(&args.scenes)?;
-    args.options()?;
+    let opts = args.options()?;
     let out = OutputDir::begin(&args.out)?;
-    let results = execute(scenes, args)?;
+    let results = execute(scenes, args, &opts)?;
     let artifacts = report::result_artifacts(&results)?;
     report::write_generation(out.path(), &artifacts, &ArtifactKind::ALL)?;
     out.commit()?;

@@ -135,26 +135,50 @@ pub fn run_in<const D: usize>(
     (record, outcome.trees)
 }
 
+/// One seeded query with its record, and the recorded trees when `keep` is set (converting
+/// a tree nobody draws would cost a copy of every node).
+fn run_kept<const D: usize>(
+    scene: &Scene,
+    world: &World<D>,
+    planner: PlannerKind,
+    run: u32,
+    seed: u64,
+    keep: bool,
+) -> (RunRecord, Option<Vec<RecordedTree>>) {
+    let (record, trees) = run_in(scene, world, planner, run, seed);
+    (
+        record,
+        keep.then(|| trees.iter().map(RecordedTree::of).collect()),
+    )
+}
+
+/// [`run_kept`] on a scene of any supported dimension.
+fn run_scene(
+    scene: &Scene,
+    planner: PlannerKind,
+    run: u32,
+    seed: u64,
+    keep: bool,
+) -> (RunRecord, Option<Vec<RecordedTree>>) {
+    match scene.dim {
+        2 => run_kept(scene, &scene.world::<2>(), planner, run, seed, keep),
+        3 => run_kept(scene, &scene.world::<3>(), planner, run, seed, keep),
+        d => unreachable!("scene dimension {d} passed validation"),
+    }
+}
+
 /// Runs one seeded query on a scene of any supported dimension.
 pub fn run_one(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> RunRecord {
-    replay(scene, planner, run, seed).record
+    run_scene(scene, planner, run, seed, false).0
 }
 
 /// Runs one seeded query and keeps its tree, for figures of a scene that has no recorded
 /// results (`planfig render`).
 pub fn replay(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> Replay {
-    fn go<const D: usize>(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> Replay {
-        let world = scene.world::<D>();
-        let (record, trees) = run_in(scene, &world, planner, run, seed);
-        Replay {
-            record,
-            trees: trees.iter().map(RecordedTree::of).collect(),
-        }
-    }
-    match scene.dim {
-        2 => go::<2>(scene, planner, run, seed),
-        3 => go::<3>(scene, planner, run, seed),
-        d => unreachable!("scene dimension {d} passed validation"),
+    let (record, trees) = run_scene(scene, planner, run, seed, true);
+    Replay {
+        record,
+        trees: trees.unwrap_or_default(),
     }
 }
 
@@ -236,14 +260,8 @@ pub fn run_all(
             let scene = &scenes[j.scene];
             let keep = j.run == super::FIGURE_RUN;
             let (record, tree) = match &worlds[j.scene] {
-                AnyWorld::D2(w) => {
-                    let (r, t) = run_in(scene, w, j.planner, j.run, j.seed);
-                    (r, keep.then(|| t.iter().map(RecordedTree::of).collect()))
-                }
-                AnyWorld::D3(w) => {
-                    let (r, t) = run_in(scene, w, j.planner, j.run, j.seed);
-                    (r, keep.then(|| t.iter().map(RecordedTree::of).collect()))
-                }
+                AnyWorld::D2(w) => run_kept(scene, w, j.planner, j.run, j.seed, keep),
+                AnyWorld::D3(w) => run_kept(scene, w, j.planner, j.run, j.seed, keep),
             };
             progress();
             (record, tree)
