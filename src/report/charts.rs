@@ -87,7 +87,7 @@ impl Chart {
     }
 }
 
-fn color(p: PlannerKind) -> RGBColor {
+pub(super) fn color(p: PlannerKind) -> RGBColor {
     let c = planner_color(p);
     RGBColor(c.0, c.1, c.2)
 }
@@ -95,9 +95,9 @@ fn color(p: PlannerKind) -> RGBColor {
 const BOUND_COLOR: RGBColor = RGBColor(0x2c, 0xa0, 0x2c);
 
 /// One planner's runs on one scene, in run order.
-struct PlannerRuns<'a> {
-    planner: PlannerKind,
-    runs: Vec<&'a RunRecord>,
+pub(super) struct PlannerRuns<'a> {
+    pub(super) planner: PlannerKind,
+    pub(super) runs: Vec<&'a RunRecord>,
 }
 
 impl PlannerRuns<'_> {
@@ -123,7 +123,7 @@ impl PlannerRuns<'_> {
     }
 }
 
-fn planner_runs<'a>(results: &'a Results, scene: &str) -> Vec<PlannerRuns<'a>> {
+pub(super) fn planner_runs<'a>(results: &'a Results, scene: &str) -> Vec<PlannerRuns<'a>> {
     PlannerKind::ALL
         .into_iter()
         .filter_map(|planner| {

@@ -5,10 +5,11 @@
 
 use plotters::style::RGBColor;
 
+use super::charts::{PlannerRuns, color, planner_runs};
 use super::plot::{Axis, Curve, CurveSpec, PointMark, Quantity, RefLine};
 use super::stats::{clopper_pearson, median_interval};
 use crate::experiment::{Results, RunRecord};
-use crate::planner::{PlannerKind, Stopping};
+use crate::planner::Stopping;
 use crate::scene::Scene;
 
 /// Confidence level of the bands.
@@ -18,31 +19,11 @@ pub const GRID_POINTS: usize = 80;
 
 const REFERENCE_COLOR: RGBColor = RGBColor(0x2c, 0xa0, 0x2c);
 
-fn color(p: PlannerKind) -> RGBColor {
-    let c = crate::figure::build::planner_color(p);
-    RGBColor(c.0, c.1, c.2)
-}
-
-/// The runs of each planner on a scene, in registry order.
-fn groups<'a>(results: &'a Results, scene: &str) -> Vec<(PlannerKind, Vec<&'a RunRecord>)> {
-    PlannerKind::ALL
-        .into_iter()
-        .filter_map(|p| {
-            let runs: Vec<&RunRecord> = results
-                .runs
-                .iter()
-                .filter(|r| r.scene == scene && r.planner == p)
-                .collect();
-            (!runs.is_empty()).then_some((p, runs))
-        })
-        .collect()
-}
-
 /// Whether the scene has an anytime planner (the charts of this module are drawn then).
 pub fn has_anytime(results: &Results, scene: &str) -> bool {
-    groups(results, scene)
+    planner_runs(results, scene)
         .iter()
-        .any(|(p, _)| p.info().stopping == Stopping::Anytime)
+        .any(|g| g.planner.info().stopping == Stopping::Anytime)
 }
 
 /// The best length of a run at time `t` (`+∞` before its first solution).
@@ -79,8 +60,8 @@ pub fn median_band(values: &mut [f64]) -> (Option<f64>, Option<(f64, f64)>) {
 }
 
 /// A log-spaced time grid over every run's trace.
-fn grid(groups: &[(PlannerKind, Vec<&RunRecord>)]) -> Option<Vec<f64>> {
-    let runs = groups.iter().flat_map(|(_, r)| r.iter());
+fn grid(groups: &[PlannerRuns]) -> Option<Vec<f64>> {
+    let runs = groups.iter().flat_map(|g| g.runs.iter());
     let lo = runs
         .clone()
         .filter_map(|r| r.first_solution_time_s)
@@ -107,12 +88,12 @@ fn time_axis(grid: &[f64]) -> Axis {
 
 /// The convergence chart: median best length against time, one line per anytime planner.
 pub fn convergence(results: &Results, scene: &Scene) -> Option<CurveSpec> {
-    let groups = groups(results, &scene.name);
+    let groups = planner_runs(results, &scene.name);
     let grid = grid(&groups)?;
     let mut curves = Vec::new();
     let mut points = Vec::new();
     let mut ys: Vec<f64> = Vec::new();
-    for (p, runs) in &groups {
+    for PlannerRuns { planner: p, runs } in &groups {
         let n = runs.len();
         if p.info().stopping == Stopping::Anytime {
             let mut line = Vec::new();
@@ -194,11 +175,11 @@ pub fn convergence(results: &Results, scene: &Scene) -> Option<CurveSpec> {
 
 /// The success chart: the share of runs solved by each time, with Clopper–Pearson bands.
 pub fn success(results: &Results, scene: &Scene) -> Option<CurveSpec> {
-    let groups = groups(results, &scene.name);
+    let groups = planner_runs(results, &scene.name);
     let grid = grid(&groups)?;
     let curves = groups
         .iter()
-        .map(|(p, runs)| {
+        .map(|PlannerRuns { planner: p, runs }| {
             let n = runs.len() as u64;
             let mut line = Vec::new();
             let mut band = Vec::new();

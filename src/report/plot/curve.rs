@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use super::legend::{Glyph, draw_legend, legend_height};
 use super::line::{Marker, RefLine};
-use super::{Axis, Draw, GRID, Ticked, err, font};
+use super::{Axis, Draw, draw_refs, err, mesh};
 
 /// One planner's curve: the line, and a band where it is defined.
 #[derive(Debug, Clone)]
@@ -88,29 +88,13 @@ impl Draw for CurveSpec {
         let (_, h) = root.dim_in_pixel();
         let (plot, legend) = root.split_vertically(h - legend_height(root, &entries)?);
         let (x, y) = (&self.x, &self.y);
-        let mut chart = ChartBuilder::on(&plot)
-            .caption(&self.caption, font(24))
-            .margin(14)
-            .margin_right(28)
-            .x_label_area_size(52)
-            .y_label_area_size(86)
-            .build_cartesian_2d(
-                Ticked::new(x.range.clone(), x.ticks.clone()),
-                Ticked::new(y.range.clone(), y.ticks.clone()),
-            )
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc(x.title())
-            .y_desc(y.title())
-            .x_label_formatter(&|p| x.label(*p))
-            .y_label_formatter(&|p| y.label(*p))
-            .label_style(font(16))
-            .axis_desc_style(font(17))
-            .bold_line_style(GRID)
-            .light_line_style(TRANSPARENT)
-            .draw()
-            .map_err(err)?;
+        let mut chart = mesh(
+            &plot,
+            &self.caption,
+            (x.range.clone(), x.ticks.clone(), &x.title()),
+            &|p| x.label(*p),
+            y,
+        )?;
         let pos = |px: f64, py: f64| Some((x.pos(px)?, y.pos(py)?));
         for c in &self.curves {
             // The band: one polygon per defined stretch.
@@ -164,19 +148,7 @@ impl Draw for CurveSpec {
                 .draw_series(std::iter::once(Circle::new(at, 6, p.color.filled())))
                 .map_err(err)?;
         }
-        let (x0, x1) = (x.range.start, x.range.end);
-        for r in &self.refs {
-            if let Some(p) = y.pos(r.value) {
-                chart
-                    .draw_series(DashedLineSeries::new(
-                        vec![(x0, p), (x1, p)],
-                        8,
-                        6,
-                        r.color.stroke_width(2),
-                    ))
-                    .map_err(err)?;
-            }
-        }
+        draw_refs(&mut chart, &self.refs, &x.range, y)?;
         draw_legend(&legend, &entries)
     }
 }

@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use super::axis::{Axis, trim};
 use super::legend::{Glyph, draw_legend, legend_height};
-use super::{Draw, GRID, TEXT, Ticked, err, font};
+use super::{Draw, TEXT, draw_refs, err, mesh};
 use crate::render::ticks;
 use crate::report::format::fixed;
 
@@ -91,42 +91,14 @@ impl Draw for LineSpec {
             .into_iter()
             .filter(|t| t.fract() == 0.0)
             .collect();
-        let mut chart = ChartBuilder::on(&plot)
-            .caption(&self.caption, font(24))
-            .margin(14)
-            .margin_right(28)
-            .x_label_area_size(52)
-            .y_label_area_size(86)
-            .build_cartesian_2d(
-                Ticked::new(self.x_range.clone(), x_ticks),
-                Ticked::new(y.range.clone(), y.ticks.clone()),
-            )
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc(&self.x_title)
-            .y_desc(y.title())
-            .x_label_formatter(&|v| trim(&fixed(*v, 1)))
-            .y_label_formatter(&|p| y.label(*p))
-            .label_style(font(16))
-            .axis_desc_style(font(17))
-            .bold_line_style(GRID)
-            .light_line_style(TRANSPARENT)
-            .draw()
-            .map_err(err)?;
-        let (x0, x1) = (self.x_range.start, self.x_range.end);
-        for r in &self.refs {
-            if let Some(p) = y.pos(r.value) {
-                chart
-                    .draw_series(DashedLineSeries::new(
-                        vec![(x0, p), (x1, p)],
-                        8,
-                        6,
-                        r.color.stroke_width(2),
-                    ))
-                    .map_err(err)?;
-            }
-        }
+        let mut chart = mesh(
+            &plot,
+            &self.caption,
+            (self.x_range.clone(), x_ticks, &self.x_title),
+            &|v| trim(&fixed(*v, 1)),
+            y,
+        )?;
+        draw_refs(&mut chart, &self.refs, &self.x_range, y)?;
         for s in &self.series {
             let mut segment: Vec<(f64, f64)> = Vec::new();
             let mut segments = Vec::new();

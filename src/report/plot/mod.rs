@@ -79,6 +79,68 @@ fn font(size: u32) -> TextStyle<'static> {
     (font::FAMILY, size).into_font().color(&TEXT)
 }
 
+/// The plot area of a line or curve chart: caption, the two axes (titles, tick labels,
+/// grid) and the mesh drawn.
+type Plot<'a, DB> = ChartContext<'a, DB, plotters::coord::cartesian::Cartesian2d<Ticked, Ticked>>;
+
+/// Builds and draws the mesh of a chart with x ticks `x_ticks` over `x_range`, the x title,
+/// the x tick labels from `x_label`, and the value axis `y`.
+fn mesh<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    x: (Range<f64>, Vec<f64>, &str),
+    x_label: &dyn Fn(&f64) -> String,
+    y: &Axis,
+) -> Result<Plot<'a, DB>> {
+    let (x_range, x_ticks, x_title) = x;
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, font(24))
+        .margin(14)
+        .margin_right(28)
+        .x_label_area_size(52)
+        .y_label_area_size(86)
+        .build_cartesian_2d(
+            Ticked::new(x_range, x_ticks),
+            Ticked::new(y.range.clone(), y.ticks.clone()),
+        )
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_title)
+        .y_desc(y.title())
+        .x_label_formatter(x_label)
+        .y_label_formatter(&|p| y.label(*p))
+        .label_style(font(16))
+        .axis_desc_style(font(17))
+        .bold_line_style(GRID)
+        .light_line_style(TRANSPARENT)
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
+}
+
+/// Dashed horizontal reference lines across `x_range`.
+fn draw_refs<DB: DrawingBackend>(
+    chart: &mut Plot<'_, DB>,
+    refs: &[RefLine],
+    x_range: &Range<f64>,
+    y: &Axis,
+) -> Result<()> {
+    for r in refs {
+        if let Some(p) = y.pos(r.value) {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(x_range.start, p), (x_range.end, p)],
+                    8,
+                    6,
+                    r.color.stroke_width(2),
+                ))
+                .map_err(err)?;
+        }
+    }
+    Ok(())
+}
+
 /// Something that draws itself on any plotters backend.
 pub trait Draw {
     /// Draws onto `root` (already filled white).
