@@ -261,8 +261,8 @@ fn figures_rejects_a_bad_scene_before_writing() {
 /// Writes the four result files of `r` into `dir` (as `planfig run` would).
 fn write_results(dir: &Path, r: &Results) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)?;
-    for (name, bytes) in planfig::experiment::output::result_files(r)? {
-        std::fs::write(dir.join(name), bytes)?;
+    for (file, bytes) in planfig::experiment::output::result_files(r)? {
+        std::fs::write(dir.join(file.file_name()), bytes)?;
     }
     Ok(())
 }

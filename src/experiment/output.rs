@@ -102,17 +102,41 @@ pub fn summary_csv(summaries: &[Summary]) -> Result<Vec<u8>> {
     Ok(w.into_inner()?)
 }
 
-/// The four result files and their contents: `results.json`, `runs.csv`, `summary.csv`,
-/// `summary.json`.
-pub fn result_files(results: &Results) -> Result<Vec<(&'static str, Vec<u8>)>> {
+/// One of the result files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ResultFile {
+    /// `results.json`: metadata, scenes, every run, figure runs, references.
+    Results,
+    /// `runs.csv`: one row per run.
+    RunsCsv,
+    /// `summary.csv`: one row per scene × planner.
+    SummaryCsv,
+    /// `summary.json`: the same summaries as JSON.
+    SummaryJson,
+}
+
+impl ResultFile {
+    /// Its file name in the output folder.
+    pub fn file_name(self) -> &'static str {
+        match self {
+            ResultFile::Results => "results.json",
+            ResultFile::RunsCsv => "runs.csv",
+            ResultFile::SummaryCsv => "summary.csv",
+            ResultFile::SummaryJson => "summary.json",
+        }
+    }
+}
+
+/// The four result files and their contents.
+pub fn result_files(results: &Results) -> Result<Vec<(ResultFile, Vec<u8>)>> {
     let summaries = results.summaries();
     let json = serde_json::to_vec(results).context("cannot serialise results")?;
     let sj = serde_json::to_vec_pretty(&summaries).context("cannot serialise summary")?;
     Ok(vec![
-        ("results.json", json),
-        ("runs.csv", runs_csv(results)?),
-        ("summary.csv", summary_csv(&summaries)?),
-        ("summary.json", sj),
+        (ResultFile::Results, json),
+        (ResultFile::RunsCsv, runs_csv(results)?),
+        (ResultFile::SummaryCsv, summary_csv(&summaries)?),
+        (ResultFile::SummaryJson, sj),
     ])
 }
 

@@ -6,7 +6,8 @@ use std::path::Path;
 use anyhow::{Context, Result};
 
 use super::manifest::{ArtifactInfo, ArtifactKind, Manifest};
-use crate::experiment::{Results, output};
+use crate::experiment::Results;
+use crate::experiment::output::{self, ResultFile};
 use crate::fsutil::write_atomic;
 
 /// A file to write and its manifest entry.
@@ -30,13 +31,13 @@ impl Artifact {
 pub fn result_artifacts(results: &Results) -> Result<Vec<Artifact>> {
     Ok(output::result_files(results)?
         .into_iter()
-        .map(|(name, bytes)| {
-            let kind = match name {
-                "results.json" => ArtifactKind::Results,
-                "summary.json" => ArtifactKind::Summary,
-                _ => ArtifactKind::Csv,
+        .map(|(file, bytes)| {
+            let kind = match file {
+                ResultFile::Results => ArtifactKind::Results,
+                ResultFile::SummaryJson => ArtifactKind::Summary,
+                ResultFile::RunsCsv | ResultFile::SummaryCsv => ArtifactKind::Csv,
             };
-            Artifact::new(ArtifactInfo::new(name, kind, &bytes), bytes)
+            Artifact::new(ArtifactInfo::new(file.file_name(), kind, &bytes), bytes)
         })
         .collect())
 }
