@@ -305,16 +305,11 @@ mod tests {
         let err = OutputDir::begin(&out).unwrap_err();
         assert!(matches!(err, OutputError::Busy(_)), "{err}");
         assert!(err.to_string().starts_with("another planfig is writing to"));
-        // Simulate a killed run's leftover: it is removed by the next writer.
-        let left = first.path().to_path_buf();
-        std::mem::forget(first); // neither committed nor cleaned, lock file handle leaked
-        // The leaked handle still holds the lock in this process; release by reopening
-        // is impossible, so check cleanup with a second folder name instead.
-        assert!(left.exists());
-        let other = tmp.path().join("other");
-        let leftover = tmp.path().join(".other.planfig-staging-1-1");
+        drop(first);
+        // A killed run's leftover: removed by the next writer of the same folder.
+        let leftover = tmp.path().join(".out.planfig-staging-1-1");
         fs::create_dir(&leftover).unwrap();
-        let o = OutputDir::begin(&other).unwrap();
+        let o = OutputDir::begin(&out).unwrap();
         assert!(!leftover.exists());
         drop(o);
     }
