@@ -1,0 +1,41 @@
+//! Helpers shared by the integration tests that run the `planfig` binary.
+#![allow(dead_code)] // each test crate uses its own subset
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+pub mod hand_built;
+
+use planfig::experiment::Results;
+
+/// Runs the binary with `args`.
+pub fn planfig(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_planfig"))
+        .args(args)
+        .output()
+        .expect("planfig runs")
+}
+
+/// Asserts that a run succeeded, showing its stderr otherwise.
+pub fn ok(out: &Output) {
+    assert!(
+        out.status.success(),
+        "planfig failed: {}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A temporary path as a command-line argument.
+pub fn s(p: &Path) -> &str {
+    p.to_str().expect("utf-8 temp path")
+}
+
+/// Writes the four result files of `r` into `dir` (as `planfig run` would).
+pub fn write_results(dir: &Path, r: &Results) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    for (file, bytes) in planfig::experiment::output::result_files(r)? {
+        std::fs::write(dir.join(file.file_name()), bytes)?;
+    }
+    Ok(())
+}
