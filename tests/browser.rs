@@ -169,20 +169,22 @@ fn report_renders_in_chromium() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    // A figure file as the renderer would leave it, so figure embedding is exercised too.
-    std::fs::create_dir_all(dir.join("figures")).unwrap();
-    image::RgbImage::from_pixel(64, 48, image::Rgb([214, 39, 40]))
-        .save(dir.join("figures/paper-2d-rrt.png"))
-        .unwrap();
+    // `report` redraws every figure from the recorded figure runs and embeds it.
     planfig(&[
         "report",
         "--results",
         dir.join("results.json").to_str().unwrap(),
+        "--renderer",
+        "plotters",
     ]);
     let report = dir.join("report.html");
     let html = std::fs::read_to_string(&report).unwrap();
     let img_tags = html.matches("<img ").count();
-    assert_eq!(img_tags, 4 * 3 + 1, "12 charts and one figure");
+    // Four scenes × (five planners' trees + one comparison) figures, and five charts each.
+    let trees = html.matches(": tree and path\"").count();
+    let compares = html.matches("every planner&#39;s smoothed path\"").count();
+    assert_eq!((trees, compares), (4 * 5, 4), "figures embedded");
+    assert_eq!(img_tags, 4 * 6 + 4 * 5, "24 figures and 20 charts");
 
     // Every image decodes and nothing is fetched, at desktop width.
     let desk = probe(&bin, tmp.path(), &html, "desktop", "1280,2000");
@@ -192,9 +194,11 @@ fn report_renders_in_chromium() {
         "{:?}",
         desk.sizes
     );
-    assert!(
-        desk.sizes.contains(&(64, 48)),
-        "the figure decodes at its size"
+    assert_eq!(
+        desk.sizes.iter().filter(|&&s| s == (1600, 1200)).count(),
+        4 * 6,
+        "every figure decodes at its size: {:?}",
+        desk.sizes
     );
     assert_eq!(desk.fetched, 0, "the report fetched a resource");
 
