@@ -7,6 +7,7 @@ use planfig::experiment::{self, replay, run_one, seed::run_rng};
 use planfig::geometry::{Obstacle, World};
 use planfig::path::{polyline_length, prune::prune};
 use planfig::planner::PlannerParams;
+use planfig::planner::budget::TracePoint;
 use planfig::planner::{PlannerKind, plan};
 use planfig::scene::Scene;
 
@@ -30,6 +31,33 @@ fn polyline_free(scene: &Scene, path: &[Vec<f64>]) -> bool {
     }
 }
 
+/// Times and iterations never go back, and once a best length exists it never increases.
+fn trace_is_monotone(trace: &[TracePoint]) -> bool {
+    !trace.is_empty()
+        && trace.windows(2).all(|w| {
+            let (a, b) = (&w[0], &w[1]);
+            let cost_ok = match (a.best_length(), b.best_length()) {
+                (Some(x), Some(y)) => y <= x,
+                (Some(_), None) => false,
+                (None, _) => true,
+            };
+            b.time_s() >= a.time_s() && b.iteration() >= a.iteration() && cost_ok
+        })
+}
+
+#[test]
+fn trace_check_rejects_a_rising_cost() {
+    let good = [TracePoint(0.1, 5, Some(3.0)), TracePoint(0.2, 9, Some(2.5))];
+    assert!(trace_is_monotone(&good));
+    let rising = [TracePoint(0.1, 5, Some(3.0)), TracePoint(0.2, 9, Some(3.5))];
+    assert!(!trace_is_monotone(&rising), "negative control");
+    let lost = [TracePoint(0.1, 5, Some(3.0)), TracePoint(0.2, 9, None)];
+    assert!(!trace_is_monotone(&lost));
+    let back = [TracePoint(0.2, 5, Some(3.0)), TracePoint(0.1, 9, Some(2.0))];
+    assert!(!trace_is_monotone(&back));
+    assert!(!trace_is_monotone(&[]));
+}
+
 #[test]
 fn every_planner_solves_every_shipped_scene_for_100_seeds() {
     for mut scene in shipped() {
@@ -46,7 +74,20 @@ fn every_planner_solves_every_shipped_scene_for_100_seeds() {
                     "{} {planner} seed {seed} failed after {} iterations",
                     scene.name, r.iterations
                 );
+                assert!(
+                    trace_is_monotone(&r.cost_trace),
+                    "{} {planner} seed {seed}: cost trace {:?}",
+                    scene.name,
+                    r.cost_trace
+                );
                 let p = r.path.as_ref().expect("a solved run has a path");
+                // The trace's last best length is the planner's own final path.
+                let last = r.cost_trace.last().unwrap().best_length().unwrap();
+                assert!(
+                    (last - p.length_raw).abs() <= 1e-9 * last,
+                    "{last} {}",
+                    p.length_raw
+                );
                 assert!(
                     p.smoothed_collision_free,
                     "{} {planner} seed {seed}",

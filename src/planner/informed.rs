@@ -105,4 +105,102 @@ mod tests {
         assert!(InformedSampler::new(&s, &s).is_none());
         let _ = inf.sample(20.0, &mut rng);
     }
+
+    /// The sample mean and covariance of `xs`.
+    fn moments<const D: usize>(xs: &[Point<D>]) -> (Point<D>, SMatrix<f64, D, D>) {
+        let n = xs.len() as f64;
+        let mean = xs.iter().fold(Point::<D>::zeros(), |a, x| a + x) / n;
+        let cov = xs.iter().fold(SMatrix::<f64, D, D>::zeros(), |a, x| {
+            a + (x - mean) * (x - mean).transpose()
+        }) / n;
+        (mean, cov)
+    }
+
+    /// The closed form of a uniform distribution in the hyperspheroid: mean = centre,
+    /// covariance = R · diag(a², b², …) · Rᵀ / (D + 2).
+    fn closed_form<const D: usize>(
+        inf: &InformedSampler<D>,
+        c_best: f64,
+    ) -> (Point<D>, SMatrix<f64, D, D>) {
+        let (a, b) = inf.semi_axes(c_best);
+        let diag = SMatrix::<f64, D, D>::from_fn(|i, j| match (i == j, i) {
+            (false, _) => 0.0,
+            (true, 0) => a * a,
+            (true, _) => b * b,
+        });
+        let r = inf.rotation();
+        (inf.centre, r * diag * r.transpose() / (D as f64 + 2.0))
+    }
+
+    /// Whether the sample moments match the closed form within `tol` of the largest
+    /// semi-axis (squared, for the covariance).
+    fn moments_match<const D: usize>(
+        xs: &[Point<D>],
+        inf: &InformedSampler<D>,
+        c_best: f64,
+        tol: f64,
+    ) -> bool {
+        let (mean, cov) = moments(xs);
+        let (m0, c0) = closed_form(inf, c_best);
+        let a = inf.semi_axes(c_best).0;
+        (mean - m0).amax() <= tol * a && (cov - c0).amax() <= tol * a * a
+    }
+
+    fn in_spheroid<const D: usize>(x: &Point<D>, s: &Point<D>, g: &Point<D>, c: f64) -> bool {
+        (x - s).norm() + (x - g).norm() <= c * (1.0 + 1e-12)
+    }
+
+    fn samples_match_the_closed_form<const D: usize>(s: Point<D>, g: Point<D>, c_best: f64) {
+        let inf = InformedSampler::new(&s, &g).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let xs: Vec<Point<D>> = (0..200_000).map(|_| inf.sample(c_best, &mut rng)).collect();
+        assert!(xs.iter().all(|x| in_spheroid(x, &s, &g, c_best)));
+        assert!(moments_match(&xs, &inf, c_best, 0.01), "{:?}", moments(&xs));
+
+        // Negative controls: radius u instead of u^(1/D) (too many samples near the centre),
+        // and the samples left unrotated, both fail the same check.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let (a, b) = inf.semi_axes(c_best);
+        let central: Vec<Point<D>> = (0..200_000)
+            .map(|_| {
+                let mut x = unit_ball::<D>(&mut rng);
+                x *= rng.random::<f64>().powf(1.0 - 1.0 / D as f64); // r = u overall
+                x[0] *= a;
+                for i in 1..D {
+                    x[i] *= b;
+                }
+                inf.rotation * x + inf.centre
+            })
+            .collect();
+        assert!(
+            !moments_match(&central, &inf, c_best, 0.01),
+            "control: radius"
+        );
+        let unrotated: Vec<Point<D>> = xs
+            .iter()
+            .map(|x| inf.rotation.transpose() * (x - inf.centre) + inf.centre)
+            .collect();
+        assert!(
+            !moments_match(&unrotated, &inf, c_best, 0.01),
+            "control: rotation"
+        );
+    }
+
+    #[test]
+    fn samples_lie_in_the_spheroid_with_the_closed_form_moments_2d() {
+        samples_match_the_closed_form(
+            Point::<2>::new(10.0, 15.0),
+            Point::<2>::new(80.0, 80.0),
+            110.0,
+        );
+    }
+
+    #[test]
+    fn samples_lie_in_the_spheroid_with_the_closed_form_moments_3d() {
+        samples_match_the_closed_form(
+            Point::<3>::new(5.0, 5.0, 5.0),
+            Point::<3>::new(85.0, 80.0, 45.0),
+            140.0,
+        );
+    }
 }
