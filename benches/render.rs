@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use planfig::experiment::reference::exact;
 use planfig::experiment::replay;
 use planfig::figure::build::planner_figure;
 use planfig::figure::{Figure, FigureOptions, Item};
@@ -38,13 +39,13 @@ fn big_tree_2d() -> Figure {
     s.planner.goal_tolerance = Some(0.01);
     s.planner.max_iterations = 5800;
     let r = replay(&s, PlannerKind::Rrt, 0, 1);
-    planner_figure(&s, &r, &FigureOptions::default())
+    planner_figure(&s, &r, exact(&s).as_ref(), &FigureOptions::default())
 }
 
 fn figure_3d() -> Figure {
     let s = scene("paper-3d-env1.toml");
     let r = replay(&s, PlannerKind::Rrt, 0, s.experiment.seed);
-    planner_figure(&s, &r, &FigureOptions::default())
+    planner_figure(&s, &r, exact(&s).as_ref(), &FigureOptions::default())
 }
 
 fn bench(c: &mut Criterion) {

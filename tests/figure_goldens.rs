@@ -11,6 +11,7 @@ use planfig::diff::{
     canonical_text, check_golden_exact, check_golden_exact_in, check_golden_text,
     check_golden_text_in,
 };
+use planfig::experiment::reference::exact;
 use planfig::experiment::replay;
 use planfig::figure::{Figure, FigureOptions, scene_figures};
 use planfig::planner::PlannerKind;
@@ -32,7 +33,7 @@ fn figures(scene: &str, w: u32, h: u32) -> Vec<Figure> {
         height: h,
         scale: 1.0,
     };
-    scene_figures(&scene, &replays, &opts)
+    scene_figures(&scene, &replays, exact(&scene).as_ref(), &opts)
 }
 
 fn figure(scene: &str, suffix: &str) -> Figure {

@@ -13,6 +13,7 @@
 use std::path::Path;
 
 use planfig::diff::compare_images;
+use planfig::experiment::reference::exact;
 use planfig::experiment::replay;
 use planfig::figure::{Figure, FigureOptions, Item, scene_figures};
 use planfig::planner::PlannerKind;
@@ -57,7 +58,7 @@ fn figures(scene: &str) -> Vec<Figure> {
         height: 600,
         scale: 1.0,
     };
-    scene_figures(&scene, &replays, &opts)
+    scene_figures(&scene, &replays, exact(&scene).as_ref(), &opts)
 }
 
 fn decode(png: &[u8]) -> image::RgbImage {

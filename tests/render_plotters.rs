@@ -5,6 +5,7 @@
 use std::path::Path;
 use std::process::Command;
 
+use planfig::experiment::reference::exact;
 use planfig::experiment::replay;
 use planfig::figure::{Figure, FigureOptions, scene_figures};
 use planfig::planner::PlannerKind;
@@ -29,7 +30,7 @@ fn figures(scene: &str, w: u32, h: u32) -> Vec<Figure> {
         height: h,
         scale: 1.0,
     };
-    scene_figures(&scene, &replays, &opts)
+    scene_figures(&scene, &replays, exact(&scene).as_ref(), &opts)
 }
 
 fn figure(scene: &str, suffix: &str) -> Figure {

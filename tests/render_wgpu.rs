@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 
 use image::{Rgba as Px, RgbaImage};
+use planfig::experiment::reference::exact;
 use planfig::experiment::replay;
 use planfig::figure::build::{GOAL, OBSTACLE, START};
 use planfig::figure::model::{
@@ -47,7 +48,7 @@ fn figures(scene_file: &str) -> (Scene, Vec<Figure>) {
         height: 600,
         scale: 1.0,
     };
-    let figs = scene_figures(&scene, &replays, &opts);
+    let figs = scene_figures(&scene, &replays, exact(&scene).as_ref(), &opts);
     (scene, figs)
 }
 

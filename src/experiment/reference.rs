@@ -46,12 +46,12 @@ pub fn reference<'a>(
     scene: &Scene,
     runs: impl Iterator<Item = &'a RunRecord>,
 ) -> Option<Reference> {
-    exact_2d(scene).or_else(|| best_found(runs))
+    exact(scene).or_else(|| best_found(runs))
 }
 
 /// The exact 2D optimum, when it applies (2D scenes; `None` when the tangent graph is too
 /// large or the input degenerate, and the best found takes over).
-fn exact_2d(scene: &Scene) -> Option<Reference> {
+pub fn exact(scene: &Scene) -> Option<Reference> {
     if scene.dim != 2 {
         return None;
     }

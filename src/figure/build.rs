@@ -2,7 +2,8 @@
 
 use super::id::{BuiltFigure, FigureId, FigureKind};
 use super::model::*;
-use crate::experiment::Replay;
+use super::reference::reference_line;
+use crate::experiment::{Reference, Replay};
 use crate::planner::PlannerKind;
 use crate::scene::{ObstacleSpec, Scene};
 
@@ -84,6 +85,26 @@ impl Layout {
             legend,
             axis_labels: axis_labels(scene.dim, &scene.units),
             legend_area: self.legend_area,
+        }
+    }
+}
+
+impl Layout {
+    /// Adds the dashed exact optimum under the endpoints of a 2D figure.
+    fn add_reference(
+        &self,
+        scene: &Scene,
+        reference: Option<&Reference>,
+        items: &mut Vec<Item>,
+        legend: &mut Vec<LegendEntry>,
+    ) {
+        if scene.dim != 2 {
+            return;
+        }
+        let px_per_unit = self.area.width() / (scene.bounds_max[0] - scene.bounds_min[0]);
+        if let Some((item, entry)) = reference_line(reference, px_per_unit, self.u, &scene.units) {
+            items.push(item);
+            legend.push(entry);
         }
     }
 }
@@ -254,7 +275,12 @@ fn fmt_metrics(r: &crate::experiment::RunRecord, units: &str) -> String {
 }
 
 /// The figure of one planner's run: obstacles, tree, raw path, pruned nodes, spline.
-pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> Figure {
+pub fn planner_figure(
+    scene: &Scene,
+    replay: &Replay,
+    reference: Option<&Reference>,
+    opts: &FigureOptions,
+) -> Figure {
     let lay = layout(scene, opts);
     let u = lay.u;
     let r = &replay.record;
@@ -332,6 +358,7 @@ pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> F
             swatch: Swatch::Line(planner_color(planner), smooth_w),
         });
     }
+    lay.add_reference(scene, reference, &mut items, &mut legend);
     add_endpoints(scene, u, &mut items, &mut legend);
     lay.figure(
         scene,
@@ -344,7 +371,12 @@ pub fn planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> F
 }
 
 /// Both planners' final smoothed paths over the obstacles (the paper's Figures 3 and 6–8).
-pub fn compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -> Figure {
+pub fn compare_figure(
+    scene: &Scene,
+    replays: &[Replay],
+    reference: Option<&Reference>,
+    opts: &FigureOptions,
+) -> Figure {
     let lay = layout(scene, opts);
     let u = lay.u;
     let mut items = obstacle_items(scene);
@@ -374,6 +406,7 @@ pub fn compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -
             });
         }
     }
+    lay.add_reference(scene, reference, &mut items, &mut legend);
     add_endpoints(scene, u, &mut items, &mut legend);
     let run = replays.first().map_or(0, |r| r.record.run);
     let seed = replays.first().map_or(0, |r| r.record.seed);
@@ -402,8 +435,13 @@ fn axis_labels(dim: usize, units: &str) -> [String; 3] {
 
 /// The figures of a scene: one per planner the replays cover (`<scene>-<planner>`), then
 /// `<scene>-compare`.
-pub fn scene_figures(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -> Vec<Figure> {
-    scene_figure_set(scene, replays, opts)
+pub fn scene_figures(
+    scene: &Scene,
+    replays: &[Replay],
+    reference: Option<&Reference>,
+    opts: &FigureOptions,
+) -> Vec<Figure> {
+    scene_figure_set(scene, replays, reference, opts)
         .into_iter()
         .map(|f| f.figure)
         .collect()
@@ -414,6 +452,7 @@ pub fn scene_figures(scene: &Scene, replays: &[Replay], opts: &FigureOptions) ->
 pub fn scene_figure_set(
     scene: &Scene,
     replays: &[Replay],
+    reference: Option<&Reference>,
     opts: &FigureOptions,
 ) -> Vec<BuiltFigure> {
     let mut out: Vec<BuiltFigure> = replays
@@ -423,7 +462,7 @@ pub fn scene_figure_set(
                 scene: scene.name.clone(),
                 kind: FigureKind::Planner(r.record.planner),
             },
-            figure: planner_figure(scene, r, opts),
+            figure: planner_figure(scene, r, reference, opts),
         })
         .collect();
     out.push(BuiltFigure {
@@ -431,7 +470,7 @@ pub fn scene_figure_set(
             scene: scene.name.clone(),
             kind: FigureKind::Compare,
         },
-        figure: compare_figure(scene, replays, opts),
+        figure: compare_figure(scene, replays, reference, opts),
     });
     out
 }

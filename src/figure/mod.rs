@@ -1,9 +1,10 @@
 //! Figures: a backend-neutral description ([`model`]) built from scenes and runs
-//! ([`build`]).
+//! ([`build`]), with the 2D optimum as a dashed line ([`reference`]).
 
 pub mod build;
 pub mod id;
 pub mod model;
+pub mod reference;
 
 pub use build::{FigureOptions, scene_figure_set, scene_figures};
 pub use id::{BuiltFigure, FigureId, FigureKind};

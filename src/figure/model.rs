@@ -134,6 +134,8 @@ pub struct LegendEntry {
 pub enum Swatch {
     /// A line of this colour and width.
     Line(Rgba, f32),
+    /// A dashed line of this colour and width (the reference path).
+    Dashed(Rgba, f32),
     /// A marker.
     Marker(Rgba, MarkerShape),
     /// A filled area.

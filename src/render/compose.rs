@@ -410,7 +410,7 @@ pub fn render_results(
         }
         out.extend(render_set(
             session,
-            scene_figure_set(scene, &replays, opts),
+            scene_figure_set(scene, &replays, results.reference_of(&scene.name), opts),
             format,
         )?);
     }
@@ -433,7 +433,13 @@ pub fn render_scene(
         .iter()
         .map(|&p| experiment::replay(scene, p, run, seed))
         .collect();
-    render_set(session, scene_figure_set(scene, &replays, opts), format)
+    // Only an exact optimum is drawn, and that needs no runs.
+    let reference = experiment::reference::exact(scene);
+    render_set(
+        session,
+        scene_figure_set(scene, &replays, reference.as_ref(), opts),
+        format,
+    )
 }
 
 #[cfg(test)]

@@ -67,6 +67,24 @@ pub(super) fn legend<DB: DrawingBackend>(
                     },
                 )?;
             }
+            Swatch::Dashed(c, w) => {
+                let w = f64::from(w).max(2.0 * u).min(12.0 * u);
+                let (dash, gap) = (10.0 * u, 6.0 * u);
+                let mut x = sx;
+                while x < sx + swatch_w {
+                    let end = (x + dash).min(sx + swatch_w);
+                    draw_prim(
+                        db,
+                        &cv,
+                        &Prim::Path {
+                            pts: vec![[x, cy], [end, cy]],
+                            color: c.alpha(255),
+                            width: w,
+                        },
+                    )?;
+                    x = end + gap;
+                }
+            }
             Swatch::Marker(c, shape) => {
                 let r = 10.0 * u;
                 let p = match shape {
