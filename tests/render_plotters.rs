@@ -7,7 +7,8 @@ use std::process::Command;
 
 use planfig::experiment::reference::exact;
 use planfig::experiment::replay;
-use planfig::figure::{Figure, FigureOptions, scene_figures};
+use planfig::figure::reference::REFERENCE;
+use planfig::figure::{Figure, FigureOptions, Item, scene_figures};
 use planfig::planner::PlannerKind;
 use planfig::render::{
     Format, GeometryRenderer, RenderError, Session, compose_png, plotters_png, plotters_rgb,
@@ -72,6 +73,61 @@ fn png_has_figure_size_and_geometry() {
         })
         .count();
     assert!(reds > 1000, "only {reds} obstacle-red pixels");
+}
+
+/// The pixels each tree (a `Segments` item other than the dashed optimum) contributes: the
+/// figure rendered without it differs from the full figure in that many pixels.
+fn pixels_of_each_tree(fig: &Figure) -> Vec<usize> {
+    let full = plotters_rgb(fig).unwrap();
+    let trees: Vec<usize> = (0..fig.items.len())
+        .filter(|&i| matches!(fig.items[i], Item::Segments { color, .. } if color != REFERENCE))
+        .collect();
+    trees
+        .iter()
+        .map(|&i| {
+            let mut without = fig.clone();
+            without.items.remove(i);
+            let img = plotters_rgb(&without).unwrap();
+            full.pixels()
+                .zip(img.pixels())
+                .filter(|(a, b)| a != b)
+                .count()
+        })
+        .collect()
+}
+
+#[test]
+fn both_rrt_connect_trees_appear_in_its_figure() {
+    let fig = figure("paper-2d.toml", "-rrt-connect");
+    let seen = pixels_of_each_tree(&fig);
+    assert_eq!(seen.len(), 2, "a start and a goal tree");
+    assert!(
+        seen.iter().all(|&n| n > 100),
+        "each tree is drawn: {seen:?}"
+    );
+    let colours: Vec<_> = fig
+        .items
+        .iter()
+        .filter_map(|it| match it {
+            Item::Segments { color, .. } if *color != REFERENCE => Some(*color),
+            _ => None,
+        })
+        .collect();
+    assert_ne!(colours[0], colours[1], "two shades");
+    let labels: Vec<&str> = fig.legend.iter().map(|e| e.label.as_str()).collect();
+    assert!(
+        labels.iter().any(|l| l.starts_with("Start tree (")),
+        "{labels:?}"
+    );
+    assert!(
+        labels.iter().any(|l| l.starts_with("Goal tree (")),
+        "{labels:?}"
+    );
+    // Control: standard RRT's figure has one tree.
+    assert_eq!(
+        pixels_of_each_tree(&figure("paper-2d.toml", "-rrt")).len(),
+        1
+    );
 }
 
 #[test]
