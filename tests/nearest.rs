@@ -342,6 +342,54 @@ proptest! {
     }
 }
 
+/// One index asked again and again as its nodes grow (some nodes not yet told to it), so the
+/// radius search that reuses the last k-th distance runs, and has to widen after a query
+/// far from the last one.
+fn growing_k_matches<const D: usize>(
+    all: &[Point<D>],
+    queries: &[Point<D>],
+    ks: &[usize],
+    threshold: usize,
+) -> Result<(), TestCaseError> {
+    let mut index = NearestIndex::<D>::with_threshold(threshold);
+    let mut out = Vec::new();
+    for n in 1..=all.len() {
+        // Every third node is left to the index's tail scan until the next push.
+        if n % 3 != 0 {
+            index.inserted(&all[..n]);
+        }
+        let q = &queries[n % queries.len()];
+        let k = ks[n % ks.len()];
+        index.k_nearest(&all[..n], q, k, &mut out);
+        out.sort_unstable();
+        prop_assert_eq!(&out, &brute_k(&all[..n], q, k), "n = {}, k = {}", n, k);
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(60))]
+
+    #[test]
+    fn repeated_k_nearest_on_a_growing_index_equals_brute_force(
+        all in nodes::<2>(400),
+        queries in prop::collection::vec(point::<2>(), 1..6),
+        ks in prop::collection::vec(1usize..60, 1..5),
+        threshold in 1usize..64,
+    ) {
+        growing_k_matches(&all, &queries, &ks, threshold)?;
+    }
+
+    #[test]
+    fn repeated_k_nearest_on_a_growing_index_equals_brute_force_3d(
+        all in nodes::<3>(400),
+        queries in prop::collection::vec(point::<3>(), 1..6),
+        ks in prop::collection::vec(1usize..60, 1..5),
+    ) {
+        growing_k_matches(&all, &queries, &ks, 16)?;
+    }
+}
+
 #[test]
 fn k_nearest_negative_control() {
     // A wrong answer (the k farthest) differs from the brute force on a simple set.

@@ -49,6 +49,10 @@ pub struct NearestIndex<const D: usize> {
     threshold: usize,
     /// `nodes[..indexed]` are in `tree`.
     indexed: usize,
+    /// The k-selection's keys, kept between calls.
+    scratch: Vec<u128>,
+    /// Squared radius for the next k-nearest radius query (0: none yet).
+    k_radius2: f64,
 }
 
 impl<const D: usize> Default for NearestIndex<D> {
@@ -64,6 +68,8 @@ impl<const D: usize> NearestIndex<D> {
             tree: None,
             threshold: threshold.max(1),
             indexed: 0,
+            scratch: Vec::new(),
+            k_radius2: 0.0,
         }
     }
 
@@ -114,23 +120,58 @@ impl<const D: usize> NearestIndex<D> {
     /// The `k` nodes nearest to `q` (all nodes when there are fewer), ordered by
     /// `(dist2, index)` from the farthest of them down, into `out`: exactly the `k` smallest
     /// `(dist2, index)` pairs, whichever search finds them.
-    pub fn k_nearest(&self, nodes: &[Point<D>], q: &Point<D>, k: usize, out: &mut Vec<usize>) {
+    pub fn k_nearest(&mut self, nodes: &[Point<D>], q: &Point<D>, k: usize, out: &mut Vec<usize>) {
         out.clear();
         if k >= nodes.len() {
             out.extend(0..nodes.len());
             return;
         }
         // When k is a large share of the nodes (RRT*'s k grows like ln n), a linear
-        // selection beats the tree walk.
-        if k.saturating_mul(K_LINEAR_FACTOR) >= nodes.len() {
-            let mut d: Vec<(f64, usize)> = nodes
-                .iter()
-                .enumerate()
-                .map(|(i, p)| (dist2(p, q), i))
-                .collect();
-            d.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            out.extend(d[..k].iter().map(|x| x.1));
+        // selection beats the tree walk. It selects on integer keys that order exactly as
+        // `(dist2, index)` under `total_cmp`, in a buffer kept between calls.
+        if k.saturating_mul(K_LINEAR_FACTOR) >= nodes.len() && nodes.len() <= u32::MAX as usize {
+            let keys = &mut self.scratch;
+            keys.clear();
+            keys.extend(
+                nodes
+                    .iter()
+                    .enumerate()
+                    .map(|(i, p)| (u128::from(total_order_key(dist2(p, q))) << 32) | i as u128),
+            );
+            keys.select_nth_unstable(k - 1);
+            out.extend(keys[..k].iter().map(|&x| (x & 0xffff_ffff) as usize));
             return;
+        }
+        // With the tree, gather every node within a radius that held about 1.5 k nodes at
+        // the last query, and select from those: when at least k are inside, the k nearest
+        // of all are among them (everything outside is farther), so the answer is exact.
+        if let Some(tree) = self.tree.as_ref().filter(|_| self.indexed <= nodes.len()) {
+            let mut r2 = self.k_radius2;
+            for _ in 0..4 {
+                if !(r2 > 0.0 && r2.is_finite()) {
+                    break;
+                }
+                let keys = &mut self.scratch;
+                keys.clear();
+                let mut add = |d: f64, i: u32| {
+                    keys.push((u128::from(total_order_key(d)) << 32) | u128::from(i));
+                };
+                tree.within(q, r2, &mut add);
+                for (i, p) in nodes.iter().enumerate().skip(self.indexed) {
+                    let d = dist2(p, q);
+                    if d <= r2 || d.is_nan() {
+                        add(d, i as u32);
+                    }
+                }
+                if keys.len() >= k {
+                    keys.select_nth_unstable(k - 1);
+                    let kth = f64::from_bits(untotal_order_key((keys[k - 1] >> 32) as u64));
+                    self.k_radius2 = kth * K_RADIUS_SLACK;
+                    out.extend(keys[..k].iter().map(|&x| (x & 0xffff_ffff) as usize));
+                    return;
+                }
+                r2 *= 4.0;
+            }
         }
         let mut heap = KHeap::default();
         match &self.tree {
@@ -146,12 +187,32 @@ impl<const D: usize> NearestIndex<D> {
                 }
             }
         }
+        if let Some(w) = heap.0.peek() {
+            self.k_radius2 = w.0 * K_RADIUS_SLACK;
+        }
         out.extend(heap.0.into_iter().map(|e| e.1 as usize));
     }
 }
 
+/// The radius query of `k_nearest` uses the last k-th distance (squared) times this.
+const K_RADIUS_SLACK: f64 = 1.5;
+
+/// The inverse of [`total_order_key`].
+#[inline]
+fn untotal_order_key(k: u64) -> u64 {
+    if k >> 63 == 1 { k & !(1 << 63) } else { !k }
+}
+
+/// An unsigned key that orders like `f64::total_cmp`: negative values (sign bit set) have all
+/// bits flipped, the others only the sign bit.
+#[inline]
+pub fn total_order_key(x: f64) -> u64 {
+    let b = x.to_bits();
+    if b >> 63 == 1 { !b } else { b | (1 << 63) }
+}
+
 /// `k_nearest` selects linearly while `k × K_LINEAR_FACTOR` reaches the node count.
-pub const K_LINEAR_FACTOR: usize = 16;
+pub const K_LINEAR_FACTOR: usize = 4;
 
 /// A bounded max-heap of `(dist2, index)` holding the `k` smallest pairs seen.
 #[derive(Debug, Default)]

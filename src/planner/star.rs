@@ -52,6 +52,8 @@ struct StarTree<const D: usize> {
     parents: Vec<u32>,
     cost: Vec<f64>,
     children: Vec<SmallVec<[u32; 4]>>,
+    /// Whether a node has a free segment to the goal within the tolerance.
+    at_goal: Vec<bool>,
     index: NearestIndex<D>,
 }
 
@@ -62,6 +64,7 @@ impl<const D: usize> StarTree<D> {
             parents: vec![0],
             cost: vec![0.0],
             children: vec![SmallVec::new()],
+            at_goal: vec![false],
             index: NearestIndex::default(),
         };
         t.index.inserted(&t.nodes);
@@ -73,14 +76,16 @@ impl<const D: usize> StarTree<D> {
         self.parents.push(parent as u32);
         self.cost.push(cost);
         self.children.push(SmallVec::new());
+        self.at_goal.push(false);
         let i = self.nodes.len() - 1;
         self.children[parent].push(i as u32);
         self.index.inserted(&self.nodes);
         i
     }
 
-    /// Gives `child` the parent `parent` with cost `cost`, updating the subtree's costs.
-    fn reparent(&mut self, child: usize, parent: usize, cost: f64) {
+    /// Gives `child` the parent `parent` with cost `cost`, updating the subtree's costs;
+    /// the goal-connected nodes whose cost fell are pushed onto `touched`.
+    fn reparent(&mut self, child: usize, parent: usize, cost: f64, touched: &mut Vec<u32>) {
         let old = self.parents[child] as usize;
         if let Some(pos) = self.children[old].iter().position(|&c| c as usize == child) {
             self.children[old].swap_remove(pos);
@@ -92,6 +97,9 @@ impl<const D: usize> StarTree<D> {
         while let Some(i) = stack.pop() {
             let i = i as usize;
             self.cost[i] += delta;
+            if self.at_goal[i] {
+                touched.push(i as u32);
+            }
             stack.extend(self.children[i].iter().copied());
         }
     }
@@ -126,6 +134,7 @@ impl<const D: usize> StarTree<D> {
             parents: Vec::with_capacity(n),
             cost: Vec::with_capacity(n),
             children: vec![SmallVec::new(); n],
+            at_goal: Vec::with_capacity(n),
             index: NearestIndex::default(),
         };
         for i in 0..self.nodes.len() {
@@ -134,6 +143,7 @@ impl<const D: usize> StarTree<D> {
             t.nodes.push(self.nodes[i]);
             t.parents.push(parent);
             t.cost.push(self.cost[i]);
+            t.at_goal.push(self.at_goal[i]);
             if new != parent {
                 t.children[parent as usize].push(new);
             }
@@ -166,9 +176,10 @@ pub fn plan<const D: usize>(
     let mut t = StarTree::new(start);
     let mut checks = 0u64;
     let mut trace = Trace::default();
-    // Nodes with a free segment to the goal within the tolerance.
-    let mut at_goal: Vec<u32> = Vec::new();
+    // The goal-connected node of least (goal cost, index); goal costs only fall, so it is
+    // kept up to date from the nodes whose cost changed.
     let mut best: Option<(usize, f64)> = None;
+    let mut touched: Vec<u32> = Vec::new();
     let sampler = if informed {
         InformedSampler::new(&start, &goal)
     } else {
@@ -177,6 +188,8 @@ pub fn plan<const D: usize>(
     let mut pruned_at = f64::INFINITY;
     let mut near: Vec<usize> = Vec::new();
     let mut candidates: Vec<(f64, usize)> = Vec::new();
+    // Distances from the new node to `near`, computed once for choosing and rewiring.
+    let mut near_d: Vec<f64> = Vec::new();
 
     let goal_cost = |t: &StarTree<D>, i: usize| t.cost[i] + (t.nodes[i] - goal).norm();
     // The start may already see the goal.
@@ -186,7 +199,7 @@ pub fn plan<const D: usize>(
             world.segment_free(&start, &goal)
         }
     {
-        at_goal.push(0);
+        t.at_goal[0] = true;
         best = Some((0, goal_cost(&t, 0)));
         trace.improve(budget, 0, goal_cost(&t, 0));
     }
@@ -232,17 +245,20 @@ pub fn plan<const D: usize>(
         // Choose the parent of least cost among the k nearest.
         let k = k_nearest_count(D, t.nodes.len());
         t.index.k_nearest(&t.nodes, &q_new, k, &mut near);
+        // Only candidates cheaper than through the nearest node can win; they are tried in
+        // cost order (ties by index), so only they are sorted.
+        let mut parent = (t.cost[near_i] + (q_near - q_new).norm(), near_i);
+        near_d.clear();
+        near_d.extend(near.iter().map(|&i| (t.nodes[i] - q_new).norm()));
         candidates.clear();
         candidates.extend(
             near.iter()
-                .map(|&i| (t.cost[i] + (t.nodes[i] - q_new).norm(), i)),
+                .zip(&near_d)
+                .map(|(&i, &d)| (t.cost[i] + d, i))
+                .filter(|&(c, _)| c < parent.0),
         );
         candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let mut parent = (t.cost[near_i] + (q_near - q_new).norm(), near_i);
         for &(c, i) in &candidates {
-            if c >= parent.0 {
-                break;
-            }
             checks += 1;
             if world.segment_free(&t.nodes[i], &q_new) {
                 parent = (c, i);
@@ -252,17 +268,16 @@ pub fn plan<const D: usize>(
         let new_i = t.push(q_new, parent.1, parent.0);
 
         // Rewire the neighbours the new node reaches more cheaply.
-        let mut changed = false;
-        for &i in &near {
+        touched.clear();
+        for (&i, &d) in near.iter().zip(&near_d) {
             if i == parent.1 {
                 continue;
             }
-            let c = parent.0 + (t.nodes[i] - q_new).norm();
+            let c = parent.0 + d;
             if c < t.cost[i] {
                 checks += 1;
                 if world.segment_free(&q_new, &t.nodes[i]) {
-                    t.reparent(i, new_i, c);
-                    changed = true;
+                    t.reparent(i, new_i, c, &mut touched);
                 }
             }
         }
@@ -271,18 +286,22 @@ pub fn plan<const D: usize>(
             checks += 1;
             world.segment_free(&q_new, &goal)
         } {
-            at_goal.push(new_i as u32);
-            changed = true;
+            t.at_goal[new_i] = true;
+            touched.push(new_i as u32);
         }
-        if changed && !at_goal.is_empty() {
-            let (bi, bc) = at_goal
-                .iter()
-                .map(|&i| (i as usize, goal_cost(&t, i as usize)))
-                .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
-                .expect("not empty");
-            // Costs only fall, so the minimum never exceeds the previous best.
-            best = Some((bi, bc));
-            trace.improve(budget, it, bc);
+        if !touched.is_empty() {
+            // The old best's cost can only have fallen (then it is in `touched`), so the
+            // least of it and the touched nodes is the least over every goal node.
+            for &i in &touched {
+                let (i, c) = (i as usize, goal_cost(&t, i as usize));
+                let better = best.is_none_or(|(bi, bc)| c.total_cmp(&bc).then(i.cmp(&bi)).is_lt());
+                if better || best.is_some_and(|(bi, _)| bi == i) {
+                    best = Some((i, c));
+                }
+            }
+            if let Some((_, bc)) = best {
+                trace.improve(budget, it, bc);
+            }
         }
 
         // Informed pruning.
@@ -294,13 +313,10 @@ pub fn plan<const D: usize>(
             let mut keep: Vec<bool> = t
                 .nodes
                 .iter()
-                .map(|x| (x - start).norm() + (x - goal).norm() <= c_best)
+                .zip(&t.at_goal)
+                .map(|(x, &g)| g || (x - start).norm() + (x - goal).norm() <= c_best)
                 .collect();
-            for &g in &at_goal {
-                keep[g as usize] = true;
-            }
             let map = t.retain(&mut keep);
-            at_goal = at_goal.iter().filter_map(|&g| map[g as usize]).collect();
             best = best.map(|(i, c)| (map[i].expect("the best node is kept") as usize, c));
         }
     }

@@ -154,6 +154,36 @@ impl<const D: usize> KdTree<D> {
         self.visit_k(self.root, q, k, heap);
     }
 
+    /// Calls `f(dist2, index)` for every item that is not farther than `r2` (squared) from
+    /// `q`: every item with `dist2 <= r2`, and any whose distance is NaN. A subtree is
+    /// skipped only when its lower bound is above `r2`, and the bound never exceeds an
+    /// item's distance (see the module docs), so none is missed.
+    pub(super) fn within(&self, q: &Point<D>, r2: f64, f: &mut impl FnMut(f64, u32)) {
+        self.within_from(self.root, q, r2, f);
+    }
+
+    fn within_from(&self, id: u32, q: &Point<D>, r2: f64, f: &mut impl FnMut(f64, u32)) {
+        let node = &self.nodes[id as usize];
+        if node.bound(q) > r2 {
+            return;
+        }
+        match &node.kind {
+            Kind::Leaf(items) => {
+                for (p, i) in items {
+                    let d = dist2(p, q);
+                    if d <= r2 || d.is_nan() {
+                        f(d, *i);
+                    }
+                }
+            }
+            Kind::Split { children, .. } => {
+                for &c in children {
+                    self.within_from(c, q, r2, f);
+                }
+            }
+        }
+    }
+
     fn visit_k(&self, id: u32, q: &Point<D>, k: usize, heap: &mut KHeap) {
         match &self.nodes[id as usize].kind {
             Kind::Leaf(items) => {
