@@ -20,6 +20,10 @@ pub const SNAP_RATIO: f64 = 0.005;
 pub const MAX_EMPTY: usize = 60;
 /// Attempts at most.
 pub const MAX_ATTEMPTS: usize = 2000;
+/// A shortcut that saves less than this fraction of the length is still taken, but does
+/// not count as an improvement (it does not restart the [`MAX_EMPTY`] count): without it,
+/// ever smaller cuts near the taut path keep the stage going to [`MAX_ATTEMPTS`].
+pub const MIN_GAIN_RATIO: f64 = 1e-3;
 
 /// Where a position along the path lies: segment `i` (from vertex `i` to `i + 1`) and the
 /// point itself; `vertex` when it is one.
@@ -79,12 +83,12 @@ pub fn shortcut<const D: usize>(
     let mut path = path.to_vec();
     let mut checks = 0;
     let mut empty = 0;
+    let mut cum = cumulative(&path);
     for _ in 0..MAX_ATTEMPTS {
         if path.len() < 3 || empty >= MAX_EMPTY {
             break;
         }
         empty += 1;
-        let cum = cumulative(&path);
         let total = cum[cum.len() - 1];
         if total.is_nan() || total <= 0.0 {
             break;
@@ -125,7 +129,114 @@ pub fn shortcut<const D: usize>(
             }
         }
         path = next;
-        empty = 0;
+        cum = cumulative(&path);
+        if along - direct >= MIN_GAIN_RATIO * total {
+            empty = 0;
+        }
     }
     (path, checks)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Obstacle;
+    use proptest::prelude::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    type P = Point<2>;
+
+    fn length(path: &[P]) -> f64 {
+        path.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
+    }
+
+    fn world(obstacles: Vec<Obstacle<2>>) -> World<2> {
+        World::new(P::new(0.0, 0.0), P::new(100.0, 100.0), obstacles, 0.0)
+    }
+
+    /// A free zigzag around a box standing in the middle of the straight line.
+    fn around_a_box() -> (World<2>, Vec<P>) {
+        let w = world(vec![Obstacle::Box {
+            min: P::new(40.0, 0.0),
+            max: P::new(60.0, 60.0),
+        }]);
+        let path = vec![
+            P::new(10.0, 10.0),
+            P::new(20.0, 50.0),
+            P::new(30.0, 70.0),
+            P::new(45.0, 90.0),
+            P::new(65.0, 75.0),
+            P::new(80.0, 80.0),
+            P::new(90.0, 10.0),
+        ];
+        assert!(w.polyline_free(&path));
+        (w, path)
+    }
+
+    #[test]
+    fn an_empty_world_shortcuts_to_nearly_the_straight_line() {
+        let w = world(vec![]);
+        let zigzag: Vec<P> = (0..=10)
+            .map(|i| P::new(5.0 + 9.0 * f64::from(i), if i % 2 == 0 { 20.0 } else { 80.0 }))
+            .collect();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let (out, checks) = shortcut(&w, &zigzag, &mut rng);
+        let straight = (zigzag[10] - zigzag[0]).norm();
+        assert!(checks > 0);
+        assert!(length(&out) < 1.02 * straight, "{} vs {straight}", length(&out));
+        assert!(length(&zigzag) > 5.0 * straight, "the input is far from straight");
+    }
+
+    #[test]
+    fn around_a_box_it_is_shorter_free_and_keeps_the_ends() {
+        let (w, path) = around_a_box();
+        // Control: the straight line through the box is not free, so a shortcut that did not
+        // test its segment would produce a colliding path here.
+        assert!(!w.segment_free(&path[0], &path[6]));
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (out, _) = shortcut(&w, &path, &mut rng);
+        assert!(w.polyline_free(&out), "{out:?}");
+        assert_eq!((out[0], *out.last().unwrap()), (path[0], path[6]));
+        // Around the box's top corners (40, 60), (60, 60): no shorter free path exists.
+        let best = (P::new(40.0, 60.0) - path[0]).norm()
+            + 20.0
+            + (path[6] - P::new(60.0, 60.0)).norm();
+        assert!(length(&out) < length(&path) - 10.0);
+        assert!(length(&out) >= best - 1e-9, "{} < {best}", length(&out));
+    }
+
+    #[test]
+    fn the_same_stream_gives_the_same_path() {
+        let (w, path) = around_a_box();
+        let run = |seed| shortcut(&w, &path, &mut ChaCha8Rng::seed_from_u64(seed));
+        assert_eq!(run(5), run(5));
+        assert_ne!(run(5).0, run(6).0, "the attempts do come from the stream");
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+
+        /// On random free paths among random discs: never longer, always free, same ends.
+        #[test]
+        fn never_longer_and_always_free(
+            discs in prop::collection::vec((5.0f64..95.0, 5.0f64..95.0, 1.0f64..15.0), 0..6),
+            pts in prop::collection::vec((0.0f64..100.0, 0.0f64..100.0), 2..12),
+            seed in any::<u64>(),
+        ) {
+            let w = world(
+                discs
+                    .iter()
+                    .map(|&(x, y, r)| Obstacle::Ball { center: P::new(x, y), radius: r })
+                    .collect(),
+            );
+            let path: Vec<P> = pts.iter().map(|&(x, y)| P::new(x, y)).collect();
+            prop_assume!(w.polyline_free(&path));
+            let (out, _) = shortcut(&w, &path, &mut ChaCha8Rng::seed_from_u64(seed));
+            prop_assert!(w.polyline_free(&out));
+            prop_assert!(length(&out) <= length(&path) * (1.0 + 1e-12));
+            prop_assert_eq!(out[0], path[0]);
+            prop_assert_eq!(*out.last().unwrap(), *path.last().unwrap());
+        }
+    }
 }
