@@ -11,8 +11,15 @@
 //! coordinates instead, so `inf <= inf` can never report a far point as inside. Scenes keep
 //! every coordinate within ±1e12 ([`crate::scene::limits`]), so planning never takes that path.
 
+pub mod broad;
+mod grid;
+
+use std::ops::ControlFlow;
+
 use nalgebra::SVector;
 use smallvec::SmallVec;
+
+use broad::{BROAD_PHASE_THRESHOLD, BroadPhase};
 
 /// A point or vector in `D`-dimensional space (millimetres in the paper's maps).
 pub type Point<const D: usize> = SVector<f64, D>;
@@ -294,10 +301,10 @@ pub struct World<const D: usize> {
     pub obstacles: Vec<Obstacle<D>>,
     /// Obstacles grown by the clearance margin; used for every collision test.
     inflated: Vec<Obstacle<D>>,
-    /// Bounding boxes of the inflated obstacles, for a cheap broad phase.
-    boxes: Vec<(Point<D>, Point<D>)>,
-    /// Bounding boxes of the obstacles as given, for the clearance broad phase.
-    raw_boxes: Vec<(Point<D>, Point<D>)>,
+    /// Bounding boxes of the inflated obstacles: the collision broad phase.
+    broad: BroadPhase<D>,
+    /// Bounding boxes of the obstacles as given: the clearance broad phase.
+    raw_broad: BroadPhase<D>,
 }
 
 impl<const D: usize> World<D> {
@@ -308,17 +315,34 @@ impl<const D: usize> World<D> {
         obstacles: Vec<Obstacle<D>>,
         clearance: f64,
     ) -> Self {
+        Self::with_broad_phase(lower, upper, obstacles, clearance, BROAD_PHASE_THRESHOLD)
+    }
+
+    /// [`World::new`] with the R-tree broad phase from `threshold` obstacles on (`usize::MAX`:
+    /// always the linear scan; 1: always the tree). Every answer is the same either way.
+    pub fn with_broad_phase(
+        lower: Point<D>,
+        upper: Point<D>,
+        obstacles: Vec<Obstacle<D>>,
+        clearance: f64,
+        threshold: usize,
+    ) -> Self {
         let inflated: Vec<_> = obstacles.iter().map(|o| o.inflated(clearance)).collect();
-        let boxes = inflated.iter().map(|o| o.aabb()).collect();
-        let raw_boxes = obstacles.iter().map(|o| o.aabb()).collect();
+        let broad = BroadPhase::new(inflated.iter().map(|o| o.aabb()).collect(), threshold);
+        let raw_broad = BroadPhase::new(obstacles.iter().map(|o| o.aabb()).collect(), threshold);
         World {
             lower,
             upper,
             obstacles,
             inflated,
-            boxes,
-            raw_boxes,
+            broad,
+            raw_broad,
         }
+    }
+
+    /// Whether the obstacles are indexed by the R-tree (else scanned linearly).
+    pub fn has_obstacle_index(&self) -> bool {
+        self.broad.is_indexed()
     }
 
     /// Whether the point is inside the bounds (closed).
@@ -328,7 +352,17 @@ impl<const D: usize> World<D> {
 
     /// Whether the point is in free space: inside the bounds and outside every inflated obstacle.
     pub fn point_free(&self, p: &Point<D>) -> bool {
-        self.in_bounds(p) && !self.inflated.iter().any(|o| o.contains(p))
+        self.in_bounds(p)
+            && self
+                .broad
+                .overlapping(p, p, |k| {
+                    if self.inflated[k].contains(p) {
+                        ControlFlow::Break(())
+                    } else {
+                        ControlFlow::Continue(())
+                    }
+                })
+                .is_continue()
     }
 
     /// Whether every point of the segment `a`–`b` is free. The bounds are convex, so checking
@@ -338,13 +372,15 @@ impl<const D: usize> World<D> {
             return false;
         }
         let (lo, hi) = (a.inf(b), a.sup(b));
-        for (o, (bmin, bmax)) in self.inflated.iter().zip(&self.boxes) {
-            let overlaps = (0..D).all(|i| lo[i] <= bmax[i] && hi[i] >= bmin[i]);
-            if overlaps && o.intersects_segment(a, b) {
-                return false;
-            }
-        }
-        true
+        self.broad
+            .overlapping(&lo, &hi, |k| {
+                if self.inflated[k].intersects_segment(a, b) {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .is_continue()
     }
 
     /// Whether every segment of the polyline is free.
@@ -357,13 +393,9 @@ impl<const D: usize> World<D> {
     }
 
     /// Indices of the obstacles whose inflated bounding box overlaps the box `[lo, hi]`.
+    /// Ascending, with or without the R-tree.
     pub fn candidates(&self, lo: &Point<D>, hi: &Point<D>) -> Vec<usize> {
-        (0..self.boxes.len())
-            .filter(|&k| {
-                let (bmin, bmax) = &self.boxes[k];
-                (0..D).all(|i| lo[i] <= bmax[i] && hi[i] >= bmin[i])
-            })
-            .collect()
+        self.broad.candidates(lo, hi)
     }
 
     /// Whether the segment is free of the listed inflated obstacles and inside the bounds.
@@ -379,6 +411,9 @@ impl<const D: usize> World<D> {
     /// map has no obstacles. Exact segment distances are computed only where the distance
     /// between bounding boxes could beat the best found so far.
     pub fn min_clearance(&self, points: &[Point<D>]) -> f64 {
+        if self.raw_broad.is_indexed() {
+            return self.min_clearance_indexed(points);
+        }
         let mut best = f64::INFINITY;
         if points.len() == 1 {
             return self
@@ -389,7 +424,7 @@ impl<const D: usize> World<D> {
         }
         for w in points.windows(2) {
             let (lo, hi) = (w[0].inf(&w[1]), w[0].sup(&w[1]));
-            for (o, (bmin, bmax)) in self.obstacles.iter().zip(&self.raw_boxes) {
+            for (o, (bmin, bmax)) in self.obstacles.iter().zip(self.raw_broad.boxes()) {
                 let mut gap = 0.0;
                 for i in 0..D {
                     let g = (bmin[i] - hi[i]).max(lo[i] - bmax[i]).max(0.0);
@@ -400,6 +435,39 @@ impl<const D: usize> World<D> {
                 if gap < best * best || best * best == f64::INFINITY {
                     best = best.min(o.segment_distance(&w[0], &w[1]));
                 }
+            }
+        }
+        best
+    }
+
+    /// `min_clearance` with the R-tree: for each segment, the obstacles in increasing box
+    /// distance from its midpoint `m`, until that distance minus half the segment's length
+    /// (a lower bound of the segment's distance to every obstacle not yet measured, since
+    /// `d(seg, o) ≥ d(m, o) − |ab|/2 ≥ d(m, box(o)) − |ab|/2`) exceeds the best so far. The
+    /// stop keeps a relative margin of 1e-9, so rounding never skips the nearest obstacle.
+    fn min_clearance_indexed(&self, points: &[Point<D>]) -> f64 {
+        let mut best = f64::INFINITY;
+        let segments: Vec<(Point<D>, Point<D>)> = match points {
+            [] => return best,
+            [p] => vec![(*p, *p)],
+            _ => points.windows(2).map(|w| (w[0], w[1])).collect(),
+        };
+        for (a, b) in segments {
+            let m = (a + b) * 0.5;
+            let half = (b - a).norm() * 0.5;
+            let Some(near) = self.raw_broad.by_distance(&m) else {
+                break;
+            };
+            for (k, d_box) in near {
+                let lower = d_box - half;
+                if lower - 1e-9 * (d_box + half + 1.0) > best {
+                    break;
+                }
+                best = best.min(if points.len() == 1 {
+                    self.obstacles[k].distance(&a)
+                } else {
+                    self.obstacles[k].segment_distance(&a, &b)
+                });
             }
         }
         best

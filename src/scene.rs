@@ -8,6 +8,7 @@
 //! use.
 
 mod files;
+pub mod generate;
 pub mod limits;
 mod shapes;
 mod validate;

@@ -90,8 +90,18 @@ proptest! {
         clearance in 0.0..3.0f64,
         a in pt2(),
         b in pt2(),
+        indexed in any::<bool>(),
     ) {
-        let world = World::new(SVector::from([0.0, 0.0]), SVector::from([100.0, 100.0]), obs.clone(), clearance);
+        // With the R-tree broad phase from the first obstacle on, or the linear scan only.
+        let threshold = if indexed { 1 } else { usize::MAX };
+        let world = World::with_broad_phase(
+            SVector::from([0.0, 0.0]),
+            SVector::from([100.0, 100.0]),
+            obs.clone(),
+            clearance,
+            threshold,
+        );
+        prop_assert_eq!(world.has_obstacle_index(), indexed && !obs.is_empty());
         if world.segment_free(&a, &b) {
             for i in 0..=2000 {
                 let p = a + (b - a) * (i as f64 / 2000.0);

@@ -6,6 +6,7 @@ mod check;
 mod diff;
 mod export_ompl;
 pub mod figures;
+mod generate;
 pub mod output;
 mod render;
 pub mod report;
@@ -44,6 +45,8 @@ enum Command {
     Diff(diff::DiffArgs),
     /// Write one OMPL benchmark log per scene (for ompl_benchmark_statistics.py).
     ExportOmpl(export_ompl::ExportOmplArgs),
+    /// Generate a scene file (a seeded random forest of obstacles).
+    Gen(generate::GenArgs),
 }
 
 /// Options shared by the commands that run experiments.
@@ -142,5 +145,6 @@ pub fn run() -> Result<ExitCode> {
         Command::Render(args) => render::run(&args),
         Command::Diff(args) => diff::run(&args),
         Command::ExportOmpl(args) => export_ompl::run(&args),
+        Command::Gen(args) => generate::gen_scene(&args),
     }
 }

@@ -178,14 +178,26 @@ mod tests {
     fn an_empty_world_shortcuts_to_nearly_the_straight_line() {
         let w = world(vec![]);
         let zigzag: Vec<P> = (0..=10)
-            .map(|i| P::new(5.0 + 9.0 * f64::from(i), if i % 2 == 0 { 20.0 } else { 80.0 }))
+            .map(|i| {
+                P::new(
+                    5.0 + 9.0 * f64::from(i),
+                    if i % 2 == 0 { 20.0 } else { 80.0 },
+                )
+            })
             .collect();
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         let (out, checks) = shortcut(&w, &zigzag, &mut rng);
         let straight = (zigzag[10] - zigzag[0]).norm();
         assert!(checks > 0);
-        assert!(length(&out) < 1.02 * straight, "{} vs {straight}", length(&out));
-        assert!(length(&zigzag) > 5.0 * straight, "the input is far from straight");
+        assert!(
+            length(&out) < 1.02 * straight,
+            "{} vs {straight}",
+            length(&out)
+        );
+        assert!(
+            length(&zigzag) > 5.0 * straight,
+            "the input is far from straight"
+        );
     }
 
     #[test]
@@ -199,9 +211,8 @@ mod tests {
         assert!(w.polyline_free(&out), "{out:?}");
         assert_eq!((out[0], *out.last().unwrap()), (path[0], path[6]));
         // Around the box's top corners (40, 60), (60, 60): no shorter free path exists.
-        let best = (P::new(40.0, 60.0) - path[0]).norm()
-            + 20.0
-            + (path[6] - P::new(60.0, 60.0)).norm();
+        let best =
+            (P::new(40.0, 60.0) - path[0]).norm() + 20.0 + (path[6] - P::new(60.0, 60.0)).norm();
         assert!(length(&out) < length(&path) - 10.0);
         assert!(length(&out) >= best - 1e-9, "{} < {best}", length(&out));
     }
