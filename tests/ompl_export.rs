@@ -93,6 +93,7 @@ fn hand_built() -> Results {
             },
             threads: 2,
             time_limited: false,
+            shard: None,
         },
         scenes: vec![Scene::parse(SCENE, Path::new("test.toml")).unwrap()],
         // Deliberately out of order: the log sorts planners (registry) and runs (index).

@@ -31,7 +31,7 @@ pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
     let opts = args.experiment.options()?;
     let mut session = super::open_session(args.renderer)?;
     let out = OutputDir::begin(&args.experiment.out)?;
-    let results = super::run::execute(scenes, &args.experiment, &opts)?;
+    let results = super::run::execute(scenes, &args.experiment, &opts, None)?;
     let figures = render_results(
         &mut session,
         &results,

@@ -7,6 +7,7 @@ mod diff;
 mod export_ompl;
 pub mod figures;
 mod generate;
+mod merge;
 pub mod output;
 mod render;
 pub mod report;
@@ -47,6 +48,8 @@ enum Command {
     ExportOmpl(export_ompl::ExportOmplArgs),
     /// Generate a scene file (a seeded random forest of obstacles).
     Gen(generate::GenArgs),
+    /// Put the output folders of a sharded run (`run --shard`) back together.
+    Merge(merge::MergeArgs),
 }
 
 /// Options shared by the commands that run experiments.
@@ -123,7 +126,7 @@ fn check_planners(planners: Option<&[PlannerKind]>) -> Result<(), String> {
 pub fn run() -> Result<ExitCode> {
     let cli = Cli::parse();
     let (sub, planners) = match &cli.command {
-        Command::Run(a) => ("run", a.planners.as_deref()),
+        Command::Run(a) => ("run", a.experiment.planners.as_deref()),
         Command::Figures(a) => ("figures", a.experiment.planners.as_deref()),
         _ => ("", None),
     };
@@ -146,5 +149,6 @@ pub fn run() -> Result<ExitCode> {
         Command::Diff(args) => diff::run(&args),
         Command::ExportOmpl(args) => export_ompl::run(&args),
         Command::Gen(args) => generate::gen_scene(&args),
+        Command::Merge(args) => merge::run(&args),
     }
 }

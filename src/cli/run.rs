@@ -5,13 +5,49 @@ use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::ExperimentArgs;
+use crate::experiment::shard::{Shard, ShardInfo, fingerprint};
 use crate::experiment::{self, MAX_RUNS, Metadata, Metric, Results, RunOptions};
 use crate::fsutil::OutputDir;
 use crate::report::{self, ArtifactKind};
 use crate::scene::{self, Scene};
 
 /// Arguments of `planfig run`.
-pub type RunArgs = ExperimentArgs;
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub experiment: ExperimentArgs,
+    /// Run only shard I of N (0-based) of the (scene, planner, run) jobs, for a cluster:
+    /// `I/N`, or `auto` to take them from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT
+    /// (or _MIN/_MAX) or JOB_COMPLETION_INDEX with --shard-count. Put the shards together
+    /// with `planfig merge`.
+    #[arg(long, value_name = "I/N|auto")]
+    pub shard: Option<String>,
+    /// The number of shards for `--shard auto` (a Kubernetes Indexed Job's completions).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub shard_count: Option<u32>,
+}
+
+impl RunArgs {
+    /// The shard to run, if any.
+    pub fn shard(&self) -> Result<Option<Shard>> {
+        let shard = match self.shard.as_deref() {
+            None => {
+                if self.shard_count.is_some() {
+                    bail!("--shard-count needs --shard auto");
+                }
+                return Ok(None);
+            }
+            Some("auto") => Shard::from_env(|k| std::env::var(k).ok(), self.shard_count)?,
+            Some(s) => {
+                if self.shard_count.is_some() {
+                    bail!("--shard-count goes with --shard auto, not --shard {s}");
+                }
+                Shard::parse(s)?
+            }
+        };
+        Ok(Some(shard))
+    }
+}
 
 /// Most worker threads per core (more only adds contention).
 pub const THREADS_PER_CORE: usize = 4;
@@ -59,13 +95,19 @@ impl ExperimentArgs {
 
 /// Runs every (already validated) scene with the (validated) overrides on a pool of worker
 /// threads.
-pub fn execute(scenes: Vec<Scene>, args: &ExperimentArgs, opts: &RunOptions) -> Result<Results> {
+pub fn execute(
+    scenes: Vec<Scene>,
+    args: &ExperimentArgs,
+    opts: &RunOptions,
+    shard: Option<Shard>,
+) -> Result<Results> {
     let scenes: Vec<Scene> = scenes.iter().map(|s| opts.apply(s)).collect();
-    let total = experiment::total_runs(&scenes, opts);
+    let all = experiment::total_runs(&scenes, opts);
+    let total = shard.map_or(all, |s| experiment::shard_runs(all, s));
     if total > MAX_RUNS {
         bail!(
             "{total} runs requested (scenes × planners × runs); one command makes at most {MAX_RUNS}: \
-             lower --runs or split the scenes"
+             lower --runs, split the scenes or shard the run (--shard I/N)"
         );
     }
     let pool = rayon::ThreadPoolBuilder::new()
@@ -82,7 +124,8 @@ pub fn execute(scenes: Vec<Scene>, args: &ExperimentArgs, opts: &RunOptions) -> 
     } else {
         ProgressBar::hidden()
     };
-    let (runs, figure_runs) = pool.install(|| experiment::run_all(&scenes, opts, &|| bar.inc(1)));
+    let (runs, figure_runs) =
+        pool.install(|| experiment::run_all(&scenes, opts, shard, &|| bar.inc(1)));
     bar.finish_and_clear();
     let time_limited = scenes.iter().any(|s| {
         let (planners, _) = experiment::plan_for(s, opts);
@@ -92,8 +135,14 @@ pub fn execute(scenes: Vec<Scene>, args: &ExperimentArgs, opts: &RunOptions) -> 
                     && s.planner.budget_time_s.is_some()
         })
     });
+    let mut metadata = Metadata::collect(pool.current_num_threads(), time_limited);
+    metadata.shard = shard.map(|shard| ShardInfo {
+        shard,
+        fingerprint: fingerprint(&scenes, opts),
+        groups: experiment::job_groups(&scenes, opts),
+    });
     let mut results = Results {
-        metadata: Metadata::collect(pool.current_num_threads(), time_limited),
+        metadata,
         scenes,
         runs,
         figure_runs,
@@ -128,14 +177,26 @@ pub fn announce(results: &Results) {
 /// `planfig run`.
 pub fn run(args: &RunArgs) -> Result<ExitCode> {
     // Validate everything and take the output folder before anything runs.
-    let scenes = scene::load_all(&args.scenes)?;
-    let opts = args.options()?;
-    let out = OutputDir::begin(&args.out)?;
-    let results = execute(scenes, args, &opts)?;
+    let shard = args.shard()?;
+    let args_x = &args.experiment;
+    let scenes = scene::load_all(&args_x.scenes)?;
+    let opts = args_x.options()?;
+    let out = OutputDir::begin(&args_x.out)?;
+    let results = execute(scenes, args_x, &opts, shard)?;
     let artifacts = report::result_artifacts(&results)?;
     report::write_generation(out.path(), &artifacts, &ArtifactKind::ALL)?;
     out.commit()?;
     announce(&results);
-    eprintln!("wrote {}", args.out.join("results.json").display());
+    if let Some(s) = shard {
+        eprintln!(
+            "wrote {} (shard {}/{}: {} runs; put the shards together with planfig merge)",
+            args_x.out.join("results.json").display(),
+            s.index,
+            s.count,
+            results.runs.len()
+        );
+    } else {
+        eprintln!("wrote {}", args_x.out.join("results.json").display());
+    }
     Ok(ExitCode::SUCCESS)
 }

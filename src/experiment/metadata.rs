@@ -23,6 +23,10 @@ pub struct Metadata {
     /// machine and its load).
     #[serde(default)]
     pub time_limited: bool,
+    /// Set when the runs are one shard of a sharded run (`--shard`); `planfig merge` puts
+    /// the shards together and clears it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<super::shard::ShardInfo>,
 }
 
 /// The machine class, for honest timing comparisons.
@@ -49,6 +53,7 @@ impl Metadata {
             machine: Machine::current(),
             threads,
             time_limited,
+            shard: None,
         }
     }
 }

@@ -7,6 +7,7 @@ pub mod record;
 pub mod reference;
 pub mod runner;
 pub mod seed;
+pub mod shard;
 pub mod summary;
 
 use serde::{Deserialize, Serialize};
@@ -16,7 +17,7 @@ use crate::scene::Scene;
 pub use metadata::Metadata;
 pub use record::{PathMetrics, RunRecord};
 pub use reference::Reference;
-pub use runner::{replay, run_all, run_in, run_one, solve, total_runs};
+pub use runner::{job_groups, replay, run_all, run_in, run_one, shard_runs, solve, total_runs};
 pub use summary::{Metric, MetricUnit, Stats, Summary};
 
 /// The run of each planner whose tree is recorded and drawn in the figures.

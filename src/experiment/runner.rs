@@ -6,6 +6,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::record::{PathMetrics, RunRecord};
+use super::shard::Shard;
 use super::{FigureRun, RecordedTree, Replay, RunOptions, seed};
 use crate::geometry::{Point, World};
 use crate::path::{PostProcessed, polyline_length, post_process};
@@ -230,12 +231,32 @@ pub fn total_runs(scenes: &[Scene], opts: &RunOptions) -> u64 {
     Jobs::new(scenes, opts).total
 }
 
+/// The experiment's (scene, planner) groups in job order, with their run counts.
+pub fn job_groups(scenes: &[Scene], opts: &RunOptions) -> Vec<(String, PlannerKind, u32)> {
+    Jobs::new(scenes, opts)
+        .groups
+        .iter()
+        .map(|&(s, p, runs, _, _)| (scenes[s].name.clone(), p, runs))
+        .collect()
+}
+
+/// How many of `total` jobs a shard runs.
+pub fn shard_runs(total: u64, shard: Shard) -> u64 {
+    let (i, n) = (u64::from(shard.index), u64::from(shard.count));
+    if total > i {
+        (total - i).div_ceil(n)
+    } else {
+        0
+    }
+}
+
 /// Runs every scene × planner × run on the current rayon pool; `progress` is called once
 /// per finished run (from worker threads). Returns the records in scene, planner, run
 /// order and the recorded trees of each planner's figure run (run 0).
 pub fn run_all(
     scenes: &[Scene],
     opts: &RunOptions,
+    shard: Option<Shard>,
     progress: &(dyn Fn() + Sync),
 ) -> (Vec<RunRecord>, Vec<FigureRun>) {
     let jobs = Jobs::new(scenes, opts);
@@ -252,11 +273,15 @@ pub fn run_all(
         })
         .collect();
     let total = usize::try_from(jobs.total).expect("run count is capped at MAX_RUNS");
-    let done: Vec<(RunRecord, Option<Vec<RecordedTree>>)> = (0..total)
+    // Shard I of N takes jobs I, I + N, I + 2N, … (all of them without a shard).
+    let shard = shard.unwrap_or(Shard { index: 0, count: 1 });
+    let (first, step) = (shard.index as usize, shard.count as usize);
+    let mine = total.saturating_sub(first).div_ceil(step);
+    let done: Vec<(RunRecord, Option<Vec<RecordedTree>>)> = (0..mine)
         .into_par_iter()
         .with_min_len(8)
-        .map(|i| {
-            let j = jobs.get(i as u64);
+        .map(|k| {
+            let j = jobs.get((first + k * step) as u64);
             let scene = &scenes[j.scene];
             let keep = j.run == super::FIGURE_RUN;
             let (record, tree) = match &worlds[j.scene] {

@@ -116,6 +116,7 @@ pub fn hand_built() -> Results {
             },
             threads: 1,
             time_limited: false,
+            shard: None,
         },
         scenes,
         runs,

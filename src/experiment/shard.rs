@@ -1,0 +1,329 @@
+//! Sharded runs: shard `I` of `N` runs the jobs whose index in the experiment's (scene,
+//! planner, run) order is `I` modulo `N` (balanced: the counts differ by at most one), and
+//! [`merge`] puts shards back together into exactly the result set an unsharded run makes,
+//! apart from timings and metadata.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use super::{Results, RunOptions};
+use crate::planner::PlannerKind;
+use crate::scene::Scene;
+
+/// Which shard of how many.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 0-based index.
+    pub index: u32,
+    /// Number of shards.
+    pub count: u32,
+}
+
+/// Why a shard cannot be chosen, or shards cannot be merged.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum ShardError {
+    /// `--shard` is not `I/N` with `0 <= I < N`.
+    #[error("--shard must be I/N with 0 <= I < N (or auto), not {0:?}")]
+    Syntax(String),
+    /// `--shard auto` without a scheduler's variables.
+    #[error(
+        "--shard auto needs SLURM_ARRAY_TASK_ID with SLURM_ARRAY_TASK_COUNT (or \
+         SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_MAX), or JOB_COMPLETION_INDEX with \
+         --shard-count N; none is set"
+    )]
+    NoEnvironment,
+    /// A scheduler variable that does not give a valid shard.
+    #[error("{0}")]
+    BadEnvironment(String),
+    /// A results file that is not a shard.
+    #[error("{0} is not a shard (its results were not written with --shard)")]
+    NotAShard(String),
+    /// Shards of different experiments, planfig versions or shard counts.
+    #[error("{0} and {1} come from different {2}; merge only shards of one sharded run")]
+    Mismatch(String, String, &'static str),
+    /// The same shard twice.
+    #[error("shard {index}/{count} is given twice: {0} and {1}", index = .2.index, count = .2.count)]
+    Duplicate(String, String, Shard),
+    /// Shards missing.
+    #[error("missing shard(s) {0} of {1}")]
+    Missing(String, u32),
+    /// Shards whose runs do not add up to the experiment.
+    #[error("the shards hold {0} runs, the experiment has {1}, or a run is repeated")]
+    Runs(usize, u64),
+}
+
+impl Shard {
+    /// Parses `I/N`.
+    pub fn parse(s: &str) -> Result<Shard, ShardError> {
+        let bad = || ShardError::Syntax(s.to_string());
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count): (u32, u32) = (
+            i.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// The shard a scheduler assigns through the environment (`var` reads a variable):
+    /// Slurm job arrays, or a Kubernetes Indexed Job with `count` from `--shard-count`.
+    pub fn from_env(
+        var: impl Fn(&str) -> Option<String>,
+        count: Option<u32>,
+    ) -> Result<Shard, ShardError> {
+        let num = |name: &str| -> Result<Option<u32>, ShardError> {
+            match var(name) {
+                None => Ok(None),
+                Some(v) => v.trim().parse().map(Some).map_err(|_| {
+                    ShardError::BadEnvironment(format!("{name}={v:?} is not a whole number"))
+                }),
+            }
+        };
+        let check = |index: u32, count: u32, from: &str| {
+            if count == 0 || index >= count {
+                Err(ShardError::BadEnvironment(format!(
+                    "{from} gives shard {index} of {count}"
+                )))
+            } else {
+                Ok(Shard { index, count })
+            }
+        };
+        if let Some(id) = num("SLURM_ARRAY_TASK_ID")? {
+            if let Some(n) = count.or(num("SLURM_ARRAY_TASK_COUNT")?) {
+                let min = num("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+                return check(id.saturating_sub(min), n, "SLURM_ARRAY_TASK_ID");
+            }
+            if let (Some(min), Some(max)) =
+                (num("SLURM_ARRAY_TASK_MIN")?, num("SLURM_ARRAY_TASK_MAX")?)
+            {
+                let n = max.saturating_sub(min).saturating_add(1);
+                return check(id.saturating_sub(min), n, "SLURM_ARRAY_TASK_ID");
+            }
+            return Err(ShardError::BadEnvironment(
+                "SLURM_ARRAY_TASK_ID is set but neither SLURM_ARRAY_TASK_COUNT nor \
+                 SLURM_ARRAY_TASK_MIN/MAX (nor --shard-count)"
+                    .into(),
+            ));
+        }
+        if let Some(id) = num("JOB_COMPLETION_INDEX")? {
+            let n = count.ok_or_else(|| {
+                ShardError::BadEnvironment(
+                    "JOB_COMPLETION_INDEX is set: give the Job's completions as --shard-count N"
+                        .into(),
+                )
+            })?;
+            return check(id, n, "JOB_COMPLETION_INDEX");
+        }
+        Err(ShardError::NoEnvironment)
+    }
+
+    /// Whether job `i` (in experiment order) belongs to this shard.
+    pub fn contains(&self, i: u64) -> bool {
+        i % u64::from(self.count) == u64::from(self.index)
+    }
+}
+
+/// What a shard records about itself in `results.json` (`metadata.shard`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShardInfo {
+    /// Which shard.
+    #[serde(flatten)]
+    pub shard: Shard,
+    /// SHA-256 of the scenes as run and the options that choose the jobs; equal for every
+    /// shard of one run.
+    pub fingerprint: String,
+    /// The experiment's (scene, planner) groups in job order, with their run counts.
+    pub groups: Vec<(String, PlannerKind, u32)>,
+}
+
+/// The fingerprint of an experiment: the scenes as run (overrides applied) and the options
+/// that choose its jobs.
+pub fn fingerprint(scenes: &[Scene], opts: &RunOptions) -> String {
+    let planners: Option<Vec<&str>> = opts
+        .planners
+        .as_ref()
+        .map(|ps| ps.iter().map(|p| p.name()).collect());
+    let key = serde_json::json!({
+        "scenes": scenes,
+        "runs": opts.runs,
+        "seed": opts.seed,
+        "planners": planners,
+    });
+    Sha256::digest(key.to_string().as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// Merges the shards (`(name, results)` pairs, named in messages) into the unsharded
+/// result set: every shard of one run exactly once, runs and figure runs in experiment
+/// order, references recomputed from all runs.
+pub fn merge(shards: Vec<(String, Results)>) -> Result<Results, ShardError> {
+    let mut infos = Vec::with_capacity(shards.len());
+    for (name, r) in &shards {
+        let info = r
+            .metadata
+            .shard
+            .clone()
+            .ok_or_else(|| ShardError::NotAShard(name.clone()))?;
+        infos.push(info);
+    }
+    let Some(((first_name, first), first_info)) = shards.first().zip(infos.first()) else {
+        return Err(ShardError::Missing("all".into(), 0));
+    };
+    let mut seen: BTreeMap<u32, &str> = BTreeMap::new();
+    for ((name, r), info) in shards.iter().zip(&infos) {
+        if r.metadata.planfig_version != first.metadata.planfig_version {
+            return Err(ShardError::Mismatch(
+                first_name.clone(),
+                name.clone(),
+                "planfig versions",
+            ));
+        }
+        if info.fingerprint != first_info.fingerprint || info.groups != first_info.groups {
+            return Err(ShardError::Mismatch(
+                first_name.clone(),
+                name.clone(),
+                "scenes or options",
+            ));
+        }
+        if info.shard.count != first_info.shard.count {
+            return Err(ShardError::Mismatch(
+                first_name.clone(),
+                name.clone(),
+                "shard counts",
+            ));
+        }
+        if let Some(other) = seen.insert(info.shard.index, name) {
+            return Err(ShardError::Duplicate(
+                other.to_string(),
+                name.clone(),
+                info.shard,
+            ));
+        }
+    }
+    let count = first_info.shard.count;
+    let missing: Vec<String> = (0..count)
+        .filter(|i| !seen.contains_key(i))
+        .map(|i| i.to_string())
+        .collect();
+    if !missing.is_empty() {
+        return Err(ShardError::Missing(missing.join(", "), count));
+    }
+    // Experiment order: (group position, run).
+    let group_of: BTreeMap<(&str, PlannerKind), usize> = first_info
+        .groups
+        .iter()
+        .enumerate()
+        .map(|(g, (s, p, _))| ((s.as_str(), *p), g))
+        .collect();
+    let expected: u64 = first_info.groups.iter().map(|g| u64::from(g.2)).sum();
+    let mut metadata = first.metadata.clone();
+    metadata.shard = None;
+    metadata.time_limited = shards.iter().any(|(_, r)| r.metadata.time_limited);
+    let scenes = first.scenes.clone();
+    let (mut runs, mut figure_runs) = (Vec::new(), Vec::new());
+    for (_, r) in shards {
+        runs.extend(r.runs);
+        figure_runs.extend(r.figure_runs);
+    }
+    let key = |scene: &str, planner: PlannerKind, run: u32| {
+        (
+            group_of
+                .get(&(scene, planner))
+                .copied()
+                .unwrap_or(usize::MAX),
+            run,
+        )
+    };
+    runs.sort_by_key(|r| key(&r.scene, r.planner, r.run));
+    figure_runs.sort_by_key(|f| key(&f.scene, f.planner, f.run));
+    let repeated = runs.windows(2).any(|w| {
+        key(&w[0].scene, w[0].planner, w[0].run) == key(&w[1].scene, w[1].planner, w[1].run)
+    });
+    let stray = runs
+        .iter()
+        .any(|r| !group_of.contains_key(&(r.scene.as_str(), r.planner)));
+    if runs.len() as u64 != expected || repeated || stray {
+        return Err(ShardError::Runs(runs.len(), expected));
+    }
+    let mut results = Results {
+        metadata,
+        scenes,
+        runs,
+        figure_runs,
+        reference: Default::default(),
+    };
+    results.compute_references();
+    Ok(results)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parse_and_balance() {
+        assert_eq!(Shard::parse("2/4"), Ok(Shard { index: 2, count: 4 }));
+        for bad in ["4/4", "1/0", "x/2", "1", "-1/3", ""] {
+            assert!(Shard::parse(bad).is_err(), "{bad}");
+        }
+        // Every job in exactly one shard, counts within one of each other.
+        let n = 4;
+        let shards: Vec<Shard> = (0..n).map(|index| Shard { index, count: n }).collect();
+        let mut counts = vec![0; n as usize];
+        for i in 0..103u64 {
+            let owners: Vec<_> = shards.iter().filter(|s| s.contains(i)).collect();
+            assert_eq!(owners.len(), 1);
+            counts[owners[0].index as usize] += 1;
+        }
+        assert!(counts.iter().max().unwrap() - counts.iter().min().unwrap() <= 1);
+    }
+
+    #[test]
+    fn from_the_environment() {
+        let env = |pairs: &'static [(&'static str, &'static str)]| {
+            move |k: &str| pairs.iter().find(|p| p.0 == k).map(|p| p.1.to_string())
+        };
+        let s = Shard::from_env(
+            env(&[
+                ("SLURM_ARRAY_TASK_ID", "3"),
+                ("SLURM_ARRAY_TASK_COUNT", "4"),
+            ]),
+            None,
+        );
+        assert_eq!(s, Ok(Shard { index: 3, count: 4 }));
+        // An array 1-8: index from the minimum, count from min and max.
+        let s = Shard::from_env(
+            env(&[
+                ("SLURM_ARRAY_TASK_ID", "1"),
+                ("SLURM_ARRAY_TASK_MIN", "1"),
+                ("SLURM_ARRAY_TASK_MAX", "8"),
+            ]),
+            None,
+        );
+        assert_eq!(s, Ok(Shard { index: 0, count: 8 }));
+        let s = Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "2")]), Some(5));
+        assert_eq!(s, Ok(Shard { index: 2, count: 5 }));
+        assert!(matches!(
+            Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "2")]), None),
+            Err(ShardError::BadEnvironment(_))
+        ));
+        assert!(matches!(
+            Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "5")]), Some(5)),
+            Err(ShardError::BadEnvironment(_))
+        ));
+        assert_eq!(
+            Shard::from_env(env(&[]), Some(3)),
+            Err(ShardError::NoEnvironment)
+        );
+        assert!(matches!(
+            Shard::from_env(env(&[("SLURM_ARRAY_TASK_ID", "x")]), None),
+            Err(ShardError::BadEnvironment(_))
+        ));
+    }
+}
