@@ -1,4 +1,4 @@
-//! The obstacle broad phase: one segment check among 100, 1,000 and 10,000 obstacles at
+//! The obstacle broad phase: one segment check among 16 to 10,000 obstacles at
 //! equal density (the map grows with the count, obstacles and segments keep their size),
 //! with the linear scan and with the index (grid + R-tree); and a standard-RRT plan in a 5,000-obstacle
 //! forest (`planfig gen forest --obstacles 5000 --density 0.2`) both ways.
@@ -42,7 +42,7 @@ fn world(scene: &Scene, threshold: usize) -> World<2> {
 
 fn bench_segment(c: &mut Criterion) {
     let mut group = c.benchmark_group("segment-check");
-    for n in [100usize, 1_000, 10_000] {
+    for n in [16usize, 32, 64, 100, 1_000, 10_000] {
         let scene = forest_scene(n);
         let size = scene.bounds_max[0];
         // Planner-sized segments (the forest's step, 20) from random points, random directions.

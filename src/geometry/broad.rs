@@ -18,10 +18,11 @@ use rstar::{AABB, PointDistance, RStarInsertionStrategy, RTree, RTreeObject, RTr
 use super::Point;
 use super::grid::{Grid, MAX_QUERY_CELLS};
 
-/// Obstacle count from which the R-tree replaces the linear scan. Chosen with
-/// `cargo bench --bench broad_phase` (see the README): below it, the scan over a few dozen
-/// boxes is as fast as the tree walk.
-pub const BROAD_PHASE_THRESHOLD: usize = 48;
+/// Obstacle count from which the index replaces the linear scan. Chosen with
+/// `cargo bench --bench broad_phase` (see the README): a segment check costs about 76 ns
+/// with the index at any count, 17 / 27 / 73 / 127 ns with the scan at 16 / 32 / 64 / 100
+/// obstacles.
+pub const BROAD_PHASE_THRESHOLD: usize = 64;
 
 /// The R-tree's node sizes (measured with `cargo bench --bench broad_phase`).
 #[derive(Debug, Clone, Copy)]
