@@ -11,6 +11,7 @@ mod files;
 pub mod generate;
 pub mod limits;
 mod shapes;
+pub mod sweep;
 mod validate;
 
 use std::path::{Path, PathBuf};
@@ -157,14 +158,14 @@ impl Default for FigureParams {
     }
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawBounds {
     min: Vec<f64>,
     max: Vec<f64>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawObstacle {
     shape: String,
@@ -174,7 +175,7 @@ struct RawObstacle {
     max: Option<Vec<f64>>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawScene {
     name: String,
@@ -193,6 +194,8 @@ struct RawScene {
     paper: Option<PaperValues>,
     #[serde(default)]
     figure: FigureParams,
+    #[serde(default)]
+    sweep: std::collections::BTreeMap<String, Vec<f64>>,
 }
 
 /// The shape of an obstacle in a scene, with dimension-free coordinates.
@@ -246,6 +249,9 @@ pub struct Scene {
     pub paper: Option<PaperValues>,
     /// 3D camera.
     pub figure: FigureParams,
+    /// For a variant of a swept scene (`[sweep]`): its base scene and parameter values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<sweep::Variant>,
     /// The file it was read from.
     #[serde(skip)]
     pub source: PathBuf,
@@ -271,13 +277,44 @@ impl Scene {
         Scene::parse(&text, path)
     }
 
-    /// Parses and validates scene text; `path` is used in error messages.
+    /// Reads a scene file into its scenes ([`Scene::parse_variants`]).
+    pub fn load_variants(path: &Path) -> Result<Vec<Scene>, SceneError> {
+        let text = files::read_scene_text(path)?;
+        Scene::parse_variants(&text, path)
+    }
+
+    /// Parses and validates scene text; `path` is used in error messages. A scene with a
+    /// `[sweep]` is several scenes: read it with [`Scene::parse_variants`] (or
+    /// [`load_all`]).
     pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
-        let raw: RawScene = toml::from_str(text).map_err(|e| SceneError::Parse {
+        let raw = Self::raw(text, path)?;
+        if !raw.sweep.is_empty() {
+            return Err(SceneError::Invalid {
+                path: path.to_path_buf(),
+                item: "sweep".into(),
+                problem: "a swept scene is one scene per combination; load it with the \
+                          commands (or scene::load_all)"
+                    .into(),
+            });
+        }
+        validate::validate(raw, path)
+    }
+
+    /// Parses and validates scene text into its scenes: the scene itself, or one variant per
+    /// combination of its `[sweep]` lists.
+    pub fn parse_variants(text: &str, path: &Path) -> Result<Vec<Scene>, SceneError> {
+        let raw = Self::raw(text, path)?;
+        if raw.sweep.is_empty() {
+            return Ok(vec![validate::validate(raw, path)?]);
+        }
+        sweep::expand(raw, path)
+    }
+
+    fn raw(text: &str, path: &Path) -> Result<RawScene, SceneError> {
+        toml::from_str(text).map_err(|e| SceneError::Parse {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().replace('\n', "\n  "),
-        })?;
-        validate::validate(raw, path)
+        })
     }
 
     /// The scene as a `D`-dimensional world. `D` must equal [`Scene::dim`].

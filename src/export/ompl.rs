@@ -40,7 +40,8 @@ use std::path::{Path, PathBuf};
 use crate::experiment::{Results, RunRecord};
 use crate::fsutil::{OutputDir, OutputError};
 use crate::planner::{PlannerKind, Stopping};
-use crate::scene::{Scene, valid_name};
+use crate::scene::Scene;
+use crate::scene::sweep::{file_stem, valid_scene_name};
 pub use properties::status_index;
 use properties::{PROGRESS_PROPERTIES, RUN_PROPERTIES, real};
 use text::{block, coords, ompl_date, one_word};
@@ -65,8 +66,11 @@ pub enum ExportError {
     /// A scene has no runs.
     #[error("scene {0} has no runs")]
     SceneWithoutRuns(String),
-    /// A scene name that is not `[a-z0-9][a-z0-9-]*` (it names the log file).
-    #[error("scene name {0:?} is not a valid scene name ([a-z0-9][a-z0-9-]*)")]
+    /// A scene name that is not `[a-z0-9][a-z0-9-]*`, or such a name with a sweep
+    /// variant's `@key=value,…` (it names the log file).
+    #[error(
+        "scene name {0:?} is not a valid scene name ([a-z0-9][a-z0-9-]*, or a sweep variant's name)"
+    )]
     BadSceneName(String),
     /// Two scenes of the same name.
     #[error("scene {0} appears twice in the results")]
@@ -117,9 +121,9 @@ pub struct Log {
 }
 
 impl Log {
-    /// The log's file name, `<scene>.log`.
+    /// The log's file name, `<scene>.log` (a variant's name as a safe file stem).
     pub fn file_name(&self) -> String {
-        format!("{}.log", self.scene)
+        format!("{}.log", file_stem(&self.scene))
     }
 }
 
@@ -181,7 +185,7 @@ fn experiment_properties(results: &Results, scene: &Scene, time_limited: bool) -
 
 /// The benchmark log of one scene of `results`.
 pub fn format_log(results: &Results, scene: &Scene) -> Result<String, ExportError> {
-    if !valid_name(&scene.name) {
+    if !valid_scene_name(&scene.name) {
         return Err(ExportError::BadSceneName(scene.name.clone()));
     }
     let planners = planner_runs(results, &scene.name)?;

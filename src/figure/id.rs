@@ -4,6 +4,7 @@
 
 use super::model::Figure;
 use crate::planner::PlannerKind;
+use crate::scene::sweep::file_stem;
 
 /// What a figure shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -32,11 +33,12 @@ impl FigureId {
         }
     }
 
-    /// The file stem: `<scene>-<planner>` or `<scene>-compare`.
+    /// The file stem: `<scene>-<planner>` or `<scene>-compare` (a sweep variant's name as
+    /// a safe file stem).
     pub fn stem(&self) -> String {
         match self.kind {
-            FigureKind::Planner(p) => format!("{}-{}", self.scene, p.name()),
-            FigureKind::Compare => format!("{}-compare", self.scene),
+            FigureKind::Planner(p) => format!("{}-{}", file_stem(&self.scene), p.name()),
+            FigureKind::Compare => format!("{}-compare", file_stem(&self.scene)),
         }
     }
 }

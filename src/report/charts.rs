@@ -41,6 +41,9 @@ pub enum ChartKind {
     Convergence,
     /// Share of runs solved against time (scenes with an anytime planner).
     Success,
+    /// Median time and length against each swept parameter (of a swept scene's base name;
+    /// drawn by [`super::sweep`], not per scene).
+    Sweep,
 }
 
 impl ChartKind {
@@ -61,6 +64,7 @@ impl ChartKind {
             ChartKind::Box => "box",
             ChartKind::Convergence => "convergence",
             ChartKind::Success => "success",
+            ChartKind::Sweep => "sweep",
         }
     }
 }
@@ -81,9 +85,13 @@ pub struct Chart {
 }
 
 impl Chart {
-    /// File stem, `<scene>-<kind>`.
+    /// File stem, `<scene>-<kind>` (a variant's name as a safe file stem).
     pub fn stem(&self) -> String {
-        format!("{}-{}", self.scene, self.kind.suffix())
+        format!(
+            "{}-{}",
+            crate::scene::sweep::file_stem(&self.scene),
+            self.kind.suffix()
+        )
     }
 }
 
@@ -368,6 +376,7 @@ pub fn chart(results: &Results, scene: &Scene, kind: ChartKind) -> Result<Option
             let Some(s) = spec else { return Ok(None) };
             (s.caption.clone(), render(&s, LINE_SIZE)?)
         }
+        ChartKind::Sweep => return Ok(None),
     };
     Ok(Some(Chart {
         scene: scene.name.clone(),
@@ -378,7 +387,8 @@ pub fn chart(results: &Results, scene: &Scene, kind: ChartKind) -> Result<Option
     }))
 }
 
-/// Every chart of every scene, in scene then [`ChartKind::ALL`] order (drawn in parallel).
+/// Every chart of every scene, in scene then [`ChartKind::ALL`] order (drawn in parallel),
+/// then the sweep chart of every swept scene.
 pub fn all_charts(results: &Results) -> Result<Vec<Chart>> {
     let jobs: Vec<(&Scene, ChartKind)> = results
         .scenes
@@ -389,5 +399,9 @@ pub fn all_charts(results: &Results) -> Result<Vec<Chart>> {
         .par_iter()
         .map(|(s, k)| chart(results, s, *k))
         .collect::<Result<_>>()?;
-    Ok(drawn.into_iter().flatten().collect())
+    let mut out: Vec<Chart> = drawn.into_iter().flatten().collect();
+    for g in super::sweep::sweep_groups(results) {
+        out.push(super::sweep::sweep_chart(results, &g)?);
+    }
+    Ok(out)
 }

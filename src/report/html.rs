@@ -132,6 +132,7 @@ pub fn render(d: &ReportData) -> String {
         escape(&m.planfig_version)
     );
     summary(&mut out, d);
+    sweeps(&mut out, d);
     scenes(&mut out, d);
     tables(&mut out, d);
     method(&mut out, d);
@@ -248,6 +249,12 @@ fn scenes(out: &mut String, d: &ReportData) {
         out.push_str("</article>");
     }
     out.push_str("</section>");
+}
+
+fn sweeps(out: &mut String, d: &ReportData) {
+    super::sweep::section(out, d.results, d.charts, |out, c| {
+        img(out, "image/png", &c.png, &c.caption, png_size(&c.png));
+    });
 }
 
 fn tables(out: &mut String, d: &ReportData) {

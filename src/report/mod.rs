@@ -18,13 +18,14 @@ pub mod manifest;
 pub mod output;
 pub mod plot;
 pub mod stats;
+pub mod sweep;
 pub mod tables;
 
 use anyhow::{Result, bail};
 
 use crate::experiment::Results;
 use crate::render::{FigureFile, RendererInfo};
-use crate::scene::valid_name;
+use crate::scene::sweep::valid_scene_name;
 pub use manifest::{ArtifactInfo, ArtifactKind, Manifest};
 pub use output::{Artifact, result_artifacts, write_generation};
 
@@ -32,9 +33,10 @@ pub use output::{Artifact, result_artifacts, write_generation};
 /// be file names, records whose `success` disagrees with their path.
 fn validate(results: &Results) -> Result<()> {
     for (i, s) in results.scenes.iter().enumerate() {
-        if !valid_name(&s.name) {
+        if !valid_scene_name(&s.name) {
             bail!(
-                "results: scenes[{i}].name: {:?} must match [a-z0-9][a-z0-9-]* (it names output files)",
+                "results: scenes[{i}].name: {:?} must match [a-z0-9][a-z0-9-]*, or be a sweep \
+                 variant's name (it names output files)",
                 s.name
             );
         }

@@ -166,10 +166,15 @@ pub fn collect_scene_paths(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, SceneErro
 /// [`load_all`] stops at the first error.
 pub fn check_all(inputs: &[PathBuf]) -> Vec<Result<Scene, SceneError>> {
     let mut names: HashMap<String, PathBuf> = HashMap::new();
-    collect(inputs)
-        .into_iter()
-        .map(|item| {
-            let scene = Scene::load(&item?)?;
+    let scenes = collect(inputs).into_iter().flat_map(|item| {
+        match item.and_then(|path| Scene::load_variants(&path)) {
+            Ok(variants) => variants.into_iter().map(Ok).collect::<Vec<_>>(),
+            Err(e) => vec![Err(e)],
+        }
+    });
+    scenes
+        .map(|scene: Result<Scene, SceneError>| {
+            let scene = scene?;
             if let Some(prev) = names.get(&scene.name) {
                 return Err(SceneError::Invalid {
                     path: scene.source.clone(),

@@ -360,6 +360,7 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
         experiment: raw.experiment,
         paper: raw.paper,
         figure: raw.figure,
+        sweep: None,
         source: path.to_path_buf(),
     };
     check_endpoints(&cx, &scene)?;

@@ -9,6 +9,7 @@ pub mod boxplot;
 pub mod curve;
 mod legend;
 pub mod line;
+pub mod panels;
 
 use std::ops::Range;
 
@@ -20,6 +21,7 @@ pub use self::axis::{Axis, Quantity};
 pub use self::boxplot::{BoxGroup, BoxPanel, BoxSpec};
 pub use self::curve::{Curve, CurveSpec, PointMark};
 pub use self::line::{LineSeries, LineSpec, Marker, RefLine};
+pub use self::panels::PanelGrid;
 use crate::render::{encode_png, font};
 
 /// A linear coordinate (in position space) whose ticks are exactly the given positions.
