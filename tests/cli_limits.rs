@@ -164,3 +164,27 @@ fn a_bad_time_budget_is_refused() {
         );
     }
 }
+
+#[test]
+fn bad_anytime_budgets_on_the_command_line_are_refused() {
+    for (flag, bad) in [
+        ("--budget-time", "0"),
+        ("--budget-time", "1e300"),
+        ("--max-time", "2e9"),
+        ("--budget-iterations", "100000001"),
+        ("--budget-iterations", "0"),
+    ] {
+        let arg = format!("{flag}={bad}");
+        let o = planfig(&[
+            "run",
+            "scenes/paper-2d.toml",
+            &arg,
+            "--out",
+            "/nonexistent/x",
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{arg}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(flag), "{arg}: {err}");
+        assert!(err.len() < 400, "a short message: {err}");
+    }
+}

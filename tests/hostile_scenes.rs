@@ -169,6 +169,26 @@ fn max_time_s_must_be_positive_and_finite() {
 }
 
 #[test]
+fn anytime_budgets_are_bounded() {
+    for (bad, item) in [
+        ("budget_iterations = 0", "planner.budget_iterations"),
+        ("budget_iterations = 100000001", "planner.budget_iterations"),
+        ("budget_time_s = 0.0", "planner.budget_time_s"),
+        ("budget_time_s = -1.0", "planner.budget_time_s"),
+        ("budget_time_s = nan", "planner.budget_time_s"),
+        ("budget_time_s = inf", "planner.budget_time_s"),
+        ("budget_time_s = 2e9", "planner.budget_time_s"),
+    ] {
+        rejected(&[("step = 20.0", &format!("step = 20.0\n{bad}"))], &[item]);
+    }
+    let s = accepted(&[(
+        "step = 20.0",
+        "step = 20.0\nbudget_iterations = 100000000\nbudget_time_s = 0.01",
+    )]);
+    assert_eq!(s.planner.budget_time_s, Some(0.01));
+}
+
+#[test]
 fn control_characters_in_free_text_are_rejected() {
     for (bad, code) in [
         ("\\u0000", "U+0000"),

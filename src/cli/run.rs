@@ -9,6 +9,7 @@ use crate::experiment::shard::{Shard, ShardInfo, fingerprint};
 use crate::experiment::{self, MAX_RUNS, Metadata, Metric, Results, RunOptions};
 use crate::fsutil::OutputDir;
 use crate::report::{self, ArtifactKind};
+use crate::scene::limits::{MAX_ITERATIONS, MAX_TIME_S};
 use crate::scene::{self, Scene};
 
 /// Arguments of `planfig run`.
@@ -60,10 +61,24 @@ impl ExperimentArgs {
             ("--budget-time", self.budget_time),
         ] {
             if let Some(t) = v
-                && !(t.is_finite() && t > 0.0)
+                && !(t.is_finite() && t > 0.0 && t <= MAX_TIME_S)
             {
-                bail!("{flag} must be a positive number of seconds, got {t}");
+                let shown = if t.is_finite() && (t.abs() >= 1e6 || (t != 0.0 && t.abs() < 1e-3)) {
+                    format!("{t:e}")
+                } else {
+                    t.to_string()
+                };
+                bail!(
+                    "{flag} must be a positive number of seconds, at most {MAX_TIME_S:e}, got {shown}"
+                );
             }
+        }
+        if let Some(n) = self.budget_iterations
+            && n > MAX_ITERATIONS
+        {
+            bail!(
+                "--budget-iterations must be at most {MAX_ITERATIONS} (the tree is held in memory), got {n}"
+            );
         }
         Ok(RunOptions {
             runs: self.runs,

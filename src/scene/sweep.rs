@@ -119,7 +119,7 @@ pub(super) fn expand(mut raw: RawScene, path: &Path) -> Result<Vec<Scene>, Scene
                     format!("must be finite, got {v}"),
                 ));
             }
-            if key == "budget_iterations" && !(v.fract() == 0.0 && *v >= 1.0 && *v <= 1e12) {
+            if key == "budget_iterations" && !(v.fract() == 0.0 && *v >= 1.0 && *v <= 1e18) {
                 return Err(err(
                     path,
                     format!("{item}[{i}]"),

@@ -215,13 +215,27 @@ fn validate_planner(cx: &Ctx, raw: &RawScene, diag: f64) -> Result<(), SceneErro
             ),
         ));
     }
-    if let Some(t) = p.max_time_s {
-        cx.positive("planner.max_time_s", t)?;
-        if t > MAX_TIME_S {
-            return Err(cx.err(
-                "planner.max_time_s",
-                format!("must be at most {MAX_TIME_S:e} seconds, got {}", sci(t)),
-            ));
+    if p.budget_iterations == 0 || p.budget_iterations > MAX_ITERATIONS {
+        return Err(cx.err(
+            "planner.budget_iterations",
+            format!(
+                "must be between 1 and {MAX_ITERATIONS} (the tree is held in memory), got {}",
+                p.budget_iterations
+            ),
+        ));
+    }
+    for (item, v) in [
+        ("planner.max_time_s", p.max_time_s),
+        ("planner.budget_time_s", p.budget_time_s),
+    ] {
+        if let Some(t) = v {
+            cx.positive(item, t)?;
+            if t > MAX_TIME_S {
+                return Err(cx.err(
+                    item,
+                    format!("must be at most {MAX_TIME_S:e} seconds, got {}", sci(t)),
+                ));
+            }
         }
     }
     cx.coordinate("planner.clearance", p.clearance)?;
