@@ -27,6 +27,8 @@ pub const MAX_QUERY_CELLS: usize = 16;
 pub struct Grid<const D: usize> {
     origin: Point<D>,
     cell: f64,
+    /// `1 / cell`.
+    inv_cell: f64,
     dims: [usize; D],
     /// `items[offsets[c]..offsets[c + 1]]` are the boxes listed in cell `c`.
     offsets: Vec<u32>,
@@ -73,6 +75,7 @@ impl<const D: usize> Grid<D> {
         let mut grid = Grid {
             origin: lo,
             cell,
+            inv_cell: 1.0 / cell,
             dims,
             offsets: Vec::new(),
             items: Vec::new(),
@@ -117,7 +120,7 @@ impl<const D: usize> Grid<D> {
     #[inline]
     fn cell_of(&self, p: &Point<D>) -> [usize; D] {
         std::array::from_fn(|a| {
-            let t = ((p[a] - self.origin[a]) / self.cell).floor();
+            let t = ((p[a] - self.origin[a]) * self.inv_cell).floor();
             t.clamp(0.0, (self.dims[a] - 1) as f64) as usize
         })
     }
@@ -182,15 +185,14 @@ impl<const D: usize> Grid<D> {
             }
         }
         let (c0, c1) = (self.cell_of(lo), self.cell_of(hi));
+        // A query inside one cell sees every box once; wider ones report a box from the
+        // cell of the intersection's lower corner only.
+        let single = c0 == c1;
         self.for_cells(c0, c1, |c| {
             for &k in &self.items[self.offsets[c] as usize..self.offsets[c + 1] as usize] {
                 let k = k as usize;
-                if meets(k) {
-                    // Report from the cell of the intersection's lower corner only.
-                    let corner = lo.sup(&boxes[k].0);
-                    if self.linear(&self.cell_of(&corner)) == c {
-                        f(k)?;
-                    }
+                if meets(k) && (single || self.linear(&self.cell_of(&lo.sup(&boxes[k].0))) == c) {
+                    f(k)?;
                 }
             }
             ControlFlow::Continue(())
