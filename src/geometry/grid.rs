@@ -26,8 +26,7 @@ pub const MAX_QUERY_CELLS: usize = 16;
 #[derive(Debug, Clone)]
 pub struct Grid<const D: usize> {
     origin: Point<D>,
-    cell: f64,
-    /// `1 / cell`.
+    /// `1 / cell side`.
     inv_cell: f64,
     dims: [usize; D],
     /// `items[offsets[c]..offsets[c + 1]]` are the boxes listed in cell `c`.
@@ -74,7 +73,6 @@ impl<const D: usize> Grid<D> {
             std::array::from_fn(|a| (((hi[a] - lo[a]) / cell).floor() as usize + 1).max(1));
         let mut grid = Grid {
             origin: lo,
-            cell,
             inv_cell: 1.0 / cell,
             dims,
             offsets: Vec::new(),
