@@ -156,15 +156,7 @@ pub fn execute(
         fingerprint: fingerprint(&scenes, opts),
         groups: experiment::job_groups(&scenes, opts),
     });
-    let mut results = Results {
-        metadata,
-        scenes,
-        runs,
-        figure_runs,
-        reference: Default::default(),
-    };
-    results.compute_references();
-    Ok(results)
+    Ok(Results::new(metadata, scenes, runs, figure_runs))
 }
 
 /// Prints one line per scene × planner.

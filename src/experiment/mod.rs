@@ -111,6 +111,24 @@ pub struct Results {
 }
 
 impl Results {
+    /// The result set of these runs, with every scene's reference computed from them.
+    pub fn new(
+        metadata: Metadata,
+        scenes: Vec<Scene>,
+        runs: Vec<RunRecord>,
+        figure_runs: Vec<FigureRun>,
+    ) -> Results {
+        let mut results = Results {
+            metadata,
+            scenes,
+            runs,
+            figure_runs,
+            reference: Default::default(),
+        };
+        results.compute_references();
+        results
+    }
+
     /// The planners that ran on a scene, in registry order.
     pub fn planners_of(&self, scene: &str) -> Vec<PlannerKind> {
         PlannerKind::ALL

@@ -251,15 +251,7 @@ pub fn merge(shards: Vec<(String, Results)>) -> Result<Results, ShardError> {
     if runs.len() as u64 != expected || repeated || stray {
         return Err(ShardError::Runs(runs.len(), expected));
     }
-    let mut results = Results {
-        metadata,
-        scenes,
-        runs,
-        figure_runs,
-        reference: Default::default(),
-    };
-    results.compute_references();
-    Ok(results)
+    Ok(Results::new(metadata, scenes, runs, figure_runs))
 }
 
 #[cfg(test)]
