@@ -248,3 +248,68 @@ fi
     assert_eq!(merged.runs.len(), shards);
     assert!(work.join("out/report.html").is_file());
 }
+
+/// `--keep-paths figure` keeps the point lists of the figure runs only, the lengths of all;
+/// shards that dropped their lists still merge into the unsharded references.
+#[test]
+fn keep_paths_figure_drops_lists_but_not_lengths_or_references() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = scenes();
+    let run = |out: &Path, extra: &[&str]| {
+        let mut a = vec![
+            "run",
+            sc.as_str(),
+            "--keep-paths",
+            "figure",
+            "--out",
+            s(out),
+        ];
+        a.extend(RUN);
+        a.extend(extra);
+        ok(&planfig(&a));
+        read_results(&out.join("results.json")).unwrap()
+    };
+    let whole = run(&tmp.path().join("whole"), &[]);
+    let all = {
+        let out = tmp.path().join("all");
+        let mut a = vec!["run", sc.as_str(), "--out", s(&out)];
+        a.extend(RUN);
+        ok(&planfig(&a));
+        read_results(&out.join("results.json")).unwrap()
+    };
+    for (f, a) in whole.runs.iter().zip(&all.runs) {
+        let (pf, pa) = (f.path.as_ref(), a.path.as_ref());
+        assert_eq!(pf.map(|p| p.length_smoothed), pa.map(|p| p.length_smoothed));
+        let lists = pf.map_or(0, |p| {
+            p.path_raw.len() + p.path_pruned.len() + p.path_smoothed.len()
+        });
+        if f.run == 0 {
+            assert_eq!(pf, pa, "the figure run keeps its lists");
+        } else {
+            assert_eq!(
+                lists, 0,
+                "run {} of {} kept its point lists",
+                f.run, f.planner
+            );
+        }
+    }
+    assert_eq!(
+        whole.reference, all.reference,
+        "references come from every run's path"
+    );
+    let dirs: Vec<_> = (0..3).map(|i| tmp.path().join(format!("k{i}"))).collect();
+    for (i, d) in dirs.iter().enumerate() {
+        run(d, &["--shard", &format!("{i}/3")]);
+    }
+    let merged = tmp.path().join("merged");
+    ok(&planfig(&[
+        "merge",
+        s(&dirs[0]),
+        s(&dirs[1]),
+        s(&dirs[2]),
+        "--out",
+        s(&merged),
+    ]));
+    let m = read_results(&merged.join("results.json")).unwrap();
+    assert_eq!(m.reference, whole.reference);
+}

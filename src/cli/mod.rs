@@ -86,6 +86,11 @@ pub struct ExperimentArgs {
     /// planner.budget_time_s); results are then not bit-reproducible.
     #[arg(long, value_name = "SECONDS")]
     pub budget_time: Option<f64>,
+    /// Which runs keep their point lists (path_raw, path_pruned, path_smoothed) in
+    /// results.json: all, figure (each planner's run 0) or none (default: all up to 20,000
+    /// runs, figure above).
+    #[arg(long, value_name = "all|figure|none", value_parser = parse_keep_paths)]
+    pub keep_paths: Option<crate::experiment::KeepPaths>,
 }
 
 /// Opens the rendering session for `--renderer`, with the CLI's explanation when
@@ -102,6 +107,10 @@ fn open_session(choice: crate::render::RendererChoice) -> Result<crate::render::
 }
 
 fn parse_planner(s: &str) -> Result<PlannerKind, String> {
+    s.parse()
+}
+
+fn parse_keep_paths(s: &str) -> Result<crate::experiment::KeepPaths, String> {
     s.parse()
 }
 

@@ -6,7 +6,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::ExperimentArgs;
 use crate::experiment::shard::{Shard, ShardInfo, fingerprint};
-use crate::experiment::{self, MAX_RUNS, Metadata, Metric, Results, RunOptions};
+use crate::experiment::{self, KeepPaths, MAX_RUNS, Metadata, Metric, Results, RunOptions};
 use crate::fsutil::OutputDir;
 use crate::report::{self, ArtifactKind};
 use crate::scene::limits::{MAX_ITERATIONS, MAX_TIME_S};
@@ -156,7 +156,10 @@ pub fn execute(
         fingerprint: fingerprint(&scenes, opts),
         groups: experiment::job_groups(&scenes, opts),
     });
-    Ok(Results::new(metadata, scenes, runs, figure_runs))
+    let mut results = Results::new(metadata, scenes, runs, figure_runs);
+    let keep = args.keep_paths.unwrap_or(KeepPaths::default_for(total));
+    results.drop_paths(keep);
+    Ok(results)
 }
 
 /// Prints one line per scene × planner.

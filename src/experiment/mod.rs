@@ -93,6 +93,44 @@ impl RunOptions {
     }
 }
 
+/// Which runs keep their point lists in `results.json` (`--keep-paths`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KeepPaths {
+    /// Every run.
+    All,
+    /// Only each planner's figure run (run 0), which the figures draw.
+    Figure,
+    /// None: figures then show trees without paths.
+    None,
+}
+
+/// Above this many runs, `--keep-paths` defaults to `figure` instead of `all`.
+pub const KEEP_ALL_PATHS_UP_TO: u64 = 20_000;
+
+impl KeepPaths {
+    /// The default for a run of `runs` runs.
+    pub fn default_for(runs: u64) -> KeepPaths {
+        if runs <= KEEP_ALL_PATHS_UP_TO {
+            KeepPaths::All
+        } else {
+            KeepPaths::Figure
+        }
+    }
+}
+
+impl std::str::FromStr for KeepPaths {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "all" => Ok(KeepPaths::All),
+            "figure" => Ok(KeepPaths::Figure),
+            "none" => Ok(KeepPaths::None),
+            _ => Err(format!("{s:?} is not one of all, figure, none")),
+        }
+    }
+}
+
 /// The complete result set of an experiment.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Results {
@@ -127,6 +165,23 @@ impl Results {
         };
         results.compute_references();
         results
+    }
+
+    /// Drops the point lists (`path_raw`, `path_pruned`, `path_smoothed`) that `keep` does
+    /// not keep; lengths and every other metric stay. References are computed before.
+    pub fn drop_paths(&mut self, keep: KeepPaths) {
+        for r in &mut self.runs {
+            let kept = match keep {
+                KeepPaths::All => true,
+                KeepPaths::Figure => r.run == FIGURE_RUN,
+                KeepPaths::None => false,
+            };
+            if let (false, Some(p)) = (kept, r.path.as_mut()) {
+                p.path_raw = Vec::new();
+                p.path_pruned = Vec::new();
+                p.path_smoothed = Vec::new();
+            }
+        }
     }
 
     /// The planners that ran on a scene, in registry order.

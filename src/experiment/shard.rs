@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use super::{Results, RunOptions};
+use super::{Reference, Results, RunOptions};
 use crate::planner::PlannerKind;
 use crate::scene::Scene;
 
@@ -227,9 +227,20 @@ pub fn merge(shards: Vec<(String, Results)>) -> Result<Results, ShardError> {
     metadata.time_limited = shards.iter().any(|(_, r)| r.metadata.time_limited);
     let scenes = first.scenes.clone();
     let (mut runs, mut figure_runs) = (Vec::new(), Vec::new());
+    // Each shard computed its references before any `--keep-paths` dropped point lists:
+    // the exact optimum is the same in every shard, the best found is the best of theirs.
+    let mut reference: BTreeMap<String, Reference> = BTreeMap::new();
     for (_, r) in shards {
         runs.extend(r.runs);
         figure_runs.extend(r.figure_runs);
+        for (scene, x) in r.reference {
+            match reference.get(&scene) {
+                Some(have) if have.exact || have.length <= x.length => {}
+                _ => {
+                    reference.insert(scene, x);
+                }
+            }
+        }
     }
     let key = |scene: &str, planner: PlannerKind, run: u32| {
         (
@@ -251,7 +262,13 @@ pub fn merge(shards: Vec<(String, Results)>) -> Result<Results, ShardError> {
     if runs.len() as u64 != expected || repeated || stray {
         return Err(ShardError::Runs(runs.len(), expected));
     }
-    Ok(Results::new(metadata, scenes, runs, figure_runs))
+    Ok(Results {
+        metadata,
+        scenes,
+        runs,
+        figure_runs,
+        reference,
+    })
 }
 
 #[cfg(test)]
