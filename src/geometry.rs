@@ -13,6 +13,7 @@
 
 pub mod broad;
 mod grid;
+pub mod occupancy;
 
 use std::ops::ControlFlow;
 
@@ -305,6 +306,9 @@ pub struct World<const D: usize> {
     broad: BroadPhase<D>,
     /// Bounding boxes of the obstacles as given: the clearance broad phase.
     raw_broad: BroadPhase<D>,
+    /// An occupancy grid (2D only): inflated by the clearance for collision tests, and as
+    /// given for the clearance metric.
+    grid: Option<Box<(occupancy::OccupancyGrid, occupancy::OccupancyGrid)>>,
 }
 
 impl<const D: usize> World<D> {
@@ -337,7 +341,28 @@ impl<const D: usize> World<D> {
             inflated,
             broad,
             raw_broad,
+            grid: None,
         }
+    }
+
+    /// The world with an occupancy grid's occupied cells as obstacles too (2D worlds only;
+    /// cells within `clearance` are blocked conservatively, see
+    /// [`occupancy::OccupancyGrid::inflated`]).
+    pub fn with_grid(mut self, grid: occupancy::OccupancyGrid, clearance: f64) -> Self {
+        assert_eq!(D, 2, "occupancy grids are 2D");
+        self.grid = Some(Box::new((grid.inflated(clearance), grid)));
+        self
+    }
+
+    /// The occupancy grid as given, if the world has one.
+    pub fn grid(&self) -> Option<&occupancy::OccupancyGrid> {
+        self.grid.as_ref().map(|g| &g.1)
+    }
+
+    fn grid_segment_free(&self, a: &Point<D>, b: &Point<D>) -> bool {
+        self.grid.as_ref().is_none_or(|g| {
+            g.0.segment_free(&Point::<2>::new(a[0], a[1]), &Point::<2>::new(b[0], b[1]))
+        })
     }
 
     /// Whether the obstacles are indexed by the R-tree (else scanned linearly).
@@ -353,6 +378,7 @@ impl<const D: usize> World<D> {
     /// Whether the point is in free space: inside the bounds and outside every inflated obstacle.
     pub fn point_free(&self, p: &Point<D>) -> bool {
         self.in_bounds(p)
+            && self.grid_segment_free(p, p)
             && self
                 .broad
                 .overlapping(p, p, |k| {
@@ -369,6 +395,9 @@ impl<const D: usize> World<D> {
     /// both end points against them covers the whole segment.
     pub fn segment_free(&self, a: &Point<D>, b: &Point<D>) -> bool {
         if !self.in_bounds(a) || !self.in_bounds(b) {
+            return false;
+        }
+        if !self.grid_segment_free(a, b) {
             return false;
         }
         let (lo, hi) = (a.inf(b), a.sup(b));
@@ -398,19 +427,39 @@ impl<const D: usize> World<D> {
         self.broad.candidates(lo, hi)
     }
 
-    /// Whether the segment is free of the listed inflated obstacles and inside the bounds.
+    /// Whether the segment is free of the listed inflated obstacles (and of the occupancy
+    /// grid, always) and inside the bounds.
     pub fn segment_free_among(&self, a: &Point<D>, b: &Point<D>, obstacles: &[usize]) -> bool {
         self.in_bounds(a)
             && self.in_bounds(b)
+            && self.grid_segment_free(a, b)
             && obstacles
                 .iter()
                 .all(|&k| !self.inflated[k].intersects_segment(a, b))
     }
 
-    /// Smallest distance from the polyline to any (un-inflated) obstacle; infinite when the
-    /// map has no obstacles. Exact segment distances are computed only where the distance
+    /// Smallest distance from the polyline to any (un-inflated) obstacle or occupied grid
+    /// cell; infinite when the map has neither. Exact segment distances are computed only where the distance
     /// between bounding boxes could beat the best found so far.
     pub fn min_clearance(&self, points: &[Point<D>]) -> f64 {
+        let obstacles = self.min_clearance_obstacles(points);
+        match (&self.grid, points) {
+            (None, _) | (_, []) => obstacles,
+            (Some(g), _) => {
+                let p2 = |p: &Point<D>| Point::<2>::new(p[0], p[1]);
+                let segs: Vec<(Point<2>, Point<2>)> = if points.len() == 1 {
+                    vec![(p2(&points[0]), p2(&points[0]))]
+                } else {
+                    points.windows(2).map(|w| (p2(&w[0]), p2(&w[1]))).collect()
+                };
+                segs.iter()
+                    .map(|(a, b)| g.1.segment_distance(a, b))
+                    .fold(obstacles, f64::min)
+            }
+        }
+    }
+
+    fn min_clearance_obstacles(&self, points: &[Point<D>]) -> f64 {
         if self.raw_broad.is_indexed() {
             return self.min_clearance_indexed(points);
         }

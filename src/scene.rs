@@ -10,6 +10,7 @@
 mod files;
 pub mod generate;
 pub mod limits;
+mod map;
 mod shapes;
 pub mod sweep;
 mod validate;
@@ -182,7 +183,8 @@ struct RawScene {
     title: Option<String>,
     units: Option<String>,
     dim: usize,
-    bounds: RawBounds,
+    #[serde(default)]
+    bounds: Option<RawBounds>,
     start: Vec<f64>,
     goal: Vec<f64>,
     #[serde(default)]
@@ -196,6 +198,8 @@ struct RawScene {
     figure: FigureParams,
     #[serde(default)]
     sweep: std::collections::BTreeMap<String, Vec<f64>>,
+    #[serde(default)]
+    map: Option<map::RawMap>,
 }
 
 /// The shape of an obstacle in a scene, with dimension-free coordinates.
@@ -249,6 +253,9 @@ pub struct Scene {
     pub paper: Option<PaperValues>,
     /// 3D camera.
     pub figure: FigureParams,
+    /// The occupancy-grid map (`[map]`), loaded, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub map: Option<map::MapSpec>,
     /// For a variant of a swept scene (`[sweep]`): its base scene and parameter values.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<sweep::Variant>,
@@ -334,12 +341,16 @@ impl Scene {
                 },
             })
             .collect();
-        World::new(
+        let world = World::new(
             to_point(&self.bounds_min),
             to_point(&self.bounds_max),
             obstacles,
             self.planner.clearance,
-        )
+        );
+        match &self.map {
+            Some(m) if D == 2 => world.with_grid(m.grid(), self.planner.clearance),
+            _ => world,
+        }
     }
 
     /// The paper's values for a planner on this map, if the scene gives them.

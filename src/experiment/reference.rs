@@ -52,7 +52,8 @@ pub fn reference<'a>(
 /// The exact 2D optimum, when it applies (2D scenes; `None` when the tangent graph is too
 /// large or the input degenerate, and the best found takes over).
 pub fn exact(scene: &Scene) -> Option<Reference> {
-    if scene.dim != 2 {
+    // Grid maps have no tangent graph here: their reference is the best found.
+    if scene.dim != 2 || scene.map.is_some() {
         return None;
     }
     let world = scene.world::<2>();

@@ -180,34 +180,42 @@ fn view_for(scene: &Scene, area: PixelRect) -> View {
 
 fn obstacle_items(scene: &Scene) -> Vec<Item> {
     let stroke = Rgba::hex(0x8b1a1a);
-    scene
-        .obstacles
+    // A grid map's occupied cells, merged into row runs, under everything else.
+    let cells = scene
+        .map
         .iter()
-        .map(|o| match (o, scene.dim) {
-            (ObstacleSpec::Ball { center, radius }, 2) => Item::Disc {
-                center: p3(center),
-                radius: *radius,
-                fill: OBSTACLE.alpha(220),
-                stroke,
-            },
-            (ObstacleSpec::Box { min, max }, 2) => Item::Rect {
-                min: p3(min),
-                max: p3(max),
-                fill: OBSTACLE.alpha(220),
-                stroke,
-            },
-            (ObstacleSpec::Ball { center, radius }, _) => Item::Sphere {
-                center: p3(center),
-                radius: *radius,
-                color: OBSTACLE,
-            },
-            (ObstacleSpec::Box { min, max }, _) => Item::Cuboid {
-                min: p3(min),
-                max: p3(max),
-                color: OBSTACLE,
-            },
-        })
-        .collect()
+        .flat_map(|m| m.grid().runs())
+        .map(|(lo, hi)| Item::Rect {
+            min: [lo[0], lo[1], 0.0],
+            max: [hi[0], hi[1], 0.0],
+            fill: OBSTACLE.alpha(220),
+            stroke: OBSTACLE.alpha(220),
+        });
+    let shapes = scene.obstacles.iter().map(|o| match (o, scene.dim) {
+        (ObstacleSpec::Ball { center, radius }, 2) => Item::Disc {
+            center: p3(center),
+            radius: *radius,
+            fill: OBSTACLE.alpha(220),
+            stroke,
+        },
+        (ObstacleSpec::Box { min, max }, 2) => Item::Rect {
+            min: p3(min),
+            max: p3(max),
+            fill: OBSTACLE.alpha(220),
+            stroke,
+        },
+        (ObstacleSpec::Ball { center, radius }, _) => Item::Sphere {
+            center: p3(center),
+            radius: *radius,
+            color: OBSTACLE,
+        },
+        (ObstacleSpec::Box { min, max }, _) => Item::Cuboid {
+            min: p3(min),
+            max: p3(max),
+            color: OBSTACLE,
+        },
+    });
+    cells.chain(shapes).collect()
 }
 
 fn endpoint_items(scene: &Scene, u: f64) -> Vec<Item> {
@@ -229,9 +237,9 @@ fn endpoint_items(scene: &Scene, u: f64) -> Vec<Item> {
     ]
 }
 
-/// The obstacle legend entry, when the scene has obstacles.
+/// The obstacle legend entry, when the scene has obstacles or a map.
 fn obstacle_legend(scene: &Scene) -> Vec<LegendEntry> {
-    if scene.obstacles.is_empty() {
+    if scene.obstacles.is_empty() && scene.map.is_none() {
         return Vec::new();
     }
     vec![LegendEntry {

@@ -35,6 +35,9 @@ pub const MAX_ITERATIONS: u64 = 100_000_000;
 /// a time span.
 pub const MAX_TIME_S: f64 = 1e9;
 
+/// Most cell visits inflating a grid map by `planner.clearance` may take.
+pub const MAX_INFLATION_WORK: f64 = 4e8;
+
 /// `figure.distance` (× the bounds' diagonal) must be above this, so the camera is outside
 /// the map ...
 pub const MIN_FIGURE_DISTANCE: f64 = 1.0;

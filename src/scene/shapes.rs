@@ -101,6 +101,17 @@ pub(super) fn check_endpoints(cx: &Ctx, scene: &Scene) -> Result<(), SceneError>
                 };
                 return Err(cx.err(item, format!("{v:?} is inside obstacle[{k}]{how}")));
             }
+            if !world.point_free(&p) {
+                let how = if inflated {
+                    " (or within planner.clearance of one)"
+                } else {
+                    ""
+                };
+                return Err(cx.err(
+                    item,
+                    format!("{v:?} is in an occupied cell of the map{how}"),
+                ));
+            }
         }
         Ok(())
     }

@@ -350,7 +350,37 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
     if dim != 2 && dim != 3 {
         return Err(cx.err("dim", format!("must be 2 or 3, got {dim}")));
     }
-    let diag = validate_bounds(&cx, &raw.bounds.min, &raw.bounds.max, dim)?;
+    let map = match &raw.map {
+        Some(m) if dim != 2 => {
+            let _ = m;
+            return Err(cx.err("map", "occupancy-grid maps are 2D: use dim = 2"));
+        }
+        Some(m) => Some(super::map::load(m, path)?),
+        None => None,
+    };
+    let (bmin, bmax) = match (&raw.bounds, &map) {
+        (Some(b), _) => (b.min.clone(), b.max.clone()),
+        // With a map, the bounds default to its extent.
+        (None, Some(m)) => {
+            let (lo, hi) = m.extent();
+            (lo.to_vec(), hi.to_vec())
+        }
+        (None, None) => return Err(cx.err("bounds", "missing (required without a [map])")),
+    };
+    let diag = validate_bounds(&cx, &bmin, &bmax, dim)?;
+    if let Some(m) = &map {
+        let cost = m.grid().inflation_cost(raw.planner.clearance);
+        if cost > MAX_INFLATION_WORK {
+            return Err(cx.err(
+                "planner.clearance",
+                format!(
+                    "{} inflates this map's {}-unit cells too far ({cost:.1e} cell visits, at most \
+                     {MAX_INFLATION_WORK:e}); lower the clearance or coarsen the map",
+                    raw.planner.clearance, m.resolution
+                ),
+            ));
+        }
+    }
     cx.vector("start", &raw.start, dim)?;
     cx.vector("goal", &raw.goal, dim)?;
     let mut obstacles = Vec::with_capacity(raw.obstacle.len());
@@ -365,8 +395,8 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
         units: raw.units.unwrap_or_else(default_units),
         name: raw.name,
         dim,
-        bounds_min: raw.bounds.min,
-        bounds_max: raw.bounds.max,
+        bounds_min: bmin,
+        bounds_max: bmax,
         start: raw.start,
         goal: raw.goal,
         obstacles,
@@ -374,6 +404,7 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
         experiment: raw.experiment,
         paper: raw.paper,
         figure: raw.figure,
+        map,
         sweep: None,
         source: path.to_path_buf(),
     };
