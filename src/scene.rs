@@ -10,7 +10,7 @@
 mod files;
 pub mod generate;
 pub mod limits;
-mod map;
+pub mod map;
 mod shapes;
 pub mod sweep;
 mod validate;

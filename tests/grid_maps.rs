@@ -319,3 +319,24 @@ fn every_planner_solves_the_shipped_maps_with_verified_paths() {
         }
     }
 }
+
+#[test]
+fn moving_ai_figures_put_row_zero_at_the_top_and_ros_figures_do_not() {
+    use planfig::experiment::replay;
+    use planfig::figure::{FigureOptions, scene_figures};
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/maps");
+    for (file, y_down) in [
+        ("map-movingai-room.toml", true),
+        ("map-ros-lab.toml", false),
+    ] {
+        let scene = Scene::load(&dir.join(file)).unwrap();
+        let r = vec![replay(&scene, PlannerKind::Rrt, 0, 1)];
+        let fig = &scene_figures(&scene, &r, None, &FigureOptions::default())[0];
+        let area = fig.view.area();
+        let low = fig.view.project([scene.start[0], scene.bounds_min[1], 0.0])[1];
+        let high = fig.view.project([scene.start[0], scene.bounds_max[1], 0.0])[1];
+        // Pixel y grows downward: y = min at the top edge for a y-down view.
+        assert_eq!((low - area.y0).abs() < 1e-6, y_down, "{file}");
+        assert_eq!((high - area.y0).abs() < 1e-6, !y_down, "{file}");
+    }
+}

@@ -161,9 +161,15 @@ fn layout(scene: &Scene, opts: &FigureOptions) -> Layout {
 
 fn view_for(scene: &Scene, area: PixelRect) -> View {
     if scene.dim == 2 {
+        // Moving AI maps are published with row 0 at the top: y grows downward.
+        let y_down = scene
+            .map
+            .as_ref()
+            .is_some_and(|m| m.format == crate::scene::map::MapFormat::MovingAi);
+        let (y0, y1) = (scene.bounds_min[1], scene.bounds_max[1]);
         View::Ortho2 {
             x: (scene.bounds_min[0], scene.bounds_max[0]),
-            y: (scene.bounds_min[1], scene.bounds_max[1]),
+            y: if y_down { (y1, y0) } else { (y0, y1) },
             area,
         }
     } else {

@@ -188,7 +188,7 @@ pub enum View {
     Ortho2 {
         /// World x range shown.
         x: (f64, f64),
-        /// World y range shown.
+        /// World y range shown, bottom to top of the plot area (reversed for a y-down view).
         y: (f64, f64),
         /// Where the plot area is in the image.
         area: PixelRect,

@@ -24,7 +24,12 @@ pub(super) fn axes_2d<DB: DrawingBackend>(
     let tick_len = 8.0 * u;
     // As many ticks as fit: labels need room on a short axis of an elongated map.
     let xt = ticks::spanning(xr.0, xr.1, ticks::count_for_length(a.width(), 90.0 * u, 6));
-    let yt = ticks::spanning(yr.0, yr.1, ticks::count_for_length(a.height(), 50.0 * u, 6));
+    // A y-down map view has its y range reversed; the ticks span it in increasing order.
+    let yt = ticks::spanning(
+        yr.0.min(yr.1),
+        yr.0.max(yr.1),
+        ticks::count_for_length(a.height(), 50.0 * u, 6),
+    );
     let gw = (1.0 * u).max(1.0);
     for &tx in &xt.values {
         let px = v.project([tx, yr.0, 0.0])[0];
