@@ -244,6 +244,13 @@ fn bad_maps_are_clear_errors() {
         "noimg.yaml",
         b"image: none.pgm\nresolution: 1\norigin: [0, 0, 0]\n",
     );
+    std::fs::create_dir_all(d.join("dir.map")).unwrap();
+    write(d, "huge.pgm", b"P5\n100000 100000\n255\n\x00\x00");
+    write(
+        d,
+        "huge.yaml",
+        b"image: huge.pgm\nresolution: 1\norigin: [0, 0, 0]\n",
+    );
     for (map, start, says) in [
         ("missing.map", [0.5, 0.5], "cannot read"),
         ("size.map", [0.5, 0.5], "height 3 but 2 rows"),
@@ -260,6 +267,12 @@ fn bad_maps_are_clear_errors() {
         ("yaw.yaml", [0.5, 0.5], "yaw 0.5 is unsupported"),
         ("noimg.yaml", [0.5, 0.5], "image: cannot read"),
         ("m.png.txt", [0.5, 0.5], "unknown map format"),
+        ("dir.map", [0.5, 0.5], "not a regular file"),
+        (
+            "huge.yaml",
+            [0.5, 0.5],
+            "100000 × 100000 pixels: a map has 1 to",
+        ),
     ] {
         let err = load(d, &scene_text(map, start, [2.5, 0.5], "")).unwrap_err();
         assert!(err.contains(says), "{map}: {err}");

@@ -76,6 +76,24 @@ fn regular(path: &Path, meta: &fs::Metadata) -> Result<(), SceneError> {
 /// [`MAX_SCENE_BYTES`], so that a FIFO, `/dev/zero` or a growing file cannot block or exhaust
 /// memory.
 pub(super) fn read_scene_text(path: &Path) -> Result<String, SceneError> {
+    let bytes = read_regular_bytes(path)?;
+    String::from_utf8(bytes).map_err(|e| {
+        io_error(
+            path,
+            std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!(
+                    "not UTF-8 text (invalid byte at offset {})",
+                    e.utf8_error().valid_up_to()
+                ),
+            ),
+        )
+    })
+}
+
+/// Reads a regular file (symbolic links followed) of at most [`MAX_SCENE_BYTES`]: scene
+/// files and the map files they name.
+pub(super) fn read_regular_bytes(path: &Path) -> Result<Vec<u8>, SceneError> {
     // Look before opening: opening a FIFO for reading blocks until a writer appears.
     let meta = fs::metadata(path).map_err(|e| open_error(path, e))?;
     regular(path, &meta)?;
@@ -93,18 +111,7 @@ pub(super) fn read_scene_text(path: &Path) -> Result<String, SceneError> {
             limit: MAX_SCENE_BYTES,
         });
     }
-    String::from_utf8(bytes).map_err(|e| {
-        io_error(
-            path,
-            std::io::Error::new(
-                std::io::ErrorKind::InvalidData,
-                format!(
-                    "not UTF-8 text (invalid byte at offset {})",
-                    e.utf8_error().valid_up_to()
-                ),
-            ),
-        )
-    })
+    Ok(bytes)
 }
 
 /// The scene files of one directory: every `*.toml` entry that is not a directory, in name

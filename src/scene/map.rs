@@ -109,15 +109,8 @@ pub(super) fn load(raw: &RawMap, scene: &Path) -> Result<MapSpec, SceneError> {
     };
     let base = scene.parent().unwrap_or(Path::new("."));
     let file = base.join(&raw.file);
-    let text = |p: &Path| {
-        std::fs::read_to_string(p).map_err(|e| {
-            invalid(
-                scene,
-                "map.file",
-                format!("cannot read {}: {e}", p.display()),
-            )
-        })
-    };
+    // Map files are read like scene files: regular files only, size-limited.
+    let text = |p: &Path| super::files::read_scene_text(p);
     let lower = raw.file.to_ascii_lowercase();
     let spec = if lower.ends_with(".yaml") || lower.ends_with(".yml") {
         if raw.resolution.is_some() {
@@ -252,16 +245,27 @@ fn ros(text: &str, file: &Path, scene: &Path, unknown_free: bool) -> Result<MapS
     }
     let image_name = need("image")?;
     let image_path: PathBuf = file.parent().unwrap_or(Path::new(".")).join(image_name);
-    let img = image::open(&image_path)
-        .map_err(|e| {
-            invalid(
-                file,
-                "image",
-                format!("cannot read {}: {e}", image_path.display()),
-            )
-        })?
-        .to_luma8();
-    let (w, h) = (img.width() as usize, img.height() as usize);
+    let bytes = super::files::read_regular_bytes(&image_path).map_err(|e| {
+        invalid(
+            file,
+            "image",
+            format!("cannot read {}: {e}", image_path.display()),
+        )
+    })?;
+    let unreadable = |e: image::ImageError| {
+        invalid(
+            file,
+            "image",
+            format!("cannot read {}: {e}", image_path.display()),
+        )
+    };
+    // The size from the header first: a small file may claim a huge image.
+    let (w, h) = image::ImageReader::new(std::io::Cursor::new(&bytes))
+        .with_guessed_format()
+        .map_err(|e| unreadable(image::ImageError::IoError(e)))?
+        .into_dimensions()
+        .map_err(unreadable)?;
+    let (w, h) = (w as usize, h as usize);
     if w == 0 || h == 0 || w.saturating_mul(h) > MAX_CELLS {
         return Err(invalid(
             file,
@@ -269,6 +273,9 @@ fn ros(text: &str, file: &Path, scene: &Path, unknown_free: bool) -> Result<MapS
             format!("{w} × {h} pixels: a map has 1 to {MAX_CELLS} cells"),
         ));
     }
+    let img = image::load_from_memory(&bytes)
+        .map_err(unreadable)?
+        .to_luma8();
     // map_server, trinary: p = (255 − v) / 255 (v / 255 with negate); occupied above
     // occupied_thresh, free below free_thresh, unknown between.
     let mut rows = Vec::with_capacity(h);
