@@ -19,10 +19,10 @@ use super::Point;
 use super::grid::{Grid, MAX_QUERY_CELLS};
 
 /// Obstacle count from which the index replaces the linear scan. Chosen with
-/// `cargo bench --bench broad_phase` (see the README): a segment check costs about 76 ns
-/// with the index at any count, 17 / 27 / 73 / 127 ns with the scan at 16 / 32 / 64 / 100
-/// obstacles.
-pub const BROAD_PHASE_THRESHOLD: usize = 64;
+/// `cargo bench --bench broad_phase` (see the README): a segment check costs about 44 ns
+/// with the index at any count up to 64 obstacles, 19 / 31 / 72 ns with the scan at 16 / 32 /
+/// 64 obstacles; they cross near 48.
+pub const BROAD_PHASE_THRESHOLD: usize = 48;
 
 /// The R-tree's node sizes (measured with `cargo bench --bench broad_phase`).
 #[derive(Debug, Clone, Copy)]

@@ -117,9 +117,11 @@ impl<const D: usize> Grid<D> {
     /// The cell holding `p`, clamped to the grid (monotone in every coordinate).
     #[inline]
     fn cell_of(&self, p: &Point<D>) -> [usize; D] {
+        // Clamped to [0, dims − 1] first, truncation equals the floor (and is monotone);
+        // it avoids a libm call on targets without SSE4.1. NaN lands in cell 0.
         std::array::from_fn(|a| {
-            let t = ((p[a] - self.origin[a]) * self.inv_cell).floor();
-            t.clamp(0.0, (self.dims[a] - 1) as f64) as usize
+            let t = (p[a] - self.origin[a]) * self.inv_cell;
+            t.max(0.0).min((self.dims[a] - 1) as f64) as usize
         })
     }
 
