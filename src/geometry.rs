@@ -354,11 +354,6 @@ impl<const D: usize> World<D> {
         self
     }
 
-    /// The occupancy grid as given, if the world has one.
-    pub fn grid(&self) -> Option<&occupancy::OccupancyGrid> {
-        self.grid.as_ref().map(|g| &g.1)
-    }
-
     fn grid_segment_free(&self, a: &Point<D>, b: &Point<D>) -> bool {
         self.grid.as_ref().is_none_or(|g| {
             g.0.segment_free(&Point::<2>::new(a[0], a[1]), &Point::<2>::new(b[0], b[1]))

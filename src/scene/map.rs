@@ -120,7 +120,7 @@ pub(super) fn load(raw: &RawMap, scene: &Path) -> Result<MapSpec, SceneError> {
                 "a ROS map gives its resolution in its YAML file".into(),
             ));
         }
-        ros(&text(&file)?, &file, scene, unknown_free)?
+        ros(&text(&file)?, &file, unknown_free)?
     } else if lower.ends_with(".map") {
         let res = raw.resolution.unwrap_or(1.0);
         if !(res.is_finite() && res > 0.0) {
@@ -170,7 +170,7 @@ fn yaml_pairs(text: &str, file: &Path) -> Result<Vec<(String, String)>, SceneErr
     Ok(out)
 }
 
-fn ros(text: &str, file: &Path, scene: &Path, unknown_free: bool) -> Result<MapSpec, SceneError> {
+fn ros(text: &str, file: &Path, unknown_free: bool) -> Result<MapSpec, SceneError> {
     let pairs = yaml_pairs(text, file)?;
     let get = |k: &str| pairs.iter().find(|p| p.0 == k).map(|p| p.1.as_str());
     let need = |k: &str| get(k).ok_or_else(|| invalid(file, k, "missing".into()));
@@ -300,7 +300,6 @@ fn ros(text: &str, file: &Path, scene: &Path, unknown_free: bool) -> Result<MapS
             .collect();
         rows.push(row);
     }
-    let _ = scene;
     Ok(MapSpec {
         file: String::new(),
         format: MapFormat::RosYaml,

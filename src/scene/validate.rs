@@ -351,8 +351,7 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
         return Err(cx.err("dim", format!("must be 2 or 3, got {dim}")));
     }
     let map = match &raw.map {
-        Some(m) if dim != 2 => {
-            let _ = m;
+        Some(_) if dim != 2 => {
             return Err(cx.err("map", "occupancy-grid maps are 2D: use dim = 2"));
         }
         Some(m) => Some(super::map::load(m, path)?),
