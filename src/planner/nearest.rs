@@ -136,10 +136,9 @@ impl<const D: usize> NearestIndex<D> {
                 nodes
                     .iter()
                     .enumerate()
-                    .map(|(i, p)| (u128::from(total_order_key(dist2(p, q))) << 32) | i as u128),
+                    .map(|(i, p)| pair_key(dist2(p, q), i as u32)),
             );
-            keys.select_nth_unstable(k - 1);
-            out.extend(keys[..k].iter().map(|&x| (x & 0xffff_ffff) as usize));
+            select_k(keys, k, out);
             return;
         }
         // With the tree, gather every node within a radius that held about 1.5 k nodes at
@@ -153,9 +152,7 @@ impl<const D: usize> NearestIndex<D> {
                 }
                 let keys = &mut self.scratch;
                 keys.clear();
-                let mut add = |d: f64, i: u32| {
-                    keys.push((u128::from(total_order_key(d)) << 32) | u128::from(i));
-                };
+                let mut add = |d: f64, i: u32| keys.push(pair_key(d, i));
                 tree.within(q, r2, &mut add);
                 for (i, p) in nodes.iter().enumerate().skip(self.indexed) {
                     let d = dist2(p, q);
@@ -164,10 +161,7 @@ impl<const D: usize> NearestIndex<D> {
                     }
                 }
                 if keys.len() >= k {
-                    keys.select_nth_unstable(k - 1);
-                    let kth = f64::from_bits(untotal_order_key((keys[k - 1] >> 32) as u64));
-                    self.k_radius2 = kth * K_RADIUS_SLACK;
-                    out.extend(keys[..k].iter().map(|&x| (x & 0xffff_ffff) as usize));
+                    self.k_radius2 = select_k(keys, k, out) * K_RADIUS_SLACK;
                     return;
                 }
                 r2 *= 4.0;
@@ -192,6 +186,19 @@ impl<const D: usize> NearestIndex<D> {
         }
         out.extend(heap.0.into_iter().map(|e| e.1 as usize));
     }
+}
+
+/// A `(dist2, index)` pair as one integer that orders like the pair under `total_cmp`.
+#[inline]
+fn pair_key(dist2: f64, index: u32) -> u128 {
+    (u128::from(total_order_key(dist2)) << 32) | u128::from(index)
+}
+
+/// Puts the indices of the `k` smallest keys into `out`; returns the k-th `dist2`.
+fn select_k(keys: &mut [u128], k: usize, out: &mut Vec<usize>) -> f64 {
+    keys.select_nth_unstable(k - 1);
+    out.extend(keys[..k].iter().map(|&x| (x & 0xffff_ffff) as usize));
+    f64::from_bits(untotal_order_key((keys[k - 1] >> 32) as u64))
 }
 
 /// The radius query of `k_nearest` uses the last k-th distance (squared) times this.
