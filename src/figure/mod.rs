@@ -1,5 +1,5 @@
 //! Figures: a backend-neutral description ([`model`]) built from scenes and runs
-//! ([`build`]), with the 2D optimum as a dashed line ([`reference`]).
+//! ([`build`]), with the 2D optimum as a dashed line ([`mod@reference`]).
 
 pub mod build;
 pub mod id;
