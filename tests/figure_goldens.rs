@@ -5,35 +5,17 @@
 //! `PLANFIG_BLESS=1 cargo test` rewrites the goldens. A mismatch writes `<name>-actual.png`
 //! and `<name>-difference.png` beside the golden and reports the perceptual score.
 
-use std::path::Path;
+mod common;
 
 use planfig::diff::{
     canonical_text, check_golden_exact, check_golden_exact_in, check_golden_text,
     check_golden_text_in,
 };
-use planfig::experiment::reference::exact;
-use planfig::experiment::replay;
-use planfig::figure::{Figure, FigureOptions, scene_figures};
-use planfig::planner::PlannerKind;
+use planfig::figure::Figure;
 use planfig::render::{plotters_png, plotters_rgb, plotters_svg};
-use planfig::scene::Scene;
 
 fn figures(scene: &str, w: u32, h: u32) -> Vec<Figure> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes")
-        .join(scene);
-    let scene = Scene::load(&path).expect("scene loads");
-    let seed = scene.experiment.seed;
-    let replays: Vec<_> = PlannerKind::ALL
-        .iter()
-        .map(|&p| replay(&scene, p, 0, seed))
-        .collect();
-    let opts = FigureOptions {
-        width: w,
-        height: h,
-        scale: 1.0,
-    };
-    scene_figures(&scene, &replays, exact(&scene).as_ref(), &opts)
+    common::figures::shipped_figures(scene, w, h)
 }
 
 fn figure(scene: &str, suffix: &str) -> Figure {

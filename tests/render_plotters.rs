@@ -2,36 +2,19 @@
 //! selection of `planfig render` (fallback when no GPU adapter is available). Its golden
 //! images are in `figure_goldens.rs`.
 
-use std::path::Path;
+mod common;
+
 use std::process::Command;
 
-use planfig::experiment::reference::exact;
-use planfig::experiment::replay;
 use planfig::figure::reference::REFERENCE;
-use planfig::figure::{Figure, FigureOptions, Item, scene_figures};
-use planfig::planner::PlannerKind;
+use planfig::figure::{Figure, Item};
 use planfig::render::{
     Format, GeometryRenderer, RenderError, Session, compose_png, plotters_png, plotters_rgb,
     plotters_svg,
 };
-use planfig::scene::Scene;
 
 fn figures(scene: &str, w: u32, h: u32) -> Vec<Figure> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes")
-        .join(scene);
-    let scene = Scene::load(&path).expect("scene loads");
-    let seed = scene.experiment.seed;
-    let replays: Vec<_> = PlannerKind::ALL
-        .iter()
-        .map(|&p| replay(&scene, p, 0, seed))
-        .collect();
-    let opts = FigureOptions {
-        width: w,
-        height: h,
-        scale: 1.0,
-    };
-    scene_figures(&scene, &replays, exact(&scene).as_ref(), &opts)
+    common::figures::shipped_figures(scene, w, h)
 }
 
 fn figure(scene: &str, suffix: &str) -> Figure {

@@ -4,6 +4,7 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
+pub mod figures;
 pub mod hand_built;
 
 use planfig::experiment::Results;

@@ -1,0 +1,28 @@
+//! The figures of a shipped scene, drawn from its seeded figure runs of every planner.
+
+use std::path::Path;
+
+use planfig::experiment::reference::exact;
+use planfig::experiment::replay;
+use planfig::figure::{Figure, FigureOptions, scene_figures};
+use planfig::planner::PlannerKind;
+use planfig::scene::Scene;
+
+/// Every figure of `scenes/<scene>` at `w × h` pixels, scale 1.
+pub fn shipped_figures(scene: &str, w: u32, h: u32) -> Vec<Figure> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(scene);
+    let scene = Scene::load(&path).expect("scene loads");
+    let seed = scene.experiment.seed;
+    let replays: Vec<_> = PlannerKind::ALL
+        .iter()
+        .map(|&p| replay(&scene, p, 0, seed))
+        .collect();
+    let opts = FigureOptions {
+        width: w,
+        height: h,
+        scale: 1.0,
+    };
+    scene_figures(&scene, &replays, exact(&scene).as_ref(), &opts)
+}
