@@ -68,6 +68,7 @@ fn results() -> Results {
         runs,
         figure_runs: vec![],
         reference: Default::default(),
+        runs_file: None,
     }
 }
 

@@ -50,7 +50,7 @@ fn huge_run_counts_are_refused_up_front_and_leave_no_output() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("at most 200000"), "{err}");
+    assert!(err.contains("at most 10000000"), "{err}");
     assert!(
         t.elapsed() < Duration::from_secs(20),
         "refused before any work"

@@ -98,6 +98,7 @@ fn hand_built() -> Results {
         ],
         figure_runs: vec![],
         reference: Default::default(),
+        runs_file: None,
     }
 }
 

@@ -10,6 +10,8 @@
 //! Needs a wgpu adapter: without one it prints a skip line, or fails when
 //! `PLANFIG_REQUIRE_WGPU=1`.
 
+mod common;
+
 use std::path::Path;
 
 use planfig::diff::compare_images;
@@ -35,16 +37,7 @@ const DENSE_CHANGED_TOLERANCE: f64 = 0.02;
 const CHANGED_TOLERANCE: f64 = 0.01;
 
 fn renderer() -> Option<WgpuRenderer> {
-    match WgpuRenderer::new() {
-        Ok(r) => Some(r),
-        Err(e) => {
-            if std::env::var("PLANFIG_REQUIRE_WGPU").is_ok_and(|v| v == "1") {
-                panic!("PLANFIG_REQUIRE_WGPU=1 but no wgpu adapter: {e}");
-            }
-            println!("SKIP cross-renderer tests: no wgpu adapter ({e})");
-            None
-        }
-    }
+    common::wgpu_or_skip()
 }
 
 fn figures(scene: &str) -> Vec<Figure> {
@@ -93,6 +86,8 @@ fn wgpu_and_plotters_agree_on_every_shipped_scene() {
         "paper-3d-env1",
         "paper-3d-env2",
         "paper-3d-env3",
+        "maps/map-movingai-room",
+        "maps/map-ros-lab",
     ] {
         for fig in figures(scene) {
             let (s, changed) = score(&mut r, &fig, &fig);

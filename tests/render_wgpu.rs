@@ -3,6 +3,8 @@
 //! `PLANFIG_REQUIRE_WGPU=1` is set, which turns a missing adapter into a failure.
 //! `PLANFIG_BLESS=1` rewrites the golden images in `tests/golden/wgpu-*.png`.
 
+mod common;
+
 use std::path::PathBuf;
 
 use image::{Rgba as Px, RgbaImage};
@@ -19,16 +21,7 @@ use planfig::render::{GeometryRenderer, RenderError};
 use planfig::scene::Scene;
 
 fn renderer() -> Option<WgpuRenderer> {
-    match WgpuRenderer::new() {
-        Ok(r) => Some(r),
-        Err(e) => {
-            if std::env::var("PLANFIG_REQUIRE_WGPU").is_ok_and(|v| v == "1") {
-                panic!("PLANFIG_REQUIRE_WGPU=1 but the wgpu renderer is unavailable: {e}");
-            }
-            println!("SKIP wgpu tests: no adapter ({e})");
-            None
-        }
-    }
+    common::wgpu_or_skip()
 }
 
 fn root() -> PathBuf {

@@ -31,19 +31,22 @@ pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
     let opts = args.experiment.options()?;
     let mut session = super::open_session(args.renderer)?;
     let out = OutputDir::begin(&args.experiment.out)?;
-    let results = super::run::execute(scenes, &args.experiment, &opts, None)?;
+    let executed = super::run::execute(scenes, &args.experiment, &opts, None, out.path())?;
+    let mut artifacts = executed.artifacts()?;
+    let summaries = executed.summaries();
+    // The report charts every run: a streamed run's records are read back for it.
+    let results = executed.into_complete(out.path())?;
     let figures = render_results(
         &mut session,
         &results,
         &FigureOptions::default(),
         Format::Png,
     )?;
-    let mut artifacts = report::result_artifacts(&results)?;
     artifacts.extend(report::figure_artifacts(&figures));
     artifacts.extend(report::report_artifacts(&results, &figures)?);
     let manifest = report::write_generation(out.path(), &artifacts, &ArtifactKind::ALL)?;
     out.commit()?;
-    super::run::announce(&results);
+    super::run::announce(&summaries, &results.scenes);
     super::report::announce(&args.experiment.out, &manifest, session.description());
     Ok(ExitCode::SUCCESS)
 }

@@ -1,12 +1,15 @@
 //! `planfig merge`: put the shards of a sharded run back together.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::Result;
 
-use crate::experiment::output::read_results;
+use crate::experiment::output::read_results_header;
 use crate::experiment::shard::merge;
+use crate::experiment::shard::streamed::{ShardRuns, merge_into};
+use crate::experiment::stream::{RunStream, STREAM_ABOVE};
+use crate::experiment::{KeepPaths, Results};
 use crate::fsutil::OutputDir;
 use crate::report::{self, ArtifactKind};
 
@@ -21,28 +24,54 @@ pub struct MergeArgs {
     out: PathBuf,
 }
 
-/// Reads, checks and merges the shards, then writes one normal output folder.
+/// Reads, checks and merges the shards, then writes one normal output folder. When a shard
+/// streamed its records, or the merged run is above the streaming limit, the records are
+/// streamed through (as an unsharded run of that size would write them).
 pub fn run(args: &MergeArgs) -> Result<ExitCode> {
-    let mut shards = Vec::with_capacity(args.shards.len());
+    let mut shards: Vec<(String, Results, PathBuf)> = Vec::with_capacity(args.shards.len());
     for dir in &args.shards {
         let file = if dir.is_dir() {
             dir.join("results.json")
         } else {
             dir.clone()
         };
-        shards.push((dir.display().to_string(), read_results(&file)?));
+        let parent = file.parent().unwrap_or(Path::new(".")).to_path_buf();
+        shards.push((
+            dir.display().to_string(),
+            read_results_header(&file)?,
+            parent,
+        ));
     }
+    let total: u64 = shards
+        .iter()
+        .map(|(_, r, _)| r.runs_file.as_ref().map_or(r.runs.len() as u64, |f| f.runs))
+        .sum();
+    let streamed = total > STREAM_ABOVE || shards.iter().any(|(_, r, _)| r.runs_file.is_some());
     let out = OutputDir::begin(&args.out)?;
-    let results = merge(shards)?;
-    let artifacts = report::result_artifacts(&results)?;
+    let (artifacts, summaries, scenes) = if streamed {
+        let mut sources = Vec::with_capacity(shards.len());
+        for (name, mut r, dir) in shards {
+            let runs = ShardRuns::of(&mut r, &dir)?;
+            sources.push((name, r, runs));
+        }
+        // Shards have already dropped the point lists they were told to drop.
+        let mut stream = RunStream::create(out.path(), KeepPaths::All)?;
+        let checked = merge_into(sources, &mut stream)?;
+        let done = stream.finish(checked.metadata, checked.scenes, Some(checked.reference))?;
+        let artifacts = report::streamed_artifacts(&done)?;
+        (artifacts, done.summaries, done.results.scenes)
+    } else {
+        let results = merge(shards.into_iter().map(|(n, r, _)| (n, r)).collect())?;
+        let artifacts = report::result_artifacts(&results)?;
+        (artifacts, results.summaries(), results.scenes)
+    };
     report::write_generation(out.path(), &artifacts, &ArtifactKind::ALL)?;
     out.commit()?;
-    super::run::announce(&results);
+    super::run::announce(&summaries, &scenes);
     eprintln!(
-        "wrote {} ({} shards, {} runs)",
+        "wrote {} ({} shards, {total} runs)",
         args.out.join("results.json").display(),
         args.shards.len(),
-        results.runs.len()
     );
     Ok(ExitCode::SUCCESS)
 }

@@ -91,6 +91,10 @@ pub struct ExperimentArgs {
     /// runs, figure above).
     #[arg(long, value_name = "all|figure|none", value_parser = parse_keep_paths)]
     pub keep_paths: Option<crate::experiment::KeepPaths>,
+    /// Stream the run records to runs.jsonl as runs finish, embedding only the figure runs
+    /// in results.json (the default above 20,000 runs).
+    #[arg(long)]
+    pub stream: bool,
 }
 
 /// Opens the rendering session for `--renderer`, with the CLI's explanation when

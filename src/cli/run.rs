@@ -1,4 +1,5 @@
 use std::io::IsTerminal;
+use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
@@ -6,7 +7,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::ExperimentArgs;
 use crate::experiment::shard::{Shard, ShardInfo, fingerprint};
-use crate::experiment::{self, KeepPaths, MAX_RUNS, Metadata, Metric, Results, RunOptions};
+use crate::experiment::stream::{self, RunStream, STREAM_ABOVE, Streamed};
+use crate::experiment::{
+    self, KeepPaths, MAX_RUNS, Metadata, Metric, Results, RunOptions, Summary,
+};
 use crate::fsutil::OutputDir;
 use crate::report::{self, ArtifactKind};
 use crate::scene::limits::{MAX_ITERATIONS, MAX_TIME_S};
@@ -108,14 +112,75 @@ impl ExperimentArgs {
     }
 }
 
+/// What an experiment produced: results held in memory, or records streamed into the output
+/// folder ([`crate::experiment::stream`]).
+#[derive(Debug)]
+pub enum Executed {
+    /// Every record in memory.
+    Memory(Results),
+    /// Records in `runs.jsonl`; the results hold the figure runs.
+    Streamed(Streamed),
+}
+
+impl Executed {
+    /// The results (only the figure runs' records when streamed).
+    pub fn results(&self) -> &Results {
+        match self {
+            Executed::Memory(r) => r,
+            Executed::Streamed(s) => &s.results,
+        }
+    }
+
+    /// The summaries per scene × planner.
+    pub fn summaries(&self) -> Vec<Summary> {
+        match self {
+            Executed::Memory(r) => r.summaries(),
+            Executed::Streamed(s) => s.summaries.clone(),
+        }
+    }
+
+    /// The number of runs made.
+    pub fn runs(&self) -> u64 {
+        match self {
+            Executed::Memory(r) => r.runs.len() as u64,
+            Executed::Streamed(s) => s.results.runs_file.as_ref().map_or(0, |f| f.runs),
+        }
+    }
+
+    /// The result files as artifacts (those a stream wrote are already in place).
+    pub fn artifacts(&self) -> Result<Vec<report::Artifact>> {
+        match self {
+            Executed::Memory(r) => report::result_artifacts(r),
+            Executed::Streamed(s) => report::streamed_artifacts(s),
+        }
+    }
+
+    /// The complete results: a streamed run's records are read back from `dir`, where the
+    /// stream wrote them (for the report, which charts every run).
+    pub fn into_complete(self, dir: &Path) -> Result<Results> {
+        match self {
+            Executed::Memory(r) => Ok(r),
+            Executed::Streamed(s) => {
+                let mut results = s.results;
+                if let Some(f) = &results.runs_file {
+                    results.runs = stream::read_runs(&dir.join(&f.path), f.runs)?;
+                }
+                Ok(results)
+            }
+        }
+    }
+}
+
 /// Runs every (already validated) scene with the (validated) overrides on a pool of worker
-/// threads.
+/// threads. Above [`STREAM_ABOVE`] runs, or with `--stream`, the records are streamed into
+/// `dir` (the output's staging folder) as they finish.
 pub fn execute(
     scenes: Vec<Scene>,
     args: &ExperimentArgs,
     opts: &RunOptions,
     shard: Option<Shard>,
-) -> Result<Results> {
+    dir: &Path,
+) -> Result<Executed> {
     let scenes: Vec<Scene> = scenes.iter().map(|s| opts.apply(s)).collect();
     let all = experiment::total_runs(&scenes, opts);
     let total = shard.map_or(all, |s| experiment::shard_runs(all, s));
@@ -139,9 +204,6 @@ pub fn execute(
     } else {
         ProgressBar::hidden()
     };
-    let (runs, figure_runs) =
-        pool.install(|| experiment::run_all(&scenes, opts, shard, &|| bar.inc(1)));
-    bar.finish_and_clear();
     let time_limited = scenes.iter().any(|s| {
         let (planners, _) = experiment::plan_for(s, opts);
         planners.iter().any(|(p, _)| {
@@ -156,16 +218,33 @@ pub fn execute(
         fingerprint: fingerprint(&scenes, opts),
         groups: experiment::job_groups(&scenes, opts),
     });
+    // The default follows the whole experiment, so that shards keep what an unsharded run keeps.
+    let keep = args.keep_paths.unwrap_or(KeepPaths::default_for(all));
+    let progress = || bar.inc(1);
+    if args.stream || total > STREAM_ABOVE {
+        let mut stream = RunStream::create(dir, keep)?;
+        pool.install(|| {
+            experiment::run_each(&scenes, opts, shard, &progress, &mut |r, t| {
+                stream.push(r, t)
+            })
+        })?;
+        bar.finish_and_clear();
+        return Ok(Executed::Streamed(stream.finish(metadata, scenes, None)?));
+    }
+    let (runs, figure_runs) = pool.install(|| experiment::run_all(&scenes, opts, shard, &progress));
+    bar.finish_and_clear();
     let mut results = Results::new(metadata, scenes, runs, figure_runs);
-    let keep = args.keep_paths.unwrap_or(KeepPaths::default_for(total));
     results.drop_paths(keep);
-    Ok(results)
+    Ok(Executed::Memory(results))
 }
 
 /// Prints one line per scene × planner.
-pub fn announce(results: &Results) {
-    for s in results.summaries() {
-        let units = results.scene(&s.scene).map_or("", |sc| sc.units.as_str());
+pub fn announce(summaries: &[Summary], scenes: &[Scene]) {
+    for s in summaries {
+        let units = scenes
+            .iter()
+            .find(|sc| sc.name == s.scene)
+            .map_or("", |sc| sc.units.as_str());
         let len = s
             .stat(Metric::LengthSmoothed)
             .map_or("-".into(), |st| format!("{:.2}", st.mean));
@@ -192,18 +271,18 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     let scenes = scene::load_all(&args_x.scenes)?;
     let opts = args_x.options()?;
     let out = OutputDir::begin(&args_x.out)?;
-    let results = execute(scenes, args_x, &opts, shard)?;
-    let artifacts = report::result_artifacts(&results)?;
+    let executed = execute(scenes, args_x, &opts, shard, out.path())?;
+    let artifacts = executed.artifacts()?;
     report::write_generation(out.path(), &artifacts, &ArtifactKind::ALL)?;
     out.commit()?;
-    announce(&results);
+    announce(&executed.summaries(), &executed.results().scenes);
     if let Some(s) = shard {
         eprintln!(
             "wrote {} (shard {}/{}: {} runs; put the shards together with planfig merge)",
             args_x.out.join("results.json").display(),
             s.index,
             s.count,
-            results.runs.len()
+            executed.runs()
         );
     } else {
         eprintln!("wrote {}", args_x.out.join("results.json").display());

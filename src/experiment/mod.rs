@@ -8,6 +8,7 @@ pub mod reference;
 pub mod runner;
 pub mod seed;
 pub mod shard;
+pub mod stream;
 pub mod summary;
 
 use serde::{Deserialize, Serialize};
@@ -17,15 +18,20 @@ use crate::scene::Scene;
 pub use metadata::Metadata;
 pub use record::{PathMetrics, RunRecord};
 pub use reference::Reference;
-pub use runner::{job_groups, replay, run_all, run_in, run_one, shard_runs, solve, total_runs};
+pub use runner::{
+    RecordSink, job_groups, replay, run_all, run_each, run_in, run_one, shard_runs, solve,
+    total_runs,
+};
 pub use summary::{Metric, MetricUnit, Stats, Summary};
 
 /// The run of each planner whose tree is recorded and drawn in the figures.
 pub const FIGURE_RUN: u32 = 0;
 
-/// Most runs (scenes × planners × runs) one command makes. Every record, with its point
-/// lists, is kept in memory until the result files are written.
-pub const MAX_RUNS: u64 = 200_000;
+/// Most runs (scenes × planners × runs) one command (or shard) makes. Above
+/// [`stream::STREAM_ABOVE`] they are streamed to disk, so memory stays bounded; the cap
+/// bounds the files (about 0.9 kB per run in `runs.jsonl` and `runs.csv`) and the time. Shard
+/// a larger campaign.
+pub const MAX_RUNS: u64 = 10_000_000;
 
 /// A search tree as recorded in `results.json`: node positions and parent indices.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -118,6 +124,26 @@ impl KeepPaths {
     }
 }
 
+impl KeepPaths {
+    /// Whether a record of run `run` keeps its point lists.
+    pub fn keeps(self, run: u32) -> bool {
+        match self {
+            KeepPaths::All => true,
+            KeepPaths::Figure => run == FIGURE_RUN,
+            KeepPaths::None => false,
+        }
+    }
+
+    /// Empties the point lists of `record` unless it [keeps](Self::keeps) them.
+    pub fn apply(self, record: &mut RunRecord) {
+        if let (false, Some(p)) = (self.keeps(record.run), record.path.as_mut()) {
+            p.path_raw = Vec::new();
+            p.path_pruned = Vec::new();
+            p.path_smoothed = Vec::new();
+        }
+    }
+}
+
 impl std::str::FromStr for KeepPaths {
     type Err = String;
 
@@ -138,7 +164,8 @@ pub struct Results {
     pub metadata: Metadata,
     /// The scenes, as validated and run (overrides applied).
     pub scenes: Vec<Scene>,
-    /// Every run, ordered by scene, planner, run.
+    /// Every run, ordered by scene, planner, run; only the figure runs' records when
+    /// `runs_file` names the file that holds them all.
     pub runs: Vec<RunRecord>,
     /// The recorded trees of each scene × planner's figure run.
     #[serde(default)]
@@ -146,6 +173,10 @@ pub struct Results {
     /// Each scene's reference path: the exact optimum in 2D, the best found in 3D.
     #[serde(default)]
     pub reference: std::collections::BTreeMap<String, Reference>,
+    /// Set when the records are in `runs.jsonl` rather than in `runs` (a streamed run of
+    /// more than [`stream::STREAM_ABOVE`] runs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub runs_file: Option<stream::RunsFile>,
 }
 
 impl Results {
@@ -162,6 +193,7 @@ impl Results {
             runs,
             figure_runs,
             reference: Default::default(),
+            runs_file: None,
         };
         results.compute_references();
         results
@@ -171,16 +203,7 @@ impl Results {
     /// not keep; lengths and every other metric stay. References are computed before.
     pub fn drop_paths(&mut self, keep: KeepPaths) {
         for r in &mut self.runs {
-            let kept = match keep {
-                KeepPaths::All => true,
-                KeepPaths::Figure => r.run == FIGURE_RUN,
-                KeepPaths::None => false,
-            };
-            if let (false, Some(p)) = (kept, r.path.as_mut()) {
-                p.path_raw = Vec::new();
-                p.path_pruned = Vec::new();
-                p.path_smoothed = Vec::new();
-            }
+            keep.apply(r);
         }
     }
 

@@ -113,6 +113,8 @@ pub enum ResultFile {
     SummaryCsv,
     /// `summary.json`: the same summaries as JSON.
     SummaryJson,
+    /// `runs.jsonl`: every run record, one JSON object per line.
+    RunsJsonl,
 }
 
 impl ResultFile {
@@ -123,26 +125,70 @@ impl ResultFile {
             ResultFile::RunsCsv => "runs.csv",
             ResultFile::SummaryCsv => "summary.csv",
             ResultFile::SummaryJson => "summary.json",
+            ResultFile::RunsJsonl => "runs.jsonl",
         }
     }
 }
 
-/// The four result files and their contents.
+/// `runs.jsonl` contents: one record per line, in the order of `results.runs`.
+pub fn runs_jsonl(results: &Results) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    for r in &results.runs {
+        serde_json::to_writer(&mut out, r).context("cannot serialise a run")?;
+        out.push(b'\n');
+    }
+    Ok(out)
+}
+
+/// The five result files of results held in memory, and their contents.
 pub fn result_files(results: &Results) -> Result<Vec<(ResultFile, Vec<u8>)>> {
     let summaries = results.summaries();
+    let mut files = summary_files(results, &summaries)?;
+    files.push((ResultFile::RunsCsv, runs_csv(results)?));
+    files.push((ResultFile::RunsJsonl, runs_jsonl(results)?));
+    Ok(files)
+}
+
+/// `results.json`, `summary.csv` and `summary.json` of these results and summaries (all a
+/// streamed run writes at its end).
+pub fn summary_files(
+    results: &Results,
+    summaries: &[Summary],
+) -> Result<Vec<(ResultFile, Vec<u8>)>> {
     let json = serde_json::to_vec(results).context("cannot serialise results")?;
-    let sj = serde_json::to_vec_pretty(&summaries).context("cannot serialise summary")?;
+    let sj = serde_json::to_vec_pretty(summaries).context("cannot serialise summary")?;
     Ok(vec![
         (ResultFile::Results, json),
-        (ResultFile::RunsCsv, runs_csv(results)?),
-        (ResultFile::SummaryCsv, summary_csv(&summaries)?),
+        (ResultFile::SummaryCsv, summary_csv(summaries)?),
         (ResultFile::SummaryJson, sj),
     ])
 }
 
-/// Reads a `results.json` written from [`result_files`].
+/// Reads a `results.json` written from [`result_files`] or by a streamed run, with every
+/// record: those of `runs.jsonl` beside it when `runs_file` names it.
 pub fn read_results(path: &Path) -> Result<Results> {
+    let mut results = read_results_header(path)?;
+    if let Some(f) = &results.runs_file {
+        let dir = path.parent().unwrap_or(Path::new("."));
+        results.runs = super::stream::read_runs(&dir.join(&f.path), f.runs)?;
+    }
+    Ok(results)
+}
+
+/// Reads a `results.json` as it is on disk: when `runs_file` is set, `runs` holds only the
+/// figure runs' records and the others stay in `runs.jsonl`.
+pub fn read_results_header(path: &Path) -> Result<Results> {
     let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
-    serde_json::from_slice(&bytes)
-        .with_context(|| format!("{}: not a planfig results file", path.display()))
+    let results: Results = serde_json::from_slice(&bytes)
+        .with_context(|| format!("{}: not a planfig results file", path.display()))?;
+    if let Some(f) = &results.runs_file
+        && f.path != ResultFile::RunsJsonl.file_name()
+    {
+        anyhow::bail!(
+            "{}: runs_file.path: {:?} must be \"runs.jsonl\" (beside results.json)",
+            path.display(),
+            f.path
+        );
+    }
+    Ok(results)
 }

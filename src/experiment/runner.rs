@@ -250,15 +250,25 @@ pub fn shard_runs(total: u64, shard: Shard) -> u64 {
     }
 }
 
-/// Runs every scene × planner × run on the current rayon pool; `progress` is called once
-/// per finished run (from worker threads). Returns the records in scene, planner, run
-/// order and the recorded trees of each planner's figure run (run 0).
-pub fn run_all(
+/// Jobs per parallel batch: records reach the sink batch by batch, in order, so at most
+/// this many are held at once.
+const BATCH: usize = 4096;
+
+/// A consumer of run records in experiment order (with the trees of figure runs).
+pub type RecordSink<'a> =
+    dyn FnMut(RunRecord, Option<Vec<RecordedTree>>) -> anyhow::Result<()> + 'a;
+
+/// Runs every scene × planner × run (of `shard`, or all) on the current rayon pool, in
+/// batches of [`BATCH`] jobs, and hands each record to `sink` in scene, planner, run order,
+/// with the recorded trees of each planner's figure run (run 0). `progress` is called once
+/// per finished run (from worker threads). Stops at the sink's first error.
+pub fn run_each(
     scenes: &[Scene],
     opts: &RunOptions,
     shard: Option<Shard>,
     progress: &(dyn Fn() + Sync),
-) -> (Vec<RunRecord>, Vec<FigureRun>) {
+    sink: &mut RecordSink<'_>,
+) -> anyhow::Result<()> {
     let jobs = Jobs::new(scenes, opts);
     // Worlds are built once per scene and shared by the workers.
     enum AnyWorld {
@@ -277,24 +287,40 @@ pub fn run_all(
     let shard = shard.unwrap_or(Shard { index: 0, count: 1 });
     let (first, step) = (shard.index as usize, shard.count as usize);
     let mine = total.saturating_sub(first).div_ceil(step);
-    let done: Vec<(RunRecord, Option<Vec<RecordedTree>>)> = (0..mine)
-        .into_par_iter()
-        .with_min_len(8)
-        .map(|k| {
-            let j = jobs.get((first + k * step) as u64);
-            let scene = &scenes[j.scene];
-            let keep = j.run == super::FIGURE_RUN;
-            let (record, tree) = match &worlds[j.scene] {
-                AnyWorld::D2(w) => run_kept(scene, w, j.planner, j.run, j.seed, keep),
-                AnyWorld::D3(w) => run_kept(scene, w, j.planner, j.run, j.seed, keep),
-            };
-            progress();
-            (record, tree)
-        })
-        .collect();
-    let mut records = Vec::with_capacity(done.len());
+    for batch in (0..mine).step_by(BATCH) {
+        let done: Vec<(RunRecord, Option<Vec<RecordedTree>>)> = (batch..(batch + BATCH).min(mine))
+            .into_par_iter()
+            .with_min_len(8)
+            .map(|k| {
+                let j = jobs.get((first + k * step) as u64);
+                let scene = &scenes[j.scene];
+                let keep = j.run == super::FIGURE_RUN;
+                let (record, tree) = match &worlds[j.scene] {
+                    AnyWorld::D2(w) => run_kept(scene, w, j.planner, j.run, j.seed, keep),
+                    AnyWorld::D3(w) => run_kept(scene, w, j.planner, j.run, j.seed, keep),
+                };
+                progress();
+                (record, tree)
+            })
+            .collect();
+        for (record, trees) in done {
+            sink(record, trees)?;
+        }
+    }
+    Ok(())
+}
+
+/// [`run_each`] into memory: the records in scene, planner, run order and the recorded
+/// trees of each planner's figure run (run 0).
+pub fn run_all(
+    scenes: &[Scene],
+    opts: &RunOptions,
+    shard: Option<Shard>,
+    progress: &(dyn Fn() + Sync),
+) -> (Vec<RunRecord>, Vec<FigureRun>) {
+    let mut records = Vec::new();
     let mut figure_runs = Vec::new();
-    for (record, trees) in done {
+    let collected = run_each(scenes, opts, shard, progress, &mut |record, trees| {
         if let Some(trees) = trees {
             figure_runs.push(FigureRun {
                 scene: record.scene.clone(),
@@ -304,6 +330,8 @@ pub fn run_all(
             });
         }
         records.push(record);
-    }
+        Ok(())
+    });
+    debug_assert!(collected.is_ok(), "collecting cannot fail");
     (records, figure_runs)
 }

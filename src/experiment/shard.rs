@@ -3,6 +3,8 @@
 //! [`merge`] puts shards back together into exactly the result set an unsharded run makes,
 //! apart from timings and metadata.
 
+pub mod streamed;
+
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
@@ -159,12 +161,28 @@ pub fn fingerprint(scenes: &[Scene], opts: &RunOptions) -> String {
         .collect()
 }
 
-/// Merges the shards (`(name, results)` pairs, named in messages) into the unsharded
-/// result set: every shard of one run exactly once, runs and figure runs in experiment
-/// order, references recomputed from all runs.
-pub fn merge(shards: Vec<(String, Results)>) -> Result<Results, ShardError> {
+/// What every shard of one run shares, once [`check`] has found them complete and
+/// consistent.
+#[derive(Debug)]
+pub struct Checked {
+    /// The merged metadata (no shard, time-limited if any shard was).
+    pub metadata: super::Metadata,
+    /// The scenes as run.
+    pub scenes: Vec<Scene>,
+    /// The experiment's (scene, planner) groups in job order, with their run counts.
+    pub groups: Vec<(String, PlannerKind, u32)>,
+    /// The number of shards.
+    pub count: u32,
+    /// Each scene's reference: the exact optimum is the same in every shard, the best
+    /// found is the best of theirs (each computed before `--keep-paths` dropped points).
+    pub reference: BTreeMap<String, Reference>,
+}
+
+/// Checks that `shards` (`(name, results)`, named in messages) are every shard of one run
+/// exactly once: same planfig version, scenes, options and shard count.
+pub fn check(shards: &[(String, &Results)]) -> Result<Checked, ShardError> {
     let mut infos = Vec::with_capacity(shards.len());
-    for (name, r) in &shards {
+    for (name, r) in shards {
         let info = r
             .metadata
             .shard
@@ -214,33 +232,52 @@ pub fn merge(shards: Vec<(String, Results)>) -> Result<Results, ShardError> {
     if !missing.is_empty() {
         return Err(ShardError::Missing(missing.join(", "), count));
     }
+    let mut metadata = first.metadata.clone();
+    metadata.shard = None;
+    metadata.time_limited = shards.iter().any(|(_, r)| r.metadata.time_limited);
+    let mut reference: BTreeMap<String, Reference> = BTreeMap::new();
+    for (_, r) in shards {
+        for (scene, x) in &r.reference {
+            match reference.get(scene) {
+                Some(have) if have.exact || have.length <= x.length => {}
+                _ => {
+                    reference.insert(scene.clone(), x.clone());
+                }
+            }
+        }
+    }
+    Ok(Checked {
+        metadata,
+        scenes: first.scenes.clone(),
+        groups: first_info.groups.clone(),
+        count,
+        reference,
+    })
+}
+
+/// Merges the shards (`(name, results)` pairs, named in messages, every record in memory)
+/// into the unsharded result set: every shard of one run exactly once, runs and figure runs
+/// in experiment order.
+pub fn merge(shards: Vec<(String, Results)>) -> Result<Results, ShardError> {
+    let refs: Vec<(String, &Results)> = shards.iter().map(|(n, r)| (n.clone(), r)).collect();
+    let Checked {
+        metadata,
+        scenes,
+        groups,
+        reference,
+        ..
+    } = check(&refs)?;
     // Experiment order: (group position, run).
-    let group_of: BTreeMap<(&str, PlannerKind), usize> = first_info
-        .groups
+    let group_of: BTreeMap<(&str, PlannerKind), usize> = groups
         .iter()
         .enumerate()
         .map(|(g, (s, p, _))| ((s.as_str(), *p), g))
         .collect();
-    let expected: u64 = first_info.groups.iter().map(|g| u64::from(g.2)).sum();
-    let mut metadata = first.metadata.clone();
-    metadata.shard = None;
-    metadata.time_limited = shards.iter().any(|(_, r)| r.metadata.time_limited);
-    let scenes = first.scenes.clone();
+    let expected: u64 = groups.iter().map(|g| u64::from(g.2)).sum();
     let (mut runs, mut figure_runs) = (Vec::new(), Vec::new());
-    // Each shard computed its references before any `--keep-paths` dropped point lists:
-    // the exact optimum is the same in every shard, the best found is the best of theirs.
-    let mut reference: BTreeMap<String, Reference> = BTreeMap::new();
     for (_, r) in shards {
         runs.extend(r.runs);
         figure_runs.extend(r.figure_runs);
-        for (scene, x) in r.reference {
-            match reference.get(&scene) {
-                Some(have) if have.exact || have.length <= x.length => {}
-                _ => {
-                    reference.insert(scene, x);
-                }
-            }
-        }
     }
     let key = |scene: &str, planner: PlannerKind, run: u32| {
         (
@@ -268,6 +305,7 @@ pub fn merge(shards: Vec<(String, Results)>) -> Result<Results, ShardError> {
         runs,
         figure_runs,
         reference,
+        runs_file: None,
     })
 }
 

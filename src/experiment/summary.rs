@@ -39,28 +39,36 @@ impl Stats {
         if values.is_empty() {
             return None;
         }
-        let mut v = values.to_vec();
-        v.sort_by(f64::total_cmp);
-        let n = v.len();
-        let mean = v.iter().sum::<f64>() / n as f64;
-        let median = if n % 2 == 1 {
-            v[n / 2]
-        } else {
-            0.5 * (v[n / 2 - 1] + v[n / 2])
-        };
+        // Sums run in the values' order, as the streamed summary of
+        // [`super::stream::passes`] computes them, so that both give the same bits.
+        let n = values.len();
+        let mean = values.iter().fold(0.0, |a, x| a + x) / n as f64;
         let var = if n > 1 {
-            v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1) as f64
+            values.iter().fold(0.0, |a, x| a + (x - mean) * (x - mean)) / (n - 1) as f64
         } else {
             0.0
         };
+        let mut v = values.to_vec();
+        v.sort_by(f64::total_cmp);
         Some(Stats {
             n,
             mean,
-            median,
+            median: median_of_sorted(&v),
             min: v[0],
             max: v[n - 1],
             std: var.sqrt(),
         })
+    }
+}
+
+/// The median of sorted, non-empty values: the middle one, or the mean of the two middle
+/// ones.
+pub fn median_of_sorted(v: &[f64]) -> f64 {
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
     }
 }
 

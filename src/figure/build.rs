@@ -2,6 +2,7 @@
 
 use super::id::{BuiltFigure, FigureId, FigureKind};
 use super::model::*;
+use super::raster::Raster;
 use super::reference::reference_line;
 use crate::experiment::{Reference, Replay};
 use crate::planner::PlannerKind;
@@ -186,17 +187,26 @@ fn view_for(scene: &Scene, area: PixelRect) -> View {
 
 fn obstacle_items(scene: &Scene) -> Vec<Item> {
     let stroke = Rgba::hex(0x8b1a1a);
-    // A grid map's occupied cells, merged into row runs, under everything else.
-    let cells = scene
-        .map
-        .iter()
-        .flat_map(|m| m.grid().runs())
-        .map(|(lo, hi)| Item::Rect {
-            min: [lo[0], lo[1], 0.0],
-            max: [hi[0], hi[1], 0.0],
-            fill: OBSTACLE.alpha(220),
-            stroke: OBSTACLE.alpha(220),
-        });
+    // A grid map's cells as an image layer (one texel per cell), under everything else.
+    let cells = scene.map.iter().map(|m| {
+        let g = m.grid();
+        let r = g.resolution;
+        let (w, h) = (g.width, g.height);
+        Item::Image(Raster::from_fn(
+            g.origin,
+            [g.origin[0] + w as f64 * r, g.origin[1] + h as f64 * r],
+            w as u32,
+            h as u32,
+            // Texel row 0 is the top row: grid row h - 1.
+            |i, j| {
+                if g.occupied[(h - 1 - j as usize) * w + i as usize] {
+                    OBSTACLE.alpha(220)
+                } else {
+                    Rgba(0, 0, 0, 0)
+                }
+            },
+        ))
+    });
     let shapes = scene.obstacles.iter().map(|o| match (o, scene.dim) {
         (ObstacleSpec::Ball { center, radius }, 2) => Item::Disc {
             center: p3(center),

@@ -4,6 +4,7 @@
 pub mod build;
 pub mod id;
 pub mod model;
+pub mod raster;
 pub mod reference;
 
 pub use build::{FigureOptions, scene_figure_set, scene_figures};

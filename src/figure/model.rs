@@ -109,6 +109,8 @@ pub enum Item {
         /// Base colour before shading.
         color: Rgba,
     },
+    /// 2D raster layer (an occupancy grid), drawn texel for texel.
+    Image(super::raster::Raster),
     /// 3D shaded axis-aligned box.
     Cuboid {
         /// Lower corner.

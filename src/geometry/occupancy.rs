@@ -169,34 +169,4 @@ impl OccupancyGrid {
         occupied * (2.0 * r + 1.0).powi(2)
             + (self.width as f64 + 2.0 * r) * (self.height as f64 + 2.0 * r)
     }
-
-    /// Occupied cells merged into horizontal runs, as boxes `(min, max)`, for figures.
-    pub fn runs(&self) -> Vec<(Point<2>, Point<2>)> {
-        let mut out = Vec::new();
-        for j in 0..self.height {
-            let mut i = 0;
-            while i < self.width {
-                if !self.occupied[j * self.width + i] {
-                    i += 1;
-                    continue;
-                }
-                let start = i;
-                while i < self.width && self.occupied[j * self.width + i] {
-                    i += 1;
-                }
-                let r = self.resolution;
-                out.push((
-                    Point::<2>::new(
-                        self.origin[0] + start as f64 * r,
-                        self.origin[1] + j as f64 * r,
-                    ),
-                    Point::<2>::new(
-                        self.origin[0] + i as f64 * r,
-                        self.origin[1] + (j + 1) as f64 * r,
-                    ),
-                ));
-            }
-        }
-        out
-    }
 }

@@ -238,6 +238,7 @@ pub fn plotters_svg(fig: &Figure) -> Result<String, RenderError> {
             oy: 0.0,
             ss: 1.0,
             clip: fig.view.area(),
+            raster: false,
         };
         draw_geometry(&mut db, fig, &cv)?;
         chrome::draw_overlay(&mut db, fig, TextMode::Svg)?;

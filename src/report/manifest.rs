@@ -13,7 +13,7 @@ use crate::render::{RendererInfo, RendererKind};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ArtifactKind {
-    /// `results.json`.
+    /// `results.json`, `runs.jsonl`.
     Results,
     /// `runs.csv`, `summary.csv`.
     Csv,

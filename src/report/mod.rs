@@ -27,7 +27,7 @@ use crate::experiment::Results;
 use crate::render::{FigureFile, RendererInfo};
 use crate::scene::sweep::valid_scene_name;
 pub use manifest::{ArtifactInfo, ArtifactKind, Manifest};
-pub use output::{Artifact, result_artifacts, write_generation};
+pub use output::{Artifact, result_artifacts, streamed_artifacts, write_generation};
 
 /// Rejects results that a hand-edited file made inconsistent: scene names that could not
 /// be file names, records whose `success` disagrees with their path.
@@ -40,6 +40,16 @@ fn validate(results: &Results) -> Result<()> {
                 s.name
             );
         }
+    }
+    if let Some(f) = &results.runs_file
+        && results.runs.len() as u64 != f.runs
+    {
+        bail!(
+            "results: runs: {} records, but runs_file says {} holds {}",
+            results.runs.len(),
+            f.path,
+            f.runs
+        );
     }
     for (i, r) in results.runs.iter().enumerate() {
         if !r.is_consistent() {

@@ -8,6 +8,7 @@ use anyhow::{Context, Result};
 use super::manifest::{ArtifactInfo, ArtifactKind, Manifest};
 use crate::experiment::Results;
 use crate::experiment::output::{self, ResultFile};
+use crate::experiment::stream::Streamed;
 use crate::fsutil::write_atomic;
 
 /// A file to write and its manifest entry.
@@ -15,31 +16,73 @@ use crate::fsutil::write_atomic;
 pub struct Artifact {
     /// Its manifest entry (path, kind, scene, planner, renderer, size, hash).
     pub info: ArtifactInfo,
-    /// Its contents.
+    /// Its contents (empty for a file already written in place).
     pub bytes: Vec<u8>,
+    /// Already written into the output folder (a streamed result file).
+    on_disk: bool,
 }
 
 impl Artifact {
     /// An artifact; the entry's size and hash must be those of `bytes`.
     pub fn new(info: ArtifactInfo, bytes: Vec<u8>) -> Artifact {
         debug_assert_eq!(info.bytes, bytes.len() as u64);
-        Artifact { info, bytes }
+        Artifact {
+            info,
+            bytes,
+            on_disk: false,
+        }
+    }
+
+    /// A file that is already in the output folder, with its size and hash.
+    pub fn written(info: ArtifactInfo) -> Artifact {
+        Artifact {
+            info,
+            bytes: Vec::new(),
+            on_disk: true,
+        }
     }
 }
 
-/// `results.json`, `runs.csv`, `summary.csv` and `summary.json` as artifacts.
-pub fn result_artifacts(results: &Results) -> Result<Vec<Artifact>> {
-    Ok(output::result_files(results)?
+/// The manifest kind of a result file.
+fn kind_of(file: ResultFile) -> ArtifactKind {
+    match file {
+        ResultFile::Results | ResultFile::RunsJsonl => ArtifactKind::Results,
+        ResultFile::SummaryJson => ArtifactKind::Summary,
+        ResultFile::RunsCsv | ResultFile::SummaryCsv => ArtifactKind::Csv,
+    }
+}
+
+fn artifacts_of(files: Vec<(ResultFile, Vec<u8>)>) -> Vec<Artifact> {
+    files
         .into_iter()
         .map(|(file, bytes)| {
-            let kind = match file {
-                ResultFile::Results => ArtifactKind::Results,
-                ResultFile::SummaryJson => ArtifactKind::Summary,
-                ResultFile::RunsCsv | ResultFile::SummaryCsv => ArtifactKind::Csv,
-            };
-            Artifact::new(ArtifactInfo::new(file.file_name(), kind, &bytes), bytes)
+            Artifact::new(
+                ArtifactInfo::new(file.file_name(), kind_of(file), &bytes),
+                bytes,
+            )
         })
-        .collect())
+        .collect()
+}
+
+/// `results.json`, `runs.jsonl`, `runs.csv`, `summary.csv` and `summary.json` as artifacts.
+pub fn result_artifacts(results: &Results) -> Result<Vec<Artifact>> {
+    Ok(artifacts_of(output::result_files(results)?))
+}
+
+/// The result files of a streamed run: `runs.jsonl` and `runs.csv`, already written, and
+/// `results.json` and the summaries.
+pub fn streamed_artifacts(streamed: &Streamed) -> Result<Vec<Artifact>> {
+    let mut out = artifacts_of(output::summary_files(
+        &streamed.results,
+        &streamed.summaries,
+    )?);
+    for w in &streamed.written {
+        let mut info = ArtifactInfo::new(w.file.file_name(), kind_of(w.file), &[]);
+        info.bytes = w.bytes;
+        info.sha256 = w.sha256.clone();
+        out.push(Artifact::written(info));
+    }
+    Ok(out)
 }
 
 /// Writes `artifacts` into `dir` as one generation and returns the manifest written.
@@ -81,7 +124,7 @@ pub fn write_generation(
             }
         }
     }
-    for a in artifacts {
+    for a in artifacts.iter().filter(|a| !a.on_disk) {
         write_atomic(&dir.join(&a.info.path), &a.bytes)?;
     }
     let mut entries: Vec<ArtifactInfo> = artifacts.iter().map(|a| a.info.clone()).collect();

@@ -104,6 +104,7 @@ pub fn hand_built() -> Results {
     Results {
         figure_runs: vec![],
         reference: Default::default(),
+        runs_file: None,
         metadata: Metadata {
             planfig_version: "test".into(),
             command_line: vec!["planfig".into(), "run".into()],

@@ -40,3 +40,18 @@ pub fn write_results(dir: &Path, r: &Results) -> anyhow::Result<()> {
     }
     Ok(())
 }
+
+/// The wgpu renderer, or `None` with a skip line when no adapter opens; with
+/// `PLANFIG_REQUIRE_WGPU=1` a missing adapter fails the test instead.
+pub fn wgpu_or_skip() -> Option<planfig::render::wgpu::WgpuRenderer> {
+    match planfig::render::wgpu::WgpuRenderer::new() {
+        Ok(r) => Some(r),
+        Err(e) => {
+            if std::env::var("PLANFIG_REQUIRE_WGPU").is_ok_and(|v| v == "1") {
+                panic!("PLANFIG_REQUIRE_WGPU=1 but the wgpu renderer is unavailable: {e}");
+            }
+            println!("SKIP wgpu tests: no adapter ({e})");
+            None
+        }
+    }
+}

@@ -180,6 +180,8 @@ pub fn prims_3d(fig: &Figure) -> Vec<Prim> {
                 shape: Some(Occluder::Ball(DVec3::from(*center), *radius)),
                 prims: sphere_prims(v, *center, *radius, *color),
             }),
+            // Raster layers belong to 2D figures (grid maps are 2D only).
+            Item::Image(_) => {}
             Item::Disc { center, .. } => solids.push(flat_solid(v.project(*center)[2], item)),
             Item::Rect { min, max, .. } => {
                 let m = [0.5 * (min[0] + max[0]), 0.5 * (min[1] + max[1]), min[2]];

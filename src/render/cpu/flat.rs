@@ -120,6 +120,11 @@ pub(super) fn item_prims(fig: &Figure, item: &Item, out: &mut Vec<Prim>) {
                 ));
             }
         }
+        Item::Image(raster) => out.push(Prim::Image {
+            raster: raster.clone(),
+            top_left: pr([raster.min[0], raster.max[1], 0.0]),
+            bottom_right: pr([raster.max[0], raster.min[1], 0.0]),
+        }),
         Item::Sphere {
             center,
             radius,

@@ -6,6 +6,7 @@ use ::plotters::style::{RGBAColor, ShapeStyle};
 
 use super::clip::{clip_polygon, clip_polyline};
 use crate::figure::model::{PixelRect, Rgba};
+use crate::figure::raster::Raster;
 use crate::render::RenderError;
 
 /// A screen-space primitive in figure pixels.
@@ -31,6 +32,17 @@ pub enum Prim {
         /// Outline.
         stroke: Option<(Rgba, f64)>,
     },
+    /// A raster stretched between two figure-pixel corners: `top_left` is where the
+    /// raster's (min x, max y) corner lands, `bottom_right` its (max x, min y) corner
+    /// (axis-aligned; either axis may be flipped).
+    Image {
+        /// The texels.
+        raster: Raster,
+        /// Pixel position of texel-space (0, 0).
+        top_left: [f64; 2],
+        /// Pixel position of texel-space (width, height).
+        bottom_right: [f64; 2],
+    },
     /// Open polyline.
     Path {
         /// Vertices.
@@ -53,6 +65,9 @@ pub struct Canvas {
     pub ss: f64,
     /// Clip rectangle in figure pixels.
     pub clip: PixelRect,
+    /// The backend is a pixel buffer: rasters are drawn pixel by pixel (else as
+    /// rectangles, for vector backends).
+    pub raster: bool,
 }
 
 impl Canvas {
@@ -63,6 +78,7 @@ impl Canvas {
             oy: 0.0,
             ss: 1.0,
             clip,
+            raster: false,
         }
     }
     fn map(&self, p: [f64; 2]) -> (i32, i32) {
@@ -184,6 +200,70 @@ fn draw_circle<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Draws a raster: on a pixel backend, every backend pixel whose centre lies in a visible
+/// texel (nearest-texel lookup); on a vector backend, the row runs as rectangles.
+fn draw_image<DB: DrawingBackend>(
+    db: &mut DB,
+    cv: &Canvas,
+    raster: &Raster,
+    tl: [f64; 2],
+    br: [f64; 2],
+) -> Result<(), RenderError> {
+    if raster.width == 0 || raster.height == 0 {
+        return Ok(());
+    }
+    // Texel-space fraction → figure pixel, per axis.
+    let px = |u: f64, v: f64| [tl[0] + u * (br[0] - tl[0]), tl[1] + v * (br[1] - tl[1])];
+    if !cv.raster {
+        let (w, h) = (f64::from(raster.width), f64::from(raster.height));
+        for (i0, i1, j, c) in raster.runs() {
+            let (u0, u1) = (f64::from(i0) / w, f64::from(i1) / w);
+            let (v0, v1) = (f64::from(j) / h, f64::from(j + 1) / h);
+            let pts = [px(u0, v0), px(u1, v0), px(u1, v1), px(u0, v1)];
+            draw_poly(db, cv, &pts, c, None)?;
+        }
+        return Ok(());
+    }
+    let k = &cv.clip;
+    let (fx0, fx1) = (tl[0].min(br[0]).max(k.x0), tl[0].max(br[0]).min(k.x1));
+    let (fy0, fy1) = (tl[1].min(br[1]).max(k.y0), tl[1].max(br[1]).min(k.y1));
+    if !(fx0 < fx1 && fy0 < fy1) {
+        return Ok(());
+    }
+    // Backend pixels whose centres can fall inside.
+    let to_b = |f: f64, o: f64| (f - o) * cv.ss;
+    let (bx0, bx1) = (
+        to_b(fx0, cv.ox).floor().max(0.0) as i64,
+        to_b(fx1, cv.ox).ceil() as i64,
+    );
+    let (by0, by1) = (
+        to_b(fy0, cv.oy).floor().max(0.0) as i64,
+        to_b(fy1, cv.oy).ceil() as i64,
+    );
+    let (sx, sy) = (br[0] - tl[0], br[1] - tl[1]);
+    for by in by0..by1 {
+        let fy = cv.oy + (by as f64 + 0.5) / cv.ss;
+        if fy < fy0 || fy >= fy1 {
+            continue;
+        }
+        let v = (fy - tl[1]) / sy;
+        for bx in bx0..bx1 {
+            let fx = cv.ox + (bx as f64 + 0.5) / cv.ss;
+            if fx < fx0 || fx >= fx1 {
+                continue;
+            }
+            if let Some(c) = raster.at_fraction((fx - tl[0]) / sx, v)
+                && c.3 > 0
+            {
+                use ::plotters::style::Color;
+                db.draw_pixel((bx as i32, by as i32), color(c).to_backend_color())
+                    .map_err(draw_err)?;
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Draws one primitive, clipped to the canvas' clip rectangle.
 pub fn draw_prim<DB: DrawingBackend>(
     db: &mut DB,
@@ -193,6 +273,11 @@ pub fn draw_prim<DB: DrawingBackend>(
     match p {
         Prim::Poly { pts, fill, stroke } => draw_poly(db, cv, pts, *fill, *stroke),
         Prim::Circle { c, r, fill, stroke } => draw_circle(db, cv, *c, *r, *fill, *stroke),
+        Prim::Image {
+            raster,
+            top_left,
+            bottom_right,
+        } => draw_image(db, cv, raster, *top_left, *bottom_right),
         Prim::Path { pts, color, width } => {
             let style = stroke_style(*color, cv.px(*width));
             for run in clip_polyline(pts, &cv.clip) {

@@ -41,6 +41,7 @@ pub fn draw_geometry_rgb(buf: &mut [u8], fig: &Figure) -> Result<(), RenderError
             oy: y0 as f64,
             ss: s as f64,
             clip: a,
+            raster: true,
         };
         draw_geometry(&mut db, fig, &cv)?;
         db.present().map_err(draw_err)?;

@@ -5,6 +5,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Vec2, Vec3, Vec4};
 
 use crate::figure::model::{Figure, Item, MarkerShape, P3, Rgba};
+use crate::figure::raster::Raster;
 
 /// One line segment (a tree edge or a polyline piece).
 #[repr(C)]
@@ -77,12 +78,23 @@ pub struct MeshInstance {
     pub _pad: [f32; 2],
 }
 
+/// One raster layer: the world rectangle its texture covers.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct ImageInstance {
+    /// Lower-left corner (world).
+    pub lo: Vec2,
+    /// Upper-right corner (world).
+    pub hi: Vec2,
+}
+
 // Instance strides as the vertex layouts in `pipelines.rs` expect them (no hidden padding:
 // `Pod` would not derive otherwise).
 const _: () = assert!(size_of::<LineInstance>() == 48);
 const _: () = assert!(size_of::<MarkerInstance>() == 64);
 const _: () = assert!(size_of::<ShapeInstance>() == 64);
 const _: () = assert!(size_of::<MeshInstance>() == 48);
+const _: () = assert!(size_of::<ImageInstance>() == 16);
 
 /// Which pipeline (and instance array) a draw uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -98,6 +110,8 @@ pub enum DrawKind {
     Spheres(usize),
     /// [`MeshInstance`]s with the unit cube mesh.
     Cuboids,
+    /// One [`ImageInstance`] with the texture of `rasters[i]`.
+    Image(usize),
 }
 
 /// A contiguous range of instances of one kind.
@@ -120,6 +134,10 @@ pub struct Batch {
     pub shapes: Vec<ShapeInstance>,
     /// Spheres and cuboids (both use the mesh pipeline).
     pub meshes: Vec<MeshInstance>,
+    /// Raster layers' extents.
+    pub images: Vec<ImageInstance>,
+    /// Raster layers' texels, one texture each (`images[i]` shows `rasters[i]`).
+    pub rasters: Vec<Raster>,
     /// Draws in `fig.items` order (empty items produce none).
     pub draws: Vec<Draw>,
 }
@@ -147,8 +165,9 @@ fn line_style(color: Rgba, width_px: f32) -> (f32, Vec4) {
 }
 
 impl Batch {
-    /// Builds the batch of a figure.
-    pub fn build(fig: &Figure) -> Batch {
+    /// Builds the batch of a figure; rasters wider or taller than `max_texture` texels
+    /// (the device's texture limit) are drawn as rectangles, one per row run.
+    pub fn build(fig: &Figure, max_texture: u32) -> Batch {
         let mut b = Batch::default();
         let outline_half = 0.5 * outline_width_px(fig.scale);
         for item in &fig.items {
@@ -255,6 +274,34 @@ impl Batch {
                     });
                     b.push(DrawKind::Shapes, start, b.shapes.len());
                 }
+                Item::Image(raster)
+                    if raster.width <= max_texture && raster.height <= max_texture =>
+                {
+                    let start = b.images.len();
+                    b.images.push(ImageInstance {
+                        lo: Vec2::new(raster.min[0] as f32, raster.min[1] as f32),
+                        hi: Vec2::new(raster.max[0] as f32, raster.max[1] as f32),
+                    });
+                    b.push(DrawKind::Image(b.rasters.len()), start, b.images.len());
+                    b.rasters.push(raster.clone());
+                }
+                Item::Image(raster) => {
+                    let start = b.shapes.len();
+                    b.shapes
+                        .extend(raster.runs().into_iter().map(|(i0, i1, j, c)| {
+                            let (lo, hi) = raster.span_rect(i0, i1, j);
+                            ShapeInstance {
+                                a: Vec2::new(lo[0] as f32, lo[1] as f32),
+                                b: Vec2::new(hi[0] as f32, hi[1] as f32),
+                                fill: premul(c, 1.0),
+                                stroke: Vec4::ZERO,
+                                kind: 1,
+                                stroke_half: 0.0,
+                                _pad: [0.0; 2],
+                            }
+                        }));
+                    b.push(DrawKind::Shapes, start, b.shapes.len());
+                }
                 Item::Sphere {
                     center,
                     radius,
@@ -328,6 +375,34 @@ mod tests {
     }
 
     #[test]
+    fn rasters_become_textures_or_rectangles_beyond_the_texture_limit() {
+        let on = Rgba::hex(0xd62728).alpha(220);
+        // 3 × 2 texels, runs: row 0 [0, 2), row 1 [1, 3).
+        let raster = Raster::from_fn([0.0, 0.0], [3.0, 2.0], 3, 2, |i, j| {
+            if (j == 0 && i < 2) || (j == 1 && i > 0) {
+                on
+            } else {
+                Rgba(0, 0, 0, 0)
+            }
+        });
+        let f = fig(vec![Item::Image(raster.clone())]);
+        let b = Batch::build(&f, 8192);
+        assert_eq!(b.draws.len(), 1);
+        assert_eq!(b.draws[0].kind, DrawKind::Image(0));
+        assert_eq!(b.rasters, vec![raster]);
+        assert_eq!(b.images[0].hi, Vec2::new(3.0, 2.0));
+        // Control: over the limit, the same cells as rectangles, one per run.
+        let b = Batch::build(&f, 2);
+        assert_eq!(b.draws[0].kind, DrawKind::Shapes);
+        assert_eq!(b.shapes.len(), 2);
+        assert!(b.rasters.is_empty());
+        assert_eq!(
+            (b.shapes[0].a, b.shapes[0].b),
+            (Vec2::new(0.0, 1.0), Vec2::new(2.0, 2.0))
+        );
+    }
+
+    #[test]
     fn draws_follow_item_order_and_skip_empty_items() {
         let red = Rgba::hex(0xff0000);
         let f = fig(vec![
@@ -355,7 +430,7 @@ mod tests {
                 outline: None,
             },
         ]);
-        let b = Batch::build(&f);
+        let b = Batch::build(&f, 8192);
         let kinds: Vec<DrawKind> = b.draws.iter().map(|d| d.kind).collect();
         assert_eq!(
             kinds,
@@ -381,7 +456,7 @@ mod tests {
             color: c,
             width_px: 0.5,
         }]);
-        let l = Batch::build(&f).lines[0];
+        let l = Batch::build(&f, 8192).lines[0];
         assert_eq!(l.half_width, 0.5, "drawn one pixel wide");
         let a = 0.2 * 0.5;
         assert!((l.color[3] - a).abs() < 1e-6);

@@ -77,8 +77,9 @@ impl WgpuRenderer {
         // an error instead of failing later.
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let globals_layout = Pipelines::globals_layout(&device);
-        let pipelines = Pipelines::new(&device, &globals_layout, samples);
-        let pipelines_single = Pipelines::new(&device, &globals_layout, 1);
+        let image_layout = Pipelines::image_layout(&device);
+        let pipelines = Pipelines::new(&device, &globals_layout, &image_layout, samples);
+        let pipelines_single = Pipelines::new(&device, &globals_layout, &image_layout, 1);
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("planfig globals"),
             size: size_of::<Globals>() as u64,
@@ -130,6 +131,8 @@ impl WgpuRenderer {
             markers: GrowBuffer::default(),
             shapes: GrowBuffer::default(),
             meshes: GrowBuffer::default(),
+            images: GrowBuffer::default(),
+            image_layout,
             targets: None,
             uncaptured,
             lost,

@@ -7,6 +7,7 @@ use glam::{Mat4, Vec2, Vec4};
 use super::WgpuRenderer;
 use super::batch::{Batch, DrawKind};
 use crate::figure::model::{AMBIENT, Figure, View, light_dir};
+use crate::figure::raster::Raster;
 
 /// The uniform block shared by all shaders (`Globals` in `shaders/common.wgsl`): 96 bytes,
 /// laid out as WGSL lays out the struct (the matrix and `light` on 16-byte boundaries).
@@ -46,7 +47,7 @@ impl Globals {
 impl WgpuRenderer {
     /// Records and submits the draw of `fig`, including the copy into the readback buffer.
     pub(super) fn encode(&mut self, fig: &Figure) {
-        let batch = Batch::build(fig);
+        let batch = Batch::build(fig, self.device.limits().max_texture_dimension_2d);
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&Globals::new(fig)));
         let (device, queue) = (&self.device, &self.queue);
@@ -74,6 +75,17 @@ impl WgpuRenderer {
             bytemuck::cast_slice(&batch.meshes),
             "planfig meshes",
         );
+        self.images.upload(
+            device,
+            queue,
+            bytemuck::cast_slice(&batch.images),
+            "planfig images",
+        );
+        let raster_groups: Vec<wgpu::BindGroup> = batch
+            .rasters
+            .iter()
+            .map(|r| raster_bind_group(device, queue, &self.image_layout, r))
+            .collect();
         let (width, height) = (fig.width, fig.height);
         self.targets(width, height);
         let t = self.targets.as_ref().expect("targets exist");
@@ -134,6 +146,7 @@ impl WgpuRenderer {
                         DrawKind::Markers => (&p.markers[d3], &self.markers),
                         DrawKind::Shapes => (&p.shapes, &self.shapes),
                         DrawKind::Spheres(_) | DrawKind::Cuboids => (&p.mesh, &self.meshes),
+                        DrawKind::Image(_) => (&p.image, &self.images),
                     };
                     let Some(buffer) = &buffer.buffer else {
                         continue;
@@ -152,6 +165,11 @@ impl WgpuRenderer {
                                 _ => self.cube_indices.clone(),
                             };
                             pass.draw_indexed(indices, 0, range);
+                        }
+                        DrawKind::Image(k) => {
+                            pass.set_bind_group(1, &raster_groups[k], &[]);
+                            pass.set_vertex_buffer(0, buffer.slice(..));
+                            pass.draw(0..6, range);
                         }
                         _ => {
                             pass.set_vertex_buffer(0, buffer.slice(..));
@@ -184,6 +202,57 @@ impl WgpuRenderer {
         );
         self.queue.submit([encoder.finish()]);
     }
+}
+
+/// Uploads a raster as an `Rgba8Unorm` texture (straight alpha, sRGB bytes as they are) and
+/// binds it for the image pipeline.
+fn raster_bind_group(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    layout: &wgpu::BindGroupLayout,
+    r: &Raster,
+) -> wgpu::BindGroup {
+    let size = wgpu::Extent3d {
+        width: r.width.max(1),
+        height: r.height.max(1),
+        depth_or_array_layers: 1,
+    };
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("planfig raster"),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    if r.width > 0 && r.height > 0 {
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            &r.rgba,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * r.width),
+                rows_per_image: Some(r.height),
+            },
+            size,
+        );
+    }
+    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("planfig raster"),
+        layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::TextureView(&view),
+        }],
+    })
 }
 
 /// Makes every pixel outside the scissor rectangle transparent. The scissor already clips on

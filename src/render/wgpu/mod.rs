@@ -14,7 +14,8 @@
 //! Primitives: lines are screen-space capsules (one instance per segment, round caps so
 //! polyline joints have no gaps), markers and 2D obstacles are signed-distance quads with
 //! anti-aliased edges and strokes, spheres are tessellated meshes and cuboids 12 triangles,
-//! both shaded per pixel exactly like [`crate::figure::model::shade`].
+//! both shaded per pixel exactly like [`crate::figure::model::shade`]. Raster layers
+//! (occupancy grids) are textures, one texel per cell, read nearest-texel on a world quad.
 
 mod batch;
 mod device;
@@ -56,6 +57,9 @@ pub struct WgpuRenderer {
     markers: GrowBuffer,
     shapes: GrowBuffer,
     meshes: GrowBuffer,
+    images: GrowBuffer,
+    /// Layout of the image pipeline's texture bind group.
+    image_layout: wgpu::BindGroupLayout,
     targets: Option<Targets>,
     /// Errors reported outside any error scope (e.g. by the device itself).
     uncaptured: Arc<Mutex<Vec<String>>>,

@@ -10,7 +10,7 @@ use wgpu::{
     VertexBufferLayout, VertexFormat, VertexState, VertexStepMode,
 };
 
-use super::batch::{LineInstance, MarkerInstance, MeshInstance, ShapeInstance};
+use super::batch::{ImageInstance, LineInstance, MarkerInstance, MeshInstance, ShapeInstance};
 use super::mesh::MeshVertex;
 
 /// Colour target format: plain (non-sRGB) RGBA8, so shader outputs of `byte / 255` come
@@ -40,6 +40,8 @@ pub struct Pipelines {
     pub shapes: RenderPipeline,
     /// 3D spheres and cuboids (depth tested and written).
     pub mesh: RenderPipeline,
+    /// 2D raster layers (no depth attachment; bind group 1 holds the texture).
+    pub image: RenderPipeline,
 }
 
 fn module(device: &Device, label: &str, body: &'static str) -> ShaderModule {
@@ -91,50 +93,82 @@ impl Pipelines {
         })
     }
 
+    /// The layout of bind group 1 of the image pipeline: one raster's texture, read with
+    /// `textureLoad` (no sampler).
+    pub fn image_layout(device: &Device) -> BindGroupLayout {
+        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("planfig raster"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            }],
+        })
+    }
+
     /// Compiles the shaders and builds every pipeline for `samples`-fold MSAA.
-    pub fn new(device: &Device, globals_layout: &BindGroupLayout, samples: u32) -> Pipelines {
+    pub fn new(
+        device: &Device,
+        globals_layout: &BindGroupLayout,
+        image_layout: &BindGroupLayout,
+        samples: u32,
+    ) -> Pipelines {
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("planfig layout"),
             bind_group_layouts: &[Some(globals_layout)],
             immediate_size: 0,
         });
-        let make = |stage: &Stage<'_>, depth: Depth, label: &str| {
-            device.create_render_pipeline(&RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
-                vertex: VertexState {
-                    module: stage.module,
-                    entry_point: Some(stage.vs),
-                    compilation_options: PipelineCompilationOptions::default(),
-                    buffers: stage.buffers,
-                },
-                primitive: PrimitiveState::default(),
-                depth_stencil: (depth != Depth::None).then(|| DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(depth == Depth::TestWrite),
-                    depth_compare: Some(CompareFunction::LessEqual),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: MultisampleState {
-                    count: samples,
-                    mask: !0,
-                    alpha_to_coverage_enabled: false,
-                },
-                fragment: Some(FragmentState {
-                    module: stage.module,
-                    entry_point: Some(stage.fs),
-                    compilation_options: PipelineCompilationOptions::default(),
-                    targets: &[Some(ColorTargetState {
-                        format: COLOR_FORMAT,
-                        blend: Some(BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-                        write_mask: ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
+        let image_pipeline_layout =
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("planfig image layout"),
+                bind_group_layouts: &[Some(globals_layout), Some(image_layout)],
+                immediate_size: 0,
+            });
+        let make_in =
+            |layout: &wgpu::PipelineLayout, stage: &Stage<'_>, depth: Depth, label: &str| {
+                device.create_render_pipeline(&RenderPipelineDescriptor {
+                    label: Some(label),
+                    layout: Some(layout),
+                    vertex: VertexState {
+                        module: stage.module,
+                        entry_point: Some(stage.vs),
+                        compilation_options: PipelineCompilationOptions::default(),
+                        buffers: stage.buffers,
+                    },
+                    primitive: PrimitiveState::default(),
+                    depth_stencil: (depth != Depth::None).then(|| DepthStencilState {
+                        format: DEPTH_FORMAT,
+                        depth_write_enabled: Some(depth == Depth::TestWrite),
+                        depth_compare: Some(CompareFunction::LessEqual),
+                        stencil: Default::default(),
+                        bias: Default::default(),
+                    }),
+                    multisample: MultisampleState {
+                        count: samples,
+                        mask: !0,
+                        alpha_to_coverage_enabled: false,
+                    },
+                    fragment: Some(FragmentState {
+                        module: stage.module,
+                        entry_point: Some(stage.fs),
+                        compilation_options: PipelineCompilationOptions::default(),
+                        targets: &[Some(ColorTargetState {
+                            format: COLOR_FORMAT,
+                            blend: Some(BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                            write_mask: ColorWrites::ALL,
+                        })],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            };
+        let make =
+            |stage: &Stage<'_>, depth: Depth, label: &str| make_in(&layout, stage, depth, label);
 
         use VertexFormat::{Float32, Float32x2, Float32x3, Float32x4, Uint32};
         let line_attrs = [
@@ -223,7 +257,24 @@ impl Pipelines {
             ],
         };
 
+        let image_attrs = [
+            attr(0, Float32x2, offset_of!(ImageInstance, lo)),
+            attr(1, Float32x2, offset_of!(ImageInstance, hi)),
+        ];
+        let image_module = module(
+            device,
+            "planfig image",
+            include_str!("../../../shaders/image.wgsl"),
+        );
+        let image = Stage {
+            module: &image_module,
+            vs: "vs_image",
+            fs: "fs_image",
+            buffers: &[Some(instance_layout::<ImageInstance>(&image_attrs))],
+        };
+
         Pipelines {
+            image: make_in(&image_pipeline_layout, &image, Depth::None, "planfig image"),
             lines: [
                 make(&lines, Depth::None, "planfig lines 2d"),
                 make(&lines, Depth::Test, "planfig lines 3d"),

@@ -1,0 +1,129 @@
+//! Merging shards in bounded memory: each shard's records are read one at a time (from its
+//! `runs.jsonl`, or from its `results.json` when it embeds them) and interleaved back into
+//! experiment order, straight into a [`RunStream`].
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{BufRead, BufReader, Lines};
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+
+use super::{Checked, check};
+use crate::experiment::stream::RunStream;
+use crate::experiment::{RecordedTree, Results, RunRecord};
+use crate::planner::PlannerKind;
+
+/// One shard's records, in its job order.
+pub enum ShardRuns {
+    /// Embedded in its `results.json`.
+    Memory(std::vec::IntoIter<RunRecord>),
+    /// In its `runs.jsonl`.
+    File {
+        /// The file, for messages.
+        path: PathBuf,
+        /// Its lines.
+        lines: Lines<BufReader<File>>,
+        /// Lines read so far.
+        read: u64,
+    },
+}
+
+impl ShardRuns {
+    /// The records of a shard read with [`crate::experiment::output::read_results_header`]
+    /// from `dir`: those of `runs.jsonl` when `runs_file` names it, else its own `runs`.
+    pub fn of(results: &mut Results, dir: &Path) -> Result<ShardRuns> {
+        match &results.runs_file {
+            Some(f) => {
+                let path = dir.join(&f.path);
+                let file =
+                    File::open(&path).with_context(|| format!("cannot read {}", path.display()))?;
+                Ok(ShardRuns::File {
+                    path,
+                    lines: BufReader::with_capacity(1 << 16, file).lines(),
+                    read: 0,
+                })
+            }
+            None => Ok(ShardRuns::Memory(
+                std::mem::take(&mut results.runs).into_iter(),
+            )),
+        }
+    }
+
+    fn next(&mut self) -> Result<Option<RunRecord>> {
+        match self {
+            ShardRuns::Memory(it) => Ok(it.next()),
+            ShardRuns::File { path, lines, read } => loop {
+                let Some(line) = lines.next() else {
+                    return Ok(None);
+                };
+                let line = line.with_context(|| format!("cannot read {}", path.display()))?;
+                *read += 1;
+                if line.trim().is_empty() {
+                    continue;
+                }
+                let r = serde_json::from_str(&line).with_context(|| {
+                    format!("{}: line {read}: not a run record", path.display())
+                })?;
+                return Ok(Some(r));
+            },
+        }
+    }
+}
+
+/// Checks the shards (`(name, results without their records, records)`) and streams their
+/// records, in experiment order, into `stream`; returns what they share, for
+/// [`RunStream::finish`].
+pub fn merge_into(
+    shards: Vec<(String, Results, ShardRuns)>,
+    stream: &mut RunStream,
+) -> Result<Checked> {
+    let refs: Vec<(String, &Results)> = shards.iter().map(|(n, r, _)| (n.clone(), r)).collect();
+    let checked = check(&refs)?;
+    // Each shard's place in the job order is its index.
+    let mut by_index: Vec<Option<(String, ShardRuns)>> = (0..checked.count).map(|_| None).collect();
+    let mut trees: BTreeMap<(String, PlannerKind, u32), Vec<RecordedTree>> = BTreeMap::new();
+    for (name, r, runs) in shards {
+        for f in r.figure_runs {
+            trees.insert((f.scene, f.planner, f.run), f.trees);
+        }
+        let index = r.metadata.shard.as_ref().map_or(0, |s| s.shard.index);
+        by_index[index as usize] = Some((name, runs));
+    }
+    let mut shards: Vec<(String, ShardRuns)> = by_index.into_iter().flatten().collect();
+    let count = u64::from(checked.count);
+    let mut job = 0u64;
+    for (scene, planner, runs) in &checked.groups {
+        for run in 0..*runs {
+            let (name, source) = &mut shards[(job % count) as usize];
+            let Some(r) = source.next()? else {
+                bail!(
+                    "{name}: ends before run {run} of {planner} on {scene} (job {job} of the experiment)"
+                );
+            };
+            if r.scene != *scene || r.planner != *planner || r.run != run {
+                bail!(
+                    "{name}: holds run {} of {} on {} where run {run} of {planner} on {scene} belongs \
+                     (job {job}); a shard's records must stay in the order it wrote them",
+                    r.run,
+                    r.planner,
+                    r.scene
+                );
+            }
+            let t = trees.remove(&(r.scene.clone(), r.planner, r.run));
+            stream.push(r, t)?;
+            job += 1;
+        }
+    }
+    for (name, source) in &mut shards {
+        if let Some(r) = source.next()? {
+            bail!(
+                "{name}: holds more runs than its share (run {} of {} on {} is extra)",
+                r.run,
+                r.planner,
+                r.scene
+            );
+        }
+    }
+    Ok(checked)
+}
