@@ -14,11 +14,13 @@
 pub mod broad;
 mod grid;
 pub mod occupancy;
+pub mod space;
 mod world;
 
 use nalgebra::SVector;
 use smallvec::SmallVec;
 
+pub use space::Space;
 pub use world::World;
 
 /// A point or vector in `D`-dimensional space (millimetres in the paper's maps).

@@ -7,7 +7,7 @@
 //! start exactly at the start and the last end exactly at the goal. Each span is a
 //! quadratic Bézier curve `(mid(B0,B1), B1, mid(B1,B2))`, whose length has a closed form.
 
-use crate::geometry::{Point, World};
+use crate::geometry::{Point, Space};
 use crate::path::polyline_length;
 
 /// Quadratic basis functions of eq. 6 at `t ∈ [0, 1]`: `[Q_{0,2}, Q_{1,2}, Q_{2,2}]`.
@@ -86,7 +86,7 @@ pub struct Smoothed<const D: usize> {
 impl<const D: usize> Smoothed<D> {
     /// The polyline itself, verified, as the "smoothed" path of a pipeline without the
     /// B-spline stage.
-    pub fn polyline(world: &World<D>, path: &[Point<D>]) -> Smoothed<D> {
+    pub fn polyline(world: &impl Space<D>, path: &[Point<D>]) -> Smoothed<D> {
         let points = path.to_vec();
         Smoothed {
             length: polyline_length(&points),
@@ -105,7 +105,7 @@ struct Sampled<const D: usize> {
     bad_span: Option<usize>,
 }
 
-fn sample_and_verify<const D: usize>(world: &World<D>, ctrl: &[Point<D>]) -> Sampled<D> {
+fn sample_and_verify<const D: usize>(world: &impl Space<D>, ctrl: &[Point<D>]) -> Sampled<D> {
     let b = clamped(ctrl);
     let mut points = vec![b[0]];
     let mut length = 0.0;
@@ -135,18 +135,12 @@ fn sample_and_verify<const D: usize>(world: &World<D>, ctrl: &[Point<D>]) -> Sam
             n *= 2;
         }
         if bad_span.is_none() {
-            // The span lies in the convex hull of its three control vertices: only obstacles
-            // whose box meets the hull's box can touch it.
+            // The span lies in the convex hull of its three control vertices, so in their
+            // box.
             let lo = span[0].inf(span[1]).inf(span[2]);
             let hi = span[0].sup(span[1]).sup(span[2]);
-            let cand = world.candidates(&lo, &hi);
-            let mut prev = start;
-            for p in &pts {
-                if !world.segment_free_among(&prev, p, &cand) {
-                    bad_span = Some(s);
-                    break;
-                }
-                prev = *p;
+            if !world.chain_free_within(&lo, &hi, &start, &pts) {
+                bad_span = Some(s);
             }
         }
         points.extend(pts);
@@ -163,7 +157,7 @@ fn sample_and_verify<const D: usize>(world: &World<D>, ctrl: &[Point<D>]) -> Sam
 /// A span that collides is repaired by inserting control points halfway along the two
 /// edges at its corner, which pulls the curve toward the free polyline; after
 /// [`MAX_REPAIRS`] rounds it falls back to the polyline itself and says so.
-pub fn smooth<const D: usize>(world: &World<D>, pruned: &[Point<D>]) -> Smoothed<D> {
+pub fn smooth<const D: usize>(world: &impl Space<D>, pruned: &[Point<D>]) -> Smoothed<D> {
     if pruned.len() < 3 {
         return Smoothed::polyline(world, pruned);
     }

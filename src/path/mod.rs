@@ -8,7 +8,7 @@ pub mod shortcut;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{Point, World};
+use crate::geometry::{Point, Space};
 
 /// One post-processing stage (`[planner] post`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -42,7 +42,7 @@ pub struct PostProcessed<const D: usize> {
 
 /// Runs the stages in order on a free raw path.
 pub fn post_process<const D: usize>(
-    world: &World<D>,
+    world: &impl Space<D>,
     raw: &[Point<D>],
     stages: &[PostStage],
     rng: &mut impl Rng,

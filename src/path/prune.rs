@@ -1,13 +1,13 @@
 //! Greedy line-of-sight shortcutting of a tree path.
 
-use crate::geometry::{Point, World};
+use crate::geometry::{Point, Space};
 
 /// Keeps, from each kept node, the farthest later node reachable by a free segment.
 ///
 /// The result starts and ends where the input does, never is longer (triangle inequality)
 /// and every segment is free: consecutive input nodes are tree edges, so a free shortcut
 /// always exists. Returns the pruned path and the number of collision tests made.
-pub fn prune<const D: usize>(world: &World<D>, path: &[Point<D>]) -> (Vec<Point<D>>, u64) {
+pub fn prune<const D: usize>(world: &impl Space<D>, path: &[Point<D>]) -> (Vec<Point<D>>, u64) {
     let mut checks = 0;
     if path.len() <= 2 {
         return (path.to_vec(), checks);

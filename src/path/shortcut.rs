@@ -10,7 +10,7 @@
 
 use rand::{Rng, RngExt};
 
-use crate::geometry::{Point, World};
+use crate::geometry::{Point, Space};
 
 /// Largest distance between the two positions, as a fraction of the path length.
 pub const RANGE_RATIO: f64 = 0.33;
@@ -76,7 +76,7 @@ fn locate<const D: usize>(path: &[Point<D>], cum: &[f64], t: f64) -> Spot<D> {
 /// Shortcuts `path` (free, at least two points); returns the shorter free path and the
 /// collision tests made.
 pub fn shortcut<const D: usize>(
-    world: &World<D>,
+    world: &impl Space<D>,
     path: &[Point<D>],
     rng: &mut impl Rng,
 ) -> (Vec<Point<D>>, u64) {
@@ -140,7 +140,7 @@ pub fn shortcut<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Obstacle;
+    use crate::geometry::{Obstacle, World};
     use proptest::prelude::*;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;

@@ -9,7 +9,7 @@ use rand::Rng;
 use super::budget::Budget;
 use super::nearest::NearestIndex;
 use super::{PlanOutcome, PlanStatus, PlannerParams, Tree, rrt, uniform_sample};
-use crate::geometry::{Point, World};
+use crate::geometry::{Point, Space};
 
 /// A tree with its nearest-neighbour index.
 struct Growing<const D: usize> {
@@ -40,7 +40,7 @@ impl<const D: usize> Growing<D> {
     }
 
     /// EXTEND toward `q` from the nearest node by at most `step`.
-    fn extend(&mut self, world: &World<D>, q: &Point<D>, step: f64, checks: &mut u64) -> Step {
+    fn extend(&mut self, world: &impl Space<D>, q: &Point<D>, step: f64, checks: &mut u64) -> Step {
         let near_i = self.index.nearest(&self.tree.nodes, q);
         let q_near = self.tree.nodes[near_i];
         // `None`: the target is already a node; nothing is added.
@@ -62,7 +62,13 @@ impl<const D: usize> Growing<D> {
     }
 
     /// CONNECT: EXTEND toward `q` until it is reached or blocked.
-    fn connect(&mut self, world: &World<D>, q: &Point<D>, step: f64, checks: &mut u64) -> Step {
+    fn connect(
+        &mut self,
+        world: &impl Space<D>,
+        q: &Point<D>,
+        step: f64,
+        checks: &mut u64,
+    ) -> Step {
         if self.tree.nodes[self.index.nearest(&self.tree.nodes, q)] == *q {
             return Step::Reached;
         }
@@ -87,7 +93,7 @@ impl<const D: usize> Growing<D> {
 
 /// Plans with RRT-Connect until the trees connect or a limit of `budget` ends the query.
 pub fn plan<const D: usize>(
-    world: &World<D>,
+    world: &impl Space<D>,
     start: Point<D>,
     goal: Point<D>,
     params: &PlannerParams,

@@ -13,7 +13,7 @@ use super::nearest::NearestIndex;
 use super::{
     PlanOutcome, PlanStatus, PlannerKind, PlannerParams, Tree, improved, rrt, uniform_sample,
 };
-use crate::geometry::{Point, World};
+use crate::geometry::{Point, Space};
 
 /// A finished query of one tree.
 fn outcome<const D: usize>(
@@ -30,7 +30,7 @@ fn outcome<const D: usize>(
 /// Plans with `rrt` or `improved` until the first solution or a limit of `budget`.
 pub fn plan<const D: usize>(
     kind: PlannerKind,
-    world: &World<D>,
+    world: &impl Space<D>,
     start: Point<D>,
     goal: Point<D>,
     params: &PlannerParams,

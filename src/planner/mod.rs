@@ -22,7 +22,7 @@ pub mod star;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{Point, World};
+use crate::geometry::{Point, Space};
 pub use budget::{Budget, TracePoint};
 pub use params::{KSchedule, PlannerParams};
 pub use registry::{PlannerInfo, PlannerKind, REGISTRY, Stopping};
@@ -161,16 +161,16 @@ impl<const D: usize> PlanOutcome<D> {
 }
 
 /// A uniform sample in the world's bounds.
-pub fn uniform_sample<const D: usize>(world: &World<D>, rng: &mut impl Rng) -> Point<D> {
+pub fn uniform_sample<const D: usize>(world: &impl Space<D>, rng: &mut impl Rng) -> Point<D> {
     use rand::RngExt;
-    let span = world.upper - world.lower;
-    world.lower + span.map(|s| s * rng.random::<f64>())
+    let span = world.upper() - world.lower();
+    world.lower() + span.map(|s| s * rng.random::<f64>())
 }
 
 /// Plans from `start` to `goal` in `world` with the chosen planner.
 pub fn plan<const D: usize>(
     kind: PlannerKind,
-    world: &World<D>,
+    world: &impl Space<D>,
     start: Point<D>,
     goal: Point<D>,
     params: &PlannerParams,

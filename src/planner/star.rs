@@ -23,7 +23,7 @@ use super::budget::{Budget, Trace};
 use super::informed::InformedSampler;
 use super::nearest::NearestIndex;
 use super::{PlanOutcome, PlannerParams, Tree, rrt, uniform_sample};
-use crate::geometry::{Point, World};
+use crate::geometry::{Point, Space};
 
 /// Probability of sampling the goal itself (OMPL's RRT* default).
 pub const GOAL_BIAS: f64 = 0.05;
@@ -164,7 +164,7 @@ impl<const D: usize> StarTree<D> {
 /// Plans with RRT* (`informed = false`) or Informed RRT* until the budget ends.
 pub fn plan<const D: usize>(
     informed: bool,
-    world: &World<D>,
+    world: &impl Space<D>,
     start: Point<D>,
     goal: Point<D>,
     params: &PlannerParams,
