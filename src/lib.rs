@@ -2,7 +2,8 @@
 //! and publication-ready figures and reports.
 //!
 //! The library is organised by domain: [`scene`] (file format and validation),
-//! [`geometry`] (obstacles and exact collision tests), [`planner`] (the two RRT variants),
+//! [`geometry`] (obstacles and exact collision tests), [`robot`] (arms: DH kinematics,
+//! capsule links, certified joint-space motions), [`planner`] (the RRT family),
 //! [`path`] (pruning and B-spline smoothing), [`experiment`] (seeded runs, metrics and
 //! result files). The `planfig` binary is thin glue over these modules ([`cli`]).
 
@@ -20,4 +21,5 @@ pub mod planner;
 pub mod reference;
 pub mod render;
 pub mod report;
+pub mod robot;
 pub mod scene;

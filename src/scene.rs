@@ -11,6 +11,7 @@ mod files;
 pub mod generate;
 pub mod limits;
 pub mod map;
+pub mod robot;
 mod shapes;
 pub mod sweep;
 mod validate;
@@ -200,6 +201,8 @@ struct RawScene {
     sweep: std::collections::BTreeMap<String, Vec<f64>>,
     #[serde(default)]
     map: Option<map::RawMap>,
+    #[serde(default)]
+    robot: Option<robot::RobotSpec>,
 }
 
 /// The shape of an obstacle in a scene, with dimension-free coordinates.
@@ -256,6 +259,9 @@ pub struct Scene {
     /// The occupancy-grid map (`[map]`), loaded, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub map: Option<map::MapSpec>,
+    /// The arm (`[robot]`): the state is then its joint vector, in radians.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot: Option<robot::RobotSpec>,
     /// For a variant of a swept scene (`[sweep]`): its base scene and parameter values.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<sweep::Variant>,
@@ -356,6 +362,11 @@ impl Scene {
     /// The paper's values for a planner on this map, if the scene gives them.
     pub fn paper_value(&self, planner: PlannerKind) -> Option<PaperValue> {
         self.paper.as_ref()?.get(&planner).copied()
+    }
+
+    /// The dimension of a state: the number of joints of an arm scene, else [`Scene::dim`].
+    pub fn state_dim(&self) -> usize {
+        self.robot.as_ref().map_or(self.dim, robot::RobotSpec::dof)
     }
 
     /// Straight-line distance from start to goal: a lower bound on any path's length.

@@ -55,7 +55,10 @@ fn record(planner: PlannerKind, run: u32, status: PlanStatus) -> RunRecord {
             path_raw: vec![],
             path_pruned: vec![],
             path_smoothed: vec![vec![0.0, 0.0], vec![10.0, 20.0], vec![30.0, 40.0]],
+            ee_path_smoothed: None,
+            ee_length_smoothed: None,
         }),
+        robot_dof: None,
     }
 }
 

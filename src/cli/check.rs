@@ -31,15 +31,19 @@ pub fn check(args: &CheckArgs) -> Result<ExitCode> {
     let mut bad = 0;
     for result in check_all(&args.paths) {
         match result {
-            Ok(s) => output::line(format_args!(
-                "ok {}: {} ({}D, {} obstacles, start–goal {} {})",
-                s.source.display(),
-                s.name,
-                s.dim,
-                s.obstacles.len(),
-                length(s.straight_line()),
-                s.units
-            ))?,
+            Ok(s) => {
+                let (kind, units) = match &s.robot {
+                    Some(r) => (format!("{}D arm, {} joints", s.dim, r.dof()), "rad"),
+                    None => (format!("{}D", s.dim), s.units.as_str()),
+                };
+                output::line(format_args!(
+                    "ok {}: {} ({kind}, {} obstacles, start–goal {} {units})",
+                    s.source.display(),
+                    s.name,
+                    s.obstacles.len(),
+                    length(s.straight_line()),
+                ))?
+            }
             Err(e) => {
                 output::error_line(format_args!("planfig: error: {e}"));
                 bad += 1;

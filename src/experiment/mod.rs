@@ -8,6 +8,7 @@ pub mod reference;
 pub mod runner;
 pub mod seed;
 pub mod shard;
+pub mod spaces;
 pub mod stream;
 pub mod summary;
 
@@ -140,6 +141,7 @@ impl KeepPaths {
             p.path_raw = Vec::new();
             p.path_pruned = Vec::new();
             p.path_smoothed = Vec::new();
+            p.ee_path_smoothed = p.ee_path_smoothed.as_ref().map(|_| Vec::new());
         }
     }
 }

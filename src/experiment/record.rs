@@ -43,6 +43,9 @@ pub struct RunRecord {
     pub cost_trace: Vec<TracePoint>,
     /// The path and its metrics, when one was found.
     pub path: Option<PathMetrics>,
+    /// The arm's number of joints, for arm scenes (whose paths are joint vectors).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot_dof: Option<usize>,
 }
 
 /// The path of a successful run and what was measured on it. Lengths are in the scene's
@@ -76,6 +79,13 @@ pub struct PathMetrics {
     pub path_pruned: Vec<Vec<f64>>,
     /// Sampled smoothed path.
     pub path_smoothed: Vec<Vec<f64>>,
+    /// Arm scenes: the end effector's workspace positions along `path_smoothed`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ee_path_smoothed: Option<Vec<Vec<f64>>>,
+    /// Arm scenes: the length of that end-effector path, in scene units (every `length_*`
+    /// of an arm scene is a joint-space length in radians).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ee_length_smoothed: Option<f64>,
 }
 
 impl RunRecord {

@@ -52,8 +52,9 @@ pub fn reference<'a>(
 /// The exact 2D optimum, when it applies (2D scenes; `None` when the tangent graph is too
 /// large or the input degenerate, and the best found takes over).
 pub fn exact(scene: &Scene) -> Option<Reference> {
-    // Grid maps have no tangent graph here: their reference is the best found.
-    if scene.dim != 2 || scene.map.is_some() {
+    // Grid maps have no tangent graph here, and arm scenes plan in joint space: their
+    // reference is the best found.
+    if scene.dim != 2 || scene.map.is_some() || scene.robot.is_some() {
         return None;
     }
     let world = scene.world::<2>();

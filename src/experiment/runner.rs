@@ -7,8 +7,9 @@ use rayon::prelude::*;
 
 use super::record::{PathMetrics, RunRecord};
 use super::shard::Shard;
+use super::spaces::AnySpace;
 use super::{FigureRun, RecordedTree, Replay, RunOptions, seed};
-use crate::geometry::{Point, World};
+use crate::geometry::{Point, Space};
 use crate::path::{PostProcessed, polyline_length, post_process};
 use crate::planner::{self, PlannerKind, Tree};
 use crate::scene::{Scene, to_point};
@@ -43,7 +44,7 @@ pub struct Solved<const D: usize> {
 /// Plans, prunes and smooths one seeded query: exactly the work the timings cover.
 pub fn solve<const D: usize>(
     scene: &Scene,
-    world: &World<D>,
+    world: &impl Space<D>,
     planner: PlannerKind,
     run: u32,
     seed: u64,
@@ -75,7 +76,7 @@ pub fn solve<const D: usize>(
 /// Runs one seeded planning query with post-processing and computes its metrics.
 pub fn run_in<const D: usize>(
     scene: &Scene,
-    world: &World<D>,
+    world: &impl Space<D>,
     planner: PlannerKind,
     run: u32,
     seed: u64,
@@ -104,6 +105,7 @@ pub fn run_in<const D: usize>(
         first_solution_length: outcome.first_solution.map(|f| f.length),
         cost_trace: outcome.cost_trace.clone(),
         path: None,
+        robot_dof: scene.robot.as_ref().map(|r| r.dof()),
     };
     if let (Some(raw), Some(post)) = (&outcome.path, post) {
         let PostProcessed {
@@ -116,6 +118,7 @@ pub fn run_in<const D: usize>(
         record.post_time_s = post_time_s;
         record.time_s = plan_time_s + post_time_s;
         let clearance = world.min_clearance(&smoothed.points);
+        let ee = world.workspace_trace(&smoothed.points);
         record.success = true;
         record.path = Some(PathMetrics {
             path_nodes_raw: raw.len(),
@@ -131,6 +134,18 @@ pub fn run_in<const D: usize>(
             path_raw: to_vecs(raw),
             path_pruned: to_vecs(&pruned),
             path_smoothed: to_vecs(&smoothed.points),
+            ee_length_smoothed: ee.as_ref().map(|e| {
+                e.windows(2)
+                    .map(|w| {
+                        w[0].iter()
+                            .zip(&w[1])
+                            .map(|(a, b)| (a - b) * (a - b))
+                            .sum::<f64>()
+                            .sqrt()
+                    })
+                    .sum()
+            }),
+            ee_path_smoothed: ee,
         });
     }
     (record, outcome.trees)
@@ -140,7 +155,7 @@ pub fn run_in<const D: usize>(
 /// a tree nobody draws would cost a copy of every node).
 fn run_kept<const D: usize>(
     scene: &Scene,
-    world: &World<D>,
+    world: &impl Space<D>,
     planner: PlannerKind,
     run: u32,
     seed: u64,
@@ -161,11 +176,7 @@ fn run_scene(
     seed: u64,
     keep: bool,
 ) -> (RunRecord, Option<Vec<RecordedTree>>) {
-    match scene.dim {
-        2 => run_kept(scene, &scene.world::<2>(), planner, run, seed, keep),
-        3 => run_kept(scene, &scene.world::<3>(), planner, run, seed, keep),
-        d => unreachable!("scene dimension {d} passed validation"),
-    }
+    crate::with_space!(&AnySpace::of(scene), s => run_kept(scene, s, planner, run, seed, keep))
 }
 
 /// Runs one seeded query on a scene of any supported dimension.
@@ -270,18 +281,8 @@ pub fn run_each(
     sink: &mut RecordSink<'_>,
 ) -> anyhow::Result<()> {
     let jobs = Jobs::new(scenes, opts);
-    // Worlds are built once per scene and shared by the workers.
-    enum AnyWorld {
-        D2(World<2>),
-        D3(World<3>),
-    }
-    let worlds: Vec<AnyWorld> = scenes
-        .iter()
-        .map(|s| match s.dim {
-            2 => AnyWorld::D2(s.world::<2>()),
-            _ => AnyWorld::D3(s.world::<3>()),
-        })
-        .collect();
+    // Spaces are built once per scene and shared by the workers.
+    let worlds: Vec<AnySpace> = scenes.iter().map(AnySpace::of).collect();
     let total = usize::try_from(jobs.total).expect("run count is capped at MAX_RUNS");
     // Shard I of N takes jobs I, I + N, I + 2N, … (all of them without a shard).
     let shard = shard.unwrap_or(Shard { index: 0, count: 1 });
@@ -295,10 +296,9 @@ pub fn run_each(
                 let j = jobs.get((first + k * step) as u64);
                 let scene = &scenes[j.scene];
                 let keep = j.run == super::FIGURE_RUN;
-                let (record, tree) = match &worlds[j.scene] {
-                    AnyWorld::D2(w) => run_kept(scene, w, j.planner, j.run, j.seed, keep),
-                    AnyWorld::D3(w) => run_kept(scene, w, j.planner, j.run, j.seed, keep),
-                };
+                let (record, tree) = crate::with_space!(&worlds[j.scene], w => {
+                    run_kept(scene, w, j.planner, j.run, j.seed, keep)
+                });
                 progress();
                 (record, tree)
             })

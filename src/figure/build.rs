@@ -44,28 +44,28 @@ pub fn planner_color(p: PlannerKind) -> Rgba {
 /// Trees with more nodes than this are drawn without node markers.
 pub const MARKED_TREE_NODES: usize = 400;
 
-fn tree_color(p: PlannerKind) -> Rgba {
+pub(super) fn tree_color(p: PlannerKind) -> Rgba {
     let (c, a) = p.info().tree_color;
     Rgba::hex(c).alpha(a)
 }
 
-fn p3(v: &[f64]) -> P3 {
+pub(super) fn p3(v: &[f64]) -> P3 {
     [v[0], v[1], v.get(2).copied().unwrap_or(0.0)]
 }
 
 /// Where things go in a figure of a scene: image size, text scale, plot and legend areas.
-struct Layout {
+pub(super) struct Layout {
     width: u32,
     height: u32,
     /// Text and line scale.
-    u: f64,
-    area: PixelRect,
+    pub(super) u: f64,
+    pub(super) area: PixelRect,
     legend_area: PixelRect,
 }
 
 impl Layout {
     /// The figure with this layout, the scene's view and axis labels, and the content.
-    fn figure(
+    pub(super) fn figure(
         self,
         scene: &Scene,
         name: String,
@@ -110,7 +110,7 @@ impl Layout {
     }
 }
 
-fn layout(scene: &Scene, opts: &FigureOptions) -> Layout {
+pub(super) fn layout(scene: &Scene, opts: &FigureOptions) -> Layout {
     let s = opts.scale;
     let (w, h) = (
         (opts.width as f64 * s).round(),
@@ -185,7 +185,7 @@ fn view_for(scene: &Scene, area: PixelRect) -> View {
     }
 }
 
-fn obstacle_items(scene: &Scene) -> Vec<Item> {
+pub(super) fn obstacle_items(scene: &Scene) -> Vec<Item> {
     let stroke = Rgba::hex(0x8b1a1a);
     // A grid map's cells as an image layer (one texel per cell), under everything else.
     let cells = scene.map.iter().map(|m| {
@@ -254,7 +254,7 @@ fn endpoint_items(scene: &Scene, u: f64) -> Vec<Item> {
 }
 
 /// The obstacle legend entry, when the scene has obstacles or a map.
-fn obstacle_legend(scene: &Scene) -> Vec<LegendEntry> {
+pub(super) fn obstacle_legend(scene: &Scene) -> Vec<LegendEntry> {
     if scene.obstacles.is_empty() && scene.map.is_none() {
         return Vec::new();
     }
@@ -265,7 +265,12 @@ fn obstacle_legend(scene: &Scene) -> Vec<LegendEntry> {
 }
 
 /// Start and goal markers, drawn last so nothing hides them, with their legend entries.
-fn add_endpoints(scene: &Scene, u: f64, items: &mut Vec<Item>, legend: &mut Vec<LegendEntry>) {
+pub(super) fn add_endpoints(
+    scene: &Scene,
+    u: f64,
+    items: &mut Vec<Item>,
+    legend: &mut Vec<LegendEntry>,
+) {
     items.extend(endpoint_items(scene, u));
     legend.push(LegendEntry {
         label: "Start".into(),
@@ -277,11 +282,11 @@ fn add_endpoints(scene: &Scene, u: f64, items: &mut Vec<Item>, legend: &mut Vec<
     });
 }
 
-fn points(path: &[Vec<f64>]) -> Vec<P3> {
+pub(super) fn points(path: &[Vec<f64>]) -> Vec<P3> {
     path.iter().map(|p| p3(p)).collect()
 }
 
-fn fmt_metrics(r: &crate::experiment::RunRecord, units: &str) -> String {
+pub(super) fn fmt_metrics(r: &crate::experiment::RunRecord, units: &str) -> String {
     match &r.path {
         Some(p) => format!(
             "{}: smoothed {:.2} {units}, {} path nodes, {} tree nodes",
@@ -479,6 +484,9 @@ pub fn scene_figure_set(
     reference: Option<&Reference>,
     opts: &FigureOptions,
 ) -> Vec<BuiltFigure> {
+    if scene.robot.is_some() {
+        return super::arm::arm_figure_set(scene, replays, reference, opts);
+    }
     let mut out: Vec<BuiltFigure> = replays
         .iter()
         .map(|r| BuiltFigure {

@@ -13,6 +13,8 @@ pub enum FigureKind {
     Planner(PlannerKind),
     /// Every planner's smoothed path of its figure run.
     Compare,
+    /// A 2-joint arm's configuration space: C-obstacles, tree and paths over (q1, q2).
+    CSpace(PlannerKind),
 }
 
 /// Which figure of which scene.
@@ -28,17 +30,18 @@ impl FigureId {
     /// The planner shown, for single-planner figures.
     pub fn planner(&self) -> Option<PlannerKind> {
         match self.kind {
-            FigureKind::Planner(p) => Some(p),
+            FigureKind::Planner(p) | FigureKind::CSpace(p) => Some(p),
             FigureKind::Compare => None,
         }
     }
 
-    /// The file stem: `<scene>-<planner>` or `<scene>-compare` (a sweep variant's name as
-    /// a safe file stem).
+    /// The file stem: `<scene>-<planner>`, `<scene>-<planner>-cspace` or `<scene>-compare`
+    /// (a sweep variant's name as a safe file stem).
     pub fn stem(&self) -> String {
         match self.kind {
             FigureKind::Planner(p) => format!("{}-{}", file_stem(&self.scene), p.name()),
             FigureKind::Compare => format!("{}-compare", file_stem(&self.scene)),
+            FigureKind::CSpace(p) => format!("{}-{}-cspace", file_stem(&self.scene), p.name()),
         }
     }
 }

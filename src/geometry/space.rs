@@ -58,6 +58,13 @@ pub trait Space<const D: usize>: Sync {
         true
     }
 
+    /// The workspace trace of a path of states: for an arm, its end effector's positions
+    /// (`None` for a point robot, whose states are workspace points already).
+    fn workspace_trace(&self, points: &[Point<D>]) -> Option<Vec<Vec<f64>>> {
+        let _ = points;
+        None
+    }
+
     /// Smallest workspace distance from the path (a polyline of states) to the obstacles as
     /// given (not inflated); infinite without obstacles.
     fn min_clearance(&self, points: &[Point<D>]) -> f64;

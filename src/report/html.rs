@@ -212,6 +212,7 @@ fn scenes(out: &mut String, d: &ReportData) {
                 let what = match f.id.kind {
                     FigureKind::Planner(p) => format!("{}: tree and path", p.label()),
                     FigureKind::Compare => "every planner's smoothed path".to_string(),
+                    FigureKind::CSpace(p) => format!("{}: configuration space", p.label()),
                 };
                 out.push_str("<figure>");
                 img(

@@ -366,7 +366,26 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
         }
         (None, None) => return Err(cx.err("bounds", "missing (required without a [map])")),
     };
-    let diag = validate_bounds(&cx, &bmin, &bmax, dim)?;
+    let ws_diag = validate_bounds(&cx, &bmin, &bmax, dim)?;
+    if raw.robot.is_some() && raw.map.is_some() {
+        return Err(cx.err(
+            "map",
+            "an arm ([robot]) among occupancy-grid cells is not supported; give the obstacles \
+             as [[obstacle]]",
+        ));
+    }
+    // Steps and tolerances are relative to the state box: the map, or the joint limits.
+    let diag = match &raw.robot {
+        Some(r) => {
+            super::robot::validate_robot(&cx, r, dim, &raw.start, &raw.goal)?;
+            r.joint
+                .iter()
+                .map(|j| (j.max - j.min) * (j.max - j.min))
+                .sum::<f64>()
+                .sqrt()
+        }
+        None => ws_diag,
+    };
     if let Some(m) = &map {
         let cost = m.grid().inflation_cost(raw.planner.clearance);
         if cost > MAX_INFLATION_WORK {
@@ -380,8 +399,10 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
             ));
         }
     }
-    cx.vector("start", &raw.start, dim)?;
-    cx.vector("goal", &raw.goal, dim)?;
+    if raw.robot.is_none() {
+        cx.vector("start", &raw.start, dim)?;
+        cx.vector("goal", &raw.goal, dim)?;
+    }
     let mut obstacles = Vec::with_capacity(raw.obstacle.len());
     for (n, o) in std::mem::take(&mut raw.obstacle).into_iter().enumerate() {
         obstacles.push(validate_obstacle(&cx, n, o, dim)?);
@@ -404,9 +425,14 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
         paper: raw.paper,
         figure: raw.figure,
         map,
+        robot: raw.robot,
         sweep: None,
         source: path.to_path_buf(),
     };
-    check_endpoints(&cx, &scene)?;
+    if scene.robot.is_some() {
+        super::robot::check_poses(&cx, &scene)?;
+    } else {
+        check_endpoints(&cx, &scene)?;
+    }
     Ok(scene)
 }

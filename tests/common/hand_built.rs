@@ -77,7 +77,10 @@ pub fn record(
             path_raw: vec![],
             path_pruned: vec![],
             path_smoothed: vec![],
+            ee_path_smoothed: None,
+            ee_length_smoothed: None,
         }),
+        robot_dof: None,
     }
 }
 

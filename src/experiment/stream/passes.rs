@@ -290,7 +290,10 @@ mod tests {
                 path_raw: Vec::new(),
                 path_pruned: Vec::new(),
                 path_smoothed: Vec::new(),
+                ee_path_smoothed: None,
+                ee_length_smoothed: None,
             }),
+            robot_dof: None,
         }
     }
 

@@ -1,0 +1,315 @@
+//! Figures of arm scenes. In the workspace: the obstacles, the arm at start and at goal
+//! (solid, two colours), ten intermediate poses along the smoothed path (ghosted, fading in
+//! along the way) and the end-effector trace; links are drawn as capsules (lines as wide as
+//! the capsules, round joints). For 2-joint arms, the configuration space as well: the
+//! C-obstacles rasterised over (q1, q2) with the planners' own validity check, under the
+//! tree and the raw, pruned and smoothed paths in joint space.
+
+use super::build::{
+    FigureOptions, OBSTACLE, layout, obstacle_items, obstacle_legend, planner_color,
+    planner_figure, points,
+};
+use super::id::{BuiltFigure, FigureId, FigureKind};
+use super::model::*;
+use super::raster::Raster;
+use crate::experiment::{Reference, Replay};
+use crate::geometry::{Point, Space};
+use crate::robot::Arm;
+use crate::scene::Scene;
+
+/// Intermediate poses drawn along a smoothed path.
+pub const GHOST_POSES: usize = 10;
+/// Texels per joint axis of the C-space raster.
+pub const CSPACE_TEXELS: u32 = 320;
+
+/// The start pose's colour.
+const START_POSE: Rgba = Rgba::hex(0x333333);
+/// The goal pose's colour.
+const GOAL_POSE: Rgba = Rgba::hex(0x2ca02c);
+
+fn arm_of(scene: &Scene) -> Arm {
+    scene.robot.as_ref().expect("an arm scene").arm()
+}
+
+/// The polyline through the capsule pieces of `arm` at `q` (3D points; z = 0 when planar).
+fn arm_polyline(arm: &Arm, q: &[f64]) -> Vec<P3> {
+    let pieces = arm.pieces(q);
+    let mut pts: Vec<P3> = Vec::with_capacity(pieces.len() + 1);
+    if let Some(first) = pieces.first() {
+        pts.push([first.a[0], first.a[1], first.a[2]]);
+    }
+    pts.extend(pieces.iter().map(|p| [p.b[0], p.b[1], p.b[2]]));
+    pts
+}
+
+/// The items of one pose: the links as wide lines, the joints as discs of the same width.
+fn pose_items(arm: &Arm, q: &[f64], color: Rgba, width_px: f32) -> Vec<Item> {
+    let pts = arm_polyline(arm, q);
+    vec![
+        Item::Polyline {
+            points: pts.clone(),
+            color,
+            width_px,
+        },
+        Item::Markers {
+            points: pts,
+            color,
+            size_px: width_px,
+            shape: MarkerShape::Circle,
+            outline: None,
+        },
+    ]
+}
+
+/// Link width in pixels: the capsule's diameter at the base's scale (at least 2 px).
+fn link_width(fig_area: PixelRect, scene: &Scene, arm: &Arm) -> f32 {
+    let px_per_unit = fig_area.width() / (scene.bounds_max[0] - scene.bounds_min[0]);
+    ((2.0 * arm.link_radius * px_per_unit) as f32).max(2.0)
+}
+
+/// Up to `n` configurations evenly spread strictly inside the path.
+fn ghosts(path: &[Vec<f64>], n: usize) -> Vec<&[f64]> {
+    if path.len() < 3 {
+        return Vec::new();
+    }
+    (1..=n)
+        .map(|i| {
+            let k = (i * (path.len() - 1)) / (n + 1);
+            path[k.clamp(1, path.len() - 2)].as_slice()
+        })
+        .collect()
+}
+
+/// The workspace figure of one planner's run on an arm scene.
+pub fn arm_planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> Figure {
+    let lay = layout(scene, opts);
+    let u = lay.u;
+    let arm = arm_of(scene);
+    let r = &replay.record;
+    let planner = r.planner;
+    let w = link_width(lay.area, scene, &arm);
+    let mut items = obstacle_items(scene);
+    let mut legend = obstacle_legend(scene);
+    let color = planner_color(planner);
+    let mut subtitle = format!("run {}, seed {} · {}: ", r.run, r.seed, planner.label());
+    if let Some(p) = &r.path {
+        let g = ghosts(&p.path_smoothed, GHOST_POSES);
+        for (i, q) in g.iter().enumerate() {
+            // Fading in along the path: from faint to about half opacity.
+            let a = 40 + (100 * (i + 1) / g.len().max(1)) as u8;
+            items.extend(pose_items(&arm, q, color.alpha(a), w));
+        }
+        if !g.is_empty() {
+            legend.push(LegendEntry {
+                label: format!("{} poses along the path", g.len()),
+                swatch: Swatch::Line(color.alpha(110), w.min(12.0)),
+            });
+        }
+        let trace: Vec<P3> = match &p.ee_path_smoothed {
+            Some(e) if !e.is_empty() => points(e),
+            _ => p
+                .path_smoothed
+                .iter()
+                .map(|q| {
+                    let e = arm.end_effector(q);
+                    [e[0], e[1], e[2]]
+                })
+                .collect(),
+        };
+        let tw = (3.0 * u) as f32;
+        items.push(Item::Polyline {
+            points: trace,
+            color: Rgba::hex(0x111111),
+            width_px: tw,
+        });
+        let ee = p.ee_length_smoothed.unwrap_or(f64::NAN);
+        legend.push(LegendEntry {
+            label: format!("End effector ({ee:.1} {})", scene.units),
+            swatch: Swatch::Line(Rgba::hex(0x111111), tw),
+        });
+        subtitle.push_str(&format!(
+            "smoothed {:.2} rad in joint space, end effector {ee:.1} {}",
+            p.length_smoothed, scene.units
+        ));
+    } else {
+        subtitle.push_str(&format!("no path in {} iterations", r.iterations));
+    }
+    add_poses(scene, &arm, w, &mut items, &mut legend);
+    lay.figure(
+        scene,
+        format!("{}-{}", scene.name, planner.name()),
+        format!("{} — {}", scene.title, planner.label()),
+        subtitle,
+        items,
+        legend,
+    )
+}
+
+/// The start and goal poses, solid, drawn last.
+fn add_poses(
+    scene: &Scene,
+    arm: &Arm,
+    w: f32,
+    items: &mut Vec<Item>,
+    legend: &mut Vec<LegendEntry>,
+) {
+    items.extend(pose_items(arm, &scene.start, START_POSE, w));
+    items.extend(pose_items(arm, &scene.goal, GOAL_POSE, w));
+    legend.push(LegendEntry {
+        label: "Start pose".into(),
+        swatch: Swatch::Line(START_POSE, w.min(12.0)),
+    });
+    legend.push(LegendEntry {
+        label: "Goal pose".into(),
+        swatch: Swatch::Line(GOAL_POSE, w.min(12.0)),
+    });
+}
+
+/// Every planner's end-effector trace, with the start and goal poses.
+pub fn arm_compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOptions) -> Figure {
+    let lay = layout(scene, opts);
+    let u = lay.u;
+    let arm = arm_of(scene);
+    let w = link_width(lay.area, scene, &arm);
+    let mut items = obstacle_items(scene);
+    let mut legend = obstacle_legend(scene);
+    let tw = (4.0 * u) as f32;
+    for rep in replays {
+        let r = &rep.record;
+        let label = match &r.path {
+            Some(p) => {
+                let trace: Vec<P3> = p
+                    .path_smoothed
+                    .iter()
+                    .map(|q| {
+                        let e = arm.end_effector(q);
+                        [e[0], e[1], e[2]]
+                    })
+                    .collect();
+                items.push(Item::Polyline {
+                    points: trace,
+                    color: planner_color(r.planner),
+                    width_px: tw,
+                });
+                format!("{} ({:.2} rad)", r.planner.label(), p.length_smoothed)
+            }
+            None => format!("{}: no path", r.planner.label()),
+        };
+        legend.push(LegendEntry {
+            label,
+            swatch: Swatch::Line(planner_color(r.planner), tw),
+        });
+    }
+    add_poses(scene, &arm, w, &mut items, &mut legend);
+    let run = replays.first().map_or(0, |r| r.record.run);
+    let seed = replays.first().map_or(0, |r| r.record.seed);
+    lay.figure(
+        scene,
+        format!("{}-compare", scene.name),
+        format!("{} — end-effector paths", scene.title),
+        format!(
+            "run {run}, seed {seed} · joint-space straight line {:.2} rad",
+            scene.straight_line()
+        ),
+        items,
+        legend,
+    )
+}
+
+/// The configuration space of a 2-joint arm as a raster: texel (i, j) is an obstacle when
+/// the configuration at its centre is invalid ([`Space::point_free`]).
+pub fn cspace_raster(scene: &Scene) -> Raster {
+    let space = scene.arm_space::<2>();
+    let (lo, hi) = (space.lower(), space.upper());
+    let n = CSPACE_TEXELS;
+    Raster::from_fn([lo[0], lo[1]], [hi[0], hi[1]], n, n, |i, j| {
+        let q1 = lo[0] + (hi[0] - lo[0]) * (f64::from(i) + 0.5) / f64::from(n);
+        // Row 0 is the top: the largest q2.
+        let q2 = hi[1] - (hi[1] - lo[1]) * (f64::from(j) + 0.5) / f64::from(n);
+        if space.point_free(&Point::<2>::new(q1, q2)) {
+            Rgba(0, 0, 0, 0)
+        } else {
+            OBSTACLE.alpha(200)
+        }
+    })
+}
+
+/// The configuration-space figure of one planner's run on a 2-joint arm scene: the
+/// planner figure of the joint-space problem (tree, raw path, pruned nodes, smoothed path)
+/// over the C-obstacles.
+pub fn cspace_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> Figure {
+    let robot = scene.robot.as_ref().expect("an arm scene");
+    let mut joint = scene.clone();
+    joint.bounds_min = robot.joint.iter().map(|j| j.min).collect();
+    joint.bounds_max = robot.joint.iter().map(|j| j.max).collect();
+    joint.obstacles.clear();
+    joint.map = None;
+    joint.robot = None;
+    joint.units = "rad".into();
+    let mut fig = planner_figure(&joint, replay, None, opts);
+    fig.items.insert(0, Item::Image(cspace_raster(scene)));
+    fig.legend.insert(
+        0,
+        LegendEntry {
+            label: "C-obstacle".into(),
+            swatch: Swatch::Fill(OBSTACLE.alpha(200)),
+        },
+    );
+    fig.axis_labels = ["q1 (rad)".into(), "q2 (rad)".into(), String::new()];
+    fig.name = format!("{}-{}-cspace", scene.name, replay.record.planner.name());
+    fig.title = format!(
+        "{} — {} in configuration space",
+        scene.title,
+        replay.record.planner.label()
+    );
+    fig
+}
+
+/// The figures of an arm scene with their identities: per planner the workspace figure
+/// (and the C-space one for 2 joints), then the comparison.
+pub fn arm_figure_set(
+    scene: &Scene,
+    replays: &[Replay],
+    _reference: Option<&Reference>,
+    opts: &FigureOptions,
+) -> Vec<BuiltFigure> {
+    let two = scene.robot.as_ref().is_some_and(|r| r.dof() == 2);
+    let id = |kind| FigureId {
+        scene: scene.name.clone(),
+        kind,
+    };
+    let mut out = Vec::new();
+    for r in replays {
+        let p = r.record.planner;
+        out.push(BuiltFigure {
+            id: id(FigureKind::Planner(p)),
+            figure: arm_planner_figure(scene, r, opts),
+        });
+        if two {
+            out.push(BuiltFigure {
+                id: id(FigureKind::CSpace(p)),
+                figure: cspace_figure(scene, r, opts),
+            });
+        }
+    }
+    out.push(BuiltFigure {
+        id: id(FigureKind::Compare),
+        figure: arm_compare_figure(scene, replays, opts),
+    });
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ghost_poses_lie_strictly_inside_the_path() {
+        let path: Vec<Vec<f64>> = (0..50).map(|i| vec![i as f64, 0.0]).collect();
+        let g = ghosts(&path, GHOST_POSES);
+        assert_eq!(g.len(), GHOST_POSES);
+        assert!(g.iter().all(|q| q[0] > 0.0 && q[0] < 49.0));
+        assert!(g.windows(2).all(|w| w[0][0] < w[1][0]));
+        assert!(ghosts(&path[..2], GHOST_POSES).is_empty());
+    }
+}

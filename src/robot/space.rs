@@ -1,0 +1,383 @@
+//! The joint space of an arm as a planning [`Space`]: a configuration is valid when every
+//! joint is within its limits, every capsule lies inside the workspace bounds, no capsule
+//! touches an (inflated) obstacle, and no two capsules of links `i`, `j` with `|i − j| ≥ 2`
+//! touch. A straight joint-space motion is certified by conservative advancement
+//! (Schwarzer, Saha & Latombe 2005), never sampled:
+//!
+//! While joint `k` moves by `|Δq_k|`, no point of link `j ≥ k` moves farther than
+//! `|Δq_k| · r_kj`, where `r_kj` ([`Arm::reach`]) bounds the distance from joint `k`'s axis to
+//! link `j`'s capsule in every configuration. Over a sub-motion `[s0, s1]` of `q_a → q_b`,
+//! link `j` therefore moves at most `B_j = (s1 − s0) · Σ_{k ≤ j} |Δq_k| · r_kj`. The
+//! sub-motion is free when, at its start, every capsule of link `j` is farther than `B_j`
+//! (plus a rounding margin) from every obstacle and from the bounds, and every non-adjacent
+//! pair `(i, j)` is farther apart than `B_i + B_j`. [`ArmSpace::certify_motion`] takes, from
+//! each certified start, the longest sub-motion these inequalities allow (where bisection
+//! would converge, with fewer evaluations); a certified step shorter than [`FLOOR_RAD`], or
+//! more than [`MAX_CERTIFY_STEPS`] evaluations, make the motion invalid: conservative,
+//! never optimistic.
+
+use super::capsule::segment_segment_distance;
+use super::{Arm, Pieces, V3};
+use crate::geometry::{Obstacle, Point, Space};
+
+/// Sub-motions shorter than this (joint-space length, radians) are not bisected further.
+pub const FLOOR_RAD: f64 = 1e-6;
+/// Most clearance evaluations one motion check makes before it gives up (invalid).
+pub const MAX_CERTIFY_STEPS: usize = 200_000;
+
+/// Why a configuration is invalid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Collision {
+    /// Joint `joint` (0-based) is outside its limits.
+    Limit {
+        /// The joint.
+        joint: usize,
+    },
+    /// A capsule of link `link` leaves the workspace bounds.
+    Bounds {
+        /// The link (0-based).
+        link: usize,
+    },
+    /// A capsule of link `link` touches obstacle `obstacle` (index in the scene).
+    Obstacle {
+        /// The link.
+        link: usize,
+        /// The obstacle.
+        obstacle: usize,
+    },
+    /// Links `link` and `other` (at least two apart) touch.
+    SelfCollision {
+        /// The lower link.
+        link: usize,
+        /// The higher link.
+        other: usize,
+    },
+}
+
+/// The outcome of checking a configuration against per-link motion bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Verdict {
+    /// Every distance exceeds its bound: the sub-motion is free.
+    Free,
+    /// Valid here, but some distance does not exceed its bound.
+    Unknown,
+    /// The configuration itself is invalid.
+    Collides(Collision),
+}
+
+/// The joint space of an arm among obstacles (see the module docs); `N` joints.
+#[derive(Debug, Clone)]
+pub struct ArmSpace<const N: usize> {
+    arm: Arm,
+    lower: Point<N>,
+    upper: Point<N>,
+    /// Obstacles as given (clearance metric).
+    obstacles: Vec<Obstacle<3>>,
+    /// Obstacles grown by the scene's clearance (validity).
+    inflated: Vec<Obstacle<3>>,
+    /// Workspace bounds; only the first `axes` axes are checked (2 for a planar arm).
+    bounds: (V3, V3),
+    axes: usize,
+    /// `reach[k][j]` of [`Arm::reach`].
+    reach: [[f64; N]; N],
+    /// Rounding margin of every certified comparison, in workspace units.
+    margin: f64,
+}
+
+impl<const N: usize> ArmSpace<N> {
+    /// The joint space of `arm` (which must have `N` joints) in the workspace box
+    /// `bounds` (only the first `axes` axes are checked: 2 for a planar arm) among
+    /// `obstacles` (3D; a planar scene's circles become spheres and its boxes boxes with a
+    /// z range around 0, which gives the same distances in the plane), grown by
+    /// `clearance`.
+    pub fn new(
+        arm: Arm,
+        bounds: (V3, V3),
+        axes: usize,
+        obstacles: Vec<Obstacle<3>>,
+        clearance: f64,
+    ) -> Self {
+        assert_eq!(arm.dof(), N, "ArmSpace::<{N}> of a {}-joint arm", arm.dof());
+        let lower = Point::<N>::from_fn(|i, _| arm.joints[i].min);
+        let upper = Point::<N>::from_fn(|i, _| arm.joints[i].max);
+        let r = arm.reach();
+        let reach = std::array::from_fn(|k| std::array::from_fn(|j| r[k][j]));
+        let scale = bounds.0.amax().max(bounds.1.amax()) + r[0][N - 1];
+        let inflated = obstacles.iter().map(|o| o.inflated(clearance)).collect();
+        ArmSpace {
+            arm,
+            lower,
+            upper,
+            obstacles,
+            inflated,
+            bounds,
+            axes,
+            reach,
+            margin: 1e-9 * (1.0 + scale),
+        }
+    }
+
+    /// The arm.
+    pub fn arm(&self) -> &Arm {
+        &self.arm
+    }
+
+    /// Why `q` is invalid, or `None` when it is valid.
+    pub fn collision(&self, q: &Point<N>) -> Option<Collision> {
+        if let Some(joint) = (0..N).find(|&i| !(q[i] >= self.lower[i] && q[i] <= self.upper[i])) {
+            return Some(Collision::Limit { joint });
+        }
+        match self.verdict(q, &[0.0; N], 0.0) {
+            Verdict::Collides(c) => Some(c),
+            _ => None,
+        }
+    }
+
+    /// The capsule pieces at `q`.
+    pub fn pieces(&self, q: &Point<N>) -> Pieces {
+        self.arm.pieces(q.as_slice())
+    }
+
+    /// The end effector at `q`.
+    pub fn end_effector(&self, q: &Point<N>) -> V3 {
+        self.arm.end_effector(q.as_slice())
+    }
+
+    /// Checks `q` against per-link motion bounds `b` (distances must exceed them by
+    /// `margin`; with zero bounds and margin, this is plain validity).
+    fn verdict(&self, q: &Point<N>, b: &[f64; N], margin: f64) -> Verdict {
+        let pieces = self.pieces(q);
+        let r = self.arm.link_radius;
+        let mut sure = true;
+        for p in &pieces {
+            let bj = b[p.link] + margin;
+            for axis in 0..self.axes {
+                for x in [p.a, p.b] {
+                    let slack =
+                        (x[axis] - self.bounds.0[axis]).min(self.bounds.1[axis] - x[axis]) - r;
+                    if slack < 0.0 || slack.is_nan() {
+                        return Verdict::Collides(Collision::Bounds { link: p.link });
+                    }
+                    sure &= slack > bj;
+                }
+            }
+            for (k, o) in self.inflated.iter().enumerate() {
+                let d = o.segment_distance(&p.a, &p.b) - r;
+                if d <= 0.0 || d.is_nan() {
+                    return Verdict::Collides(Collision::Obstacle {
+                        link: p.link,
+                        obstacle: k,
+                    });
+                }
+                sure &= d > bj;
+            }
+        }
+        for (i, p) in pieces.iter().enumerate() {
+            for o in &pieces[i + 1..] {
+                if o.link < p.link + 2 {
+                    continue;
+                }
+                let d = segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - 2.0 * r;
+                if d <= 0.0 || d.is_nan() {
+                    return Verdict::Collides(Collision::SelfCollision {
+                        link: p.link,
+                        other: o.link,
+                    });
+                }
+                sure &= d > b[p.link] + b[o.link] + margin;
+            }
+        }
+        if sure {
+            Verdict::Free
+        } else {
+            Verdict::Unknown
+        }
+    }
+
+    /// The largest fraction `δ` of the motion `dq` that is certified free from `q`. A point
+    /// `x` of link `j` moves with speed at most `Σ_{k≤j} |dq_k| ρ_k`, where `ρ_k` is its
+    /// distance to joint `k`'s axis; `ρ_k` grows at most at `G_k = Σ_{k<i≤j} |dq_i| r_ij`
+    /// (only the joints after `k` move `x` relative to that axis). So over `[0, δ]` a capsule
+    /// piece moves at most `δ·P + δ²·Q/2`, with `P = Σ_k |dq_k| (ρ_k + radius)` (the larger
+    /// of its end points' distances: distance to a line is convex along a segment) and
+    /// `Q = Σ_k |dq_k| G_k` (`quad[j]`). `δ` is the largest with that below every obstacle
+    /// and bound distance minus the margin, and the sum of two pieces' movements below their
+    /// distance for the non-adjacent pairs. `None` when `q` itself is invalid.
+    fn safe_fraction(&self, q: &Point<N>, dq: &Point<N>, quad: &[f64; N]) -> Option<f64> {
+        let (o, z) = self.arm.frames(q.as_slice());
+        let pieces = self.arm.pieces_of(&o, &z);
+        let r = self.arm.link_radius;
+        let m = self.margin;
+        // Linear movement rate of each piece from the distances to the axes now.
+        let lin: smallvec::SmallVec<[f64; 2 * crate::robot::MAX_JOINTS]> = pieces
+            .iter()
+            .map(|p| {
+                (0..=p.link)
+                    .map(|k| {
+                        let rho = |x: &V3| (x - o[k]).cross(&z[k]).norm();
+                        dq[k].abs() * (rho(&p.a).max(rho(&p.b)) + r)
+                    })
+                    .sum()
+            })
+            .collect();
+        // The largest δ with δ·p + δ²·q/2 <= d − m.
+        let solve = |d: f64, p: f64, q: f64| -> f64 {
+            let room = d - m;
+            if room <= 0.0 {
+                return 0.0;
+            }
+            if q > 0.0 {
+                2.0 * room / (p + (p * p + 2.0 * q * room).sqrt())
+            } else if p > 0.0 {
+                room / p
+            } else {
+                f64::INFINITY
+            }
+        };
+        let mut frac = f64::INFINITY;
+        for (p, &pl) in pieces.iter().zip(&lin) {
+            let pq = quad[p.link];
+            for axis in 0..self.axes {
+                for x in [p.a, p.b] {
+                    let slack =
+                        (x[axis] - self.bounds.0[axis]).min(self.bounds.1[axis] - x[axis]) - r;
+                    if slack < 0.0 || slack.is_nan() {
+                        return None;
+                    }
+                    frac = frac.min(solve(slack, pl, pq));
+                }
+            }
+            for ob in &self.inflated {
+                let d = ob.segment_distance(&p.a, &p.b) - r;
+                if d <= 0.0 || d.is_nan() {
+                    return None;
+                }
+                frac = frac.min(solve(d, pl, pq));
+            }
+        }
+        for (i, p) in pieces.iter().enumerate() {
+            for (oi, o2) in pieces.iter().enumerate().skip(i + 1) {
+                if o2.link < p.link + 2 {
+                    continue;
+                }
+                let d = segment_segment_distance(&p.a, &p.b, &o2.a, &o2.b) - 2.0 * r;
+                if d <= 0.0 || d.is_nan() {
+                    return None;
+                }
+                frac = frac.min(solve(d, lin[i] + lin[oi], quad[p.link] + quad[o2.link]));
+            }
+        }
+        Some(frac)
+    }
+
+    /// Whether the straight motion `a → b` is valid, certified by conservative advancement
+    /// (module docs); also returns the number of clearance evaluations made.
+    ///
+    /// From `s = 0`, each evaluation certifies the sub-motion `[s, s + δ]` with the largest
+    /// `δ` the bound allows ([`Self::safe_fraction`]: the point bisection would converge to,
+    /// in fewer evaluations) and moves on. The motion is invalid when a configuration on it
+    /// is invalid (the end, or, once the steps get short, one of eight configurations
+    /// ahead: a definite answer), or when a certified step is shorter than [`FLOOR_RAD`].
+    pub fn certify_motion(&self, a: &Point<N>, b: &Point<N>) -> (bool, usize) {
+        if !(self.in_bounds(a) && self.in_bounds(b)) {
+            return (false, 0);
+        }
+        let dq = b - a;
+        let len = dq.norm();
+        // Per link j: Σ_{k≤j} |dq_k| G_k, the growth term of the movement bound.
+        let quad: [f64; N] = std::array::from_fn(|j| {
+            (0..=j)
+                .map(|k| {
+                    let g: f64 = (k + 1..=j).map(|i| dq[i].abs() * self.reach[i][j]).sum();
+                    dq[k].abs() * g
+                })
+                .sum()
+        });
+        let mut steps = 1;
+        if self.collision(b).is_some() {
+            return (false, steps);
+        }
+        let mut s = 0.0;
+        let mut probed = false;
+        loop {
+            steps += 1;
+            if steps > MAX_CERTIFY_STEPS {
+                return (false, steps);
+            }
+            let Some(delta) = self.safe_fraction(&(a + dq * s), &dq, &quad) else {
+                return (false, steps);
+            };
+            if s + delta >= 1.0 {
+                return (true, steps);
+            }
+            if delta * len < FLOOR_RAD {
+                return (false, steps);
+            }
+            s += delta;
+            // Short steps: a tight passage or a collision ahead. Look for a colliding
+            // configuration on the rest of the motion before creeping toward it.
+            if !probed && steps > 4 {
+                probed = true;
+                for i in 1..=8 {
+                    steps += 1;
+                    let t = s + (1.0 - s) * f64::from(i) / 9.0;
+                    if self.collision(&(a + dq * t)).is_some() {
+                        return (false, steps);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Workspace clearance at `q`: the smallest distance from a capsule to an obstacle as
+    /// given (not inflated); infinite without obstacles.
+    pub fn clearance_at(&self, q: &Point<N>) -> f64 {
+        let r = self.arm.link_radius;
+        let mut best = f64::INFINITY;
+        for p in self.pieces(q) {
+            for o in &self.obstacles {
+                best = best.min(o.segment_distance(&p.a, &p.b) - r);
+            }
+        }
+        best
+    }
+}
+
+impl<const N: usize> Space<N> for ArmSpace<N> {
+    fn lower(&self) -> Point<N> {
+        self.lower
+    }
+
+    fn upper(&self) -> Point<N> {
+        self.upper
+    }
+
+    fn point_free(&self, p: &Point<N>) -> bool {
+        self.collision(p).is_none()
+    }
+
+    fn segment_free(&self, a: &Point<N>, b: &Point<N>) -> bool {
+        self.certify_motion(a, b).0
+    }
+
+    fn workspace_trace(&self, points: &[Point<N>]) -> Option<Vec<Vec<f64>>> {
+        Some(
+            points
+                .iter()
+                .map(|q| {
+                    let e = self.end_effector(q);
+                    e.as_slice()[..self.axes].to_vec()
+                })
+                .collect(),
+        )
+    }
+
+    /// The smallest clearance over the path's configurations (its vertices: a smoothed
+    /// path is sampled densely).
+    fn min_clearance(&self, points: &[Point<N>]) -> f64 {
+        points
+            .iter()
+            .map(|q| self.clearance_at(q))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
