@@ -49,6 +49,13 @@ fn golden_2d() {
     golden_png(&fig, "paper-2d-improved-800x600");
 }
 
+/// The classic textbook picture: a 2-joint arm's C-obstacles with the tree and paths.
+#[test]
+fn golden_cspace() {
+    let fig = figure("arms/arm-planar-2link.toml", "-rrt-connect-cspace");
+    golden_png(&fig, "arm-planar-2link-rrt-connect-cspace-800x600");
+}
+
 #[test]
 fn golden_3d() {
     let fig = figure("paper-3d-env1.toml", "-rrt");

@@ -201,25 +201,36 @@ impl<const N: usize> ArmSpace<N> {
     /// piece moves at most `δ·P + δ²·Q/2`, with `P = Σ_k |dq_k| (ρ_k + radius)` (the larger
     /// of its end points' distances: distance to a line is convex along a segment) and
     /// `Q = Σ_k |dq_k| G_k` (`quad[j]`). `δ` is the largest with that below every obstacle
-    /// and bound distance minus the margin, and the sum of two pieces' movements below their
-    /// distance for the non-adjacent pairs. `None` when `q` itself is invalid.
-    fn safe_fraction(&self, q: &Point<N>, dq: &Point<N>, quad: &[f64; N]) -> Option<f64> {
+    /// and bound distance minus the margin. For a non-adjacent pair of links `i < j`, the
+    /// joints up to `i` carry both rigidly, so only the sums over `i < k ≤ j` (`rel_quad`)
+    /// bound how far link `j` moves relative to link `i`. `None` when `q` itself is invalid.
+    fn safe_fraction(
+        &self,
+        q: &Point<N>,
+        dq: &Point<N>,
+        quad: &[f64; N],
+        rel_quad: &[[f64; N]; N],
+    ) -> Option<f64> {
         let (o, z) = self.arm.frames(q.as_slice());
         let pieces = self.arm.pieces_of(&o, &z);
         let r = self.arm.link_radius;
         let m = self.margin;
-        // Linear movement rate of each piece from the distances to the axes now.
-        let lin: smallvec::SmallVec<[f64; 2 * crate::robot::MAX_JOINTS]> = pieces
+        // Per piece, joint k's share of its linear movement rate, from the distances to the
+        // axes now: |dq_k| (ρ_k + radius).
+        let terms: smallvec::SmallVec<[[f64; N]; 2 * crate::robot::MAX_JOINTS]> = pieces
             .iter()
             .map(|p| {
-                (0..=p.link)
-                    .map(|k| {
-                        let rho = |x: &V3| (x - o[k]).cross(&z[k]).norm();
-                        dq[k].abs() * (rho(&p.a).max(rho(&p.b)) + r)
-                    })
-                    .sum()
+                std::array::from_fn(|k| {
+                    if k > p.link {
+                        return 0.0;
+                    }
+                    let rho = |x: &V3| (x - o[k]).cross(&z[k]).norm();
+                    dq[k].abs() * (rho(&p.a).max(rho(&p.b)) + r)
+                })
             })
             .collect();
+        let lin: smallvec::SmallVec<[f64; 2 * crate::robot::MAX_JOINTS]> =
+            terms.iter().map(|t| t.iter().sum()).collect();
         // The largest δ with δ·p + δ²·q/2 <= d − m.
         let solve = |d: f64, p: f64, q: f64| -> f64 {
             let room = d - m;
@@ -264,7 +275,10 @@ impl<const N: usize> ArmSpace<N> {
                 if d <= 0.0 || d.is_nan() {
                     return None;
                 }
-                frac = frac.min(solve(d, lin[i] + lin[oi], quad[p.link] + quad[o2.link]));
+                // Joints up to link i move both pieces rigidly together: only the joints
+                // between them move the higher piece relative to the lower one.
+                let rel: f64 = terms[oi][p.link + 1..=o2.link].iter().sum();
+                frac = frac.min(solve(d, rel, rel_quad[p.link][o2.link]));
             }
         }
         Some(frac)
@@ -293,6 +307,17 @@ impl<const N: usize> ArmSpace<N> {
                 })
                 .sum()
         });
+        // The same, relative to link i: Σ_{i<k≤j} |dq_k| G_k.
+        let rel_quad: [[f64; N]; N] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                (i + 1..=j)
+                    .map(|k| {
+                        let g: f64 = (k + 1..=j).map(|m| dq[m].abs() * self.reach[m][j]).sum();
+                        dq[k].abs() * g
+                    })
+                    .sum()
+            })
+        });
         let mut steps = 1;
         if self.collision(b).is_some() {
             return (false, steps);
@@ -304,7 +329,7 @@ impl<const N: usize> ArmSpace<N> {
             if steps > MAX_CERTIFY_STEPS {
                 return (false, steps);
             }
-            let Some(delta) = self.safe_fraction(&(a + dq * s), &dq, &quad) else {
+            let Some(delta) = self.safe_fraction(&(a + dq * s), &dq, &quad, &rel_quad) else {
                 return (false, steps);
             };
             if s + delta >= 1.0 {

@@ -1,0 +1,95 @@
+//! Arm planning: `rrt-connect` medians on the shipped arm scenes (plan, and plan +
+//! post-processing), and certified motion checks per second on the UR5 (random valid start
+//! configurations, motions of one planner step in a random direction), each next to the
+//! robot-arm issue's target. `cargo bench --bench arms`.
+
+use std::path::Path;
+use std::time::Instant;
+
+use planfig::experiment::solve;
+use planfig::geometry::{Point, Space};
+use planfig::planner::PlannerKind;
+use planfig::scene::Scene;
+use rand::{RngExt, SeedableRng};
+
+fn scene(name: &str) -> Scene {
+    Scene::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenes/arms")
+            .join(name),
+    )
+    .unwrap()
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn connect<const N: usize>(name: &str, runs: u32, target: &str) {
+    let sc = scene(name);
+    let space = sc.arm_space::<N>();
+    let (mut plan, mut total, mut solved) = (Vec::new(), Vec::new(), 0);
+    for run in 0..runs {
+        let s = solve(
+            &sc,
+            &space,
+            PlannerKind::RrtConnect,
+            run,
+            sc.experiment.seed,
+        );
+        solved += usize::from(s.outcome.path.is_some());
+        plan.push(s.plan_time_s);
+        total.push(s.plan_time_s + s.post_time_s);
+    }
+    println!(
+        "rrt-connect {name}: {solved}/{runs} solved, median plan {:.1} µs, plan + post {:.1} µs (target {target})",
+        median(plan) * 1e6,
+        median(total) * 1e6
+    );
+}
+
+fn motion_checks<const N: usize>(name: &str) {
+    let sc = scene(name);
+    let space = sc.arm_space::<N>();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let (lo, hi) = (space.lower(), space.upper());
+    let mut motions = Vec::new();
+    while motions.len() < 20_000 {
+        let a = Point::<N>::from_fn(|i, _| lo[i] + (hi[i] - lo[i]) * rng.random::<f64>());
+        if !space.point_free(&a) {
+            continue;
+        }
+        let dir = Point::<N>::from_fn(|_, _| rng.random::<f64>() - 0.5).normalize();
+        let b = a + dir * sc.planner.step;
+        if space.in_bounds(&b) {
+            motions.push((a, b));
+        }
+    }
+    let t = Instant::now();
+    let free = motions
+        .iter()
+        .filter(|(a, b)| space.segment_free(a, b))
+        .count();
+    let secs = t.elapsed().as_secs_f64();
+    println!(
+        "certified motion checks, {name}: {:.0} per second ({:.1} µs each; {free} of {} free; step {} rad)",
+        motions.len() as f64 / secs,
+        secs / motions.len() as f64 * 1e6,
+        motions.len(),
+        sc.planner.step
+    );
+}
+
+fn main() {
+    connect::<2>("arm-planar-2link.toml", 51, "report");
+    connect::<4>("arm-planar-4link.toml", 51, "<= 200 µs");
+    connect::<6>("arm-ur5-table.toml", 51, "<= 2 ms");
+    motion_checks::<4>("arm-planar-4link.toml");
+    motion_checks::<6>("arm-ur5-table.toml");
+}

@@ -1,0 +1,198 @@
+//! Arm scenes end to end: the shipped arm scenes are solved by the planners, every reported
+//! path (raw, pruned, smoothed) re-verified by dense sampling of its joint-space polyline
+//! with the per-configuration validity test, and the results carry the arm metrics; the
+//! scene format's bad input is refused, naming the item.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{planfig, s};
+use planfig::experiment::{RunRecord, run_one};
+use planfig::geometry::{Point, Space};
+use planfig::planner::PlannerKind;
+use planfig::scene::Scene;
+
+fn scene(name: &str) -> Scene {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes/arms")
+        .join(name);
+    Scene::load(&p).unwrap()
+}
+
+/// Every configuration of the polyline sampled at 200 points per segment is valid.
+fn dense_valid<const N: usize>(scene: &Scene, path: &[Vec<f64>]) -> bool {
+    let space = scene.arm_space::<N>();
+    let q = |v: &Vec<f64>| Point::<N>::from_column_slice(v);
+    path.windows(2).all(|w| {
+        let (a, b) = (q(&w[0]), q(&w[1]));
+        (0..=200).all(|i| space.point_free(&(a + (b - a) * (f64::from(i) / 200.0))))
+    })
+}
+
+fn verify<const N: usize>(scene: &Scene, r: &RunRecord) {
+    assert!(
+        r.success,
+        "{} {} run {}: {:?}",
+        scene.name, r.planner, r.run, r.status
+    );
+    assert_eq!(r.robot_dof, Some(N));
+    let p = r.path.as_ref().unwrap();
+    for (what, path) in [
+        ("raw", &p.path_raw),
+        ("pruned", &p.path_pruned),
+        ("smoothed", &p.path_smoothed),
+    ] {
+        assert!(path.iter().all(|q| q.len() == N), "joint vectors of {N}");
+        assert!(
+            dense_valid::<N>(scene, path),
+            "{} {} run {}: the {what} path has an invalid configuration",
+            scene.name,
+            r.planner,
+            r.run
+        );
+    }
+    assert!(p.smoothed_collision_free);
+    let ee = p.ee_path_smoothed.as_ref().expect("end-effector path");
+    assert_eq!(ee.len(), p.path_smoothed.len());
+    assert_eq!(ee[0].len(), scene.dim);
+    assert!(p.ee_length_smoothed.unwrap() > 0.0);
+    assert!(p.min_clearance.unwrap() > 0.0);
+    // Joint-space lengths never beat the straight line.
+    assert!(p.length_smoothed >= scene.straight_line() - 1e-9);
+}
+
+#[test]
+fn every_planner_solves_the_two_link_arm_with_verified_paths() {
+    let sc = scene("arm-planar-2link.toml");
+    for planner in PlannerKind::ALL {
+        for run in 0..10 {
+            verify::<2>(&sc, &run_one(&sc, planner, run, 1));
+        }
+    }
+}
+
+#[test]
+fn the_four_link_arm_and_the_ur5_are_solved_with_verified_paths() {
+    let four = scene("arm-planar-4link.toml");
+    for planner in [
+        PlannerKind::RrtConnect,
+        PlannerKind::Improved,
+        PlannerKind::Rrt,
+    ] {
+        for run in 0..5 {
+            verify::<4>(&four, &run_one(&four, planner, run, 1));
+        }
+    }
+    let ur5 = scene("arm-ur5-table.toml");
+    for run in 0..10 {
+        verify::<6>(&ur5, &run_one(&ur5, PlannerKind::RrtConnect, run, 1));
+    }
+}
+
+#[test]
+fn a_straight_motion_through_the_obstacles_is_refused() {
+    // Control for the verification: the straight joint-space line of the 2-link scene
+    // sweeps link 2 through an obstacle, so dense sampling rejects it and so does the
+    // certified check.
+    let sc = scene("arm-planar-2link.toml");
+    let line = vec![sc.start.clone(), sc.goal.clone()];
+    assert!(!dense_valid::<2>(&sc, &line));
+    let space = sc.arm_space::<2>();
+    let q = |v: &Vec<f64>| Point::<2>::from_column_slice(v);
+    assert!(!space.segment_free(&q(&sc.start), &q(&sc.goal)));
+}
+
+fn write(dir: &Path, text: &str) -> PathBuf {
+    let p = dir.join("arm.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+const GOOD: &str = r#"
+name = "arm"
+dim = 2
+bounds = { min = [0.0, 0.0], max = [100.0, 100.0] }
+start = [0.3, 0.5]
+goal = [1.9, -0.4]
+[[obstacle]]
+shape = "circle"
+center = [90.0, 90.0]
+radius = 5.0
+[robot]
+base = [50.0, 50.0]
+link_radius = 2.0
+[[robot.joint]]
+a = 20.0
+min = -3.0
+max = 3.0
+[[robot.joint]]
+a = 15.0
+min = -3.0
+max = 3.0
+[planner]
+step = 0.2
+"#;
+
+#[test]
+fn bad_robot_tables_are_clear_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let check = |text: &str| {
+        let p = write(tmp.path(), text);
+        planfig(&["check", s(&p)])
+    };
+    // Control: the base scene is fine.
+    let ok = check(GOOD);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let joint = "[[robot.joint]]\na = 5.0\nmin = -3.0\nmax = 3.0\n";
+    let eight = format!("{GOOD}{}", joint.repeat(6))
+        .replace("start = [0.3, 0.5]", "start = [0.3, 0.5, 0, 0, 0, 0, 0, 0]")
+        .replace("goal = [1.9, -0.4]", "goal = [1.9, -0.4, 0, 0, 0, 0, 0, 0]");
+    for (text, says) in [
+        (
+            GOOD.replace("start = [0.3, 0.5]", "start = [0.3]"),
+            "start: has 1 joint angles, but the robot has 2 joints",
+        ),
+        (
+            GOOD.replace("goal = [1.9, -0.4]", "goal = [1.9, -3.5]"),
+            "goal[1]: -3.5 rad is outside joint 1's limits",
+        ),
+        (
+            GOOD.replace("center = [90.0, 90.0]", "center = [75.0, 62.0]"),
+            "start: the pose [0.3, 0.5] collides: link 1 touches obstacle[0]",
+        ),
+        (
+            GOOD.replace("a = 20.0", "a = 20.0\nalpha = 0.5"),
+            "robot.joint[0].alpha: must be 0 for a planar arm",
+        ),
+        (
+            GOOD.replace("a = 15.0", "a = 15.0\nd = 1.0"),
+            "robot.joint[1].d: must be 0 for a planar arm",
+        ),
+        (
+            GOOD.replacen("min = -3.0", "min = 3.0", 1),
+            "robot.joint[0]: min must be below max",
+        ),
+        (eight, "an arm has 2 to 7 joints, got 8"),
+        (
+            GOOD.replace("base = [50.0, 50.0]", "base = [50.0, 99.0]"),
+            "start: the pose [0.3, 0.5] collides: link 0 leaves the bounds",
+        ),
+        (
+            GOOD.replace("link_radius = 2.0", "link_radius = -1.0"),
+            "robot.link_radius: must be positive",
+        ),
+    ] {
+        let out = check(&text);
+        assert_eq!(out.status.code(), Some(2), "{says}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("arm.toml") && err.contains(says),
+            "expected {says:?} in {err}"
+        );
+    }
+}
