@@ -364,6 +364,16 @@ impl Scene {
         self.paper.as_ref()?.get(&planner).copied()
     }
 
+    /// The unit of path lengths: `rad` for an arm scene (joint-space lengths), else the
+    /// scene's length unit.
+    pub fn path_units(&self) -> &str {
+        if self.robot.is_some() {
+            "rad"
+        } else {
+            &self.units
+        }
+    }
+
     /// The dimension of a state: the number of joints of an arm scene, else [`Scene::dim`].
     pub fn state_dim(&self) -> usize {
         self.robot.as_ref().map_or(self.dim, robot::RobotSpec::dof)

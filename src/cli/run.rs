@@ -244,7 +244,7 @@ pub fn announce(summaries: &[Summary], scenes: &[Scene]) {
         let units = scenes
             .iter()
             .find(|sc| sc.name == s.scene)
-            .map_or("", |sc| sc.units.as_str());
+            .map_or("", |sc| sc.path_units());
         let len = s
             .stat(Metric::LengthSmoothed)
             .map_or("-".into(), |st| format!("{:.2}", st.mean));

@@ -239,7 +239,7 @@ fn length_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
         .collect();
     let sl = scene.straight_line();
     let mut refs = vec![RefLine {
-        label: format!("straight line {sl:.2} {} (lower bound)", scene.units),
+        label: format!("straight line {sl:.2} {} (lower bound)", scene.path_units()),
         color: BOUND_COLOR,
         value: sl,
     }];
@@ -249,7 +249,7 @@ fn length_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
                 label: format!(
                     "paper mean, {}: {len:.2} {}",
                     g.planner.label(),
-                    scene.units
+                    scene.path_units()
                 ),
                 color: color(g.planner),
                 value: len,
@@ -269,7 +269,7 @@ fn length_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
         x_range: x_range(groups),
         y: Axis::fit(
             "smoothed path length",
-            &scene.units,
+            scene.path_units(),
             Quantity::Plain,
             &all,
             needs_log(&per),
@@ -311,7 +311,7 @@ fn box_chart(scene: &Scene, groups: &[PlannerRuns]) -> BoxSpec {
         (
             "smoothed path length (solved runs)",
             "length",
-            &scene.units,
+            scene.path_units(),
             Quantity::Plain,
             |r| Metric::LengthSmoothed.of(r),
         ),

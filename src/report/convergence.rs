@@ -148,9 +148,9 @@ pub fn convergence(results: &Results, scene: &Scene) -> Option<CurveSpec> {
         ys.push(r.length);
         refs.push(RefLine {
             label: if r.exact {
-                format!("optimum {:.2} {}", r.length, scene.units)
+                format!("optimum {:.2} {}", r.length, scene.path_units())
             } else {
-                format!("best found {:.2} {}", r.length, scene.units)
+                format!("best found {:.2} {}", r.length, scene.path_units())
             },
             color: REFERENCE_COLOR,
             value: r.length,
@@ -161,7 +161,7 @@ pub fn convergence(results: &Results, scene: &Scene) -> Option<CurveSpec> {
         x: time_axis(&grid),
         y: Axis::fit(
             "best path length",
-            &scene.units,
+            scene.path_units(),
             Quantity::Plain,
             &ys,
             false,

@@ -210,7 +210,7 @@ pub fn findings(
             } else {
                 Level::Error
             },
-            text: violation_text(v, results.scene(&v.scene).map_or("", |s| s.units.as_str())),
+            text: violation_text(v, results.scene(&v.scene).map_or("", |s| s.path_units())),
         });
     }
     for s in summaries.iter().filter(|s| s.successes < s.runs) {

@@ -195,7 +195,7 @@ fn scenes(out: &mut String, d: &ReportData) {
             sc.start,
             sc.goal,
             sc.straight_line(),
-            escape(&sc.units)
+            escape(sc.path_units())
         );
         // One image per figure: PNG when both formats were drawn.
         let mut figs: Vec<&FigureFile> = Vec::new();
@@ -246,7 +246,7 @@ fn scenes(out: &mut String, d: &ReportData) {
         }
         out.push_str("</div><h4>Summary statistics</h4>");
         let sums: Vec<&Summary> = d.summaries.iter().filter(|s| s.scene == sc.name).collect();
-        scene_stats(out, &sums, &sc.units);
+        scene_stats(out, &sums, sc.path_units());
         out.push_str("</article>");
     }
     out.push_str("</section>");

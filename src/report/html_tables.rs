@@ -284,7 +284,7 @@ pub fn parameters(out: &mut String, results: &Results) {
         seeds.dedup();
         let seeds: Vec<String> = seeds.iter().map(u64::to_string).collect();
         let dflt = |set: bool| if set { "" } else { " <small>(default)</small>" };
-        let u = escape(&sc.units);
+        let u = escape(sc.path_units());
         let _ = write!(
             out,
             "<tr><td class=\"l\">{}</td><td>{}</td><td>{} {u}</td><td>{}</td><td>{}</td><td>{} {u}{}</td>\

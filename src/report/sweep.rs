@@ -72,7 +72,7 @@ fn panel(results: &Results, g: &SweepGroup, key: &str, time: bool) -> CurveSpec 
         .collect();
     xs.sort_by(f64::total_cmp);
     xs.dedup();
-    let units = g.variants.first().map_or("", |s| s.units.as_str());
+    let units = g.variants.first().map_or("", |s| s.path_units());
     let mut ys = Vec::new();
     let mut curves = Vec::new();
     for p in planners(results, g) {
@@ -207,7 +207,7 @@ pub(super) fn section(
     }
     out.push_str("<section id=\"sweeps\"><h2>Parameter sweeps</h2>");
     for g in &groups {
-        let units = g.variants.first().map_or("", |s| s.units.as_str());
+        let units = g.variants.first().map_or("", |s| s.path_units());
         let _ = write!(
             out,
             "<article><h3>{}</h3><p class=\"meta\">{} variants over {}; each variant's section \

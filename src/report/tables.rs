@@ -229,7 +229,7 @@ pub fn scene_tables(results: &Results) -> Vec<SceneTable> {
                 title: scene.title.clone(),
                 dim: scene.dim,
                 straight_line: scene.straight_line(),
-                units: scene.units.clone(),
+                units: scene.path_units().to_string(),
                 rows,
                 comparisons,
             }
