@@ -196,3 +196,47 @@ fn bad_robot_tables_are_clear_errors() {
         );
     }
 }
+
+#[test]
+fn the_report_has_a_joints_chart_for_three_or_more_joints_only() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("o");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/arms");
+    let (two, four) = (
+        dir.join("arm-planar-2link.toml"),
+        dir.join("arm-planar-4link.toml"),
+    );
+    let r = planfig(&[
+        "figures",
+        s(&two),
+        s(&four),
+        "--planners",
+        "rrt-connect",
+        "--runs",
+        "2",
+        "--renderer",
+        "plotters",
+        "--out",
+        s(&out),
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let png = std::fs::read(out.join("charts/arm-planar-4link-joints.png")).unwrap();
+    let img = image::load_from_memory(&png).unwrap();
+    assert_eq!(img.width(), 1000);
+    assert!(out.join("charts/arm-planar-4link-joints.svg").is_file());
+    assert!(!out.join("charts/arm-planar-2link-joints.png").exists());
+    // The 2-joint arm has its configuration-space figure instead; the 4-joint one has none.
+    assert!(
+        out.join("figures/arm-planar-2link-rrt-connect-cspace.png")
+            .is_file()
+    );
+    assert!(
+        !out.join("figures/arm-planar-4link-rrt-connect-cspace.png")
+            .exists()
+    );
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains("rad"),
+        "joint-space lengths are labelled in rad"
+    );
+}

@@ -7,6 +7,7 @@
 pub mod axis;
 pub mod boxplot;
 pub mod curve;
+pub mod joints;
 mod legend;
 pub mod line;
 pub mod panels;
@@ -20,6 +21,7 @@ use plotters::prelude::*;
 pub use self::axis::{Axis, Quantity};
 pub use self::boxplot::{BoxGroup, BoxPanel, BoxSpec};
 pub use self::curve::{Curve, CurveSpec, PointMark};
+pub use self::joints::{JointPath, JointsSpec};
 pub use self::line::{LineSeries, LineSpec, Marker, RefLine};
 pub use self::panels::PanelGrid;
 use crate::render::{encode_png, font};
