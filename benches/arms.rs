@@ -35,6 +35,7 @@ fn connect<const N: usize>(name: &str, runs: u32, target: &str) {
     let sc = scene(name);
     let space = sc.arm_space::<N>();
     let (mut plan, mut total, mut solved) = (Vec::new(), Vec::new(), 0);
+    let (mut post, mut raw, mut smoothed) = (Vec::new(), Vec::new(), Vec::new());
     for run in 0..runs {
         let s = solve(
             &sc,
@@ -46,11 +47,21 @@ fn connect<const N: usize>(name: &str, runs: u32, target: &str) {
         solved += usize::from(s.outcome.path.is_some());
         plan.push(s.plan_time_s);
         total.push(s.plan_time_s + s.post_time_s);
+        post.push(s.post_time_s);
+        if let (Some(p), Some(pp)) = (&s.outcome.path, &s.post) {
+            raw.push(planfig::path::polyline_length(p));
+            smoothed.push(pp.smoothed.length);
+        }
     }
     println!(
-        "rrt-connect {name}: {solved}/{runs} solved, median plan {:.1} µs, plan + post {:.1} µs (target {target})",
+        "rrt-connect {name}: {solved}/{runs} solved, median plan {:.1} µs, plan + post {:.1} µs \
+         (target {target}); post {:.1} µs takes the median joint-space length from {:.2} to \
+         {:.2} rad",
         median(plan) * 1e6,
-        median(total) * 1e6
+        median(total) * 1e6,
+        median(post) * 1e6,
+        median(raw),
+        median(smoothed)
     );
 }
 
@@ -90,6 +101,12 @@ fn main() {
     connect::<2>("arm-planar-2link.toml", 51, "report");
     connect::<4>("arm-planar-4link.toml", 51, "<= 200 µs");
     connect::<6>("arm-ur5-table.toml", 51, "<= 2 ms");
+    connect::<6>(
+        "arm-6dof-pillar.toml",
+        51,
+        "<= 0.2 × OMPL's 5.5 ms; OMPL's simplifier: 12.6 -> 5.6 rad in 1.9 ms",
+    );
     motion_checks::<4>("arm-planar-4link.toml");
     motion_checks::<6>("arm-ur5-table.toml");
+    motion_checks::<6>("arm-6dof-pillar.toml");
 }
