@@ -126,9 +126,31 @@ fn anytime_results() -> Results {
     r
 }
 
+/// Two planners' figure runs on the planar 4-link arm: the joints chart shows their
+/// smoothed paths, which depend on the seeds only (no timings).
+fn arm_results() -> Results {
+    let scene = Scene::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/arms/arm-planar-4link.toml"),
+    )
+    .expect("scene loads");
+    let runs = [PlannerKind::Improved, PlannerKind::RrtConnect]
+        .into_iter()
+        .map(|p| run_one(&scene, p, 0, scene.experiment.seed))
+        .collect();
+    Results {
+        metadata: Metadata::collect(1, false),
+        scenes: vec![scene],
+        runs,
+        figure_runs: vec![],
+        reference: Default::default(),
+        runs_file: None,
+    }
+}
+
 fn check(kind: ChartKind) {
     let results = match kind {
         ChartKind::Convergence | ChartKind::Success => anytime_results(),
+        ChartKind::Joints => arm_results(),
         _ => results(),
     };
     let scene = &results.scenes[0];
@@ -170,6 +192,22 @@ fn golden_success_chart() {
 }
 
 #[test]
+fn golden_joints_chart() {
+    check(ChartKind::Joints);
+}
+
+#[test]
+fn joints_charts_only_for_arms_of_three_or_more_joints() {
+    // The point-robot scene has none (control: the arm scene has one, above).
+    let r = results();
+    assert!(
+        chart(&r, &r.scenes[0], ChartKind::Joints)
+            .unwrap()
+            .is_none()
+    );
+}
+
+#[test]
 fn anytime_charts_only_for_scenes_with_an_anytime_planner() {
     let r = results();
     for kind in [ChartKind::Convergence, ChartKind::Success] {
@@ -188,6 +226,7 @@ fn every_chart_kind_has_a_golden_test() {
         ChartKind::Box,
         ChartKind::Convergence,
         ChartKind::Success,
+        ChartKind::Joints,
     ];
     assert_eq!(ChartKind::ALL.len(), tested.len());
     assert!(ChartKind::ALL.iter().all(|k| tested.contains(k)));

@@ -162,7 +162,8 @@ fn planner_runs<'a>(
 fn experiment_properties(results: &Results, scene: &Scene, time_limited: bool) -> Vec<String> {
     let m = &results.metadata;
     let mut props = vec![
-        format!("dimension INTEGER = {}", scene.dim),
+        // The state space's dimension: the joints of an arm scene.
+        format!("dimension INTEGER = {}", scene.state_dim()),
         format!("obstacles INTEGER = {}", scene.obstacles.len()),
         format!(
             "planfig_version TEXT = {}",
@@ -224,7 +225,11 @@ pub fn format_log(results: &Results, scene: &Scene) -> Result<String, ExportErro
         ),
         format!("command line: {}", m.command_line.join(" ")),
         format!("scene {}: {}", scene.name, scene.title),
-        format!("dimension {}, units {}", scene.dim, scene.units),
+        format!(
+            "dimension {}, units {}",
+            scene.state_dim(),
+            scene.path_units()
+        ),
         format!(
             "bounds {} to {}",
             coords(&scene.bounds_min),
