@@ -73,7 +73,7 @@ fn every_planner_solves_the_two_link_arm_with_verified_paths() {
 }
 
 #[test]
-fn the_four_link_arm_and_the_ur5_are_solved_with_verified_paths() {
+fn the_four_link_arm_the_ur5_and_the_pillar_are_solved_with_verified_paths() {
     let four = scene("arm-planar-4link.toml");
     for planner in [
         PlannerKind::RrtConnect,
@@ -87,6 +87,10 @@ fn the_four_link_arm_and_the_ur5_are_solved_with_verified_paths() {
     let ur5 = scene("arm-ur5-table.toml");
     for run in 0..10 {
         verify::<6>(&ur5, &run_one(&ur5, PlannerKind::RrtConnect, run, 1));
+    }
+    let pillar = scene("arm-6dof-pillar.toml");
+    for run in 0..5 {
+        verify::<6>(&pillar, &run_one(&pillar, PlannerKind::RrtConnect, run, 1));
     }
 }
 
