@@ -11,8 +11,7 @@ use rayon::prelude::*;
 
 use super::convergence;
 use super::plot::{
-    Axis, BoxGroup, BoxPanel, BoxSpec, JointPath, JointsSpec, LineSeries, LineSpec, Marker,
-    Quantity, RefLine, render,
+    Axis, BoxGroup, BoxPanel, BoxSpec, LineSeries, LineSpec, Marker, Quantity, RefLine, render,
 };
 use crate::experiment::{Metric, Results, RunRecord, Stats};
 use crate::figure::build::planner_color;
@@ -351,57 +350,6 @@ fn box_chart(scene: &Scene, groups: &[PlannerRuns]) -> BoxSpec {
     }
 }
 
-/// The joints chart of an arm scene with three or more joints: every planner's figure run
-/// (run 0), its smoothed path's joint angles against the share of its joint-space length.
-fn joints_chart(scene: &Scene, groups: &[PlannerRuns]) -> Option<JointsSpec> {
-    let robot = scene.robot.as_ref().filter(|r| r.dof() >= 3)?;
-    let paths: Vec<JointPath> = groups
-        .iter()
-        .filter_map(|g| {
-            let r = g
-                .runs
-                .iter()
-                .find(|r| r.run == crate::experiment::FIGURE_RUN)?;
-            let path = &r.path.as_ref()?.path_smoothed;
-            if path.len() < 2 {
-                return None;
-            }
-            let step = |a: &Vec<f64>, b: &Vec<f64>| {
-                a.iter()
-                    .zip(b)
-                    .map(|(x, y)| (x - y) * (x - y))
-                    .sum::<f64>()
-                    .sqrt()
-            };
-            let mut along = vec![0.0];
-            for w in path.windows(2) {
-                along.push(along.last().copied().unwrap_or(0.0) + step(&w[0], &w[1]));
-            }
-            let total = along.last().copied().unwrap_or(0.0).max(f64::MIN_POSITIVE);
-            Some(JointPath {
-                label: g.planner.label().to_string(),
-                color: color(g.planner),
-                points: along
-                    .iter()
-                    .zip(path)
-                    .map(|(s, q)| (s / total, q.clone()))
-                    .collect(),
-            })
-        })
-        .collect();
-    if paths.is_empty() {
-        return None;
-    }
-    Some(JointsSpec {
-        caption: format!(
-            "{}: joint angles along the smoothed paths (run 0)",
-            scene.name
-        ),
-        limits: robot.joint.iter().map(|j| (j.min, j.max)).collect(),
-        paths,
-    })
-}
-
 /// Draws one chart of one scene; `None` when the scene has no runs.
 pub fn chart(results: &Results, scene: &Scene, kind: ChartKind) -> Result<Option<Chart>> {
     let groups = planner_runs(results, &scene.name);
@@ -435,7 +383,7 @@ pub fn chart(results: &Results, scene: &Scene, kind: ChartKind) -> Result<Option
         }
         ChartKind::Sweep => return Ok(None),
         ChartKind::Joints => {
-            let Some(s) = joints_chart(scene, &groups) else {
+            let Some(s) = super::joints::joints_chart(scene, &groups) else {
                 return Ok(None);
             };
             let n = s.limits.len() as u32;
