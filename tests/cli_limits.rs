@@ -188,3 +188,36 @@ fn bad_anytime_budgets_on_the_command_line_are_refused() {
         assert!(err.len() < 400, "a short message: {err}");
     }
 }
+
+/// RRT-Connect's CONNECT runs many steps within one iteration: with a tiny step it must
+/// still stop at the time limit (it looks at the clock every 16 steps) instead of running
+/// on and filling memory.
+#[test]
+fn a_tiny_rrt_connect_step_still_ends_at_the_time_limit() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string("scenes/paper-2d.toml")
+        .unwrap()
+        .replace("step = 20.0", "step = 2e-7");
+    let scene = tmp.path().join("tiny.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = tmp.path().join("out");
+    let t = Instant::now();
+    let o = planfig(&[
+        "run",
+        s(&scene),
+        "--planners",
+        "rrt-connect",
+        "--runs",
+        "1",
+        "--threads",
+        "1",
+        "--max-time",
+        "1",
+        "--out",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(t.elapsed() < Duration::from_secs(30), "ran {:?}", t.elapsed());
+    let runs = std::fs::read_to_string(out.join("runs.jsonl")).unwrap();
+    assert!(runs.contains("\"status\":\"max_time\""), "{runs}");
+}

@@ -166,6 +166,19 @@ fn a_damaged_runs_file_is_refused_and_the_folder_kept() {
             format!("{text}{}", text.lines().next().unwrap()),
             "more records than the 12",
         ),
+        // Same count, every line a record: the hash tells.
+        (
+            {
+                let mut ls: Vec<&str> = text.lines().collect();
+                ls.swap(1, 2);
+                ls.join("\n") + "\n"
+            },
+            "SHA-256",
+        ),
+        (
+            text.replacen("\"scene\":\"paper-2d\"", "\"scene\":\"zzz\"", 1),
+            "SHA-256",
+        ),
     ] {
         std::fs::write(&jsonl, damaged).unwrap();
         let r = report();
@@ -177,6 +190,12 @@ fn a_damaged_runs_file_is_refused_and_the_folder_kept() {
         );
         assert_eq!(std::fs::read(out.join("manifest.json")).unwrap(), before);
     }
+    // Not a regular file: refused, not read (a FIFO would block).
+    std::fs::remove_file(&jsonl).unwrap();
+    std::fs::create_dir(&jsonl).unwrap();
+    let r = report();
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("not a regular file"));
 }
 
 #[test]

@@ -163,7 +163,7 @@ impl Executed {
             Executed::Streamed(s) => {
                 let mut results = s.results;
                 if let Some(f) = &results.runs_file {
-                    results.runs = stream::read_runs(&dir.join(&f.path), f.runs)?;
+                    results.runs = stream::read_runs(&dir.join(&f.path), f)?;
                 }
                 Ok(results)
             }

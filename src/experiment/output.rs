@@ -170,7 +170,7 @@ pub fn read_results(path: &Path) -> Result<Results> {
     let mut results = read_results_header(path)?;
     if let Some(f) = &results.runs_file {
         let dir = path.parent().unwrap_or(Path::new("."));
-        results.runs = super::stream::read_runs(&dir.join(&f.path), f.runs)?;
+        results.runs = super::stream::read_runs(&dir.join(&f.path), f)?;
     }
     Ok(results)
 }

@@ -143,7 +143,8 @@ pub fn run_in<const D: usize>(
                             .sum::<f64>()
                             .sqrt()
                     })
-                    .sum()
+                    // From +0.0: an empty sum of f64 is −0.0.
+                    .fold(0.0, |a, b| a + b)
             }),
             ee_path_smoothed: ee,
         });

@@ -14,7 +14,7 @@ pub mod passes;
 
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::{BufRead, BufReader, Seek, SeekFrom, Write};
+use std::io::{BufRead, BufReader, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
@@ -331,32 +331,122 @@ fn for_each_in(
     Ok(())
 }
 
-/// Reads every record of a `runs.jsonl`, checking that there are `expected` of them.
-pub fn read_runs(path: &Path, expected: u64) -> Result<Vec<RunRecord>> {
-    let file = File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let mut runs = Vec::new();
-    for (i, line) in BufReader::new(file).lines().enumerate() {
-        let line = line.with_context(|| format!("cannot read {}", path.display()))?;
-        if line.trim().is_empty() {
-            continue;
+/// Longest line (one record) read from a `runs.jsonl`: a record with every point list is
+/// well under a megabyte.
+pub const MAX_RECORD_BYTES: u64 = 64 << 20;
+
+/// A `runs.jsonl` being read record by record: a regular file only (a FIFO or a device
+/// could block or never end), lines of at most [`MAX_RECORD_BYTES`], and, at the end, the
+/// record count and SHA-256 that `results.json` names.
+pub struct RunsReader {
+    path: PathBuf,
+    reader: BufReader<File>,
+    hasher: Sha256,
+    expected: RunsFile,
+    records: u64,
+    line_no: u64,
+    line: Vec<u8>,
+}
+
+impl RunsReader {
+    /// Opens `path`, which `results.json` describes as `expected`.
+    pub fn open(path: &Path, expected: &RunsFile) -> Result<RunsReader> {
+        let meta =
+            std::fs::metadata(path).with_context(|| format!("cannot read {}", path.display()))?;
+        if !meta.is_file() {
+            bail!("{}: cannot read: not a regular file", path.display());
         }
-        if runs.len() as u64 >= expected {
+        let file = File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+        Ok(RunsReader {
+            path: path.to_path_buf(),
+            reader: BufReader::with_capacity(1 << 16, file),
+            hasher: Sha256::new(),
+            expected: expected.clone(),
+            records: 0,
+            line_no: 0,
+            line: Vec::new(),
+        })
+    }
+
+    /// The next record, or `None` at the end of the file (after checking the count and the
+    /// hash).
+    pub fn next_record(&mut self) -> Result<Option<RunRecord>> {
+        loop {
+            self.line.clear();
+            let n = (&mut self.reader)
+                .take(MAX_RECORD_BYTES + 1)
+                .read_until(b'\n', &mut self.line)
+                .with_context(|| format!("cannot read {}", self.path.display()))?;
+            if n == 0 {
+                return self.finish().map(|()| None);
+            }
+            self.line_no += 1;
+            if n as u64 > MAX_RECORD_BYTES {
+                bail!(
+                    "{}: line {}: longer than {MAX_RECORD_BYTES} bytes, not a run record",
+                    self.path.display(),
+                    self.line_no
+                );
+            }
+            self.hasher.update(&self.line);
+            let text = std::str::from_utf8(&self.line).map_err(|_| {
+                anyhow::anyhow!("{}: line {}: not UTF-8", self.path.display(), self.line_no)
+            })?;
+            if text.trim().is_empty() {
+                continue;
+            }
+            if self.records >= self.expected.runs {
+                bail!(
+                    "{}: line {}: more records than the {} results.json names",
+                    self.path.display(),
+                    self.line_no,
+                    self.expected.runs
+                );
+            }
+            let r: RunRecord = serde_json::from_str(text).with_context(|| {
+                format!(
+                    "{}: line {}: not a run record",
+                    self.path.display(),
+                    self.line_no
+                )
+            })?;
+            self.records += 1;
+            return Ok(Some(r));
+        }
+    }
+
+    fn finish(&mut self) -> Result<()> {
+        if self.records < self.expected.runs {
             bail!(
-                "{}: line {}: more records than the {expected} results.json names",
-                path.display(),
-                i + 1
+                "{}: {} records, but results.json names {}",
+                self.path.display(),
+                self.records,
+                self.expected.runs
             );
         }
-        let r: RunRecord = serde_json::from_str(&line)
-            .with_context(|| format!("{}: line {}: not a run record", path.display(), i + 1))?;
-        runs.push(r);
+        let hex: String = std::mem::take(&mut self.hasher)
+            .finalize()
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        if hex != self.expected.sha256 {
+            bail!(
+                "{}: its SHA-256 is {hex}, but results.json names {}: the file was changed \
+                 after the run",
+                self.path.display(),
+                self.expected.sha256
+            );
+        }
+        Ok(())
     }
-    if (runs.len() as u64) < expected {
-        bail!(
-            "{}: {} records, but results.json names {expected}",
-            path.display(),
-            runs.len()
-        );
+}
+
+/// Reads every record of a `runs.jsonl` that `results.json` describes as `expected`.
+pub fn read_runs(path: &Path, expected: &RunsFile) -> Result<Vec<RunRecord>> {
+    let mut reader = RunsReader::open(path, expected)?;
+    let mut runs = Vec::new();
+    while let Some(r) = reader.next_record()? {
+        runs.push(r);
     }
     Ok(runs)
 }

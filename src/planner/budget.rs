@@ -57,6 +57,12 @@ impl Budget {
         self.start.elapsed().as_secs_f64()
     }
 
+    /// Whether the time limit has passed, looked at now (for loops inside an iteration,
+    /// which call it every [`CLOCK_EVERY`]-th step).
+    pub fn past_deadline(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
     /// Whether the time limit has passed, looked at on every [`CLOCK_EVERY`]-th iteration.
     pub fn out_of_time(&self, iteration: u64) -> bool {
         self.deadline

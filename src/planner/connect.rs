@@ -61,23 +61,31 @@ impl<const D: usize> Growing<D> {
         }
     }
 
-    /// CONNECT: EXTEND toward `q` until it is reached or blocked.
+    /// CONNECT: EXTEND toward `q` until it is reached or blocked, or until the budget's
+    /// deadline passes or `budget.iterations` steps were taken (a tiny step over a long way
+    /// would otherwise run past `max_time_s` and fill memory within one iteration).
     fn connect(
         &mut self,
         world: &impl Space<D>,
         q: &Point<D>,
         step: f64,
+        budget: &Budget,
         checks: &mut u64,
     ) -> Step {
         if self.tree.nodes[self.index.nearest(&self.tree.nodes, q)] == *q {
             return Step::Reached;
         }
-        loop {
+        for k in 1..=budget.iterations {
             match self.extend(world, q, step, checks) {
-                Step::Advanced => continue,
+                Step::Advanced => {
+                    if k.is_multiple_of(super::budget::CLOCK_EVERY) && budget.past_deadline() {
+                        return Step::Advanced;
+                    }
+                }
                 other => return other,
             }
         }
+        Step::Advanced
     }
 
     /// The index of the node at exactly `q` reached by the last step.
@@ -148,7 +156,10 @@ pub fn plan<const D: usize>(
             continue;
         }
         let q_new = a.tree.nodes[a.last()];
-        if matches!(b.connect(world, &q_new, step, &mut checks), Step::Reached) {
+        if matches!(
+            b.connect(world, &q_new, step, budget, &mut checks),
+            Step::Reached
+        ) {
             let (ia, ib) = (a.last(), b.node_at(&q_new));
             let (mut to_a, mut to_b) = (a.tree.path_to(ia), b.tree.path_to(ib));
             to_b.pop(); // the meeting point is the last node of both paths

@@ -52,10 +52,22 @@ fn validate(results: &Results) -> Result<()> {
             f.runs
         );
     }
+    let at = |i: usize| match &results.runs_file {
+        Some(f) => format!("{} record {}", f.path, i + 1),
+        None => format!("runs[{i}]"),
+    };
     for (i, r) in results.runs.iter().enumerate() {
+        if results.scene(&r.scene).is_none() {
+            bail!(
+                "results: {}: names scene {:?}, which the results do not describe",
+                at(i),
+                r.scene
+            );
+        }
         if !r.is_consistent() {
             bail!(
-                "results: runs[{i}]: success = {}, status = {:?} and path {} disagree",
+                "results: {}: success = {}, status = {:?} and path {} disagree",
+                at(i),
                 r.success,
                 r.status,
                 if r.path.is_some() { "present" } else { "null" }

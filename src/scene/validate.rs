@@ -350,6 +350,13 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
     if dim != 2 && dim != 3 {
         return Err(cx.err("dim", format!("must be 2 or 3, got {dim}")));
     }
+    if raw.robot.is_some() && raw.map.is_some() {
+        return Err(cx.err(
+            "map",
+            "an arm ([robot]) among occupancy-grid cells is not supported; give the obstacles \
+             as [[obstacle]]",
+        ));
+    }
     let map = match &raw.map {
         Some(_) if dim != 2 => {
             return Err(cx.err("map", "occupancy-grid maps are 2D: use dim = 2"));
@@ -367,13 +374,6 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
         (None, None) => return Err(cx.err("bounds", "missing (required without a [map])")),
     };
     let ws_diag = validate_bounds(&cx, &bmin, &bmax, dim)?;
-    if raw.robot.is_some() && raw.map.is_some() {
-        return Err(cx.err(
-            "map",
-            "an arm ([robot]) among occupancy-grid cells is not supported; give the obstacles \
-             as [[obstacle]]",
-        ));
-    }
     // Steps and tolerances are relative to the state box: the map, or the joint limits.
     let diag = match &raw.robot {
         Some(r) => {

@@ -3,14 +3,12 @@
 //! experiment order, straight into a [`RunStream`].
 
 use std::collections::BTreeMap;
-use std::fs::File;
-use std::io::{BufRead, BufReader, Lines};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 
 use super::{Checked, check};
-use crate::experiment::stream::RunStream;
+use crate::experiment::stream::{RunStream, RunsReader};
 use crate::experiment::{RecordedTree, Results, RunRecord};
 use crate::planner::PlannerKind;
 
@@ -18,15 +16,8 @@ use crate::planner::PlannerKind;
 pub enum ShardRuns {
     /// Embedded in its `results.json`.
     Memory(std::vec::IntoIter<RunRecord>),
-    /// In its `runs.jsonl`.
-    File {
-        /// The file, for messages.
-        path: PathBuf,
-        /// Its lines.
-        lines: Lines<BufReader<File>>,
-        /// Lines read so far.
-        read: u64,
-    },
+    /// In its `runs.jsonl` (count and hash checked at its end).
+    File(Box<RunsReader>),
 }
 
 impl ShardRuns {
@@ -34,16 +25,10 @@ impl ShardRuns {
     /// from `dir`: those of `runs.jsonl` when `runs_file` names it, else its own `runs`.
     pub fn of(results: &mut Results, dir: &Path) -> Result<ShardRuns> {
         match &results.runs_file {
-            Some(f) => {
-                let path = dir.join(&f.path);
-                let file =
-                    File::open(&path).with_context(|| format!("cannot read {}", path.display()))?;
-                Ok(ShardRuns::File {
-                    path,
-                    lines: BufReader::with_capacity(1 << 16, file).lines(),
-                    read: 0,
-                })
-            }
+            Some(f) => Ok(ShardRuns::File(Box::new(RunsReader::open(
+                &dir.join(&f.path),
+                f,
+            )?))),
             None => Ok(ShardRuns::Memory(
                 std::mem::take(&mut results.runs).into_iter(),
             )),
@@ -53,20 +38,7 @@ impl ShardRuns {
     fn next(&mut self) -> Result<Option<RunRecord>> {
         match self {
             ShardRuns::Memory(it) => Ok(it.next()),
-            ShardRuns::File { path, lines, read } => loop {
-                let Some(line) = lines.next() else {
-                    return Ok(None);
-                };
-                let line = line.with_context(|| format!("cannot read {}", path.display()))?;
-                *read += 1;
-                if line.trim().is_empty() {
-                    continue;
-                }
-                let r = serde_json::from_str(&line).with_context(|| {
-                    format!("{}: line {read}: not a run record", path.display())
-                })?;
-                return Ok(Some(r));
-            },
+            ShardRuns::File(r) => r.next_record(),
         }
     }
 }
