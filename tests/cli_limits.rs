@@ -217,7 +217,11 @@ fn a_tiny_rrt_connect_step_still_ends_at_the_time_limit() {
         s(&out),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(t.elapsed() < Duration::from_secs(30), "ran {:?}", t.elapsed());
+    assert!(
+        t.elapsed() < Duration::from_secs(30),
+        "ran {:?}",
+        t.elapsed()
+    );
     let runs = std::fs::read_to_string(out.join("runs.jsonl")).unwrap();
     assert!(runs.contains("\"status\":\"max_time\""), "{runs}");
 }
