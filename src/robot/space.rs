@@ -54,15 +54,13 @@ pub enum Collision {
     },
 }
 
-/// The outcome of checking a configuration against per-link motion bounds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Verdict {
-    /// Every distance exceeds its bound: the sub-motion is free.
-    Free,
-    /// Valid here, but some distance does not exceed its bound.
-    Unknown,
-    /// The configuration itself is invalid.
-    Collides(Collision),
+/// One of the distances that validity and certification are made of.
+#[derive(Debug, Clone, Copy)]
+enum Gap {
+    /// From capsule piece `i` to a bound or an obstacle.
+    Piece(usize),
+    /// Between the pieces `i` and `j` (`i < j`) of non-adjacent links.
+    Pair(usize, usize),
 }
 
 /// The joint space of an arm among obstacles (see the module docs); `N` joints.
@@ -127,10 +125,7 @@ impl<const N: usize> ArmSpace<N> {
         if let Some(joint) = (0..N).find(|&i| !(q[i] >= self.lower[i] && q[i] <= self.upper[i])) {
             return Some(Collision::Limit { joint });
         }
-        match self.verdict(q, &[0.0; N], 0.0) {
-            Verdict::Collides(c) => Some(c),
-            _ => None,
-        }
+        self.gaps(&self.pieces(q), |_, _| {})
     }
 
     /// The capsule pieces at `q`.
@@ -143,55 +138,51 @@ impl<const N: usize> ArmSpace<N> {
         self.arm.end_effector(q.as_slice())
     }
 
-    /// Checks `q` against per-link motion bounds `b` (distances must exceed them by
-    /// `margin`; with zero bounds and margin, this is plain validity).
-    fn verdict(&self, q: &Point<N>, b: &[f64; N], margin: f64) -> Verdict {
-        let pieces = self.pieces(q);
+    /// Visits every distance of a configuration's capsule `pieces`: each piece's slack to
+    /// the bounds (per checked axis and end point) and distance to each inflated obstacle,
+    /// then the distance of each pair of pieces of non-adjacent links (radii subtracted).
+    /// Stops at the first that makes the configuration invalid (a negative slack, a distance
+    /// of zero or less) and says why.
+    fn gaps(&self, pieces: &Pieces, mut visit: impl FnMut(Gap, f64)) -> Option<Collision> {
         let r = self.arm.link_radius;
-        let mut sure = true;
-        for p in &pieces {
-            let bj = b[p.link] + margin;
+        for (i, p) in pieces.iter().enumerate() {
             for axis in 0..self.axes {
                 for x in [p.a, p.b] {
                     let slack =
                         (x[axis] - self.bounds.0[axis]).min(self.bounds.1[axis] - x[axis]) - r;
                     if slack < 0.0 || slack.is_nan() {
-                        return Verdict::Collides(Collision::Bounds { link: p.link });
+                        return Some(Collision::Bounds { link: p.link });
                     }
-                    sure &= slack > bj;
+                    visit(Gap::Piece(i), slack);
                 }
             }
             for (k, o) in self.inflated.iter().enumerate() {
                 let d = o.segment_distance(&p.a, &p.b) - r;
                 if d <= 0.0 || d.is_nan() {
-                    return Verdict::Collides(Collision::Obstacle {
+                    return Some(Collision::Obstacle {
                         link: p.link,
                         obstacle: k,
                     });
                 }
-                sure &= d > bj;
+                visit(Gap::Piece(i), d);
             }
         }
         for (i, p) in pieces.iter().enumerate() {
-            for o in &pieces[i + 1..] {
+            for (j, o) in pieces.iter().enumerate().skip(i + 1) {
                 if o.link < p.link + 2 {
                     continue;
                 }
                 let d = segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - 2.0 * r;
                 if d <= 0.0 || d.is_nan() {
-                    return Verdict::Collides(Collision::SelfCollision {
+                    return Some(Collision::SelfCollision {
                         link: p.link,
                         other: o.link,
                     });
                 }
-                sure &= d > b[p.link] + b[o.link] + margin;
+                visit(Gap::Pair(i, j), d);
             }
         }
-        if sure {
-            Verdict::Free
-        } else {
-            Verdict::Unknown
-        }
+        None
     }
 
     /// The largest fraction `δ` of the motion `dq` that is certified free from `q`. A point
@@ -246,40 +237,21 @@ impl<const N: usize> ArmSpace<N> {
             }
         };
         let mut frac = f64::INFINITY;
-        for (p, &pl) in pieces.iter().zip(&lin) {
-            let pq = quad[p.link];
-            for axis in 0..self.axes {
-                for x in [p.a, p.b] {
-                    let slack =
-                        (x[axis] - self.bounds.0[axis]).min(self.bounds.1[axis] - x[axis]) - r;
-                    if slack < 0.0 || slack.is_nan() {
-                        return None;
-                    }
-                    frac = frac.min(solve(slack, pl, pq));
+        let invalid = self.gaps(&pieces, |gap, d| {
+            let f = match gap {
+                Gap::Piece(i) => solve(d, lin[i], quad[pieces[i].link]),
+                Gap::Pair(i, j) => {
+                    // Joints up to link i move both pieces rigidly together: only the joints
+                    // between them move the higher piece relative to the lower one.
+                    let (li, lj) = (pieces[i].link, pieces[j].link);
+                    let rel: f64 = terms[j][li + 1..=lj].iter().sum();
+                    solve(d, rel, rel_quad[li][lj])
                 }
-            }
-            for ob in &self.inflated {
-                let d = ob.segment_distance(&p.a, &p.b) - r;
-                if d <= 0.0 || d.is_nan() {
-                    return None;
-                }
-                frac = frac.min(solve(d, pl, pq));
-            }
-        }
-        for (i, p) in pieces.iter().enumerate() {
-            for (oi, o2) in pieces.iter().enumerate().skip(i + 1) {
-                if o2.link < p.link + 2 {
-                    continue;
-                }
-                let d = segment_segment_distance(&p.a, &p.b, &o2.a, &o2.b) - 2.0 * r;
-                if d <= 0.0 || d.is_nan() {
-                    return None;
-                }
-                // Joints up to link i move both pieces rigidly together: only the joints
-                // between them move the higher piece relative to the lower one.
-                let rel: f64 = terms[oi][p.link + 1..=o2.link].iter().sum();
-                frac = frac.min(solve(d, rel, rel_quad[p.link][o2.link]));
-            }
+            };
+            frac = frac.min(f);
+        });
+        if invalid.is_some() {
+            return None;
         }
         Some(frac)
     }
