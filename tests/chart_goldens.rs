@@ -62,6 +62,11 @@ fn results() -> Results {
             runs.push(r);
         }
     }
+    results_of(scene, runs)
+}
+
+/// The results of `runs` on one scene, without figure runs or references.
+fn results_of(scene: Scene, runs: Vec<RunRecord>) -> Results {
     Results {
         metadata: Metadata::collect(1, false),
         scenes: vec![scene],
@@ -137,14 +142,7 @@ fn arm_results() -> Results {
         .into_iter()
         .map(|p| run_one(&scene, p, 0, scene.experiment.seed))
         .collect();
-    Results {
-        metadata: Metadata::collect(1, false),
-        scenes: vec![scene],
-        runs,
-        figure_runs: vec![],
-        reference: Default::default(),
-        runs_file: None,
-    }
+    results_of(scene, runs)
 }
 
 fn check(kind: ChartKind) {

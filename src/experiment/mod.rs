@@ -123,9 +123,7 @@ impl KeepPaths {
             KeepPaths::Figure
         }
     }
-}
 
-impl KeepPaths {
     /// Whether a record of run `run` keeps its point lists.
     pub fn keeps(self, run: u32) -> bool {
         match self {

@@ -48,14 +48,7 @@ pub trait Space<const D: usize>: Sync {
         points: &[Point<D>],
     ) -> bool {
         let _ = (lo, hi);
-        let mut prev = start;
-        for p in points {
-            if !self.segment_free(prev, p) {
-                return false;
-            }
-            prev = p;
-        }
-        true
+        chain_all(start, points, |a, b| self.segment_free(a, b))
     }
 
     /// The workspace trace of a path of states: for an arm, its end effector's positions
@@ -68,6 +61,20 @@ pub trait Space<const D: usize>: Sync {
     /// Smallest workspace distance from the path (a polyline of states) to the obstacles as
     /// given (not inflated); infinite without obstacles.
     fn min_clearance(&self, points: &[Point<D>]) -> f64;
+}
+
+/// Whether `free` holds for every motion of the chain `start → points[0] → points[1] → …`.
+fn chain_all<const D: usize>(
+    start: &Point<D>,
+    points: &[Point<D>],
+    free: impl Fn(&Point<D>, &Point<D>) -> bool,
+) -> bool {
+    let mut prev = start;
+    points.iter().all(|p| {
+        let ok = free(prev, p);
+        prev = p;
+        ok
+    })
 }
 
 impl<const D: usize> Space<D> for super::World<D> {
@@ -104,14 +111,7 @@ impl<const D: usize> Space<D> for super::World<D> {
     ) -> bool {
         // Only obstacles whose box meets the chain's box can touch it.
         let cand = self.candidates(lo, hi);
-        let mut prev = start;
-        for p in points {
-            if !self.segment_free_among(prev, p, &cand) {
-                return false;
-            }
-            prev = p;
-        }
-        true
+        chain_all(start, points, |a, b| self.segment_free_among(a, b, &cand))
     }
 
     fn min_clearance(&self, points: &[Point<D>]) -> f64 {
