@@ -342,3 +342,21 @@ fn maps_at_the_limits_plan_and_draw() {
         assert!(red_pixels(&png) > 1000, "{name}: the obstacle is not drawn");
     }
 }
+
+#[test]
+fn goal_bias_is_a_probability_below_one() {
+    for bad in ["-0.1", "1.0", "1.5", "nan", "inf"] {
+        rejected(
+            &[("step = 20.0", &format!("step = 20.0\ngoal_bias = {bad}"))],
+            &["planner.goal_bias", "at least 0 and below 1"],
+        );
+    }
+    let s = accepted(&[("step = 20.0", "step = 20.0\ngoal_bias = 0.05")]);
+    assert_eq!(s.planner.goal_bias, Some(0.05));
+    use planfig::planner::PlannerKind;
+    assert_eq!(s.planner.goal_bias_for(PlannerKind::Rrt), 0.05);
+    assert_eq!(s.planner.goal_bias_for(PlannerKind::RrtConnect), 0.0);
+    let s = accepted(&[]);
+    assert_eq!(s.planner.goal_bias_for(PlannerKind::Rrt), 0.0);
+    assert_eq!(s.planner.goal_bias_for(PlannerKind::RrtStar), 0.05);
+}

@@ -267,6 +267,11 @@ fn the_log_matches_the_ompl_format_line_by_line() {
     );
     assert!(!rrt.common.iter().any(|c| c.starts_with("k ")));
     assert!(star.common.contains(&"budget_iterations = 300"));
+    assert!(
+        star.common.contains(&"goal_bias = 0.05"),
+        "{:?}",
+        star.common
+    );
 
     // Per-run properties: sorted `name TYPE`, one `; `-terminated value each.
     for b in [&rrt, &improved, &star] {

@@ -4,9 +4,11 @@
 //! Both grow a tree from the start by uniform sampling in the bounds and nearest-node search
 //! (eq. 1); they differ only in how a node is extended toward a sample ([`rrt::extend`] vs
 //! [`improved::extend`]). Both finish when a new node is within `goal_tolerance` of the
-//! goal and the segment to it is free; the goal becomes the last node, exactly.
+//! goal and the segment to it is free; the goal becomes the last node, exactly. With a
+//! `goal_bias` (default none, as in the paper) a sample is the goal itself with that
+//! probability.
 
-use rand::Rng;
+use rand::{Rng, RngExt};
 
 use super::budget::Budget;
 use super::nearest::NearestIndex;
@@ -38,6 +40,7 @@ pub fn plan<const D: usize>(
     rng: &mut impl Rng,
 ) -> PlanOutcome<D> {
     let tol = params.goal_tolerance();
+    let goal_bias = params.goal_bias_for(kind);
     let mut tree = Tree::rooted(start);
     let mut index = NearestIndex::<D>::default();
     let mut checks = 0u64;
@@ -87,7 +90,12 @@ pub fn plan<const D: usize>(
         if budget.out_of_time(it) {
             return outcome(tree, None, PlanStatus::MaxTime, it - 1, checks, budget);
         }
-        let q_rand = uniform_sample(world, rng);
+        // No draw for the bias when there is none: the paper's streams stay as they were.
+        let q_rand = if goal_bias > 0.0 && rng.random::<f64>() < goal_bias {
+            goal
+        } else {
+            uniform_sample(world, rng)
+        };
         let near_i = index.nearest(&tree.nodes, &q_rand);
         let q_near = tree.nodes[near_i];
 

@@ -3,7 +3,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::PlannerKind;
 use crate::path::{PostStage, default_post};
+
+/// The default goal bias of `rrt-star` and `informed-rrt-star` (OMPL's RRT* default).
+pub const GOAL_BIAS: f64 = 0.05;
 
 /// The default `budget_iterations` of anytime planners.
 pub const DEFAULT_BUDGET_ITERATIONS: u64 = 2000;
@@ -32,6 +36,12 @@ pub struct PlannerParams {
     /// Default: none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub budget_time_s: Option<f64>,
+    /// Probability of sampling the goal itself instead of a uniform sample. Default: 0 for
+    /// the paper's `rrt` and `improved` (the paper has none), [`GOAL_BIAS`] for `rrt-star`
+    /// and `informed-rrt-star` (before a solution; OMPL's default); `rrt-connect` grows a
+    /// tree from the goal and ignores it. Joint spaces of 6 joints want one for `rrt`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal_bias: Option<f64>,
     /// Post-processing stages, in order (default `["prune", "bspline"]`, the paper's).
     pub post: Vec<PostStage>,
     /// Safety margin: obstacles are inflated by this for every collision test. Default 0.
@@ -53,6 +63,7 @@ impl Default for PlannerParams {
             max_time_s: None,
             budget_iterations: DEFAULT_BUDGET_ITERATIONS,
             budget_time_s: None,
+            goal_bias: None,
             post: default_post(),
             clearance: 0.0,
             k_schedule: KSchedule::Linear,
@@ -70,6 +81,17 @@ impl PlannerParams {
     /// The k-schedule radius in effect (defaults to twice the step).
     pub fn k_radius(&self) -> f64 {
         self.k_radius.unwrap_or(2.0 * self.step)
+    }
+
+    /// The goal bias in effect for `kind` (see [`PlannerParams::goal_bias`]).
+    pub fn goal_bias_for(&self, kind: PlannerKind) -> f64 {
+        match kind {
+            PlannerKind::Rrt | PlannerKind::Improved => self.goal_bias.unwrap_or(0.0),
+            PlannerKind::RrtStar | PlannerKind::InformedRrtStar => {
+                self.goal_bias.unwrap_or(GOAL_BIAS)
+            }
+            PlannerKind::RrtConnect => 0.0,
+        }
     }
 
     /// The gravitational coefficient used at distance `dist` from the goal.

@@ -6,8 +6,8 @@
 //! `k_rrt = 1.1 · 2^(d+1) · e · (1 + 1/d)` (OMPL's k-nearest rule and rewire factor), picks
 //! the parent of least cost-to-come among them (delayed collision checking: candidates
 //! in cost order, the first free one wins) and rewires every neighbour that the new node
-//! reaches more cheaply. Samples are uniform in the bounds with a goal bias of
-//! [`GOAL_BIAS`]. A node within `goal_tolerance` of the goal with a free segment to it is
+//! reaches more cheaply. Samples are uniform in the bounds with a goal bias
+//! (`planner.goal_bias`, default [`GOAL_BIAS`]). A node within `goal_tolerance` of the goal with a free segment to it is
 //! a solution; the best is tracked as rewiring lowers costs.
 //!
 //! Informed RRT*, once a solution of cost `c_best` exists, samples uniformly in the prolate
@@ -22,11 +22,10 @@ use smallvec::SmallVec;
 use super::budget::{Budget, Trace};
 use super::informed::InformedSampler;
 use super::nearest::NearestIndex;
-use super::{PlanOutcome, PlannerParams, Tree, rrt, uniform_sample};
+use super::{PlanOutcome, PlannerKind, PlannerParams, Tree, rrt, uniform_sample};
 use crate::geometry::{Point, Space};
 
-/// Probability of sampling the goal itself (OMPL's RRT* default).
-pub const GOAL_BIAS: f64 = 0.05;
+pub use super::params::GOAL_BIAS;
 
 /// Informed RRT* prunes when the best cost has improved by more than this fraction since
 /// the last pruning (OMPL's default).
@@ -173,6 +172,11 @@ pub fn plan<const D: usize>(
 ) -> PlanOutcome<D> {
     let tol = params.goal_tolerance();
     let step = params.step;
+    let goal_bias = params.goal_bias_for(if informed {
+        PlannerKind::InformedRrtStar
+    } else {
+        PlannerKind::RrtStar
+    });
     let mut t = StarTree::new(start);
     let mut checks = 0u64;
     let mut trace = Trace::default();
@@ -225,7 +229,7 @@ pub fn plan<const D: usize>(
                 q.unwrap_or_else(|| uniform_sample(world, rng))
             }
             _ => {
-                if rng.random::<f64>() < GOAL_BIAS {
+                if goal_bias > 0.0 && rng.random::<f64>() < goal_bias {
                     goal
                 } else {
                     uniform_sample(world, rng)

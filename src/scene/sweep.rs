@@ -10,9 +10,10 @@ use serde::{Deserialize, Serialize};
 use super::{RawScene, Scene, SceneError, validate};
 
 /// The `[planner]` parameters a sweep may vary.
-pub const SWEEP_KEYS: [&str; 6] = [
+pub const SWEEP_KEYS: [&str; 7] = [
     "budget_iterations",
     "clearance",
+    "goal_bias",
     "goal_tolerance",
     "k",
     "k_radius",
@@ -163,6 +164,7 @@ pub(super) fn expand(mut raw: RawScene, path: &Path) -> Result<Vec<Scene>, Scene
             match key.as_str() {
                 "budget_iterations" => p.budget_iterations = *value as u64,
                 "clearance" => p.clearance = *value,
+                "goal_bias" => p.goal_bias = Some(*value),
                 "goal_tolerance" => p.goal_tolerance = Some(*value),
                 "k" => p.k = *value,
                 "k_radius" => p.k_radius = Some(*value),

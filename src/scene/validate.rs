@@ -203,6 +203,14 @@ fn validate_planner(cx: &Ctx, raw: &RawScene, diag: f64) -> Result<(), SceneErro
     if let Some(t) = p.goal_tolerance {
         cx.relative("planner.goal_tolerance", t, diag)?;
     }
+    if let Some(b) = p.goal_bias
+        && !(0.0..1.0).contains(&b)
+    {
+        return Err(cx.err(
+            "planner.goal_bias",
+            format!("must be at least 0 and below 1, got {}", sci(b)),
+        ));
+    }
     if let Some(r) = p.k_radius {
         cx.positive("planner.k_radius", r)?;
     }
