@@ -125,7 +125,9 @@ impl<const N: usize> ArmSpace<N> {
         if let Some(joint) = (0..N).find(|&i| !(q[i] >= self.lower[i] && q[i] <= self.upper[i])) {
             return Some(Collision::Limit { joint });
         }
-        self.gaps(&self.pieces(q), |_, _| {})
+        // Any positive distance will do: a gap whose lower bound clears the rounding margin
+        // needs no exact distance.
+        self.gaps(&self.pieces(q), |_| self.margin, |_, _| {})
     }
 
     /// The capsule pieces at `q`.
@@ -143,8 +145,22 @@ impl<const N: usize> ArmSpace<N> {
     /// then the distance of each pair of pieces of non-adjacent links (radii subtracted).
     /// Stops at the first that makes the configuration invalid (a negative slack, a distance
     /// of zero or less) and says why.
-    fn gaps(&self, pieces: &Pieces, mut visit: impl FnMut(Gap, f64)) -> Option<Collision> {
+    ///
+    /// A distance that is certainly larger than `enough(gap)` does not matter to the caller
+    /// and is skipped: its cheap lower bound (the distance from the piece's midpoint less its
+    /// half-length; 1-Lipschitz, so never above the exact distance) already exceeds it.
+    /// `enough` must include the rounding margin.
+    fn gaps(
+        &self,
+        pieces: &Pieces,
+        enough: impl Fn(Gap) -> f64,
+        mut visit: impl FnMut(Gap, f64),
+    ) -> Option<Collision> {
         let r = self.arm.link_radius;
+        let mids: smallvec::SmallVec<[(V3, f64); 2 * crate::robot::MAX_JOINTS]> = pieces
+            .iter()
+            .map(|p| ((p.a + p.b) * 0.5, 0.5 * (p.b - p.a).norm()))
+            .collect();
         for (i, p) in pieces.iter().enumerate() {
             for axis in 0..self.axes {
                 for x in [p.a, p.b] {
@@ -156,7 +172,12 @@ impl<const N: usize> ArmSpace<N> {
                     visit(Gap::Piece(i), slack);
                 }
             }
+            let (mid, half) = mids[i];
+            let skip = enough(Gap::Piece(i)) + half + r;
             for (k, o) in self.inflated.iter().enumerate() {
+                if o.distance(&mid) > skip {
+                    continue;
+                }
                 let d = o.segment_distance(&p.a, &p.b) - r;
                 if d <= 0.0 || d.is_nan() {
                     return Some(Collision::Obstacle {
@@ -170,6 +191,10 @@ impl<const N: usize> ArmSpace<N> {
         for (i, p) in pieces.iter().enumerate() {
             for (j, o) in pieces.iter().enumerate().skip(i + 1) {
                 if o.link < p.link + 2 {
+                    continue;
+                }
+                let ((ci, hi), (cj, hj)) = (mids[i], mids[j]);
+                if (ci - cj).norm() > enough(Gap::Pair(i, j)) + hi + hj + 2.0 * r {
                     continue;
                 }
                 let d = segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - 2.0 * r;
@@ -198,6 +223,7 @@ impl<const N: usize> ArmSpace<N> {
     fn safe_fraction(
         &self,
         q: &Point<N>,
+        need: f64,
         dq: &Point<N>,
         quad: &[f64; N],
         rel_quad: &[[f64; N]; N],
@@ -236,19 +262,26 @@ impl<const N: usize> ArmSpace<N> {
                 f64::INFINITY
             }
         };
+        // Each gap's linear and quadratic movement rates.
+        let rates = |gap: Gap| match gap {
+            Gap::Piece(i) => (lin[i], quad[pieces[i].link]),
+            Gap::Pair(i, j) => {
+                // Joints up to link i move both pieces rigidly together: only the joints
+                // between them move the higher piece relative to the lower one.
+                let (li, lj) = (pieces[i].link, pieces[j].link);
+                (terms[j][li + 1..=lj].iter().sum(), rel_quad[li][lj])
+            }
+        };
+        // A gap wider than this lets the rest of the motion (`need`) through: its exact value
+        // cannot lower the step below `need`, so it may be skipped.
+        let enough = |gap: Gap| {
+            let (p, q) = rates(gap);
+            need * p + 0.5 * need * need * q + m
+        };
         let mut frac = f64::INFINITY;
-        let invalid = self.gaps(&pieces, |gap, d| {
-            let f = match gap {
-                Gap::Piece(i) => solve(d, lin[i], quad[pieces[i].link]),
-                Gap::Pair(i, j) => {
-                    // Joints up to link i move both pieces rigidly together: only the joints
-                    // between them move the higher piece relative to the lower one.
-                    let (li, lj) = (pieces[i].link, pieces[j].link);
-                    let rel: f64 = terms[j][li + 1..=lj].iter().sum();
-                    solve(d, rel, rel_quad[li][lj])
-                }
-            };
-            frac = frac.min(f);
+        let invalid = self.gaps(&pieces, enough, |gap, d| {
+            let (p, q) = rates(gap);
+            frac = frac.min(solve(d, p, q));
         });
         if invalid.is_some() {
             return None;
@@ -301,7 +334,8 @@ impl<const N: usize> ArmSpace<N> {
             if steps > MAX_CERTIFY_STEPS {
                 return (false, steps);
             }
-            let Some(delta) = self.safe_fraction(&(a + dq * s), &dq, &quad, &rel_quad) else {
+            let Some(delta) = self.safe_fraction(&(a + dq * s), 1.0 - s, &dq, &quad, &rel_quad)
+            else {
                 return (false, steps);
             };
             if s + delta >= 1.0 {
