@@ -12,13 +12,16 @@ use planfig::planner::PlannerKind;
 use planfig::scene::Scene;
 use rand::{RngExt, SeedableRng};
 
+/// A shipped scene (`scenes/<name>`), or the pillar benchmark scene (`benches/scenes/`).
 fn scene(name: &str) -> Scene {
-    Scene::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenes/arms")
-            .join(name),
-    )
-    .unwrap()
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let shipped = root.join("scenes").join(name);
+    let path = if shipped.is_file() {
+        shipped
+    } else {
+        root.join("benches/scenes").join(name)
+    };
+    Scene::load(&path).unwrap()
 }
 
 fn median(mut v: Vec<f64>) -> f64 {

@@ -10,12 +10,12 @@ use std::path::{Path, PathBuf};
 use common::{planfig, s};
 use planfig::experiment::{RunRecord, run_one};
 use planfig::geometry::{Point, Space};
-use planfig::planner::PlannerKind;
+use planfig::planner::{PlannerKind, Stopping};
 use planfig::scene::Scene;
 
 fn scene(name: &str) -> Scene {
     let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes/arms")
+        .join("scenes")
         .join(name);
     Scene::load(&p).unwrap()
 }
@@ -62,34 +62,73 @@ fn verify<const N: usize>(scene: &Scene, r: &RunRecord) {
     assert!(p.length_smoothed >= scene.straight_line() - 1e-9);
 }
 
+/// Runs every planner on `scene` for seeds (runs) 0..50, re-verifies every reported path
+/// densely, and returns the successes per planner. The planners that stop at their first
+/// solution must solve every run.
+fn fifty_seeds<const N: usize>(sc: &Scene) -> Vec<(PlannerKind, usize)> {
+    PlannerKind::ALL
+        .iter()
+        .map(|&planner| {
+            let mut solved = 0;
+            for run in 0..50 {
+                let r = run_one(sc, planner, run, sc.experiment.seed);
+                if planner.info().stopping == Stopping::FirstSolution || r.success {
+                    verify::<N>(sc, &r);
+                    solved += 1;
+                } else {
+                    assert!(r.path.is_none(), "a failed run reports no path");
+                }
+            }
+            (planner, solved)
+        })
+        .collect()
+}
+
 #[test]
-fn every_planner_solves_the_two_link_arm_with_verified_paths() {
+fn every_planner_solves_the_two_link_arm_for_fifty_seeds() {
     let sc = scene("arm-planar-2link.toml");
-    for planner in PlannerKind::ALL {
-        for run in 0..10 {
-            verify::<2>(&sc, &run_one(&sc, planner, run, 1));
-        }
+    for (planner, solved) in fifty_seeds::<2>(&sc) {
+        assert_eq!(solved, 50, "{planner}");
     }
 }
 
 #[test]
-fn the_four_link_arm_the_ur5_and_the_pillar_are_solved_with_verified_paths() {
-    let four = scene("arm-planar-4link.toml");
-    for planner in [
-        PlannerKind::RrtConnect,
-        PlannerKind::Improved,
-        PlannerKind::Rrt,
-    ] {
-        for run in 0..5 {
-            verify::<4>(&four, &run_one(&four, planner, run, 1));
-        }
+fn every_planner_solves_the_four_link_arm_with_verified_paths() {
+    // The RRT* family's first solution has a heavy tail here (the passage from under the
+    // box); its floor is what it reaches today within 2,000 iterations (14 and 21 of 50 in
+    // release), so that a regression shows.
+    let sc = scene("arm-planar-4link.toml");
+    for (planner, solved) in fifty_seeds::<4>(&sc) {
+        let floor = if planner.info().stopping == Stopping::Anytime {
+            10
+        } else {
+            50
+        };
+        assert!(solved >= floor, "{planner}: {solved}/50");
     }
-    let ur5 = scene("arm-ur5-table.toml");
+}
+
+#[test]
+fn every_planner_solves_the_ur5_with_verified_paths() {
+    // RRT* and Informed RRT* within 500 iterations: 47 and 48 of 50 today.
+    let sc = scene("arm-ur5-table.toml");
+    for (planner, solved) in fifty_seeds::<6>(&sc) {
+        let floor = if planner.info().stopping == Stopping::Anytime {
+            45
+        } else {
+            50
+        };
+        assert!(solved >= floor, "{planner}: {solved}/50");
+    }
+}
+
+#[test]
+fn rrt_connect_solves_the_pillar_benchmark_scene() {
+    let pillar = Scene::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/scenes/arm-6dof-pillar.toml"),
+    )
+    .unwrap();
     for run in 0..10 {
-        verify::<6>(&ur5, &run_one(&ur5, PlannerKind::RrtConnect, run, 1));
-    }
-    let pillar = scene("arm-6dof-pillar.toml");
-    for run in 0..5 {
         verify::<6>(&pillar, &run_one(&pillar, PlannerKind::RrtConnect, run, 1));
     }
 }
@@ -205,7 +244,7 @@ fn bad_robot_tables_are_clear_errors() {
 fn the_report_has_a_joints_chart_for_three_or_more_joints_only() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("o");
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/arms");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
     let (two, four) = (
         dir.join("arm-planar-2link.toml"),
         dir.join("arm-planar-4link.toml"),

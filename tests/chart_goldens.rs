@@ -134,10 +134,9 @@ fn anytime_results() -> Results {
 /// Two planners' figure runs on the planar 4-link arm: the joints chart shows their
 /// smoothed paths, which depend on the seeds only (no timings).
 fn arm_results() -> Results {
-    let scene = Scene::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/arms/arm-planar-4link.toml"),
-    )
-    .expect("scene loads");
+    let scene =
+        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/arm-planar-4link.toml"))
+            .expect("scene loads");
     let runs = [PlannerKind::Improved, PlannerKind::RrtConnect]
         .into_iter()
         .map(|p| run_one(&scene, p, 0, scene.experiment.seed))

@@ -67,17 +67,39 @@ fn link_width(fig_area: PixelRect, scene: &Scene, arm: &Arm) -> f32 {
     ((2.0 * arm.link_radius * px_per_unit) as f32).max(2.0)
 }
 
-/// Up to `n` configurations evenly spread strictly inside the path.
-fn ghosts(path: &[Vec<f64>], n: usize) -> Vec<&[f64]> {
-    if path.len() < 3 {
+/// `n` configurations evenly spread by joint-space arc length strictly inside the path
+/// (interpolated on its segments, so a path of two points has them too); none for a path
+/// without length.
+fn ghosts(path: &[Vec<f64>], n: usize) -> Vec<Vec<f64>> {
+    let seg = |a: &[f64], b: &[f64]| -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (y - x) * (y - x))
+            .sum::<f64>()
+            .sqrt()
+    };
+    let lens: Vec<f64> = path.windows(2).map(|w| seg(&w[0], &w[1])).collect();
+    let total: f64 = lens.iter().sum();
+    if !(total > 0.0 && total.is_finite()) {
         return Vec::new();
     }
-    (1..=n)
-        .map(|i| {
-            let k = (i * (path.len() - 1)) / (n + 1);
-            path[k.clamp(1, path.len() - 2)].as_slice()
-        })
-        .collect()
+    let mut out = Vec::with_capacity(n);
+    let (mut k, mut before) = (0, 0.0);
+    for i in 1..=n {
+        let s = total * i as f64 / (n + 1) as f64;
+        while k + 1 < lens.len() && before + lens[k] < s {
+            before += lens[k];
+            k += 1;
+        }
+        let u = if lens[k] > 0.0 {
+            ((s - before) / lens[k]).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let (a, b) = (&path[k], &path[k + 1]);
+        out.push(a.iter().zip(b).map(|(x, y)| x + (y - x) * u).collect());
+    }
+    out
 }
 
 /// The workspace figure of one planner's run on an arm scene.
@@ -310,6 +332,14 @@ mod tests {
         assert_eq!(g.len(), GHOST_POSES);
         assert!(g.iter().all(|q| q[0] > 0.0 && q[0] < 49.0));
         assert!(g.windows(2).all(|w| w[0][0] < w[1][0]));
-        assert!(ghosts(&path[..2], GHOST_POSES).is_empty());
+        // Evenly spaced by arc length, also on a path of two points.
+        let two = ghosts(&path[..2], 3);
+        assert_eq!(two, vec![vec![0.25, 0.0], vec![0.5, 0.0], vec![0.75, 0.0]]);
+        let bent = vec![vec![0.0, 0.0], vec![3.0, 0.0], vec![3.0, 1.0]];
+        assert_eq!(
+            ghosts(&bent, 3),
+            vec![vec![1.0, 0.0], vec![2.0, 0.0], vec![3.0, 0.0]]
+        );
+        assert!(ghosts(&[vec![1.0, 1.0], vec![1.0, 1.0]], 3).is_empty());
     }
 }
