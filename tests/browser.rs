@@ -160,7 +160,8 @@ fn report_renders_in_chromium() {
     };
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("out");
-    let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    // The paper's scenes (links to them; the arm scenes have their own tests).
+    let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/paper-scenes");
     planfig(&[
         "run",
         scenes.to_str().unwrap(),

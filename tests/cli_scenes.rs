@@ -354,7 +354,8 @@ fn shipped_scenes_check_ok() {
             .lines()
             .filter(|l| l.starts_with("ok "))
             .count(),
-        4
+        7,
+        "four paper scenes and three arm scenes"
     );
 }
 

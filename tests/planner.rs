@@ -11,9 +11,13 @@ use planfig::planner::budget::TracePoint;
 use planfig::planner::{PlannerKind, plan};
 use planfig::scene::Scene;
 
+/// The shipped point-robot scenes (the arm scenes have their own tests in `arm_scenes.rs`).
 fn shipped() -> Vec<Scene> {
-    planfig::scene::load_all(&[Path::new("scenes").to_path_buf()])
-        .expect("shipped scenes are valid")
+    let all = planfig::scene::load_all(&[Path::new("scenes").to_path_buf()])
+        .expect("shipped scenes are valid");
+    let points: Vec<Scene> = all.into_iter().filter(|s| s.robot.is_none()).collect();
+    assert_eq!(points.len(), 4, "the paper's four scenes");
+    points
 }
 
 /// The closed collision check of the scene's world on a recorded path.

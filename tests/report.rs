@@ -14,7 +14,8 @@ use planfig::report::Manifest;
 use sha2::{Digest, Sha256};
 
 fn scenes_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
+    // The paper's scenes (links to them; the arm scenes have their own tests).
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/paper-scenes")
 }
 
 /// `run` with few runs on the shipped scenes, then `report`.

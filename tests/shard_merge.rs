@@ -12,9 +12,10 @@ use planfig::experiment::output::read_results;
 
 const RUN: [&str; 6] = ["--runs", "5", "--budget-iterations", "300", "--seed", "9"];
 
+/// The paper's scenes (links to them; the arm scenes have their own tests).
 fn scenes() -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes")
+        .join("tests/paper-scenes")
         .display()
         .to_string()
 }
