@@ -52,7 +52,7 @@ fn golden_2d() {
 /// The classic textbook picture: a 2-joint arm's C-obstacles with the tree and paths.
 #[test]
 fn golden_cspace() {
-    let fig = figure("arms/arm-planar-2link.toml", "-rrt-connect-cspace");
+    let fig = figure("arm-planar-2link.toml", "-rrt-connect-cspace");
     golden_png(&fig, "arm-planar-2link-rrt-connect-cspace-800x600");
 }
 
