@@ -62,34 +62,30 @@ fn verify<const N: usize>(scene: &Scene, r: &RunRecord) {
     assert!(p.length_smoothed >= scene.straight_line() - 1e-9);
 }
 
-/// Runs every planner on `scene` for seeds (runs) 0..50, re-verifies every reported path
-/// densely, and returns the successes per planner. The planners that stop at their first
-/// solution must solve every run.
-fn fifty_seeds<const N: usize>(sc: &Scene) -> Vec<(PlannerKind, usize)> {
-    PlannerKind::ALL
-        .iter()
-        .map(|&planner| {
-            let mut solved = 0;
-            for run in 0..50 {
-                let r = run_one(sc, planner, run, sc.experiment.seed);
-                if planner.info().stopping == Stopping::FirstSolution || r.success {
-                    verify::<N>(sc, &r);
-                    solved += 1;
-                } else {
-                    assert!(r.path.is_none(), "a failed run reports no path");
-                }
+/// Runs every planner on `scene` for seeds (runs) 0..50 and re-verifies every reported path
+/// densely. The planners that stop at their first solution must solve every run, the
+/// anytime ones at least `anytime_floor`.
+fn fifty_seeds<const N: usize>(sc: &Scene, anytime_floor: usize) {
+    for planner in PlannerKind::ALL {
+        let anytime = planner.info().stopping == Stopping::Anytime;
+        let mut solved = 0;
+        for run in 0..50 {
+            let r = run_one(sc, planner, run, sc.experiment.seed);
+            if !anytime || r.success {
+                verify::<N>(sc, &r);
+                solved += 1;
+            } else {
+                assert!(r.path.is_none(), "a failed run reports no path");
             }
-            (planner, solved)
-        })
-        .collect()
+        }
+        let floor = if anytime { anytime_floor } else { 50 };
+        assert!(solved >= floor, "{}: {planner}: {solved}/50", sc.name);
+    }
 }
 
 #[test]
 fn every_planner_solves_the_two_link_arm_for_fifty_seeds() {
-    let sc = scene("arm-planar-2link.toml");
-    for (planner, solved) in fifty_seeds::<2>(&sc) {
-        assert_eq!(solved, 50, "{planner}");
-    }
+    fifty_seeds::<2>(&scene("arm-planar-2link.toml"), 50);
 }
 
 #[test]
@@ -97,29 +93,13 @@ fn every_planner_solves_the_four_link_arm_with_verified_paths() {
     // The RRT* family's first solution has a heavy tail here (the passage from under the
     // box); its floor is what it reaches today within 2,000 iterations (14 and 21 of 50 in
     // release), so that a regression shows.
-    let sc = scene("arm-planar-4link.toml");
-    for (planner, solved) in fifty_seeds::<4>(&sc) {
-        let floor = if planner.info().stopping == Stopping::Anytime {
-            10
-        } else {
-            50
-        };
-        assert!(solved >= floor, "{planner}: {solved}/50");
-    }
+    fifty_seeds::<4>(&scene("arm-planar-4link.toml"), 10);
 }
 
 #[test]
 fn every_planner_solves_the_ur5_with_verified_paths() {
     // RRT* and Informed RRT* within 500 iterations: 47 and 48 of 50 today.
-    let sc = scene("arm-ur5-table.toml");
-    for (planner, solved) in fifty_seeds::<6>(&sc) {
-        let floor = if planner.info().stopping == Stopping::Anytime {
-            45
-        } else {
-            50
-        };
-        assert!(solved >= floor, "{planner}: {solved}/50");
-    }
+    fifty_seeds::<6>(&scene("arm-ur5-table.toml"), 45);
 }
 
 #[test]

@@ -134,18 +134,7 @@ pub fn run_in<const D: usize>(
             path_raw: to_vecs(raw),
             path_pruned: to_vecs(&pruned),
             path_smoothed: to_vecs(&smoothed.points),
-            ee_length_smoothed: ee.as_ref().map(|e| {
-                e.windows(2)
-                    .map(|w| {
-                        w[0].iter()
-                            .zip(&w[1])
-                            .map(|(a, b)| (a - b) * (a - b))
-                            .sum::<f64>()
-                            .sqrt()
-                    })
-                    // From +0.0: an empty sum of f64 is −0.0.
-                    .fold(0.0, |a, b| a + b)
-            }),
+            ee_length_smoothed: ee.as_deref().map(crate::path::vec_polyline_length),
             ee_path_smoothed: ee,
         });
     }

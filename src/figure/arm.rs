@@ -71,14 +71,10 @@ fn link_width(fig_area: PixelRect, scene: &Scene, arm: &Arm) -> f32 {
 /// (interpolated on its segments, so a path of two points has them too); none for a path
 /// without length.
 fn ghosts(path: &[Vec<f64>], n: usize) -> Vec<Vec<f64>> {
-    let seg = |a: &[f64], b: &[f64]| -> f64 {
-        a.iter()
-            .zip(b)
-            .map(|(x, y)| (y - x) * (y - x))
-            .sum::<f64>()
-            .sqrt()
-    };
-    let lens: Vec<f64> = path.windows(2).map(|w| seg(&w[0], &w[1])).collect();
+    let lens: Vec<f64> = path
+        .windows(2)
+        .map(|w| crate::path::vec_distance(&w[0], &w[1]))
+        .collect();
     let total: f64 = lens.iter().sum();
     if !(total > 0.0 && total.is_finite()) {
         return Vec::new();

@@ -77,6 +77,24 @@ pub fn post_process<const D: usize>(
     }
 }
 
+/// Euclidean distance between two recorded points (joint vectors, workspace points) of the
+/// same length.
+pub fn vec_distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Length of a recorded polyline (from +0.0: an empty sum of f64 is −0.0).
+pub fn vec_polyline_length(points: &[Vec<f64>]) -> f64 {
+    points
+        .windows(2)
+        .map(|w| vec_distance(&w[0], &w[1]))
+        .fold(0.0, |a, b| a + b)
+}
+
 /// Length of a polyline.
 pub fn polyline_length<const D: usize>(points: &[Point<D>]) -> f64 {
     // A fold from +0.0: `Sum` for floats starts at −0.0, which would print as "-0.0 mm".

@@ -8,12 +8,12 @@
 //! `goal_bias` (default none, as in the paper) a sample is the goal itself with that
 //! probability.
 
-use rand::{Rng, RngExt};
+use rand::Rng;
 
 use super::budget::Budget;
 use super::nearest::NearestIndex;
 use super::{
-    PlanOutcome, PlanStatus, PlannerKind, PlannerParams, Tree, improved, rrt, uniform_sample,
+    PlanOutcome, PlanStatus, PlannerKind, PlannerParams, Tree, goal_biased_sample, improved, rrt,
 };
 use crate::geometry::{Point, Space};
 
@@ -90,12 +90,7 @@ pub fn plan<const D: usize>(
         if budget.out_of_time(it) {
             return outcome(tree, None, PlanStatus::MaxTime, it - 1, checks, budget);
         }
-        // No draw for the bias when there is none: the paper's streams stay as they were.
-        let q_rand = if goal_bias > 0.0 && rng.random::<f64>() < goal_bias {
-            goal
-        } else {
-            uniform_sample(world, rng)
-        };
+        let q_rand = goal_biased_sample(world, &goal, goal_bias, rng);
         let near_i = index.nearest(&tree.nodes, &q_rand);
         let q_near = tree.nodes[near_i];
 

@@ -167,6 +167,22 @@ pub fn uniform_sample<const D: usize>(world: &impl Space<D>, rng: &mut impl Rng)
     world.lower() + span.map(|s| s * rng.random::<f64>())
 }
 
+/// The goal itself with probability `goal_bias`, else a uniform sample in the bounds. No
+/// number is drawn for the bias when it is 0, so unbiased streams are the plain uniform ones.
+pub fn goal_biased_sample<const D: usize>(
+    world: &impl Space<D>,
+    goal: &Point<D>,
+    goal_bias: f64,
+    rng: &mut impl Rng,
+) -> Point<D> {
+    use rand::RngExt;
+    if goal_bias > 0.0 && rng.random::<f64>() < goal_bias {
+        *goal
+    } else {
+        uniform_sample(world, rng)
+    }
+}
+
 /// Plans from `start` to `goal` in `world` with the chosen planner.
 pub fn plan<const D: usize>(
     kind: PlannerKind,

@@ -7,8 +7,9 @@
 //! the parent of least cost-to-come among them (delayed collision checking: candidates
 //! in cost order, the first free one wins) and rewires every neighbour that the new node
 //! reaches more cheaply. Samples are uniform in the bounds with a goal bias
-//! (`planner.goal_bias`, default [`GOAL_BIAS`]). A node within `goal_tolerance` of the goal with a free segment to it is
-//! a solution; the best is tracked as rewiring lowers costs.
+//! (`planner.goal_bias`, default [`GOAL_BIAS`]). A node within `goal_tolerance` of the
+//! goal with a free segment to it is a solution; the best is tracked as rewiring lowers
+//! costs.
 //!
 //! Informed RRT*, once a solution of cost `c_best` exists, samples uniformly in the prolate
 //! hyperspheroid of [`super::informed`] (intersected with the bounds by rejection), and
@@ -16,16 +17,19 @@
 //! node whose admissible estimate `‖x − start‖ + ‖x − goal‖` exceeds `c_best` cannot be
 //! on a better path and is removed, unless a node that can is below it.
 
-use rand::{Rng, RngExt};
+use rand::Rng;
 use smallvec::SmallVec;
 
 use super::budget::{Budget, Trace};
 use super::informed::InformedSampler;
 use super::nearest::NearestIndex;
-use super::{PlanOutcome, PlannerKind, PlannerParams, Tree, rrt, uniform_sample};
+use super::{
+    PlanOutcome, PlannerKind, PlannerParams, Tree, goal_biased_sample, rrt, uniform_sample,
+};
 use crate::geometry::{Point, Space};
 
-pub use super::params::GOAL_BIAS;
+#[cfg(doc)]
+use super::params::GOAL_BIAS;
 
 /// Informed RRT* prunes when the best cost has improved by more than this fraction since
 /// the last pruning (OMPL's default).
@@ -228,13 +232,7 @@ pub fn plan<const D: usize>(
                 }
                 q.unwrap_or_else(|| uniform_sample(world, rng))
             }
-            _ => {
-                if goal_bias > 0.0 && rng.random::<f64>() < goal_bias {
-                    goal
-                } else {
-                    uniform_sample(world, rng)
-                }
-            }
+            _ => goal_biased_sample(world, &goal, goal_bias, rng),
         };
         let near_i = t.index.nearest(&t.nodes, &q_rand);
         let q_near = t.nodes[near_i];

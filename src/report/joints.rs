@@ -21,16 +21,11 @@ pub(super) fn joints_chart(scene: &Scene, groups: &[PlannerRuns]) -> Option<Join
             if path.len() < 2 {
                 return None;
             }
-            let step = |a: &Vec<f64>, b: &Vec<f64>| {
-                a.iter()
-                    .zip(b)
-                    .map(|(x, y)| (x - y) * (x - y))
-                    .sum::<f64>()
-                    .sqrt()
-            };
             let mut along = vec![0.0];
             for w in path.windows(2) {
-                along.push(along.last().copied().unwrap_or(0.0) + step(&w[0], &w[1]));
+                along.push(
+                    along.last().copied().unwrap_or(0.0) + crate::path::vec_distance(&w[0], &w[1]),
+                );
             }
             let total = along.last().copied().unwrap_or(0.0).max(f64::MIN_POSITIVE);
             Some(JointPath {

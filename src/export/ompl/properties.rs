@@ -226,11 +226,12 @@ pub(super) fn common_properties(scene: &Scene, planner: PlannerKind) -> Vec<Stri
     if let Some(t) = p.max_time_s {
         props.push(format!("max_time_s = {}", real(t)));
     }
-    if planner.info().stopping == Stopping::Anytime || p.goal_bias.is_some() {
-        let bias = p.goal_bias_for(planner);
-        if planner != PlannerKind::RrtConnect {
-            props.push(format!("goal_bias = {}", real(bias)));
-        }
+    // The bias a planner samples with: always for the RRT* family (a default of its own),
+    // for rrt and improved when the scene sets one; rrt-connect has none.
+    if planner != PlannerKind::RrtConnect
+        && (planner.info().stopping == Stopping::Anytime || p.goal_bias.is_some())
+    {
+        props.push(format!("goal_bias = {}", real(p.goal_bias_for(planner))));
     }
     if planner == PlannerKind::Improved {
         props.push(format!("k = {}", real(p.k)));
