@@ -203,6 +203,9 @@ struct RawScene {
     map: Option<map::RawMap>,
     #[serde(default)]
     robot: Option<robot::RobotSpec>,
+    /// Whether `[planner] step` was given (an arm scene's default depends on its limits).
+    #[serde(skip)]
+    step_given: bool,
 }
 
 /// The shape of an obstacle in a scene, with dimension-free coordinates.
@@ -324,10 +327,20 @@ impl Scene {
     }
 
     fn raw(text: &str, path: &Path) -> Result<RawScene, SceneError> {
-        toml::from_str(text).map_err(|e| SceneError::Parse {
+        let parse_error = |e: toml::de::Error| SceneError::Parse {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().replace('\n', "\n  "),
-        })
+        };
+        let mut raw: RawScene = toml::from_str(text).map_err(parse_error)?;
+        // An arm's step is in radians, and its default follows the joint limits.
+        if raw.robot.is_some() {
+            let table: toml::Table = toml::from_str(text).map_err(parse_error)?;
+            raw.step_given = table
+                .get("planner")
+                .and_then(|p| p.as_table())
+                .is_some_and(|p| p.contains_key("step"));
+        }
+        Ok(raw)
     }
 
     /// The scene as a `D`-dimensional world. `D` must equal [`Scene::dim`].

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use common::{planfig, s};
 use planfig::experiment::{RunRecord, run_one};
 use planfig::geometry::{Point, Space};
-use planfig::planner::{PlannerKind, Stopping};
+use planfig::planner::PlannerKind;
 use planfig::scene::Scene;
 
 fn scene(name: &str) -> Scene {
@@ -62,44 +62,31 @@ fn verify<const N: usize>(scene: &Scene, r: &RunRecord) {
     assert!(p.length_smoothed >= scene.straight_line() - 1e-9);
 }
 
-/// Runs every planner on `scene` for seeds (runs) 0..50 and re-verifies every reported path
-/// densely. The planners that stop at their first solution must solve every run, the
-/// anytime ones at least `anytime_floor`.
-fn fifty_seeds<const N: usize>(sc: &Scene, anytime_floor: usize) {
+/// Runs every planner on `scene` for seeds (runs) 0..50: every run must solve, and every
+/// reported path is re-verified densely.
+fn fifty_seeds<const N: usize>(sc: &Scene) {
     for planner in PlannerKind::ALL {
-        let anytime = planner.info().stopping == Stopping::Anytime;
-        let mut solved = 0;
         for run in 0..50 {
             let r = run_one(sc, planner, run, sc.experiment.seed);
-            if !anytime || r.success {
-                verify::<N>(sc, &r);
-                solved += 1;
-            } else {
-                assert!(r.path.is_none(), "a failed run reports no path");
-            }
+            assert!(r.success, "{}: {planner}: run {run} unsolved", sc.name);
+            verify::<N>(sc, &r);
         }
-        let floor = if anytime { anytime_floor } else { 50 };
-        assert!(solved >= floor, "{}: {planner}: {solved}/50", sc.name);
     }
 }
 
 #[test]
 fn every_planner_solves_the_two_link_arm_for_fifty_seeds() {
-    fifty_seeds::<2>(&scene("arm-planar-2link.toml"), 50);
+    fifty_seeds::<2>(&scene("arm-planar-2link.toml"));
 }
 
 #[test]
-fn every_planner_solves_the_four_link_arm_with_verified_paths() {
-    // The RRT* family's first solution has a heavy tail here (the passage from under the
-    // box); its floor is what it reaches today within 2,000 iterations (14 and 21 of 50 in
-    // release), so that a regression shows.
-    fifty_seeds::<4>(&scene("arm-planar-4link.toml"), 10);
+fn every_planner_solves_the_four_link_arm_for_fifty_seeds() {
+    fifty_seeds::<4>(&scene("arm-planar-4link.toml"));
 }
 
 #[test]
-fn every_planner_solves_the_ur5_with_verified_paths() {
-    // RRT* and Informed RRT* within 500 iterations: 47 and 48 of 50 today.
-    fifty_seeds::<6>(&scene("arm-ur5-table.toml"), 45);
+fn every_planner_solves_the_ur5_for_fifty_seeds() {
+    fifty_seeds::<6>(&scene("arm-ur5-table.toml"));
 }
 
 #[test]
@@ -262,4 +249,29 @@ fn the_report_has_a_joints_chart_for_three_or_more_joints_only() {
         html.contains("rad"),
         "joint-space lengths are labelled in rad"
     );
+}
+
+#[test]
+fn an_arm_scene_without_a_step_gets_the_arm_default_in_radians() {
+    let p = Path::new("arm.toml");
+    let given = Scene::parse(GOOD, p).unwrap();
+    assert_eq!(given.planner.step, 0.2);
+    // Two joints with limits ±3: 0.2 × √(6² + 6²).
+    let default = Scene::parse(&GOOD.replace("step = 0.2", ""), p).unwrap();
+    let expected = 0.2 * 72f64.sqrt();
+    assert!((default.planner.step - expected).abs() < 1e-12);
+    assert_eq!(default.planner.goal_tolerance(), default.planner.step);
+    // A swept step is a given step.
+    let swept = GOOD.replace("step = 0.2", "") + "[sweep]\nstep = [0.3]\n";
+    let v = Scene::parse_variants(&swept, p).unwrap();
+    assert_eq!(v[0].planner.step, 0.3);
+    // Control: a point-robot scene keeps the point default.
+    let point = GOOD
+        .split("[robot]")
+        .next()
+        .unwrap()
+        .replace("start = [0.3, 0.5]", "start = [10.0, 10.0]")
+        .replace("goal = [1.9, -0.4]", "goal = [20.0, 10.0]");
+    let point = Scene::parse(&point, p).unwrap();
+    assert_eq!(point.planner.step, 20.0);
 }

@@ -16,7 +16,9 @@ pub const DEFAULT_BUDGET_ITERATIONS: u64 = 2000;
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlannerParams {
-    /// S, the extension step in millimetres (paper: 20 in 2D). Default 20.
+    /// S, the extension step in scene units (paper: 20 mm in 2D), radians for an arm.
+    /// Default 20; in an arm scene, 0.2 × the diagonal of the joint limits (OMPL's default
+    /// range; `scene::robot::ARM_STEP_FRACTION`).
     pub step: f64,
     /// k, the gravitational coefficient of eq. 3 (paper: 1.5). Default 1.5.
     pub k: f64,

@@ -39,6 +39,10 @@ pub const PRUNE_IMPROVEMENT: f64 = 0.05;
 /// uniform sample.
 const INFORMED_TRIES: usize = 100;
 
+/// Choosing a parent finds this many candidates by a scan for the least before it sorts the
+/// rest.
+const LEAST_BY_SCAN: usize = 3;
+
 /// `k_rrt = 1.1 · 2^(d+1) · e · (1 + 1/d)`.
 pub fn k_rrt(d: usize) -> f64 {
     1.1 * 2f64.powi(d as i32 + 1) * std::f64::consts::E * (1.0 + 1.0 / d as f64)
@@ -248,7 +252,8 @@ pub fn plan<const D: usize>(
         let k = k_nearest_count(D, t.nodes.len());
         t.index.k_nearest(&t.nodes, &q_new, k, &mut near);
         // Only candidates cheaper than through the nearest node can win; they are tried in
-        // cost order (ties by index), so only they are sorted.
+        // cost order (ties by index). The first is most often free, so the first few are
+        // found by scanning for the least; only a longer search sorts the rest.
         let mut parent = (t.cost[near_i] + (q_near - q_new).norm(), near_i);
         near_d.clear();
         near_d.extend(near.iter().map(|&i| (t.nodes[i] - q_new).norm()));
@@ -259,7 +264,22 @@ pub fn plan<const D: usize>(
                 .map(|(&i, &d)| (t.cost[i] + d, i))
                 .filter(|&(c, _)| c < parent.0),
         );
-        candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let order = |a: &(f64, usize), b: &(f64, usize)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
+        let mut scanned = 0;
+        while let Some(pos) = (scanned < LEAST_BY_SCAN)
+            .then(|| (0..candidates.len()).min_by(|&a, &b| order(&candidates[a], &candidates[b])))
+            .flatten()
+        {
+            let (c, i) = candidates.swap_remove(pos);
+            scanned += 1;
+            checks += 1;
+            if world.segment_free(&t.nodes[i], &q_new) {
+                parent = (c, i);
+                candidates.clear();
+                break;
+            }
+        }
+        candidates.sort_unstable_by(order);
         for &(c, i) in &candidates {
             checks += 1;
             if world.segment_free(&t.nodes[i], &q_new) {

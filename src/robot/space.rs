@@ -22,6 +22,9 @@ use crate::geometry::{Obstacle, Point, Space};
 
 /// Sub-motions shorter than this (joint-space length, radians) are not bisected further.
 pub const FLOOR_RAD: f64 = 1e-6;
+/// A motion longer than twice this (radians) first looks for a colliding configuration at
+/// dyadic points about this far apart ([`ArmSpace::certify_motion`]).
+pub const PROBE_SPACING_RAD: f64 = 0.25;
 /// Most clearance evaluations one motion check makes before it gives up (invalid).
 pub const MAX_CERTIFY_STEPS: usize = 200_000;
 
@@ -326,6 +329,23 @@ impl<const N: usize> ArmSpace<N> {
         let mut steps = 1;
         if self.collision(b).is_some() {
             return (false, steps);
+        }
+        // A long motion is most often blocked (RRT*'s neighbours, shortcuts): look for a
+        // colliding configuration at dyadic points first, which is much cheaper than
+        // advancing toward it. A colliding configuration is a definite answer.
+        let probes = (len / PROBE_SPACING_RAD).ceil() as usize;
+        if probes >= 2 {
+            let levels = probes.next_power_of_two().trailing_zeros();
+            for level in 1..=levels {
+                let n = 1u32 << level;
+                for i in (1..n).step_by(2) {
+                    steps += 1;
+                    let t = f64::from(i) / f64::from(n);
+                    if self.collision(&(a + dq * t)).is_some() {
+                        return (false, steps);
+                    }
+                }
+            }
         }
         let mut s = 0.0;
         let mut probed = false;

@@ -9,6 +9,12 @@ use super::{ObstacleSpec, Scene, SceneError};
 use crate::geometry::{Obstacle, Point};
 use crate::robot::{Arm, ArmSpace, Collision, DhJoint, MAX_JOINTS, MIN_JOINTS, V3};
 
+/// An arm scene without a `[planner] step` steps this fraction of the diagonal of its joint
+/// limits, in radians: OMPL's default range (`SelfConfig::configurePlannerRange`, 0.2 × the
+/// space's maximum extent). The point robots' default of 20 scene units would be meaningless
+/// in joint space. The goal tolerance defaults to the step, as everywhere.
+pub const ARM_STEP_FRACTION: f64 = 0.2;
+
 /// Largest joint limit magnitude, radians (16 turns).
 pub const MAX_JOINT_LIMIT: f64 = 32.0 * std::f64::consts::PI;
 

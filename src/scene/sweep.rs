@@ -168,7 +168,10 @@ pub(super) fn expand(mut raw: RawScene, path: &Path) -> Result<Vec<Scene>, Scene
                 "goal_tolerance" => p.goal_tolerance = Some(*value),
                 "k" => p.k = *value,
                 "k_radius" => p.k_radius = Some(*value),
-                _ => p.step = *value,
+                _ => {
+                    p.step = *value;
+                    v.step_given = true;
+                }
             }
         }
         let variant = Variant {

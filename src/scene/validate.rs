@@ -386,11 +386,16 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
     let diag = match &raw.robot {
         Some(r) => {
             super::robot::validate_robot(&cx, r, dim, &raw.start, &raw.goal)?;
-            r.joint
+            let diag = r
+                .joint
                 .iter()
                 .map(|j| (j.max - j.min) * (j.max - j.min))
                 .sum::<f64>()
-                .sqrt()
+                .sqrt();
+            if !raw.step_given {
+                raw.planner.step = super::robot::ARM_STEP_FRACTION * diag;
+            }
+            diag
         }
         None => ws_diag,
     };

@@ -7,7 +7,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::legend::{Glyph, draw_legend, legend_height};
-use super::{Axis, Draw, Quantity, err, mesh};
+use super::{Axis, Draw, GRID, Quantity, Ticked, err, font};
+
+/// Height of a panel's x-axis area: tick labels only, and (the last panel) with the title.
+const PANEL_X_LABELS: u32 = 30;
+const PANEL_X_TITLE: u32 = 52;
 
 /// One planner's smoothed path: `(progress, angles)` with progress in [0, 1].
 #[derive(Debug, Clone)]
@@ -46,7 +50,27 @@ impl Draw for JointsSpec {
         let (_, h) = root.dim_in_pixel();
         let lh = legend_height(root, &entries)?;
         let (plots, legend) = root.split_vertically(h.saturating_sub(lh));
-        let panels = plots.split_evenly((self.limits.len().max(1), 1));
+        // One caption over all panels; only the last panel carries the x-axis title, so the
+        // panels share the height instead of each reserving room for both.
+        let plots = plots
+            .margin(8, 0, 0, 0)
+            .titled(&self.caption, font(24))
+            .map_err(err)?;
+        let n = self.limits.len().max(1) as u32;
+        let (_, ph) = plots.dim_in_pixel();
+        let extra = PANEL_X_TITLE.saturating_sub(PANEL_X_LABELS);
+        let per = ph.saturating_sub(extra) / n;
+        let mut panels = Vec::with_capacity(n as usize);
+        let mut rest = plots;
+        for j in 0..n {
+            if j + 1 == n {
+                panels.push(rest);
+                break;
+            }
+            let (panel, below) = rest.split_vertically(per);
+            panels.push(panel);
+            rest = below;
+        }
         for (j, (area, &(lo, hi))) in panels.iter().zip(&self.limits).enumerate() {
             let pad = 0.08 * (hi - lo);
             let mut values: Vec<f64> = vec![lo - pad, hi + pad];
@@ -60,20 +84,33 @@ impl Draw for JointsSpec {
                 &values,
                 false,
             );
-            let caption = if j == 0 { self.caption.as_str() } else { "" };
-            let x_ticks = vec![0.0, 0.25, 0.5, 0.75, 1.0];
-            let x_title = if j + 1 == self.limits.len() {
-                "path progress (share of joint-space length)"
-            } else {
-                ""
-            };
-            let mut chart = mesh(
-                area,
-                caption,
-                (-0.02..1.02, x_ticks, x_title),
-                &|v| format!("{v:.2}"),
-                &y,
-            )?;
+            let last = j + 1 == self.limits.len();
+            let mut chart = ChartBuilder::on(area)
+                .margin(6)
+                .margin_right(28)
+                .x_label_area_size(if last { PANEL_X_TITLE } else { PANEL_X_LABELS })
+                .y_label_area_size(86)
+                .build_cartesian_2d(
+                    Ticked::new(-0.02..1.02, vec![0.0, 0.25, 0.5, 0.75, 1.0]),
+                    Ticked::new(y.range.clone(), y.ticks.clone()),
+                )
+                .map_err(err)?;
+            chart
+                .configure_mesh()
+                .x_desc(if last {
+                    "path progress (share of joint-space length)"
+                } else {
+                    ""
+                })
+                .y_desc(y.title())
+                .x_label_formatter(&|v| format!("{v:.2}"))
+                .y_label_formatter(&|p| y.label(*p))
+                .label_style(font(16))
+                .axis_desc_style(font(17))
+                .bold_line_style(GRID)
+                .light_line_style(TRANSPARENT)
+                .draw()
+                .map_err(err)?;
             let (y0, y1) = (y.range.start, y.range.end);
             chart
                 .draw_series([
