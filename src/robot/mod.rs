@@ -95,7 +95,12 @@ impl Arm {
             let yr = y * c - x * s;
             p += z * j.d + xr * j.a;
             // Rx(α) turns y and z about the new x.
-            let (sa, ca) = j.alpha.sin_cos();
+            // (0, 1) exactly, without the call, for the common untwisted joint.
+            let (sa, ca) = if j.alpha == 0.0 {
+                (0.0, 1.0)
+            } else {
+                j.alpha.sin_cos()
+            };
             let yn = yr * ca + z * sa;
             let zn = z * ca - yr * sa;
             r = Matrix3::from_columns(&[xr, yn, zn]);
