@@ -23,8 +23,12 @@ use crate::geometry::{Obstacle, Point, Space};
 /// Sub-motions shorter than this (joint-space length, radians) are not bisected further.
 pub const FLOOR_RAD: f64 = 1e-6;
 /// A motion longer than twice this (radians) first looks for a colliding configuration at
-/// dyadic points about this far apart ([`ArmSpace::certify_motion`]).
+/// dyadic points about this far apart, at most [`MAX_PROBE_LEVELS`] levels deep
+/// ([`ArmSpace::certify_motion`]).
 pub const PROBE_SPACING_RAD: f64 = 0.25;
+/// Dyadic levels of those probes at most: the midpoint, then the quarter points (measured:
+/// deeper levels cost RRT-Connect more on free motions than they save RRT* on blocked ones).
+pub const MAX_PROBE_LEVELS: u32 = 2;
 /// Most clearance evaluations one motion check makes before it gives up (invalid).
 pub const MAX_CERTIFY_STEPS: usize = 200_000;
 
@@ -335,7 +339,10 @@ impl<const N: usize> ArmSpace<N> {
         // advancing toward it. A colliding configuration is a definite answer.
         let probes = (len / PROBE_SPACING_RAD).ceil() as usize;
         if probes >= 2 {
-            let levels = probes.next_power_of_two().trailing_zeros();
+            let levels = probes
+                .next_power_of_two()
+                .trailing_zeros()
+                .min(MAX_PROBE_LEVELS);
             for level in 1..=levels {
                 let n = 1u32 << level;
                 for i in (1..n).step_by(2) {
