@@ -1,7 +1,8 @@
 //! Figures of arm scenes. In the workspace: the obstacles, the arm at start and at goal
 //! (solid, two colours), ten intermediate poses along the smoothed path (ghosted, fading in
-//! along the way) and the end-effector trace; links are drawn as capsules (lines as wide as
-//! the capsules, round joints). For 2-joint arms, the configuration space as well: the
+//! along the way) and the end-effector trace. Links are capsules: in 3D shaded capsule meshes
+//! of the arm's link radius ([`Item::Capsule`], one per capsule piece), in 2D lines as wide as
+//! the capsules with round joints. For 2-joint arms, the configuration space as well: the
 //! C-obstacles rasterised over (q1, q2) with the planners' own validity check, under the
 //! tree and the raw, pruned and smoothed paths in joint space.
 
@@ -42,8 +43,30 @@ fn arm_polyline(arm: &Arm, q: &[f64]) -> Vec<P3> {
     pts
 }
 
-/// The items of one pose: the links as wide lines, the joints as discs of the same width.
-fn pose_items(arm: &Arm, q: &[f64], color: Rgba, width_px: f32) -> Vec<Item> {
+/// How the poses of an arm are drawn: the pixel width of 2D links (and of the legend's
+/// swatches), and whether the scene is 3D (links as capsules of the arm's link radius).
+#[derive(Debug, Clone, Copy)]
+struct PoseStyle {
+    width_px: f32,
+    capsules: bool,
+}
+
+/// The items of one pose: in 3D one capsule per capsule piece, in 2D the links as wide lines
+/// and the joints as discs of the same width.
+fn pose_items(arm: &Arm, q: &[f64], color: Rgba, style: PoseStyle) -> Vec<Item> {
+    if style.capsules {
+        return arm
+            .pieces(q)
+            .iter()
+            .map(|p| Item::Capsule {
+                a: [p.a[0], p.a[1], p.a[2]],
+                b: [p.b[0], p.b[1], p.b[2]],
+                radius: arm.link_radius,
+                color,
+            })
+            .collect();
+    }
+    let width_px = style.width_px;
     let pts = arm_polyline(arm, q);
     vec![
         Item::Polyline {
@@ -61,10 +84,14 @@ fn pose_items(arm: &Arm, q: &[f64], color: Rgba, width_px: f32) -> Vec<Item> {
     ]
 }
 
-/// Link width in pixels: the capsule's diameter at the base's scale (at least 2 px).
-fn link_width(fig_area: PixelRect, scene: &Scene, arm: &Arm) -> f32 {
+/// The pose style of a figure: link width in pixels, the capsule's diameter at the base's
+/// scale (at least 2 px); capsules in 3D.
+fn pose_style(fig_area: PixelRect, scene: &Scene, arm: &Arm) -> PoseStyle {
     let px_per_unit = fig_area.width() / (scene.bounds_max[0] - scene.bounds_min[0]);
-    ((2.0 * arm.link_radius * px_per_unit) as f32).max(2.0)
+    PoseStyle {
+        width_px: ((2.0 * arm.link_radius * px_per_unit) as f32).max(2.0),
+        capsules: scene.dim == 3,
+    }
 }
 
 /// `n` configurations evenly spread by joint-space arc length strictly inside the path
@@ -105,7 +132,8 @@ pub fn arm_planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) 
     let arm = arm_of(scene);
     let r = &replay.record;
     let planner = r.planner;
-    let w = link_width(lay.area, scene, &arm);
+    let style = pose_style(lay.area, scene, &arm);
+    let w = style.width_px;
     let mut items = obstacle_items(scene);
     let mut legend = obstacle_legend(scene);
     let color = planner_color(planner);
@@ -115,7 +143,7 @@ pub fn arm_planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) 
         for (i, q) in g.iter().enumerate() {
             // Fading in along the path: from faint to about half opacity.
             let a = 40 + (100 * (i + 1) / g.len().max(1)) as u8;
-            items.extend(pose_items(&arm, q, color.alpha(a), w));
+            items.extend(pose_items(&arm, q, color.alpha(a), style));
         }
         if !g.is_empty() {
             legend.push(LegendEntry {
@@ -152,7 +180,7 @@ pub fn arm_planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) 
     } else {
         subtitle.push_str(&format!("no path in {} iterations", r.iterations));
     }
-    add_poses(scene, &arm, w, &mut items, &mut legend);
+    add_poses(scene, &arm, style, &mut items, &mut legend);
     lay.figure(
         scene,
         format!("{}-{}", scene.name, planner.name()),
@@ -167,12 +195,13 @@ pub fn arm_planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) 
 fn add_poses(
     scene: &Scene,
     arm: &Arm,
-    w: f32,
+    style: PoseStyle,
     items: &mut Vec<Item>,
     legend: &mut Vec<LegendEntry>,
 ) {
-    items.extend(pose_items(arm, &scene.start, START_POSE, w));
-    items.extend(pose_items(arm, &scene.goal, GOAL_POSE, w));
+    let w = style.width_px;
+    items.extend(pose_items(arm, &scene.start, START_POSE, style));
+    items.extend(pose_items(arm, &scene.goal, GOAL_POSE, style));
     legend.push(LegendEntry {
         label: "Start pose".into(),
         swatch: Swatch::Line(START_POSE, w.min(12.0)),
@@ -188,7 +217,7 @@ pub fn arm_compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOption
     let lay = layout(scene, opts);
     let u = lay.u;
     let arm = arm_of(scene);
-    let w = link_width(lay.area, scene, &arm);
+    let style = pose_style(lay.area, scene, &arm);
     let mut items = obstacle_items(scene);
     let mut legend = obstacle_legend(scene);
     let tw = (4.0 * u) as f32;
@@ -218,7 +247,7 @@ pub fn arm_compare_figure(scene: &Scene, replays: &[Replay], opts: &FigureOption
             swatch: Swatch::Line(planner_color(r.planner), tw),
         });
     }
-    add_poses(scene, &arm, w, &mut items, &mut legend);
+    add_poses(scene, &arm, style, &mut items, &mut legend);
     let run = replays.first().map_or(0, |r| r.record.run);
     let seed = replays.first().map_or(0, |r| r.record.seed);
     lay.figure(

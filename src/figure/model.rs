@@ -111,6 +111,21 @@ pub enum Item {
     },
     /// 2D raster layer (an occupancy grid), drawn texel for texel.
     Image(super::raster::Raster),
+    /// 3D shaded capsule: the points within `radius` of the segment `a`–`b` (a cylinder
+    /// with two hemispherical caps; a ball when `a == b`), e.g. one link piece of an arm.
+    /// Opaque capsules hide what lies behind them (lines and markers included); translucent
+    /// ones are drawn once over what lies behind, so a ghosted arm shows through. Seen from
+    /// +z in a 2D figure.
+    Capsule {
+        /// Segment start (centre of the first cap).
+        a: P3,
+        /// Segment end (centre of the second cap).
+        b: P3,
+        /// Radius in world units.
+        radius: f64,
+        /// Base colour before shading; its alpha is the capsule's opacity.
+        color: Rgba,
+    },
     /// 3D shaded axis-aligned box.
     Cuboid {
         /// Lower corner.

@@ -1,11 +1,15 @@
 //! Depth-sorted primitives of a 3D figure (the painter's algorithm on
-//! [`View::project`]`[2]`): obstacle faces and spheres back to front, then lines (split into
-//! short pieces; pieces whose midpoint the eye cannot see past an obstacle are dropped, the
-//! visible ones merged into runs) back to front, then markers (dropped when hidden) back to
-//! front, so markers such as start and goal stay on top of the path they sit on.
+//! [`View::project`]`[2]`): the solids (obstacle faces, spheres and capsules) back to front,
+//! then lines (split into short pieces; pieces whose midpoint the eye cannot see past an
+//! obstacle, or midpoint and edges past an opaque capsule, are dropped, the visible ones
+//! merged into runs) back to
+//! front, then markers (dropped when hidden) back to front, so markers such as start and
+//! goal stay on top of the path they sit on. Translucent capsules (ghosted arm poses) are
+//! sorted with the solids but hide nothing.
 
 use glam::DVec3;
 
+use super::capsule::capsule_prims;
 use super::flat::{item_prims, marker_prims, prims_2d, xy};
 use super::occlusion::{Occluder, hidden, separating_plane};
 use super::prim::Prim;
@@ -13,14 +17,40 @@ use super::solids::{cuboid_faces, sphere_prims};
 use crate::figure::Figure;
 use crate::figure::model::{Item, P3, Rgba, View};
 
+/// What hides the pieces of a line: an obstacle hides a piece whose midpoint it hides; the
+/// opaque capsules (arm links, as thin as a few pieces) one whose midpoint and both edges,
+/// half the line's width to either side, they hide, so that a trace running along a link's
+/// silhouette shows where its edge does (as in wgpu, which tests every pixel's depth).
+struct Hiders<'a> {
+    obstacles: &'a [Occluder],
+    capsules: &'a [Occluder],
+}
+
+impl Hiders<'_> {
+    fn hide(&self, v: &View, eye: DVec3, p0: DVec3, p1: DVec3, half_width_px: f64) -> bool {
+        let mid = (p0 + p1) * 0.5;
+        if hidden(eye, mid, self.obstacles) {
+            return true;
+        }
+        if self.capsules.is_empty() || !hidden(eye, mid, self.capsules) {
+            return false;
+        }
+        let Some(side) = (mid - eye).cross(p1 - p0).try_normalize() else {
+            return true;
+        };
+        let off = side * (half_width_px / v.pixels_per_unit(mid.to_array()).max(1e-12));
+        hidden(eye, mid + off, self.capsules) && hidden(eye, mid - off, self.capsules)
+    }
+}
+
 /// Splits a polyline into short pieces, drops hidden pieces and merges the rest into runs
 /// of at most `MAX_RUN` pieces; returns (depth, run in world coordinates).
 fn visible_runs(
     v: &View,
     eye: DVec3,
-    occ: &[Occluder],
+    hiders: &Hiders<'_>,
     pts: &[P3],
-    piece: f64,
+    (piece, half_width_px): (f64, f64),
 ) -> Vec<(f64, Vec<P3>)> {
     const MAX_RUN: usize = 12;
     let mut out = Vec::new();
@@ -45,7 +75,7 @@ fn visible_runs(
             let p0 = a + (b - a) * (k as f64 / n as f64);
             let p1 = a + (b - a) * ((k + 1) as f64 / n as f64);
             let mid = (p0 + p1) * 0.5;
-            if hidden(eye, mid, occ) {
+            if hiders.hide(v, eye, p0, p1, half_width_px) {
                 flush(&mut run, &mut depth_sum, &mut pieces, &mut out);
                 continue;
             }
@@ -65,7 +95,7 @@ fn visible_runs(
     out
 }
 
-/// An obstacle's primitives with its depth and (for boxes and spheres) its shape.
+/// A solid's primitives with its depth and (for boxes, spheres and capsules) its shape.
 struct Solid {
     depth: f64,
     shape: Option<Occluder>,
@@ -122,7 +152,6 @@ pub fn prims_3d(fig: &Figure) -> Vec<Prim> {
         ),
         View::Ortho2 { .. } => return prims_2d(fig),
     };
-    let piece = (diag / 100.0).max(1e-9);
     let occ: Vec<Occluder> = fig
         .items
         .iter()
@@ -133,15 +162,36 @@ pub fn prims_3d(fig: &Figure) -> Vec<Prim> {
             Item::Sphere { center, radius, .. } => {
                 Some(Occluder::Ball(DVec3::from(*center), *radius))
             }
+            Item::Capsule {
+                a,
+                b,
+                radius,
+                color,
+            } if color.3 == 255 => {
+                Some(Occluder::Capsule(DVec3::from(*a), DVec3::from(*b), *radius))
+            }
             _ => None,
         })
         .collect();
+    let (capsules, obstacles): (Vec<Occluder>, Vec<Occluder>) =
+        occ.iter().partition(|o| matches!(o, Occluder::Capsule(..)));
+    let hiders = Hiders {
+        obstacles: &obstacles,
+        capsules: &capsules,
+    };
+    // Pieces of a hundredth of the diagonal, or of a quarter of the thinnest opaque capsule
+    // (an arm's links are thin: the end-effector trace runs along their silhouettes).
+    let thinnest = capsules.iter().fold(f64::INFINITY, |m, o| match o {
+        Occluder::Capsule(_, _, r) => m.min(r * 0.25),
+        _ => m,
+    });
+    let piece = (diag / 100.0).min(thinnest).max(1e-9);
     let mut solids: Vec<Solid> = Vec::new();
     let mut lines: Vec<(f64, Prim)> = Vec::new();
     let mut marks: Vec<(f64, Vec<Prim>)> = Vec::new();
     let pr = |p: P3| xy(v.project(p));
     let path_prims = |lines: &mut Vec<(f64, Prim)>, pts: &[P3], color: Rgba, width: f64| {
-        for (d, run) in visible_runs(v, eye, &occ, pts, piece) {
+        for (d, run) in visible_runs(v, eye, &hiders, pts, (piece, 0.5 * width)) {
             lines.push((
                 d,
                 Prim::Path {
@@ -179,6 +229,16 @@ pub fn prims_3d(fig: &Figure) -> Vec<Prim> {
                 depth: v.project(*center)[2],
                 shape: Some(Occluder::Ball(DVec3::from(*center), *radius)),
                 prims: sphere_prims(v, *center, *radius, *color),
+            }),
+            Item::Capsule {
+                a,
+                b,
+                radius,
+                color,
+            } => solids.push(Solid {
+                depth: v.project(mid(a, b))[2],
+                shape: Some(Occluder::Capsule(DVec3::from(*a), DVec3::from(*b), *radius)),
+                prims: vec![capsule_prims(v, *a, *b, *radius, *color)],
             }),
             // Raster layers belong to 2D figures (grid maps are 2D only).
             Item::Image(_) => {}

@@ -1,6 +1,7 @@
 //! Display-list items → primitives in display-list order: the whole of a 2D figure, and
 //! the single items that a 3D figure sorts by depth.
 
+use super::capsule::capsule_prims;
 use super::prim::Prim;
 use super::solids::{cuboid_faces, sphere_prims};
 use crate::figure::Figure;
@@ -133,6 +134,12 @@ pub(super) fn item_prims(fig: &Figure, item: &Item, out: &mut Vec<Prim>) {
         Item::Cuboid { min, max, color } => {
             out.extend(cuboid_faces(v, *min, *max, *color).into_iter().map(|f| f.1));
         }
+        Item::Capsule {
+            a,
+            b,
+            radius,
+            color,
+        } => out.push(capsule_prims(v, *a, *b, *radius, *color)),
     }
 }
 

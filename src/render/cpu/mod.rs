@@ -10,8 +10,10 @@
 //! anti-aliased edges and sub-pixel placement; pixels that no primitive touches come back
 //! bit-exact.
 
+mod capsule;
 pub mod clip;
 pub mod depth;
+mod facets;
 pub mod flat;
 mod occlusion;
 pub mod prim;

@@ -3,6 +3,8 @@
 
 use glam::DVec3;
 
+use super::capsule::{closest_points, segment_box_nearest};
+
 /// An occluding obstacle for visibility tests.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) enum Occluder {
@@ -10,6 +12,34 @@ pub(super) enum Occluder {
     Box(DVec3, DVec3),
     /// Ball: centre and radius.
     Ball(DVec3, f64),
+    /// Capsule: segment end points and radius.
+    Capsule(DVec3, DVec3, f64),
+}
+
+impl Occluder {
+    /// The smallest `n·x` over the shape (its support in direction `−n`).
+    fn min_along(&self, n: DVec3) -> f64 {
+        match *self {
+            Occluder::Box(lo, hi) => (0..3).map(|k| (n[k] * lo[k]).min(n[k] * hi[k])).sum(),
+            Occluder::Ball(c, r) => n.dot(c) - r,
+            Occluder::Capsule(a, b, r) => n.dot(a).min(n.dot(b)) - r,
+        }
+    }
+
+    /// The largest `n·x` over the shape.
+    fn max_along(&self, n: DVec3) -> f64 {
+        -self.min_along(-n)
+    }
+
+    /// The shape's core (box, centre, segment) as the segment `(p, q)` and its radius, for
+    /// balls and capsules.
+    fn core(&self) -> Option<(DVec3, DVec3, f64)> {
+        match *self {
+            Occluder::Box(..) => None,
+            Occluder::Ball(c, r) => Some((c, c, r)),
+            Occluder::Capsule(a, b, r) => Some((a, b, r)),
+        }
+    }
 }
 
 /// `v` scaled to unit length, or `None` when it is shorter than 1e-12.
@@ -51,7 +81,34 @@ pub(super) fn hidden(eye: DVec3, p: DVec3, occ: &[Occluder]) -> bool {
             let t = (-b - disc.sqrt()) / (2.0 * a);
             t > 0.0 && t < t_end
         }
+        Occluder::Capsule(a, b, r) => {
+            // The sight line meets the capsule before `p`, the eye being outside it.
+            let outside = eye.distance(closest_points(eye, eye, a, b).1) > r;
+            let (s, c) = closest_points(eye, eye + d * t_end, a, b);
+            outside && s.distance(c) < r
+        }
     })
+}
+
+/// A plane separating two shapes, one of them a capsule, from the line through their
+/// closest points (for a box: the nearest point of the box to the capsule's nearest point),
+/// checked against both shapes' extents along its normal.
+fn capsule_plane(a: &Occluder, b: &Occluder) -> Option<(DVec3, f64)> {
+    let (pa, pb) = match (a.core(), b.core(), *a, *b) {
+        (Some((p1, q1, _)), Some((p2, q2, _)), ..) => closest_points(p1, q1, p2, q2),
+        (Some((p, q, _)), None, _, Occluder::Box(lo, hi)) => {
+            let s = segment_box_nearest(p, q, lo, hi)?;
+            (s, s.clamp(lo, hi))
+        }
+        (None, Some((p, q, _)), Occluder::Box(lo, hi), _) => {
+            let s = segment_box_nearest(p, q, lo, hi)?;
+            (s.clamp(lo, hi), s)
+        }
+        _ => return None,
+    };
+    let n = unit(pa - pb)?;
+    let d = b.max_along(n);
+    (a.min_along(n) >= d).then_some((n, d))
 }
 
 /// A plane `n·x = d` with `a` on the side `n·x ≥ d` and `b` on the other, if the two
@@ -81,6 +138,7 @@ pub(super) fn separating_plane(a: &Occluder, b: &Occluder) -> Option<(DVec3, f64
             ((c - q).length() >= r).then(|| (n, n.dot(q)))
         }
         (Occluder::Box(..), Occluder::Ball(..)) => separating_plane(b, a).map(|(n, d)| (-n, -d)),
+        (Occluder::Capsule(..), _) | (_, Occluder::Capsule(..)) => capsule_plane(a, b),
     }
 }
 
@@ -116,5 +174,40 @@ mod tests {
         // Overlapping shapes have no separating plane.
         let touching = Occluder::Ball(DVec3::new(0.5, 0.5, 1.5), 1.0);
         assert_eq!(separating_plane(&touching, &a), None);
+    }
+
+    #[test]
+    fn capsules_hide_and_are_separated() {
+        let eye = DVec3::new(0.0, 0.0, 10.0);
+        let link = Occluder::Capsule(DVec3::new(-2.0, 0.0, 5.0), DVec3::new(2.0, 0.0, 5.0), 0.5);
+        assert!(hidden(eye, DVec3::ZERO, &[link]));
+        assert!(
+            hidden(eye, DVec3::new(2.3, 0.0, 0.0), &[link]),
+            "behind a cap"
+        );
+        assert!(!hidden(eye, DVec3::new(0.0, 1.5, 0.0), &[link]));
+        assert!(
+            !hidden(eye, DVec3::new(0.0, 0.0, 7.0), &[link]),
+            "in front of it"
+        );
+        // Above a table: the plane of the table top, whichever way round.
+        let table = Occluder::Box(DVec3::new(-5.0, -5.0, -1.0), DVec3::new(5.0, 5.0, 4.0));
+        let (n, d) = separating_plane(&link, &table).expect("apart");
+        assert!(
+            (n - DVec3::Z).length() < 1e-6 && (d - 4.0).abs() < 1e-6,
+            "{n} {d}"
+        );
+        let (m, e) = separating_plane(&table, &link).expect("apart");
+        // (The plane through the other shape's extreme point: z = 4.5, the capsule's bottom.)
+        assert!((m + n).length() < 1e-6 && (e + 4.5).abs() < 1e-6, "{m} {e}");
+        // Crossing capsules one above the other; a capsule through the box has no plane.
+        let other = Occluder::Capsule(DVec3::new(0.0, -2.0, 7.0), DVec3::new(0.0, 2.0, 7.0), 0.5);
+        let (n, d) = separating_plane(&other, &link).expect("apart");
+        assert!((n - DVec3::Z).length() < 1e-12 && (d - 5.5).abs() < 1e-12);
+        let through = Occluder::Capsule(DVec3::new(0.0, 0.0, 3.0), DVec3::new(0.0, 0.0, 6.0), 0.5);
+        assert_eq!(separating_plane(&through, &table), None);
+        assert_eq!(separating_plane(&through, &link), None);
+        let ball = Occluder::Ball(DVec3::new(0.0, 0.0, 8.0), 1.0);
+        assert!(separating_plane(&ball, &link).is_some_and(|(n, _)| n.z > 0.99));
     }
 }

@@ -43,6 +43,15 @@ pub enum Prim {
         /// Pixel position of texel-space (width, height).
         bottom_right: [f64; 2],
     },
+    /// The front-facing facets of one convex solid (a capsule), which tile its silhouette
+    /// and share their edges exactly: on a pixel backend every pixel whose centre lies in
+    /// the silhouette is filled by exactly one facet, so a translucent solid shows no seams
+    /// (`cpu/facets.rs`); on a vector backend each facet is a polygon, opaque ones grown by
+    /// 0.4 px with a hairline of their colour (as sphere facets) so no seams show there.
+    Facets {
+        /// Convex polygons in figure pixels, with their fill colours.
+        polys: Vec<(Vec<[f64; 2]>, Rgba)>,
+    },
     /// Open polyline.
     Path {
         /// Vertices.
@@ -278,6 +287,19 @@ pub fn draw_prim<DB: DrawingBackend>(
             top_left,
             bottom_right,
         } => draw_image(db, cv, raster, *top_left, *bottom_right),
+        Prim::Facets { polys } if cv.raster => super::facets::fill_by_pixel_centres(db, cv, polys),
+        Prim::Facets { polys } => {
+            for (pts, fill) in polys {
+                if fill.3 == 255 {
+                    let mut grown = pts.clone();
+                    super::facets::grow(&mut grown, 0.4);
+                    draw_poly(db, cv, &grown, *fill, Some((*fill, 0.5)))?;
+                } else {
+                    draw_poly(db, cv, pts, *fill, None)?;
+                }
+            }
+            Ok(())
+        }
         Prim::Path { pts, color, width } => {
             let style = stroke_style(*color, cv.px(*width));
             for run in clip_polyline(pts, &cv.clip) {

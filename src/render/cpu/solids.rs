@@ -91,19 +91,7 @@ pub(super) fn sphere_prims(v: &View, center: P3, radius: f64, base: Rgba) -> Vec
                 .collect();
             pts.dedup_by(|a, b| (a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9);
             // Grow each facet by 0.4 px so neighbours overlap and no seams show.
-            let k = pts.len() as f64;
-            let (mx, my) = (
-                pts.iter().map(|p| p[0]).sum::<f64>() / k,
-                pts.iter().map(|p| p[1]).sum::<f64>() / k,
-            );
-            for p in &mut pts {
-                let (dx, dy) = (p[0] - mx, p[1] - my);
-                let l = (dx * dx + dy * dy).sqrt();
-                if l > 1e-9 {
-                    p[0] += dx / l * 0.4;
-                    p[1] += dy / l * 0.4;
-                }
-            }
+            super::facets::grow(&mut pts, 0.4);
             let fill = scale_rgb(base, model::shade(n.to_array()));
             out.push(Prim::Poly {
                 pts,

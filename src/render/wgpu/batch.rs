@@ -1,100 +1,14 @@
 //! CPU side of the wgpu renderer: turns a figure's display list into per-pipeline instance
-//! arrays and an ordered list of draws (one per item, in `fig.items` order).
+//! arrays and an ordered list of draws (one per item, in `fig.items` order; in 3D the solids
+//! come first, see [`super::capsule::order_3d`]).
 
-use bytemuck::{Pod, Zeroable};
 use glam::{Vec2, Vec3, Vec4};
 
+use super::instances::{
+    CapsuleInstance, ImageInstance, LineInstance, MarkerInstance, MeshInstance, ShapeInstance,
+};
 use crate::figure::model::{Figure, Item, MarkerShape, P3, Rgba};
 use crate::figure::raster::Raster;
-
-/// One line segment (a tree edge or a polyline piece).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct LineInstance {
-    /// First end point (world).
-    pub p0: Vec3,
-    /// Half the drawn width in pixels (at least 0.5).
-    pub half_width: f32,
-    /// Second end point (world).
-    pub p1: Vec3,
-    /// Padding.
-    pub _pad: f32,
-    /// Premultiplied colour.
-    pub color: Vec4,
-}
-
-/// One marker.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct MarkerInstance {
-    /// Position (world).
-    pub pos: Vec3,
-    /// Radius (circle) or half side (square) in pixels.
-    pub radius: f32,
-    /// Premultiplied fill.
-    pub fill: Vec4,
-    /// Premultiplied outline (zero when none).
-    pub outline: Vec4,
-    /// 0 = circle, 1 = square.
-    pub shape: u32,
-    /// Half the outline width in pixels (0 when none).
-    pub outline_half: f32,
-    /// Padding.
-    pub _pad: [f32; 2],
-}
-
-/// One 2D obstacle (disc or rectangle).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct ShapeInstance {
-    /// Disc: centre; rectangle: lower corner (world).
-    pub a: Vec2,
-    /// Disc: `[radius, 0]`; rectangle: upper corner (world).
-    pub b: Vec2,
-    /// Premultiplied fill.
-    pub fill: Vec4,
-    /// Premultiplied stroke.
-    pub stroke: Vec4,
-    /// 0 = disc, 1 = rectangle.
-    pub kind: u32,
-    /// Half the stroke width in pixels.
-    pub stroke_half: f32,
-    /// Padding.
-    pub _pad: [f32; 2],
-}
-
-/// One 3D obstacle: world = `offset + mesh_position * scale`.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct MeshInstance {
-    /// Straight-alpha base colour (shaded, then premultiplied, in the shader); first, so
-    /// that it sits on a 16-byte boundary.
-    pub color: Vec4,
-    /// Translation (sphere centre; cuboid lower corner).
-    pub offset: Vec3,
-    /// Per-axis scale (sphere radius; cuboid size).
-    pub scale: Vec3,
-    /// Padding.
-    pub _pad: [f32; 2],
-}
-
-/// One raster layer: the world rectangle its texture covers.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct ImageInstance {
-    /// Lower-left corner (world).
-    pub lo: Vec2,
-    /// Upper-right corner (world).
-    pub hi: Vec2,
-}
-
-// Instance strides as the vertex layouts in `pipelines.rs` expect them (no hidden padding:
-// `Pod` would not derive otherwise).
-const _: () = assert!(size_of::<LineInstance>() == 48);
-const _: () = assert!(size_of::<MarkerInstance>() == 64);
-const _: () = assert!(size_of::<ShapeInstance>() == 64);
-const _: () = assert!(size_of::<MeshInstance>() == 48);
-const _: () = assert!(size_of::<ImageInstance>() == 16);
 
 /// Which pipeline (and instance array) a draw uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -110,6 +24,14 @@ pub enum DrawKind {
     Spheres(usize),
     /// [`MeshInstance`]s with the unit cube mesh.
     Cuboids,
+    /// [`CapsuleInstance`]s with the unit capsule mesh of this level of detail (index into
+    /// [`super::mesh::SPHERE_LODS`]), opaque (depth written) or translucent.
+    Capsules {
+        /// Level of detail.
+        lod: usize,
+        /// Whether the colour is opaque.
+        opaque: bool,
+    },
     /// One [`ImageInstance`] with the texture of `rasters[i]`.
     Image(usize),
 }
@@ -134,11 +56,14 @@ pub struct Batch {
     pub shapes: Vec<ShapeInstance>,
     /// Spheres and cuboids (both use the mesh pipeline).
     pub meshes: Vec<MeshInstance>,
+    /// Capsules.
+    pub capsules: Vec<CapsuleInstance>,
     /// Raster layers' extents.
     pub images: Vec<ImageInstance>,
     /// Raster layers' texels, one texture each (`images[i]` shows `rasters[i]`).
     pub rasters: Vec<Raster>,
-    /// Draws in `fig.items` order (empty items produce none).
+    /// Draws in `fig.items` order (empty items produce none; 3D figures reordered by
+    /// [`super::capsule::order_3d`]).
     pub draws: Vec<Draw>,
 }
 
@@ -328,7 +253,24 @@ impl Batch {
                     });
                     b.push(DrawKind::Cuboids, start, b.meshes.len());
                 }
+                Item::Capsule {
+                    a,
+                    b: end,
+                    radius,
+                    color,
+                } => {
+                    let start = b.capsules.len();
+                    b.capsules
+                        .push(super::capsule::capsule_instance(*a, *end, *radius, *color));
+                    let mid = [0, 1, 2].map(|k| 0.5 * (a[k] + end[k]));
+                    let lod = super::mesh::sphere_lod(radius * fig.view.pixels_per_unit(mid));
+                    let opaque = color.3 == 255;
+                    b.push(DrawKind::Capsules { lod, opaque }, start, b.capsules.len());
+                }
             }
+        }
+        if fig.is_3d() {
+            super::capsule::order_3d(fig, &mut b);
         }
         b
     }

@@ -8,7 +8,7 @@ use wgpu::util::DeviceExt;
 use super::frame::Globals;
 use super::pipelines::{COLOR_FORMAT, DEPTH_FORMAT, Pipelines};
 use super::targets::GrowBuffer;
-use super::{WgpuRenderer, mesh};
+use super::{WgpuRenderer, capsule, mesh};
 use crate::render::{NO_GPU_ENV, RenderError, gpu_disabled_by_env};
 
 /// Requests an adapter, Vulkan first (lavapipe included) and GL only when Vulkan has
@@ -100,6 +100,10 @@ impl WgpuRenderer {
             .iter()
             .map(|&segments| meshes.append(&mesh::unit_sphere(segments)))
             .collect();
+        let capsule_indices = mesh::SPHERE_LODS
+            .iter()
+            .map(|&segments| meshes.append(&capsule::unit_capsule(segments)))
+            .collect();
         let mesh_vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("planfig mesh vertices"),
             contents: bytemuck::cast_slice(&meshes.vertices),
@@ -126,11 +130,13 @@ impl WgpuRenderer {
             mesh_vertices,
             mesh_indices,
             sphere_indices,
+            capsule_indices,
             cube_indices,
             lines: GrowBuffer::default(),
             markers: GrowBuffer::default(),
             shapes: GrowBuffer::default(),
             meshes: GrowBuffer::default(),
+            capsules: GrowBuffer::default(),
             images: GrowBuffer::default(),
             image_layout,
             targets: None,

@@ -81,6 +81,12 @@ impl WgpuRenderer {
             bytemuck::cast_slice(&batch.images),
             "planfig images",
         );
+        self.capsules.upload(
+            device,
+            queue,
+            bytemuck::cast_slice(&batch.capsules),
+            "planfig capsules",
+        );
         let raster_groups: Vec<wgpu::BindGroup> = batch
             .rasters
             .iter()
@@ -146,6 +152,16 @@ impl WgpuRenderer {
                         DrawKind::Markers => (&p.markers[d3], &self.markers),
                         DrawKind::Shapes => (&p.shapes, &self.shapes),
                         DrawKind::Spheres(_) | DrawKind::Cuboids => (&p.mesh, &self.meshes),
+                        DrawKind::Capsules { opaque, .. } => {
+                            let k = if d3 == 0 {
+                                0
+                            } else if opaque {
+                                1
+                            } else {
+                                2
+                            };
+                            (&p.capsules[k], &self.capsules)
+                        }
                         DrawKind::Image(_) => (&p.image, &self.images),
                     };
                     let Some(buffer) = &buffer.buffer else {
@@ -153,7 +169,7 @@ impl WgpuRenderer {
                     };
                     pass.set_pipeline(pipeline);
                     match draw.kind {
-                        DrawKind::Spheres(_) | DrawKind::Cuboids => {
+                        DrawKind::Spheres(_) | DrawKind::Cuboids | DrawKind::Capsules { .. } => {
                             pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
                             pass.set_vertex_buffer(1, buffer.slice(..));
                             pass.set_index_buffer(
@@ -162,6 +178,7 @@ impl WgpuRenderer {
                             );
                             let indices = match draw.kind {
                                 DrawKind::Spheres(lod) => self.sphere_indices[lod].clone(),
+                                DrawKind::Capsules { lod, .. } => self.capsule_indices[lod].clone(),
                                 _ => self.cube_indices.clone(),
                             };
                             pass.draw_indexed(indices, 0, range);

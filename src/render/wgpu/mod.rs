@@ -14,12 +14,16 @@
 //! Primitives: lines are screen-space capsules (one instance per segment, round caps so
 //! polyline joints have no gaps), markers and 2D obstacles are signed-distance quads with
 //! anti-aliased edges and strokes, spheres are tessellated meshes and cuboids 12 triangles,
-//! both shaded per pixel exactly like [`crate::figure::model::shade`]. Raster layers
+//! capsules instanced capsule meshes (`capsule.rs`), all shaded per pixel exactly like
+//! [`crate::figure::model::shade`]. In 3D the solids that write depth are drawn first, then
+//! translucent capsules far to near, then lines and markers (as plotters orders them). Raster layers
 //! (occupancy grids) are textures, one texel per cell, read nearest-texel on a world quad.
 
 mod batch;
+mod capsule;
 mod device;
 mod frame;
+mod instances;
 mod mesh;
 mod pipelines;
 mod targets;
@@ -52,11 +56,14 @@ pub struct WgpuRenderer {
     mesh_indices: wgpu::Buffer,
     /// Index ranges of the sphere levels of detail in `mesh_indices`.
     sphere_indices: Vec<std::ops::Range<u32>>,
+    /// Index ranges of the capsule levels of detail in `mesh_indices`.
+    capsule_indices: Vec<std::ops::Range<u32>>,
     cube_indices: std::ops::Range<u32>,
     lines: GrowBuffer,
     markers: GrowBuffer,
     shapes: GrowBuffer,
     meshes: GrowBuffer,
+    capsules: GrowBuffer,
     images: GrowBuffer,
     /// Layout of the image pipeline's texture bind group.
     image_layout: wgpu::BindGroupLayout,

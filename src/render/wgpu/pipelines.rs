@@ -5,12 +5,14 @@ use std::mem::{offset_of, size_of};
 
 use wgpu::{
     BindGroupLayout, BlendState, ColorTargetState, ColorWrites, CompareFunction, DepthStencilState,
-    Device, FragmentState, MultisampleState, PipelineCompilationOptions, PrimitiveState,
+    Device, Face, FragmentState, MultisampleState, PipelineCompilationOptions, PrimitiveState,
     RenderPipeline, RenderPipelineDescriptor, ShaderModule, TextureFormat, VertexAttribute,
     VertexBufferLayout, VertexFormat, VertexState, VertexStepMode,
 };
 
-use super::batch::{ImageInstance, LineInstance, MarkerInstance, MeshInstance, ShapeInstance};
+use super::instances::{
+    CapsuleInstance, ImageInstance, LineInstance, MarkerInstance, MeshInstance, ShapeInstance,
+};
 use super::mesh::MeshVertex;
 
 /// Colour target format: plain (non-sRGB) RGBA8, so shader outputs of `byte / 255` come
@@ -28,6 +30,9 @@ enum Depth {
     Test,
     /// 3D solids: depth tested and written.
     TestWrite,
+    /// 3D translucent solids: hidden behind what is nearer or at the same depth (an opaque
+    /// pose drawn over a ghost in the same place), not written.
+    TestLess,
 }
 
 /// All pipelines of the renderer.
@@ -40,6 +45,9 @@ pub struct Pipelines {
     pub shapes: RenderPipeline,
     /// 3D spheres and cuboids (depth tested and written).
     pub mesh: RenderPipeline,
+    /// Capsules, back faces culled: `[2D (no depth attachment), 3D opaque (depth tested and
+    /// written), 3D translucent (depth tested strictly, not written)]`.
+    pub capsules: [RenderPipeline; 3],
     /// 2D raster layers (no depth attachment; bind group 1 holds the texture).
     pub image: RenderPipeline,
 }
@@ -73,6 +81,8 @@ struct Stage<'a> {
     vs: &'a str,
     fs: &'a str,
     buffers: &'a [Option<VertexBufferLayout<'a>>],
+    /// Faces to cull (closed meshes whose every pixel must be drawn once).
+    cull: Option<Face>,
 }
 
 impl Pipelines {
@@ -140,11 +150,18 @@ impl Pipelines {
                         compilation_options: PipelineCompilationOptions::default(),
                         buffers: stage.buffers,
                     },
-                    primitive: PrimitiveState::default(),
+                    primitive: PrimitiveState {
+                        cull_mode: stage.cull,
+                        ..PrimitiveState::default()
+                    },
                     depth_stencil: (depth != Depth::None).then(|| DepthStencilState {
                         format: DEPTH_FORMAT,
                         depth_write_enabled: Some(depth == Depth::TestWrite),
-                        depth_compare: Some(CompareFunction::LessEqual),
+                        depth_compare: Some(if depth == Depth::TestLess {
+                            CompareFunction::Less
+                        } else {
+                            CompareFunction::LessEqual
+                        }),
                         stencil: Default::default(),
                         bias: Default::default(),
                     }),
@@ -187,6 +204,7 @@ impl Pipelines {
             vs: "vs_line",
             fs: "fs_line",
             buffers: &[Some(instance_layout::<LineInstance>(&line_attrs))],
+            cull: None,
         };
 
         let marker_attrs = [
@@ -207,6 +225,7 @@ impl Pipelines {
             vs: "vs_marker",
             fs: "fs_marker",
             buffers: &[Some(instance_layout::<MarkerInstance>(&marker_attrs))],
+            cull: None,
         };
 
         let shape_attrs = [
@@ -227,6 +246,7 @@ impl Pipelines {
             vs: "vs_shape",
             fs: "fs_shape",
             buffers: &[Some(instance_layout::<ShapeInstance>(&shape_attrs))],
+            cull: None,
         };
 
         let vertex_attrs = [
@@ -255,6 +275,41 @@ impl Pipelines {
                 }),
                 Some(instance_layout::<MeshInstance>(&mesh_attrs)),
             ],
+            cull: None,
+        };
+        let mesh_vertex_layout = VertexBufferLayout {
+            array_stride: size_of::<MeshVertex>() as u64,
+            step_mode: VertexStepMode::Vertex,
+            attributes: &vertex_attrs,
+        };
+
+        let capsule_attrs = [
+            attr(2, Float32x4, offset_of!(CapsuleInstance, color)),
+            attr(3, Float32x3, offset_of!(CapsuleInstance, a)),
+            attr(4, Float32, offset_of!(CapsuleInstance, radius)),
+            attr(5, Float32x3, offset_of!(CapsuleInstance, b)),
+            attr(6, Float32x3, offset_of!(CapsuleInstance, x_axis)),
+            attr(7, Float32x3, offset_of!(CapsuleInstance, y_axis)),
+            attr(8, Float32x3, offset_of!(CapsuleInstance, z_axis)),
+        ];
+        // The capsule shader reuses the mesh shader's vertex input, output and fragment.
+        let capsule_module = module(
+            device,
+            "planfig capsule",
+            concat!(
+                include_str!("../../../shaders/mesh.wgsl"),
+                include_str!("../../../shaders/capsule.wgsl")
+            ),
+        );
+        let capsule = Stage {
+            module: &capsule_module,
+            vs: "vs_capsule",
+            fs: "fs_mesh",
+            buffers: &[
+                Some(mesh_vertex_layout),
+                Some(instance_layout::<CapsuleInstance>(&capsule_attrs)),
+            ],
+            cull: Some(Face::Back),
         };
 
         let image_attrs = [
@@ -271,6 +326,7 @@ impl Pipelines {
             vs: "vs_image",
             fs: "fs_image",
             buffers: &[Some(instance_layout::<ImageInstance>(&image_attrs))],
+            cull: None,
         };
 
         Pipelines {
@@ -285,6 +341,11 @@ impl Pipelines {
             ],
             shapes: make(&shapes, Depth::None, "planfig shapes"),
             mesh: make(&mesh, Depth::TestWrite, "planfig mesh"),
+            capsules: [
+                make(&capsule, Depth::None, "planfig capsules 2d"),
+                make(&capsule, Depth::TestWrite, "planfig capsules opaque"),
+                make(&capsule, Depth::TestLess, "planfig capsules translucent"),
+            ],
         }
     }
 }
