@@ -1,7 +1,7 @@
 //! Quadratic B-spline smoothing: eq. 6 and 7, clamping, exact length, verified freedom.
 
 use nalgebra::SVector;
-use planfig::geometry::{Obstacle, Point, World};
+use planfig::geometry::{Obstacle, Point, Space, World};
 use planfig::path::bspline::{MATRIX, basis, clamped, eval_span, smooth, span_length};
 use planfig::path::polyline_length;
 use proptest::prelude::*;
@@ -110,4 +110,75 @@ fn colliding_corner_is_repaired() {
     );
     assert!(s.collision_free && !s.fallback);
     assert!(world.polyline_free(&s.points));
+}
+
+/// A world that records every chain the smoother verifies.
+struct Recording {
+    world: World<2>,
+    chains: std::sync::Mutex<Vec<(Point<2>, Vec<Point<2>>)>>,
+}
+
+impl Space<2> for Recording {
+    fn lower(&self) -> Point<2> {
+        self.world.lower()
+    }
+    fn upper(&self) -> Point<2> {
+        self.world.upper()
+    }
+    fn point_free(&self, p: &Point<2>) -> bool {
+        self.world.point_free(p)
+    }
+    fn segment_free(&self, a: &Point<2>, b: &Point<2>) -> bool {
+        self.world.segment_free(a, b)
+    }
+    fn chain_free_within(
+        &self,
+        lo: &Point<2>,
+        hi: &Point<2>,
+        start: &Point<2>,
+        points: &[Point<2>],
+    ) -> bool {
+        self.chains.lock().unwrap().push((*start, points.to_vec()));
+        self.world.chain_free_within(lo, hi, start, points)
+    }
+    fn min_clearance(&self, points: &[Point<2>]) -> f64 {
+        self.world.min_clearance(points)
+    }
+}
+
+#[test]
+fn repair_rounds_verify_each_span_once() {
+    // A free corner, then the corner of the L that hugs the box and needs repairs.
+    let world = World::new(
+        SVector::from([0.0, 0.0]),
+        SVector::from([100.0, 100.0]),
+        vec![Obstacle::Box {
+            min: SVector::from([20.5, 0.0]),
+            max: SVector::from([100.0, 79.5]),
+        }],
+        0.0,
+    );
+    let ctrl = vec![
+        SVector::from([2.0, 2.0]),
+        SVector::from([20.0, 5.0]),
+        SVector::from([20.0, 80.0]),
+        SVector::from([95.0, 80.0]),
+    ];
+    assert!(world.polyline_free(&ctrl));
+    let rec = Recording {
+        world: world.clone(),
+        chains: Default::default(),
+    };
+    let s = smooth(&rec, &ctrl);
+    // The same curve as smoothing against the world itself.
+    assert_eq!(s, smooth(&world, &ctrl));
+    assert!(s.collision_free && !s.fallback);
+    // Control: repaired in several rounds, each of which starts from the first span again, so
+    // without the record of verified spans the first span would be verified once a round.
+    assert!(s.repairs >= 2, "{} repairs", s.repairs);
+    let chains = rec.chains.into_inner().unwrap();
+    for (i, c) in chains.iter().enumerate() {
+        assert!(!chains[..i].contains(c), "span verified twice: {c:?}");
+    }
+    assert!(chains.iter().any(|(start, _)| *start == ctrl[0]));
 }

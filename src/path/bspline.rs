@@ -105,7 +105,15 @@ struct Sampled<const D: usize> {
     bad_span: Option<usize>,
 }
 
-fn sample_and_verify<const D: usize>(world: &impl Space<D>, ctrl: &[Point<D>]) -> Sampled<D> {
+/// Samples the clamped curve of `ctrl` and verifies its spans up to the first that collides.
+/// A span is a function of its three control vertices, so one already verified free (in
+/// `free`, from an earlier repair round: a repair changes only the spans at its corner) is
+/// not verified again; spans verified free now are added to `free`.
+fn sample_and_verify<const D: usize>(
+    world: &impl Space<D>,
+    ctrl: &[Point<D>],
+    free: &mut Vec<[Point<D>; 3]>,
+) -> Sampled<D> {
     let b = clamped(ctrl);
     let mut points = vec![b[0]];
     let mut length = 0.0;
@@ -134,12 +142,15 @@ fn sample_and_verify<const D: usize>(world: &impl Space<D>, ctrl: &[Point<D>]) -
             }
             n *= 2;
         }
-        if bad_span.is_none() {
+        let key = [b[s], b[s + 1], b[s + 2]];
+        if bad_span.is_none() && !free.contains(&key) {
             // The span lies in the convex hull of its three control vertices, so in their
             // box.
             let lo = span[0].inf(span[1]).inf(span[2]);
             let hi = span[0].sup(span[1]).sup(span[2]);
-            if !world.chain_free_within(&lo, &hi, &start, &pts) {
+            if world.chain_free_within(&lo, &hi, &start, &pts) {
+                free.push(key);
+            } else {
                 bad_span = Some(s);
             }
         }
@@ -163,8 +174,9 @@ pub fn smooth<const D: usize>(world: &impl Space<D>, pruned: &[Point<D>]) -> Smo
     }
     let mut ctrl = pruned.to_vec();
     let mut repairs = 0;
+    let mut free = Vec::new();
     loop {
-        let s = sample_and_verify(world, &ctrl);
+        let s = sample_and_verify(world, &ctrl, &mut free);
         let Some(span) = s.bad_span else {
             return Smoothed {
                 points: s.points,
