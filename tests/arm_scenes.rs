@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use common::{planfig, s};
 use planfig::experiment::{RunRecord, run_one};
 use planfig::geometry::{Point, Space};
+use planfig::path::PostStage;
 use planfig::planner::{PlannerKind, Stopping};
 use planfig::scene::Scene;
 
@@ -102,15 +103,49 @@ fn every_planner_solves_the_ur5_with_verified_paths() {
     fifty_seeds::<6>(&scene("arm-ur5-table.toml"), 45);
 }
 
+fn pillar() -> Scene {
+    Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/scenes/arm-6dof-pillar.toml"))
+        .unwrap()
+}
+
 #[test]
 fn rrt_connect_solves_the_pillar_benchmark_scene() {
-    let pillar = Scene::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/scenes/arm-6dof-pillar.toml"),
-    )
-    .unwrap();
+    let pillar = pillar();
     for run in 0..10 {
         verify::<6>(&pillar, &run_one(&pillar, PlannerKind::RrtConnect, run, 1));
     }
+}
+
+/// The median smoothed joint-space length of rrt-connect over the arm benchmark's 51 seeds.
+fn pillar_median(sc: &Scene) -> f64 {
+    let mut lengths: Vec<f64> = (0..51)
+        .map(|run| {
+            let r = run_one(sc, PlannerKind::RrtConnect, run, sc.experiment.seed);
+            verify::<6>(sc, &r);
+            r.path.unwrap().length_smoothed
+        })
+        .collect();
+    lengths.sort_by(f64::total_cmp);
+    lengths[25]
+}
+
+#[test]
+fn the_pillar_shortcut_pipeline_reaches_the_ompl_length() {
+    // OMPL's simplifier takes its pillar scene's RRT-Connect paths to about 5.6 rad; our
+    // shortcut pipeline (the scene's post) must reach at most that at the median, with every
+    // path re-verified densely.
+    let sc = pillar();
+    assert_eq!(
+        sc.planner.post,
+        [PostStage::Prune, PostStage::Shortcut, PostStage::Bspline]
+    );
+    let median = pillar_median(&sc);
+    assert!(median <= 5.6, "median {median} rad");
+    // Control: pruning and smoothing alone stay well above it.
+    let mut plain = sc.clone();
+    plain.planner.post = vec![PostStage::Prune, PostStage::Bspline];
+    let without = pillar_median(&plain);
+    assert!(without > 6.0, "without shortcutting: {without} rad");
 }
 
 #[test]

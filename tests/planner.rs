@@ -5,7 +5,7 @@ use std::path::Path;
 use nalgebra::SVector;
 use planfig::experiment::{self, replay, run_one, seed::run_rng};
 use planfig::geometry::{Obstacle, World};
-use planfig::path::{polyline_length, prune::prune};
+use planfig::path::{PostStage, polyline_length, prune::prune};
 use planfig::planner::PlannerParams;
 use planfig::planner::budget::TracePoint;
 use planfig::planner::{PlannerKind, plan};
@@ -292,6 +292,46 @@ fn pruning_never_lengthens_and_stays_free() {
             assert_eq!(pruned.last(), raw.last());
         }
     }
+}
+
+/// Mean smoothed length of standard RRT on `scene` with the post-processing `post`, over
+/// `runs` seeds; every shortcut path recorded and free.
+fn mean_smoothed(scene: &Scene, post: Vec<PostStage>, runs: u32) -> f64 {
+    let mut s = scene.clone();
+    s.planner.post = post;
+    let shortcut = s.planner.post.contains(&PostStage::Shortcut);
+    let lengths: Vec<f64> = (0..runs)
+        .map(|run| {
+            let r = run_one(&s, PlannerKind::Rrt, run, s.experiment.seed);
+            let p = r.path.expect("standard RRT solves paper-2d");
+            assert!(p.smoothed_collision_free);
+            assert!(polyline_free(&s, &p.path_smoothed));
+            assert_eq!(p.length_shortcut.is_some(), shortcut);
+            if let Some(l) = p.length_shortcut {
+                assert!(l <= p.length_pruned + 1e-9);
+            }
+            p.length_smoothed
+        })
+        .collect();
+    lengths.iter().sum::<f64>() / f64::from(runs)
+}
+
+#[test]
+fn the_shortcut_pipeline_beats_ompl_simplify_max_on_paper_2d() {
+    // OMPL's RRT + simplifyMax: a mean of about 108.5 mm on the paper's 2D map.
+    let scene = shipped()
+        .into_iter()
+        .find(|s| s.name == "paper-2d")
+        .unwrap();
+    let with = mean_smoothed(
+        &scene,
+        vec![PostStage::Prune, PostStage::Shortcut, PostStage::Bspline],
+        200,
+    );
+    assert!(with <= 108.5, "{with} mm");
+    // Control: the paper's pipeline (no shortcutting) does not reach it.
+    let without = mean_smoothed(&scene, vec![PostStage::Prune, PostStage::Bspline], 200);
+    assert!(without > 108.5, "{without} mm");
 }
 
 #[test]

@@ -2,6 +2,7 @@
 //! smoothing, run as a pipeline of [`PostStage`]s.
 
 pub mod bspline;
+pub mod partial;
 pub mod prune;
 pub mod shortcut;
 
@@ -16,7 +17,8 @@ use crate::geometry::{Point, Space};
 pub enum PostStage {
     /// Greedy line-of-sight pruning of the vertices ([`prune`]).
     Prune,
-    /// Partial shortcutting at arbitrary positions ([`shortcut`]).
+    /// Per-coordinate straightening, partial shortcutting at arbitrary positions and vertex
+    /// reduction ([`shortcut`]).
     Shortcut,
     /// Clamped quadratic B-spline, verified ([`bspline`]); must be the last stage.
     Bspline,

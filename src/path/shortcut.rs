@@ -1,40 +1,47 @@
-//! Partial shortcutting, as OMPL's `PathSimplifier::shortcutPath` does it: pick two
-//! positions anywhere along the path (by arc length, not only at vertices), and replace
-//! the stretch between them by the straight segment when that segment is free and
-//! shorter.
+//! Shortcutting, as OMPL's `PathSimplifier` does it, in three passes:
+//!
+//! 1. per-coordinate straightening ([`super::partial`]): the detours of the coordinates that
+//!    an obstacle does not block;
+//! 2. partial shortcutting (`shortcutPath`): pick two positions anywhere along the path (by
+//!    arc length, not only at vertices), and replace the stretch between them by the straight
+//!    segment when that segment is free and shorter;
+//! 3. vertex reduction (`reduceVertices`, [`super::prune::reduce`]): random pairs of vertices
+//!    joined by a free segment.
 //!
 //! Positions are at most [`RANGE_RATIO`] × the path length apart and snap to a vertex
-//! within [`SNAP_RATIO`] × the length. The stage stops after [`MAX_EMPTY`] consecutive
-//! attempts without improvement or [`MAX_ATTEMPTS`] in all; the attempts draw from the
-//! run's seeded stream, so the result is reproducible.
+//! within [`SNAP_RATIO`] × the length. A cut that would save less than [`MIN_GAIN_RATIO`] of
+//! the length is not tested (near the taut path such cuts are many, each as dear to test as
+//! a long one, and worth little). The pass stops after [`MAX_EMPTY`] consecutive attempts
+//! without a cut or [`MAX_ATTEMPTS`] in all; the attempts draw from the run's seeded stream,
+//! so the result is reproducible.
 
 use rand::{Rng, RngExt};
 
 use crate::geometry::{Point, Space};
+use crate::path::{partial, prune};
 
 /// Largest distance between the two positions, as a fraction of the path length.
 pub const RANGE_RATIO: f64 = 0.33;
 /// Positions this close to a vertex (fraction of the length) snap to it.
 pub const SNAP_RATIO: f64 = 0.005;
-/// Consecutive attempts without improvement that end the stage.
-pub const MAX_EMPTY: usize = 60;
+/// Consecutive attempts without a cut that end the pass.
+pub const MAX_EMPTY: usize = 30;
 /// Attempts at most.
 pub const MAX_ATTEMPTS: usize = 2000;
-/// A shortcut that saves less than this fraction of the length is still taken, but does
-/// not count as an improvement (it does not restart the [`MAX_EMPTY`] count): without it,
-/// ever smaller cuts near the taut path keep the stage going to [`MAX_ATTEMPTS`].
-pub const MIN_GAIN_RATIO: f64 = 1e-3;
+/// A cut that would save less than this fraction of the length is not tested.
+pub const MIN_GAIN_RATIO: f64 = 1e-2;
 
 /// Where a position along the path lies: segment `i` (from vertex `i` to `i + 1`) and the
 /// point itself; `vertex` when it is one.
 #[derive(Debug, Clone, Copy)]
-struct Spot<const D: usize> {
-    seg: usize,
-    point: Point<D>,
-    vertex: Option<usize>,
+pub(crate) struct Spot<const D: usize> {
+    pub(crate) seg: usize,
+    pub(crate) point: Point<D>,
+    pub(crate) vertex: Option<usize>,
 }
 
-fn cumulative<const D: usize>(path: &[Point<D>]) -> Vec<f64> {
+/// Arc length at each vertex.
+pub(crate) fn cumulative<const D: usize>(path: &[Point<D>]) -> Vec<f64> {
     let mut s = Vec::with_capacity(path.len());
     let mut acc = 0.0;
     s.push(0.0);
@@ -45,7 +52,8 @@ fn cumulative<const D: usize>(path: &[Point<D>]) -> Vec<f64> {
     s
 }
 
-fn locate<const D: usize>(path: &[Point<D>], cum: &[f64], t: f64) -> Spot<D> {
+/// The position at arc length `t` (snapped to a vertex within [`SNAP_RATIO`] × the length).
+pub(crate) fn locate<const D: usize>(path: &[Point<D>], cum: &[f64], t: f64) -> Spot<D> {
     let total = cum[cum.len() - 1];
     let snap = SNAP_RATIO * total;
     // The vertex nearest to t, if within the snap distance.
@@ -73,9 +81,42 @@ fn locate<const D: usize>(path: &[Point<D>], cum: &[f64], t: f64) -> Spot<D> {
     }
 }
 
-/// Shortcuts `path` (free, at least two points); returns the shorter free path and the
-/// collision tests made.
+/// `path` with the stretch from `a` to `b` (`a` before `b`) replaced by `by`, which runs
+/// from `a.point` to `b.point`.
+pub(crate) fn splice<const D: usize>(
+    path: &[Point<D>],
+    a: &Spot<D>,
+    b: &Spot<D>,
+    by: &[Point<D>],
+) -> Vec<Point<D>> {
+    let mut next = Vec::with_capacity(path.len() + by.len());
+    // A snapped `a` at vertex `a.seg` is `by[0]`.
+    let keep = if a.vertex == Some(a.seg) {
+        a.seg
+    } else {
+        a.seg + 1
+    };
+    next.extend_from_slice(&path[..keep]);
+    next.extend_from_slice(by);
+    next.extend_from_slice(&path[b.vertex.map_or(b.seg + 1, |v| v + 1)..]);
+    next
+}
+
+/// Shortcuts `path` (free, at least two points) in the three passes of the module docs;
+/// returns the shorter free path and the collision tests made.
 pub fn shortcut<const D: usize>(
+    world: &impl Space<D>,
+    path: &[Point<D>],
+    rng: &mut impl Rng,
+) -> (Vec<Point<D>>, u64) {
+    let (path, straightening) = partial::straighten(world, path);
+    let (path, cutting) = cut(world, &path, rng);
+    let (path, reducing) = prune::reduce(world, &path, rng);
+    (path, straightening + cutting + reducing)
+}
+
+/// The partial shortcutting pass.
+fn cut<const D: usize>(
     world: &impl Space<D>,
     path: &[Point<D>],
     rng: &mut impl Rng,
@@ -108,31 +149,16 @@ pub fn shortcut<const D: usize>(
             sb - sa
         };
         let direct = (b.point - a.point).norm();
-        if direct >= along * (1.0 - 1e-12) {
+        if along - direct < MIN_GAIN_RATIO * total {
             continue;
         }
         checks += 1;
         if !world.segment_free(&a.point, &b.point) {
             continue;
         }
-        let mut next = Vec::with_capacity(path.len());
-        next.extend_from_slice(&path[..=a.seg]);
-        // A snapped `a` at vertex `a.seg` is already the last point pushed.
-        if a.vertex != Some(a.seg) {
-            next.push(a.point);
-        }
-        match b.vertex {
-            Some(v) => next.extend_from_slice(&path[v..]),
-            None => {
-                next.push(b.point);
-                next.extend_from_slice(&path[b.seg + 1..]);
-            }
-        }
-        path = next;
+        path = splice(&path, &a, &b, &[a.point, b.point]);
         cum = cumulative(&path);
-        if along - direct >= MIN_GAIN_RATIO * total {
-            empty = 0;
-        }
+        empty = 0;
     }
     (path, checks)
 }
