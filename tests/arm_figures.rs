@@ -84,6 +84,46 @@ fn ur5_links_are_capsules_of_the_link_radius_with_fading_ghosts() {
 }
 
 #[test]
+fn a_3d_arm_too_thin_for_capsules_is_drawn_as_lines() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/arm-ur5-table.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let count = |text: &str| {
+        let scene = Scene::parse(text, &path).expect("scene parses");
+        let rep = replay(&scene, PlannerKind::RrtConnect, 0, scene.experiment.seed);
+        let opts = FigureOptions {
+            width: 800,
+            height: 600,
+            scale: 1.0,
+        };
+        let fig = scene_figures(&scene, &[rep], None, &opts)
+            .into_iter()
+            .find(|f| f.name == "arm-ur5-table-rrt-connect")
+            .expect("workspace figure");
+        let capsules = fig
+            .items
+            .iter()
+            .filter(|i| matches!(i, Item::Capsule { .. }))
+            .count();
+        let lines = fig
+            .items
+            .iter()
+            .filter(|i| matches!(i, Item::Polyline { .. }))
+            .count();
+        (capsules, lines)
+    };
+    // Control: the UR5 as shipped is drawn as capsules.
+    let (capsules, lines) = count(&text);
+    assert!(capsules > 0 && lines == 1);
+    // A thousandth of a millimetre would be invisible as a capsule: lines, one per pose, and
+    // the trace.
+    let thin = text.replace("link_radius = ", "link_radius = 0.00001 # ");
+    assert_ne!(thin, text);
+    let (capsules, lines) = count(&thin);
+    assert_eq!(capsules, 0);
+    assert_eq!(lines, 12 + 1);
+}
+
+#[test]
 fn ur5_figure_plotters_golden_and_byte_identical() {
     let (_, fig) = ur5_figure();
     let png = plotters_png(&fig).unwrap();

@@ -84,13 +84,18 @@ fn pose_items(arm: &Arm, q: &[f64], color: Rgba, style: PoseStyle) -> Vec<Item> 
     ]
 }
 
+/// A 3D arm whose capsules would be narrower than this on screen (pixels, at the map's
+/// scale) is drawn as 2 px lines instead, so that a thin arm stays visible.
+pub const MIN_CAPSULE_PX: f64 = 3.0;
+
 /// The pose style of a figure: link width in pixels, the capsule's diameter at the base's
-/// scale (at least 2 px); capsules in 3D.
+/// scale (at least 2 px); capsules in 3D unless narrower than [`MIN_CAPSULE_PX`].
 fn pose_style(fig_area: PixelRect, scene: &Scene, arm: &Arm) -> PoseStyle {
     let px_per_unit = fig_area.width() / (scene.bounds_max[0] - scene.bounds_min[0]);
+    let diameter_px = 2.0 * arm.link_radius * px_per_unit;
     PoseStyle {
-        width_px: ((2.0 * arm.link_radius * px_per_unit) as f32).max(2.0),
-        capsules: scene.dim == 3,
+        width_px: (diameter_px as f32).max(2.0),
+        capsules: scene.dim == 3 && diameter_px >= MIN_CAPSULE_PX,
     }
 }
 
