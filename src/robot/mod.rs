@@ -79,6 +79,19 @@ impl Arm {
     ) -> (SmallVec<[V3; MAX_JOINTS + 1]>, SmallVec<[V3; MAX_JOINTS]>) {
         let mut origins = SmallVec::new();
         let mut axes = SmallVec::new();
+        self.frames_into(q, &mut origins, &mut axes);
+        (origins, axes)
+    }
+
+    /// [`Arm::frames`] into the caller's buffers (cleared first): no vectors are moved.
+    pub fn frames_into(
+        &self,
+        q: &[f64],
+        origins: &mut SmallVec<[V3; MAX_JOINTS + 1]>,
+        axes: &mut SmallVec<[V3; MAX_JOINTS]>,
+    ) {
+        origins.clear();
+        axes.clear();
         let mut r = Matrix3::<f64>::identity();
         let mut p = self.base;
         origins.push(p);
@@ -106,7 +119,6 @@ impl Arm {
             r = Matrix3::from_columns(&[xr, yn, zn]);
             origins.push(p);
         }
-        (origins, axes)
     }
 
     /// The end effector `O_n` at `q`.
@@ -126,6 +138,13 @@ impl Arm {
     /// `z` ([`Arm::frames`]).
     pub fn pieces_of(&self, o: &[V3], z: &[V3]) -> Pieces {
         let mut out = Pieces::new();
+        self.pieces_into(o, z, &mut out);
+        out
+    }
+
+    /// [`Arm::pieces_of`] into the caller's buffer (cleared first).
+    pub fn pieces_into(&self, o: &[V3], z: &[V3], out: &mut Pieces) {
+        out.clear();
         for (i, j) in self.joints.iter().enumerate() {
             let mid = o[i] + z[i] * j.d;
             let before = out.len();
@@ -151,7 +170,6 @@ impl Arm {
                 });
             }
         }
-        out
     }
 
     /// `reach[k][j]`: an upper bound, for every configuration, on the distance from joint

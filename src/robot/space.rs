@@ -136,7 +136,11 @@ impl<const N: usize> ArmSpace<N> {
         }
         // Any positive distance will do: a gap whose lower bound clears the rounding margin
         // needs no exact distance.
-        self.gaps(&self.pieces(q), |_| self.margin, |_, _| {})
+        let (mut o, mut z) = (smallvec::SmallVec::new(), smallvec::SmallVec::new());
+        self.arm.frames_into(q.as_slice(), &mut o, &mut z);
+        let mut pieces = Pieces::new();
+        self.arm.pieces_into(&o, &z, &mut pieces);
+        self.gaps(&pieces, |_| self.margin, |_, _| {})
     }
 
     /// The capsule pieces at `q`.
@@ -166,10 +170,11 @@ impl<const N: usize> ArmSpace<N> {
         mut visit: impl FnMut(Gap, f64),
     ) -> Option<Collision> {
         let r = self.arm.link_radius;
-        let mids: smallvec::SmallVec<[(V3, f64); 2 * crate::robot::MAX_JOINTS]> = pieces
-            .iter()
-            .map(|p| ((p.a + p.b) * 0.5, 0.5 * (p.b - p.a).norm()))
-            .collect();
+        // Fixed arrays rather than collected vectors: at most two pieces per link.
+        let mut mids = [(V3::zeros(), 0.0); 2 * crate::robot::MAX_JOINTS];
+        for (m, p) in mids.iter_mut().zip(pieces) {
+            *m = ((p.a + p.b) * 0.5, 0.5 * (p.b - p.a).norm());
+        }
         for (i, p) in pieces.iter().enumerate() {
             for axis in 0..self.axes {
                 for x in [p.a, p.b] {

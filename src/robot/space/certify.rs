@@ -24,26 +24,26 @@ impl<const N: usize> ArmSpace<N> {
         quad: &[f64; N],
         rel_quad: &[[f64; N]; N],
     ) -> Option<f64> {
-        let (o, z) = self.arm.frames(q.as_slice());
-        let pieces = self.arm.pieces_of(&o, &z);
+        let (mut o, mut z) = (smallvec::SmallVec::new(), smallvec::SmallVec::new());
+        self.arm.frames_into(q.as_slice(), &mut o, &mut z);
+        let mut pieces = crate::robot::Pieces::new();
+        self.arm.pieces_into(&o, &z, &mut pieces);
         let r = self.arm.link_radius;
         let m = self.margin;
         // Per piece, joint k's share of its linear movement rate, from the distances to the
         // axes now: |dq_k| (ρ_k + radius).
-        let terms: smallvec::SmallVec<[[f64; N]; 2 * crate::robot::MAX_JOINTS]> = pieces
-            .iter()
-            .map(|p| {
-                std::array::from_fn(|k| {
-                    if k > p.link {
-                        return 0.0;
-                    }
-                    let rho = |x: &V3| (x - o[k]).cross(&z[k]).norm();
-                    dq[k].abs() * (rho(&p.a).max(rho(&p.b)) + r)
-                })
-            })
-            .collect();
-        let lin: smallvec::SmallVec<[f64; 2 * crate::robot::MAX_JOINTS]> =
-            terms.iter().map(|t| t.iter().sum()).collect();
+        let mut terms = [[0.0; N]; 2 * crate::robot::MAX_JOINTS];
+        let mut lin = [0.0; 2 * crate::robot::MAX_JOINTS];
+        for ((t, l), p) in terms.iter_mut().zip(&mut lin).zip(&pieces) {
+            *t = std::array::from_fn(|k| {
+                if k > p.link {
+                    return 0.0;
+                }
+                let rho = |x: &V3| (x - o[k]).cross(&z[k]).norm();
+                dq[k].abs() * (rho(&p.a).max(rho(&p.b)) + r)
+            });
+            *l = t.iter().sum();
+        }
         // The largest δ with δ·p + δ²·q/2 <= d − m.
         let solve = |d: f64, p: f64, q: f64| -> f64 {
             let room = d - m;
