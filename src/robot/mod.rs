@@ -66,6 +66,18 @@ pub struct Piece {
 /// The capsule pieces of a configuration (at most two per link).
 pub type Pieces = SmallVec<[Piece; 2 * MAX_JOINTS]>;
 
+/// A configuration's frames ([`Arm::frames`]) and capsule pieces ([`Arm::pieces`]), filled
+/// in place by [`Arm::pose_into`] so that the collision checks' hot loops move no vectors.
+#[derive(Debug, Clone, Default)]
+pub struct Pose {
+    /// The joint origins `O_0 … O_n`.
+    pub origins: SmallVec<[V3; MAX_JOINTS + 1]>,
+    /// The joint axes `z_0 … z_(n-1)`.
+    pub axes: SmallVec<[V3; MAX_JOINTS]>,
+    /// The capsule pieces.
+    pub pieces: Pieces,
+}
+
 impl Arm {
     /// Number of joints.
     pub fn dof(&self) -> usize {
@@ -83,8 +95,14 @@ impl Arm {
         (origins, axes)
     }
 
-    /// [`Arm::frames`] into the caller's buffers (cleared first): no vectors are moved.
-    pub fn frames_into(
+    /// The frames and capsule pieces at `q`, into `pose` (its buffers reused).
+    pub fn pose_into(&self, q: &[f64], pose: &mut Pose) {
+        self.frames_into(q, &mut pose.origins, &mut pose.axes);
+        self.pieces_into(&pose.origins, &pose.axes, &mut pose.pieces);
+    }
+
+    /// [`Arm::frames`] into the caller's buffers (cleared first).
+    fn frames_into(
         &self,
         q: &[f64],
         origins: &mut SmallVec<[V3; MAX_JOINTS + 1]>,
@@ -130,20 +148,14 @@ impl Arm {
     /// to `O_i`, each dropped when of zero length (a link of zero length keeps one
     /// degenerate piece, a ball at its joint).
     pub fn pieces(&self, q: &[f64]) -> Pieces {
-        let (o, z) = self.frames(q);
-        self.pieces_of(&o, &z)
+        let mut pose = Pose::default();
+        self.pose_into(q, &mut pose);
+        pose.pieces
     }
 
     /// The capsule pieces of the configuration whose joint origins are `o` and joint axes
-    /// `z` ([`Arm::frames`]).
-    pub fn pieces_of(&self, o: &[V3], z: &[V3]) -> Pieces {
-        let mut out = Pieces::new();
-        self.pieces_into(o, z, &mut out);
-        out
-    }
-
-    /// [`Arm::pieces_of`] into the caller's buffer (cleared first).
-    pub fn pieces_into(&self, o: &[V3], z: &[V3], out: &mut Pieces) {
+    /// `z` ([`Arm::frames`]), into `out` (cleared first).
+    fn pieces_into(&self, o: &[V3], z: &[V3], out: &mut Pieces) {
         out.clear();
         for (i, j) in self.joints.iter().enumerate() {
             let mid = o[i] + z[i] * j.d;

@@ -19,7 +19,7 @@
 mod certify;
 
 use super::capsule::segment_segment_distance;
-use super::{Arm, Pieces, V3};
+use super::{Arm, Pieces, Pose, V3};
 use crate::geometry::{Obstacle, Point, Space};
 
 /// Sub-motions shorter than this (joint-space length, radians) are not bisected further.
@@ -136,11 +136,9 @@ impl<const N: usize> ArmSpace<N> {
         }
         // Any positive distance will do: a gap whose lower bound clears the rounding margin
         // needs no exact distance.
-        let (mut o, mut z) = (smallvec::SmallVec::new(), smallvec::SmallVec::new());
-        self.arm.frames_into(q.as_slice(), &mut o, &mut z);
-        let mut pieces = Pieces::new();
-        self.arm.pieces_into(&o, &z, &mut pieces);
-        self.gaps(&pieces, |_| self.margin, |_, _| {})
+        let mut pose = Pose::default();
+        self.arm.pose_into(q.as_slice(), &mut pose);
+        self.gaps(&pose.pieces, |_| self.margin, |_, _| {})
     }
 
     /// The capsule pieces at `q`.

@@ -3,7 +3,7 @@
 
 use super::{ArmSpace, FLOOR_RAD, Gap, MAX_CERTIFY_STEPS, MAX_PROBE_LEVELS, PROBE_SPACING_RAD};
 use crate::geometry::{Point, Space};
-use crate::robot::V3;
+use crate::robot::{Pose, V3};
 
 impl<const N: usize> ArmSpace<N> {
     /// The largest fraction `δ` of the motion `dq` that is certified free from `q`. A point
@@ -24,17 +24,16 @@ impl<const N: usize> ArmSpace<N> {
         quad: &[f64; N],
         rel_quad: &[[f64; N]; N],
     ) -> Option<f64> {
-        let (mut o, mut z) = (smallvec::SmallVec::new(), smallvec::SmallVec::new());
-        self.arm.frames_into(q.as_slice(), &mut o, &mut z);
-        let mut pieces = crate::robot::Pieces::new();
-        self.arm.pieces_into(&o, &z, &mut pieces);
+        let mut pose = Pose::default();
+        self.arm.pose_into(q.as_slice(), &mut pose);
+        let (o, z, pieces) = (&pose.origins, &pose.axes, &pose.pieces);
         let r = self.arm.link_radius;
         let m = self.margin;
         // Per piece, joint k's share of its linear movement rate, from the distances to the
         // axes now: |dq_k| (ρ_k + radius).
         let mut terms = [[0.0; N]; 2 * crate::robot::MAX_JOINTS];
         let mut lin = [0.0; 2 * crate::robot::MAX_JOINTS];
-        for ((t, l), p) in terms.iter_mut().zip(&mut lin).zip(&pieces) {
+        for ((t, l), p) in terms.iter_mut().zip(&mut lin).zip(pieces) {
             *t = std::array::from_fn(|k| {
                 if k > p.link {
                     return 0.0;
@@ -75,7 +74,7 @@ impl<const N: usize> ArmSpace<N> {
             need * p + 0.5 * need * need * q + m
         };
         let mut frac = f64::INFINITY;
-        let invalid = self.gaps(&pieces, enough, |gap, d| {
+        let invalid = self.gaps(pieces, enough, |gap, d| {
             let (p, q) = rates(gap);
             frac = frac.min(solve(d, p, q));
         });
