@@ -7,7 +7,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::legend::{Glyph, draw_legend, legend_height};
-use super::{Axis, Draw, GRID, Quantity, Ticked, err, font};
+use super::{Axis, Draw, Frame, Quantity, err, font, framed_mesh};
 
 /// Height of a panel's x-axis area: tick labels only, and (the last panel) with the title.
 const PANEL_X_LABELS: u32 = 30;
@@ -85,32 +85,24 @@ impl Draw for JointsSpec {
                 false,
             );
             let last = j + 1 == self.limits.len();
-            let mut chart = ChartBuilder::on(area)
-                .margin(6)
-                .margin_right(28)
-                .x_label_area_size(if last { PANEL_X_TITLE } else { PANEL_X_LABELS })
-                .y_label_area_size(86)
-                .build_cartesian_2d(
-                    Ticked::new(-0.02..1.02, vec![0.0, 0.25, 0.5, 0.75, 1.0]),
-                    Ticked::new(y.range.clone(), y.ticks.clone()),
-                )
-                .map_err(err)?;
-            chart
-                .configure_mesh()
-                .x_desc(if last {
-                    "path progress (share of joint-space length)"
-                } else {
-                    ""
-                })
-                .y_desc(y.title())
-                .x_label_formatter(&|v| format!("{v:.2}"))
-                .y_label_formatter(&|p| y.label(*p))
-                .label_style(font(16))
-                .axis_desc_style(font(17))
-                .bold_line_style(GRID)
-                .light_line_style(TRANSPARENT)
-                .draw()
-                .map_err(err)?;
+            let frame = Frame {
+                margin: 6,
+                x_area: if last { PANEL_X_TITLE } else { PANEL_X_LABELS },
+            };
+            let x_title = if last {
+                "path progress (share of joint-space length)"
+            } else {
+                ""
+            };
+            let x_ticks = vec![0.0, 0.25, 0.5, 0.75, 1.0];
+            let mut chart = framed_mesh(
+                area,
+                None,
+                frame,
+                (-0.02..1.02, x_ticks, x_title),
+                &|v| format!("{v:.2}"),
+                &y,
+            )?;
             let (y0, y1) = (y.range.start, y.range.end);
             chart
                 .draw_series([

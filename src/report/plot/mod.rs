@@ -87,6 +87,20 @@ fn font(size: u32) -> TextStyle<'static> {
 /// grid) and the mesh drawn.
 type Plot<'a, DB> = ChartContext<'a, DB, plotters::coord::cartesian::Cartesian2d<Ticked, Ticked>>;
 
+/// Room around a plot area: the outer margin and the height of the x-axis area (tick labels
+/// and title), in pixels.
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    margin: u32,
+    x_area: u32,
+}
+
+/// The frame of a whole chart.
+const CHART_FRAME: Frame = Frame {
+    margin: 14,
+    x_area: 52,
+};
+
 /// Builds and draws the mesh of a chart with x ticks `x_ticks` over `x_range`, the x title,
 /// the x tick labels from `x_label`, and the value axis `y`.
 fn mesh<'a, DB: DrawingBackend>(
@@ -96,12 +110,28 @@ fn mesh<'a, DB: DrawingBackend>(
     x_label: &dyn Fn(&f64) -> String,
     y: &Axis,
 ) -> Result<Plot<'a, DB>> {
+    framed_mesh(area, Some(caption), CHART_FRAME, x, x_label, y)
+}
+
+/// [`mesh`] with a caption only when given (an empty one still takes its height) and room
+/// `frame` around the plot area: also the panels of a small-multiples chart.
+fn framed_mesh<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: Option<&str>,
+    frame: Frame,
+    x: (Range<f64>, Vec<f64>, &str),
+    x_label: &dyn Fn(&f64) -> String,
+    y: &Axis,
+) -> Result<Plot<'a, DB>> {
     let (x_range, x_ticks, x_title) = x;
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, font(24))
-        .margin(14)
+    let mut builder = ChartBuilder::on(area);
+    if let Some(caption) = caption {
+        builder.caption(caption, font(24));
+    }
+    let mut chart = builder
+        .margin(frame.margin)
         .margin_right(28)
-        .x_label_area_size(52)
+        .x_label_area_size(frame.x_area)
         .y_label_area_size(86)
         .build_cartesian_2d(
             Ticked::new(x_range, x_ticks),
