@@ -14,7 +14,7 @@ use glam::{DVec3, Vec3, Vec4};
 
 use super::batch::{Batch, Draw, DrawKind};
 use super::instances::CapsuleInstance;
-use super::mesh::{Mesh, MeshVertex};
+use super::mesh::{Mesh, MeshVertex, grid_indices};
 use crate::figure::model::{Figure, P3, Rgba};
 
 /// The unit capsule with `segments` segments around its axis and `segments / 4` rings per
@@ -47,16 +47,10 @@ pub fn unit_capsule(segments: u32) -> Mesh {
             vertices.push(MeshVertex { pos, normal });
         }
     }
-    let at = |seg: u32, row: u32| row * (segments + 1) + seg;
-    let mut indices = Vec::with_capacity((segments * rows * 6) as usize);
-    for row in 0..rows {
-        for seg in 0..segments {
-            let (a, b) = (at(seg, row), at(seg + 1, row));
-            let (c, d) = (at(seg, row + 1), at(seg + 1, row + 1));
-            indices.extend([a, c, d, a, d, b]);
-        }
+    Mesh {
+        vertices,
+        indices: grid_indices(segments, rows),
     }
-    Mesh { vertices, indices }
 }
 
 /// The instance of a capsule from `a` to `b` (a ball when they coincide).

@@ -69,16 +69,26 @@ pub fn unit_sphere(segments: u32) -> Mesh {
             vertices.push(MeshVertex { pos: p, normal: p });
         }
     }
-    let at = |seg: u32, ring: u32| ring * (segments + 1) + seg;
-    let mut indices = Vec::with_capacity((segments * rings * 6) as usize);
-    for ring in 0..rings {
+    Mesh {
+        vertices,
+        indices: grid_indices(segments, rings),
+    }
+}
+
+/// The triangles of a latitude–longitude grid of vertices, `segments + 1` per row (the seam
+/// doubled) and `rows + 1` rows, row by row: two per cell, counter-clockwise seen from
+/// outside when rows run from the +z pole down.
+pub(super) fn grid_indices(segments: u32, rows: u32) -> Vec<u32> {
+    let at = |seg: u32, row: u32| row * (segments + 1) + seg;
+    let mut indices = Vec::with_capacity((segments * rows * 6) as usize);
+    for row in 0..rows {
         for seg in 0..segments {
-            let (a, b) = (at(seg, ring), at(seg + 1, ring));
-            let (c, d) = (at(seg, ring + 1), at(seg + 1, ring + 1));
+            let (a, b) = (at(seg, row), at(seg + 1, row));
+            let (c, d) = (at(seg, row + 1), at(seg + 1, row + 1));
             indices.extend([a, c, d, a, d, b]);
         }
     }
-    Mesh { vertices, indices }
+    indices
 }
 
 /// The unit cube `[0, 1]³` with outward face normals (4 vertices per face).

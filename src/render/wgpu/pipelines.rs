@@ -258,6 +258,12 @@ impl Pipelines {
             attr(3, Float32x3, offset_of!(MeshInstance, scale)),
             attr(4, Float32x4, offset_of!(MeshInstance, color)),
         ];
+        // Shared by the meshes and the capsules.
+        let mesh_vertex_layout = VertexBufferLayout {
+            array_stride: size_of::<MeshVertex>() as u64,
+            step_mode: VertexStepMode::Vertex,
+            attributes: &vertex_attrs,
+        };
         let mesh_module = module(
             device,
             "planfig mesh",
@@ -268,19 +274,10 @@ impl Pipelines {
             vs: "vs_mesh",
             fs: "fs_mesh",
             buffers: &[
-                Some(VertexBufferLayout {
-                    array_stride: size_of::<MeshVertex>() as u64,
-                    step_mode: VertexStepMode::Vertex,
-                    attributes: &vertex_attrs,
-                }),
+                Some(mesh_vertex_layout.clone()),
                 Some(instance_layout::<MeshInstance>(&mesh_attrs)),
             ],
             cull: None,
-        };
-        let mesh_vertex_layout = VertexBufferLayout {
-            array_stride: size_of::<MeshVertex>() as u64,
-            step_mode: VertexStepMode::Vertex,
-            attributes: &vertex_attrs,
         };
 
         let capsule_attrs = [
