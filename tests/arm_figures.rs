@@ -27,21 +27,30 @@ fn over_chrome(fig: &Figure, geometry: &RgbaImage) -> RgbImage {
     img
 }
 
+/// The UR5 scene file.
+fn ur5_path() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/arm-ur5-table.toml")
+}
+
 /// The UR5's RRT-Connect workspace figure (run 0) at 800 × 600.
 fn ur5_figure() -> (Scene, Figure) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/arm-ur5-table.toml");
-    let scene = Scene::load(&path).expect("scene loads");
-    let rep = replay(&scene, PlannerKind::RrtConnect, 0, scene.experiment.seed);
+    let scene = Scene::load(&ur5_path()).expect("scene loads");
+    let fig = rrt_connect_figure(&scene);
+    (scene, fig)
+}
+
+/// The RRT-Connect workspace figure (run 0) of a UR5 scene at 800 × 600.
+fn rrt_connect_figure(scene: &Scene) -> Figure {
+    let rep = replay(scene, PlannerKind::RrtConnect, 0, scene.experiment.seed);
     let opts = FigureOptions {
         width: 800,
         height: 600,
         scale: 1.0,
     };
-    let fig = scene_figures(&scene, &[rep], None, &opts)
+    scene_figures(scene, &[rep], None, &opts)
         .into_iter()
         .find(|f| f.name == "arm-ur5-table-rrt-connect")
-        .expect("workspace figure");
-    (scene, fig)
+        .expect("workspace figure")
 }
 
 #[test]
@@ -85,20 +94,10 @@ fn ur5_links_are_capsules_of_the_link_radius_with_fading_ghosts() {
 
 #[test]
 fn a_3d_arm_too_thin_for_capsules_is_drawn_as_lines() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/arm-ur5-table.toml");
+    let path = ur5_path();
     let text = std::fs::read_to_string(&path).unwrap();
     let count = |text: &str| {
-        let scene = Scene::parse(text, &path).expect("scene parses");
-        let rep = replay(&scene, PlannerKind::RrtConnect, 0, scene.experiment.seed);
-        let opts = FigureOptions {
-            width: 800,
-            height: 600,
-            scale: 1.0,
-        };
-        let fig = scene_figures(&scene, &[rep], None, &opts)
-            .into_iter()
-            .find(|f| f.name == "arm-ur5-table-rrt-connect")
-            .expect("workspace figure");
+        let fig = rrt_connect_figure(&Scene::parse(text, &path).expect("scene parses"));
         let capsules = fig
             .items
             .iter()

@@ -85,10 +85,9 @@ proptest! {
     }
 }
 
-#[test]
-fn colliding_corner_is_repaired() {
-    // An L-shaped path hugging a box corner: cutting the corner would cross the box.
-    let world = World::new(
+/// A box whose upper-left corner an L-shaped path along x = 20 and y = 80 hugs.
+fn corner_world() -> World<2> {
+    World::new(
         SVector::from([0.0, 0.0]),
         SVector::from([100.0, 100.0]),
         vec![Obstacle::Box {
@@ -96,7 +95,13 @@ fn colliding_corner_is_repaired() {
             max: SVector::from([100.0, 79.5]),
         }],
         0.0,
-    );
+    )
+}
+
+#[test]
+fn colliding_corner_is_repaired() {
+    // An L-shaped path hugging a box corner: cutting the corner would cross the box.
+    let world = corner_world();
     let ctrl = vec![
         SVector::from([20.0, 5.0]),
         SVector::from([20.0, 80.0]),
@@ -149,15 +154,7 @@ impl Space<2> for Recording {
 #[test]
 fn repair_rounds_verify_each_span_once() {
     // A free corner, then the corner of the L that hugs the box and needs repairs.
-    let world = World::new(
-        SVector::from([0.0, 0.0]),
-        SVector::from([100.0, 100.0]),
-        vec![Obstacle::Box {
-            min: SVector::from([20.5, 0.0]),
-            max: SVector::from([100.0, 79.5]),
-        }],
-        0.0,
-    );
+    let world = corner_world();
     let ctrl = vec![
         SVector::from([2.0, 2.0]),
         SVector::from([20.0, 5.0]),
