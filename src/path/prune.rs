@@ -37,11 +37,10 @@ pub fn prune<const D: usize>(world: &impl Space<D>, path: &[Point<D>]) -> (Vec<P
 
 /// OMPL's `reduceVertices`: draws a vertex and a second one at most 1 + [`REDUCE_RANGE_RATIO`]
 /// × the vertex count away (two away when they are neighbours; from the run's seeded stream)
-/// and drops the vertices between them
-/// when the segment joining them is free; stops after as many draws in a row without a
-/// removal as the path has vertices, or as many draws in all as it had at the start. Never
-/// longer (triangle inequality), always free, same ends. Returns the path and the collision
-/// tests made.
+/// and drops the vertices between them when the segment joining them is free; stops after as
+/// many draws in a row without a removal as the path has vertices, or as many draws in all as
+/// it had at the start. Never longer (triangle inequality), always free, same ends. Returns
+/// the path and the collision tests made.
 pub fn reduce<const D: usize>(
     world: &impl Space<D>,
     path: &[Point<D>],

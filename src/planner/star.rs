@@ -265,27 +265,27 @@ pub fn plan<const D: usize>(
                 .filter(|&(c, _)| c < parent.0),
         );
         let order = |a: &(f64, usize), b: &(f64, usize)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
-        let mut scanned = 0;
-        while let Some(pos) = (scanned < LEAST_BY_SCAN)
-            .then(|| (0..candidates.len()).min_by(|&a, &b| order(&candidates[a], &candidates[b])))
-            .flatten()
-        {
-            let (c, i) = candidates.swap_remove(pos);
-            scanned += 1;
+        let mut free = |&(_, i): &(f64, usize)| {
             checks += 1;
-            if world.segment_free(&t.nodes[i], &q_new) {
-                parent = (c, i);
-                candidates.clear();
+            world.segment_free(&t.nodes[i], &q_new)
+        };
+        let mut chosen = None;
+        for _ in 0..LEAST_BY_SCAN {
+            let least =
+                (0..candidates.len()).min_by(|&a, &b| order(&candidates[a], &candidates[b]));
+            let Some(pos) = least else { break };
+            let candidate = candidates.swap_remove(pos);
+            if free(&candidate) {
+                chosen = Some(candidate);
                 break;
             }
         }
-        candidates.sort_unstable_by(order);
-        for &(c, i) in &candidates {
-            checks += 1;
-            if world.segment_free(&t.nodes[i], &q_new) {
-                parent = (c, i);
-                break;
-            }
+        if chosen.is_none() {
+            candidates.sort_unstable_by(order);
+            chosen = candidates.iter().copied().find(|c| free(c));
+        }
+        if let Some(c) = chosen {
+            parent = c;
         }
         let new_i = t.push(q_new, parent.1, parent.0);
 
