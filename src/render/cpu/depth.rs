@@ -2,9 +2,8 @@
 //! [`View::project`]`[2]`): the solids (obstacle faces, spheres and capsules) back to front,
 //! then lines (split into short pieces; pieces whose midpoint the eye cannot see past an
 //! obstacle, or midpoint and edges past an opaque capsule, are dropped, the visible ones
-//! merged into runs) back to
-//! front, then markers (dropped when hidden) back to front, so markers such as start and
-//! goal stay on top of the path they sit on. Translucent capsules (ghosted arm poses) are
+//! merged into runs) back to front, then markers (dropped when hidden) back to front, so
+//! markers such as start and goal stay on top of the path they sit on. Translucent capsules (ghosted arm poses) are
 //! sorted with the solids but hide nothing.
 
 use glam::DVec3;
