@@ -11,7 +11,8 @@
 //!
 //! Medians over seeded runs, single thread, release build. Not a criterion harness: the
 //! quantities are medians of lengths and times over runs, several under wall-clock budgets.
-//! `cargo bench --bench anytime` (a few seconds per block; `-- quick` for fewer runs).
+//! `cargo bench --bench anytime` (a few seconds per block; `-- quick` for fewer runs; `-- shortcut`
+//! or `-- quality` for that block alone).
 
 use std::path::Path;
 
@@ -192,6 +193,10 @@ fn main() {
     println!("# planfig anytime benchmarks ({n} runs per row unless noted; single thread)");
     if std::env::args().any(|a| a == "shortcut") {
         shortcut(n * 5);
+        return;
+    }
+    if std::env::args().any(|a| a == "quality") {
+        quality(n / 4);
         return;
     }
     first_solution(n * 10);

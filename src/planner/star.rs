@@ -17,6 +17,9 @@
 //! node whose admissible estimate `‖x − start‖ + ‖x − goal‖` exceeds `c_best` cannot be
 //! on a better path and is removed, unless a node that can is below it.
 
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
 use rand::Rng;
 use smallvec::SmallVec;
 
@@ -42,6 +45,25 @@ const INFORMED_TRIES: usize = 100;
 /// Choosing a parent finds this many candidates by a scan for the least before it sorts the
 /// rest.
 const LEAST_BY_SCAN: usize = 3;
+
+/// A parent candidate `(cost through it, index)`, ordered by cost (`total_cmp`), then index.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ByCost((f64, usize));
+
+impl Eq for ByCost {}
+
+impl PartialOrd for ByCost {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for ByCost {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        let (a, b) = (self.0, other.0);
+        a.0.total_cmp(&b.0).then(a.1.cmp(&b.1))
+    }
+}
 
 /// `k_rrt = 1.1 · 2^(d+1) · e · (1 + 1/d)`.
 pub fn k_rrt(d: usize) -> f64 {
@@ -200,6 +222,7 @@ pub fn plan<const D: usize>(
     let mut pruned_at = f64::INFINITY;
     let mut near: Vec<usize> = Vec::new();
     let mut candidates: Vec<(f64, usize)> = Vec::new();
+    let mut heap_buf: Vec<Reverse<ByCost>> = Vec::new();
     // Distances from the new node to `near`, computed once for choosing and rewiring.
     let mut near_d: Vec<f64> = Vec::new();
 
@@ -250,20 +273,24 @@ pub fn plan<const D: usize>(
 
         // Choose the parent of least cost among the k nearest.
         let k = k_nearest_count(D, t.nodes.len());
-        t.index.k_nearest(&t.nodes, &q_new, k, &mut near);
+        t.index
+            .k_nearest_with_dist2(&t.nodes, &q_new, k, &mut near, &mut near_d);
         // Only candidates cheaper than through the nearest node can win; they are tried in
         // cost order (ties by index). The first is most often free, so the first few are
         // found by scanning for the least; only a longer search sorts the rest.
         let mut parent = (t.cost[near_i] + (q_near - q_new).norm(), near_i);
-        near_d.clear();
-        near_d.extend(near.iter().map(|&i| (t.nodes[i] - q_new).norm()));
+        // `dist2` sums the squares in the order `norm` does: the same distances.
+        near_d.iter_mut().for_each(|d| *d = d.sqrt());
+        // (Written without a branch: each at the end, the length advanced when it is kept.)
         candidates.clear();
-        candidates.extend(
-            near.iter()
-                .zip(&near_d)
-                .map(|(&i, &d)| (t.cost[i] + d, i))
-                .filter(|&(c, _)| c < parent.0),
-        );
+        candidates.resize(near.len() + 1, (0.0, 0));
+        let mut kept = 0;
+        for (&i, &d) in near.iter().zip(&near_d) {
+            let c = t.cost[i] + d;
+            candidates[kept] = (c, i);
+            kept += usize::from(c < parent.0);
+        }
+        candidates.truncate(kept);
         let order = |a: &(f64, usize), b: &(f64, usize)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
         let mut free = |&(_, i): &(f64, usize)| {
             checks += 1;
@@ -281,8 +308,19 @@ pub fn plan<const D: usize>(
             }
         }
         if chosen.is_none() {
-            candidates.sort_unstable_by(order);
-            chosen = candidates.iter().copied().find(|c| free(c));
+            // A heap of the rest (built in linear time) yields them in the same order as a
+            // sort, paying only for the ones tried.
+            let mut buf = std::mem::take(&mut heap_buf);
+            buf.clear();
+            buf.extend(candidates.iter().map(|&c| Reverse(ByCost(c))));
+            let mut heap = BinaryHeap::from(buf);
+            while let Some(Reverse(ByCost(c))) = heap.pop() {
+                if free(&c) {
+                    chosen = Some(c);
+                    break;
+                }
+            }
+            heap_buf = heap.into_vec();
         }
         if let Some(c) = chosen {
             parent = c;

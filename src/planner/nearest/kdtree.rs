@@ -19,11 +19,11 @@
 
 use std::cmp::Ordering;
 
-use super::{Best, KHeap, dist2};
+use super::{Best, KHeap, Ring, dist2};
 use crate::geometry::Point;
 
 /// Points per leaf before it splits.
-const BUCKET: usize = 16;
+const BUCKET: usize = 32;
 /// A subtree is rebuilt when a child holds more than this share (in %) of its points.
 const ALPHA_PCT: usize = 75;
 /// Subtrees this small are never rebuilt for balance (leaves still split).
@@ -59,6 +59,24 @@ impl<const D: usize> Node<D> {
         let mut c = *q;
         for a in 0..D {
             c[a] = c[a].max(self.lo[a]).min(self.hi[a]);
+        }
+        dist2(&c, q)
+    }
+}
+
+impl<const D: usize> Node<D> {
+    /// `dist2` from `q` to the farthest corner of the bounding box: no item's computed
+    /// distance exceeds it (per axis `|p[a] − q[a]| ≤ |c[a] − q[a]|`, and rounding is
+    /// monotone); NaN when a coordinate is.
+    #[inline]
+    fn far(&self, q: &Point<D>) -> f64 {
+        let mut c = *q;
+        for a in 0..D {
+            c[a] = if (q[a] - self.lo[a]).abs() >= (self.hi[a] - q[a]).abs() {
+                self.lo[a]
+            } else {
+                self.hi[a]
+            };
         }
         dist2(&c, q)
     }
@@ -158,27 +176,46 @@ impl<const D: usize> KdTree<D> {
     /// `q`: every item with `dist2 <= r2`, and any whose distance is NaN. A subtree is
     /// skipped only when its lower bound is above `r2`, and the bound never exceeds an
     /// item's distance (see the module docs), so none is missed.
-    pub(super) fn within(&self, q: &Point<D>, r2: f64, f: &mut impl FnMut(f64, u32)) {
-        self.within_from(self.root, q, r2, f);
+    /// Appends `(dist2, index)` for every item in `ring` to `out[*len..]`, advancing `len`;
+    /// `out` has room for every item and one more. A subtree is skipped only when its lower
+    /// bound is above `ring.outer`, or its upper bound ([`Node::far`]) is within
+    /// `ring.inner`; both bound every item's computed distance (see the module docs), so
+    /// none is missed.
+    pub(super) fn within_ring(
+        &self,
+        q: &Point<D>,
+        ring: Ring,
+        out: &mut [(f64, u32)],
+        len: &mut usize,
+    ) {
+        self.within_from(self.root, q, ring, out, len);
     }
 
-    fn within_from(&self, id: u32, q: &Point<D>, r2: f64, f: &mut impl FnMut(f64, u32)) {
+    fn within_from(
+        &self,
+        id: u32,
+        q: &Point<D>,
+        ring: Ring,
+        out: &mut [(f64, u32)],
+        len: &mut usize,
+    ) {
         let node = &self.nodes[id as usize];
-        if node.bound(q) > r2 {
+        if node.bound(q) > ring.outer || (ring.inner >= 0.0 && node.far(q) <= ring.inner) {
             return;
         }
         match &node.kind {
             Kind::Leaf(items) => {
+                let mut n = *len;
                 for (p, i) in items {
                     let d = dist2(p, q);
-                    if d <= r2 || d.is_nan() {
-                        f(d, *i);
-                    }
+                    out[n] = (d, *i);
+                    n += usize::from(ring.holds(d));
                 }
+                *len = n;
             }
             Kind::Split { children, .. } => {
                 for &c in children {
-                    self.within_from(c, q, r2, f);
+                    self.within_from(c, q, ring, out, len);
                 }
             }
         }
