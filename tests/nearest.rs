@@ -401,3 +401,36 @@ fn k_nearest_negative_control() {
     assert_eq!(near, vec![0, 1, 2, 3, 4]);
     assert_ne!(near, brute_k(&pts, &Point::<2>::new(49.0, 0.0), 5));
 }
+
+/// k-nearest with NaN and infinite coordinates among ordinary nodes, asked again and again
+/// (so the radius rounds run and meet the NaN distances): the same set as the brute force
+/// under `total_cmp`, for the index and for the linear scan.
+#[test]
+fn k_nearest_with_non_finite_nodes_equals_brute_force() {
+    let mut all: Vec<Point<2>> = (0..600)
+        .map(|i| SVector::from([(i * 37 % 101) as f64, (i * 53 % 97) as f64 * 0.5]))
+        .collect();
+    all[150] = SVector::from([f64::NAN, 1.0]);
+    all[300] = SVector::from([2.0, f64::NAN]);
+    all[450] = SVector::from([f64::INFINITY, 0.0]);
+    let queries = [
+        SVector::from([10.0, 10.0]),
+        SVector::from([50.0, 20.0]),
+        SVector::from([90.0, 40.0]),
+    ];
+    for threshold in [usize::MAX, 64] {
+        let mut index = NearestIndex::<2>::with_threshold(threshold);
+        let mut out = Vec::new();
+        for n in 1..=all.len() {
+            index.inserted(&all[..n]);
+            let (q, k) = (&queries[n % 3], 1 + n % 40);
+            index.k_nearest(&all[..n], q, k, &mut out);
+            out.sort_unstable();
+            assert_eq!(
+                out,
+                brute_k(&all[..n], q, k),
+                "n = {n}, k = {k}, threshold {threshold}"
+            );
+        }
+    }
+}

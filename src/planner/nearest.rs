@@ -47,8 +47,11 @@ pub fn dist2<const D: usize>(p: &Point<D>, q: &Point<D>) -> f64 {
 pub struct NearestIndex<const D: usize> {
     tree: Option<KdTree<D>>,
     threshold: usize,
-    /// `nodes[..indexed]` are in `tree`.
+    /// `nodes[..indexed]` are in `tree`, except those with a NaN coordinate (in `odd`).
     indexed: usize,
+    /// The indexed nodes with a NaN coordinate, kept out of the tree (a NaN would make its
+    /// bounding boxes meaningless) and scanned by every query.
+    odd: Vec<u32>,
     /// The k-selection's candidates `(dist2, index)`, kept between calls.
     candidates: Vec<(f64, u32)>,
     /// The k-selection's buffers.
@@ -72,6 +75,7 @@ impl<const D: usize> NearestIndex<D> {
             tree: None,
             threshold: threshold.max(1),
             indexed: 0,
+            odd: Vec::new(),
             candidates: Vec::new(),
             select: SelectScratch::default(),
             dist2_scratch: Vec::new(),
@@ -87,13 +91,26 @@ impl<const D: usize> NearestIndex<D> {
         if n < self.indexed {
             *self = Self::with_threshold(self.threshold);
         }
+        let has_nan = |p: &Point<D>| p.iter().any(|x| x.is_nan());
         match &mut self.tree {
             Some(tree) => {
                 for (i, p) in nodes.iter().enumerate().take(n).skip(self.indexed) {
-                    tree.insert(*p, i as u32);
+                    if has_nan(p) {
+                        self.odd.push(i as u32);
+                    } else {
+                        tree.insert(*p, i as u32);
+                    }
                 }
             }
-            None if n >= self.threshold => self.tree = Some(KdTree::build(&nodes[..n])),
+            None if n >= self.threshold => {
+                let (odd, items): (Vec<_>, Vec<_>) = nodes[..n]
+                    .iter()
+                    .enumerate()
+                    .map(|(i, p)| (*p, i as u32))
+                    .partition(|(p, _)| has_nan(p));
+                self.odd = odd.into_iter().map(|(_, i)| i).collect();
+                self.tree = Some(KdTree::build(items));
+            }
             None => return,
         }
         self.indexed = n;
@@ -106,6 +123,9 @@ impl<const D: usize> NearestIndex<D> {
             Some(tree) if self.indexed <= nodes.len() => {
                 let mut best = Best::NONE;
                 tree.search(q, &mut best);
+                for &i in &self.odd {
+                    best.offer(dist2(&nodes[i as usize], q), i as usize);
+                }
                 for (i, p) in nodes.iter().enumerate().skip(self.indexed) {
                     best.offer(dist2(p, q), i);
                 }
@@ -162,6 +182,9 @@ impl<const D: usize> NearestIndex<D> {
         match &self.tree {
             Some(tree) if self.indexed <= nodes.len() => {
                 tree.search_k(q, k, &mut heap);
+                for &i in &self.odd {
+                    heap.offer(k, dist2(&nodes[i as usize], q), i);
+                }
                 for (i, p) in nodes.iter().enumerate().skip(self.indexed) {
                     heap.offer(k, dist2(p, q), i as u32);
                 }
@@ -216,11 +239,14 @@ impl<const D: usize> NearestIndex<D> {
             if !(r2 > 0.0 && r2.is_finite()) {
                 break;
             }
-            // Each round adds the nodes in `inner < dist2 <= r2` (NaN in the first).
+            // Each round adds the nodes in `inner < dist2 <= r2`.
             let ring = Ring { inner, outer: r2 };
+            let mut nan = false;
             let tail = match tree {
                 Some(tree) => {
-                    tree.within_ring(q, ring, cands, &mut len);
+                    tree.within_ring(q, ring, cands, &mut len, &mut nan);
+                    // (Their distances are NaN: the round gives up below.)
+                    nan |= !self.odd.is_empty();
                     self.indexed
                 }
                 None => 0,
@@ -229,6 +255,12 @@ impl<const D: usize> NearestIndex<D> {
                 let d = dist2(p, q);
                 cands[len] = (d, i as u32);
                 len += usize::from(ring.holds(d));
+                nan |= d.is_nan();
+            }
+            if nan {
+                out.clear();
+                dist2_out.clear();
+                return false;
             }
             if len >= k {
                 let cands = &mut cands[..len];
@@ -260,7 +292,8 @@ impl<const D: usize> NearestIndex<D> {
 }
 
 /// The squared distances `inner < dist2 <= outer` of one round of a k-nearest radius
-/// search; NaN distances belong to the first round (`inner < 0`) only.
+/// search. NaN distances belong to none: a round that meets one gives up (the best-first
+/// search orders them exactly).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Ring {
     /// Squared radius gathered by the earlier rounds (negative: none).
@@ -273,8 +306,7 @@ impl Ring {
     /// Whether a node at squared distance `d` belongs to this round.
     #[inline]
     pub(crate) fn holds(self, d: f64) -> bool {
-        let within = (d <= self.outer) | (self.inner < 0.0 && d.is_nan());
-        within & ((d > self.inner) | d.is_nan())
+        (d <= self.outer) & (d > self.inner)
     }
 }
 

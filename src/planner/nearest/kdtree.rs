@@ -8,6 +8,8 @@
 //!   `|p[a] − q[a]| ≥ |c[a] − q[a]|` on every axis, rounding is monotone, and `dist2` only
 //!   squares and adds non-negative terms, so `dist2(p, q) ≥ dist2(c, q)` *as computed*.
 //!   Correctness rests on the boxes alone; the splits only steer insertion and balance.
+//!   Items never have a NaN coordinate (the index keeps such nodes in a list of its own):
+//!   the boxes, built with `min` / `max`, would not bound them.
 //! * **Duplicates.** Splits are by position in the sorted order (the median item), not by
 //!   value, so any number of identical or ulp-close coordinates splits evenly; a point equal
 //!   to a split value goes to the smaller side. Runs of exact duplicates cost one subtree
@@ -93,16 +95,28 @@ pub(super) struct KdTree<const D: usize> {
 }
 
 impl<const D: usize> KdTree<D> {
-    /// A balanced tree over `points`, item `i` being `points[i]`; `points` is not empty.
-    pub(super) fn build(points: &[Point<D>]) -> Self {
+    /// A balanced tree over `items` (possibly none), none of which has a NaN coordinate (the
+    /// bounding boxes would not bound it).
+    pub(super) fn build(mut items: Vec<Item<D>>) -> Self {
         let mut tree = KdTree {
-            nodes: Vec::with_capacity(2 * points.len() / BUCKET + 1),
+            nodes: Vec::with_capacity(2 * items.len() / BUCKET + 1),
             free: Vec::new(),
             root: 0,
             path: Vec::new(),
         };
-        let mut items: Vec<Item<D>> = (0..points.len()).map(|i| (points[i], i as u32)).collect();
-        tree.root = tree.build_node(&mut items, None);
+        tree.root = if items.is_empty() {
+            // An empty leaf whose inverted box is infinitely far from every query.
+            tree.nodes.push(Node {
+                lo: Point::from_element(f64::INFINITY),
+                hi: Point::from_element(f64::NEG_INFINITY),
+                len: 0,
+                first: u32::MAX,
+                kind: Kind::Leaf(Vec::with_capacity(BUCKET + 1)),
+            });
+            0
+        } else {
+            tree.build_node(&mut items, None)
+        };
         tree
     }
 
@@ -172,23 +186,20 @@ impl<const D: usize> KdTree<D> {
         self.visit_k(self.root, q, k, heap);
     }
 
-    /// Calls `f(dist2, index)` for every item that is not farther than `r2` (squared) from
-    /// `q`: every item with `dist2 <= r2`, and any whose distance is NaN. A subtree is
-    /// skipped only when its lower bound is above `r2`, and the bound never exceeds an
-    /// item's distance (see the module docs), so none is missed.
     /// Appends `(dist2, index)` for every item in `ring` to `out[*len..]`, advancing `len`;
-    /// `out` has room for every item and one more. A subtree is skipped only when its lower
-    /// bound is above `ring.outer`, or its upper bound ([`Node::far`]) is within
-    /// `ring.inner`; both bound every item's computed distance (see the module docs), so
-    /// none is missed.
+    /// `out` has room for every item and one more. Sets `nan` when a visited item's distance
+    /// is NaN. A subtree is skipped only when its lower bound is above `ring.outer`, or its
+    /// upper bound ([`Node::far`]) is within `ring.inner`; both bound every item's computed
+    /// distance (see the module docs), so none is missed.
     pub(super) fn within_ring(
         &self,
         q: &Point<D>,
         ring: Ring,
         out: &mut [(f64, u32)],
         len: &mut usize,
+        nan: &mut bool,
     ) {
-        self.within_from(self.root, q, ring, out, len);
+        self.within_from(self.root, q, ring, out, len, nan);
     }
 
     fn within_from(
@@ -198,6 +209,7 @@ impl<const D: usize> KdTree<D> {
         ring: Ring,
         out: &mut [(f64, u32)],
         len: &mut usize,
+        nan: &mut bool,
     ) {
         let node = &self.nodes[id as usize];
         if node.bound(q) > ring.outer || (ring.inner >= 0.0 && node.far(q) <= ring.inner) {
@@ -205,17 +217,19 @@ impl<const D: usize> KdTree<D> {
         }
         match &node.kind {
             Kind::Leaf(items) => {
-                let mut n = *len;
+                let (mut n, mut any_nan) = (*len, false);
                 for (p, i) in items {
                     let d = dist2(p, q);
                     out[n] = (d, *i);
                     n += usize::from(ring.holds(d));
+                    any_nan |= d.is_nan();
                 }
                 *len = n;
+                *nan |= any_nan;
             }
             Kind::Split { children, .. } => {
                 for &c in children {
-                    self.within_from(c, q, ring, out, len);
+                    self.within_from(c, q, ring, out, len, nan);
                 }
             }
         }
