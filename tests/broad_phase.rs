@@ -3,6 +3,7 @@
 
 use nalgebra::SVector;
 use planfig::geometry::broad::BroadPhase;
+use planfig::geometry::space::BlockHint;
 use planfig::geometry::{Obstacle, Point, World};
 use proptest::prelude::*;
 
@@ -42,6 +43,12 @@ fn agree<const D: usize>(
     pts: &[Point<D>],
 ) -> Result<(), TestCaseError> {
     let [linear, tree] = worlds(obs, 100.0, clearance);
+    // The hinted check carries its hint from segment to segment (and starts from a stale
+    // one): it must answer exactly as the plain check.
+    let mut hints = [
+        BlockHint(Some(obs.len() as u32 / 2)),
+        BlockHint(Some(u32::MAX)),
+    ];
     for w in pts.windows(2) {
         let (a, b) = (&w[0], &w[1]);
         prop_assert_eq!(
@@ -51,6 +58,17 @@ fn agree<const D: usize>(
             a,
             b
         );
+        for (world, hint) in [&linear, &tree].into_iter().zip(&mut hints) {
+            prop_assert_eq!(
+                world.segment_free_hinted(a, b, hint),
+                world.segment_free(a, b)
+            );
+            // Reversed, and from the hint just left.
+            prop_assert_eq!(
+                world.segment_free_hinted(b, a, hint),
+                world.segment_free(b, a)
+            );
+        }
         prop_assert_eq!(linear.point_free(a), tree.point_free(a));
         let (lo, hi) = (a.inf(b), a.sup(b));
         prop_assert_eq!(linear.candidates(&lo, &hi), tree.candidates(&lo, &hi));

@@ -7,6 +7,11 @@
 
 use super::Point;
 
+/// What blocked a space's last motion, for [`Space::segment_free_hinted`] (for a
+/// [`super::World`]: the index of an obstacle).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct BlockHint(pub Option<u32>);
+
 /// A planning space: bounds, validity of states and of straight motions, and the clearance
 /// metric.
 pub trait Space<const D: usize>: Sync {
@@ -28,6 +33,15 @@ pub trait Space<const D: usize>: Sync {
     /// Whether every state of the straight motion `a`–`b` is valid (never sampled: exact
     /// or certified conservative).
     fn segment_free(&self, a: &Point<D>, b: &Point<D>) -> bool;
+
+    /// [`Space::segment_free`], with a hint kept by the caller across calls: a space may
+    /// record in it what blocked the last motion and test that first next time (RRT*'s
+    /// parent candidates around one obstacle are mostly blocked by it). The answer is the
+    /// same whatever the hint holds; the default ignores it.
+    fn segment_free_hinted(&self, a: &Point<D>, b: &Point<D>, hint: &mut BlockHint) -> bool {
+        let _ = hint;
+        self.segment_free(a, b)
+    }
 
     /// Whether every motion of the polyline is valid (a single state: that state).
     fn polyline_free(&self, points: &[Point<D>]) -> bool {
@@ -96,6 +110,10 @@ impl<const D: usize> Space<D> for super::World<D> {
 
     fn segment_free(&self, a: &Point<D>, b: &Point<D>) -> bool {
         super::World::segment_free(self, a, b)
+    }
+
+    fn segment_free_hinted(&self, a: &Point<D>, b: &Point<D>, hint: &mut BlockHint) -> bool {
+        super::World::segment_free_hinted(self, a, b, hint)
     }
 
     fn polyline_free(&self, points: &[Point<D>]) -> bool {

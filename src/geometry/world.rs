@@ -124,6 +124,41 @@ impl<const D: usize> World<D> {
             .is_continue()
     }
 
+    /// [`World::segment_free`], testing the obstacle in `hint` first and recording the one
+    /// that blocks (any obstacle that meets the segment blocks it, so the answer is the same).
+    pub fn segment_free_hinted(
+        &self,
+        a: &Point<D>,
+        b: &Point<D>,
+        hint: &mut super::space::BlockHint,
+    ) -> bool {
+        if let Some(o) = hint.0.and_then(|k| self.inflated.get(k as usize))
+            && o.intersects_segment(a, b)
+        {
+            return false;
+        }
+        if !self.in_bounds(a) || !self.in_bounds(b) {
+            return false;
+        }
+        if !self.grid_segment_free(a, b) {
+            return false;
+        }
+        let (lo, hi) = (a.inf(b), a.sup(b));
+        match self.broad.overlapping(&lo, &hi, |k| {
+            if self.inflated[k].intersects_segment(a, b) {
+                ControlFlow::Break(k)
+            } else {
+                ControlFlow::Continue(())
+            }
+        }) {
+            ControlFlow::Break(k) => {
+                hint.0 = Some(k as u32);
+                false
+            }
+            ControlFlow::Continue(()) => true,
+        }
+    }
+
     /// Whether every segment of the polyline is free.
     pub fn polyline_free(&self, points: &[Point<D>]) -> bool {
         match points {

@@ -29,6 +29,7 @@ use super::nearest::NearestIndex;
 use super::{
     PlanOutcome, PlannerKind, PlannerParams, Tree, goal_biased_sample, rrt, uniform_sample,
 };
+use crate::geometry::space::BlockHint;
 use crate::geometry::{Point, Space};
 
 #[cfg(doc)]
@@ -223,6 +224,8 @@ pub fn plan<const D: usize>(
     let mut near: Vec<usize> = Vec::new();
     let mut candidates: Vec<(f64, usize)> = Vec::new();
     let mut heap_buf: Vec<Reverse<ByCost>> = Vec::new();
+    // What blocked the last motion checked (see `Space::segment_free_hinted`).
+    let mut hint = BlockHint::default();
     // Distances from the new node to `near`, computed once for choosing and rewiring.
     let mut near_d: Vec<f64> = Vec::new();
 
@@ -294,7 +297,7 @@ pub fn plan<const D: usize>(
         let order = |a: &(f64, usize), b: &(f64, usize)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
         let mut free = |&(_, i): &(f64, usize)| {
             checks += 1;
-            world.segment_free(&t.nodes[i], &q_new)
+            world.segment_free_hinted(&t.nodes[i], &q_new, &mut hint)
         };
         let mut chosen = None;
         for _ in 0..LEAST_BY_SCAN {
@@ -336,7 +339,7 @@ pub fn plan<const D: usize>(
             let c = parent.0 + d;
             if c < t.cost[i] {
                 checks += 1;
-                if world.segment_free(&q_new, &t.nodes[i]) {
+                if world.segment_free_hinted(&q_new, &t.nodes[i], &mut hint) {
                     t.reparent(i, new_i, c, &mut touched);
                 }
             }
