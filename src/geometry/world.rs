@@ -106,22 +106,7 @@ impl<const D: usize> World<D> {
     /// Whether every point of the segment `a`–`b` is free. The bounds are convex, so checking
     /// both end points against them covers the whole segment.
     pub fn segment_free(&self, a: &Point<D>, b: &Point<D>) -> bool {
-        if !self.in_bounds(a) || !self.in_bounds(b) {
-            return false;
-        }
-        if !self.grid_segment_free(a, b) {
-            return false;
-        }
-        let (lo, hi) = (a.inf(b), a.sup(b));
-        self.broad
-            .overlapping(&lo, &hi, |k| {
-                if self.inflated[k].intersects_segment(a, b) {
-                    ControlFlow::Break(())
-                } else {
-                    ControlFlow::Continue(())
-                }
-            })
-            .is_continue()
+        self.segment_free_hinted(a, b, &mut super::space::BlockHint::default())
     }
 
     /// [`World::segment_free`], testing the obstacle in `hint` first and recording the one

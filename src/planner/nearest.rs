@@ -258,8 +258,6 @@ impl<const D: usize> NearestIndex<D> {
                 nan |= d.is_nan();
             }
             if nan {
-                out.clear();
-                dist2_out.clear();
                 return false;
             }
             if len >= k {
@@ -295,17 +293,17 @@ impl<const D: usize> NearestIndex<D> {
 /// search. NaN distances belong to none: a round that meets one gives up (the best-first
 /// search orders them exactly).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Ring {
+struct Ring {
     /// Squared radius gathered by the earlier rounds (negative: none).
-    pub(crate) inner: f64,
+    inner: f64,
     /// Squared radius of this round.
-    pub(crate) outer: f64,
+    outer: f64,
 }
 
 impl Ring {
     /// Whether a node at squared distance `d` belongs to this round.
     #[inline]
-    pub(crate) fn holds(self, d: f64) -> bool {
+    fn holds(self, d: f64) -> bool {
         (d <= self.outer) & (d > self.inner)
     }
 }

@@ -294,15 +294,13 @@ pub fn plan<const D: usize>(
             kept += usize::from(c < parent.0);
         }
         candidates.truncate(kept);
-        let order = |a: &(f64, usize), b: &(f64, usize)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
         let mut free = |&(_, i): &(f64, usize)| {
             checks += 1;
             world.segment_free_hinted(&t.nodes[i], &q_new, &mut hint)
         };
         let mut chosen = None;
         for _ in 0..LEAST_BY_SCAN {
-            let least =
-                (0..candidates.len()).min_by(|&a, &b| order(&candidates[a], &candidates[b]));
+            let least = (0..candidates.len()).min_by_key(|&a| ByCost(candidates[a]));
             let Some(pos) = least else { break };
             let candidate = candidates.swap_remove(pos);
             if free(&candidate) {
