@@ -6,6 +6,25 @@ pub mod partial;
 pub mod prune;
 pub mod shortcut;
 
+/// Worlds shared by the post-processing stages' unit tests.
+#[cfg(test)]
+pub(crate) mod test_worlds {
+    use crate::geometry::{Obstacle, Point, World};
+
+    /// The 100 × 100 map with one wall, `x ∈ [40, 60]` up to `y = 60`, no clearance.
+    pub(crate) fn wall() -> World<2> {
+        World::new(
+            Point::<2>::new(0.0, 0.0),
+            Point::<2>::new(100.0, 100.0),
+            vec![Obstacle::Box {
+                min: Point::<2>::new(40.0, 0.0),
+                max: Point::<2>::new(60.0, 60.0),
+            }],
+            0.0,
+        )
+    }
+}
+
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 

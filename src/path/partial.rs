@@ -121,7 +121,6 @@ pub fn straighten<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Obstacle, World};
 
     type P = Point<2>;
 
@@ -155,15 +154,7 @@ mod tests {
     fn a_wall_keeps_the_blocked_coordinate_and_frees_the_other() {
         // A wall at x in [40, 60] up to y = 60: the path must climb over it, but its zigzag in x
         // on the way up is a detour that straightening x removes.
-        let w = World::new(
-            P::new(0.0, 0.0),
-            P::new(100.0, 100.0),
-            vec![Obstacle::Box {
-                min: P::new(40.0, 0.0),
-                max: P::new(60.0, 60.0),
-            }],
-            0.0,
-        );
+        let w = crate::path::test_worlds::wall();
         let path = vec![
             P::new(10.0, 10.0),
             P::new(25.0, 40.0),

@@ -83,7 +83,6 @@ pub fn reduce<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Obstacle, World};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
@@ -91,15 +90,7 @@ mod tests {
 
     #[test]
     fn reduction_drops_vertices_only_over_free_segments() {
-        let w = World::new(
-            P::new(0.0, 0.0),
-            P::new(100.0, 100.0),
-            vec![Obstacle::Box {
-                min: P::new(40.0, 0.0),
-                max: P::new(60.0, 60.0),
-            }],
-            0.0,
-        );
+        let w = crate::path::test_worlds::wall();
         // Collinear-ish vertices on both sides of a wall, and a climb over it.
         let path: Vec<P> = [
             (10.0, 10.0),

@@ -183,10 +183,7 @@ mod tests {
 
     /// A free zigzag around a box standing in the middle of the straight line.
     fn around_a_box() -> (World<2>, Vec<P>) {
-        let w = world(vec![Obstacle::Box {
-            min: P::new(40.0, 0.0),
-            max: P::new(60.0, 60.0),
-        }]);
+        let w = crate::path::test_worlds::wall();
         let path = vec![
             P::new(10.0, 10.0),
             P::new(20.0, 50.0),
