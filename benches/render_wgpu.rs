@@ -44,20 +44,7 @@ fn tree(rng: &mut Rng, n: usize, dim: usize) -> (Vec<P3>, Vec<(P3, P3)>) {
 }
 
 fn figure(view: View, width: u32, height: u32, items: Vec<Item>) -> Figure {
-    let area = view.area();
-    Figure {
-        name: "bench".into(),
-        title: String::new(),
-        subtitle: String::new(),
-        width,
-        height,
-        scale: 1.0,
-        view,
-        items,
-        legend: vec![],
-        axis_labels: Default::default(),
-        legend_area: area,
-    }
+    Figure::bare("bench", width, height, view, items)
 }
 
 fn overlay_items(nodes: Vec<P3>, edges: Vec<(P3, P3)>) -> Vec<Item> {

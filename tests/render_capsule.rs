@@ -29,19 +29,13 @@ fn figure(items: Vec<Item>) -> Figure {
         x1: 620.0,
         y1: 460.0,
     };
-    Figure {
-        name: "capsule".into(),
-        title: String::new(),
-        subtitle: String::new(),
-        width: 640,
-        height: 480,
-        scale: 1.0,
-        view: perspective_view(([0.0; 3], [10.0; 3]), 30.0, 25.0, 2.0, area),
+    Figure::bare(
+        "capsule",
+        640,
+        480,
+        perspective_view(([0.0; 3], [10.0; 3]), 30.0, 25.0, 2.0, area),
         items,
-        legend: vec![],
-        axis_labels: Default::default(),
-        legend_area: area,
-    }
+    )
 }
 
 fn eye(fig: &Figure) -> DVec3 {

@@ -220,19 +220,7 @@ fn depth_figure(sphere_first: bool) -> Figure {
     } else {
         vec![cuboid, sphere]
     };
-    Figure {
-        name: "depth".into(),
-        title: String::new(),
-        subtitle: String::new(),
-        width: 320,
-        height: 240,
-        scale: 1.0,
-        view,
-        items,
-        legend: vec![],
-        axis_labels: Default::default(),
-        legend_area: area,
-    }
+    Figure::bare("depth", 320, 240, view, items)
 }
 
 #[test]

@@ -350,6 +350,24 @@ pub struct Figure {
 }
 
 impl Figure {
+    /// A figure of `items` alone: no title, legend or axis labels, scale 1, the legend area
+    /// the view's plot area (for tests, benchmarks and hand-made figures).
+    pub fn bare(name: &str, width: u32, height: u32, view: View, items: Vec<Item>) -> Figure {
+        Figure {
+            name: name.into(),
+            title: String::new(),
+            subtitle: String::new(),
+            width,
+            height,
+            scale: 1.0,
+            legend_area: view.area(),
+            view,
+            items,
+            legend: vec![],
+            axis_labels: Default::default(),
+        }
+    }
+
     /// Whether this is a 3D figure.
     pub fn is_3d(&self) -> bool {
         matches!(self.view, View::Perspective { .. })

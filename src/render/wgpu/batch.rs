@@ -298,21 +298,18 @@ mod tests {
             y1: 100.0,
         };
         Figure {
-            name: "t".into(),
-            title: String::new(),
-            subtitle: String::new(),
-            width: 100,
-            height: 100,
             scale: 2.0,
-            view: View::Ortho2 {
-                x: (0.0, 1.0),
-                y: (0.0, 1.0),
-                area,
-            },
-            items,
-            legend: vec![],
-            axis_labels: Default::default(),
-            legend_area: area,
+            ..Figure::bare(
+                "t",
+                100,
+                100,
+                View::Ortho2 {
+                    x: (0.0, 1.0),
+                    y: (0.0, 1.0),
+                    area,
+                },
+                items,
+            )
         }
     }
 

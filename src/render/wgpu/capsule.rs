@@ -183,19 +183,7 @@ mod tests {
                 color: Rgba::hex(0xff0000),
             },
         ];
-        let fig = Figure {
-            name: "t".into(),
-            title: String::new(),
-            subtitle: String::new(),
-            width: 200,
-            height: 200,
-            scale: 1.0,
-            view,
-            items,
-            legend: vec![],
-            axis_labels: Default::default(),
-            legend_area: area,
-        };
+        let fig = Figure::bare("t", 200, 200, view, items);
         let b = Batch::build(&fig, 8192);
         let kinds: Vec<(DrawKind, std::ops::Range<u32>)> = b
             .draws

@@ -134,23 +134,17 @@ mod tests {
     use crate::figure::model::{PixelRect, View};
 
     fn fig_with_area(area: PixelRect) -> Figure {
-        Figure {
-            name: "t".into(),
-            title: String::new(),
-            subtitle: String::new(),
-            width: 100,
-            height: 80,
-            scale: 1.0,
-            view: View::Ortho2 {
+        Figure::bare(
+            "t",
+            100,
+            80,
+            View::Ortho2 {
                 x: (0.0, 1.0),
                 y: (0.0, 1.0),
                 area,
             },
-            items: vec![],
-            legend: vec![],
-            axis_labels: Default::default(),
-            legend_area: area,
-        }
+            vec![],
+        )
     }
 
     #[test]
