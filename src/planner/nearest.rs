@@ -151,27 +151,31 @@ impl<const D: usize> NearestIndex<D> {
 #[derive(Debug, Default)]
 struct KHeap(std::collections::BinaryHeap<KEntry>);
 
+/// A `(key, index)` pair ordered by the key under `f64::total_cmp`, then by index: the order
+/// of the k-nearest answers and of RRT*'s parent candidates.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct KEntry(f64, u32);
+pub(crate) struct KeyIndex<I>(pub(crate) f64, pub(crate) I);
 
-impl Eq for KEntry {}
+impl<I: Ord> Eq for KeyIndex<I> {}
 
-impl PartialOrd for KEntry {
+impl<I: Ord> PartialOrd for KeyIndex<I> {
     fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
         Some(self.cmp(other))
     }
 }
 
-impl Ord for KEntry {
+impl<I: Ord> Ord for KeyIndex<I> {
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
         self.0.total_cmp(&other.0).then(self.1.cmp(&other.1))
     }
 }
 
+type KEntry = KeyIndex<u32>;
+
 impl KHeap {
     #[inline]
     fn offer(&mut self, k: usize, dist: f64, index: u32) {
-        let e = KEntry(dist, index);
+        let e = KeyIndex(dist, index);
         if self.0.len() < k {
             self.0.push(e);
         } else if self.0.peek().is_some_and(|w| e < *w) {
@@ -185,7 +189,7 @@ impl KHeap {
     #[inline]
     fn worth(&self, k: usize, bound: f64, first: u32) -> bool {
         match self.0.peek() {
-            Some(w) if self.0.len() >= k => KEntry(bound, first) < *w || bound.is_nan(),
+            Some(w) if self.0.len() >= k => KeyIndex(bound, first) < *w || bound.is_nan(),
             _ => true,
         }
     }

@@ -25,7 +25,7 @@ use smallvec::SmallVec;
 
 use super::budget::{Budget, Trace};
 use super::informed::InformedSampler;
-use super::nearest::NearestIndex;
+use super::nearest::{KeyIndex, NearestIndex};
 use super::{
     PlanOutcome, PlannerKind, PlannerParams, Tree, goal_biased_sample, rrt, uniform_sample,
 };
@@ -46,25 +46,6 @@ const INFORMED_TRIES: usize = 100;
 /// Choosing a parent finds this many candidates by a scan for the least before it sorts the
 /// rest.
 const LEAST_BY_SCAN: usize = 3;
-
-/// A parent candidate `(cost through it, index)`, ordered by cost (`total_cmp`), then index.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct ByCost((f64, usize));
-
-impl Eq for ByCost {}
-
-impl PartialOrd for ByCost {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Ord for ByCost {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        let (a, b) = (self.0, other.0);
-        a.0.total_cmp(&b.0).then(a.1.cmp(&b.1))
-    }
-}
 
 /// `k_rrt = 1.1 · 2^(d+1) · e · (1 + 1/d)`.
 pub fn k_rrt(d: usize) -> f64 {
@@ -223,7 +204,8 @@ pub fn plan<const D: usize>(
     let mut pruned_at = f64::INFINITY;
     let mut near: Vec<usize> = Vec::new();
     let mut candidates: Vec<(f64, usize)> = Vec::new();
-    let mut heap_buf: Vec<Reverse<ByCost>> = Vec::new();
+    // Parent candidates (cost through it, index), least first.
+    let mut heap_buf: Vec<Reverse<KeyIndex<usize>>> = Vec::new();
     // What blocked the last motion checked (see `Space::segment_free_hinted`).
     let mut hint = BlockHint::default();
     // Distances from the new node to `near`, computed once for choosing and rewiring.
@@ -300,7 +282,8 @@ pub fn plan<const D: usize>(
         };
         let mut chosen = None;
         for _ in 0..LEAST_BY_SCAN {
-            let least = (0..candidates.len()).min_by_key(|&a| ByCost(candidates[a]));
+            let least =
+                (0..candidates.len()).min_by_key(|&a| KeyIndex(candidates[a].0, candidates[a].1));
             let Some(pos) = least else { break };
             let candidate = candidates.swap_remove(pos);
             if free(&candidate) {
@@ -313,11 +296,11 @@ pub fn plan<const D: usize>(
             // sort, paying only for the ones tried.
             let mut buf = std::mem::take(&mut heap_buf);
             buf.clear();
-            buf.extend(candidates.iter().map(|&c| Reverse(ByCost(c))));
+            buf.extend(candidates.iter().map(|&(c, i)| Reverse(KeyIndex(c, i))));
             let mut heap = BinaryHeap::from(buf);
-            while let Some(Reverse(ByCost(c))) = heap.pop() {
-                if free(&c) {
-                    chosen = Some(c);
+            while let Some(Reverse(KeyIndex(c, i))) = heap.pop() {
+                if free(&(c, i)) {
+                    chosen = Some((c, i));
                     break;
                 }
             }

@@ -3,7 +3,7 @@
 //! fallback.
 
 use super::select::{select_k, select_k_by_sorting};
-use super::{KEntry, KHeap, NearestIndex, dist2};
+use super::{KHeap, KeyIndex, NearestIndex, dist2};
 use crate::geometry::Point;
 
 impl<const D: usize> NearestIndex<D> {
@@ -62,7 +62,7 @@ impl<const D: usize> NearestIndex<D> {
         if let Some(w) = heap.0.peek() {
             self.k_radius2 = w.0 * K_RADIUS_SLACK;
         }
-        for KEntry(d, i) in heap.0.into_vec() {
+        for KeyIndex(d, i) in heap.0.into_vec() {
             out.push(i as usize);
             dist2_out.push(d);
         }

@@ -1,9 +1,11 @@
 //! The exact selection of the k smallest `(dist2, index)` candidates of a k-nearest query.
 
+use super::KeyIndex;
+
 /// The order of k-nearest candidates: `dist2` under `total_cmp`, then index.
 #[inline]
 fn candidate_order(a: &(f64, u32), b: &(f64, u32)) -> std::cmp::Ordering {
-    a.0.total_cmp(&b.0).then(a.1.cmp(&b.1))
+    KeyIndex(a.0, a.1).cmp(&KeyIndex(b.0, b.1))
 }
 
 /// Puts the `k` smallest candidates (under [`candidate_order`]) into `out` / `dist2_out`;
