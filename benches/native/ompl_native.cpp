@@ -160,6 +160,13 @@ int main(int argc, char **argv) {
     ompl::RNG::setSeed(argc > 4 ? std::strtoul(argv[4], nullptr, 10) : 1);
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     const World w = read_world(std::cin);
+    bool ok = (w.dim == 2 || w.dim == 3) && w.step > 0 && runs > 0 && seconds > 0;
+    for (int i = 0; ok && i < w.dim; ++i) ok = w.lo[i] < w.hi[i];
+    if (!ok) {
+        std::fprintf(stderr, "ompl_native: no usable scene on standard input "
+                             "(dim 2 or 3, bounds, a positive step) or bad arguments\n");
+        return 2;
+    }
 
     auto space = std::make_shared<ob::RealVectorStateSpace>(w.dim);
     ob::RealVectorBounds bounds(w.dim);

@@ -25,6 +25,7 @@ if [ ! -x "$bin" ] || [ "$here/ompl_native.cpp" -nt "$bin" ]; then
   g++ -O2 -DNDEBUG -std=c++17 -I"$inc" -I/usr/include/eigen3 "$here/ompl_native.cpp" -o "$bin" -lompl
 fi
 for s in "${scenes[@]}"; do
+  txt="$(python3 "$here/scene_txt.py" "$s")" || exit 2
   printf '%s: ' "$(basename "$s" .toml)"
-  python3 "$here/scene_txt.py" "$s" | "$bin" "$planner" "$seconds" "$runs" | tail -1
+  printf '%s\n' "$txt" | "$bin" "$planner" "$seconds" "$runs" | tail -1
 done

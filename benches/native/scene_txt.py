@@ -7,10 +7,25 @@ sphere r cx.. / box min.. max..   (circles are 2D spheres)
 import sys
 import tomllib
 
-with open(sys.argv[1], "rb") as f:
-    s = tomllib.load(f)
-d = s["dim"]
+def fail(msg):
+    sys.exit(f"{sys.argv[1]}: {msg}")
+
+
+try:
+    with open(sys.argv[1], "rb") as f:
+        s = tomllib.load(f)
+except (OSError, tomllib.TOMLDecodeError) as e:
+    fail(e)
+if "robot" in s:
+    fail("a robot-arm scene: the native comparison plans for a point robot only")
+if "map" in s or "grid" in s:
+    fail("an occupancy-grid scene: the native comparison has spheres and boxes only")
+d = s.get("dim")
+if d not in (2, 3):
+    fail(f"dim must be 2 or 3, not {d!r}")
 p = s.get("planner", {})
+if "step" not in p:
+    fail("[planner] step is missing: the native planner's range is the scene's step")
 out = [f"dim {d}", "lo " + " ".join(map(str, s["bounds"]["min"])),
        "hi " + " ".join(map(str, s["bounds"]["max"])),
        "start " + " ".join(map(str, s["start"])), "goal " + " ".join(map(str, s["goal"])),
