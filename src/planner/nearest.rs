@@ -21,7 +21,7 @@ use crate::geometry::Point;
 use kdtree::KdTree;
 pub use knn::K_LINEAR_FACTOR;
 use knn::Ring;
-use select::SelectScratch;
+use select::{Candidates, SelectScratch};
 
 /// Tree size at which the k-d tree replaces the linear scan: where one planner step (insert
 /// a node, query a sample) with the tree costs less than with the scan on uniform 3D and on
@@ -57,8 +57,8 @@ pub struct NearestIndex<const D: usize> {
     /// The indexed nodes with a NaN coordinate, kept out of the tree (a NaN would make its
     /// bounding boxes meaningless) and scanned by every query.
     odd: Vec<u32>,
-    /// The k-selection's candidates `(dist2, index)`, kept between calls.
-    candidates: Vec<(f64, u32)>,
+    /// The k-selection's candidates, kept between calls.
+    candidates: Candidates,
     /// The k-selection's buffers.
     select: SelectScratch,
     /// Distances for [`NearestIndex::k_nearest`], kept between calls.
@@ -81,7 +81,7 @@ impl<const D: usize> NearestIndex<D> {
             threshold: threshold.max(1),
             indexed: 0,
             odd: Vec::new(),
-            candidates: Vec::new(),
+            candidates: Candidates::default(),
             select: SelectScratch::default(),
             dist2_scratch: Vec::new(),
             k_radius2: 0.0,

@@ -43,9 +43,40 @@ pub const PRUNE_IMPROVEMENT: f64 = 0.05;
 /// uniform sample.
 const INFORMED_TRIES: usize = 100;
 
-/// Choosing a parent finds this many candidates by a scan for the least before it sorts the
-/// rest.
+/// Choosing a parent finds this many candidates by one scan for the least before it sorts
+/// the rest.
 const LEAST_BY_SCAN: usize = 3;
+
+/// The (up to) [`LEAST_BY_SCAN`] least candidates under [`KeyIndex`]'s order, least first,
+/// found in one pass. No key is NaN.
+fn least_few(candidates: &[(f64, usize)]) -> [Option<(f64, usize)>; LEAST_BY_SCAN] {
+    let mut top = [None; LEAST_BY_SCAN];
+    // The last of `top` once full (until then, every candidate enters).
+    let mut bar = f64::INFINITY;
+    let mut len = 0;
+    let less = |a: (f64, usize), b: (f64, usize)| KeyIndex(a.0, a.1) < KeyIndex(b.0, b.1);
+    for &c in candidates {
+        // `c.0 <= bar` is needed for `c` to come before the last of `top` (keys are not
+        // NaN); the exact test follows.
+        if len == LEAST_BY_SCAN && c.0 > bar {
+            continue;
+        }
+        let mut j = len.min(LEAST_BY_SCAN - 1);
+        if len == LEAST_BY_SCAN && !less(c, top[j].expect("full")) {
+            continue;
+        }
+        while j > 0 && top[j - 1].is_some_and(|t| less(c, t)) {
+            top[j] = top[j - 1];
+            j -= 1;
+        }
+        top[j] = Some(c);
+        len = (len + 1).min(LEAST_BY_SCAN);
+        if len == LEAST_BY_SCAN {
+            bar = top[LEAST_BY_SCAN - 1].expect("full").0;
+        }
+    }
+    top
+}
 
 /// `k_rrt = 1.1 · 2^(d+1) · e · (1 + 1/d)`.
 pub fn k_rrt(d: usize) -> f64 {
@@ -267,37 +298,33 @@ pub fn plan<const D: usize>(
         // `dist2` sums the squares in the order `norm` does: the same distances.
         near_d.iter_mut().for_each(|d| *d = d.sqrt());
         // (Written without a branch: each at the end, the length advanced when it is kept.)
-        candidates.clear();
-        candidates.resize(near.len() + 1, (0.0, 0));
+        if candidates.len() <= near.len() {
+            candidates.resize(near.len() + 1, (0.0, 0));
+        }
         let mut kept = 0;
         for (&i, &d) in near.iter().zip(&near_d) {
             let c = t.cost[i] + d;
             candidates[kept] = (c, i);
             kept += usize::from(c < parent.0);
         }
-        candidates.truncate(kept);
+        // (No key is NaN: a NaN cost fails `c < parent.0`.)
+        let candidates = &candidates[..kept];
         let mut free = |&(_, i): &(f64, usize)| {
             checks += 1;
             world.segment_free_hinted(&t.nodes[i], &q_new, &mut hint)
         };
-        let mut chosen = None;
-        for _ in 0..LEAST_BY_SCAN {
-            let least =
-                (0..candidates.len()).min_by_key(|&a| KeyIndex(candidates[a].0, candidates[a].1));
-            let Some(pos) = least else { break };
-            let candidate = candidates.swap_remove(pos);
-            if free(&candidate) {
-                chosen = Some(candidate);
-                break;
-            }
-        }
-        if chosen.is_none() {
-            // A heap of the rest (built in linear time) yields them in the same order as a
-            // sort, paying only for the ones tried.
+        let least = least_few(candidates);
+        let mut chosen = least.iter().flatten().copied().find(|c| free(c));
+        if chosen.is_none() && candidates.len() > LEAST_BY_SCAN {
+            // A heap of all (built in linear time) yields them in the same order as a sort,
+            // paying only for the ones tried; the first `LEAST_BY_SCAN` were tried above.
             let mut buf = std::mem::take(&mut heap_buf);
             buf.clear();
             buf.extend(candidates.iter().map(|&(c, i)| Reverse(KeyIndex(c, i))));
             let mut heap = BinaryHeap::from(buf);
+            for _ in 0..LEAST_BY_SCAN {
+                heap.pop();
+            }
             while let Some(Reverse(KeyIndex(c, i))) = heap.pop() {
                 if free(&(c, i)) {
                     chosen = Some((c, i));

@@ -21,11 +21,16 @@
 
 use std::cmp::Ordering;
 
+use super::select::Candidates;
 use super::{Best, KHeap, Ring, dist2};
 use crate::geometry::Point;
 
 /// Points per leaf before it splits.
 const BUCKET: usize = 32;
+
+/// Slots past the kept candidates that [`KdTree::within_ring`] may write (one leaf's worth:
+/// a full leaf and the point that makes it split).
+pub(super) const LEAF_ROOM: usize = BUCKET + 1;
 /// A subtree is rebuilt when a child holds more than this share (in %) of its points.
 const ALPHA_PCT: usize = 75;
 /// Subtrees this small are never rebuilt for balance (leaves still split).
@@ -186,20 +191,20 @@ impl<const D: usize> KdTree<D> {
         self.visit_k(self.root, q, k, heap);
     }
 
-    /// Appends `(dist2, index)` for every item in `ring` to `out[*len..]`, advancing `len`;
-    /// `out` has room for every item and one more. Sets `nan` when a visited item's distance
-    /// is NaN. A subtree is skipped only when its lower bound is above `ring.outer`, or its
-    /// upper bound ([`Node::far`]) is within `ring.inner`; both bound every item's computed
-    /// distance (see the module docs), so none is missed.
+    /// Appends every item in `ring` to `out` from `*len` on, advancing `len`; `out` has
+    /// room for every item and [`LEAF_ROOM`] more. The query is finite, so no distance is
+    /// NaN (items have no NaN coordinate). A subtree is skipped only when its lower bound is
+    /// above `ring.outer`, or its upper bound ([`Node::far`]) is within `ring.inner`; both
+    /// bound every item's computed distance (see the module docs), so none is missed.
     pub(super) fn within_ring(
         &self,
         q: &Point<D>,
         ring: Ring,
-        out: &mut [(f64, u32)],
+        out: &mut Candidates,
         len: &mut usize,
-        nan: &mut bool,
     ) {
-        self.within_from(self.root, q, ring, out, len, nan);
+        debug_assert!(q.iter().all(|x| x.is_finite()));
+        self.within_from(self.root, q, ring, out, len);
     }
 
     fn within_from(
@@ -207,9 +212,8 @@ impl<const D: usize> KdTree<D> {
         id: u32,
         q: &Point<D>,
         ring: Ring,
-        out: &mut [(f64, u32)],
+        out: &mut Candidates,
         len: &mut usize,
-        nan: &mut bool,
     ) {
         let node = &self.nodes[id as usize];
         if node.bound(q) > ring.outer || (ring.inner >= 0.0 && node.far(q) <= ring.inner) {
@@ -217,19 +221,31 @@ impl<const D: usize> KdTree<D> {
         }
         match &node.kind {
             Kind::Leaf(items) => {
-                let (mut n, mut any_nan) = (*len, false);
-                for (p, i) in items {
-                    let d = dist2(p, q);
-                    out[n] = (d, *i);
-                    n += usize::from(ring.holds(d));
-                    any_nan |= d.is_nan();
+                let start = *len;
+                // (A leaf holds at most `BUCKET` items between insertions.)
+                let n = items.len();
+                let (od, oi) = (&mut out.d[start..start + n], &mut out.i[start..start + n]);
+                let mut w = 0;
+                if ring.inner < 0.0 {
+                    for (p, i) in items {
+                        let d = dist2(p, q);
+                        od[w] = d;
+                        oi[w] = *i;
+                        w += usize::from(d <= ring.outer);
+                    }
+                } else {
+                    for (p, i) in items {
+                        let d = dist2(p, q);
+                        od[w] = d;
+                        oi[w] = *i;
+                        w += usize::from(ring.holds(d));
+                    }
                 }
-                *len = n;
-                *nan |= any_nan;
+                *len = start + w;
             }
             Kind::Split { children, .. } => {
                 for &c in children {
-                    self.within_from(c, q, ring, out, len, nan);
+                    self.within_from(c, q, ring, out, len);
                 }
             }
         }

@@ -2,6 +2,7 @@
 //! k-d tree or a linear scan, then an exact selection, with a best-first heap search as the
 //! fallback.
 
+use super::kdtree::LEAF_ROOM;
 use super::select::{select_k, select_k_by_sorting};
 use super::{KHeap, KeyIndex, NearestIndex, dist2};
 use crate::geometry::Point;
@@ -84,20 +85,26 @@ impl<const D: usize> NearestIndex<D> {
         // are among them (everything outside is farther), so the answer is exact. When k
         // is a large share of the nodes (RRT*'s k grows like ln n), a linear scan
         // gathers faster than the tree walk.
+        //
+        // The tree is walked only for a finite query: its items have no NaN coordinate, so
+        // their distances to a finite point are never NaN (a finite minus an infinite
+        // coordinate squares to +∞), and the walk need not look for one.
         let tree = self
             .tree
             .as_ref()
             .filter(|_| self.indexed <= nodes.len())
             .filter(|_| k.saturating_mul(K_LINEAR_FACTOR) < nodes.len());
+        if tree.is_some() && !(self.odd.is_empty() && q.iter().all(|x| x.is_finite())) {
+            // (A NaN node or a non-finite query: the best-first search orders them exactly.)
+            return false;
+        }
         let mut r2 = self.k_radius2;
         // Squared radius already gathered (negative: none yet).
         let mut inner = -1.0;
         let cands = &mut self.candidates;
-        // Room for every node and one more: candidates are written without a branch
+        // Room for every node and a leaf more: candidates are written without a branch
         // (each node at the end, the length advanced only for those kept).
-        if cands.len() <= nodes.len() {
-            cands.resize(nodes.len() + 1, (0.0, 0));
-        }
+        cands.reserve_slots(nodes.len() + LEAF_ROOM);
         let mut len = 0;
         for _ in 0..MAX_WIDENINGS {
             if !(r2 > 0.0 && r2.is_finite()) {
@@ -105,19 +112,18 @@ impl<const D: usize> NearestIndex<D> {
             }
             // Each round adds the nodes in `inner < dist2 <= r2`.
             let ring = Ring { inner, outer: r2 };
-            let mut nan = false;
             let tail = match tree {
                 Some(tree) => {
-                    tree.within_ring(q, ring, cands, &mut len, &mut nan);
-                    // (Their distances are NaN: the round gives up below.)
-                    nan |= !self.odd.is_empty();
+                    tree.within_ring(q, ring, cands, &mut len);
                     self.indexed
                 }
                 None => 0,
             };
+            let mut nan = false;
             for (i, p) in nodes.iter().enumerate().skip(tail) {
                 let d = dist2(p, q);
-                cands[len] = (d, i as u32);
+                cands.d[len] = d;
+                cands.i[len] = i as u32;
                 len += usize::from(ring.holds(d));
                 nan |= d.is_nan();
             }
@@ -125,8 +131,7 @@ impl<const D: usize> NearestIndex<D> {
                 return false;
             }
             if len >= k {
-                let cands = &mut cands[..len];
-                let kth = select_k(cands, k, r2, &mut self.select, out, dist2_out);
+                let kth = select_k(cands, len, k, r2, &mut self.select, out, dist2_out);
                 self.k_radius2 = kth * K_RADIUS_SLACK;
                 return true;
             }
@@ -137,15 +142,12 @@ impl<const D: usize> NearestIndex<D> {
         }
         if tree.is_none() {
             // No usable radius: select among all nodes.
-            let cands = &mut self.candidates;
-            cands.clear();
-            cands.extend(
-                nodes
-                    .iter()
-                    .enumerate()
-                    .map(|(i, p)| (dist2(p, q), i as u32)),
-            );
-            let kth = select_k_by_sorting(cands, k, out, dist2_out);
+            let mut all: Vec<(f64, u32)> = nodes
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (dist2(p, q), i as u32))
+                .collect();
+            let kth = select_k_by_sorting(&mut all, k, out, dist2_out);
             self.k_radius2 = kth * K_RADIUS_SLACK;
             return true;
         }
