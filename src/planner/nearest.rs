@@ -170,6 +170,27 @@ impl<I: Ord> Ord for KeyIndex<I> {
     }
 }
 
+impl KeyIndex<usize> {
+    /// The pair as one integer in the same order: `total_cmp`'s ordering bits of the key
+    /// above the index (so that a comparison is one integer comparison).
+    #[inline]
+    pub(crate) fn packed(self) -> u128 {
+        let b = self.0.to_bits() as i64;
+        // `f64::total_cmp`'s transform (negatives' magnitude bits flipped, then signed
+        // order), made unsigned by flipping the sign bit.
+        let t = ((b ^ ((((b >> 63) as u64) >> 1) as i64)) as u64) ^ (1 << 63);
+        (u128::from(t) << 64) | self.1 as u128
+    }
+
+    /// The pair that [`KeyIndex::packed`] gave `p`.
+    #[inline]
+    pub(crate) fn unpacked(p: u128) -> Self {
+        let b = (((p >> 64) as u64) ^ (1 << 63)) as i64;
+        let bits = (b ^ ((((b >> 63) as u64) >> 1) as i64)) as u64;
+        KeyIndex(f64::from_bits(bits), p as u64 as usize)
+    }
+}
+
 type KEntry = KeyIndex<u32>;
 
 impl KHeap {
@@ -237,5 +258,43 @@ impl Best {
     #[inline]
     fn worth(&self, bound: f64, first: usize) -> bool {
         !(bound > self.dist || (bound == self.dist && first >= self.index))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::KeyIndex;
+
+    #[test]
+    fn packed_pairs_keep_the_order_and_unpack_to_the_same_bits() {
+        let keys = [
+            f64::NEG_INFINITY,
+            -1e300,
+            -1.0,
+            -f64::MIN_POSITIVE,
+            -0.0,
+            0.0,
+            5e-324,
+            1.0,
+            1.0 + f64::EPSILON,
+            1e300,
+            f64::INFINITY,
+            f64::NAN,
+            -f64::NAN,
+        ];
+        let pairs: Vec<KeyIndex<usize>> = keys
+            .iter()
+            .flat_map(|&k| [0, 1, 7, usize::MAX].map(|i| KeyIndex(k, i)))
+            .collect();
+        for &a in &pairs {
+            let back = KeyIndex::unpacked(a.packed());
+            assert_eq!((back.0.to_bits(), back.1), (a.0.to_bits(), a.1));
+            for &b in &pairs {
+                assert_eq!(a.packed().cmp(&b.packed()), a.cmp(&b), "{a:?} {b:?}");
+            }
+        }
+        // Control: the raw bits, unflipped, do not keep the order of negatives.
+        let raw = |p: KeyIndex<usize>| (u128::from(p.0.to_bits()) << 64) | p.1 as u128;
+        assert!(raw(KeyIndex(-1.0, 0)) > raw(KeyIndex(1.0, 0)));
     }
 }

@@ -47,35 +47,24 @@ const INFORMED_TRIES: usize = 100;
 /// the rest.
 const LEAST_BY_SCAN: usize = 3;
 
-/// The (up to) [`LEAST_BY_SCAN`] least candidates under [`KeyIndex`]'s order, least first,
-/// found in one pass. No key is NaN.
-fn least_few(candidates: &[(f64, usize)]) -> [Option<(f64, usize)>; LEAST_BY_SCAN] {
-    let mut top = [None; LEAST_BY_SCAN];
-    // The last of `top` once full (until then, every candidate enters).
-    let mut bar = f64::INFINITY;
+/// The (up to) [`LEAST_BY_SCAN`] least of `keys` ([`KeyIndex::packed`] candidates), least
+/// first, found in one pass.
+fn least_few(keys: &[u128]) -> ([u128; LEAST_BY_SCAN], usize) {
+    let mut top = [u128::MAX; LEAST_BY_SCAN];
     let mut len = 0;
-    let less = |a: (f64, usize), b: (f64, usize)| KeyIndex(a.0, a.1) < KeyIndex(b.0, b.1);
-    for &c in candidates {
-        // `c.0 <= bar` is needed for `c` to come before the last of `top` (keys are not
-        // NaN); the exact test follows.
-        if len == LEAST_BY_SCAN && c.0 > bar {
+    for &c in keys {
+        if len == LEAST_BY_SCAN && c >= top[LEAST_BY_SCAN - 1] {
             continue;
         }
         let mut j = len.min(LEAST_BY_SCAN - 1);
-        if len == LEAST_BY_SCAN && !less(c, top[j].expect("full")) {
-            continue;
-        }
-        while j > 0 && top[j - 1].is_some_and(|t| less(c, t)) {
+        while j > 0 && c < top[j - 1] {
             top[j] = top[j - 1];
             j -= 1;
         }
-        top[j] = Some(c);
+        top[j] = c;
         len = (len + 1).min(LEAST_BY_SCAN);
-        if len == LEAST_BY_SCAN {
-            bar = top[LEAST_BY_SCAN - 1].expect("full").0;
-        }
     }
-    top
+    (top, len)
 }
 
 /// `k_rrt = 1.1 · 2^(d+1) · e · (1 + 1/d)`.
@@ -234,9 +223,9 @@ pub fn plan<const D: usize>(
     };
     let mut pruned_at = f64::INFINITY;
     let mut near: Vec<usize> = Vec::new();
-    let mut candidates: Vec<(f64, usize)> = Vec::new();
-    // Parent candidates (cost through it, index), least first.
-    let mut heap_buf: Vec<Reverse<KeyIndex<usize>>> = Vec::new();
+    // Parent candidates (cost through it, index), packed ([`KeyIndex::packed`]).
+    let mut candidates: Vec<u128> = Vec::new();
+    let mut heap_buf: Vec<Reverse<u128>> = Vec::new();
     // What blocked the last motion checked (see `Space::segment_free_hinted`).
     let mut hint = BlockHint::default();
     // Distances from the new node to `near`, computed once for choosing and rewiring.
@@ -299,35 +288,37 @@ pub fn plan<const D: usize>(
         near_d.iter_mut().for_each(|d| *d = d.sqrt());
         // (Written without a branch: each at the end, the length advanced when it is kept.)
         if candidates.len() <= near.len() {
-            candidates.resize(near.len() + 1, (0.0, 0));
+            candidates.resize(near.len() + 1, 0);
         }
         let mut kept = 0;
         for (&i, &d) in near.iter().zip(&near_d) {
             let c = t.cost[i] + d;
-            candidates[kept] = (c, i);
+            candidates[kept] = KeyIndex(c, i).packed();
             kept += usize::from(c < parent.0);
         }
-        // (No key is NaN: a NaN cost fails `c < parent.0`.)
         let candidates = &candidates[..kept];
-        let mut free = |&(_, i): &(f64, usize)| {
+        let mut free = |p: u128| {
+            let KeyIndex(c, i) = KeyIndex::unpacked(p);
             checks += 1;
-            world.segment_free_hinted(&t.nodes[i], &q_new, &mut hint)
+            world
+                .segment_free_hinted(&t.nodes[i], &q_new, &mut hint)
+                .then_some((c, i))
         };
-        let least = least_few(candidates);
-        let mut chosen = least.iter().flatten().copied().find(|c| free(c));
+        let (least, found) = least_few(candidates);
+        let mut chosen = least[..found].iter().find_map(|&p| free(p));
         if chosen.is_none() && candidates.len() > LEAST_BY_SCAN {
             // A heap of all (built in linear time) yields them in the same order as a sort,
             // paying only for the ones tried; the first `LEAST_BY_SCAN` were tried above.
             let mut buf = std::mem::take(&mut heap_buf);
             buf.clear();
-            buf.extend(candidates.iter().map(|&(c, i)| Reverse(KeyIndex(c, i))));
+            buf.extend(candidates.iter().map(|&p| Reverse(p)));
             let mut heap = BinaryHeap::from(buf);
             for _ in 0..LEAST_BY_SCAN {
                 heap.pop();
             }
-            while let Some(Reverse(KeyIndex(c, i))) = heap.pop() {
-                if free(&(c, i)) {
-                    chosen = Some((c, i));
+            while let Some(Reverse(p)) = heap.pop() {
+                chosen = free(p);
+                if chosen.is_some() {
                     break;
                 }
             }
