@@ -60,12 +60,18 @@ struct Node<const D: usize> {
 }
 
 impl<const D: usize> Node<D> {
-    /// `dist2` from `q` to the closest point of the bounding box (see the module docs).
+    /// `dist2` from `q` to the closest point of the bounding box (see the module docs); NaN
+    /// when a coordinate of `q` is.
     #[inline]
     fn bound(&self, q: &Point<D>) -> f64 {
         let mut c = *q;
         for a in 0..D {
-            c[a] = c[a].max(self.lo[a]).min(self.hi[a]);
+            // A clamp by comparisons (the box is never NaN; a NaN coordinate stays NaN and
+            // so does the bound): the sign of a zero may differ from `max`/`min`'s, which
+            // the square does not see.
+            let x = c[a];
+            let x = if x < self.lo[a] { self.lo[a] } else { x };
+            c[a] = if x > self.hi[a] { self.hi[a] } else { x };
         }
         dist2(&c, q)
     }

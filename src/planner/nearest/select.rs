@@ -96,7 +96,7 @@ pub(super) fn select_k(
     let lo = lo.unwrap_or(-1.0);
     out.resize(k, 0);
     dist2_out.resize(k, 0.0);
-    let SelectScratch { last } = scratch;
+    let SelectScratch { last, keys } = scratch;
     last.clear();
     last.resize(c_hi - c_lo + 1, (0.0, 0));
     let (o, o2) = (&mut out[..k], &mut dist2_out[..k]);
@@ -113,19 +113,32 @@ pub(super) fn select_k(
     }
     debug_assert_eq!((w, b), (c_lo, c_hi - c_lo));
     // The boundary, in order: its first `k − c_lo` complete the answer.
-    let last = &mut last[..b];
-    last.sort_unstable_by(candidate_order);
-    for (j, &(x, i)) in last[..k - c_lo].iter().enumerate() {
+    keys.clear();
+    keys.extend(last[..b].iter().map(|&(x, i)| boundary_key(x, i)));
+    keys.sort_unstable();
+    let mut kth = 0.0;
+    for (j, &key) in keys[..k - c_lo].iter().enumerate() {
+        let (x, i) = (f64::from_bits((key >> 32) as u64), key as u32);
         o[c_lo + j] = i as usize;
         o2[c_lo + j] = x;
+        kth = x;
     }
-    last[k - c_lo - 1].0
+    kth
+}
+
+/// `(dist2, index)` as one integer in [`candidate_order`], for a distance that is not NaN
+/// and not negative (a sum of squares is at least +0): such a distance's bits are in its
+/// order.
+#[inline]
+fn boundary_key(d: f64, i: u32) -> u128 {
+    (u128::from(d.to_bits()) << 32) | u128::from(i)
 }
 
 /// Buffers of [`select_k`], kept between calls.
 #[derive(Debug, Clone, Default)]
 pub(super) struct SelectScratch {
     last: Vec<(f64, u32)>,
+    keys: Vec<u128>,
 }
 
 /// [`select_k`] by a full selection under [`candidate_order`] (any distances, NaN included).
