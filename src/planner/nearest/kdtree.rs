@@ -257,6 +257,29 @@ impl<const D: usize> KdTree<D> {
         }
     }
 
+    /// The smallest subtree on `q`'s descent that still holds at least `want` items: its
+    /// item count and bounding-box volume, for a local density.
+    pub(super) fn local_density(&self, q: &Point<D>, want: usize) -> (usize, f64) {
+        let mut id = self.root;
+        loop {
+            let node = &self.nodes[id as usize];
+            if let Kind::Split {
+                axis,
+                value,
+                children: [l, r],
+            } = node.kind
+            {
+                let next = if q[axis] > value { r } else { l };
+                if self.nodes[next as usize].len >= want {
+                    id = next;
+                    continue;
+                }
+            }
+            let v = (0..D).map(|a| node.hi[a] - node.lo[a]).product();
+            return (node.len, v);
+        }
+    }
+
     fn visit_k(&self, id: u32, q: &Point<D>, k: usize, heap: &mut KHeap) {
         match &self.nodes[id as usize].kind {
             Kind::Leaf(items) => {

@@ -98,7 +98,19 @@ impl<const D: usize> NearestIndex<D> {
             // (A NaN node or a non-finite query: the best-first search orders them exactly.)
             return false;
         }
+        // The radius: the geometric mean of the last query's (its k-th distance, squared,
+        // times the slack) and one from the density of the smallest subtree around `q`
+        // holding k nodes (the density varies across the tree; either alone misjudges more
+        // often). Either can be missing or useless; the rounds below widen as needed.
         let mut r2 = self.k_radius2;
+        if let Some(tree) = tree {
+            let (n, volume) = tree.local_density(q, k);
+            let local = (k as f64 * volume / (n as f64 * unit_ball_volume(D))).powf(2.0 / D as f64)
+                * K_RADIUS_SLACK;
+            if local > 0.0 && local.is_finite() {
+                r2 = if r2 > 0.0 { (local * r2).sqrt() } else { local };
+            }
+        }
         // Squared radius already gathered (negative: none yet).
         let mut inner = -1.0;
         let cands = &mut self.candidates;
@@ -135,10 +147,11 @@ impl<const D: usize> NearestIndex<D> {
                 self.k_radius2 = kth * K_RADIUS_SLACK;
                 return true;
             }
-            // Too few: widen to where about `K_RADIUS_SLACK · k` should be, at least 2×.
+            // Too few: widen to where about `K_RADIUS_SLACK · k` should be, at least by
+            // MIN_WIDENING.
             let short = k as f64 / len.max(1) as f64;
             inner = r2;
-            r2 *= (short.powf(2.0 / D as f64) * K_RADIUS_SLACK).clamp(2.0, 64.0);
+            r2 *= (short.powf(2.0 / D as f64) * K_RADIUS_SLACK).clamp(MIN_WIDENING, 64.0);
         }
         if tree.is_none() {
             // No usable radius: select among all nodes.
@@ -174,7 +187,8 @@ impl Ring {
     }
 }
 
-/// The radius query of `k_nearest` uses the last k-th distance (squared) times this.
+/// The radius query of `k_nearest` uses its estimates of the k-th distance (squared) times
+/// this.
 const K_RADIUS_SLACK: f64 = 1.25;
 
 /// Radius queries of one `k_nearest` before it falls back to a best-first search.
@@ -183,3 +197,38 @@ const MAX_WIDENINGS: usize = 6;
 /// `k_nearest` gathers by a linear scan, not the tree, while `k × K_LINEAR_FACTOR` reaches the
 /// node count.
 pub const K_LINEAR_FACTOR: usize = 2;
+
+/// A widening round grows the squared radius at least this much.
+const MIN_WIDENING: f64 = 1.2;
+
+/// Volume of the unit ball in `d` dimensions: `V_0 = 1`, `V_1 = 2`, `V_d = V_(d−2) · 2π / d`.
+fn unit_ball_volume(d: usize) -> f64 {
+    if d == 0 {
+        return 1.0;
+    }
+    let (mut prev, mut cur) = (1.0, 2.0);
+    for j in 2..=d {
+        (prev, cur) = (cur, prev * std::f64::consts::TAU / j as f64);
+    }
+    cur
+}
+
+#[cfg(test)]
+mod tests {
+    use super::unit_ball_volume;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn unit_ball_volumes_match_the_closed_forms() {
+        for (d, v) in [
+            (0, 1.0),
+            (1, 2.0),
+            (2, PI),
+            (3, 4.0 / 3.0 * PI),
+            (4, PI * PI / 2.0),
+            (6, PI.powi(3) / 6.0),
+        ] {
+            assert!((unit_ball_volume(d) - v).abs() < 1e-12 * v, "d = {d}");
+        }
+    }
+}
