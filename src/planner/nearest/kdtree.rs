@@ -26,7 +26,7 @@ use super::{Best, KHeap, Ring, dist2};
 use crate::geometry::Point;
 
 /// Points per leaf before it splits.
-const BUCKET: usize = 32;
+const BUCKET: usize = 64;
 
 /// Slots past the kept candidates that [`KdTree::within_ring`] may write (one leaf's worth:
 /// a full leaf and the point that makes it split).
