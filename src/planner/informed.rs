@@ -23,8 +23,22 @@ pub fn standard_normal(rng: &mut impl Rng) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
-/// A uniform sample in the unit `D`-ball: a normal direction, radius `u^(1/D)`.
+/// Dimensions up to this draw unit-ball samples by rejection from the cube `[-1, 1]^D` (which
+/// keeps π/4 of them in 2D, π/6 in 3D); higher ones by a normal direction and a radius.
+pub const REJECTION_MAX_DIM: usize = 3;
+
+/// A uniform sample in the unit `D`-ball: in up to [`REJECTION_MAX_DIM`] dimensions, the first
+/// point of the cube `[-1, 1]^D` that falls in the ball (uniform in the cube, so in the ball);
+/// above, a normal direction and radius `u^(1/D)` (the cube's share of ball shrinks fast).
 pub fn unit_ball<const D: usize>(rng: &mut impl Rng) -> Point<D> {
+    if D <= REJECTION_MAX_DIM {
+        loop {
+            let v = Point::<D>::from_fn(|_, _| 2.0 * rng.random::<f64>() - 1.0);
+            if v.norm_squared() <= 1.0 {
+                return v;
+            }
+        }
+    }
     loop {
         let v = Point::<D>::from_fn(|_, _| standard_normal(rng));
         let n = v.norm();
@@ -192,6 +206,16 @@ mod tests {
             Point::<2>::new(10.0, 15.0),
             Point::<2>::new(80.0, 80.0),
             110.0,
+        );
+    }
+
+    #[test]
+    fn samples_lie_in_the_spheroid_with_the_closed_form_moments_4d() {
+        // Above REJECTION_MAX_DIM: the normal-direction sampler.
+        samples_match_the_closed_form(
+            Point::<4>::new(0.0, 1.0, 2.0, 3.0),
+            Point::<4>::new(3.0, -1.0, 5.0, 1.0),
+            7.0,
         );
     }
 
