@@ -23,3 +23,4 @@ pub mod render;
 pub mod report;
 pub mod robot;
 pub mod scene;
+pub mod total_order;

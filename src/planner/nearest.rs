@@ -18,6 +18,7 @@ mod knn;
 mod select;
 
 use crate::geometry::Point;
+use crate::total_order;
 use kdtree::KdTree;
 pub use knn::K_LINEAR_FACTOR;
 use knn::Ring;
@@ -175,19 +176,13 @@ impl KeyIndex<usize> {
     /// above the index (so that a comparison is one integer comparison).
     #[inline]
     pub(crate) fn packed(self) -> u128 {
-        let b = self.0.to_bits() as i64;
-        // `f64::total_cmp`'s transform (negatives' magnitude bits flipped, then signed
-        // order), made unsigned by flipping the sign bit.
-        let t = ((b ^ ((((b >> 63) as u64) >> 1) as i64)) as u64) ^ (1 << 63);
-        (u128::from(t) << 64) | self.1 as u128
+        (u128::from(total_order::key(self.0)) << 64) | self.1 as u128
     }
 
     /// The pair that [`KeyIndex::packed`] gave `p`.
     #[inline]
     pub(crate) fn unpacked(p: u128) -> Self {
-        let b = (((p >> 64) as u64) ^ (1 << 63)) as i64;
-        let bits = (b ^ ((((b >> 63) as u64) >> 1) as i64)) as u64;
-        KeyIndex(f64::from_bits(bits), p as u64 as usize)
+        KeyIndex(total_order::value((p >> 64) as u64), p as u64 as usize)
     }
 }
 

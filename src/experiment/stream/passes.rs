@@ -16,6 +16,7 @@ use super::super::record::RunRecord;
 use super::super::reference::Reference;
 use super::super::summary::{Metric, Stats, Summary};
 use crate::planner::PlannerKind;
+use crate::total_order;
 
 /// Groups of at most this many records are summarised from collected values (at most
 /// 13 × 65,536 values, 6.8 MB); larger ones by radix selection.
@@ -25,17 +26,6 @@ pub const COLLECT_UP_TO: u64 = 1 << 16;
 const DIGIT: u32 = 16;
 const BUCKETS: usize = 1 << DIGIT;
 const LEVELS: u32 = 64 / DIGIT;
-
-/// A key that orders like [`f64::total_cmp`].
-fn key(x: f64) -> u64 {
-    let b = x.to_bits();
-    if b >> 63 == 1 { !b } else { b | 1 << 63 }
-}
-
-/// The value of a [`key`].
-fn unkey(k: u64) -> f64 {
-    f64::from_bits(if k >> 63 == 1 { k & !(1 << 63) } else { !k })
-}
 
 /// One visit of every record of the group, in record order; the argument is the pass
 /// number (0, 1, ...).
@@ -155,7 +145,7 @@ fn select(counts: &mut Counts, read: &mut Reader<'_>) -> Result<BTreeMap<Metric,
                 if x.total_cmp(&s.max).is_gt() {
                     s.max = x;
                 }
-                h[(key(x) >> (64 - DIGIT)) as usize] += 1;
+                h[(total_order::key(x) >> (64 - DIGIT)) as usize] += 1;
             }
         }
         Ok(())
@@ -190,7 +180,7 @@ fn select(counts: &mut Counts, read: &mut Reader<'_>) -> Result<BTreeMap<Metric,
                 if level == 1 {
                     s.sq += (x - mean) * (x - mean);
                 }
-                let k = key(x);
+                let k = total_order::key(x);
                 for (prefix, _, h) in &mut s.ranks {
                     if k >> (shift + DIGIT) == *prefix {
                         h[((k >> shift) as usize) & (BUCKETS - 1)] += 1;
@@ -212,7 +202,7 @@ fn select(counts: &mut Counts, read: &mut Reader<'_>) -> Result<BTreeMap<Metric,
         .zip(sel)
         .map(|(&m, s)| {
             let stats = (s.n > 0).then(|| {
-                let mid: Vec<f64> = s.ranks.iter().map(|r| unkey(r.0)).collect();
+                let mid: Vec<f64> = s.ranks.iter().map(|r| total_order::value(r.0)).collect();
                 let mean = s.sum / s.n as f64;
                 let var = if s.n > 1 {
                     s.sq / (s.n - 1) as f64
@@ -357,27 +347,5 @@ mod tests {
         let median = |s: &Summary| s.stat(Metric::FirstSolutionLength).unwrap().median;
         assert_eq!(median(&streamed(&records, 0)), 50.0);
         assert_eq!(median(&streamed(&nudged, 0)), 50f64.next_up());
-    }
-
-    #[test]
-    fn keys_order_like_total_cmp() {
-        let xs = [
-            f64::NEG_INFINITY,
-            -1e300,
-            -1.0,
-            -1e-300,
-            -0.0,
-            0.0,
-            1e-300,
-            1.0,
-            1e300,
-            f64::INFINITY,
-        ];
-        for w in xs.windows(2) {
-            assert!(key(w[0]) < key(w[1]), "{} {}", w[0], w[1]);
-        }
-        for x in xs {
-            assert_eq!(unkey(key(x)).to_bits(), x.to_bits());
-        }
     }
 }

@@ -1,6 +1,7 @@
 //! The exact selection of the k smallest `(dist2, index)` candidates of a k-nearest query.
 
 use super::KeyIndex;
+use crate::total_order;
 
 /// The order of k-nearest candidates: `dist2` under `total_cmp`, then index.
 #[inline]
@@ -118,7 +119,7 @@ pub(super) fn select_k(
     keys.sort_unstable();
     let mut kth = 0.0;
     for (j, &key) in keys[..k - c_lo].iter().enumerate() {
-        let (x, i) = (f64::from_bits((key >> 32) as u64), key as u32);
+        let (x, i) = (total_order::value((key >> 32) as u64), key as u32);
         o[c_lo + j] = i as usize;
         o2[c_lo + j] = x;
         kth = x;
@@ -126,12 +127,10 @@ pub(super) fn select_k(
     kth
 }
 
-/// `(dist2, index)` as one integer in [`candidate_order`], for a distance that is not NaN
-/// and not negative (a sum of squares is at least +0): such a distance's bits are in its
-/// order.
+/// `(dist2, index)` as one integer in [`candidate_order`].
 #[inline]
 fn boundary_key(d: f64, i: u32) -> u128 {
-    (u128::from(d.to_bits()) << 32) | u128::from(i)
+    (u128::from(total_order::key(d)) << 32) | u128::from(i)
 }
 
 /// Buffers of [`select_k`], kept between calls.
