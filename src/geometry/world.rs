@@ -117,7 +117,9 @@ impl<const D: usize> World<D> {
         b: &Point<D>,
         hint: &mut super::space::BlockHint,
     ) -> bool {
-        if let Some(o) = hint.0.and_then(|k| self.inflated.get(k as usize))
+        // The hinted obstacle, tested first, is not tested again below.
+        let tested = hint.0.map(|k| k as usize);
+        if let Some(o) = tested.and_then(|k| self.inflated.get(k))
             && o.intersects_segment(a, b)
         {
             return false;
@@ -130,7 +132,7 @@ impl<const D: usize> World<D> {
         }
         let (lo, hi) = (a.inf(b), a.sup(b));
         match self.broad.overlapping(&lo, &hi, |k| {
-            if self.inflated[k].intersects_segment(a, b) {
+            if Some(k) != tested && self.inflated[k].intersects_segment(a, b) {
                 ControlFlow::Break(k)
             } else {
                 ControlFlow::Continue(())

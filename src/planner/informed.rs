@@ -29,7 +29,7 @@ pub const REJECTION_MAX_DIM: usize = 3;
 
 /// A uniform sample in the unit `D`-ball: in up to [`REJECTION_MAX_DIM`] dimensions, the first
 /// point of the cube `[-1, 1]^D` that falls in the ball (uniform in the cube, so in the ball);
-/// above, a normal direction and radius `u^(1/D)` (the cube's share of ball shrinks fast).
+/// above, a normal direction and radius `u^(1/D)` (the ball's share of the cube shrinks fast).
 pub fn unit_ball<const D: usize>(rng: &mut impl Rng) -> Point<D> {
     if D <= REJECTION_MAX_DIM {
         loop {

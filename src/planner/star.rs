@@ -316,12 +316,7 @@ pub fn plan<const D: usize>(
             for _ in 0..LEAST_BY_SCAN {
                 heap.pop();
             }
-            while let Some(Reverse(p)) = heap.pop() {
-                chosen = free(p);
-                if chosen.is_some() {
-                    break;
-                }
-            }
+            chosen = std::iter::from_fn(|| heap.pop()).find_map(|Reverse(p)| free(p));
             heap_buf = heap.into_vec();
         }
         if let Some(c) = chosen {

@@ -232,20 +232,11 @@ impl<const D: usize> KdTree<D> {
                 let n = items.len();
                 let (od, oi) = (&mut out.d[start..start + n], &mut out.i[start..start + n]);
                 let mut w = 0;
-                if ring.inner < 0.0 {
-                    for (p, i) in items {
-                        let d = dist2(p, q);
-                        od[w] = d;
-                        oi[w] = *i;
-                        w += usize::from(d <= ring.outer);
-                    }
-                } else {
-                    for (p, i) in items {
-                        let d = dist2(p, q);
-                        od[w] = d;
-                        oi[w] = *i;
-                        w += usize::from(ring.holds(d));
-                    }
+                for (p, i) in items {
+                    let d = dist2(p, q);
+                    od[w] = d;
+                    oi[w] = *i;
+                    w += usize::from(ring.holds(d));
                 }
                 *len = start + w;
             }

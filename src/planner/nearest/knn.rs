@@ -105,7 +105,8 @@ impl<const D: usize> NearestIndex<D> {
         let mut r2 = self.k_radius2;
         if let Some(tree) = tree {
             let (n, volume) = tree.local_density(q, k);
-            let local = (k as f64 * volume / (n as f64 * unit_ball_volume(D))).powf(2.0 / D as f64)
+            let local = (k as f64 * volume / (n as f64 * const { unit_ball_volume(D) }))
+                .powf(2.0 / D as f64)
                 * K_RADIUS_SLACK;
             if local > 0.0 && local.is_finite() {
                 r2 = if r2 > 0.0 { (local * r2).sqrt() } else { local };
@@ -202,13 +203,15 @@ pub const K_LINEAR_FACTOR: usize = 2;
 const MIN_WIDENING: f64 = 1.2;
 
 /// Volume of the unit ball in `d` dimensions: `V_0 = 1`, `V_1 = 2`, `V_d = V_(d−2) · 2π / d`.
-fn unit_ball_volume(d: usize) -> f64 {
+const fn unit_ball_volume(d: usize) -> f64 {
     if d == 0 {
         return 1.0;
     }
     let (mut prev, mut cur) = (1.0, 2.0);
-    for j in 2..=d {
+    let mut j = 2;
+    while j <= d {
         (prev, cur) = (cur, prev * std::f64::consts::TAU / j as f64);
+        j += 1;
     }
     cur
 }
