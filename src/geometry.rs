@@ -3,7 +3,9 @@
 //! Every test is closed: a point *on* an obstacle's boundary is in collision, so a path
 //! reported free keeps a strictly positive distance from every obstacle. Tests are exact
 //! (closest-point distance for balls, slab test for boxes), never sampled, so a free
-//! segment is free at every one of its points.
+//! segment is free at every one of its points. Rotated boxes and cylinders are tested in
+//! their own frame ([`oriented`], [`cylinder`]), grown by a margin of 10⁻¹² relative that
+//! covers the transform's rounding: conservative, and otherwise exact.
 //!
 //! Ball tests compare squared distances, which is exact and fast while the squares are normal
 //! floating-point numbers; where a square overflows or underflows (radii beyond about 1e154
@@ -12,14 +14,18 @@
 //! every coordinate within ±1e12 ([`crate::scene::limits`]), so planning never takes that path.
 
 pub mod broad;
+pub mod cylinder;
 mod grid;
 pub mod occupancy;
+pub mod oriented;
 pub mod space;
 mod world;
 
 use nalgebra::SVector;
 use smallvec::SmallVec;
 
+pub use cylinder::Cylinder;
+pub use oriented::{Frame, OrientedBox};
 pub use space::Space;
 pub use world::World;
 
@@ -27,6 +33,10 @@ pub use world::World;
 pub type Point<const D: usize> = SVector<f64, D>;
 
 /// An obstacle in `D` dimensions. Balls are circles in 2D and spheres in 3D.
+///
+/// Distances ([`Obstacle::distance`], [`Obstacle::segment_distance`]) are exact for balls
+/// and axis-aligned boxes, and certified lower bounds within 10⁻¹⁰ relative for oriented
+/// boxes and cylinders (see [`oriented`] and [`cylinder`]): never above the true distance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Obstacle<const D: usize> {
     /// A closed ball: every point within `radius` of `center`.
@@ -43,11 +53,17 @@ pub enum Obstacle<const D: usize> {
         /// Upper corner.
         max: Point<D>,
     },
+    /// A closed box in its own frame (a rotated box).
+    OrientedBox(OrientedBox<D>),
+    /// A closed capped cylinder, its axis along its frame's last axis (z in 3D).
+    Cylinder(Cylinder<D>),
 }
 
 impl<const D: usize> Obstacle<D> {
-    /// The obstacle grown by `margin` on every side. Balls grow exactly; boxes grow as boxes,
-    /// which is a conservative superset of the exact rounded Minkowski sum at the corners.
+    /// The obstacle grown by `margin` on every side. Balls grow exactly; boxes (oriented
+    /// ones too) grow as boxes, which is a conservative superset of the exact rounded
+    /// Minkowski sum at the corners, and cylinders grow in radius and length, a superset at
+    /// the rims.
     pub fn inflated(&self, margin: f64) -> Self {
         match *self {
             Obstacle::Ball { center, radius } => Obstacle::Ball {
@@ -58,6 +74,8 @@ impl<const D: usize> Obstacle<D> {
                 min: min.add_scalar(-margin),
                 max: max.add_scalar(margin),
             },
+            Obstacle::OrientedBox(b) => Obstacle::OrientedBox(b.inflated(margin)),
+            Obstacle::Cylinder(c) => Obstacle::Cylinder(c.inflated(margin)),
         }
     }
 
@@ -68,6 +86,8 @@ impl<const D: usize> Obstacle<D> {
                 (center.add_scalar(-radius), center.add_scalar(radius))
             }
             Obstacle::Box { min, max } => (min, max),
+            Obstacle::OrientedBox(b) => b.aabb(),
+            Obstacle::Cylinder(c) => c.aabb(),
         }
     }
 
@@ -80,6 +100,8 @@ impl<const D: usize> Obstacle<D> {
                 })
             }
             Obstacle::Box { min, max } => (0..D).all(|i| p[i] >= min[i] && p[i] <= max[i]),
+            Obstacle::OrientedBox(b) => b.contains(p),
+            Obstacle::Cylinder(c) => c.contains(p),
         }
     }
 
@@ -91,6 +113,8 @@ impl<const D: usize> Obstacle<D> {
                 let gap = Point::<D>::from_fn(|i, _| (min[i] - p[i]).max(p[i] - max[i]).max(0.0));
                 robust_norm(&gap)
             }
+            Obstacle::OrientedBox(b) => b.distance(p),
+            Obstacle::Cylinder(c) => c.distance(p),
         }
     }
 
@@ -103,6 +127,8 @@ impl<const D: usize> Obstacle<D> {
                 })
             }
             Obstacle::Box { min, max } => segment_hits_box(a, b, min, max),
+            Obstacle::OrientedBox(o) => o.intersects_segment(a, b),
+            Obstacle::Cylinder(c) => c.intersects_segment(a, b),
         }
     }
 
@@ -128,6 +154,8 @@ impl<const D: usize> Obstacle<D> {
                 }
                 segment_box_distance_sq(&(a / m), &(b / m), &(min / m), &(max / m)).sqrt() * m
             }
+            Obstacle::OrientedBox(o) => o.segment_distance(a, b),
+            Obstacle::Cylinder(c) => c.segment_distance(a, b),
         }
     }
 }

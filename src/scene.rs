@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{Obstacle, Point, World};
+use crate::geometry::{self, Obstacle, Point, World};
 use crate::planner::{PlannerKind, PlannerParams};
 
 pub use files::{MAX_SCENE_BYTES, check_all, collect_scene_paths, load_all};
@@ -175,6 +175,8 @@ struct RawObstacle {
     radius: Option<f64>,
     min: Option<Vec<f64>>,
     max: Option<Vec<f64>>,
+    rpy: Option<Vec<f64>>,
+    length: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -219,13 +221,83 @@ pub enum ObstacleSpec {
         /// Radius.
         radius: f64,
     },
-    /// `shape = "box"`: axis-aligned box.
+    /// `shape = "box"`: the box `[min, max]`, turned by `rpy` about its centre when given.
     Box {
-        /// Lower corner.
+        /// Lower corner (before the turn).
         min: Vec<f64>,
-        /// Upper corner.
+        /// Upper corner (before the turn).
         max: Vec<f64>,
+        /// Rotation about the centre in radians: `[yaw]` in 2D, `[roll, pitch, yaw]` in 3D
+        /// (`R = Rz(yaw) · Ry(pitch) · Rx(roll)`, URDF's convention). `None`: axis-aligned.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        rpy: Option<Vec<f64>>,
     },
+    /// `shape = "cylinder"` (dim 3): a capped cylinder whose axis is the local z axis.
+    Cylinder {
+        /// Centre of the axis.
+        center: Vec<f64>,
+        /// Radius.
+        radius: f64,
+        /// Length of the axis (cap to cap).
+        length: f64,
+        /// Rotation about the centre, `[roll, pitch, yaw]` in radians; `None`: the axis is
+        /// the world z axis.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        rpy: Option<Vec<f64>>,
+    },
+}
+
+impl ObstacleSpec {
+    /// The rotation of a box or cylinder, when it has one that is not the identity (a box
+    /// with `rpy` all zero is the axis-aligned box).
+    pub fn turn(&self) -> Option<&[f64]> {
+        match self {
+            ObstacleSpec::Box { rpy: Some(r), .. }
+            | ObstacleSpec::Cylinder { rpy: Some(r), .. }
+                if r.iter().any(|a| *a != 0.0) =>
+            {
+                Some(r)
+            }
+            _ => None,
+        }
+    }
+
+    /// The obstacle in `D` dimensions (a validated obstacle of a `D`-dimensional scene).
+    pub fn obstacle<const D: usize>(&self) -> Obstacle<D> {
+        let rot = |angles: Option<&[f64]>| {
+            angles
+                .and_then(geometry::oriented::rotation::<D>)
+                // Validation gives every rotation the length its dimension takes.
+                .unwrap_or_else(geometry::oriented::Rotation::<D>::identity)
+        };
+        match self {
+            ObstacleSpec::Ball { center, radius } => Obstacle::Ball {
+                center: to_point(center),
+                radius: *radius,
+            },
+            ObstacleSpec::Box { min, max, .. } => match self.turn() {
+                None => Obstacle::Box {
+                    min: to_point(min),
+                    max: to_point(max),
+                },
+                Some(r) => Obstacle::OrientedBox(geometry::OrientedBox::turned(
+                    &to_point(min),
+                    &to_point(max),
+                    rot(Some(r)),
+                )),
+            },
+            ObstacleSpec::Cylinder {
+                center,
+                radius,
+                length,
+                ..
+            } => Obstacle::Cylinder(geometry::Cylinder {
+                frame: geometry::Frame::new(to_point(center), rot(self.turn())),
+                radius: *radius,
+                half_length: 0.5 * length,
+            }),
+        }
+    }
 }
 
 /// A validated scene.
@@ -346,20 +418,7 @@ impl Scene {
     /// The scene as a `D`-dimensional world. `D` must equal [`Scene::dim`].
     pub fn world<const D: usize>(&self) -> World<D> {
         assert_eq!(D, self.dim, "world::<{D}>() on a {}-D scene", self.dim);
-        let obstacles = self
-            .obstacles
-            .iter()
-            .map(|o| match o {
-                ObstacleSpec::Ball { center, radius } => Obstacle::Ball {
-                    center: to_point(center),
-                    radius: *radius,
-                },
-                ObstacleSpec::Box { min, max } => Obstacle::Box {
-                    min: to_point(min),
-                    max: to_point(max),
-                },
-            })
-            .collect();
+        let obstacles = self.obstacles.iter().map(ObstacleSpec::obstacle).collect();
         let world = World::new(
             to_point(&self.bounds_min),
             to_point(&self.bounds_max),

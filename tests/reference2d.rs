@@ -7,9 +7,9 @@ mod brute;
 use std::f64::consts::PI;
 use std::path::Path;
 
-use brute::{Query, check_result, grid16, visibility};
+use brute::{Query, check_result, corners_out, grid16, visibility};
 use planfig::experiment::run_one;
-use planfig::geometry::{Obstacle, Point};
+use planfig::geometry::{Obstacle, OrientedBox, Point};
 use planfig::planner::PlannerKind;
 use planfig::reference::{ReferenceError, ShortestPath, shortest_path_2d};
 use planfig::scene::{Scene, to_point};
@@ -34,6 +34,12 @@ fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Obstacle<2> {
         min: p(x0, y0),
         max: p(x1, y1),
     }
+}
+
+/// The box `[x0, x1] × [y0, y1]` turned by `angle` about its centre.
+fn turned(x0: f64, y0: f64, x1: f64, y1: f64, angle: f64) -> Obstacle<2> {
+    let rot = planfig::geometry::oriented::rotation::<2>(&[angle]).unwrap();
+    Obstacle::OrientedBox(OrientedBox::turned(&p(x0, y0), &p(x1, y1), rot))
 }
 
 /// A query in the square `[-h, h]²`.
@@ -121,6 +127,61 @@ fn one_box_one_corner() {
     // Straight across: both top corners and the top edge.
     let q = square(10.0, vec![b], p(0.0, 0.0), p(6.0, 0.0));
     assert_length(&q, 2.0 * 5f64.sqrt() + 2.0);
+}
+
+/// A square of half side 1 turned by 45° is a diamond with corners at (±√2, 0) and
+/// (0, ±√2): from (−3, 0) to (3, 0) the path bends over the top (or bottom) corner, two legs
+/// of √(9 + 2). Turned back by 90° more the same square gives the same answer.
+#[test]
+fn turned_box_bends_at_its_turned_corner() {
+    let expect = 2.0 * 11f64.sqrt();
+    for angle in [PI / 4.0, 3.0 * PI / 4.0, -PI / 4.0] {
+        let q = square(
+            6.0,
+            vec![turned(-1.0, -1.0, 1.0, 1.0, angle)],
+            p(-3.0, 0.0),
+            p(3.0, 0.0),
+        );
+        let r = assert_length(&q, expect);
+        assert_eq!(r.path.len(), 3, "{:?}", r.path);
+        assert!(
+            (r.path[1][1].abs() - 2f64.sqrt()).abs() < 1e-12,
+            "{:?}",
+            r.path
+        );
+    }
+    // Control: the same square unturned bends at two corners and runs along its edge.
+    let q = square(
+        6.0,
+        vec![rect(-1.0, -1.0, 1.0, 1.0)],
+        p(-3.0, 0.0),
+        p(3.0, 0.0),
+    );
+    assert_length(&q, 2.0 * 5f64.sqrt() + 2.0);
+}
+
+/// A box turned by 90° (or by 0) is the axis-aligned box with swapped (or the same)
+/// sides: the same optimum, corners and edges included.
+#[test]
+fn turned_box_at_right_angles_equals_the_axis_aligned_one() {
+    let (s, g) = (p(0.0, 0.0), p(6.0, 2.5));
+    let aligned = solve(&square(10.0, vec![rect(2.0, -5.0, 4.0, 1.0)], s, g)).unwrap();
+    // Centre (3, −2), sides 2 × 6: turned by ±90° from a box of sides 6 × 2.
+    for (angle, b) in [
+        (0.0, turned(2.0, -5.0, 4.0, 1.0, 0.0)),
+        (PI / 2.0, turned(0.0, -3.0, 6.0, -1.0, PI / 2.0)),
+        (-PI / 2.0, turned(0.0, -3.0, 6.0, -1.0, -PI / 2.0)),
+    ] {
+        let q = square(10.0, vec![b], s, g);
+        let r = solve(&q).unwrap();
+        check_result(&q, &r).unwrap();
+        assert!(
+            (r.length - aligned.length).abs() < 1e-9,
+            "turned by {angle}: {} vs {}",
+            r.length,
+            aligned.length
+        );
+    }
 }
 
 #[test]
@@ -270,10 +331,17 @@ fn negative_controls_are_caught() {
 /// With `snap`, positions, radii and box corners are multiples of 5, so that
 /// obstacles often touch each other and the boundary exactly: boxes sharing edges, circles
 /// tangent to walls and to boxes.
-fn random_query(shapes: &[(bool, f64, f64, f64, f64)], seed: u64, snap: bool) -> Option<Query> {
+/// With `turns`, the i-th box is turned by `turns[i]` radians about its centre.
+fn random_query(
+    shapes: &[(bool, f64, f64, f64, f64)],
+    turns: &[f64],
+    seed: u64,
+    snap: bool,
+) -> Option<Query> {
     let mut obstacles: Vec<_> = shapes
         .iter()
-        .map(|&(round, x, y, a, b)| {
+        .enumerate()
+        .map(|(i, &(round, x, y, a, b))| {
             if snap {
                 let sn = |v: f64| (v / 5.0).round() * 5.0;
                 let (x, y, w, h) = (sn(x), sn(y), sn(a) + 5.0, sn(b) + 5.0);
@@ -283,10 +351,10 @@ fn random_query(shapes: &[(bool, f64, f64, f64, f64)], seed: u64, snap: bool) ->
                     rect(x, y, x + w, y + h)
                 };
             }
-            if round {
-                ball(x, y, 3.0 + a * 0.6)
-            } else {
-                rect(x, y, x + 1.0 + a, y + 1.0 + b)
+            match (round, turns.get(i)) {
+                (true, _) => ball(x, y, 3.0 + a * 0.6),
+                (false, None) => rect(x, y, x + 1.0 + a, y + 1.0 + b),
+                (false, Some(&t)) => turned(x, y, x + 1.0 + a, y + 1.0 + b, t),
             }
         })
         .collect();
@@ -326,7 +394,8 @@ fn random_query(shapes: &[(bool, f64, f64, f64, f64)], seed: u64, snap: bool) ->
     })
 }
 
-/// Distance between two obstacles (negative or zero when they overlap).
+/// Distance between two obstacles (zero when they overlap): for two boxes (either of them
+/// turned), the least distance from a corner of one to the other.
 fn gap(a: &Obstacle<2>, b: &Obstacle<2>) -> f64 {
     match (a, b) {
         (Obstacle::Ball { center, radius }, o) | (o, Obstacle::Ball { center, radius }) => {
@@ -335,12 +404,25 @@ fn gap(a: &Obstacle<2>, b: &Obstacle<2>) -> f64 {
                     center: c,
                     radius: r,
                 } => (center - c).norm() - radius - r,
-                Obstacle::Box { .. } => o.distance(center) - radius,
+                _ => o.distance(center) - radius,
             }
         }
-        (Obstacle::Box { min, max }, Obstacle::Box { min: m, max: x }) => {
-            let d = (min - x).sup(&(m - max)).map(|v| v.max(0.0));
-            d.norm()
+        _ => {
+            let corners = |x: &Obstacle<2>, y: &Obstacle<2>| {
+                corners_out(x, 0.0)
+                    .iter()
+                    .map(|c| y.distance(c))
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let crossing = corners_out(a, 0.0)
+                .windows(2)
+                .chain(corners_out(b, 0.0).windows(2))
+                .any(|w| a.intersects_segment(&w[0], &w[1]) && b.intersects_segment(&w[0], &w[1]));
+            if crossing {
+                0.0
+            } else {
+                corners(a, b).min(corners(b, a))
+            }
         }
     }
 }
@@ -387,7 +469,30 @@ proptest! {
         seed in any::<u64>(),
         snap in any::<bool>(),
     ) {
-        let Some(q) = random_query(&shapes, seed, snap) else { return Ok(()) };
+        let Some(q) = random_query(&shapes, &[], seed, snap) else { return Ok(()) };
+        compare_with_visibility(&q)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        rng_seed: RngSeed::Fixed(20_260_301),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// The same with every box turned: corners and edges of rotated boxes.
+    #[test]
+    fn optimum_among_turned_boxes_is_consistent_and_never_beaten(
+        shapes in prop::collection::vec(
+            (any::<bool>(), -5.0..95.0f64, -5.0..95.0f64, 0.0..35.0f64, 0.0..35.0f64),
+            1..10,
+        ),
+        turns in prop::collection::vec(-PI..PI, 10),
+        seed in any::<u64>(),
+    ) {
+        let Some(q) = random_query(&shapes, &turns, seed, false) else { return Ok(()) };
         compare_with_visibility(&q)?;
     }
 }

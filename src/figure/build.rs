@@ -2,11 +2,11 @@
 
 use super::id::{BuiltFigure, FigureId, FigureKind};
 use super::model::*;
-use super::raster::Raster;
+pub(super) use super::obstacles::obstacle_items;
 use super::reference::reference_line;
 use crate::experiment::{Reference, Replay};
 use crate::planner::PlannerKind;
-use crate::scene::{ObstacleSpec, Scene};
+use crate::scene::Scene;
 
 /// Output size options.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -183,55 +183,6 @@ fn view_for(scene: &Scene, area: PixelRect) -> View {
             area,
         )
     }
-}
-
-pub(super) fn obstacle_items(scene: &Scene) -> Vec<Item> {
-    let stroke = Rgba::hex(0x8b1a1a);
-    // A grid map's cells as an image layer (one texel per cell), under everything else.
-    let cells = scene.map.iter().map(|m| {
-        let g = m.grid();
-        let r = g.resolution;
-        let (w, h) = (g.width, g.height);
-        Item::Image(Raster::from_fn(
-            g.origin,
-            [g.origin[0] + w as f64 * r, g.origin[1] + h as f64 * r],
-            w as u32,
-            h as u32,
-            // Texel row 0 is the top row: grid row h - 1.
-            |i, j| {
-                if g.occupied[(h - 1 - j as usize) * w + i as usize] {
-                    OBSTACLE.alpha(220)
-                } else {
-                    Rgba(0, 0, 0, 0)
-                }
-            },
-        ))
-    });
-    let shapes = scene.obstacles.iter().map(|o| match (o, scene.dim) {
-        (ObstacleSpec::Ball { center, radius }, 2) => Item::Disc {
-            center: p3(center),
-            radius: *radius,
-            fill: OBSTACLE.alpha(220),
-            stroke,
-        },
-        (ObstacleSpec::Box { min, max }, 2) => Item::Rect {
-            min: p3(min),
-            max: p3(max),
-            fill: OBSTACLE.alpha(220),
-            stroke,
-        },
-        (ObstacleSpec::Ball { center, radius }, _) => Item::Sphere {
-            center: p3(center),
-            radius: *radius,
-            color: OBSTACLE,
-        },
-        (ObstacleSpec::Box { min, max }, _) => Item::Cuboid {
-            min: p3(min),
-            max: p3(max),
-            color: OBSTACLE,
-        },
-    });
-    cells.chain(shapes).collect()
 }
 
 fn endpoint_items(scene: &Scene, u: f64) -> Vec<Item> {

@@ -5,8 +5,10 @@ pub mod arm;
 pub mod build;
 pub mod id;
 pub mod model;
+mod obstacles;
 pub mod raster;
 pub mod reference;
+pub mod solid;
 
 pub use build::{FigureOptions, scene_figure_set, scene_figures};
 pub use id::{BuiltFigure, FigureId, FigureKind};

@@ -100,6 +100,28 @@ pub enum Item {
         /// Outline colour.
         stroke: Rgba,
     },
+    /// 2D filled rectangle turned by `angle` (radians, counter-clockwise) about its centre
+    /// (a rotated box obstacle).
+    OrientedRect {
+        /// Centre (z ignored).
+        center: P3,
+        /// Half the sides along the rectangle's own axes.
+        half: [f64; 2],
+        /// Turn about the centre, radians.
+        angle: f64,
+        /// Fill.
+        fill: Rgba,
+        /// Outline colour.
+        stroke: Rgba,
+    },
+    /// 3D shaded convex solid in its own frame (a rotated box or a cylinder), drawn as its
+    /// flat-shaded faces ([`super::solid::Solid::faces`]).
+    Solid {
+        /// The solid.
+        solid: super::solid::Solid,
+        /// Base colour before shading.
+        color: Rgba,
+    },
     /// 3D shaded sphere.
     Sphere {
         /// Centre.

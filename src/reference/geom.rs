@@ -5,7 +5,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use smallvec::SmallVec;
 
-use crate::geometry::{Obstacle, Point, segment_point_distance_sq};
+use crate::geometry::{Frame, Obstacle, OrientedBox, Point, segment_point_distance_sq};
 
 /// A point in the plane.
 pub(super) type P2 = Point<2>;
@@ -92,6 +92,16 @@ impl Arc {
     pub fn grown(&self, by: f64) -> Arc {
         Arc {
             radius: self.radius + by,
+            ..*self
+        }
+    }
+
+    /// The same arc in the local coordinates of `frame` (a rotated box's).
+    pub fn in_frame(&self, frame: &Frame<2>) -> Arc {
+        let turn = frame.rot[(1, 0)].atan2(frame.rot[(0, 0)]);
+        Arc {
+            center: frame.to_local(&self.center),
+            start: self.start - turn,
             ..*self
         }
     }
@@ -205,6 +215,11 @@ pub(super) fn segment_hits_box(a: &P2, b: &P2, lo: &P2, hi: &P2) -> bool {
     true
 }
 
+/// A segment in a rotated box's frame, and the box's corners there: `(a, b, −half, half)`.
+fn in_box(o: &OrientedBox<2>, a: &P2, b: &P2) -> (P2, P2, P2, P2) {
+    (o.frame.to_local(a), o.frame.to_local(b), -o.half, o.half)
+}
+
 /// The scene as the solver sees it: bounds, obstacles (already inflated), their bounding
 /// boxes, and the two tolerances in scene units.
 #[derive(Debug, Clone)]
@@ -257,6 +272,12 @@ impl Env {
         match self.obstacles[k] {
             Obstacle::Ball { center, radius } => radius - (p - center).norm(),
             Obstacle::Box { min, max } => (p - min).min().min((max - p).min()),
+            Obstacle::OrientedBox(b) => {
+                let l = b.frame.to_local(p);
+                (b.half - l.abs()).min()
+            }
+            // Refused by `shortest_path_2d`.
+            Obstacle::Cylinder(_) => f64::INFINITY,
         }
     }
 
@@ -276,6 +297,11 @@ impl Env {
                 Obstacle::Box { min, max } => {
                     !segment_hits_box(a, b, &min.add_scalar(eps), &max.add_scalar(-eps))
                 }
+                Obstacle::OrientedBox(o) => {
+                    let (la, lb, lo, hi) = in_box(&o, a, b);
+                    !segment_hits_box(&la, &lb, &lo.add_scalar(eps), &hi.add_scalar(-eps))
+                }
+                Obstacle::Cylinder(_) => false,
             })
     }
 
@@ -293,6 +319,11 @@ impl Env {
                     segment_point_distance_sq(a, b, &center) > radius * radius
                 }
                 Obstacle::Box { min, max } => !segment_hits_box(a, b, &min, &max),
+                Obstacle::OrientedBox(o) => {
+                    let (la, lb, lo, hi) = in_box(&o, a, b);
+                    !segment_hits_box(&la, &lb, &lo, &hi)
+                }
+                Obstacle::Cylinder(_) => false,
             })
     }
 
@@ -311,6 +342,10 @@ impl Env {
                 Obstacle::Box { min, max } => {
                     !arc.hits_box(&min.add_scalar(eps), &max.add_scalar(-eps))
                 }
+                Obstacle::OrientedBox(o) => !arc
+                    .in_frame(&o.frame)
+                    .hits_box(&(-o.half).add_scalar(eps), &o.half.add_scalar(-eps)),
+                Obstacle::Cylinder(_) => false,
             })
     }
 
@@ -326,6 +361,8 @@ impl Env {
             .all(|k| match self.obstacles[k] {
                 Obstacle::Ball { center, radius } => arc.min_distance(&center) > radius,
                 Obstacle::Box { min, max } => !arc.hits_box(&min, &max),
+                Obstacle::OrientedBox(o) => !arc.in_frame(&o.frame).hits_box(&-o.half, &o.half),
+                Obstacle::Cylinder(_) => false,
             })
     }
 }

@@ -13,8 +13,8 @@ use crate::geometry::Obstacle;
 enum Kind {
     /// The start or the goal; `support` lists the obstacles it touches (within `eps`).
     Free { support: SmallVec<[usize; 2]> },
-    /// Corner of a box; `s` is the corner's outward diagonal (±1, ±1).
-    Corner { s: P2 },
+    /// Corner of a box; `n` are the outward unit normals of its two edges there.
+    Corner { n: [P2; 2] },
     /// Point of circle `circle` at angle `angle` from its centre.
     Tangent { circle: usize, angle: f64 },
 }
@@ -45,10 +45,10 @@ impl Node {
         match &self.kind {
             Kind::Free { .. } => self.pos,
             Kind::Tangent { angle, .. } => self.pos + unit(*angle) * delta,
-            Kind::Corner { s } => {
+            Kind::Corner { n } => {
                 let u = other - self.pos;
                 let mut m = P2::new(-u.y, u.x);
-                if m.dot(s) < 0.0 {
+                if m.dot(&(n[0] + n[1])) < 0.0 {
                     m = -m;
                 }
                 let n = m.norm();
@@ -65,10 +65,10 @@ impl Node {
     /// tangent to the box there, so no shortest path uses it.
     fn may_leave_towards(&self, other: &P2) -> bool {
         match &self.kind {
-            Kind::Corner { s } => {
+            Kind::Corner { n } => {
                 let u = other - self.pos;
-                let n = u.norm();
-                n > 0.0 && !(s.x * u.x > 1e-12 * n && s.y * u.y > 1e-12 * n)
+                let len = u.norm();
+                len > 0.0 && !(n[0].dot(&u) > 1e-12 * len && n[1].dot(&u) > 1e-12 * len)
             }
             _ => true,
         }
@@ -152,7 +152,7 @@ impl<'e> Graph<'e> {
             .enumerate()
             .filter_map(|(k, o)| match *o {
                 Obstacle::Ball { center, radius } => Some((k, center, radius)),
-                Obstacle::Box { .. } => None,
+                _ => None,
             })
             .collect();
         for i in 0..points {
@@ -192,21 +192,32 @@ impl<'e> Graph<'e> {
     fn add_corners(&mut self) {
         let env = self.env;
         for (k, o) in env.obstacles.iter().enumerate() {
-            let Obstacle::Box { min, max } = *o else {
-                continue;
+            // Each corner with the outward normals of its two edges.
+            let corner = |sx: f64, sy: f64| match *o {
+                Obstacle::Box { min, max } => Some((
+                    P2::new(
+                        if sx < 0.0 { min.x } else { max.x },
+                        if sy < 0.0 { min.y } else { max.y },
+                    ),
+                    [P2::new(sx, 0.0), P2::new(0.0, sy)],
+                )),
+                Obstacle::OrientedBox(b) => Some((
+                    b.frame.to_world(&P2::new(sx * b.half.x, sy * b.half.y)),
+                    [b.frame.rot.column(0) * sx, b.frame.rot.column(1) * sy],
+                )),
+                _ => None,
             };
             let first = self.nodes.len();
             for (sx, sy) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-                let pos = P2::new(
-                    if sx < 0.0 { min.x } else { max.x },
-                    if sy < 0.0 { min.y } else { max.y },
-                );
+                let Some((pos, n)) = corner(sx, sy) else {
+                    continue;
+                };
                 let buried = (0..env.obstacles.len())
                     .any(|other| other != k && env.depth(other, &pos) > env.eps);
                 if env.in_bounds(&pos, env.eps) && !buried {
                     self.nodes.push(Node {
                         pos,
-                        kind: Kind::Corner { s: P2::new(sx, sy) },
+                        kind: Kind::Corner { n },
                     });
                 }
             }

@@ -2,7 +2,8 @@
 //! compared with.
 //!
 //! [`shortest_path_2d`] returns the infimum of the lengths of collision-free paths from
-//! the start to the goal among circles and axis-aligned boxes inside a rectangular map. The
+//! the start to the goal among circles and boxes (axis-aligned or rotated) inside a
+//! rectangular map. The
 //! obstacles are taken as given: inflate them by the clearance first
 //! ([`Obstacle::inflated`]).
 //!
@@ -22,7 +23,9 @@
 //! obstacles and arcs along circles, so Dijkstra over this graph finds them:
 //!
 //! - **nodes**: the start, the goal, box corners that lie inside the bounds and inside no
-//!   other obstacle, and tangent points on circles;
+//!   other obstacle (a rotated box's corners are its turned ones: every box test of the
+//!   solver runs in the box's own frame, segments and arcs transformed into it), and
+//!   tangent points on circles;
 //! - **segments**: point–point visibility between start, goal and corners; tangents from
 //!   those points to every circle; the 2 external and 2 internal bitangents of every pair
 //!   of circles. A segment leaving a corner diagonally away from its box is skipped (its
@@ -240,6 +243,17 @@ fn validate_obstacle(o: &Obstacle<2>) -> Result<(), &'static str> {
                 Ok(())
             }
         }
+        Obstacle::OrientedBox(b) => {
+            let numbers = b.frame.origin.iter().chain(b.frame.rot.iter());
+            if !numbers.chain(b.half.iter()).all(|x| x.is_finite()) {
+                Err("the rotated box is not finite")
+            } else if b.half.x < 0.0 || b.half.y < 0.0 {
+                Err("the rotated box has a negative half side")
+            } else {
+                Ok(())
+            }
+        }
+        Obstacle::Cylinder(_) => Err("a cylinder is a 3D obstacle: the exact 2D solver has none"),
     }
 }
 

@@ -225,7 +225,8 @@ mod tests {
                 std::f64::consts::PI * radius * radius
             }
             ObstacleSpec::Ball { radius, .. } => 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3),
-            ObstacleSpec::Box { min, max } => min.iter().zip(max).map(|(a, b)| b - a).product(),
+            ObstacleSpec::Box { min, max, .. } => min.iter().zip(max).map(|(a, b)| b - a).product(),
+            ObstacleSpec::Cylinder { .. } => unreachable!("forests have no cylinders"),
         }
     }
 

@@ -7,6 +7,11 @@
 /// within the 32-bit floats the GPU renderer draws with.
 pub const MAX_COORD: f64 = 1e12;
 
+/// Largest magnitude of an obstacle's `rpy` angle, in radians: a little more than a full
+/// turn (2π ≈ 6.283) either way, so that any orientation can be written (with a rounded 2π
+/// too), while angles in degrees (such as 90) are refused.
+pub const MAX_ANGLE: f64 = 7.0;
+
 /// Smallest width of the bounds on any axis, in absolute terms: squared steps and distances of
 /// a map this small are still normal floating-point numbers.
 pub const MIN_WIDTH: f64 = 1e-9;

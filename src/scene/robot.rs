@@ -81,22 +81,32 @@ impl RobotSpec {
 }
 
 /// A scene's obstacles in the 3D workspace of an arm: a planar scene's circles become spheres
-/// centred in `z = 0` and its boxes get the z range [−1, 1], which leaves every distance from
-/// a point of the plane unchanged.
+/// centred in `z = 0`, its boxes get the z range [−1, 1] (a yaw `rpy = [y]` becomes
+/// `[0, 0, y]`), which leaves every distance from a point of the plane unchanged.
 pub fn workspace_obstacles(scene: &Scene) -> Vec<Obstacle<3>> {
-    let p = |v: &[f64], z: f64| Point::<3>::new(v[0], v[1], v.get(2).copied().unwrap_or(z));
+    let p = |v: &[f64], z: f64| vec![v[0], v[1], v.get(2).copied().unwrap_or(z)];
     scene
         .obstacles
         .iter()
-        .map(|o| match o {
-            ObstacleSpec::Ball { center, radius } => Obstacle::Ball {
-                center: p(center, 0.0),
-                radius: *radius,
-            },
-            ObstacleSpec::Box { min, max } => Obstacle::Box {
-                min: p(min, -1.0),
-                max: p(max, 1.0),
-            },
+        .map(|o| {
+            if scene.dim == 3 {
+                return o.obstacle::<3>();
+            }
+            let spatial = match o {
+                ObstacleSpec::Ball { center, radius } => ObstacleSpec::Ball {
+                    center: p(center, 0.0),
+                    radius: *radius,
+                },
+                ObstacleSpec::Box { min, max, rpy } => ObstacleSpec::Box {
+                    min: p(min, -1.0),
+                    max: p(max, 1.0),
+                    rpy: rpy
+                        .as_ref()
+                        .map(|r| vec![0.0, 0.0, r.last().copied().unwrap_or(0.0)]),
+                },
+                ObstacleSpec::Cylinder { .. } => o.clone(),
+            };
+            spatial.obstacle::<3>()
         })
         .collect()
 }

@@ -1,6 +1,7 @@
 //! Validation of obstacles, and of the start and goal against the bounds and the (inflated)
 //! obstacles.
 
+use super::limits::MAX_ANGLE;
 use super::validate::Ctx;
 use super::{ObstacleSpec, RawObstacle, Scene, SceneError, to_point};
 
@@ -12,50 +13,64 @@ pub(super) fn validate_obstacle(
     dim: usize,
 ) -> Result<ObstacleSpec, SceneError> {
     let item = format!("obstacle[{n}]");
-    let not_for = |field: &str, shape: &str| {
-        cx.err(
+    let shape = o.shape.as_str();
+    // Every field a shape does not take is refused by name.
+    let given = [
+        ("center", o.center.is_some()),
+        ("radius", o.radius.is_some()),
+        ("min", o.min.is_some()),
+        ("max", o.max.is_some()),
+        ("rpy", o.rpy.is_some()),
+        ("length", o.length.is_some()),
+    ];
+    let takes: &[&str] = match shape {
+        "circle" | "sphere" => &["center", "radius"],
+        "box" => &["min", "max", "rpy"],
+        "cylinder" => &["center", "radius", "length", "rpy"],
+        other => {
+            return Err(cx.err(
+                format!("{item}.shape"),
+                format!(
+                    "unknown shape {other:?}; known: circle (dim 2), sphere (dim 3), box, \
+                     cylinder (dim 3)"
+                ),
+            ));
+        }
+    };
+    if let Some((field, _)) = given.iter().find(|(f, g)| *g && !takes.contains(f)) {
+        return Err(cx.err(
             format!("{item}.{field}"),
             format!("does not apply to a {shape}"),
-        )
+        ));
+    }
+    let want = match shape {
+        "circle" => Some(2),
+        "sphere" | "cylinder" => Some(3),
+        _ => None,
     };
-    let missing = |field: &str, shape: &str| {
+    if let Some(want) = want.filter(|&w| w != dim) {
+        return Err(cx.err(
+            format!("{item}.shape"),
+            format!("a {shape} needs dim = {want}, but the scene has dim = {dim}"),
+        ));
+    }
+    let missing = |field: &str| {
         cx.err(
             format!("{item}.{field}"),
             format!("is required for a {shape}"),
         )
     };
-    match o.shape.as_str() {
-        "circle" | "sphere" => {
-            let shape = o.shape.as_str();
-            let want = if shape == "circle" { 2 } else { 3 };
-            if dim != want {
-                return Err(cx.err(
-                    format!("{item}.shape"),
-                    format!("a {shape} needs dim = {want}, but the scene has dim = {dim}"),
-                ));
-            }
-            if o.min.is_some() {
-                return Err(not_for("min", shape));
-            }
-            if o.max.is_some() {
-                return Err(not_for("max", shape));
-            }
-            let center = o.center.ok_or_else(|| missing("center", shape))?;
-            let radius = o.radius.ok_or_else(|| missing("radius", shape))?;
-            cx.vector(&format!("{item}.center"), &center, dim)?;
-            cx.positive(&format!("{item}.radius"), radius)?;
-            cx.coordinate(&format!("{item}.radius"), radius)?;
-            Ok(ObstacleSpec::Ball { center, radius })
+    let rpy = match &o.rpy {
+        Some(r) => {
+            validate_rpy(cx, &format!("{item}.rpy"), r, dim)?;
+            Some(r.clone())
         }
+        None => None,
+    };
+    match shape {
         "box" => {
-            if o.center.is_some() {
-                return Err(not_for("center", "box"));
-            }
-            if o.radius.is_some() {
-                return Err(not_for("radius", "box"));
-            }
-            let min = o.min.ok_or_else(|| missing("min", "box"))?;
-            let max = o.max.ok_or_else(|| missing("max", "box"))?;
+            let min = o.min.ok_or_else(|| missing("min"))?;
+            let max = o.max.ok_or_else(|| missing("max"))?;
             cx.vector(&format!("{item}.min"), &min, dim)?;
             cx.vector(&format!("{item}.max"), &max, dim)?;
             for i in 0..dim {
@@ -70,13 +85,56 @@ pub(super) fn validate_obstacle(
                     ));
                 }
             }
-            Ok(ObstacleSpec::Box { min, max })
+            Ok(ObstacleSpec::Box { min, max, rpy })
         }
-        other => Err(cx.err(
-            format!("{item}.shape"),
-            format!("unknown shape {other:?}; known: circle (dim 2), sphere (dim 3), box"),
-        )),
+        _ => {
+            let center = o.center.ok_or_else(|| missing("center"))?;
+            let radius = o.radius.ok_or_else(|| missing("radius"))?;
+            cx.vector(&format!("{item}.center"), &center, dim)?;
+            cx.positive(&format!("{item}.radius"), radius)?;
+            cx.coordinate(&format!("{item}.radius"), radius)?;
+            if shape != "cylinder" {
+                return Ok(ObstacleSpec::Ball { center, radius });
+            }
+            let length = o.length.ok_or_else(|| missing("length"))?;
+            cx.positive(&format!("{item}.length"), length)?;
+            cx.coordinate(&format!("{item}.length"), length)?;
+            Ok(ObstacleSpec::Cylinder {
+                center,
+                radius,
+                length,
+                rpy,
+            })
+        }
     }
+}
+
+/// An obstacle's rotation: one angle (the yaw) in 2D, three (roll, pitch, yaw) in 3D, each
+/// finite and within ±[`MAX_ANGLE`] radians.
+fn validate_rpy(cx: &Ctx, item: &str, r: &[f64], dim: usize) -> Result<(), SceneError> {
+    let want = if dim == 2 { 1 } else { 3 };
+    if r.len() != want {
+        let how = if dim == 2 {
+            "in 2D an obstacle turns only in the plane: rpy = [yaw], one angle in radians"
+        } else {
+            "in 3D rpy = [roll, pitch, yaw], three angles in radians"
+        };
+        return Err(cx.err(item, format!("has {} values; {how}", r.len())));
+    }
+    for (i, a) in r.iter().enumerate() {
+        let at = format!("{item}[{i}]");
+        cx.finite(&at, *a)?;
+        if a.abs() > MAX_ANGLE {
+            return Err(cx.err(
+                at,
+                format!(
+                    "{a} is not an angle in radians: rpy angles must be within \
+                     ±{MAX_ANGLE} (a full turn is 2π ≈ 6.283; degrees are not accepted)"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Start and goal must lie inside the bounds and outside every (inflated) obstacle.

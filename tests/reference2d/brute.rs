@@ -28,6 +28,34 @@ fn depth(o: &Obstacle<2>, p: &Point<2>) -> f64 {
     match o {
         Obstacle::Ball { center, radius } => radius - (p - center).norm(),
         Obstacle::Box { min, max } => (p - min).min().min((max - p).min()),
+        Obstacle::OrientedBox(b) => (b.half - b.frame.to_local(p).abs()).min(),
+        Obstacle::Cylinder(_) => panic!("no cylinders in 2D"),
+    }
+}
+
+/// The corners of a box (axis-aligned or turned) moved out diagonally by `d` along its own
+/// axes; empty for a ball.
+pub fn corners_out(o: &Obstacle<2>, d: f64) -> Vec<Point<2>> {
+    let signs = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+    match o {
+        Obstacle::Box { min, max } => signs
+            .iter()
+            .map(|&(sx, sy)| {
+                let (x, y) = (
+                    if sx < 0.0 { min.x } else { max.x },
+                    if sy < 0.0 { min.y } else { max.y },
+                );
+                Point::<2>::new(x + sx * d, y + sy * d)
+            })
+            .collect(),
+        Obstacle::OrientedBox(b) => signs
+            .iter()
+            .map(|&(sx, sy)| {
+                b.frame
+                    .to_world(&Point::<2>::new(sx * (b.half.x + d), sy * (b.half.y + d)))
+            })
+            .collect(),
+        _ => Vec::new(),
     }
 }
 
@@ -49,7 +77,7 @@ pub fn check_result(q: &Query, r: &ShortestPath) -> Result<(), String> {
         .iter()
         .map(|o| match o {
             Obstacle::Ball { radius, .. } => *radius,
-            Obstacle::Box { .. } => 0.0,
+            _ => 0.0,
         })
         .fold(0.0, f64::max);
     let tol = 2e-4 * r_max + 1e-7 * scale;
@@ -191,7 +219,7 @@ pub fn grid16(q: &Query, h: f64) -> Option<f64> {
 }
 
 /// Shortest path in a dense visibility graph: the start, the goal, box corners moved
-/// diagonally out by 2κ, and `n` vertices of a polygon around each circle (circumscribing
+/// diagonally out by 2κ (along a turned box's own axes), and `n` vertices of a polygon around each circle (circumscribing
 /// radius r + 2κ), with κ = 10⁻⁶ of the scale. Every edge passes [`World::segment_free`]
 /// with the obstacles inflated by κ, so the result is the length of a strictly free
 /// polyline: an upper bound on the optimum that approaches it as `n` grows.
@@ -208,15 +236,7 @@ pub fn visibility(q: &Query, n: usize) -> Option<f64> {
                     nodes.push(center + Point::<2>::new(t.cos(), t.sin()) * rr);
                 }
             }
-            Obstacle::Box { min, max } => {
-                let d = 2.0 * kappa;
-                for (x, y) in [(min.x - d, min.y - d), (max.x + d, min.y - d)] {
-                    nodes.push(Point::<2>::new(x, y));
-                }
-                for (x, y) in [(max.x + d, max.y + d), (min.x - d, max.y + d)] {
-                    nodes.push(Point::<2>::new(x, y));
-                }
-            }
+            _ => nodes.extend(corners_out(o, 2.0 * kappa)),
         }
     }
     let keep: Vec<Point<2>> = nodes

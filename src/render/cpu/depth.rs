@@ -1,18 +1,20 @@
 //! Depth-sorted primitives of a 3D figure (the painter's algorithm on
-//! [`View::project`]`[2]`): the solids (obstacle faces, spheres and capsules) back to front,
+//! [`View::project`]`[2]`): the solids (box faces, spheres, rotated boxes, cylinders and capsules) back to front,
 //! then lines (split into short pieces; pieces whose midpoint the eye cannot see past an
 //! obstacle, or midpoint and edges past an opaque capsule, are dropped, the visible ones
 //! merged into runs) back to front, then markers (dropped when hidden) back to front, so
 //! markers such as start and goal stay on top of the path they sit on. Translucent capsules (ghosted arm poses) are
 //! sorted with the solids but hide nothing.
 
+use std::sync::Arc;
+
 use glam::DVec3;
 
 use super::capsule::capsule_prims;
 use super::flat::{item_prims, marker_prims, prims_2d, xy};
-use super::occlusion::{Occluder, hidden, separating_plane};
+use super::occlusion::{Hull, Occluder, hidden, separating_plane};
 use super::prim::Prim;
-use super::solids::{cuboid_faces, sphere_prims};
+use super::solids::{cuboid_faces, solid_prims, sphere_prims};
 use crate::figure::Figure;
 use crate::figure::model::{Item, P3, Rgba, View};
 
@@ -161,6 +163,7 @@ pub fn prims_3d(fig: &Figure) -> Vec<Prim> {
             Item::Sphere { center, radius, .. } => {
                 Some(Occluder::Ball(DVec3::from(*center), *radius))
             }
+            Item::Solid { solid, .. } => Some(Occluder::Convex(Arc::new(Hull::of(solid)))),
             Item::Capsule {
                 a,
                 b,
@@ -172,8 +175,10 @@ pub fn prims_3d(fig: &Figure) -> Vec<Prim> {
             _ => None,
         })
         .collect();
-    let (capsules, obstacles): (Vec<Occluder>, Vec<Occluder>) =
-        occ.iter().partition(|o| matches!(o, Occluder::Capsule(..)));
+    let (capsules, obstacles): (Vec<Occluder>, Vec<Occluder>) = occ
+        .iter()
+        .cloned()
+        .partition(|o| matches!(o, Occluder::Capsule(..)));
     let hiders = Hiders {
         obstacles: &obstacles,
         capsules: &capsules,
@@ -220,6 +225,11 @@ pub fn prims_3d(fig: &Figure) -> Vec<Prim> {
                     .map(|f| f.1)
                     .collect(),
             }),
+            Item::Solid { solid, color } => solids.push(Solid {
+                depth: v.project(solid.center)[2],
+                shape: Some(Occluder::Convex(Arc::new(Hull::of(solid)))),
+                prims: solid_prims(v, solid, *color),
+            }),
             Item::Sphere {
                 center,
                 radius,
@@ -245,6 +255,9 @@ pub fn prims_3d(fig: &Figure) -> Vec<Prim> {
             Item::Rect { min, max, .. } => {
                 let m = [0.5 * (min[0] + max[0]), 0.5 * (min[1] + max[1]), min[2]];
                 solids.push(flat_solid(v.project(m)[2], item));
+            }
+            Item::OrientedRect { center, .. } => {
+                solids.push(flat_solid(v.project(*center)[2], item));
             }
             Item::Segments {
                 segments,

@@ -3,7 +3,7 @@
 
 use super::capsule::capsule_prims;
 use super::prim::Prim;
-use super::solids::{cuboid_faces, sphere_prims};
+use super::solids::{cuboid_faces, solid_prims, sphere_prims};
 use crate::figure::Figure;
 use crate::figure::model::{Item, MarkerShape, P3, Rgba};
 
@@ -85,6 +85,29 @@ pub(super) fn item_prims(fig: &Figure, item: &Item, out: &mut Vec<Prim>) {
                 stroke: Some((*stroke, outline_width(fig))),
             });
         }
+        Item::OrientedRect {
+            center,
+            half,
+            angle,
+            fill,
+            stroke,
+        } => {
+            let (s, c) = angle.sin_cos();
+            let corner = |a: f64, b: f64| {
+                let (x, y) = (a * half[0], b * half[1]);
+                pr([center[0] + c * x - s * y, center[1] + s * x + c * y, 0.0])
+            };
+            out.push(Prim::Poly {
+                pts: vec![
+                    corner(-1.0, -1.0),
+                    corner(1.0, -1.0),
+                    corner(1.0, 1.0),
+                    corner(-1.0, 1.0),
+                ],
+                fill: *fill,
+                stroke: Some((*stroke, outline_width(fig))),
+            });
+        }
         Item::Segments {
             segments,
             color,
@@ -134,6 +157,7 @@ pub(super) fn item_prims(fig: &Figure, item: &Item, out: &mut Vec<Prim>) {
         Item::Cuboid { min, max, color } => {
             out.extend(cuboid_faces(v, *min, *max, *color).into_iter().map(|f| f.1));
         }
+        Item::Solid { solid, color } => out.extend(solid_prims(v, solid, *color)),
         Item::Capsule {
             a,
             b,

@@ -1,12 +1,43 @@
 //! Visibility between convex obstacles for the painter's algorithm: whether a point is
 //! hidden from the eye, and a plane separating two obstacles.
 
+use std::sync::Arc;
+
 use glam::DVec3;
 
 use super::capsule::{closest_points, segment_box_nearest};
+use crate::figure::solid::Solid;
+
+/// A convex polyhedron as drawn (a rotated box, a cylinder's prism of facets): its faces'
+/// planes `n·x ≤ d` with outward unit normals, and its vertices.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Hull {
+    planes: Vec<(DVec3, f64)>,
+    vertices: Vec<DVec3>,
+    center: DVec3,
+}
+
+impl Hull {
+    /// The polyhedron a solid is drawn as.
+    pub(super) fn of(solid: &Solid) -> Hull {
+        let planes = solid
+            .faces()
+            .iter()
+            .map(|f| {
+                let n = DVec3::from(f.normal);
+                (n, n.dot(DVec3::from(f.points[0])))
+            })
+            .collect();
+        Hull {
+            planes,
+            vertices: solid.vertices().into_iter().map(DVec3::from).collect(),
+            center: DVec3::from(solid.center),
+        }
+    }
+}
 
 /// An occluding obstacle for visibility tests.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub(super) enum Occluder {
     /// Axis-aligned box: lower and upper corner.
     Box(DVec3, DVec3),
@@ -14,15 +45,41 @@ pub(super) enum Occluder {
     Ball(DVec3, f64),
     /// Capsule: segment end points and radius.
     Capsule(DVec3, DVec3, f64),
+    /// Convex polyhedron.
+    Convex(Arc<Hull>),
 }
 
 impl Occluder {
     /// The smallest `n·x` over the shape (its support in direction `−n`).
     fn min_along(&self, n: DVec3) -> f64 {
-        match *self {
+        match self {
             Occluder::Box(lo, hi) => (0..3).map(|k| (n[k] * lo[k]).min(n[k] * hi[k])).sum(),
-            Occluder::Ball(c, r) => n.dot(c) - r,
-            Occluder::Capsule(a, b, r) => n.dot(a).min(n.dot(b)) - r,
+            Occluder::Ball(c, r) => n.dot(*c) - r,
+            Occluder::Capsule(a, b, r) => n.dot(*a).min(n.dot(*b)) - r,
+            Occluder::Convex(h) => h
+                .vertices
+                .iter()
+                .map(|v| n.dot(*v))
+                .fold(f64::INFINITY, f64::min),
+        }
+    }
+
+    /// A point inside the shape.
+    fn center(&self) -> DVec3 {
+        match self {
+            Occluder::Box(lo, hi) => (*lo + *hi) * 0.5,
+            Occluder::Ball(c, _) => *c,
+            Occluder::Capsule(a, b, _) => (*a + *b) * 0.5,
+            Occluder::Convex(h) => h.center,
+        }
+    }
+
+    /// Candidate separating directions: face normals, both ways.
+    fn normals(&self) -> Vec<DVec3> {
+        match self {
+            Occluder::Box(..) => vec![DVec3::X, DVec3::Y, DVec3::Z],
+            Occluder::Convex(h) => h.planes.iter().map(|p| p.0).collect(),
+            _ => Vec::new(),
         }
     }
 
@@ -35,7 +92,7 @@ impl Occluder {
     /// balls and capsules.
     fn core(&self) -> Option<(DVec3, DVec3, f64)> {
         match *self {
-            Occluder::Box(..) => None,
+            Occluder::Box(..) | Occluder::Convex(_) => None,
             Occluder::Ball(c, r) => Some((c, c, r)),
             Occluder::Capsule(a, b, r) => Some((a, b, r)),
         }
@@ -53,6 +110,26 @@ pub(super) fn hidden(eye: DVec3, p: DVec3, occ: &[Occluder]) -> bool {
     let d = p - eye;
     let t_end: f64 = 1.0 - 1e-7;
     occ.iter().any(|o| match *o {
+        Occluder::Convex(ref h) => {
+            // The sight line clipped by every face plane (Cyrus–Beck).
+            let (mut t0, mut t1) = (0.0f64, t_end);
+            for (n, off) in &h.planes {
+                let (den, num) = (n.dot(d), off - n.dot(eye));
+                if den.abs() < 1e-12 {
+                    if num < 0.0 {
+                        return false;
+                    }
+                } else if den > 0.0 {
+                    t1 = t1.min(num / den);
+                } else {
+                    t0 = t0.max(num / den);
+                }
+                if t0 > t1 {
+                    return false;
+                }
+            }
+            true
+        }
         Occluder::Box(lo, hi) => {
             let (mut t0, mut t1) = (0.0f64, t_end);
             for a in 0..3 {
@@ -94,7 +171,7 @@ pub(super) fn hidden(eye: DVec3, p: DVec3, occ: &[Occluder]) -> bool {
 /// closest points (for a box: the nearest point of the box to the capsule's nearest point),
 /// checked against both shapes' extents along its normal.
 fn capsule_plane(a: &Occluder, b: &Occluder) -> Option<(DVec3, f64)> {
-    let (pa, pb) = match (a.core(), b.core(), *a, *b) {
+    let (pa, pb) = match (a.core(), b.core(), a.clone(), b.clone()) {
         (Some((p1, q1, _)), Some((p2, q2, _)), ..) => closest_points(p1, q1, p2, q2),
         (Some((p, q, _)), None, _, Occluder::Box(lo, hi)) => {
             let s = segment_box_nearest(p, q, lo, hi)?;
@@ -114,7 +191,8 @@ fn capsule_plane(a: &Occluder, b: &Occluder) -> Option<(DVec3, f64)> {
 /// A plane `n·x = d` with `a` on the side `n·x ≥ d` and `b` on the other, if the two
 /// convex shapes are disjoint.
 pub(super) fn separating_plane(a: &Occluder, b: &Occluder) -> Option<(DVec3, f64)> {
-    match (*a, *b) {
+    match (a.clone(), b.clone()) {
+        (Occluder::Convex(_), _) | (_, Occluder::Convex(_)) => convex_plane(a, b),
         (Occluder::Box(alo, ahi), Occluder::Box(blo, bhi)) => (0..3).find_map(|k| {
             let mut n = DVec3::ZERO;
             if alo[k] >= bhi[k] {
@@ -140,6 +218,19 @@ pub(super) fn separating_plane(a: &Occluder, b: &Occluder) -> Option<(DVec3, f64
         (Occluder::Box(..), Occluder::Ball(..)) => separating_plane(b, a).map(|(n, d)| (-n, -d)),
         (Occluder::Capsule(..), _) | (_, Occluder::Capsule(..)) => capsule_plane(a, b),
     }
+}
+
+/// A separating plane of two shapes, one of them a polyhedron, among the face normals of
+/// both (and the line through their centres): the separating-axis test without the edge
+/// pairs, so some disjoint pairs get none (the caller then orders them by depth).
+fn convex_plane(a: &Occluder, b: &Occluder) -> Option<(DVec3, f64)> {
+    let mut cands: Vec<DVec3> = a.normals();
+    cands.extend(b.normals());
+    cands.extend(unit(a.center() - b.center()));
+    cands.into_iter().flat_map(|n| [n, -n]).find_map(|n| {
+        let d = b.max_along(n);
+        (a.min_along(n) >= d).then_some((n, d))
+    })
 }
 
 #[cfg(test)]
@@ -180,14 +271,14 @@ mod tests {
     fn capsules_hide_and_are_separated() {
         let eye = DVec3::new(0.0, 0.0, 10.0);
         let link = Occluder::Capsule(DVec3::new(-2.0, 0.0, 5.0), DVec3::new(2.0, 0.0, 5.0), 0.5);
-        assert!(hidden(eye, DVec3::ZERO, &[link]));
+        assert!(hidden(eye, DVec3::ZERO, &[link.clone()]));
         assert!(
-            hidden(eye, DVec3::new(2.3, 0.0, 0.0), &[link]),
+            hidden(eye, DVec3::new(2.3, 0.0, 0.0), &[link.clone()]),
             "behind a cap"
         );
-        assert!(!hidden(eye, DVec3::new(0.0, 1.5, 0.0), &[link]));
+        assert!(!hidden(eye, DVec3::new(0.0, 1.5, 0.0), &[link.clone()]));
         assert!(
-            !hidden(eye, DVec3::new(0.0, 0.0, 7.0), &[link]),
+            !hidden(eye, DVec3::new(0.0, 0.0, 7.0), &[link.clone()]),
             "in front of it"
         );
         // Above a table: the plane of the table top, whichever way round.

@@ -1,11 +1,12 @@
-//! 3D obstacles as shaded screen-space polygons: the visible faces of a box and the
-//! front-facing facets of a tessellated sphere.
+//! 3D obstacles as shaded screen-space polygons: the visible faces of a box (axis-aligned
+//! or rotated), the front-facing facets of a tessellated sphere and of a cylinder.
 
 use glam::DVec3;
 
 use super::flat::xy;
 use super::prim::{Prim, scale_rgb};
 use crate::figure::model::{self, P3, Rgba, View};
+use crate::figure::solid::{Solid, SolidShape};
 
 /// Visible faces of a box, each with its depth.
 pub(super) fn cuboid_faces(v: &View, min: P3, max: P3, base: Rgba) -> Vec<(f64, Prim)> {
@@ -53,6 +54,41 @@ pub(super) fn cuboid_faces(v: &View, min: P3, max: P3, base: Rgba) -> Vec<(f64, 
         }
     }
     out
+}
+
+/// A rotated box's visible faces (drawn as [`cuboid_faces`] draws an axis-aligned box's) or
+/// a cylinder's front-facing facets, which tile its silhouette ([`Prim::Facets`]).
+pub(super) fn solid_prims(v: &View, solid: &Solid, base: Rgba) -> Vec<Prim> {
+    let eye = match v {
+        View::Perspective { eye, .. } => Some(DVec3::from(*eye)),
+        View::Ortho2 { .. } => None,
+    };
+    let visible: Vec<(Vec<[f64; 2]>, Rgba)> = solid
+        .faces()
+        .into_iter()
+        .filter(|f| {
+            let n = DVec3::from(f.normal);
+            match eye {
+                Some(e) => (e - DVec3::from(f.points[0])).dot(n) > 0.0,
+                None => n.z > 0.0,
+            }
+        })
+        .map(|f| {
+            let pts = f.points.iter().map(|p| xy(v.project(*p))).collect();
+            (pts, scale_rgb(base, model::shade(f.normal)))
+        })
+        .collect();
+    match solid.shape {
+        SolidShape::Box { .. } => visible
+            .into_iter()
+            .map(|(pts, fill)| Prim::Poly {
+                pts,
+                fill,
+                stroke: Some((scale_rgb(fill, 0.7), 1.0)),
+            })
+            .collect(),
+        SolidShape::Cylinder { .. } => vec![Prim::Facets { polys: visible }],
+    }
 }
 
 /// A sphere as a tessellated mesh of its front-facing facets, each shaded with

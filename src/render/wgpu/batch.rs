@@ -7,6 +7,7 @@ use glam::{Vec2, Vec3, Vec4};
 use super::instances::{
     CapsuleInstance, ImageInstance, LineInstance, MarkerInstance, MeshInstance, ShapeInstance,
 };
+use super::mesh::MeshVertex;
 use crate::figure::model::{Figure, Item, MarkerShape, P3, Rgba};
 use crate::figure::raster::Raster;
 
@@ -24,6 +25,14 @@ pub enum DrawKind {
     Spheres(usize),
     /// [`MeshInstance`]s with the unit cube mesh.
     Cuboids,
+    /// One identity [`MeshInstance`] (the colour) over the world-space triangles
+    /// `solid_vertices[first..first + count]` of a rotated box or a cylinder.
+    Solid {
+        /// First vertex.
+        first: u32,
+        /// Vertex count (a multiple of 3).
+        count: u32,
+    },
     /// [`CapsuleInstance`]s with the unit capsule mesh of this level of detail (index into
     /// [`super::mesh::SPHERE_LODS`]), opaque (depth written) or translucent.
     Capsules {
@@ -54,8 +63,10 @@ pub struct Batch {
     pub markers: Vec<MarkerInstance>,
     /// 2D shapes.
     pub shapes: Vec<ShapeInstance>,
-    /// Spheres and cuboids (both use the mesh pipeline).
+    /// Spheres, cuboids and solids (all use the mesh pipeline).
     pub meshes: Vec<MeshInstance>,
+    /// World-space triangles of the solids, flat-shaded (one normal per face).
+    pub solid_vertices: Vec<MeshVertex>,
     /// Capsules.
     pub capsules: Vec<CapsuleInstance>,
     /// Raster layers' extents.
@@ -177,7 +188,7 @@ impl Batch {
                         stroke: premul(*stroke, 1.0),
                         kind: 0,
                         stroke_half: outline_half,
-                        _pad: [0.0; 2],
+                        turn: [1.0, 0.0],
                     });
                     b.push(DrawKind::Shapes, start, b.shapes.len());
                 }
@@ -195,7 +206,27 @@ impl Batch {
                         stroke: premul(*stroke, 1.0),
                         kind: 1,
                         stroke_half: outline_half,
-                        _pad: [0.0; 2],
+                        turn: [1.0, 0.0],
+                    });
+                    b.push(DrawKind::Shapes, start, b.shapes.len());
+                }
+                Item::OrientedRect {
+                    center,
+                    half,
+                    angle,
+                    fill,
+                    stroke,
+                } => {
+                    let start = b.shapes.len();
+                    let (sin, cos) = angle.sin_cos();
+                    b.shapes.push(ShapeInstance {
+                        a: Vec2::new(center[0] as f32, center[1] as f32),
+                        b: Vec2::new(half[0].max(0.0) as f32, half[1].max(0.0) as f32),
+                        fill: premul(*fill, 1.0),
+                        stroke: premul(*stroke, 1.0),
+                        kind: 2,
+                        stroke_half: outline_half,
+                        turn: [cos as f32, sin as f32],
                     });
                     b.push(DrawKind::Shapes, start, b.shapes.len());
                 }
@@ -222,7 +253,7 @@ impl Batch {
                                 stroke: Vec4::ZERO,
                                 kind: 1,
                                 stroke_half: 0.0,
-                                _pad: [0.0; 2],
+                                turn: [1.0, 0.0],
                             }
                         }));
                     b.push(DrawKind::Shapes, start, b.shapes.len());
@@ -252,6 +283,30 @@ impl Batch {
                         _pad: [0.0; 2],
                     });
                     b.push(DrawKind::Cuboids, start, b.meshes.len());
+                }
+                Item::Solid { solid, color } => {
+                    let first = b.solid_vertices.len() as u32;
+                    for f in solid.faces() {
+                        let normal = f3(f.normal);
+                        let vertex = |p: P3| MeshVertex { pos: f3(p), normal };
+                        // A fan of triangles over the convex face.
+                        for w in 1..f.points.len() - 1 {
+                            b.solid_vertices.extend([
+                                vertex(f.points[0]),
+                                vertex(f.points[w]),
+                                vertex(f.points[w + 1]),
+                            ]);
+                        }
+                    }
+                    let count = b.solid_vertices.len() as u32 - first;
+                    let start = b.meshes.len();
+                    b.meshes.push(MeshInstance {
+                        color: Vec4::from(color.to_f32()),
+                        offset: Vec3::ZERO,
+                        scale: Vec3::ONE,
+                        _pad: [0.0; 2],
+                    });
+                    b.push(DrawKind::Solid { first, count }, start, b.meshes.len());
                 }
                 Item::Capsule {
                     a,

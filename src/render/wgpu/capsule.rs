@@ -74,11 +74,15 @@ pub fn capsule_instance(a: P3, b: P3, radius: f64, color: Rgba) -> CapsuleInstan
     }
 }
 
-/// When a 3D draw happens: 0 for the solids that write depth (spheres, cuboids, opaque
-/// capsules), 1 for translucent capsules, 2 for the overlays (lines, markers and the rest).
+/// When a 3D draw happens: 0 for the solids that write depth (spheres, cuboids, rotated
+/// boxes and cylinders, opaque capsules), 1 for translucent capsules, 2 for the overlays
+/// (lines, markers and the rest).
 fn class(kind: DrawKind) -> u8 {
     match kind {
-        DrawKind::Spheres(_) | DrawKind::Cuboids | DrawKind::Capsules { opaque: true, .. } => 0,
+        DrawKind::Spheres(_)
+        | DrawKind::Cuboids
+        | DrawKind::Solid { .. }
+        | DrawKind::Capsules { opaque: true, .. } => 0,
         DrawKind::Capsules { opaque: false, .. } => 1,
         _ => 2,
     }

@@ -138,6 +138,7 @@ impl WgpuRenderer {
             meshes: GrowBuffer::default(),
             capsules: GrowBuffer::default(),
             images: GrowBuffer::default(),
+            solid_vertices: GrowBuffer::default(),
             image_layout,
             targets: None,
             uncaptured,

@@ -81,6 +81,12 @@ impl WgpuRenderer {
             bytemuck::cast_slice(&batch.images),
             "planfig images",
         );
+        self.solid_vertices.upload(
+            device,
+            queue,
+            bytemuck::cast_slice(&batch.solid_vertices),
+            "planfig solid vertices",
+        );
         self.capsules.upload(
             device,
             queue,
@@ -151,7 +157,9 @@ impl WgpuRenderer {
                         DrawKind::Lines => (&p.lines[d3], &self.lines),
                         DrawKind::Markers => (&p.markers[d3], &self.markers),
                         DrawKind::Shapes => (&p.shapes, &self.shapes),
-                        DrawKind::Spheres(_) | DrawKind::Cuboids => (&p.mesh, &self.meshes),
+                        DrawKind::Spheres(_) | DrawKind::Cuboids | DrawKind::Solid { .. } => {
+                            (&p.mesh, &self.meshes)
+                        }
                         DrawKind::Capsules { opaque, .. } => {
                             let k = if d3 == 0 {
                                 0
@@ -169,6 +177,14 @@ impl WgpuRenderer {
                     };
                     pass.set_pipeline(pipeline);
                     match draw.kind {
+                        DrawKind::Solid { first, count } => {
+                            let Some(vertices) = &self.solid_vertices.buffer else {
+                                continue;
+                            };
+                            pass.set_vertex_buffer(0, vertices.slice(..));
+                            pass.set_vertex_buffer(1, buffer.slice(..));
+                            pass.draw(first..first + count, range);
+                        }
                         DrawKind::Spheres(_) | DrawKind::Cuboids | DrawKind::Capsules { .. } => {
                             pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
                             pass.set_vertex_buffer(1, buffer.slice(..));

@@ -40,24 +40,24 @@ pub struct MarkerInstance {
     pub _pad: [f32; 2],
 }
 
-/// One 2D obstacle (disc or rectangle).
+/// One 2D obstacle (disc, rectangle or turned rectangle).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct ShapeInstance {
-    /// Disc: centre; rectangle: lower corner (world).
+    /// Disc and turned rectangle: centre; rectangle: lower corner (world).
     pub a: Vec2,
-    /// Disc: `[radius, 0]`; rectangle: upper corner (world).
+    /// Disc: `[radius, 0]`; rectangle: upper corner; turned rectangle: half sides (world).
     pub b: Vec2,
     /// Premultiplied fill.
     pub fill: Vec4,
     /// Premultiplied stroke.
     pub stroke: Vec4,
-    /// 0 = disc, 1 = rectangle.
+    /// 0 = disc, 1 = rectangle, 2 = turned rectangle.
     pub kind: u32,
     /// Half the stroke width in pixels.
     pub stroke_half: f32,
-    /// Padding.
-    pub _pad: [f32; 2],
+    /// The turned rectangle's `[cos, sin]` of its angle (`[1, 0]` for the others).
+    pub turn: [f32; 2],
 }
 
 /// One 3D obstacle: world = `offset + mesh_position * scale`.

@@ -14,7 +14,9 @@
 //! Primitives: lines are screen-space capsules (one instance per segment, round caps so
 //! polyline joints have no gaps), markers and 2D obstacles are signed-distance quads with
 //! anti-aliased edges and strokes, spheres are tessellated meshes and cuboids 12 triangles,
-//! capsules instanced capsule meshes (`capsule.rs`), all shaded per pixel exactly like
+//! rotated boxes and cylinders their faces' world-space triangles (per frame, flat-shaded,
+//! as plotters draws them), capsules instanced capsule meshes (`capsule.rs`), all shaded
+//! per pixel exactly like
 //! [`crate::figure::model::shade`]. In 3D the solids that write depth are drawn first, then
 //! translucent capsules far to near, then lines and markers (as plotters orders them). Raster layers
 //! (occupancy grids) are textures, one texel per cell, read nearest-texel on a world quad.
@@ -65,6 +67,8 @@ pub struct WgpuRenderer {
     meshes: GrowBuffer,
     capsules: GrowBuffer,
     images: GrowBuffer,
+    /// World-space triangles of the frame's rotated boxes and cylinders.
+    solid_vertices: GrowBuffer,
     /// Layout of the image pipeline's texture bind group.
     image_layout: wgpu::BindGroupLayout,
     targets: Option<Targets>,

@@ -235,6 +235,7 @@ impl Pipelines {
             attr(3, Float32x4, offset_of!(ShapeInstance, stroke)),
             attr(4, Uint32, offset_of!(ShapeInstance, kind)),
             attr(5, Float32, offset_of!(ShapeInstance, stroke_half)),
+            attr(6, Float32x2, offset_of!(ShapeInstance, turn)),
         ];
         let shapes_module = module(
             device,
