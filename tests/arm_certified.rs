@@ -1,12 +1,13 @@
 //! The certified motion check of arm joint spaces against dense sampling: no motion
 //! certified free has a colliding configuration among 1,000 samples, over random planar and
-//! spatial arms and scenes. Controls: the random cases include motions whose end points are
+//! spatial arms and scenes of balls, boxes, turned boxes and cylinders. Controls: the random cases include motions whose end points are
 //! valid but which collide in between (an end-point check would pass them), and motions the
 //! check certifies (the property is not vacuous).
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use planfig::geometry::{Obstacle, Point, Space};
+use planfig::geometry::oriented::rotation;
+use planfig::geometry::{Cylinder, Frame, Obstacle, OrientedBox, Point, Space};
 use planfig::robot::{Arm, ArmSpace, DhJoint, V3};
 use proptest::prelude::*;
 
@@ -17,7 +18,8 @@ static ENDS_FREE_MIDDLE_NOT: AtomicUsize = AtomicUsize::new(0);
 struct Case {
     planar: bool,
     joints: Vec<(f64, f64, f64)>,
-    obstacles: Vec<(bool, [f64; 3], f64)>,
+    /// (kind: ball, box, turned box, cylinder; centre; size; rpy of the turned ones).
+    obstacles: Vec<(u8, [f64; 3], f64, [f64; 3])>,
     a: Vec<f64>,
     b: Vec<f64>,
 }
@@ -26,9 +28,10 @@ fn case() -> impl Strategy<Value = Case> {
     (any::<bool>(), 2usize..=7).prop_flat_map(|(planar, n)| {
         let joint = (10.0..40.0f64, -1.6..1.6f64, 0.0..15.0f64);
         let obstacle = (
-            any::<bool>(),
+            0u8..4,
             [-80.0..80.0f64, -80.0..80.0, -80.0..80.0],
             3.0..25.0f64,
+            [-3.2..3.2f64, -3.2..3.2, -3.2..3.2],
         );
         (
             Just(planar),
@@ -68,15 +71,26 @@ fn check<const N: usize>(c: &Case) -> Result<(), TestCaseError> {
     let obstacles = c
         .obstacles
         .iter()
-        .map(|&(ball, p, r)| {
+        .map(|&(kind, p, r, rpy)| {
             let center = Point::<3>::new(p[0], p[1], z(p[2]));
-            if ball {
-                Obstacle::Ball { center, radius: r }
-            } else {
-                Obstacle::Box {
+            // A planar arm's scene turns its boxes about z only.
+            let rpy = if c.planar { [0.0, 0.0, rpy[2]] } else { rpy };
+            let frame = Frame::new(center, rotation::<3>(&rpy).unwrap());
+            match kind {
+                0 => Obstacle::Ball { center, radius: r },
+                1 => Obstacle::Box {
                     min: center.add_scalar(-r / 2.0),
                     max: center.add_scalar(r / 2.0),
-                }
+                },
+                2 => Obstacle::OrientedBox(OrientedBox {
+                    frame,
+                    half: Point::<3>::new(r / 2.0, r / 4.0, r),
+                }),
+                _ => Obstacle::Cylinder(Cylinder {
+                    frame,
+                    radius: r / 3.0,
+                    half_length: r,
+                }),
             }
         })
         .collect();

@@ -74,6 +74,45 @@ fn golden_3d_default_size() {
     golden_png(&fig, "paper-3d-env1-compare-1600x1200");
 }
 
+/// The test scenes of rotated boxes (2D) and of cylinders and rotated boxes (3D).
+fn shapes_figure(scene: &str) -> Figure {
+    let path = std::path::PathBuf::from(format!("tests/scenes/{scene}.toml"));
+    common::figures::scene_file_figures(&path, 800, 600)
+        .into_iter()
+        .find(|f| f.name.ends_with("-rrt-connect"))
+        .expect("figure exists")
+}
+
+#[test]
+fn golden_rotated_boxes_2d() {
+    golden_png(&shapes_figure("shapes-2d"), "shapes-2d-rrt-connect-800x600");
+}
+
+#[test]
+fn golden_cylinders_and_rotated_boxes_3d() {
+    golden_png(&shapes_figure("shapes-3d"), "shapes-3d-rrt-connect-800x600");
+}
+
+/// The SVG of the 3D shapes: vector polygons for every visible face (the cylinders'
+/// facets included), the same from render to render, as a text golden.
+#[test]
+fn golden_svg_cylinders_and_rotated_boxes_3d() {
+    let fig = shapes_figure("shapes-3d");
+    let svg = plotters_svg(&fig).unwrap();
+    assert_eq!(
+        svg,
+        plotters_svg(&fig).unwrap(),
+        "SVG differs between renders"
+    );
+    assert!(
+        svg.matches("<polygon").count() > 100,
+        "faces drawn as polygons"
+    );
+    if let Err(msg) = check_golden_text("shapes-3d-rrt-connect-800x600.svg", &svg) {
+        panic!("{msg}");
+    }
+}
+
 #[test]
 fn golden_svg() {
     let fig = figure_at("paper-2d.toml", "-improved", 1600, 1200);

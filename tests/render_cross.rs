@@ -88,6 +88,8 @@ fn wgpu_and_plotters_agree_on_every_shipped_scene() {
         "paper-3d-env3",
         "maps/map-movingai-room",
         "maps/map-ros-lab",
+        "../tests/scenes/shapes-2d",
+        "../tests/scenes/shapes-3d",
     ] {
         for fig in figures(scene) {
             let (s, changed) = score(&mut r, &fig, &fig);
@@ -123,14 +125,19 @@ fn wgpu_and_plotters_agree_on_every_shipped_scene() {
 #[test]
 fn the_tolerance_catches_missing_content() {
     let Some(mut r) = renderer() else { return };
-    for scene in ["paper-2d", "paper-3d-env1"] {
+    for scene in ["paper-2d", "paper-3d-env1", "../tests/scenes/shapes-3d"] {
         let fig = figures(scene).pop().expect("compare figure");
         // Drop the obstacles from the GPU side: a real content difference.
         let mut broken = fig.clone();
         broken.items.retain(|i| {
             !matches!(
                 i,
-                Item::Disc { .. } | Item::Rect { .. } | Item::Sphere { .. } | Item::Cuboid { .. }
+                Item::Disc { .. }
+                    | Item::Rect { .. }
+                    | Item::OrientedRect { .. }
+                    | Item::Sphere { .. }
+                    | Item::Cuboid { .. }
+                    | Item::Solid { .. }
             )
         });
         let (s, changed) = score(&mut r, &broken, &fig);
@@ -142,6 +149,30 @@ fn the_tolerance_catches_missing_content() {
             s > CROSS_TOLERANCE || changed > CHANGED_TOLERANCE,
             "{scene}: removing obstacles went unnoticed (score {s:.4}, {:.3} % changed)",
             changed * 100.0
+        );
+    }
+}
+
+/// The control for the new solids: the shapes-3d compare figure without its rotated boxes
+/// and cylinders on the GPU side is caught, and so is the 2D one without its turned boxes.
+#[test]
+fn the_tolerance_catches_missing_rotated_boxes_and_cylinders() {
+    let Some(mut r) = renderer() else { return };
+    for scene in ["../tests/scenes/shapes-2d", "../tests/scenes/shapes-3d"] {
+        let fig = figures(scene).pop().expect("compare figure");
+        let mut broken = fig.clone();
+        broken
+            .items
+            .retain(|i| !matches!(i, Item::OrientedRect { .. } | Item::Solid { .. }));
+        assert!(broken.items.len() < fig.items.len(), "{scene} has none");
+        let (s, changed) = score(&mut r, &broken, &fig);
+        println!(
+            "{scene} without its rotated shapes: score {s:.4}, changed pixels {:.3} %",
+            changed * 100.0
+        );
+        assert!(
+            s > CROSS_TOLERANCE || changed > CHANGED_TOLERANCE,
+            "{scene}: removing the rotated shapes went unnoticed"
         );
     }
 }

@@ -369,6 +369,17 @@ fn golden_3d_env1_improved() {
     check_golden("wgpu-paper-3d-env1-improved", &figs[1], &img);
 }
 
+/// The test scenes of rotated boxes (2D) and cylinders with rotated boxes (3D).
+#[test]
+fn golden_rotated_boxes_and_cylinders() {
+    let Some(mut r) = renderer() else { return };
+    for scene in ["shapes-2d", "shapes-3d"] {
+        let (_, figs) = figures(&format!("../tests/scenes/{scene}.toml"));
+        let img = r.render_geometry(&figs[1]).expect("renders");
+        check_golden(&format!("wgpu-{scene}-improved"), &figs[1], &img);
+    }
+}
+
 #[test]
 fn bad_sizes_are_errors_and_the_renderer_survives_them() {
     let Some(mut r) = renderer() else { return };

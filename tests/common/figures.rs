@@ -10,9 +10,13 @@ use planfig::scene::Scene;
 
 /// Every figure of `scenes/<scene>` at `w × h` pixels, scale 1.
 pub fn shipped_figures(scene: &str, w: u32, h: u32) -> Vec<Figure> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes")
-        .join(scene);
+    scene_file_figures(Path::new("scenes").join(scene).as_path(), w, h)
+}
+
+/// Every figure of the scene file at `path` (relative to the repository) at `w × h`
+/// pixels, scale 1.
+pub fn scene_file_figures(path: &Path, w: u32, h: u32) -> Vec<Figure> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
     let scene = Scene::load(&path).expect("scene loads");
     let seed = scene.experiment.seed;
     let replays: Vec<_> = PlannerKind::ALL
