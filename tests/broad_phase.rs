@@ -1,10 +1,12 @@
 //! The indexed broad phase (grid for short queries, R-tree for long and nearest ones) answers every world query exactly as the linear scan does:
-//! segment and point tests, candidate lists and the clearance metric, in 2D and 3D.
+//! segment and point tests, candidate lists and the clearance metric, in 2D and 3D, over
+//! balls, boxes, turned boxes and cylinders.
 
 use nalgebra::SVector;
 use planfig::geometry::broad::BroadPhase;
+use planfig::geometry::oriented::{Rotation, rotation};
 use planfig::geometry::space::BlockHint;
-use planfig::geometry::{Obstacle, Point, World};
+use planfig::geometry::{Cylinder, Frame, Obstacle, OrientedBox, Point, World};
 use proptest::prelude::*;
 
 fn point<const D: usize>(size: f64) -> impl Strategy<Value = Point<D>> + Clone {
@@ -24,7 +26,35 @@ fn obstacle<const D: usize>(size: f64) -> impl Strategy<Value = Obstacle<D>> {
                 min,
                 max: min + SVector::from(ext),
             }),
+        (
+            point::<D>(size),
+            turn::<D>(),
+            prop::array::uniform::<_, D>(0.05 * r..2.0 * r)
+        )
+            .prop_map(|(c, rot, half)| Obstacle::OrientedBox(OrientedBox {
+                frame: Frame::new(c, rot),
+                half: SVector::from(half),
+            })),
+        (
+            point::<D>(size),
+            turn::<D>(),
+            0.05 * r..r,
+            0.05 * r..2.0 * r
+        )
+            .prop_map(
+                |(c, rot, radius, half_length)| Obstacle::Cylinder(Cylinder {
+                    frame: Frame::new(c, rot),
+                    radius,
+                    half_length,
+                })
+            ),
     ]
+}
+
+/// A random rotation: a yaw in 2D, roll, pitch and yaw in 3D.
+fn turn<const D: usize>() -> impl Strategy<Value = Rotation<D>> {
+    prop::collection::vec(-3.2..3.2f64, if D == 2 { 1 } else { 3 })
+        .prop_map(|a| rotation::<D>(&a).expect("one angle in 2D, three in 3D"))
 }
 
 /// Both worlds over the same obstacles: the linear scan and the index.

@@ -301,4 +301,64 @@ mod tests {
         let ball = Occluder::Ball(DVec3::new(0.0, 0.0, 8.0), 1.0);
         assert!(separating_plane(&ball, &link).is_some_and(|(n, _)| n.z > 0.99));
     }
+
+    fn hull(center: [f64; 3], rpy: [f64; 3], shape: crate::figure::solid::SolidShape) -> Occluder {
+        let m = crate::geometry::oriented::rpy_matrix(rpy[0], rpy[1], rpy[2]);
+        let axes = [0, 1, 2].map(|j| [m[0][j], m[1][j], m[2][j]]);
+        Occluder::Convex(Arc::new(Hull::of(&Solid {
+            center,
+            axes,
+            shape,
+        })))
+    }
+
+    #[test]
+    fn rotated_solids_hide_and_are_separated() {
+        use crate::figure::solid::SolidShape;
+        let eye = DVec3::new(0.0, 0.0, 10.0);
+        // A square slab turned by 45° about z, between z = 2 and z = 4: a diamond seen from
+        // above, reaching x = ±√2 on the axis but only ±1 along the diagonal's normal.
+        let diamond = hull(
+            [0.0, 0.0, 3.0],
+            [0.0, 0.0, std::f64::consts::FRAC_PI_4],
+            SolidShape::Box {
+                half: [1.0, 1.0, 1.0],
+            },
+        );
+        assert!(hidden(eye, DVec3::new(1.3, 0.0, 0.0), &[diamond.clone()]));
+        assert!(
+            !hidden(eye, DVec3::new(1.2, 1.2, 0.0), &[diamond.clone()]),
+            "off a face"
+        );
+        assert!(
+            !hidden(eye, DVec3::new(0.0, 0.0, 5.0), &[diamond.clone()]),
+            "in front"
+        );
+        // A cylinder lying along x (pitch 90°) at z = 0: hides what is under its middle,
+        // not what is beyond its caps.
+        let pipe = hull(
+            [0.0, 0.0, 0.0],
+            [0.0, std::f64::consts::FRAC_PI_2, 0.0],
+            SolidShape::Cylinder {
+                radius: 1.0,
+                half_length: 3.0,
+            },
+        );
+        assert!(hidden(eye, DVec3::new(2.5, 0.0, -2.0), &[pipe.clone()]));
+        assert!(!hidden(eye, DVec3::new(5.0, 0.0, -2.0), &[pipe.clone()]));
+        // The slab lies above the pipe: its face plane (z = 2 turned with it) separates them,
+        // whichever way round; a ball beside the diamond along its face normal too.
+        let (n, d) = separating_plane(&diamond, &pipe).expect("apart");
+        assert!(
+            n.dot(DVec3::Z) > 0.99 && d >= 1.0 - 1e-9 && d <= 2.0 + 1e-9,
+            "{n} {d}"
+        );
+        assert!(separating_plane(&pipe, &diamond).is_some_and(|(n, _)| n.z < -0.99));
+        let ball = Occluder::Ball(DVec3::new(2.0, 2.0, 3.0), 0.5);
+        let (n, _) = separating_plane(&ball, &diamond).expect("apart");
+        assert!(n.x > 0.5 && n.y > 0.5, "{n}");
+        // Overlapping: none.
+        let through = Occluder::Ball(DVec3::new(0.0, 0.0, 3.0), 0.5);
+        assert_eq!(separating_plane(&through, &diamond), None);
+    }
 }

@@ -457,4 +457,61 @@ mod tests {
         assert!((l.color[0] - a).abs() < 1e-6);
         assert_eq!(l.color[1], 0.0);
     }
+
+    #[test]
+    fn turned_rectangles_and_solids_get_their_instances() {
+        use crate::figure::solid::{CYLINDER_SIDES, Solid, SolidShape};
+        let red = Rgba::hex(0xff0000);
+        let f = fig(vec![Item::OrientedRect {
+            center: [0.5, 0.5, 0.0],
+            half: [0.2, 0.1],
+            angle: std::f64::consts::FRAC_PI_2,
+            fill: red,
+            stroke: red,
+        }]);
+        let b = Batch::build(&f, 8192);
+        let s = b.shapes[0];
+        assert_eq!(
+            (s.kind, s.a, s.b),
+            (2, Vec2::new(0.5, 0.5), Vec2::new(0.2, 0.1))
+        );
+        assert!(s.turn[0].abs() < 1e-7 && (s.turn[1] - 1.0).abs() < 1e-7);
+        let solid = |shape| Item::Solid {
+            solid: Solid {
+                center: [0.0; 3],
+                axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                shape,
+            },
+            color: red,
+        };
+        let f = fig(vec![
+            solid(SolidShape::Box { half: [1.0; 3] }),
+            solid(SolidShape::Cylinder {
+                radius: 1.0,
+                half_length: 2.0,
+            }),
+        ]);
+        let b = Batch::build(&f, 8192);
+        // Box: 6 faces of 2 triangles; cylinder: a quad per side and two fans of n − 2.
+        let cyl = 3 * (2 * CYLINDER_SIDES + 2 * (CYLINDER_SIDES - 2)) as u32;
+        let kinds: Vec<DrawKind> = b.draws.iter().map(|d| d.kind).collect();
+        assert_eq!(
+            kinds,
+            [
+                DrawKind::Solid {
+                    first: 0,
+                    count: 36
+                },
+                DrawKind::Solid {
+                    first: 36,
+                    count: cyl
+                }
+            ]
+        );
+        assert_eq!(b.solid_vertices.len() as u32, 36 + cyl);
+        assert_eq!(
+            (b.meshes[1].offset, b.meshes[1].scale),
+            (Vec3::ZERO, Vec3::ONE)
+        );
+    }
 }
