@@ -1,6 +1,8 @@
 //! Distances between capsules (segments grown by a radius) and the obstacles of a scene:
-//! segment–segment (self-collision) here; segment–ball and segment–box come from
-//! [`crate::geometry::Obstacle::segment_distance`].
+//! segment–segment (self-collision) here; segment–ball, segment–box, segment–rotated box and
+//! segment–cylinder come from [`crate::geometry::Obstacle::segment_distance`] (exact for
+//! balls and boxes, certified lower bounds for the rotated shapes, which is what the
+//! certified motion check needs).
 
 use super::V3;
 

@@ -1,6 +1,6 @@
 //! Depth-sorted primitives of a 3D figure (the painter's algorithm on
-//! [`View::project`]`[2]`): the solids (box faces, spheres, rotated boxes, cylinders and capsules) back to front,
-//! then lines (split into short pieces; pieces whose midpoint the eye cannot see past an
+//! [`View::project`]`[2]`): the solids (box faces, spheres, rotated boxes, cylinders and
+//! capsules) back to front, then lines (split into short pieces; pieces whose midpoint the eye cannot see past an
 //! obstacle, or midpoint and edges past an opaque capsule, are dropped, the visible ones
 //! merged into runs) back to front, then markers (dropped when hidden) back to front, so
 //! markers such as start and goal stay on top of the path they sit on. Translucent capsules (ghosted arm poses) are
