@@ -113,7 +113,7 @@ impl<const D: usize> Cylinder<D> {
         let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
         let (z, dz) = (la[D - 1], d[D - 1]);
         if dz == 0.0 {
-            if !(z.abs() <= h) {
+            if z.abs() > h || z.is_nan() {
                 return false;
             }
         } else {
@@ -123,7 +123,7 @@ impl<const D: usize> Cylinder<D> {
             }
             t0 = t0.max(lo);
             t1 = t1.min(hi);
-            if !(t0 <= t1) {
+            if t0 > t1 {
                 return false;
             }
         }
@@ -185,11 +185,11 @@ impl<const D: usize> Cylinder<D> {
     /// [`CUT_GAP`] of it relative, or after [`MAX_CUTS`] evaluations whatever it is.
     fn min_along(&self, la: &Point<D>, d: &Point<D>) -> f64 {
         let (mut l, (mut gl, mut sl)) = (0.0, self.value_slope(la, d, 0.0));
-        if !(sl < 0.0) {
+        if sl >= 0.0 || sl.is_nan() {
             return gl;
         }
         let (mut r, (mut gr, mut sr)) = (1.0, self.value_slope(la, d, 1.0));
-        if !(sr > 0.0) {
+        if sr <= 0.0 || sr.is_nan() {
             return gr;
         }
         let mut upper = gl.min(gr);

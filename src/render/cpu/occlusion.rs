@@ -271,14 +271,18 @@ mod tests {
     fn capsules_hide_and_are_separated() {
         let eye = DVec3::new(0.0, 0.0, 10.0);
         let link = Occluder::Capsule(DVec3::new(-2.0, 0.0, 5.0), DVec3::new(2.0, 0.0, 5.0), 0.5);
-        assert!(hidden(eye, DVec3::ZERO, &[link.clone()]));
+        assert!(hidden(eye, DVec3::ZERO, std::slice::from_ref(&link)));
         assert!(
-            hidden(eye, DVec3::new(2.3, 0.0, 0.0), &[link.clone()]),
+            hidden(eye, DVec3::new(2.3, 0.0, 0.0), std::slice::from_ref(&link)),
             "behind a cap"
         );
-        assert!(!hidden(eye, DVec3::new(0.0, 1.5, 0.0), &[link.clone()]));
+        assert!(!hidden(
+            eye,
+            DVec3::new(0.0, 1.5, 0.0),
+            std::slice::from_ref(&link)
+        ));
         assert!(
-            !hidden(eye, DVec3::new(0.0, 0.0, 7.0), &[link.clone()]),
+            !hidden(eye, DVec3::new(0.0, 0.0, 7.0), std::slice::from_ref(&link)),
             "in front of it"
         );
         // Above a table: the plane of the table top, whichever way round.
@@ -325,13 +329,25 @@ mod tests {
                 half: [1.0, 1.0, 1.0],
             },
         );
-        assert!(hidden(eye, DVec3::new(1.3, 0.0, 0.0), &[diamond.clone()]));
+        assert!(hidden(
+            eye,
+            DVec3::new(1.3, 0.0, 0.0),
+            std::slice::from_ref(&diamond)
+        ));
         assert!(
-            !hidden(eye, DVec3::new(1.2, 1.2, 0.0), &[diamond.clone()]),
+            !hidden(
+                eye,
+                DVec3::new(1.2, 1.2, 0.0),
+                std::slice::from_ref(&diamond)
+            ),
             "off a face"
         );
         assert!(
-            !hidden(eye, DVec3::new(0.0, 0.0, 5.0), &[diamond.clone()]),
+            !hidden(
+                eye,
+                DVec3::new(0.0, 0.0, 5.0),
+                std::slice::from_ref(&diamond)
+            ),
             "in front"
         );
         // A cylinder lying along x (pitch 90°) at z = 0: hides what is under its middle,
@@ -344,13 +360,21 @@ mod tests {
                 half_length: 3.0,
             },
         );
-        assert!(hidden(eye, DVec3::new(2.5, 0.0, -2.0), &[pipe.clone()]));
-        assert!(!hidden(eye, DVec3::new(5.0, 0.0, -2.0), &[pipe.clone()]));
+        assert!(hidden(
+            eye,
+            DVec3::new(2.5, 0.0, -2.0),
+            std::slice::from_ref(&pipe)
+        ));
+        assert!(!hidden(
+            eye,
+            DVec3::new(5.0, 0.0, -2.0),
+            std::slice::from_ref(&pipe)
+        ));
         // The slab lies above the pipe: its face plane (z = 2 turned with it) separates them,
         // whichever way round; a ball beside the diamond along its face normal too.
         let (n, d) = separating_plane(&diamond, &pipe).expect("apart");
         assert!(
-            n.dot(DVec3::Z) > 0.99 && d >= 1.0 - 1e-9 && d <= 2.0 + 1e-9,
+            n.dot(DVec3::Z) > 0.99 && (1.0 - 1e-9..=2.0 + 1e-9).contains(&d),
             "{n} {d}"
         );
         assert!(separating_plane(&pipe, &diamond).is_some_and(|(n, _)| n.z < -0.99));
