@@ -241,28 +241,25 @@ fn segment_hits_box<const D: usize>(
     min: &Point<D>,
     max: &Point<D>,
 ) -> bool {
-    let mut t0 = 0.0_f64;
-    let mut t1 = 1.0_f64;
-    for i in 0..D {
-        let d = b[i] - a[i];
-        if d == 0.0 {
-            if a[i] < min[i] || a[i] > max[i] {
-                return false;
-            }
-        } else {
-            let inv = 1.0 / d;
-            let (mut lo, mut hi) = ((min[i] - a[i]) * inv, (max[i] - a[i]) * inv);
-            if lo > hi {
-                std::mem::swap(&mut lo, &mut hi);
-            }
-            t0 = t0.max(lo);
-            t1 = t1.min(hi);
-            if t0 > t1 {
-                return false;
-            }
-        }
+    let mut t = (0.0_f64, 1.0_f64);
+    (0..D).all(|i| clip_slab(a[i], b[i] - a[i], min[i], max[i], &mut t))
+}
+
+/// Narrows `t` to the parameters where the coordinate `a + t d` lies in the closed slab
+/// `[lo, hi]`; false once no parameter is left.
+#[inline]
+fn clip_slab(a: f64, d: f64, lo: f64, hi: f64, t: &mut (f64, f64)) -> bool {
+    if d == 0.0 {
+        return !(a < lo || a > hi);
     }
-    true
+    let inv = 1.0 / d;
+    let (mut l, mut h) = ((lo - a) * inv, (hi - a) * inv);
+    if l > h {
+        std::mem::swap(&mut l, &mut h);
+    }
+    t.0 = t.0.max(l);
+    t.1 = t.1.min(h);
+    t.0 <= t.1
 }
 
 /// Squared distance between a segment and a box, exactly: along the segment the squared

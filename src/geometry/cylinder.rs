@@ -19,7 +19,7 @@
 //! bisection) close the gap to 10⁻¹⁰ relative within a few dozen evaluations.
 
 use super::oriented::{Frame, ROUNDING_MARGIN};
-use super::{Point, robust_norm};
+use super::{Point, clip_slab, robust_norm};
 
 /// Most evaluations of [`Cylinder::segment_distance`]'s cutting-plane search.
 const MAX_CUTS: usize = 100;
@@ -110,23 +110,11 @@ impl<const D: usize> Cylinder<D> {
         let d = lb - la;
         let (h, r) = (self.half_length + m, self.radius + m);
         // The parameters where the segment lies between the cap planes.
-        let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-        let (z, dz) = (la[D - 1], d[D - 1]);
-        if dz == 0.0 {
-            if z.abs() > h || z.is_nan() {
-                return false;
-            }
-        } else {
-            let (mut lo, mut hi) = ((-h - z) / dz, (h - z) / dz);
-            if lo > hi {
-                std::mem::swap(&mut lo, &mut hi);
-            }
-            t0 = t0.max(lo);
-            t1 = t1.min(hi);
-            if t0 > t1 {
-                return false;
-            }
+        let mut t = (0.0_f64, 1.0_f64);
+        if !clip_slab(la[D - 1], d[D - 1], -h, h, &mut t) {
+            return false;
         }
+        let (t0, t1) = t;
         // The smallest radial distance over [t0, t1]: a convex quadratic's minimum.
         let (mut wa, mut dw) = (la, d);
         wa[D - 1] = 0.0;

@@ -100,6 +100,19 @@ fn line_style(color: Rgba, width_px: f32) -> (f32, Vec4) {
     (0.5 * w.max(1.0), premul(color, w.min(1.0)))
 }
 
+/// A 2D obstacle's instance of `kind` at `a` (x and y), its `b` still zero and unturned.
+fn obstacle_shape(kind: u32, a: &P3, fill: Rgba, stroke: Rgba, stroke_half: f32) -> ShapeInstance {
+    ShapeInstance {
+        a: Vec2::new(a[0] as f32, a[1] as f32),
+        b: Vec2::ZERO,
+        fill: premul(fill, 1.0),
+        stroke: premul(stroke, 1.0),
+        kind,
+        stroke_half,
+        turn: [1.0, 0.0],
+    }
+}
+
 impl Batch {
     /// Builds the batch of a figure; rasters wider or taller than `max_texture` texels
     /// (the device's texture limit) are drawn as rectangles, one per row run.
@@ -179,37 +192,19 @@ impl Batch {
                     radius,
                     fill,
                     stroke,
-                } => {
-                    let start = b.shapes.len();
-                    b.shapes.push(ShapeInstance {
-                        a: Vec2::new(center[0] as f32, center[1] as f32),
-                        b: Vec2::new(radius.max(0.0) as f32, 0.0),
-                        fill: premul(*fill, 1.0),
-                        stroke: premul(*stroke, 1.0),
-                        kind: 0,
-                        stroke_half: outline_half,
-                        turn: [1.0, 0.0],
-                    });
-                    b.push(DrawKind::Shapes, start, b.shapes.len());
-                }
+                } => b.push_shape(ShapeInstance {
+                    b: Vec2::new(radius.max(0.0) as f32, 0.0),
+                    ..obstacle_shape(0, center, *fill, *stroke, outline_half)
+                }),
                 Item::Rect {
                     min,
                     max,
                     fill,
                     stroke,
-                } => {
-                    let start = b.shapes.len();
-                    b.shapes.push(ShapeInstance {
-                        a: Vec2::new(min[0] as f32, min[1] as f32),
-                        b: Vec2::new(max[0] as f32, max[1] as f32),
-                        fill: premul(*fill, 1.0),
-                        stroke: premul(*stroke, 1.0),
-                        kind: 1,
-                        stroke_half: outline_half,
-                        turn: [1.0, 0.0],
-                    });
-                    b.push(DrawKind::Shapes, start, b.shapes.len());
-                }
+                } => b.push_shape(ShapeInstance {
+                    b: Vec2::new(max[0] as f32, max[1] as f32),
+                    ..obstacle_shape(1, min, *fill, *stroke, outline_half)
+                }),
                 Item::OrientedRect {
                     center,
                     half,
@@ -217,18 +212,12 @@ impl Batch {
                     fill,
                     stroke,
                 } => {
-                    let start = b.shapes.len();
                     let (sin, cos) = angle.sin_cos();
-                    b.shapes.push(ShapeInstance {
-                        a: Vec2::new(center[0] as f32, center[1] as f32),
+                    b.push_shape(ShapeInstance {
                         b: Vec2::new(half[0].max(0.0) as f32, half[1].max(0.0) as f32),
-                        fill: premul(*fill, 1.0),
-                        stroke: premul(*stroke, 1.0),
-                        kind: 2,
-                        stroke_half: outline_half,
                         turn: [cos as f32, sin as f32],
+                        ..obstacle_shape(2, center, *fill, *stroke, outline_half)
                     });
-                    b.push(DrawKind::Shapes, start, b.shapes.len());
                 }
                 Item::Image(raster)
                     if raster.width <= max_texture && raster.height <= max_texture =>
@@ -328,6 +317,13 @@ impl Batch {
             super::capsule::order_3d(fig, &mut b);
         }
         b
+    }
+
+    /// Appends one 2D obstacle shape and its draw.
+    fn push_shape(&mut self, shape: ShapeInstance) {
+        let start = self.shapes.len();
+        self.shapes.push(shape);
+        self.push(DrawKind::Shapes, start, self.shapes.len());
     }
 
     fn push(&mut self, kind: DrawKind, start: usize, end: usize) {
