@@ -729,3 +729,36 @@ fn check_exits_2_on_a_bad_cylinder() {
         "{err}"
     );
 }
+
+/// A planar arm scene's turned box becomes, in the arm's 3D workspace, the box turned by
+/// `[0, 0, yaw]` with the z range [−1, 1]: the same distance from every point of the plane.
+#[test]
+fn a_planar_arm_sees_a_turned_box_as_in_the_plane() {
+    let text = std::fs::read_to_string("scenes/arm-planar-2link.toml")
+        .unwrap()
+        .replace(
+            "min = [18.0, 14.0]\nmax = [30.0, 26.0]",
+            "min = [18.0, 14.0]\nmax = [30.0, 26.0]\nrpy = [0.6]",
+        );
+    assert!(text.contains("rpy = [0.6]"));
+    let s = Scene::parse(&text, Path::new("arm.toml")).unwrap();
+    let flat = s.world::<2>().obstacles[1];
+    let spatial = planfig::scene::robot::workspace_obstacles(&s)[1];
+    assert!(matches!(spatial, Obstacle::OrientedBox(_)));
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    for _ in 0..1000 {
+        let (x, y) = (rng.random_range(0.0..50.0), rng.random_range(0.0..50.0));
+        let (d2, d3) = (
+            flat.distance(&Point::<2>::new(x, y)),
+            spatial.distance(&p(x, y, 0.0)),
+        );
+        assert!((d2 - d3).abs() < 1e-9, "({x}, {y}): {d2} vs {d3}");
+    }
+    // Control: the unturned box differs somewhere.
+    let plain = Scene::parse(&text.replace("rpy = [0.6]\n", ""), Path::new("arm.toml")).unwrap();
+    let unturned = planfig::scene::robot::workspace_obstacles(&plain)[1];
+    assert!(
+        (unturned.distance(&p(20.0, 30.0, 0.0)) - spatial.distance(&p(20.0, 30.0, 0.0))).abs()
+            > 0.1
+    );
+}
