@@ -1,9 +1,63 @@
-//! Validation of obstacles, and of the start and goal against the bounds and the (inflated)
-//! obstacles.
+//! Obstacles: a scene's shapes as geometry ([`ObstacleSpec::obstacle`]), their validation,
+//! and the start and goal checked against the bounds and the (inflated) obstacles.
 
 use super::limits::MAX_ANGLE;
 use super::validate::Ctx;
 use super::{ObstacleSpec, RawObstacle, Scene, SceneError, to_point};
+use crate::geometry::{self, Obstacle};
+
+impl ObstacleSpec {
+    /// The rotation of a box or cylinder, when it has one that is not the identity (a box
+    /// with `rpy` all zero is the axis-aligned box).
+    pub fn turn(&self) -> Option<&[f64]> {
+        match self {
+            ObstacleSpec::Box { rpy: Some(r), .. }
+            | ObstacleSpec::Cylinder { rpy: Some(r), .. }
+                if r.iter().any(|a| *a != 0.0) =>
+            {
+                Some(r)
+            }
+            _ => None,
+        }
+    }
+
+    /// The obstacle in `D` dimensions (a validated obstacle of a `D`-dimensional scene).
+    pub fn obstacle<const D: usize>(&self) -> Obstacle<D> {
+        let rot = |angles: Option<&[f64]>| {
+            angles
+                .and_then(geometry::oriented::rotation::<D>)
+                // Validation gives every rotation the length its dimension takes.
+                .unwrap_or_else(geometry::oriented::Rotation::<D>::identity)
+        };
+        match self {
+            ObstacleSpec::Ball { center, radius } => Obstacle::Ball {
+                center: to_point(center),
+                radius: *radius,
+            },
+            ObstacleSpec::Box { min, max, .. } => match self.turn() {
+                None => Obstacle::Box {
+                    min: to_point(min),
+                    max: to_point(max),
+                },
+                Some(r) => Obstacle::OrientedBox(geometry::OrientedBox::turned(
+                    &to_point(min),
+                    &to_point(max),
+                    rot(Some(r)),
+                )),
+            },
+            ObstacleSpec::Cylinder {
+                center,
+                radius,
+                length,
+                ..
+            } => Obstacle::Cylinder(geometry::Cylinder {
+                frame: geometry::Frame::new(to_point(center), rot(self.turn())),
+                radius: *radius,
+                half_length: 0.5 * length,
+            }),
+        }
+    }
+}
 
 /// Validates one `[[obstacle]]` of a `dim`-dimensional scene.
 pub(super) fn validate_obstacle(

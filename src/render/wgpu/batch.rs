@@ -275,18 +275,7 @@ impl Batch {
                 }
                 Item::Solid { solid, color } => {
                     let first = b.solid_vertices.len() as u32;
-                    for f in solid.faces() {
-                        let normal = f3(f.normal);
-                        let vertex = |p: P3| MeshVertex { pos: f3(p), normal };
-                        // A fan of triangles over the convex face.
-                        for w in 1..f.points.len() - 1 {
-                            b.solid_vertices.extend([
-                                vertex(f.points[0]),
-                                vertex(f.points[w]),
-                                vertex(f.points[w + 1]),
-                            ]);
-                        }
-                    }
+                    b.solid_vertices.extend(super::mesh::solid_triangles(solid));
                     let count = b.solid_vertices.len() as u32 - first;
                     let start = b.meshes.len();
                     b.meshes.push(MeshInstance {

@@ -1,10 +1,13 @@
 //! Static meshes for 3D obstacles: unit UV spheres at a few levels of detail (chosen over a
 //! ray-cast impostor: rasterised triangles get exact depth and MSAA edges for free; each
 //! sphere uses the coarsest level whose silhouette stays within [`MAX_SILHOUETTE_ERROR_PX`]
-//! of a true circle) and a unit cube with per-face normals (flat shading).
+//! of a true circle) and a unit cube with per-face normals (flat shading); rotated boxes and
+//! cylinders as world-space triangles of their faces ([`solid_triangles`]).
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
+
+use crate::figure::solid::Solid;
 
 /// Sphere levels of detail: segments around the z axis (rings pole to pole are half).
 pub const SPHERE_LODS: [u32; 5] = [16, 32, 64, 128, 256];
@@ -120,6 +123,27 @@ pub fn unit_cube() -> Mesh {
     out
 }
 
+/// The faces of a rotated box or a cylinder ([`Solid::faces`]) as world-space triangles
+/// (a fan over each convex face), each vertex with its face's normal (flat shading).
+pub fn solid_triangles(solid: &Solid) -> Vec<MeshVertex> {
+    let mut out = Vec::new();
+    for f in solid.faces() {
+        let normal = glam::DVec3::from(f.normal).as_vec3();
+        let vertex = |p: [f64; 3]| MeshVertex {
+            pos: glam::DVec3::from(p).as_vec3(),
+            normal,
+        };
+        for w in 1..f.points.len() - 1 {
+            out.extend([
+                vertex(f.points[0]),
+                vertex(f.points[w]),
+                vertex(f.points[w + 1]),
+            ]);
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -156,6 +180,36 @@ mod tests {
             let axis = v.normal.to_array().iter().position(|n| *n != 0.0).unwrap();
             let expect = if v.normal[axis] > 0.0 { 1.0 } else { 0.0 };
             assert_eq!(v.pos[axis], expect);
+        }
+    }
+
+    #[test]
+    fn solids_are_fans_of_flat_triangles_facing_out() {
+        use crate::figure::solid::SolidShape;
+        let m = crate::geometry::oriented::rpy_matrix(0.4, -1.1, 2.0);
+        let axes = [0, 1, 2].map(|j| [m[0][j], m[1][j], m[2][j]]);
+        for shape in [
+            SolidShape::Box {
+                half: [1.0, 2.0, 3.0],
+            },
+            SolidShape::Cylinder {
+                radius: 1.0,
+                half_length: 2.0,
+            },
+        ] {
+            let solid = Solid {
+                center: [1.0, 2.0, 3.0],
+                axes,
+                shape,
+            };
+            for t in solid_triangles(&solid).chunks_exact(3) {
+                let n = (t[1].pos - t[0].pos).cross(t[2].pos - t[0].pos);
+                assert!(
+                    n.dot(t[0].normal) > 0.0,
+                    "{shape:?}: a triangle faces inward"
+                );
+                assert!(t.iter().all(|v| v.normal == t[0].normal), "flat shading");
+            }
         }
     }
 }
