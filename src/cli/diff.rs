@@ -7,7 +7,7 @@ use anyhow::{Context, Result, bail};
 
 use super::output;
 use crate::diff::{self, Comparison, DEFAULT_TOLERANCE};
-use crate::fsutil::write_atomic;
+use crate::fsutil::{check_output_file, write_atomic};
 use crate::render::encode_png;
 
 /// Arguments of `planfig diff`.
@@ -91,6 +91,9 @@ pub fn run(args: &DiffArgs) -> Result<ExitCode> {
     match (args.expected.is_dir(), args.actual.is_dir()) {
         (false, false) => {
             refuse_input_as_output(args, "image")?;
+            if let Some(p) = &args.diff_out {
+                check_output_file(p)?;
+            }
             let c = diff::compare_files(&args.expected, &args.actual)?;
             if let Some(p) = &args.diff_out {
                 write_difference(p, &c)?;
@@ -123,6 +126,23 @@ pub fn run(args: &DiffArgs) -> Result<ExitCode> {
 fn folders(args: &DiffArgs, tol: f64) -> Result<ExitCode> {
     refuse_input_as_output(args, "folder")?;
     let r = diff::compare_dirs(&args.expected, &args.actual)?;
+    let difference_path = |dir: &Path, name: &str| {
+        let stem = name.trim_end_matches(".png").trim_end_matches(".PNG");
+        dir.join(format!("{stem}-difference.png"))
+    };
+    // Every difference image's path is checked before any is written.
+    if let Some(dir) = &args.diff_out {
+        if std::fs::metadata(dir).is_ok_and(|m| !m.is_dir()) {
+            bail!(
+                "--diff-out {} exists and is not a folder (in folder mode it names the folder \
+                 of the difference images)",
+                dir.display()
+            );
+        }
+        for p in r.pairs.iter().filter(|p| p.result.is_ok()) {
+            check_output_file(&difference_path(dir, &p.name))?;
+        }
+    }
     let (mut bad_input, mut different) = (false, false);
     for p in &r.pairs {
         match &p.result {
@@ -135,8 +155,7 @@ fn folders(args: &DiffArgs, tol: f64) -> Result<ExitCode> {
                 ))?;
                 different |= !c.within(tol);
                 if let Some(dir) = &args.diff_out {
-                    let stem = p.name.trim_end_matches(".png").trim_end_matches(".PNG");
-                    write_difference(&dir.join(format!("{stem}-difference.png")), c)?;
+                    write_difference(&difference_path(dir, &p.name), c)?;
                 }
             }
             Err(e) => {

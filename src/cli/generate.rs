@@ -47,6 +47,7 @@ struct ForestArgs {
 /// Generates the scene and writes it.
 pub fn gen_scene(args: &GenArgs) -> Result<ExitCode> {
     let GenKind::Forest(a) = &args.kind;
+    crate::fsutil::check_output_file(&a.out)?;
     let spec = ForestSpec {
         dim: a.dim,
         obstacles: a.obstacles,

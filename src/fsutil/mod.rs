@@ -1,13 +1,65 @@
 //! Atomic file output: write to a temporary file in the target directory, then rename, so
 //! an interrupted or failed command never leaves a half-written or truncated artifact.
+//!
+//! Every file planfig writes goes through [`AtomicFile`], which first checks the path with
+//! [`check_output_file`]: an output path that names a file replaces only a regular file
+//! (or a symbolic link to one), never a device, FIFO, socket or folder. Input files are
+//! opened with [`open_regular`] (a regular file of bounded size, never a FIFO or device).
 
+mod input;
 pub mod outdir;
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
+pub use input::{Bounded, InputError, describe, open_regular, read_regular};
 pub use outdir::{OutputDir, OutputError};
+
+/// An output path that names a file cannot be written: something other than a regular file
+/// (or a symbolic link to one) is there.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "{path}: exists and is {kind}, not a regular file; planfig replaces only regular files \
+     (or symbolic links to them): give another path"
+)]
+pub struct NotAFileError {
+    /// The output path.
+    pub path: PathBuf,
+    /// What is there, e.g. `a character device`.
+    pub kind: String,
+}
+
+/// Checks an output path that names a file (`--diff-out`, `gen --out`, every artifact): it
+/// must not exist, or be a regular file, or a symbolic link to one. A character or block
+/// device, a FIFO, a socket, a folder, a dangling symbolic link or one to any of those is
+/// refused, so that writing never replaces (or writes into) something planfig did not make.
+/// Nothing is touched.
+pub fn check_output_file(path: &Path) -> Result<(), NotAFileError> {
+    let refuse = |kind: String| NotAFileError {
+        path: path.to_path_buf(),
+        kind,
+    };
+    let link = match std::fs::symlink_metadata(path) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(refuse(format!("not inspectable ({e})"))),
+    };
+    if link.is_file() {
+        return Ok(());
+    }
+    if !link.file_type().is_symlink() {
+        return Err(refuse(describe(link.file_type())));
+    }
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => Ok(()),
+        Ok(m) => Err(refuse(format!(
+            "a symbolic link to {}",
+            describe(m.file_type())
+        ))),
+        Err(e) => Err(refuse(format!("a dangling or looping symbolic link ({e})"))),
+    }
+}
 
 /// Writes `bytes` to `path` atomically, creating the parent directory if needed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -26,8 +78,10 @@ pub struct AtomicFile {
 }
 
 impl AtomicFile {
-    /// Starts writing `path`, creating its parent directory if needed.
+    /// Starts writing `path`, creating its parent directory if needed; refuses a path
+    /// that [`check_output_file`] refuses, before anything is created.
     pub fn create(path: &Path) -> Result<AtomicFile> {
+        check_output_file(path)?;
         let dir = match path.parent() {
             Some(d) if !d.as_os_str().is_empty() => d,
             _ => Path::new("."),

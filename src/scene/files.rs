@@ -2,11 +2,11 @@
 //! inputs with every rule the commands apply (one function for `check` and for `run`).
 
 use std::collections::HashMap;
-use std::fs::{self, File};
-use std::io::Read;
+use std::fs;
 use std::path::{Path, PathBuf};
 
 use super::{Scene, SceneError};
+use crate::fsutil::InputError;
 
 /// Largest scene file accepted, in bytes (64 MiB).
 pub const MAX_SCENE_BYTES: u64 = 64 * 1024 * 1024;
@@ -16,60 +16,6 @@ fn io_error(path: &Path, error: std::io::Error) -> SceneError {
         path: path.to_path_buf(),
         error,
     }
-}
-
-/// Why `path` cannot be opened: a broken symbolic link is named as one.
-fn open_error(path: &Path, error: std::io::Error) -> SceneError {
-    let is_link = fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink());
-    match fs::read_link(path) {
-        Ok(target) if is_link => SceneError::BrokenLink {
-            path: path.to_path_buf(),
-            target,
-            error,
-        },
-        _ => io_error(path, error),
-    }
-}
-
-fn describe(ft: fs::FileType) -> String {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::FileTypeExt;
-        if ft.is_fifo() {
-            return "a FIFO (named pipe)".into();
-        }
-        if ft.is_char_device() {
-            return "a character device".into();
-        }
-        if ft.is_block_device() {
-            return "a block device".into();
-        }
-        if ft.is_socket() {
-            return "a socket".into();
-        }
-    }
-    if ft.is_dir() {
-        "a directory".into()
-    } else {
-        "not a file".into()
-    }
-}
-
-fn regular(path: &Path, meta: &fs::Metadata) -> Result<(), SceneError> {
-    if !meta.is_file() {
-        return Err(SceneError::NotAFile {
-            path: path.to_path_buf(),
-            kind: describe(meta.file_type()),
-        });
-    }
-    if meta.len() > MAX_SCENE_BYTES {
-        return Err(SceneError::TooLarge {
-            path: path.to_path_buf(),
-            size: meta.len(),
-            limit: MAX_SCENE_BYTES,
-        });
-    }
-    Ok(())
 }
 
 /// Reads a scene file's text: only a regular file (symbolic links followed) of at most
@@ -94,24 +40,20 @@ pub(super) fn read_scene_text(path: &Path) -> Result<String, SceneError> {
 /// Reads a regular file (symbolic links followed) of at most [`MAX_SCENE_BYTES`]: scene
 /// files and the map files they name.
 pub(super) fn read_regular_bytes(path: &Path) -> Result<Vec<u8>, SceneError> {
-    // Look before opening: opening a FIFO for reading blocks until a writer appears.
-    let meta = fs::metadata(path).map_err(|e| open_error(path, e))?;
-    regular(path, &meta)?;
-    let file = File::open(path).map_err(|e| open_error(path, e))?;
-    // The path may have been replaced in between; the open file is what is read.
-    regular(path, &file.metadata().map_err(|e| io_error(path, e))?)?;
-    let mut bytes = Vec::new();
-    file.take(MAX_SCENE_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| io_error(path, e))?;
-    if bytes.len() as u64 > MAX_SCENE_BYTES {
-        return Err(SceneError::TooLarge {
-            path: path.to_path_buf(),
-            size: bytes.len() as u64,
-            limit: MAX_SCENE_BYTES,
-        });
-    }
-    Ok(bytes)
+    crate::fsutil::read_regular(path, MAX_SCENE_BYTES).map_err(|e| match e {
+        InputError::Io { path, error } => SceneError::Io { path, error },
+        InputError::NotAFile { path, kind } => SceneError::NotAFile { path, kind },
+        InputError::BrokenLink {
+            path,
+            target,
+            error,
+        } => SceneError::BrokenLink {
+            path,
+            target,
+            error,
+        },
+        InputError::TooLarge { path, size, limit } => SceneError::TooLarge { path, size, limit },
+    })
 }
 
 /// The scene files of one directory: every `*.toml` entry that is not a directory, in name
