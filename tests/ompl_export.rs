@@ -416,24 +416,68 @@ fn bad_results_are_refused_with_typed_errors() {
 }
 
 #[test]
-fn the_output_folder_is_replaced_as_a_whole() {
+fn the_output_folder_is_replaced_as_a_whole_and_only_its_own_logs_go() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("ompl");
     std::fs::create_dir(&dir).unwrap();
-    std::fs::write(dir.join("old-scene.log"), "stale").unwrap();
-    std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+    // Files planfig never wrote, *.log among them, stay whatever their names.
+    for (name, text) in [
+        ("syslog.log", "sys"),
+        ("auth.log", "auth"),
+        ("notes.txt", "mine"),
+    ] {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
     let written = ompl::write_logs(&hand_built(), &dir).unwrap();
     assert_eq!(written, [dir.join("map-2d.log")]);
-    assert!(
-        !dir.join("old-scene.log").exists(),
-        "earlier logs are replaced"
-    );
-    assert_eq!(
-        std::fs::read_to_string(dir.join("notes.txt")).unwrap(),
-        "mine"
-    );
     let text = std::fs::read_to_string(dir.join("map-2d.log")).unwrap();
     assert_eq!(text, ompl::logs(&hand_built()).unwrap()[0].text);
+    for (name, text) in [
+        ("syslog.log", "sys"),
+        ("auth.log", "auth"),
+        ("notes.txt", "mine"),
+    ] {
+        assert_eq!(
+            std::fs::read_to_string(dir.join(name)).unwrap(),
+            text,
+            "{name}"
+        );
+    }
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join(ompl::written::MANIFEST)).unwrap()).unwrap();
+    assert_eq!(manifest["logs"][0]["path"], "map-2d.log");
+    // A later export of other scenes removes the log the first one wrote (its manifest
+    // says so), and nothing else.
+    let mut other = hand_built();
+    let renamed = "map-2d-b";
+    for r in &mut other.runs {
+        r.scene = renamed.into();
+    }
+    for f in &mut other.figure_runs {
+        f.scene = renamed.into();
+    }
+    other.scenes[0].name = renamed.into();
+    other.reference = other
+        .reference
+        .into_iter()
+        .map(|(_, v)| (renamed.to_string(), v))
+        .collect();
+    ompl::write_logs(&other, &dir).unwrap();
+    assert!(
+        !dir.join("map-2d.log").exists(),
+        "the earlier export's log is replaced"
+    );
+    assert!(dir.join("map-2d-b.log").is_file());
+    for name in ["syslog.log", "auth.log", "notes.txt"] {
+        assert!(dir.join(name).is_file(), "{name}");
+    }
+    // A log of the manifest that someone changed since is not planfig's any more: kept.
+    std::fs::write(dir.join("map-2d-b.log"), "edited by hand").unwrap();
+    ompl::write_logs(&hand_built(), &dir).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(dir.join("map-2d-b.log")).unwrap(),
+        "edited by hand"
+    );
     let names: Vec<String> = std::fs::read_dir(tmp.path())
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

@@ -204,3 +204,41 @@ fn folder_mode_checks_every_difference_path_before_writing_any() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(diffs.join("x-difference.png").is_file() && diffs.join("y-difference.png").is_file());
 }
+
+/// `planfig run` of the tiny scene into `dir/out`; returns that folder.
+fn tiny_run(dir: &Path) -> PathBuf {
+    let out = dir.join("out");
+    let o = run(&["run", s(&scene(dir)), "--out", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    out
+}
+
+#[test]
+fn export_ompl_removes_only_the_logs_it_wrote() {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tiny_run(tmp.path()).join("results.json");
+    let dir = tmp.path().join("logs");
+    fs::create_dir(&dir).unwrap();
+    fs::write(dir.join("syslog.log"), "kernel").unwrap();
+    fs::write(dir.join("auth.log"), "sshd").unwrap();
+    let o = run(&["export-ompl", s(&results), "--out", s(&dir)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("tiny.log").is_file());
+    assert_eq!(
+        fs::read_to_string(dir.join("syslog.log")).unwrap(),
+        "kernel"
+    );
+    assert_eq!(fs::read_to_string(dir.join("auth.log")).unwrap(), "sshd");
+    // Again: the earlier tiny.log (in the manifest) is replaced, the others still stay.
+    let o = run(&["export-ompl", s(&results), "--out", s(&dir)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut names: Vec<String> = fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["auth.log", "ompl-manifest.json", "syslog.log", "tiny.log"]
+    );
+}

@@ -16,8 +16,8 @@ pub struct ExportOmplArgs {
     /// The results file written by `planfig run` or `planfig figures`.
     #[arg(value_name = "RESULTS.json")]
     pub results: PathBuf,
-    /// Output directory: DIR/<scene>.log for every scene (earlier *.log files in DIR are
-    /// replaced, other files kept).
+    /// Output directory: DIR/<scene>.log for every scene and DIR/ompl-manifest.json; the
+    /// logs an earlier export listed there are replaced, every other file is kept.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
 }

@@ -31,14 +31,14 @@
 
 mod properties;
 mod text;
+pub mod written;
 
 use std::fmt::Write as _;
-use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
 
 use crate::experiment::{Results, RunRecord};
-use crate::fsutil::{OutputDir, OutputError};
+use crate::fsutil::OutputError;
 use crate::planner::{PlannerKind, Stopping};
 use crate::scene::Scene;
 use crate::scene::sweep::{file_stem, valid_scene_name};
@@ -346,30 +346,9 @@ pub fn logs(results: &Results) -> Result<Vec<Log>, ExportError> {
 }
 
 /// Writes `<scene>.log` for every scene into `dir`, replacing the folder as a whole (see
-/// [`OutputDir`]): the `*.log` files of an earlier export are removed, other files kept.
-/// Returns the paths written, under `dir`.
+/// [`OutputDir`](crate::fsutil::OutputDir)): the logs that an earlier export listed in its
+/// `ompl-manifest.json` and that are unchanged are removed (unless written again), every
+/// other file is kept. Returns the paths written, under `dir`.
 pub fn write_logs(results: &Results, dir: &Path) -> Result<Vec<PathBuf>, ExportError> {
-    let logs = logs(results)?;
-    let out = OutputDir::begin(dir)?;
-    let io_err = |what, path: &Path| {
-        let path = path.to_path_buf();
-        move |source| ExportError::Io { what, path, source }
-    };
-    let entries = fs::read_dir(out.path()).map_err(io_err("cannot list", out.path()))?;
-    for e in entries {
-        let e = e.map_err(io_err("cannot list", out.path()))?;
-        let path = e.path();
-        let ty = e.file_type().map_err(io_err("cannot inspect", &path))?;
-        if !ty.is_dir() && path.extension().is_some_and(|x| x == "log") {
-            fs::remove_file(&path).map_err(io_err("cannot remove", &path))?;
-        }
-    }
-    let mut written = Vec::new();
-    for log in &logs {
-        let path = out.path().join(log.file_name());
-        fs::write(&path, &log.text).map_err(io_err("cannot write", &path))?;
-        written.push(dir.join(log.file_name()));
-    }
-    out.commit()?;
-    Ok(written)
+    written::write_generation(&logs(results)?, dir)
 }

@@ -16,6 +16,26 @@ use anyhow::{Context, Result};
 pub use input::{Bounded, InputError, describe, open_regular, read_regular};
 pub use outdir::{OutputDir, OutputError};
 
+/// SHA-256 of `bytes` as lowercase hex (how manifests identify the files planfig wrote).
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// Whether a path read from a manifest stays inside its folder: relative, with only normal
+/// components (a hand-edited manifest must not make planfig delete files elsewhere).
+pub fn safe_relative(p: &str) -> bool {
+    let path = Path::new(p);
+    !p.is_empty()
+        && path.is_relative()
+        && path
+            .components()
+            .all(|c| matches!(c, std::path::Component::Normal(_)))
+}
+
 /// An output path that names a file cannot be written: something other than a regular file
 /// (or a symbolic link to one) is there.
 #[derive(Debug, thiserror::Error)]

@@ -9,7 +9,7 @@ use super::manifest::{ArtifactInfo, ArtifactKind, Manifest};
 use crate::experiment::Results;
 use crate::experiment::output::{self, ResultFile};
 use crate::experiment::stream::Streamed;
-use crate::fsutil::write_atomic;
+use crate::fsutil::{safe_relative, write_atomic};
 
 /// A file to write and its manifest entry.
 #[derive(Debug, Clone)]
@@ -133,15 +133,4 @@ pub fn write_generation(
     let json = serde_json::to_vec_pretty(&manifest)?;
     write_atomic(&manifest_path, &json)?;
     Ok(manifest)
-}
-
-/// Whether a manifest path stays inside the folder (a hand-edited manifest must not make
-/// planfig delete files elsewhere).
-fn safe_relative(p: &str) -> bool {
-    let path = Path::new(p);
-    !p.is_empty()
-        && path.is_relative()
-        && path
-            .components()
-            .all(|c| matches!(c, std::path::Component::Normal(_)))
 }
