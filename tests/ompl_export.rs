@@ -459,8 +459,8 @@ fn the_output_folder_is_replaced_as_a_whole_and_only_its_own_logs_go() {
     other.scenes[0].name = renamed.into();
     other.reference = other
         .reference
-        .into_iter()
-        .map(|(_, v)| (renamed.to_string(), v))
+        .into_values()
+        .map(|v| (renamed.to_string(), v))
         .collect();
     ompl::write_logs(&other, &dir).unwrap();
     assert!(

@@ -266,7 +266,8 @@ fn a_second_writer_is_refused_while_the_first_runs() {
 fn leftover_staging_folders_are_removed_and_never_listed() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("out");
-    let left = tmp.path().join(".out.planfig-staging-12345-0");
+    let prefix = planfig::fsutil::outdir::sidecar_prefix(std::ffi::OsStr::new("out"));
+    let left = tmp.path().join(format!("{prefix}staging-12345-0"));
     std::fs::create_dir_all(left.join("figures")).unwrap();
     std::fs::write(left.join("results.json"), "half written").unwrap();
     let o = run(&[

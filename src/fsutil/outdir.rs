@@ -1,20 +1,35 @@
 //! All-or-nothing output folders.
 //!
-//! A command never writes into `--out` directly. [`OutputDir::begin`] takes an exclusive
-//! lock beside the folder (`.<name>.planfig.lock`), removes what killed runs left behind,
-//! and creates a staging folder beside it (`.<name>.planfig-staging-<pid>-<n>`, same file
-//! system) holding hard links to the current contents. The command writes (always by
+//! A command never writes into `--out` directly. [`OutputDir::begin`] checks the folder
+//! (one file system, no mount point in it, folders whose owner and group it can keep),
+//! takes an exclusive lock beside it (`.<name>.planfig-<hash>.lock`), removes what killed
+//! runs left behind, and creates a staging folder beside it
+//! (`.<name>.planfig-<hash>-staging-<pid>-<n>`, same file system) holding hard links to the
+//! current contents. `<name>` is the folder's name cut to [`SHOWN_NAME_BYTES`] bytes and
+//! `<hash>` the first 16 hex digits of the SHA-256 of its whole name, so that these sidecar
+//! names stay short for every name the file system accepts. The command writes (always by
 //! creating new files, never by writing into a linked one) into [`OutputDir::path`];
-//! [`OutputDir::commit`] then puts the staging folder in place in one step: on Linux with
+//! [`OutputDir::commit`] gives every folder it kept its former mode (setgid included), owner
+//! and group, then puts the staging folder in place in one step: on Linux with
 //! `renameat2(RENAME_EXCHANGE)`, which swaps the two folders atomically, after which the
 //! previous generation is deleted. Dropping an uncommitted `OutputDir` deletes the staging
 //! folder, so a failed command leaves `--out` exactly as it was; a killed one leaves a
 //! staging folder that the next run removes, and `--out` untouched.
 
+mod swap;
+mod tree;
+
+use std::ffi::OsStr;
 use std::fs::{self, File};
 use std::io;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+
+use swap::exchange;
+use tree::{FolderMeta, link_tree, survey};
+
+/// How many bytes of the output folder's name its sidecar names show.
+pub const SHOWN_NAME_BYTES: usize = 32;
 
 /// Why an output folder could not be prepared or put in place.
 #[derive(Debug, thiserror::Error)]
@@ -25,6 +40,43 @@ pub enum OutputError {
     /// `--out` exists and is not a directory.
     #[error("{0} exists and is not a directory")]
     NotADirectory(PathBuf),
+    /// `--out` names no folder that can be replaced: the root folder.
+    #[error(
+        "{0} is the root folder: planfig replaces its output folder as a whole, so --out must \
+         name a folder below it"
+    )]
+    Root(PathBuf),
+    /// `--out` is itself a mount point: it cannot be swapped with a staging folder.
+    #[error(
+        "{0} is a mount point: planfig replaces its output folder as a whole, which cannot \
+         cross a file-system boundary; give a folder inside it as --out"
+    )]
+    MountPoint(PathBuf),
+    /// A file system is mounted somewhere below `--out`.
+    #[error(
+        "{mount} is a mount point inside the output folder {out}: planfig replaces the folder \
+         as a whole and never copies or deletes across a file-system boundary; unmount it or \
+         choose another --out (nothing was changed)"
+    )]
+    MountInside {
+        /// The output folder.
+        out: PathBuf,
+        /// The mount point (or the first entry on another file system).
+        mount: PathBuf,
+    },
+    /// A folder whose owner and group the new generation could not keep.
+    #[error(
+        "{path} belongs to uid {uid}, gid {gid}, which this user cannot give the folder that \
+         replaces it; run as its owner (or root), or choose another --out (nothing was changed)"
+    )]
+    CannotKeepOwner {
+        /// The folder.
+        path: PathBuf,
+        /// Its owner.
+        uid: u32,
+        /// Its group.
+        gid: u32,
+    },
     /// A file-system operation failed.
     #[error("{what} {path}: {source}")]
     Io {
@@ -42,9 +94,17 @@ fn io_err(what: &'static str, path: &Path) -> impl FnOnce(io::Error) -> OutputEr
     move |source| OutputError::Io { what, path, source }
 }
 
-/// The prefix of the hidden entries planfig keeps beside an output folder named `name`.
-fn hidden_prefix(name: &str) -> String {
-    format!(".{name}.planfig-")
+/// The prefix of the hidden entries planfig keeps beside an output folder named `name`:
+/// `.<name cut to SHOWN_NAME_BYTES>.planfig-<16 hex digits of SHA-256(name)>-`. At most
+/// 59 bytes, whatever the name's length.
+pub fn sidecar_prefix(name: &OsStr) -> String {
+    let shown = name.to_string_lossy();
+    let mut cut = shown.len().min(SHOWN_NAME_BYTES);
+    while !shown.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    let hash = super::sha256_hex(name.as_encoded_bytes());
+    format!(".{}.planfig-{}-", &shown[..cut], &hash[..16])
 }
 
 /// An output folder being rebuilt in a staging folder; see the module docs.
@@ -52,6 +112,8 @@ fn hidden_prefix(name: &str) -> String {
 pub struct OutputDir {
     target: PathBuf,
     staging: PathBuf,
+    /// The folders kept from the target, by relative path, parents first.
+    folders: Vec<(PathBuf, FolderMeta)>,
     committed: bool,
     _lock: File,
 }
@@ -67,29 +129,29 @@ impl OutputDir {
             Ok(m) if !m.is_dir() => return Err(OutputError::NotADirectory(target)),
             _ => {}
         }
-        // Work on the real folder when `--out` is a symlink to one.
-        let target = if fs::symlink_metadata(&target).is_ok_and(|m| m.file_type().is_symlink()) {
+        // Work on the real folder when `--out` is a symlink to one, or ends in `..` / `.`.
+        let target = if target.file_name().is_none()
+            || fs::symlink_metadata(&target).is_ok_and(|m| m.file_type().is_symlink())
+        {
             fs::canonicalize(&target).map_err(io_err("cannot resolve", &target))?
         } else {
             target
         };
-        let parent = target
-            .parent()
-            .map(Path::to_path_buf)
-            .unwrap_or_else(|| PathBuf::from("/"));
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .ok_or_else(|| OutputError::NotADirectory(target.clone()))?;
+        let (Some(parent), Some(name)) = (target.parent(), target.file_name()) else {
+            return Err(OutputError::Root(target));
+        };
+        let (parent, name) = (parent.to_path_buf(), name.to_os_string());
+        // Check the whole tree before anything changes.
+        let folders = if target.is_dir() {
+            survey(&target, &parent)?
+        } else {
+            Vec::new()
+        };
         fs::create_dir_all(&parent).map_err(io_err("cannot create", &parent))?;
 
-        let lock_path = parent.join(format!(".{name}.planfig.lock"));
-        let lock = File::options()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(&lock_path)
-            .map_err(io_err("cannot open the lock file", &lock_path))?;
+        let prefix = sidecar_prefix(&name);
+        let lock_path = parent.join(format!("{prefix}lock"));
+        let lock = open_lock(&lock_path)?;
         match lock.try_lock() {
             Ok(()) => {}
             Err(fs::TryLockError::WouldBlock) => return Err(OutputError::Busy(target)),
@@ -99,11 +161,10 @@ impl OutputDir {
         }
 
         // Holding the lock, anything hidden beside the folder is a leftover of a killed run.
-        remove_leftovers(&parent, &name)?;
+        remove_leftovers(&parent, &prefix)?;
 
         let staging = parent.join(format!(
-            "{}staging-{}-{}",
-            hidden_prefix(&name),
+            "{prefix}staging-{}-{}",
             std::process::id(),
             SERIAL.fetch_add(1, Ordering::Relaxed)
         ));
@@ -111,6 +172,7 @@ impl OutputDir {
         let out = OutputDir {
             target,
             staging,
+            folders,
             committed: false,
             _lock: lock,
         };
@@ -133,6 +195,13 @@ impl OutputDir {
     /// Puts the staging folder in place of the target in one step and deletes the
     /// previous generation.
     pub fn commit(mut self) -> Result<(), OutputError> {
+        // Children first: a folder made unreadable must not hide its subfolders.
+        for (rel, meta) in self.folders.iter().rev() {
+            let path = self.staging.join(rel);
+            if rel.as_os_str().is_empty() || fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir()) {
+                meta.apply(&path)?;
+            }
+        }
         if self.target.exists() {
             exchange(&self.staging, &self.target)?;
             self.committed = true;
@@ -160,94 +229,43 @@ fn absolute(p: &Path) -> Result<PathBuf, OutputError> {
     std::path::absolute(p).map_err(io_err("cannot resolve", p))
 }
 
-/// Deletes the staging and previous-generation folders a killed run left beside `name`.
-fn remove_leftovers(parent: &Path, name: &str) -> Result<(), OutputError> {
-    let prefix = hidden_prefix(name);
+/// Opens (creating) the lock file: a regular file only, never following a symbolic link
+/// (a FIFO put there would block the open).
+fn open_lock(path: &Path) -> Result<File, OutputError> {
+    if let Ok(m) = fs::symlink_metadata(path)
+        && !m.is_file()
+    {
+        return Err(io_err("cannot use the lock file", path)(io::Error::other(
+            format!(
+                "it is {}, not a regular file",
+                super::describe(m.file_type())
+            ),
+        )));
+    }
+    let mut options = File::options();
+    options.create(true).truncate(false).write(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK);
+    }
+    options
+        .open(path)
+        .map_err(io_err("cannot open the lock file", path))
+}
+
+/// Deletes the staging and previous-generation folders a killed run left beside the folder
+/// whose sidecars start with `prefix`.
+fn remove_leftovers(parent: &Path, prefix: &str) -> Result<(), OutputError> {
     let entries = fs::read_dir(parent).map_err(io_err("cannot list", parent))?;
     for e in entries.flatten() {
         let file_name = e.file_name();
         let n = file_name.to_string_lossy();
-        if n.starts_with(&prefix) && n[prefix.len()..].starts_with("staging-") {
+        if n.starts_with(prefix) && n[prefix.len()..].starts_with("staging-") {
             let p = e.path();
             fs::remove_dir_all(&p).map_err(io_err("cannot remove the leftover", &p))?;
         }
     }
-    Ok(())
-}
-
-/// Recreates the tree `from` under the existing folder `to`: folders are created, files
-/// hard-linked (copied where linking is not possible), symlinks recreated.
-fn link_tree(from: &Path, to: &Path) -> Result<(), OutputError> {
-    let entries = fs::read_dir(from).map_err(io_err("cannot list", from))?;
-    for e in entries {
-        let e = e.map_err(io_err("cannot list", from))?;
-        let (src, dst) = (e.path(), to.join(e.file_name()));
-        let ty = e.file_type().map_err(io_err("cannot inspect", &src))?;
-        if ty.is_dir() {
-            fs::create_dir(&dst).map_err(io_err("cannot create", &dst))?;
-            link_tree(&src, &dst)?;
-        } else if ty.is_symlink() {
-            let link = fs::read_link(&src).map_err(io_err("cannot read the link", &src))?;
-            symlink(&link, &dst).map_err(io_err("cannot create the link", &dst))?;
-        } else if fs::hard_link(&src, &dst).is_err() {
-            fs::copy(&src, &dst).map_err(io_err("cannot copy", &src))?;
-        }
-    }
-    Ok(())
-}
-
-#[cfg(unix)]
-fn symlink(link: &Path, dst: &Path) -> io::Result<()> {
-    std::os::unix::fs::symlink(link, dst)
-}
-
-#[cfg(not(unix))]
-fn symlink(link: &Path, dst: &Path) -> io::Result<()> {
-    fs::copy(link, dst).map(|_| ())
-}
-
-/// Swaps two folders atomically.
-#[cfg(target_os = "linux")]
-fn exchange(a: &Path, b: &Path) -> Result<(), OutputError> {
-    use std::ffi::CString;
-    use std::os::unix::ffi::OsStrExt;
-    let ca = CString::new(a.as_os_str().as_bytes())
-        .map_err(|e| io_err("bad path", a)(io::Error::other(e)))?;
-    let cb = CString::new(b.as_os_str().as_bytes())
-        .map_err(|e| io_err("bad path", b)(io::Error::other(e)))?;
-    // SAFETY: both are valid NUL-terminated paths; renameat2 does not retain them.
-    let rc = unsafe {
-        libc::renameat2(
-            libc::AT_FDCWD,
-            ca.as_ptr(),
-            libc::AT_FDCWD,
-            cb.as_ptr(),
-            libc::RENAME_EXCHANGE,
-        )
-    };
-    if rc == 0 {
-        return Ok(());
-    }
-    let e = io::Error::last_os_error();
-    // File systems without RENAME_EXCHANGE (EINVAL) fall back to two renames.
-    if e.raw_os_error() == Some(libc::EINVAL) {
-        return swap_by_rename(a, b);
-    }
-    Err(io_err("cannot swap the output into", b)(e))
-}
-
-#[cfg(not(target_os = "linux"))]
-fn exchange(a: &Path, b: &Path) -> Result<(), OutputError> {
-    swap_by_rename(a, b)
-}
-
-/// Two renames through a temporary name: not atomic (a kill between them leaves the
-/// previous output under the hidden name), used only where the exchange is unavailable.
-fn swap_by_rename(staging: &Path, target: &Path) -> Result<(), OutputError> {
-    let tmp = staging.with_extension("old");
-    fs::rename(target, &tmp).map_err(io_err("cannot move aside", target))?;
-    fs::rename(staging, target).map_err(io_err("cannot move the output into", target))?;
-    fs::rename(&tmp, staging).map_err(io_err("cannot rename", &tmp))?;
     Ok(())
 }
 
@@ -307,11 +325,40 @@ mod tests {
         assert!(err.to_string().starts_with("another planfig is writing to"));
         drop(first);
         // A killed run's leftover: removed by the next writer of the same folder.
-        let leftover = tmp.path().join(".out.planfig-staging-1-1");
+        let leftover = tmp
+            .path()
+            .join(format!("{}staging-1-1", sidecar_prefix(OsStr::new("out"))));
         fs::create_dir(&leftover).unwrap();
         let o = OutputDir::begin(&out).unwrap();
         assert!(!leftover.exists());
         drop(o);
+    }
+
+    #[test]
+    fn sidecar_names_stay_short_for_every_name() {
+        let long = "o".repeat(255);
+        let multi = "é".repeat(127);
+        for name in ["out", long.as_str(), multi.as_str()] {
+            let p = sidecar_prefix(OsStr::new(name));
+            assert!(p.len() <= 59, "{p}");
+            assert!(
+                p.starts_with(&format!(".{}", &name[..name.len().min(2)])),
+                "{p}"
+            );
+        }
+        // Different names, different sidecars, also when their shown part is the same.
+        let (a, b) = ("x".repeat(40) + "a", "x".repeat(40) + "b");
+        assert_ne!(
+            sidecar_prefix(OsStr::new(&a)),
+            sidecar_prefix(OsStr::new(&b))
+        );
+    }
+
+    #[test]
+    fn the_root_folder_is_not_an_output_folder() {
+        let e = OutputDir::begin(Path::new("/")).unwrap_err();
+        assert!(matches!(e, OutputError::Root(_)), "{e}");
+        assert!(e.to_string().starts_with("/ is the root folder"), "{e}");
     }
 
     #[test]
