@@ -83,6 +83,9 @@ impl Comparison {
     }
 }
 
+/// Largest image file compared, in bytes (1 GiB).
+pub const MAX_IMAGE_BYTES: u64 = 1 << 30;
+
 /// Reads a PNG (or any format the `image` crate is built with) as RGB; transparent
 /// pixels are blended onto white.
 pub fn load_image(path: &Path) -> Result<RgbImage, DiffError> {
@@ -90,8 +93,12 @@ pub fn load_image(path: &Path) -> Result<RgbImage, DiffError> {
         path: path.to_path_buf(),
         reason,
     };
-    let img = image::ImageReader::open(path)
-        .map_err(|e| err(e.to_string()))?
+    // A regular file only: a FIFO would block and a device never end.
+    let file = crate::fsutil::open_regular(path, MAX_IMAGE_BYTES).map_err(|e| match e {
+        crate::fsutil::InputError::Io { error, .. } => err(error.to_string()),
+        other => err(other.to_string()),
+    })?;
+    let img = image::ImageReader::new(std::io::BufReader::new(file))
         .with_guessed_format()
         .map_err(|e| err(e.to_string()))?
         .decode()

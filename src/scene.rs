@@ -11,6 +11,7 @@ mod files;
 pub mod generate;
 pub mod limits;
 pub mod map;
+mod revalidate;
 pub mod robot;
 mod shapes;
 pub mod sweep;
@@ -167,7 +168,7 @@ struct RawBounds {
     max: Vec<f64>,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawObstacle {
     shape: String,

@@ -314,3 +314,164 @@ fn keep_paths_figure_drops_lists_but_not_lengths_or_references() {
     let m = read_results(&merged.join("results.json")).unwrap();
     assert_eq!(m.reference, whole.reference);
 }
+
+/// The binary under test: this build, or `PLANFIG_TEST_BIN` (the build before a fix, to
+/// see the tests below fail).
+fn bin() -> std::ffi::OsString {
+    std::env::var_os("PLANFIG_TEST_BIN").unwrap_or_else(|| env!("CARGO_BIN_EXE_planfig").into())
+}
+
+/// `planfig args…` of the test binary with exactly the Slurm variables `env`.
+fn planfig_env(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut c = Command::new(bin());
+    c.args(args);
+    for k in ["ID", "COUNT", "MIN", "MAX"] {
+        c.env_remove(format!("SLURM_ARRAY_TASK_{k}"));
+    }
+    c.env_remove("JOB_COMPLETION_INDEX");
+    c.envs(env.iter().copied()).output().unwrap()
+}
+
+#[test]
+fn inconsistent_arrays_shards_and_outputs_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("o");
+    let sc = scenes();
+    let shard = |count: Option<&str>, env: &[(&str, &str)]| {
+        let mut a = vec![
+            "run",
+            sc.as_str(),
+            "--runs",
+            "2",
+            "--out",
+            s(&out),
+            "--shard",
+            "auto",
+        ];
+        a.extend(count.map(|c| ["--shard-count", c]).iter().flatten());
+        planfig_env(&a, env)
+    };
+    let (id, min, max, n) = (
+        "SLURM_ARRAY_TASK_ID",
+        "SLURM_ARRAY_TASK_MIN",
+        "SLURM_ARRAY_TASK_MAX",
+        "SLURM_ARRAY_TASK_COUNT",
+    );
+    for (count, env, says) in [
+        (
+            None,
+            vec![(id, "3"), (min, "5"), (max, "2")],
+            "MIN 5 is greater than SLURM_ARRAY_TASK_MAX 2",
+        ),
+        (
+            None,
+            vec![(id, "9"), (min, "1"), (max, "4")],
+            "ID 9 is outside the array's range 1 to 4",
+        ),
+        (
+            None,
+            vec![(id, "0"), (min, "1"), (n, "4")],
+            "ID 0 is below SLURM_ARRAY_TASK_MIN 1",
+        ),
+        (
+            Some("3"),
+            vec![(id, "1"), (n, "2")],
+            "--shard-count gives 3 shards but SLURM_ARRAY_TASK_COUNT gives 2",
+        ),
+        (
+            None,
+            vec![(id, "4"), (min, "0"), (max, "12"), (n, "4")],
+            "one contiguous array",
+        ),
+        (
+            None,
+            vec![(id, "18446744073709551615"), (n, "2")],
+            "is out of range: at most 4294967295",
+        ),
+    ] {
+        let o = shard(count, &env);
+        fails_with(&o, says);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains(id) && err.contains(env[0].1),
+            "shows the values: {err}"
+        );
+    }
+    assert!(!out.exists(), "nothing written");
+    // Control: array 1-4, task 2 is shard 1 of 4.
+    ok(&shard(None, &[(id, "2"), (min, "1"), (max, "4"), (n, "4")]));
+    let info = read_results(&out.join("results.json"))
+        .unwrap()
+        .metadata
+        .shard
+        .unwrap();
+    assert_eq!((info.shard.index, info.shard.count), (1, 4));
+
+    // Shards of different --keep-paths do not merge; nor does a merge into a shard's folder.
+    let dirs: Vec<_> = (0..2).map(|i| tmp.path().join(format!("s{i}"))).collect();
+    for (i, keep) in [(0, "figure"), (1, "all")] {
+        let spec = format!("{i}/2");
+        let a = [
+            "run",
+            sc.as_str(),
+            "--runs",
+            "2",
+            "--keep-paths",
+            keep,
+            "--shard",
+            &spec,
+        ];
+        ok(&planfig_env(
+            &[&a[..], &["--out", s(&dirs[i])]].concat(),
+            &[],
+        ));
+    }
+    let merged = tmp.path().join("merged");
+    let merge = |dirs: &[&Path], out: &Path| {
+        let mut a = vec!["merge"];
+        a.extend(dirs.iter().map(|d| s(d)));
+        a.extend(["--out", s(out)]);
+        planfig_env(&a, &[])
+    };
+    fails_with(
+        &merge(&[&dirs[0], &dirs[1]], &merged),
+        "different --keep-paths (figure and all)",
+    );
+    let again = [
+        "run",
+        sc.as_str(),
+        "--runs",
+        "2",
+        "--keep-paths",
+        "figure",
+        "--shard",
+        "1/2",
+    ];
+    ok(&planfig_env(
+        &[&again[..], &["--out", s(&dirs[1])]].concat(),
+        &[],
+    ));
+    let before = std::fs::read(dirs[0].join("results.json")).unwrap();
+    let alias = tmp.path().join("alias");
+    std::os::unix::fs::symlink(&dirs[0], &alias).unwrap();
+    for out in [&dirs[0], &alias, &dirs[0].join(".")] {
+        fails_with(
+            &merge(&[&dirs[0], &dirs[1]], out),
+            "is the folder of the shard",
+        );
+    }
+    assert_eq!(std::fs::read(dirs[0].join("results.json")).unwrap(), before);
+    ok(&merge(&[&dirs[0], &dirs[1]], &merged));
+
+    // A run held twice (the count still right) is named as such.
+    let file = dirs[1].join("results.json");
+    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(&file).unwrap()).unwrap();
+    let other: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dirs[0].join("results.json")).unwrap()).unwrap();
+    v["runs"][0] = other["runs"][0].clone();
+    std::fs::write(&file, serde_json::to_vec(&v).unwrap()).unwrap();
+    fails_with(
+        &merge(&[&dirs[0], &dirs[1]], &merged),
+        "is held more than once by the shards",
+    );
+}

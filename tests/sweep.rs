@@ -146,3 +146,73 @@ fn a_bad_sweep_is_a_clear_error() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("sweep.speed"));
 }
+
+/// `check` never passes a scene that `figures` then refuses: a variant's whole name and its
+/// longest derived file name count, and values are written in their shortest exact form.
+/// (`PLANFIG_TEST_BIN` runs it against another build.)
+#[test]
+fn check_passes_exactly_the_variant_names_figures_can_write() {
+    let bin = std::env::var_os("PLANFIG_TEST_BIN")
+        .unwrap_or_else(|| env!("CARGO_BIN_EXE_planfig").into());
+    let run = |args: &[&str]| {
+        std::process::Command::new(&bin)
+            .args(args)
+            .env("PLANFIG_NO_GPU", "1")
+            .output()
+            .unwrap()
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    // `<base>@clearance=0.5,k=1e-250,step=12.5`: 1 + 32 characters after the base; with
+    // `-informed-rrt-star-cspace.png` (29) the longest name is base + 62 bytes.
+    let scene = |base: usize| {
+        let text = SCENE
+            .replace("name = \"sw\"", &format!("name = \"{}\"", "b".repeat(base)))
+            .replace("runs = 8", "runs = 1")
+            .replace(
+                "step = [10.0, 20.0]\nk = [0.5, 1.5, 3.0]",
+                "clearance = [0.5]\nk = [1e-250]\nstep = [12.5]",
+            );
+        let f = tmp.path().join(format!("b{base}.toml"));
+        std::fs::write(&f, text).unwrap();
+        f
+    };
+    let fits = scene(193);
+    let o = run(&["check", s(&fits)]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let name = format!("{}@clearance=0.5,k=1e-250,step=12.5", "b".repeat(193));
+    assert!(String::from_utf8_lossy(&o.stdout).contains(&name));
+    let out = tmp.path().join("out");
+    let f = run(&[
+        "figures",
+        s(&fits),
+        "--out",
+        s(&out),
+        "--renderer",
+        "plotters",
+    ]);
+    assert!(f.status.success(), "{}", String::from_utf8_lossy(&f.stderr));
+    let longest = std::fs::read_dir(out.join("charts"))
+        .unwrap()
+        .chain(std::fs::read_dir(out.join("figures")).unwrap())
+        .map(|e| e.unwrap().file_name().len())
+        .max()
+        .unwrap();
+    assert!(longest <= 255 && longest > 193 + 33, "{longest}");
+    // One character more: check refuses, naming the field and the byte counts, and so does
+    // figures, before it runs anything.
+    let long = scene(194);
+    for args in [
+        vec!["check", s(&long)],
+        vec!["figures", s(&long), "--out", s(&tmp.path().join("o2"))],
+    ] {
+        let o = run(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(": name: ") && err.contains("would be 256 bytes"),
+            "{err}"
+        );
+        assert!(!err.contains("File name too long"), "{err}");
+    }
+    assert!(!tmp.path().join("o2").exists());
+}

@@ -84,7 +84,7 @@ pub fn run(args: &DiffArgs) -> Result<ExitCode> {
     if !args.tolerance.is_finite() || !(0.0..=1.0).contains(&args.tolerance) {
         bail!(
             "--tolerance must be between 0 and 1, got {}",
-            args.tolerance
+            crate::number::shortest(args.tolerance)
         );
     }
     let tol = args.tolerance;

@@ -24,6 +24,45 @@ pub struct MergeArgs {
     out: PathBuf,
 }
 
+/// Refuses an `--out` that is one of the shards' folders (the same folder by device and
+/// inode, whatever the names): the merge would replace that shard.
+fn refuse_input_as_output<'a>(
+    out: &Path,
+    shards: impl Iterator<Item = (&'a str, &'a Path)>,
+) -> Result<()> {
+    let Ok(o) = std::fs::metadata(out) else {
+        return Ok(());
+    };
+    for (name, dir) in shards {
+        let dir = if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
+        };
+        if let Ok(d) = std::fs::metadata(dir)
+            && same_file(&o, &d)
+        {
+            anyhow::bail!(
+                "--out {} is the folder of the shard {name}: merging into it would replace \
+                 that shard; write the merged results to another folder",
+                out.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+#[cfg(unix)]
+fn same_file(a: &std::fs::Metadata, b: &std::fs::Metadata) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    (a.dev(), a.ino()) == (b.dev(), b.ino())
+}
+
+#[cfg(not(unix))]
+fn same_file(_: &std::fs::Metadata, _: &std::fs::Metadata) -> bool {
+    false
+}
+
 /// Reads, checks and merges the shards, then writes one normal output folder. When a shard
 /// streamed its records, or the merged run is above the streaming limit, the records are
 /// streamed through (as an unsharded run of that size would write them).
@@ -47,6 +86,10 @@ pub fn run(args: &MergeArgs) -> Result<ExitCode> {
         .map(|(_, r, _)| r.runs_file.as_ref().map_or(r.runs.len() as u64, |f| f.runs))
         .sum();
     let streamed = total > STREAM_ABOVE || shards.iter().any(|(_, r, _)| r.runs_file.is_some());
+    refuse_input_as_output(
+        &args.out,
+        shards.iter().map(|(n, _, d)| (n.as_str(), d.as_path())),
+    )?;
     let out = OutputDir::begin(&args.out)?;
     let (artifacts, summaries, scenes) = if streamed {
         let mut sources = Vec::with_capacity(shards.len());

@@ -56,7 +56,10 @@ impl RenderArgs {
     /// The figure size options, validated.
     pub fn figure_options(&self) -> Result<FigureOptions> {
         if !self.scale.is_finite() || self.scale < 0.25 || self.scale > 8.0 {
-            bail!("--scale must be between 0.25 and 8, got {}", self.scale);
+            bail!(
+                "--scale must be between 0.25 and 8, got {}",
+                crate::number::shortest(self.scale)
+            );
         }
         let px = f64::from(self.width) * f64::from(self.height) * self.scale * self.scale;
         if px > MAX_PIXELS {

@@ -67,13 +67,9 @@ impl ExperimentArgs {
             if let Some(t) = v
                 && !(t.is_finite() && t > 0.0 && t <= MAX_TIME_S)
             {
-                let shown = if t.is_finite() && (t.abs() >= 1e6 || (t != 0.0 && t.abs() < 1e-3)) {
-                    format!("{t:e}")
-                } else {
-                    t.to_string()
-                };
                 bail!(
-                    "{flag} must be a positive number of seconds, at most {MAX_TIME_S:e}, got {shown}"
+                    "{flag} must be a positive number of seconds, at most {MAX_TIME_S:e}, got {}",
+                    crate::number::shortest(t)
                 );
             }
         }
@@ -212,14 +208,15 @@ pub fn execute(
                     && s.planner.budget_time_s.is_some()
         })
     });
+    // The default follows the whole experiment, so that shards keep what an unsharded run keeps.
+    let keep = args.keep_paths.unwrap_or(KeepPaths::default_for(all));
     let mut metadata = Metadata::collect(pool.current_num_threads(), time_limited);
     metadata.shard = shard.map(|shard| ShardInfo {
         shard,
-        fingerprint: fingerprint(&scenes, opts),
+        fingerprint: fingerprint(&scenes, opts, keep),
         groups: experiment::job_groups(&scenes, opts),
+        keep_paths: Some(keep.name().to_string()),
     });
-    // The default follows the whole experiment, so that shards keep what an unsharded run keeps.
-    let keep = args.keep_paths.unwrap_or(KeepPaths::default_for(all));
     let progress = || bar.inc(1);
     if args.stream || total > STREAM_ABOVE {
         let mut stream = RunStream::create(dir, keep)?;

@@ -11,6 +11,7 @@ pub mod shard;
 pub mod spaces;
 pub mod stream;
 pub mod summary;
+pub mod verify;
 
 use serde::{Deserialize, Serialize};
 
@@ -121,6 +122,15 @@ impl KeepPaths {
             KeepPaths::All
         } else {
             KeepPaths::Figure
+        }
+    }
+
+    /// Its name on the command line: `all`, `figure` or `none`.
+    pub fn name(self) -> &'static str {
+        match self {
+            KeepPaths::All => "all",
+            KeepPaths::Figure => "figure",
+            KeepPaths::None => "none",
         }
     }
 

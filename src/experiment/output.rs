@@ -170,17 +170,32 @@ pub fn read_results(path: &Path) -> Result<Results> {
     let mut results = read_results_header(path)?;
     if let Some(f) = &results.runs_file {
         let dir = path.parent().unwrap_or(Path::new("."));
-        results.runs = super::stream::read_runs(&dir.join(&f.path), f)?;
+        let file = dir.join(&f.path);
+        results.runs = super::stream::read_runs(&file, f)?;
+        super::verify::verify_runs(&results, &results.runs, &file)?;
     }
     Ok(results)
 }
 
+/// Largest `results.json` accepted, in bytes (4 GiB): far above what a run embeds (at most
+/// [`super::stream::STREAM_ABOVE`] records; larger runs stream theirs to `runs.jsonl`).
+pub const MAX_RESULTS_BYTES: u64 = 4 << 30;
+
 /// Reads a `results.json` as it is on disk: when `runs_file` is set, `runs` holds only the
 /// figure runs' records and the others stay in `runs.jsonl`.
+///
+/// Like scene files and `runs.jsonl`, it must be a regular file (or a symbolic link to one:
+/// never a FIFO or a device) of at most [`MAX_RESULTS_BYTES`], and it is parsed as it is
+/// read, never held whole in memory.
 pub fn read_results_header(path: &Path) -> Result<Results> {
-    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let results: Results = serde_json::from_slice(&bytes)
-        .with_context(|| format!("{}: not a planfig results file", path.display()))?;
+    let mut file = crate::fsutil::open_regular(path, MAX_RESULTS_BYTES)?;
+    let parsed: serde_json::Result<Results> =
+        serde_json::from_reader(std::io::BufReader::with_capacity(1 << 16, &mut file));
+    if file.exceeded() {
+        return Err(file.too_large().into());
+    }
+    let results =
+        parsed.with_context(|| format!("{}: not a planfig results file", path.display()))?;
     if let Some(f) = &results.runs_file
         && f.path != ResultFile::RunsJsonl.file_name()
     {
@@ -190,5 +205,6 @@ pub fn read_results_header(path: &Path) -> Result<Results> {
             f.path
         );
     }
+    super::verify::verify(&results, path)?;
     Ok(results)
 }

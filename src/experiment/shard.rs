@@ -8,9 +8,8 @@ pub mod streamed;
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 
-use super::{Reference, Results, RunOptions};
+use super::{KeepPaths, Reference, Results, RunOptions};
 use crate::planner::PlannerKind;
 use crate::scene::Scene;
 
@@ -45,6 +44,12 @@ pub enum ShardError {
     /// Shards of different experiments, planfig versions or shard counts.
     #[error("{0} and {1} come from different {2}; merge only shards of one sharded run")]
     Mismatch(String, String, &'static str),
+    /// Shards written with different `--keep-paths`.
+    #[error(
+        "{0} and {1} were written with different --keep-paths ({2} and {3}); their point lists \
+         would mix: merge only shards of one sharded run"
+    )]
+    KeepPaths(String, String, String, String),
     /// The same shard twice.
     #[error("shard {index}/{count} is given twice: {0} and {1}", index = .2.index, count = .2.count)]
     Duplicate(String, String, Shard),
@@ -52,8 +57,28 @@ pub enum ShardError {
     #[error("missing shard(s) {0} of {1}")]
     Missing(String, u32),
     /// Shards whose runs do not add up to the experiment.
-    #[error("the shards hold {0} runs, the experiment has {1}, or a run is repeated")]
+    #[error("the shards hold {0} runs, but the experiment has {1}")]
     Runs(usize, u64),
+    /// A run that more than one shard holds (or one shard twice).
+    #[error("run {run} of {planner} on {scene} is held more than once by the shards")]
+    Repeated {
+        /// Scene name.
+        scene: String,
+        /// Planner.
+        planner: PlannerKind,
+        /// Run index.
+        run: u32,
+    },
+    /// A run that is not one of the experiment's jobs.
+    #[error("run {run} of {planner} on {scene} is not one of the experiment's jobs")]
+    Stray {
+        /// Scene name.
+        scene: String,
+        /// Planner.
+        planner: PlannerKind,
+        /// Run index.
+        run: u32,
+    },
 }
 
 impl Shard {
@@ -61,10 +86,19 @@ impl Shard {
     pub fn parse(s: &str) -> Result<Shard, ShardError> {
         let bad = || ShardError::Syntax(s.to_string());
         let (i, n) = s.split_once('/').ok_or_else(bad)?;
-        let (index, count): (u32, u32) = (
-            i.trim().parse().map_err(|_| bad())?,
-            n.trim().parse().map_err(|_| bad())?,
+        let (index, count) = (
+            whole(i.trim()).ok_or_else(bad)?,
+            whole(n.trim()).ok_or_else(bad)?,
         );
+        let (index, count) = match (u32::try_from(index), u32::try_from(count)) {
+            (Ok(i), Ok(n)) => (i, n),
+            _ => {
+                return Err(ShardError::Syntax(format!(
+                    "{s}: at most {} shards",
+                    u32::MAX
+                )));
+            }
+        };
         if count == 0 || index >= count {
             return Err(bad());
         }
@@ -73,16 +107,33 @@ impl Shard {
 
     /// The shard a scheduler assigns through the environment (`var` reads a variable):
     /// Slurm job arrays, or a Kubernetes Indexed Job with `count` from `--shard-count`.
+    ///
+    /// A Slurm array must be contiguous (`--array=A-B`): the ID must lie in
+    /// [SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_MAX], and every count given
+    /// (`--shard-count`, SLURM_ARRAY_TASK_COUNT, MAX − MIN + 1) must agree; anything else is
+    /// an error that shows the variables, never a silent `0/1` or a repeated shard.
     pub fn from_env(
         var: impl Fn(&str) -> Option<String>,
         count: Option<u32>,
     ) -> Result<Shard, ShardError> {
+        const SLURM: [&str; 4] = [
+            "SLURM_ARRAY_TASK_ID",
+            "SLURM_ARRAY_TASK_MIN",
+            "SLURM_ARRAY_TASK_MAX",
+            "SLURM_ARRAY_TASK_COUNT",
+        ];
         let num = |name: &str| -> Result<Option<u32>, ShardError> {
-            match var(name) {
-                None => Ok(None),
-                Some(v) => v.trim().parse().map(Some).map_err(|_| {
-                    ShardError::BadEnvironment(format!("{name}={v:?} is not a whole number"))
+            let Some(v) = var(name) else { return Ok(None) };
+            match whole(v.trim()) {
+                Some(n) => u32::try_from(n).map(Some).map_err(|_| {
+                    ShardError::BadEnvironment(format!(
+                        "{name}={v:?} is out of range: at most {}",
+                        u32::MAX
+                    ))
                 }),
+                None => Err(ShardError::BadEnvironment(format!(
+                    "{name}={v:?} is not a whole number"
+                ))),
             }
         };
         let check = |index: u32, count: u32, from: &str| {
@@ -95,21 +146,60 @@ impl Shard {
             }
         };
         if let Some(id) = num("SLURM_ARRAY_TASK_ID")? {
-            if let Some(n) = count.or(num("SLURM_ARRAY_TASK_COUNT")?) {
-                let min = num("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
-                return check(id.saturating_sub(min), n, "SLURM_ARRAY_TASK_ID");
+            let mut shown: Vec<String> = SLURM
+                .iter()
+                .filter_map(|k| Some(format!("{k}={}", var(k)?.trim())))
+                .collect();
+            if let Some(n) = count {
+                shown.push(format!("--shard-count {n}"));
             }
-            if let (Some(min), Some(max)) =
-                (num("SLURM_ARRAY_TASK_MIN")?, num("SLURM_ARRAY_TASK_MAX")?)
-            {
-                let n = max.saturating_sub(min).saturating_add(1);
-                return check(id.saturating_sub(min), n, "SLURM_ARRAY_TASK_ID");
+            let bad = |problem: String| {
+                ShardError::BadEnvironment(format!("{problem} ({})", shown.join(", ")))
+            };
+            let (min, max) = (num("SLURM_ARRAY_TASK_MIN")?, num("SLURM_ARRAY_TASK_MAX")?);
+            let span = match (min, max) {
+                (Some(lo), Some(hi)) if lo > hi => {
+                    return Err(bad(format!(
+                        "SLURM_ARRAY_TASK_MIN {lo} is greater than SLURM_ARRAY_TASK_MAX {hi}"
+                    )));
+                }
+                (Some(lo), Some(hi)) if id < lo || id > hi => {
+                    return Err(bad(format!(
+                        "SLURM_ARRAY_TASK_ID {id} is outside the array's range {lo} to {hi}"
+                    )));
+                }
+                (Some(lo), Some(hi)) => Some(("SLURM_ARRAY_TASK_MIN/MAX", hi - lo + 1)),
+                (Some(lo), None) if id < lo => {
+                    return Err(bad(format!(
+                        "SLURM_ARRAY_TASK_ID {id} is below SLURM_ARRAY_TASK_MIN {lo}"
+                    )));
+                }
+                _ => None,
+            };
+            let counts: Vec<(&str, u32)> = [
+                count.map(|n| ("--shard-count", n)),
+                num("SLURM_ARRAY_TASK_COUNT")?.map(|n| ("SLURM_ARRAY_TASK_COUNT", n)),
+                span,
+            ]
+            .into_iter()
+            .flatten()
+            .collect();
+            let Some(&(_, n)) = counts.first() else {
+                return Err(ShardError::BadEnvironment(
+                    "SLURM_ARRAY_TASK_ID is set but neither SLURM_ARRAY_TASK_COUNT nor \
+                     SLURM_ARRAY_TASK_MIN/MAX (nor --shard-count)"
+                        .into(),
+                ));
+            };
+            if let Some(&(other, m)) = counts.iter().find(|c| c.1 != n) {
+                return Err(bad(format!(
+                    "{} gives {n} shards but {other} gives {m}; planfig needs one contiguous \
+                     array (--array=A-B, no step or list) of exactly the shard count",
+                    counts[0].0
+                )));
             }
-            return Err(ShardError::BadEnvironment(
-                "SLURM_ARRAY_TASK_ID is set but neither SLURM_ARRAY_TASK_COUNT nor \
-                 SLURM_ARRAY_TASK_MIN/MAX (nor --shard-count)"
-                    .into(),
-            ));
+            return check(id - min.unwrap_or(0), n, "SLURM_ARRAY_TASK_ID")
+                .map_err(|e| bad(e.to_string()));
         }
         if let Some(id) = num("JOB_COMPLETION_INDEX")? {
             let n = count.ok_or_else(|| {
@@ -129,6 +219,14 @@ impl Shard {
     }
 }
 
+/// A whole number written in decimal digits only (any size), or `None`.
+fn whole(s: &str) -> Option<u128> {
+    if s.is_empty() || !s.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    Some(s.parse::<u128>().unwrap_or(u128::MAX))
+}
+
 /// What a shard records about itself in `results.json` (`metadata.shard`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ShardInfo {
@@ -140,11 +238,15 @@ pub struct ShardInfo {
     pub fingerprint: String,
     /// The experiment's (scene, planner) groups in job order, with their run counts.
     pub groups: Vec<(String, PlannerKind, u32)>,
+    /// Which runs kept their point lists (`--keep-paths`, resolved): `all`, `figure` or
+    /// `none` (absent in shards written before planfig recorded it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub keep_paths: Option<String>,
 }
 
-/// The fingerprint of an experiment: the scenes as run (overrides applied) and the options
-/// that choose its jobs.
-pub fn fingerprint(scenes: &[Scene], opts: &RunOptions) -> String {
+/// The fingerprint of an experiment: the scenes as run (overrides applied), the options
+/// that choose its jobs, and which runs keep their point lists.
+pub fn fingerprint(scenes: &[Scene], opts: &RunOptions, keep: KeepPaths) -> String {
     let planners: Option<Vec<&str>> = opts
         .planners
         .as_ref()
@@ -154,11 +256,9 @@ pub fn fingerprint(scenes: &[Scene], opts: &RunOptions) -> String {
         "runs": opts.runs,
         "seed": opts.seed,
         "planners": planners,
+        "keep_paths": keep.name(),
     });
-    Sha256::digest(key.to_string().as_bytes())
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
+    crate::fsutil::sha256_hex(key.to_string().as_bytes())
 }
 
 /// What every shard of one run shares, once [`check`] has found them complete and
@@ -200,6 +300,15 @@ pub fn check(shards: &[(String, &Results)]) -> Result<Checked, ShardError> {
                 first_name.clone(),
                 name.clone(),
                 "planfig versions",
+            ));
+        }
+        if info.keep_paths != first_info.keep_paths {
+            let shown = |k: &Option<String>| k.clone().unwrap_or_else(|| "unrecorded".into());
+            return Err(ShardError::KeepPaths(
+                first_name.clone(),
+                name.clone(),
+                shown(&first_info.keep_paths),
+                shown(&info.keep_paths),
             ));
         }
         if info.fingerprint != first_info.fingerprint || info.groups != first_info.groups {
@@ -290,13 +399,35 @@ pub fn merge(shards: Vec<(String, Results)>) -> Result<Results, ShardError> {
     };
     runs.sort_by_key(|r| key(&r.scene, r.planner, r.run));
     figure_runs.sort_by_key(|f| key(&f.scene, f.planner, f.run));
-    let repeated = runs.windows(2).any(|w| {
-        key(&w[0].scene, w[0].planner, w[0].run) == key(&w[1].scene, w[1].planner, w[1].run)
-    });
-    let stray = runs
+    let which = |r: &super::RunRecord| (r.scene.clone(), r.planner, r.run);
+    let runs_of = |scene: &str, planner: PlannerKind| {
+        groups
+            .iter()
+            .find(|g| g.0 == scene && g.1 == planner)
+            .map(|g| g.2)
+    };
+    if let Some(r) = runs
         .iter()
-        .any(|r| !group_of.contains_key(&(r.scene.as_str(), r.planner)));
-    if runs.len() as u64 != expected || repeated || stray {
+        .find(|r| runs_of(&r.scene, r.planner).is_none_or(|n| r.run >= n))
+    {
+        let (scene, planner, run) = which(r);
+        return Err(ShardError::Stray {
+            scene,
+            planner,
+            run,
+        });
+    }
+    if let Some(w) = runs.windows(2).find(|w| {
+        key(&w[0].scene, w[0].planner, w[0].run) == key(&w[1].scene, w[1].planner, w[1].run)
+    }) {
+        let (scene, planner, run) = which(&w[0]);
+        return Err(ShardError::Repeated {
+            scene,
+            planner,
+            run,
+        });
+    }
+    if runs.len() as u64 != expected {
         return Err(ShardError::Runs(runs.len(), expected));
     }
     Ok(Results {

@@ -157,6 +157,15 @@ impl Read for Bounded {
     }
 }
 
+impl io::Seek for Bounded {
+    /// Seeks in the file; the limit applies to the position reached.
+    fn seek(&mut self, pos: io::SeekFrom) -> io::Result<u64> {
+        let p = self.file.seek(pos)?;
+        self.read = p;
+        Ok(p)
+    }
+}
+
 /// Opens `path` for reading: only a regular file (symbolic links followed) of at most
 /// `limit` bytes. The type is checked before opening (opening a FIFO blocks) and again on
 /// the open file (the path may have been replaced in between); the reader stops with an

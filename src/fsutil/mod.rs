@@ -25,6 +25,25 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
         .collect()
 }
 
+/// SHA-256 (lowercase hex) of a regular file's contents, read in pieces; `None` for
+/// anything else (a FIFO is never opened) or when it cannot be read.
+pub fn file_sha256(path: &Path) -> Option<String> {
+    use sha2::Digest;
+    use std::io::Read;
+    let mut f = open_regular(path, u64::MAX - 1).ok()?;
+    let mut h = sha2::Sha256::new();
+    let mut buf = vec![0u8; 1 << 16];
+    loop {
+        match f.read(&mut buf) {
+            Ok(0) => break,
+            Ok(n) => h.update(&buf[..n]),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(_) => return None,
+        }
+    }
+    Some(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
+}
+
 /// Whether a path read from a manifest stays inside its folder: relative, with only normal
 /// components (a hand-edited manifest must not make planfig delete files elsewhere).
 pub fn safe_relative(p: &str) -> bool {

@@ -103,6 +103,9 @@ impl ArtifactInfo {
     }
 }
 
+/// Largest `manifest.json` read back (64 MiB); a larger one is treated as missing.
+pub const MAX_MANIFEST_BYTES: u64 = 64 << 20;
+
 /// The contents of `manifest.json`.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Manifest {
@@ -137,7 +140,8 @@ impl Manifest {
     /// Reads a manifest; `None` when it is missing or unreadable (it is only used to know
     /// what an earlier generation wrote, never trusted for hashes).
     pub fn read(path: &Path) -> Option<Manifest> {
-        serde_json::from_slice(&std::fs::read(path).ok()?).ok()
+        let bytes = crate::fsutil::read_regular(path, MAX_MANIFEST_BYTES).ok()?;
+        serde_json::from_slice(&bytes).ok()
     }
 }
 

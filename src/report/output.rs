@@ -117,9 +117,7 @@ pub fn write_generation(
                 continue;
             }
             // Keep an entry only while it still describes the file.
-            if let Ok(bytes) = std::fs::read(&path)
-                && super::manifest::sha256_hex(&bytes) == a.sha256
-            {
+            if crate::fsutil::file_sha256(&path).is_some_and(|h| h == a.sha256) {
                 kept.push(a);
             }
         }

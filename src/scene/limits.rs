@@ -51,3 +51,19 @@ pub const MAX_NAME_CHARS: usize = 200;
 
 /// Longest `units`, in characters (it is shown in axis titles and tables).
 pub const MAX_UNITS_CHARS: usize = 16;
+
+/// Longest file name, in bytes, that file systems allow (`NAME_MAX`).
+pub const MAX_FILE_NAME_BYTES: usize = 255;
+
+/// The longest output file name derived from a scene's file stem, given the names of the
+/// planners that may run on it: a 2-joint arm's configuration-space figure
+/// `<stem>-<planner>-cspace.png` with the longest planner name, or the longest chart name
+/// `<stem>-convergence.svg`, whichever is longer. The figure and report layers test that
+/// none of their file names is longer.
+pub fn longest_file_name<'a>(stem: &str, planners: impl IntoIterator<Item = &'a str>) -> String {
+    let chart = format!("{stem}-convergence.svg");
+    match planners.into_iter().max_by_key(|p| p.len()) {
+        Some(p) if p.len() + 12 > "-convergence.svg".len() => format!("{stem}-{p}-cspace.png"),
+        _ => chart,
+    }
+}

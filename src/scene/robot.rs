@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::validate::Ctx;
 use super::{ObstacleSpec, Scene, SceneError};
 use crate::geometry::{Obstacle, Point};
+use crate::number::shortest;
 use crate::robot::{Arm, ArmSpace, Collision, DhJoint, MAX_JOINTS, MIN_JOINTS, V3};
 
 /// An arm scene without a `[planner] step` steps this fraction of the diagonal of its joint
@@ -148,7 +149,10 @@ pub(super) fn validate_robot(
             if v.abs() > MAX_JOINT_LIMIT {
                 return Err(cx.err(
                     item(f),
-                    format!("must be within ±{MAX_JOINT_LIMIT:.4} rad, got {v}"),
+                    format!(
+                        "must be within ±{MAX_JOINT_LIMIT:.4} rad, got {}",
+                        shortest(v)
+                    ),
                 ));
             }
         }
@@ -157,7 +161,7 @@ pub(super) fn validate_robot(
                 if v != 0.0 {
                     return Err(cx.err(
                         item(f),
-                        format!("must be 0 for a planar arm (dim = 2), got {v}"),
+                        format!("must be 0 for a planar arm (dim = 2), got {}", shortest(v)),
                     ));
                 }
             }
@@ -167,14 +171,21 @@ pub(super) fn validate_robot(
             if v.abs() > MAX_JOINT_LIMIT {
                 return Err(cx.err(
                     item(f),
-                    format!("must be within ±{MAX_JOINT_LIMIT:.4} rad, got {v}"),
+                    format!(
+                        "must be within ±{MAX_JOINT_LIMIT:.4} rad, got {}",
+                        shortest(v)
+                    ),
                 ));
             }
         }
         if j.min >= j.max {
             return Err(cx.err(
                 format!("robot.joint[{i}]"),
-                format!("min must be below max, got min {} >= max {}", j.min, j.max),
+                format!(
+                    "min must be below max, got min {} >= max {}",
+                    shortest(j.min),
+                    shortest(j.max)
+                ),
             ));
         }
     }
@@ -191,8 +202,10 @@ pub(super) fn validate_robot(
                 return Err(cx.err(
                     format!("{item}[{i}]"),
                     format!(
-                        "{v} rad is outside joint {i}'s limits [{}, {}]",
-                        j.min, j.max
+                        "{} rad is outside joint {i}'s limits [{}, {}]",
+                        shortest(*v),
+                        shortest(j.min),
+                        shortest(j.max)
                     ),
                 ));
             }

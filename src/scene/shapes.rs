@@ -3,6 +3,7 @@
 
 use super::validate::Ctx;
 use super::{ObstacleSpec, RawObstacle, Scene, SceneError, to_point};
+use crate::number::shortest;
 
 /// Validates one `[[obstacle]]` of a `dim`-dimensional scene.
 pub(super) fn validate_obstacle(
@@ -65,7 +66,8 @@ pub(super) fn validate_obstacle(
                         format!(
                             "min must be below max on every axis, but axis {i} has min {} >= \
                              max {}",
-                            min[i], max[i]
+                            shortest(min[i]),
+                            shortest(max[i])
                         ),
                     ));
                 }

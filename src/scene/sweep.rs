@@ -7,7 +7,9 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::limits::MAX_ITERATIONS;
 use super::{RawScene, Scene, SceneError, validate};
+use crate::number::shortest;
 
 /// The `[planner]` parameters a sweep may vary.
 pub const SWEEP_KEYS: [&str; 7] = [
@@ -34,11 +36,12 @@ pub struct Variant {
 }
 
 impl Variant {
-    /// `k=0.5,step=10`.
+    /// `k=0.5,step=10`: each value in the shortest form that reads back exactly
+    /// ([`shortest`]: `1e-250`, `2e4`).
     pub fn label(&self) -> String {
         self.params
             .iter()
-            .map(|(k, v)| format!("{k}={v}"))
+            .map(|(k, v)| format!("{k}={}", shortest(*v)))
             .collect::<Vec<_>>()
             .join(",")
     }
@@ -113,26 +116,29 @@ pub(super) fn expand(mut raw: RawScene, path: &Path) -> Result<Vec<Scene>, Scene
             ));
         }
         for (i, v) in values.iter().enumerate() {
+            let (item, shown) = (format!("{item}[{i}]"), shortest(*v));
             if !v.is_finite() {
+                return Err(err(path, item, format!("must be finite, got {shown}")));
+            }
+            if key == "budget_iterations" && v.fract() != 0.0 {
                 return Err(err(
                     path,
-                    format!("{item}[{i}]"),
-                    format!("must be finite, got {v}"),
+                    item,
+                    format!("must be a whole number of iterations, got {shown}"),
                 ));
             }
-            if key == "budget_iterations" && !(v.fract() == 0.0 && *v >= 1.0 && *v <= 1e18) {
+            if key == "budget_iterations" && !(1.0..=MAX_ITERATIONS as f64).contains(v) {
                 return Err(err(
                     path,
-                    format!("{item}[{i}]"),
-                    format!("must be a whole number of iterations, got {v}"),
+                    item,
+                    format!(
+                        "must be between 1 and {MAX_ITERATIONS} iterations (the tree is held \
+                         in memory), got {shown}"
+                    ),
                 ));
             }
             if values[..i].contains(v) {
-                return Err(err(
-                    path,
-                    format!("{item}[{i}]"),
-                    format!("{v} is listed twice"),
-                ));
+                return Err(err(path, item, format!("{shown} is listed twice")));
             }
         }
         total = total.saturating_mul(values.len());
@@ -186,6 +192,7 @@ pub(super) fn expand(mut raw: RawScene, path: &Path) -> Result<Vec<Scene>, Scene
             other => other,
         })?;
         scene.name = format!("{base_name}@{label}");
+        validate::check_file_names(path, &scene.name, &scene.experiment.planners)?;
         scene.title = format!("{base_title} ({})", label.replace(',', ", "));
         scene.sweep = Some(variant);
         out.push(scene);
@@ -251,7 +258,7 @@ radius = 10.0
             ("k = [1.0, 1.0]", "sweep.k[1]"),
             ("budget_iterations = [10.5]", "sweep.budget_iterations[0]"),
             ("step = [10.0, -1.0]", "sweep (step=-1): planner.step"),
-            ("k = [5000.0]", "sweep (k=5000): planner.k"),
+            ("k = [5000.0]", "sweep (k=5e3): planner.k"),
         ] {
             match parse(sweep) {
                 Err(SceneError::Invalid { item: got, .. }) => assert_eq!(got, item, "{sweep}"),

@@ -7,6 +7,7 @@ use std::path::Path;
 use super::limits::*;
 use super::shapes::{check_endpoints, validate_obstacle};
 use super::{RawScene, Scene, SceneError, default_units, valid_name};
+use crate::number::shortest;
 use crate::planner::PlannerKind;
 
 /// `v` in scientific notation with at most six significant digits, for messages.
@@ -33,7 +34,10 @@ impl Ctx<'_> {
         if v.is_finite() {
             Ok(())
         } else {
-            Err(self.err(item, format!("must be a finite number, got {v}")))
+            Err(self.err(
+                item,
+                format!("must be a finite number, got {}", shortest(v)),
+            ))
         }
     }
 
@@ -42,7 +46,7 @@ impl Ctx<'_> {
         if v > 0.0 {
             Ok(())
         } else {
-            Err(self.err(item, format!("must be positive, got {v}")))
+            Err(self.err(item, format!("must be positive, got {}", shortest(v))))
         }
     }
 
@@ -167,7 +171,9 @@ fn validate_bounds(cx: &Ctx, min: &[f64], max: &[f64], dim: usize) -> Result<f64
             return Err(cx.err(
                 "bounds",
                 format!(
-                    "min must be below max on every axis, but axis {i} has min {lo} >= max {hi}"
+                    "min must be below max on every axis, but axis {i} has min {} >= max {}",
+                    shortest(lo),
+                    shortest(hi)
                 ),
             ));
         }
@@ -177,10 +183,12 @@ fn validate_bounds(cx: &Ctx, min: &[f64], max: &[f64], dim: usize) -> Result<f64
             return Err(cx.err(
                 "bounds",
                 format!(
-                    "axis {i} is only {} wide (from {lo} to {hi}), too narrow to plan and draw: \
+                    "axis {i} is only {} wide (from {} to {}), too narrow to plan and draw: \
                      it must be at least {MIN_WIDTH:e} and at least {MIN_RELATIVE_WIDTH:e} × \
                      its largest coordinate magnitude, here {}",
                     sci(width),
+                    shortest(lo),
+                    shortest(hi),
                     sci(needed)
                 ),
             ));
@@ -197,7 +205,7 @@ fn validate_planner(cx: &Ctx, raw: &RawScene, diag: f64) -> Result<(), SceneErro
     if p.k < 0.0 || p.k > MAX_K {
         return Err(cx.err(
             "planner.k",
-            format!("must be between 0 and {MAX_K}, got {}", p.k),
+            format!("must be between 0 and {MAX_K}, got {}", shortest(p.k)),
         ));
     }
     if let Some(t) = p.goal_tolerance {
@@ -250,7 +258,7 @@ fn validate_planner(cx: &Ctx, raw: &RawScene, diag: f64) -> Result<(), SceneErro
     if p.clearance < 0.0 {
         return Err(cx.err(
             "planner.clearance",
-            format!("must not be negative, got {}", p.clearance),
+            format!("must not be negative, got {}", shortest(p.clearance)),
         ));
     }
     Ok(())
@@ -327,7 +335,7 @@ fn validate_paper_and_figure(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError>
     if f.elevation.abs() >= 90.0 {
         return Err(cx.err(
             "figure.elevation",
-            format!("must be between -90 and 90, got {}", f.elevation),
+            format!("must be between -90 and 90, got {}", shortest(f.elevation)),
         ));
     }
     cx.positive("figure.distance", f.distance)?;
@@ -337,15 +345,59 @@ fn validate_paper_and_figure(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError>
             format!(
                 "must be greater than {MIN_FIGURE_DISTANCE} and at most {MAX_FIGURE_DISTANCE} \
                  (× the bounds' diagonal) for the map to be drawn, got {}",
-                f.distance
+                shortest(f.distance)
             ),
         ));
     }
     Ok(())
 }
 
+/// Checks that every output file name derived from the scene name `name` (a variant's name
+/// included) fits in [`MAX_FILE_NAME_BYTES`], counting every registered planner and every
+/// one `planners` names: what `check` passes, `figures` can write.
+pub(super) fn check_file_names(
+    path: &Path,
+    name: &str,
+    planners: &[String],
+) -> Result<(), SceneError> {
+    let stem = super::sweep::file_stem(name);
+    let names = PlannerKind::ALL
+        .iter()
+        .map(|p| p.name())
+        .chain(planners.iter().map(String::as_str));
+    let longest = longest_file_name(&stem, names);
+    if longest.len() <= MAX_FILE_NAME_BYTES {
+        return Ok(());
+    }
+    Err(SceneError::Invalid {
+        path: path.to_path_buf(),
+        item: "name".into(),
+        problem: format!(
+            "{name:?} is {} characters long, so its longest output file name, {longest:?}, \
+             would be {} bytes: file systems allow {MAX_FILE_NAME_BYTES}; shorten the name{}",
+            name.len(),
+            longest.len(),
+            if name.contains('@') {
+                " or the swept values"
+            } else {
+                ""
+            }
+        ),
+    })
+}
+
 /// Validates a parsed scene; `path` is used in error messages.
-pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneError> {
+pub(super) fn validate(raw: RawScene, path: &Path) -> Result<Scene, SceneError> {
+    validate_with(raw, None, path)
+}
+
+/// Validates a scene whose map (if any) is `loaded` instead of named by `raw.map`: the same
+/// rules, for a scene read back from a results file.
+pub(super) fn validate_with(
+    mut raw: RawScene,
+    loaded: Option<super::map::MapSpec>,
+    path: &Path,
+) -> Result<Scene, SceneError> {
     let cx = Ctx { path };
     validate_name(&cx, &raw.name)?;
     if let Some(t) = &raw.title {
@@ -358,19 +410,21 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
     if dim != 2 && dim != 3 {
         return Err(cx.err("dim", format!("must be 2 or 3, got {dim}")));
     }
-    if raw.robot.is_some() && raw.map.is_some() {
+    let has_map = raw.map.is_some() || loaded.is_some();
+    if raw.robot.is_some() && has_map {
         return Err(cx.err(
             "map",
             "an arm ([robot]) among occupancy-grid cells is not supported; give the obstacles \
              as [[obstacle]]",
         ));
     }
-    let map = match &raw.map {
-        Some(_) if dim != 2 => {
-            return Err(cx.err("map", "occupancy-grid maps are 2D: use dim = 2"));
-        }
-        Some(m) => Some(super::map::load(m, path)?),
-        None => None,
+    if has_map && dim != 2 {
+        return Err(cx.err("map", "occupancy-grid maps are 2D: use dim = 2"));
+    }
+    let map = match (&raw.map, loaded) {
+        (_, Some(m)) => Some(super::map::check_loaded(&cx, m)?),
+        (Some(m), None) => Some(super::map::load(m, path)?),
+        (None, None) => None,
     };
     let (bmin, bmax) = match (&raw.bounds, &map) {
         (Some(b), _) => (b.min.clone(), b.max.clone()),
@@ -447,5 +501,6 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
     } else {
         check_endpoints(&cx, &scene)?;
     }
+    check_file_names(path, &scene.name, &scene.experiment.planners)?;
     Ok(scene)
 }

@@ -7,7 +7,10 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::{ExportError, Log};
-use crate::fsutil::{OutputDir, safe_relative, sha256_hex, write_atomic};
+use crate::fsutil::{OutputDir, file_sha256, safe_relative, sha256_hex, write_atomic};
+
+/// Largest manifest read back (64 MiB); a larger one is treated as missing.
+const MAX_MANIFEST_BYTES: u64 = 64 << 20;
 
 /// The manifest's file name in the export folder.
 pub const MANIFEST: &str = "ompl-manifest.json";
@@ -38,7 +41,7 @@ impl OmplManifest {
     /// Reads a manifest; `None` when it is missing or unreadable (then no earlier log is
     /// known, and none is removed).
     pub fn read(path: &Path) -> Option<OmplManifest> {
-        let bytes = crate::fsutil::read_regular(path, 64 << 20).ok()?;
+        let bytes = crate::fsutil::read_regular(path, MAX_MANIFEST_BYTES).ok()?;
         serde_json::from_slice(&bytes).ok()
     }
 }
@@ -51,7 +54,7 @@ fn io_err(what: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> Exp
 /// Whether `path` still holds exactly what the manifest says planfig wrote there.
 fn unchanged(path: &Path, entry: &WrittenLog) -> bool {
     std::fs::symlink_metadata(path).is_ok_and(|m| m.is_file() && m.len() == entry.bytes)
-        && std::fs::read(path).is_ok_and(|b| sha256_hex(&b) == entry.sha256)
+        && file_sha256(path).is_some_and(|h| h == entry.sha256)
 }
 
 /// Writes the logs into `dir` as one generation ([`OutputDir`]): every `<scene>.log`

@@ -1,0 +1,149 @@
+//! Saved results checked before anything uses them: every scene with exactly the rules of a
+//! scene file ([`Scene::revalidate`]), and every recorded run, path and tree against its
+//! scene's dimension, so that a tampered or damaged `results.json` ends in a message that
+//! names the scene, the planner, the run and the field, never in a panic while drawing.
+
+use std::path::Path;
+
+use anyhow::{Result, anyhow, bail};
+
+use super::{FigureRun, RecordedTree, Results, RunRecord};
+use crate::scene::{Scene, SceneError};
+
+/// Checks the scenes, the embedded run records and the figure runs of `results`, read from
+/// `file` (named in messages).
+pub fn verify(results: &Results, file: &Path) -> Result<()> {
+    for (i, s) in results.scenes.iter().enumerate() {
+        if results.scenes[..i].iter().any(|t| t.name == s.name) {
+            bail!(
+                "{}: scenes[{i}]: scene {:?} appears twice",
+                file.display(),
+                s.name
+            );
+        }
+        s.revalidate(file).map_err(|e| match e {
+            SceneError::Invalid { item, problem, .. } => anyhow!(
+                "{}: scene {:?} (scenes[{i}]): {item}: {problem}",
+                file.display(),
+                s.name
+            ),
+            other => anyhow!("scene {:?} (scenes[{i}]): {other}", s.name),
+        })?;
+    }
+    verify_runs(results, &results.runs, file)?;
+    for f in &results.figure_runs {
+        verify_figure_run(results, f, file)?;
+    }
+    Ok(())
+}
+
+/// The scene a run names, or an error naming the run.
+fn scene_of<'a>(results: &'a Results, scene: &str, what: &str, file: &Path) -> Result<&'a Scene> {
+    results.scene(scene).ok_or_else(|| {
+        anyhow!(
+            "{}: {what} names scene {scene:?}, which the results do not describe",
+            file.display()
+        )
+    })
+}
+
+/// Checks run records (embedded, or read from `runs.jsonl`) against the scenes of `results`.
+pub fn verify_runs(results: &Results, runs: &[RunRecord], file: &Path) -> Result<()> {
+    for r in runs {
+        let what = format!("run {} of {}", r.run, r.planner);
+        let scene = scene_of(results, &r.scene, &what, file)?;
+        check_record(scene, r).map_err(|(field, problem)| {
+            anyhow!(
+                "{}: scene {:?}, planner {}, run {}: {field}: {problem}",
+                file.display(),
+                r.scene,
+                r.planner,
+                r.run
+            )
+        })?;
+    }
+    Ok(())
+}
+
+fn verify_figure_run(results: &Results, f: &FigureRun, file: &Path) -> Result<()> {
+    let what = format!("figure_runs: run {} of {}", f.run, f.planner);
+    let scene = scene_of(results, &f.scene, &what, file)?;
+    for (k, t) in f.trees.iter().enumerate() {
+        check_tree(scene.state_dim(), t).map_err(|(field, problem)| {
+            anyhow!(
+                "{}: scene {:?}, planner {}, run {}: figure_runs trees[{k}].{field}: {problem}",
+                file.display(),
+                f.scene,
+                f.planner,
+                f.run
+            )
+        })?;
+    }
+    Ok(())
+}
+
+type Problem = (String, String);
+
+/// Every point of `points` has `dim` coordinates.
+fn check_points(field: &str, points: &[Vec<f64>], dim: usize) -> Result<(), Problem> {
+    match points.iter().position(|p| p.len() != dim) {
+        None => Ok(()),
+        Some(i) => Err((
+            format!("{field}[{i}]"),
+            format!(
+                "has {} coordinates, but the scene's states have {dim}",
+                points[i].len()
+            ),
+        )),
+    }
+}
+
+/// A record's paths have the scene's state dimension (the end-effector path its workspace
+/// dimension), and its success, status and path agree.
+pub fn check_record(scene: &Scene, r: &RunRecord) -> Result<(), Problem> {
+    if !r.is_consistent() {
+        return Err((
+            "success".into(),
+            format!(
+                "{} disagrees with status {:?} and a path that is {}",
+                r.success,
+                r.status,
+                if r.path.is_some() { "present" } else { "null" }
+            ),
+        ));
+    }
+    let Some(p) = &r.path else { return Ok(()) };
+    let dim = scene.state_dim();
+    check_points("path.path_raw", &p.path_raw, dim)?;
+    check_points("path.path_pruned", &p.path_pruned, dim)?;
+    check_points("path.path_smoothed", &p.path_smoothed, dim)?;
+    if let Some(ee) = &p.ee_path_smoothed {
+        check_points("path.ee_path_smoothed", ee, scene.dim)?;
+    }
+    Ok(())
+}
+
+/// A tree has one parent per node, each an existing node, and nodes of the state dimension.
+pub fn check_tree(dim: usize, t: &RecordedTree) -> Result<(), Problem> {
+    if t.parents.len() != t.nodes.len() {
+        return Err((
+            "parents".into(),
+            format!(
+                "has {} entries for {} nodes (one parent per node)",
+                t.parents.len(),
+                t.nodes.len()
+            ),
+        ));
+    }
+    if let Some(i) = t.parents.iter().position(|&p| p as usize >= t.nodes.len()) {
+        return Err((
+            format!("parents[{i}]"),
+            format!(
+                "is {}, but the tree has nodes 0 to {}",
+                t.parents[i],
+                t.nodes.len().saturating_sub(1)
+            ),
+        ));
+    }
+    check_points("nodes", &t.nodes, dim)
+}

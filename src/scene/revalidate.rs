@@ -1,0 +1,85 @@
+//! A scene read back from a results file, checked with exactly the rules of a scene file:
+//! it is turned back into the raw form a scene file parses into (its map already loaded)
+//! and validated again, so that a hand-edited `results.json` cannot bring a scene that no
+//! scene file could (dim 7, inverted bounds, a negative radius) to the figures.
+
+use std::path::Path;
+
+use super::sweep::valid_scene_name;
+use super::validate::{check_file_names, validate_with};
+use super::{ObstacleSpec, RawBounds, RawObstacle, RawScene, Scene, SceneError};
+
+/// The raw form of an obstacle, as a scene file writes it.
+fn raw_obstacle(o: &ObstacleSpec, dim: usize) -> RawObstacle {
+    match o {
+        ObstacleSpec::Ball { center, radius } => RawObstacle {
+            shape: if dim == 3 { "sphere" } else { "circle" }.into(),
+            center: Some(center.clone()),
+            radius: Some(*radius),
+            ..RawObstacle::default()
+        },
+        ObstacleSpec::Box { min, max } => RawObstacle {
+            shape: "box".into(),
+            min: Some(min.clone()),
+            max: Some(max.clone()),
+            ..RawObstacle::default()
+        },
+    }
+}
+
+impl Scene {
+    /// Validates this scene again with every rule a scene file meets, and its name as a
+    /// scene's or a sweep variant's (with the file-name limits that `check` applies); `file`
+    /// (the results file) is named in errors.
+    pub fn revalidate(&self, file: &Path) -> Result<(), SceneError> {
+        let invalid = |item: &str, problem: String| SceneError::Invalid {
+            path: file.to_path_buf(),
+            item: item.into(),
+            problem,
+        };
+        let base = match &self.sweep {
+            Some(v) => {
+                if !valid_scene_name(&self.name) || !self.name.starts_with(&format!("{}@", v.base))
+                {
+                    return Err(invalid(
+                        "name",
+                        format!(
+                            "{:?} is not a variant name of sweep base {:?} \
+                             (<base>@<key>=<value>,...)",
+                            self.name, v.base
+                        ),
+                    ));
+                }
+                v.base.clone()
+            }
+            None => self.name.clone(),
+        };
+        let raw = RawScene {
+            name: base,
+            title: Some(self.title.clone()),
+            units: Some(self.units.clone()),
+            dim: self.dim,
+            bounds: Some(RawBounds {
+                min: self.bounds_min.clone(),
+                max: self.bounds_max.clone(),
+            }),
+            start: self.start.clone(),
+            goal: self.goal.clone(),
+            obstacle: self
+                .obstacles
+                .iter()
+                .map(|o| raw_obstacle(o, self.dim))
+                .collect(),
+            planner: self.planner.clone(),
+            experiment: self.experiment.clone(),
+            paper: self.paper.clone(),
+            figure: self.figure.clone(),
+            sweep: Default::default(),
+            map: None,
+            robot: self.robot.clone(),
+            step_given: true,
+        };
+        let scene = validate_with(raw, self.map.clone(), file)?;
+        check_file_names(file, &self.name, &scene.experiment.planners)
+    }
+}
