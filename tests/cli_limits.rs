@@ -225,3 +225,62 @@ fn a_tiny_rrt_connect_step_still_ends_at_the_time_limit() {
     let runs = std::fs::read_to_string(out.join("runs.jsonl")).unwrap();
     assert!(runs.contains("\"status\":\"max_time\""), "{runs}");
 }
+
+/// Messages state the real problem in few characters: numbers in their shortest exact form
+/// (never 300 digits), a range as a range, the root folder as the root folder. The test
+/// binary, or `PLANFIG_TEST_BIN` (the build before a fix, to see it fail).
+#[test]
+fn messages_name_the_real_problem() {
+    let bin = std::env::var_os("PLANFIG_TEST_BIN")
+        .unwrap_or_else(|| env!("CARGO_BIN_EXE_planfig").into());
+    let run = |args: &[&str]| {
+        let o = Command::new(&bin).args(args).output().unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = |name: &str, edit: &dyn Fn(&str) -> String| {
+        let f = tmp.path().join(format!("{name}.toml"));
+        std::fs::write(&f, edit(WALLED)).unwrap();
+        f
+    };
+    let cases: Vec<(&str, Box<dyn Fn(&str) -> String>, &str)> = vec![
+        (
+            "tiny-width",
+            Box::new(|t| {
+                t.replace("min = [45.0, -1.0]", "min = [1e-300, -1.0]")
+                    .replace("max = [55.0, 101.0]", "max = [-1e-300, 101.0]")
+            }),
+            "axis 0 has min 1e-300 >= max -1e-300",
+        ),
+        (
+            "tiny-k",
+            Box::new(|t| t.replace("[planner]", "[planner]\nk = -1e-300")),
+            "planner.k: must be between 0 and 1000, got -1e-300",
+        ),
+        (
+            "tiny-clearance",
+            Box::new(|t| t.replace("[planner]", "[planner]\nclearance = -1e-300")),
+            "planner.clearance: must not be negative, got -1e-300",
+        ),
+        (
+            "zero-budget",
+            Box::new(|t| format!("{t}[sweep]\nbudget_iterations = [0.0]\n")),
+            "sweep.budget_iterations[0]: must be between 1 and 100000000 iterations",
+        ),
+    ];
+    for (name, edit, says) in &cases {
+        let (code, err) = run(&["check", s(&scene(name, edit))]);
+        assert_eq!(code, Some(2), "{name}: {err}");
+        assert!(err.contains(says), "{name}: {err}");
+        assert!(err.len() < 400, "{name}: {} characters: {err}", err.len());
+        assert!(!err.contains("whole number"), "{name}: {err}");
+    }
+    let ok = scene("ok", &|t| t.to_string());
+    let (code, err) = run(&["run", s(&ok), "--out", "/"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("/ is the root folder"), "{err}");
+    assert!(!err.contains("not a directory"), "{err}");
+}

@@ -353,3 +353,106 @@ fn moving_ai_figures_put_row_zero_at_the_top_and_ros_figures_do_not() {
         assert_eq!((high - area.y0).abs() < 1e-6, !y_down, "{file}");
     }
 }
+
+/// `planfig check` of a scene on `map` (in `dir`), by the test binary or `PLANFIG_TEST_BIN`
+/// (the build before a fix, to see the test fail): exit code and stderr.
+fn check_map(dir: &Path, map: &str) -> (Option<i32>, String) {
+    let f = write(
+        dir,
+        "c.toml",
+        scene_text(map, [0.25, 0.25], [1.25, 0.25], "").as_bytes(),
+    );
+    let bin = std::env::var_os("PLANFIG_TEST_BIN")
+        .unwrap_or_else(|| env!("CARGO_BIN_EXE_planfig").into());
+    let o = std::process::Command::new(bin)
+        .arg("check")
+        .arg(&f)
+        .output()
+        .unwrap();
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn map_files_are_read_by_their_formats_rules() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let free = [b"P5\n4 1\n255\n".as_slice(), &[254; 4]].concat();
+    write(d, "m#1.pgm", &free);
+    write(d, "m.pgm", &free);
+    let base = "resolution: 0.5\norigin: [0.0, 0.0, 0.0]\n";
+    for (name, yaml) in [
+        (
+            "quoted.yaml",
+            format!("image: \"m#1.pgm\"  # a comment\n{base}"),
+        ),
+        (
+            "flow.yaml",
+            "{image: m.pgm, resolution: 0.5, origin: [0, 0, 0]}\n".into(),
+        ),
+        (
+            "block.yaml",
+            "image: m.pgm\nresolution: 0.5\norigin:\n  - 0\n  - 0\n  - 0\n".into(),
+        ),
+    ] {
+        write(d, name, yaml.as_bytes());
+        let (code, err) = check_map(d, name);
+        assert_eq!(code, Some(0), "{name}: {err}");
+    }
+    // A sample above its header's maxval (100), at column 2 of the single row.
+    write(
+        d,
+        "over.pgm",
+        &[b"P5\n4 1\n100\n".as_slice(), &[99, 100, 101, 0]].concat(),
+    );
+    write(
+        d,
+        "over.yaml",
+        format!("image: over.pgm\n{base}").as_bytes(),
+    );
+    write(
+        d,
+        "dup.yaml",
+        format!("image: m.pgm\n{base}resolution: 0.25\n").as_bytes(),
+    );
+    write(
+        d,
+        "indent.yaml",
+        format!("image: m.pgm\n  {base}").as_bytes(),
+    );
+    write(
+        d,
+        "hex.map",
+        b"type hexagonal\nheight 1\nwidth 3\nmap\n...\n",
+    );
+    write(
+        d,
+        "neg.map",
+        b"type octile\nheight -20\nwidth 3\nmap\n...\n",
+    );
+    for (map, says) in [
+        (
+            "over.yaml",
+            "pixel (column 2, row 0) is 101, above the header's maxval 100",
+        ),
+        (
+            "dup.yaml",
+            "dup.yaml: resolution: is given twice (lines 2 and 4)",
+        ),
+        ("indent.yaml", "indent.yaml: yaml: line 2"),
+        (
+            "hex.map",
+            "hex.map: type: \"hexagonal\" is not a Moving AI map type",
+        ),
+        (
+            "neg.map",
+            "neg.map: height: must be a whole number of cells (1 to 16000000), got \"-20\"",
+        ),
+    ] {
+        let (code, err) = check_map(d, map);
+        assert_eq!(code, Some(2), "{map}: {err}");
+        assert!(err.contains(says), "{map}: {err}");
+    }
+}
