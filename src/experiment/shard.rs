@@ -503,5 +503,36 @@ mod tests {
             Shard::from_env(env(&[("SLURM_ARRAY_TASK_ID", "x")]), None),
             Err(ShardError::BadEnvironment(_))
         ));
+        // Inconsistent arrays are errors that show the variables, never 0/1 or a repeat.
+        const ID: &str = "SLURM_ARRAY_TASK_ID";
+        const INVERTED: &[(&str, &str)] = &[
+            (ID, "3"),
+            ("SLURM_ARRAY_TASK_MIN", "5"),
+            ("SLURM_ARRAY_TASK_MAX", "2"),
+        ];
+        const OUTSIDE: &[(&str, &str)] = &[
+            (ID, "0"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+            ("SLURM_ARRAY_TASK_MAX", "8"),
+        ];
+        const COUNTS: &[(&str, &str)] = &[(ID, "1"), ("SLURM_ARRAY_TASK_COUNT", "2")];
+        for (vars, count, says) in [
+            (INVERTED, None, "is greater than"),
+            (OUTSIDE, None, "outside"),
+            (COUNTS, Some(3), "gives 3 shards but"),
+        ] {
+            match Shard::from_env(env(vars), count) {
+                Err(ShardError::BadEnvironment(m)) => {
+                    assert!(
+                        m.contains(says) && m.contains("SLURM_ARRAY_TASK_ID="),
+                        "{m}"
+                    )
+                }
+                other => panic!("{vars:?}: {other:?}"),
+            }
+        }
+        // Agreeing counts are fine.
+        let s = Shard::from_env(env(&[(ID, "2"), ("SLURM_ARRAY_TASK_COUNT", "3")]), Some(3));
+        assert_eq!(s, Ok(Shard { index: 2, count: 3 }));
     }
 }

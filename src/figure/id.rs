@@ -54,3 +54,41 @@ pub struct BuiltFigure {
     /// The display list.
     pub figure: Figure,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::limits::longest_file_name;
+
+    /// No figure file name is longer than the longest one `check` counts.
+    #[test]
+    fn figure_names_fit_the_longest_name_check_counts() {
+        let scene = "s@k=1e-250,step=12.5".to_string();
+        let longest = longest_file_name(
+            &file_stem(&scene),
+            PlannerKind::ALL.iter().map(|p| p.name()),
+        );
+        for p in PlannerKind::ALL {
+            for kind in [
+                FigureKind::Planner(p),
+                FigureKind::Compare,
+                FigureKind::CSpace(p),
+            ] {
+                let stem = FigureId {
+                    scene: scene.clone(),
+                    kind,
+                }
+                .stem();
+                for ext in ["png", "svg", "pdf"] {
+                    let name = format!("{stem}.{ext}");
+                    assert!(
+                        name.len() <= longest.len(),
+                        "{name} is longer than {longest}"
+                    );
+                }
+            }
+        }
+        // The cspace figure of the longest planner name is the longest: the check is exact.
+        assert!(longest.ends_with("-cspace.png"), "{longest}");
+    }
+}

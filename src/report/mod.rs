@@ -155,3 +155,37 @@ pub fn figure_artifacts(figures: &[FigureFile]) -> Vec<Artifact> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::charts::{Chart, ChartKind};
+    use crate::planner::PlannerKind;
+    use crate::scene::limits::longest_file_name;
+
+    /// No chart file name is longer than the longest one `check` counts.
+    #[test]
+    fn chart_names_fit_the_longest_name_check_counts() {
+        let scene = "s@k=1e-250".to_string();
+        let stem = crate::scene::sweep::file_stem(&scene);
+        let longest = longest_file_name(&stem, PlannerKind::ALL.iter().map(|p| p.name()));
+        let no_planners = longest_file_name(&stem, []);
+        for kind in ChartKind::ALL.into_iter().chain([ChartKind::Sweep]) {
+            let chart = Chart {
+                scene: scene.clone(),
+                kind,
+                caption: String::new(),
+                png: Vec::new(),
+                svg: String::new(),
+            };
+            for ext in ["png", "svg", "pdf"] {
+                let name = format!("{}.{ext}", chart.stem());
+                assert!(name.len() <= no_planners.len(), "{name} > {no_planners}");
+                assert!(name.len() <= longest.len());
+            }
+        }
+        assert!(
+            format!("{stem}.log").len() <= longest.len(),
+            "export-ompl's log"
+        );
+    }
+}
