@@ -11,6 +11,7 @@ mod files;
 pub mod generate;
 pub mod limits;
 pub mod map;
+mod names;
 mod revalidate;
 pub mod robot;
 mod shapes;
@@ -45,37 +46,11 @@ pub enum SceneError {
         /// The parser's message, with line and column.
         message: String,
     },
-    /// The path is not a regular file (a FIFO, a device, a directory, ...): reading it could
-    /// block or never end.
-    #[error("{path}: cannot read: {kind}, not a regular file")]
-    NotAFile {
-        /// The scene file.
-        path: PathBuf,
-        /// What it is instead, e.g. `a FIFO`.
-        kind: String,
-    },
-    /// A symbolic link whose target does not exist or that loops.
-    #[error("{path}: cannot read: dangling or looping symbolic link (to {}): {error}", .target.display())]
-    BrokenLink {
-        /// The link.
-        path: PathBuf,
-        /// What the link points to.
-        target: PathBuf,
-        /// Why it cannot be followed.
-        error: std::io::Error,
-    },
-    /// The file is larger than [`MAX_SCENE_BYTES`].
-    #[error(
-        "{path}: cannot read: {size} bytes is larger than the limit of {limit} bytes for a scene file"
-    )]
-    TooLarge {
-        /// The scene file.
-        path: PathBuf,
-        /// Its size in bytes (or the number read before giving up).
-        size: u64,
-        /// The limit.
-        limit: u64,
-    },
+    /// The path is not a regular file (a FIFO, a device, a directory, ...: reading it could
+    /// block or never end), a dangling or looping symbolic link, or larger than
+    /// [`MAX_SCENE_BYTES`].
+    #[error(transparent)]
+    File(#[from] crate::fsutil::InputError),
     /// The TOML is well formed but a value is not acceptable.
     #[error("{path}: {item}: {problem}")]
     Invalid {

@@ -1,6 +1,8 @@
 //! Limits that keep hostile or careless requests bounded: the run count, the worker
 //! threads and the per-run wall-clock budget.
 
+mod common;
+
 use std::path::Path;
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
@@ -231,10 +233,8 @@ fn a_tiny_rrt_connect_step_still_ends_at_the_time_limit() {
 /// binary, or `PLANFIG_TEST_BIN` (the build before a fix, to see it fail).
 #[test]
 fn messages_name_the_real_problem() {
-    let bin = std::env::var_os("PLANFIG_TEST_BIN")
-        .unwrap_or_else(|| env!("CARGO_BIN_EXE_planfig").into());
     let run = |args: &[&str]| {
-        let o = Command::new(&bin).args(args).output().unwrap();
+        let o = Command::new(common::bin()).args(args).output().unwrap();
         (
             o.status.code(),
             String::from_utf8_lossy(&o.stderr).into_owned(),
@@ -246,7 +246,8 @@ fn messages_name_the_real_problem() {
         std::fs::write(&f, edit(WALLED)).unwrap();
         f
     };
-    let cases: Vec<(&str, Box<dyn Fn(&str) -> String>, &str)> = vec![
+    type Edit = Box<dyn Fn(&str) -> String>;
+    let cases: Vec<(&str, Edit, &str)> = vec![
         (
             "tiny-width",
             Box::new(|t| {

@@ -296,3 +296,49 @@ fn folder_against_file_exits_2() {
     let o = planfig(&[d.path(), &f]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
 }
+
+#[test]
+fn folder_mode_checks_every_difference_path_before_writing_any() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (e, a, diffs) = (
+        tmp.path().join("e"),
+        tmp.path().join("a"),
+        tmp.path().join("diffs"),
+    );
+    for d in [&e, &a, &diffs] {
+        std::fs::create_dir(d).unwrap();
+    }
+    save(&picture(80, 60), &e.join("x.png"));
+    save(&picture(80, 60), &e.join("y.png"));
+    let mut other = picture(80, 60);
+    for p in other.pixels_mut() {
+        p.0[0] = 255 - p.0[0];
+    }
+    save(&other, &a.join("x.png"));
+    save(&other, &a.join("y.png"));
+    // `x-difference.png` would be written first; `y-difference.png` is a FIFO.
+    let fifo = diffs.join("y-difference.png");
+    assert!(
+        Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let o = diff_out(&[&e, &a], &diffs);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(
+        text(&o).contains("y-difference.png") && text(&o).contains("a FIFO"),
+        "{}",
+        text(&o)
+    );
+    assert!(
+        !diffs.join("x-difference.png").exists(),
+        "nothing is written"
+    );
+    // Control: without the FIFO both are written.
+    std::fs::remove_file(&fifo).unwrap();
+    let o = diff_out(&[&e, &a], &diffs);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(diffs.join("x-difference.png").is_file() && fifo.is_file());
+}

@@ -1,6 +1,8 @@
 //! Occupancy-grid maps: the exact grid tests against brute force and dense sampling, the ROS
 //! and Moving AI loaders' coordinates and errors, and every planner on the shipped maps.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use nalgebra::SVector;
@@ -362,9 +364,7 @@ fn check_map(dir: &Path, map: &str) -> (Option<i32>, String) {
         "c.toml",
         scene_text(map, [0.25, 0.25], [1.25, 0.25], "").as_bytes(),
     );
-    let bin = std::env::var_os("PLANFIG_TEST_BIN")
-        .unwrap_or_else(|| env!("CARGO_BIN_EXE_planfig").into());
-    let o = std::process::Command::new(bin)
+    let o = std::process::Command::new(common::bin())
         .arg("check")
         .arg(&f)
         .output()

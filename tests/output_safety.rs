@@ -14,12 +14,7 @@ use std::os::unix::fs::{FileTypeExt, MetadataExt, PermissionsExt};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::s;
-
-/// The binary under test: this build, or `PLANFIG_TEST_BIN`.
-fn bin() -> std::ffi::OsString {
-    std::env::var_os("PLANFIG_TEST_BIN").unwrap_or_else(|| env!("CARGO_BIN_EXE_planfig").into())
-}
+use common::{bin, s, tiny_scene};
 
 fn planfig() -> Command {
     let mut c = Command::new(bin());
@@ -43,26 +38,9 @@ fn sh(cmd: &str) -> bool {
         .is_ok_and(|s| s.success())
 }
 
-const SCENE: &str = r#"
-name = "tiny"
-dim = 2
-bounds = { min = [0.0, 0.0], max = [100.0, 100.0] }
-start = [10.0, 15.0]
-goal = [80.0, 80.0]
-
-[[obstacle]]
-shape = "circle"
-center = [30.0, 30.0]
-radius = 10.0
-
-[experiment]
-runs = 1
-planners = ["rrt"]
-"#;
-
 fn scene(dir: &Path) -> PathBuf {
     let p = dir.join("tiny.toml");
-    fs::write(&p, SCENE).unwrap();
+    fs::write(&p, tiny_scene(1)).unwrap();
     p
 }
 
@@ -169,40 +147,6 @@ fn output_files_never_replace_devices_fifos_or_sockets() {
         let g = run(&["gen", "forest", "--obstacles", "2", "--out", s(out)]);
         assert!(g.status.success(), "{}", stderr(&g));
     }
-}
-
-#[test]
-fn folder_mode_checks_every_difference_path_before_writing_any() {
-    let tmp = tempfile::tempdir().unwrap();
-    let (e, a, diffs) = (
-        tmp.path().join("e"),
-        tmp.path().join("a"),
-        tmp.path().join("diffs"),
-    );
-    for d in [&e, &a, &diffs] {
-        fs::create_dir(d).unwrap();
-    }
-    for (name, shade) in [("x.png", 10), ("y.png", 30)] {
-        png(&e.join(name), shade);
-        png(&a.join(name), shade + 150);
-    }
-    // `x-difference.png` would be written first; `y-difference.png` is a FIFO.
-    assert!(sh(&format!(
-        "mkfifo '{}'",
-        s(&diffs.join("y-difference.png"))
-    )));
-    let o = run(&["diff", s(&e), s(&a), "--diff-out", s(&diffs)]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("y-difference.png"), "{}", stderr(&o));
-    assert!(
-        !diffs.join("x-difference.png").exists(),
-        "nothing is written"
-    );
-    // Control: without the FIFO both are written.
-    fs::remove_file(diffs.join("y-difference.png")).unwrap();
-    let o = run(&["diff", s(&e), s(&a), "--diff-out", s(&diffs)]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(diffs.join("x-difference.png").is_file() && diffs.join("y-difference.png").is_file());
 }
 
 /// `planfig run` of the tiny scene into `dir/out`; returns that folder.

@@ -7,6 +7,8 @@
 //! `PLANFIG_TEST_BIN=/path/to/planfig` runs them against another build: against the build
 //! before these fixes, each fails (hangs are cut off by the time limit).
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -14,14 +16,10 @@ use std::time::{Duration, Instant};
 
 use serde_json::{Value, json};
 
-/// The binary under test: this build, or `PLANFIG_TEST_BIN`.
-fn bin() -> std::ffi::OsString {
-    std::env::var_os("PLANFIG_TEST_BIN").unwrap_or_else(|| env!("CARGO_BIN_EXE_planfig").into())
-}
+use common::{bin, s, tiny_scene};
 
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+/// An edit of a results file.
+type Edit = Box<dyn Fn(&mut Value)>;
 
 fn run(args: &[&str]) -> Output {
     Command::new(bin())
@@ -38,6 +36,8 @@ fn stderr(o: &Output) -> String {
 /// Exit code, peak memory (kB) and stderr of a run cut off after `limit` (then `None`).
 fn bounded(args: &[&str], limit: Duration) -> (Option<i32>, i64, String) {
     let err_path = tempfile::NamedTempFile::new().unwrap().into_temp_path();
+    // Reaped below with wait4, which also gives its peak memory.
+    #[allow(clippy::zombie_processes)]
     let child = Command::new(bin())
         .args(args)
         .stdin(Stdio::null())
@@ -69,27 +69,10 @@ fn bounded(args: &[&str], limit: Duration) -> (Option<i32>, i64, String) {
     }
 }
 
-const SCENE: &str = r#"
-name = "tiny"
-dim = 2
-bounds = { min = [0.0, 0.0], max = [100.0, 100.0] }
-start = [10.0, 15.0]
-goal = [80.0, 80.0]
-
-[[obstacle]]
-shape = "circle"
-center = [30.0, 30.0]
-radius = 10.0
-
-[experiment]
-runs = 2
-planners = ["rrt"]
-"#;
-
 /// A run of the tiny scene into `dir/out`; its results.json.
 fn results(dir: &Path) -> PathBuf {
     let sc = dir.join("tiny.toml");
-    fs::write(&sc, SCENE).unwrap();
+    fs::write(&sc, tiny_scene(2)).unwrap();
     let out = dir.join("out");
     let o = run(&["run", s(&sc), "--out", s(&out)]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -179,12 +162,12 @@ fn tampered(original: &Path, name: &str, edit: impl Fn(&mut Value)) -> PathBuf {
 fn tampered_results_are_refused_naming_scene_planner_run_and_field() {
     let tmp = tempfile::tempdir().unwrap();
     let good = results(tmp.path());
-    let tree = "/figure_runs/0/trees/0";
-    let cases: Vec<(&str, Box<dyn Fn(&mut Value)>, &str)> = vec![
+    const TREE: &str = "/figure_runs/0/trees/0";
+    let cases: Vec<(&str, Edit, &str)> = vec![
         (
             "parent",
             Box::new(|v| {
-                v.pointer_mut(&format!("{tree}/parents/1"))
+                v.pointer_mut(&format!("{TREE}/parents/1"))
                     .unwrap()
                     .clone_from(&json!(999_999))
             }),
@@ -193,7 +176,7 @@ fn tampered_results_are_refused_naming_scene_planner_run_and_field() {
         (
             "parents",
             Box::new(|v| {
-                let p = v.pointer_mut(&format!("{tree}/parents")).unwrap();
+                let p = v.pointer_mut(&format!("{TREE}/parents")).unwrap();
                 p.as_array_mut().unwrap().pop();
             }),
             "figure_runs trees[0].parents: has",
@@ -201,7 +184,7 @@ fn tampered_results_are_refused_naming_scene_planner_run_and_field() {
         (
             "node",
             Box::new(|v| {
-                v.pointer_mut(&format!("{tree}/nodes/1"))
+                v.pointer_mut(&format!("{TREE}/nodes/1"))
                     .unwrap()
                     .clone_from(&json!([5.0]))
             }),

@@ -7,7 +7,7 @@ mod common;
 use std::path::Path;
 use std::process::{Command, Output};
 
-use common::{ok, planfig, s};
+use common::{bin, ok, planfig, s};
 use planfig::experiment::output::read_results;
 
 const RUN: [&str; 6] = ["--runs", "5", "--budget-iterations", "300", "--seed", "9"];
@@ -313,12 +313,6 @@ fn keep_paths_figure_drops_lists_but_not_lengths_or_references() {
     ]));
     let m = read_results(&merged.join("results.json")).unwrap();
     assert_eq!(m.reference, whole.reference);
-}
-
-/// The binary under test: this build, or `PLANFIG_TEST_BIN` (the build before a fix, to
-/// see the tests below fail).
-fn bin() -> std::ffi::OsString {
-    std::env::var_os("PLANFIG_TEST_BIN").unwrap_or_else(|| env!("CARGO_BIN_EXE_planfig").into())
 }
 
 /// `planfig args…` of the test binary with exactly the Slurm variables `env`.

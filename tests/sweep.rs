@@ -152,10 +152,8 @@ fn a_bad_sweep_is_a_clear_error() {
 /// (`PLANFIG_TEST_BIN` runs it against another build.)
 #[test]
 fn check_passes_exactly_the_variant_names_figures_can_write() {
-    let bin = std::env::var_os("PLANFIG_TEST_BIN")
-        .unwrap_or_else(|| env!("CARGO_BIN_EXE_planfig").into());
     let run = |args: &[&str]| {
-        std::process::Command::new(&bin)
+        std::process::Command::new(common::bin())
             .args(args)
             .env("PLANFIG_NO_GPU", "1")
             .output()

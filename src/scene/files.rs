@@ -42,17 +42,7 @@ pub(super) fn read_scene_text(path: &Path) -> Result<String, SceneError> {
 pub(super) fn read_regular_bytes(path: &Path) -> Result<Vec<u8>, SceneError> {
     crate::fsutil::read_regular(path, MAX_SCENE_BYTES).map_err(|e| match e {
         InputError::Io { path, error } => SceneError::Io { path, error },
-        InputError::NotAFile { path, kind } => SceneError::NotAFile { path, kind },
-        InputError::BrokenLink {
-            path,
-            target,
-            error,
-        } => SceneError::BrokenLink {
-            path,
-            target,
-            error,
-        },
-        InputError::TooLarge { path, size, limit } => SceneError::TooLarge { path, size, limit },
+        other => SceneError::File(other),
     })
 }
 

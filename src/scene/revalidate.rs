@@ -5,8 +5,9 @@
 
 use std::path::Path;
 
+use super::names::check_file_names;
 use super::sweep::valid_scene_name;
-use super::validate::{check_file_names, validate_with};
+use super::validate::validate_with;
 use super::{ObstacleSpec, RawBounds, RawObstacle, RawScene, Scene, SceneError};
 
 /// The raw form of an obstacle, as a scene file writes it.

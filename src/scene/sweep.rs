@@ -192,7 +192,7 @@ pub(super) fn expand(mut raw: RawScene, path: &Path) -> Result<Vec<Scene>, Scene
             other => other,
         })?;
         scene.name = format!("{base_name}@{label}");
-        validate::check_file_names(path, &scene.name, &scene.experiment.planners)?;
+        super::names::check_file_names(path, &scene.name, &scene.experiment.planners)?;
         scene.title = format!("{base_title} ({})", label.replace(',', ", "));
         scene.sweep = Some(variant);
         out.push(scene);

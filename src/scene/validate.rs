@@ -5,8 +5,9 @@ use std::fmt;
 use std::path::Path;
 
 use super::limits::*;
+use super::names::{check_file_names, validate_name};
 use super::shapes::{check_endpoints, validate_obstacle};
-use super::{RawScene, Scene, SceneError, default_units, valid_name};
+use super::{RawScene, Scene, SceneError, default_units};
 use crate::number::shortest;
 use crate::planner::PlannerKind;
 
@@ -123,26 +124,6 @@ impl Ctx<'_> {
             }
         }
     }
-}
-
-fn validate_name(cx: &Ctx, name: &str) -> Result<(), SceneError> {
-    let n = name.chars().count();
-    if n > MAX_NAME_CHARS {
-        return Err(cx.err(
-            "name",
-            format!(
-                "is {n} characters long; at most {MAX_NAME_CHARS} are allowed (it is part of \
-                 every output file name)"
-            ),
-        ));
-    }
-    if !valid_name(name) {
-        return Err(cx.err(
-            "name",
-            format!("{name:?} must match [a-z0-9][a-z0-9-]* (lowercase letters, digits, '-')"),
-        ));
-    }
-    Ok(())
 }
 
 fn validate_units(cx: &Ctx, units: &str) -> Result<(), SceneError> {
@@ -350,40 +331,6 @@ fn validate_paper_and_figure(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError>
         ));
     }
     Ok(())
-}
-
-/// Checks that every output file name derived from the scene name `name` (a variant's name
-/// included) fits in [`MAX_FILE_NAME_BYTES`], counting every registered planner and every
-/// one `planners` names: what `check` passes, `figures` can write.
-pub(super) fn check_file_names(
-    path: &Path,
-    name: &str,
-    planners: &[String],
-) -> Result<(), SceneError> {
-    let stem = super::sweep::file_stem(name);
-    let names = PlannerKind::ALL
-        .iter()
-        .map(|p| p.name())
-        .chain(planners.iter().map(String::as_str));
-    let longest = longest_file_name(&stem, names);
-    if longest.len() <= MAX_FILE_NAME_BYTES {
-        return Ok(());
-    }
-    Err(SceneError::Invalid {
-        path: path.to_path_buf(),
-        item: "name".into(),
-        problem: format!(
-            "{name:?} is {} characters long, so its longest output file name, {longest:?}, \
-             would be {} bytes: file systems allow {MAX_FILE_NAME_BYTES}; shorten the name{}",
-            name.len(),
-            longest.len(),
-            if name.contains('@') {
-                " or the swept values"
-            } else {
-                ""
-            }
-        ),
-    })
 }
 
 /// Validates a parsed scene; `path` is used in error messages.

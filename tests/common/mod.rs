@@ -9,6 +9,34 @@ pub mod hand_built;
 
 use planfig::experiment::Results;
 
+/// The binary under test: this build, or the one `PLANFIG_TEST_BIN` names (another build,
+/// e.g. the one before a fix, to see a test fail).
+pub fn bin() -> std::ffi::OsString {
+    std::env::var_os("PLANFIG_TEST_BIN").unwrap_or_else(|| env!("CARGO_BIN_EXE_planfig").into())
+}
+
+/// A small 2D scene named `tiny`: one circle, standard RRT only, `runs` runs.
+pub fn tiny_scene(runs: u32) -> String {
+    format!(
+        r#"
+name = "tiny"
+dim = 2
+bounds = {{ min = [0.0, 0.0], max = [100.0, 100.0] }}
+start = [10.0, 15.0]
+goal = [80.0, 80.0]
+
+[[obstacle]]
+shape = "circle"
+center = [30.0, 30.0]
+radius = 10.0
+
+[experiment]
+runs = {runs}
+planners = ["rrt"]
+"#
+    )
+}
+
 /// Runs the binary with `args`.
 pub fn planfig(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_planfig"))
