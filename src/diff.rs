@@ -94,10 +94,7 @@ pub fn load_image(path: &Path) -> Result<RgbImage, DiffError> {
         reason,
     };
     // A regular file only: a FIFO would block and a device never end.
-    let file = crate::fsutil::open_regular(path, MAX_IMAGE_BYTES).map_err(|e| match e {
-        crate::fsutil::InputError::Io { error, .. } => err(error.to_string()),
-        other => err(other.to_string()),
-    })?;
+    let file = crate::fsutil::open_regular(path, MAX_IMAGE_BYTES).map_err(|e| err(e.problem()))?;
     let img = image::ImageReader::new(std::io::BufReader::new(file))
         .with_guessed_format()
         .map_err(|e| err(e.to_string()))?

@@ -202,7 +202,7 @@ fn tampered_results_are_refused_naming_scene_planner_run_and_field() {
         (
             "bounds1",
             Box::new(|v| v["scenes"][0]["bounds_min"] = json!([0.0])),
-            "scene \"tiny\" (scenes[0]): bounds.min: has 1 components but dim = 2",
+            "scenes[0].bounds.min (scene \"tiny\"): has 1 components but dim = 2",
         ),
         (
             "dim7",

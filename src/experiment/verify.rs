@@ -23,7 +23,7 @@ pub fn verify(results: &Results, file: &Path) -> Result<()> {
         }
         s.revalidate(file).map_err(|e| match e {
             SceneError::Invalid { item, problem, .. } => anyhow!(
-                "{}: scene {:?} (scenes[{i}]): {item}: {problem}",
+                "{}: scenes[{i}].{item} (scene {:?}): {problem}",
                 file.display(),
                 s.name
             ),

@@ -47,6 +47,23 @@ pub enum InputError {
     },
 }
 
+impl InputError {
+    /// The problem without the path, for a message that names the file itself.
+    pub fn problem(&self) -> String {
+        match self {
+            InputError::Io { error, .. } => error.to_string(),
+            InputError::NotAFile { kind, .. } => format!("{kind}, not a regular file"),
+            InputError::BrokenLink { target, error, .. } => format!(
+                "dangling or looping symbolic link (to {}): {error}",
+                target.display()
+            ),
+            InputError::TooLarge { size, limit, .. } => {
+                format!("{size} bytes is larger than the limit of {limit} bytes")
+            }
+        }
+    }
+}
+
 /// What a file-system entry is, for messages: `a FIFO (named pipe)`, `a character device`,
 /// `a block device`, `a socket`, `a directory`.
 pub fn describe(ft: fs::FileType) -> String {

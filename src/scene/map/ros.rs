@@ -137,8 +137,11 @@ fn image_rows(
             format!("cannot read {}: {problem}", image_path.display()),
         )
     };
-    let bytes =
-        crate::scene::files::read_regular_bytes(image_path).map_err(|e| bad(e.to_string()))?;
+    let bytes = crate::scene::files::read_regular_bytes(image_path).map_err(|e| match e {
+        SceneError::File(f) => bad(f.problem()),
+        SceneError::Io { error, .. } => bad(error.to_string()),
+        other => bad(other.to_string()),
+    })?;
     let unreadable = |e: image::ImageError| bad(e.to_string());
     // The size from the header first: a small file may claim a huge image.
     let (w, h) = image::ImageReader::new(std::io::Cursor::new(&bytes))
