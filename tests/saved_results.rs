@@ -207,17 +207,17 @@ fn tampered_results_are_refused_naming_scene_planner_run_and_field() {
         (
             "dim7",
             Box::new(|v| v["scenes"][0]["dim"] = json!(7)),
-            "dim: must be 2 or 3, got 7",
+            "scenes[0].dim (scene \"tiny\"): must be 2 or 3, got 7",
         ),
         (
             "inverted",
             Box::new(|v| v["scenes"][0]["bounds_max"] = json!([-100.0, 100.0])),
-            "bounds: min must be below max on every axis",
+            "scenes[0].bounds (scene \"tiny\"): min must be below max on every axis",
         ),
         (
             "radius",
             Box::new(|v| v["scenes"][0]["obstacles"][0]["radius"] = json!(-1e-300)),
-            "obstacle[0].radius: must be positive, got -1e-300",
+            "scenes[0].obstacle[0].radius (scene \"tiny\"): must be positive, got -1e-300",
         ),
     ];
     for (name, edit, says) in &cases {

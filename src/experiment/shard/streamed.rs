@@ -9,6 +9,7 @@ use anyhow::{Result, bail};
 
 use super::{Checked, check};
 use crate::experiment::stream::{RunStream, RunsReader};
+use crate::experiment::verify::check_record;
 use crate::experiment::{RecordedTree, Results, RunRecord};
 use crate::planner::PlannerKind;
 
@@ -81,6 +82,12 @@ pub fn merge_into(
                     r.planner,
                     r.scene
                 );
+            }
+            // A record read from a shard's runs.jsonl is checked like one in results.json.
+            if let Some(sc) = checked.scenes.iter().find(|s| s.name == r.scene)
+                && let Err((field, problem)) = check_record(sc, &r)
+            {
+                bail!("{name}: scene {scene:?}, planner {planner}, run {run}: {field}: {problem}");
             }
             let t = trees.remove(&(r.scene.clone(), r.planner, r.run));
             stream.push(r, t)?;
