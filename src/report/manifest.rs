@@ -4,7 +4,6 @@
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 
 use crate::planner::PlannerKind;
 use crate::render::{RendererInfo, RendererKind};
@@ -104,6 +103,9 @@ impl ArtifactInfo {
     }
 }
 
+/// Largest `manifest.json` read back (64 MiB); a larger one is treated as missing.
+pub const MAX_MANIFEST_BYTES: u64 = 64 << 20;
+
 /// The contents of `manifest.json`.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Manifest {
@@ -138,16 +140,14 @@ impl Manifest {
     /// Reads a manifest; `None` when it is missing or unreadable (it is only used to know
     /// what an earlier generation wrote, never trusted for hashes).
     pub fn read(path: &Path) -> Option<Manifest> {
-        serde_json::from_slice(&std::fs::read(path).ok()?).ok()
+        let bytes = crate::fsutil::read_regular(path, MAX_MANIFEST_BYTES).ok()?;
+        serde_json::from_slice(&bytes).ok()
     }
 }
 
 /// SHA-256 of `bytes` as lowercase hex.
 pub fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
+    crate::fsutil::sha256_hex(bytes)
 }
 
 #[cfg(test)]

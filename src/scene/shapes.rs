@@ -5,6 +5,7 @@ use super::limits::MAX_ANGLE;
 use super::validate::Ctx;
 use super::{ObstacleSpec, RawObstacle, Scene, SceneError, to_point};
 use crate::geometry::{self, Obstacle};
+use crate::number::shortest;
 
 impl ObstacleSpec {
     /// The rotation of a box or cylinder, when it has one that is not the identity (a box
@@ -134,7 +135,8 @@ pub(super) fn validate_obstacle(
                         format!(
                             "min must be below max on every axis, but axis {i} has min {} >= \
                              max {}",
-                            min[i], max[i]
+                            shortest(min[i]),
+                            shortest(max[i])
                         ),
                     ));
                 }

@@ -5,8 +5,10 @@ use std::fmt;
 use std::path::Path;
 
 use super::limits::*;
+use super::names::{check_file_names, validate_name};
 use super::shapes::{check_endpoints, validate_obstacle};
-use super::{RawScene, Scene, SceneError, default_units, valid_name};
+use super::{RawScene, Scene, SceneError, default_units};
+use crate::number::shortest;
 use crate::planner::PlannerKind;
 
 /// `v` in scientific notation with at most six significant digits, for messages.
@@ -33,7 +35,10 @@ impl Ctx<'_> {
         if v.is_finite() {
             Ok(())
         } else {
-            Err(self.err(item, format!("must be a finite number, got {v}")))
+            Err(self.err(
+                item,
+                format!("must be a finite number, got {}", shortest(v)),
+            ))
         }
     }
 
@@ -42,7 +47,7 @@ impl Ctx<'_> {
         if v > 0.0 {
             Ok(())
         } else {
-            Err(self.err(item, format!("must be positive, got {v}")))
+            Err(self.err(item, format!("must be positive, got {}", shortest(v))))
         }
     }
 
@@ -121,26 +126,6 @@ impl Ctx<'_> {
     }
 }
 
-fn validate_name(cx: &Ctx, name: &str) -> Result<(), SceneError> {
-    let n = name.chars().count();
-    if n > MAX_NAME_CHARS {
-        return Err(cx.err(
-            "name",
-            format!(
-                "is {n} characters long; at most {MAX_NAME_CHARS} are allowed (it is part of \
-                 every output file name)"
-            ),
-        ));
-    }
-    if !valid_name(name) {
-        return Err(cx.err(
-            "name",
-            format!("{name:?} must match [a-z0-9][a-z0-9-]* (lowercase letters, digits, '-')"),
-        ));
-    }
-    Ok(())
-}
-
 fn validate_units(cx: &Ctx, units: &str) -> Result<(), SceneError> {
     cx.text("units", units, false)?;
     let n = units.chars().count();
@@ -167,7 +152,9 @@ fn validate_bounds(cx: &Ctx, min: &[f64], max: &[f64], dim: usize) -> Result<f64
             return Err(cx.err(
                 "bounds",
                 format!(
-                    "min must be below max on every axis, but axis {i} has min {lo} >= max {hi}"
+                    "min must be below max on every axis, but axis {i} has min {} >= max {}",
+                    shortest(lo),
+                    shortest(hi)
                 ),
             ));
         }
@@ -177,10 +164,12 @@ fn validate_bounds(cx: &Ctx, min: &[f64], max: &[f64], dim: usize) -> Result<f64
             return Err(cx.err(
                 "bounds",
                 format!(
-                    "axis {i} is only {} wide (from {lo} to {hi}), too narrow to plan and draw: \
+                    "axis {i} is only {} wide (from {} to {}), too narrow to plan and draw: \
                      it must be at least {MIN_WIDTH:e} and at least {MIN_RELATIVE_WIDTH:e} × \
                      its largest coordinate magnitude, here {}",
                     sci(width),
+                    shortest(lo),
+                    shortest(hi),
                     sci(needed)
                 ),
             ));
@@ -197,7 +186,7 @@ fn validate_planner(cx: &Ctx, raw: &RawScene, diag: f64) -> Result<(), SceneErro
     if p.k < 0.0 || p.k > MAX_K {
         return Err(cx.err(
             "planner.k",
-            format!("must be between 0 and {MAX_K}, got {}", p.k),
+            format!("must be between 0 and {MAX_K}, got {}", shortest(p.k)),
         ));
     }
     if let Some(t) = p.goal_tolerance {
@@ -250,7 +239,7 @@ fn validate_planner(cx: &Ctx, raw: &RawScene, diag: f64) -> Result<(), SceneErro
     if p.clearance < 0.0 {
         return Err(cx.err(
             "planner.clearance",
-            format!("must not be negative, got {}", p.clearance),
+            format!("must not be negative, got {}", shortest(p.clearance)),
         ));
     }
     Ok(())
@@ -327,7 +316,7 @@ fn validate_paper_and_figure(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError>
     if f.elevation.abs() >= 90.0 {
         return Err(cx.err(
             "figure.elevation",
-            format!("must be between -90 and 90, got {}", f.elevation),
+            format!("must be between -90 and 90, got {}", shortest(f.elevation)),
         ));
     }
     cx.positive("figure.distance", f.distance)?;
@@ -337,7 +326,7 @@ fn validate_paper_and_figure(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError>
             format!(
                 "must be greater than {MIN_FIGURE_DISTANCE} and at most {MAX_FIGURE_DISTANCE} \
                  (× the bounds' diagonal) for the map to be drawn, got {}",
-                f.distance
+                shortest(f.distance)
             ),
         ));
     }
@@ -345,7 +334,17 @@ fn validate_paper_and_figure(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError>
 }
 
 /// Validates a parsed scene; `path` is used in error messages.
-pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneError> {
+pub(super) fn validate(raw: RawScene, path: &Path) -> Result<Scene, SceneError> {
+    validate_with(raw, None, path)
+}
+
+/// Validates a scene whose map (if any) is `loaded` instead of named by `raw.map`: the same
+/// rules, for a scene read back from a results file.
+pub(super) fn validate_with(
+    mut raw: RawScene,
+    loaded: Option<super::map::MapSpec>,
+    path: &Path,
+) -> Result<Scene, SceneError> {
     let cx = Ctx { path };
     validate_name(&cx, &raw.name)?;
     if let Some(t) = &raw.title {
@@ -358,19 +357,21 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
     if dim != 2 && dim != 3 {
         return Err(cx.err("dim", format!("must be 2 or 3, got {dim}")));
     }
-    if raw.robot.is_some() && raw.map.is_some() {
+    let has_map = raw.map.is_some() || loaded.is_some();
+    if raw.robot.is_some() && has_map {
         return Err(cx.err(
             "map",
             "an arm ([robot]) among occupancy-grid cells is not supported; give the obstacles \
              as [[obstacle]]",
         ));
     }
-    let map = match &raw.map {
-        Some(_) if dim != 2 => {
-            return Err(cx.err("map", "occupancy-grid maps are 2D: use dim = 2"));
-        }
-        Some(m) => Some(super::map::load(m, path)?),
-        None => None,
+    if has_map && dim != 2 {
+        return Err(cx.err("map", "occupancy-grid maps are 2D: use dim = 2"));
+    }
+    let map = match (&raw.map, loaded) {
+        (_, Some(m)) => Some(super::map::check_loaded(&cx, m)?),
+        (Some(m), None) => Some(super::map::load(m, path)?),
+        (None, None) => None,
     };
     let (bmin, bmax) = match (&raw.bounds, &map) {
         (Some(b), _) => (b.min.clone(), b.max.clone()),
@@ -447,5 +448,6 @@ pub(super) fn validate(mut raw: RawScene, path: &Path) -> Result<Scene, SceneErr
     } else {
         check_endpoints(&cx, &scene)?;
     }
+    check_file_names(path, &scene.name, &scene.experiment.planners)?;
     Ok(scene)
 }
