@@ -51,22 +51,19 @@ fn case() -> impl Strategy<Value = Case> {
 }
 
 fn check<const N: usize>(c: &Case) -> Result<(), TestCaseError> {
-    let arm = Arm {
-        base: V3::zeros(),
-        link_radius: 2.0,
-        joints: c
-            .joints
-            .iter()
-            .map(|&(a, alpha, d)| DhJoint {
-                a,
-                alpha: if c.planar { 0.0 } else { alpha },
-                d: if c.planar { 0.0 } else { d },
-                offset: 0.0,
-                min: -3.0,
-                max: 3.0,
-            })
-            .collect(),
-    };
+    let joints: Vec<DhJoint> = c
+        .joints
+        .iter()
+        .map(|&(a, alpha, d)| DhJoint {
+            a,
+            alpha: if c.planar { 0.0 } else { alpha },
+            d: if c.planar { 0.0 } else { d },
+            offset: 0.0,
+            min: -3.0,
+            max: 3.0,
+        })
+        .collect();
+    let arm = Arm::dh(V3::zeros(), 2.0, &joints);
     let z = |v: f64| if c.planar { 0.0 } else { v };
     let obstacles = c
         .obstacles
@@ -155,10 +152,10 @@ fn the_cases_include_certified_motions_and_end_point_traps() {
 
 #[test]
 fn a_motion_through_an_obstacle_is_refused_and_a_clear_one_certified() {
-    let arm = Arm {
-        base: V3::zeros(),
-        link_radius: 1.0,
-        joints: vec![
+    let arm = Arm::dh(
+        V3::zeros(),
+        1.0,
+        &[
             DhJoint {
                 a: 30.0,
                 alpha: 0.0,
@@ -176,7 +173,7 @@ fn a_motion_through_an_obstacle_is_refused_and_a_clear_one_certified() {
                 max: 3.2,
             },
         ],
-    };
+    );
     // A ball on the x axis at 40: the straight arm (q = 0) hits it; q1 = ±1 clears it.
     let ball = Obstacle::Ball {
         center: Point::<3>::new(40.0, 0.0, 0.0),

@@ -88,20 +88,17 @@ proptest! {
         q in prop::collection::vec(-3.0..3.0f64, 3),
         base in pt(),
     ) {
-        let arm = Arm {
-            base: V3::new(base.x, base.y, base.z),
-            link_radius: 1.5,
-            joints: (0..3)
-                .map(|k| DhJoint {
-                    a: 25.0,
-                    alpha: [FRAC_PI_2, 0.0, 0.0][k],
-                    d: [10.0, 0.0, 0.0][k],
-                    offset: 0.0,
-                    min: -3.2,
-                    max: 3.2,
-                })
-                .collect(),
-        };
+        let joints: Vec<DhJoint> = (0..3)
+            .map(|k| DhJoint {
+                a: 25.0,
+                alpha: [FRAC_PI_2, 0.0, 0.0][k],
+                d: [10.0, 0.0, 0.0][k],
+                offset: 0.0,
+                min: -3.2,
+                max: 3.2,
+            })
+            .collect();
+        let arm = Arm::dh(V3::new(base.x, base.y, base.z), 1.5, &joints);
         let space = ArmSpace::<3>::new(arm, (V3::repeat(-500.0), V3::repeat(600.0)), 3, vec![m.obstacle()], 0.0);
         let q = Point::<3>::from_column_slice(&q);
         let mut sampled = f64::INFINITY;

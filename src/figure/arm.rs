@@ -1,7 +1,7 @@
 //! Figures of arm scenes. In the workspace: the obstacles, the arm at start and at goal
 //! (solid, two colours), ten intermediate poses along the smoothed path (ghosted, fading in
 //! along the way) and the end-effector trace. Links are capsules: in 3D shaded capsule meshes
-//! of the arm's link radius ([`Item::Capsule`], one per capsule piece), in 2D lines as wide as
+//! of each capsule's radius ([`Item::Capsule`], one per capsule piece), in 2D lines as wide as
 //! the capsules with round joints. For 2-joint arms, the configuration space as well: the
 //! C-obstacles rasterised over (q1, q2) with the planners' own validity check, under the
 //! tree and the raw, pruned and smoothed paths in joint space.
@@ -44,7 +44,7 @@ fn arm_polyline(arm: &Arm, q: &[f64]) -> Vec<P3> {
 }
 
 /// How the poses of an arm are drawn: the pixel width of 2D links (and of the legend's
-/// swatches), and whether the scene is 3D (links as capsules of the arm's link radius).
+/// swatches), and whether the scene is 3D (links as capsules of their radii).
 #[derive(Debug, Clone, Copy)]
 struct PoseStyle {
     width_px: f32,
@@ -61,7 +61,7 @@ fn pose_items(arm: &Arm, q: &[f64], color: Rgba, style: PoseStyle) -> Vec<Item> 
             .map(|p| Item::Capsule {
                 a: [p.a[0], p.a[1], p.a[2]],
                 b: [p.b[0], p.b[1], p.b[2]],
-                radius: arm.link_radius,
+                radius: p.radius,
                 color,
             })
             .collect();
@@ -89,10 +89,11 @@ fn pose_items(arm: &Arm, q: &[f64], color: Rgba, style: PoseStyle) -> Vec<Item> 
 pub const MIN_CAPSULE_PX: f64 = 3.0;
 
 /// The pose style of a figure: link width in pixels, the capsule's diameter at the base's
-/// scale (at least 2 px); capsules in 3D unless narrower than [`MIN_CAPSULE_PX`].
+/// scale (at least 2 px; the largest capsule's); capsules in 3D unless narrower than
+/// [`MIN_CAPSULE_PX`].
 fn pose_style(fig_area: PixelRect, scene: &Scene, arm: &Arm) -> PoseStyle {
     let px_per_unit = fig_area.width() / (scene.bounds_max[0] - scene.bounds_min[0]);
-    let diameter_px = 2.0 * arm.link_radius * px_per_unit;
+    let diameter_px = 2.0 * arm.max_radius() * px_per_unit;
     PoseStyle {
         width_px: (diameter_px as f32).max(2.0),
         capsules: scene.dim == 3 && diameter_px >= MIN_CAPSULE_PX,

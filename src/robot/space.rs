@@ -4,13 +4,14 @@
 //! touch. A straight joint-space motion is certified by conservative advancement
 //! (Schwarzer, Saha & Latombe 2005), never sampled:
 //!
-//! While joint `k` moves by `|Δq_k|`, no point of link `j ≥ k` moves farther than
-//! `|Δq_k| · r_kj`, where `r_kj` ([`Arm::reach`]) bounds the distance from joint `k`'s axis to
-//! link `j`'s capsule in every configuration. Over a sub-motion `[s0, s1]` of `q_a → q_b`,
-//! link `j` therefore moves at most `B_j = (s1 − s0) · Σ_{k ≤ j} |Δq_k| · r_kj`. The
+//! While joint `k` moves by `|Δq_k|`, no point of link `j ≥ k` (body `B_(j+1)`) moves
+//! farther than `|Δq_k| · r_kj`, where `r_kj` ([`Arm::reach`]) bounds the distance from joint
+//! `k`'s axis to link `j`'s capsules in every configuration (1 for a prismatic joint). Over a
+//! sub-motion `[s0, s1]` of `q_a → q_b`, link `j` therefore moves at most
+//! `B_j = (s1 − s0) · Σ_{k ≤ j} |Δq_k| · r_kj`. The
 //! sub-motion is free when, at its start, every capsule of link `j` is farther than `B_j`
 //! (plus a rounding margin) from every obstacle and from the bounds, and every non-adjacent
-//! pair `(i, j)` is farther apart than `B_i + B_j`. [`ArmSpace::certify_motion`] takes, from
+//! pair of capsules is farther apart than `B_i + B_j`. [`ArmSpace::certify_motion`] takes, from
 //! each certified start, the longest sub-motion these inequalities allow (where bisection
 //! would converge, with fewer evaluations); a certified step shorter than [`FLOOR_RAD`], or
 //! more than [`MAX_CERTIFY_STEPS`] evaluations, make the motion invalid: conservative,
@@ -19,7 +20,7 @@
 mod certify;
 
 use super::capsule::segment_segment_distance;
-use super::{Arm, Pieces, Pose, V3};
+use super::{Arm, JointKind, MAX_CAPSULES, Pieces, Pose, V3};
 use crate::geometry::{Obstacle, Point, Space};
 
 /// Sub-motions shorter than this (joint-space length, radians) are not bisected further.
@@ -34,7 +35,8 @@ pub const MAX_PROBE_LEVELS: u32 = 2;
 /// Most clearance evaluations one motion check makes before it gives up (invalid).
 pub const MAX_CERTIFY_STEPS: usize = 200_000;
 
-/// Why a configuration is invalid.
+/// Why a configuration is invalid. Links are named by their body's index in
+/// [`Arm::bodies`] (see [`Arm::body_name`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Collision {
     /// Joint `joint` (0-based) is outside its limits.
@@ -54,7 +56,7 @@ pub enum Collision {
         /// The obstacle.
         obstacle: usize,
     },
-    /// Links `link` and `other` (at least two apart) touch.
+    /// Links `link` and `other` (at least two joints apart) touch.
     SelfCollision {
         /// The lower link.
         link: usize,
@@ -68,7 +70,7 @@ pub enum Collision {
 enum Gap {
     /// From capsule piece `i` to a bound or an obstacle.
     Piece(usize),
-    /// Between the pieces `i` and `j` (`i < j`) of non-adjacent links.
+    /// Between the pieces `i` and `j` (`i < j`) of a checked pair ([`Arm::self_pairs`]).
     Pair(usize, usize),
 }
 
@@ -87,6 +89,10 @@ pub struct ArmSpace<const N: usize> {
     axes: usize,
     /// `reach[k][j]` of [`Arm::reach`].
     reach: [[f64; N]; N],
+    /// Whether joint `k` is revolute (prismatic otherwise).
+    revolute: [bool; N],
+    /// The pairs of pieces the self-collision check tests ([`Arm::self_pairs`]).
+    self_pairs: Vec<(usize, usize)>,
     /// Rounding margin of every certified comparison, in workspace units.
     margin: f64,
 }
@@ -105,10 +111,16 @@ impl<const N: usize> ArmSpace<N> {
         clearance: f64,
     ) -> Self {
         assert_eq!(arm.dof(), N, "ArmSpace::<{N}> of a {}-joint arm", arm.dof());
+        assert!(
+            arm.capsules().count() <= MAX_CAPSULES,
+            "an arm of more than {MAX_CAPSULES} capsules"
+        );
         let lower = Point::<N>::from_fn(|i, _| arm.joints[i].min);
         let upper = Point::<N>::from_fn(|i, _| arm.joints[i].max);
         let r = arm.reach();
         let reach = std::array::from_fn(|k| std::array::from_fn(|j| r[k][j]));
+        let revolute = std::array::from_fn(|k| arm.joints[k].kind == JointKind::Revolute);
+        let self_pairs = arm.self_pairs();
         let scale = bounds.0.amax().max(bounds.1.amax()) + r[0][N - 1];
         let inflated = obstacles.iter().map(|o| o.inflated(clearance)).collect();
         ArmSpace {
@@ -120,6 +132,8 @@ impl<const N: usize> ArmSpace<N> {
             bounds,
             axes,
             reach,
+            revolute,
+            self_pairs,
             margin: 1e-9 * (1.0 + scale),
         }
     }
@@ -153,7 +167,7 @@ impl<const N: usize> ArmSpace<N> {
 
     /// Visits every distance of a configuration's capsule `pieces`: each piece's slack to
     /// the bounds (per checked axis and end point) and distance to each inflated obstacle,
-    /// then the distance of each pair of pieces of non-adjacent links (radii subtracted).
+    /// then the distance of each self-collision pair (radii subtracted).
     /// Stops at the first that makes the configuration invalid (a negative slack, a distance
     /// of zero or less) and says why.
     ///
@@ -167,19 +181,19 @@ impl<const N: usize> ArmSpace<N> {
         enough: impl Fn(Gap) -> f64,
         mut visit: impl FnMut(Gap, f64),
     ) -> Option<Collision> {
-        let r = self.arm.link_radius;
-        // Fixed arrays rather than collected vectors: at most two pieces per link.
-        let mut mids = [(V3::zeros(), 0.0); 2 * crate::robot::MAX_JOINTS];
+        // A fixed array rather than a collected vector: at most MAX_CAPSULES pieces.
+        let mut mids = [(V3::zeros(), 0.0); MAX_CAPSULES];
         for (m, p) in mids.iter_mut().zip(pieces) {
             *m = ((p.a + p.b) * 0.5, 0.5 * (p.b - p.a).norm());
         }
         for (i, p) in pieces.iter().enumerate() {
+            let r = p.radius;
             for axis in 0..self.axes {
                 for x in [p.a, p.b] {
                     let slack =
                         (x[axis] - self.bounds.0[axis]).min(self.bounds.1[axis] - x[axis]) - r;
                     if slack < 0.0 || slack.is_nan() {
-                        return Some(Collision::Bounds { link: p.link });
+                        return Some(Collision::Bounds { link: p.body });
                     }
                     visit(Gap::Piece(i), slack);
                 }
@@ -193,31 +207,28 @@ impl<const N: usize> ArmSpace<N> {
                 let d = o.segment_distance(&p.a, &p.b) - r;
                 if d <= 0.0 || d.is_nan() {
                     return Some(Collision::Obstacle {
-                        link: p.link,
+                        link: p.body,
                         obstacle: k,
                     });
                 }
                 visit(Gap::Piece(i), d);
             }
         }
-        for (i, p) in pieces.iter().enumerate() {
-            for (j, o) in pieces.iter().enumerate().skip(i + 1) {
-                if o.link < p.link + 2 {
-                    continue;
-                }
-                let ((ci, hi), (cj, hj)) = (mids[i], mids[j]);
-                if (ci - cj).norm() > enough(Gap::Pair(i, j)) + hi + hj + 2.0 * r {
-                    continue;
-                }
-                let d = segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - 2.0 * r;
-                if d <= 0.0 || d.is_nan() {
-                    return Some(Collision::SelfCollision {
-                        link: p.link,
-                        other: o.link,
-                    });
-                }
-                visit(Gap::Pair(i, j), d);
+        for &(i, j) in &self.self_pairs {
+            let (p, o) = (&pieces[i], &pieces[j]);
+            let ((ci, hi), (cj, hj)) = (mids[i], mids[j]);
+            let r = p.radius + o.radius;
+            if (ci - cj).norm() > enough(Gap::Pair(i, j)) + hi + hj + r {
+                continue;
             }
+            let d = segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - r;
+            if d <= 0.0 || d.is_nan() {
+                return Some(Collision::SelfCollision {
+                    link: p.body,
+                    other: o.body,
+                });
+            }
+            visit(Gap::Pair(i, j), d);
         }
         None
     }
@@ -225,11 +236,10 @@ impl<const N: usize> ArmSpace<N> {
     /// Workspace clearance at `q`: the smallest distance from a capsule to an obstacle as
     /// given (not inflated); infinite without obstacles.
     pub fn clearance_at(&self, q: &Point<N>) -> f64 {
-        let r = self.arm.link_radius;
         let mut best = f64::INFINITY;
         for p in self.pieces(q) {
             for o in &self.obstacles {
-                best = best.min(o.segment_distance(&p.a, &p.b) - r);
+                best = best.min(o.segment_distance(&p.a, &p.b) - p.radius);
             }
         }
         best

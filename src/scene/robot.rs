@@ -62,22 +62,19 @@ impl RobotSpec {
     /// The arm.
     pub fn arm(&self) -> Arm {
         let b = |i: usize| self.base.get(i).copied().unwrap_or(0.0);
-        Arm {
-            base: V3::new(b(0), b(1), b(2)),
-            link_radius: self.link_radius,
-            joints: self
-                .joint
-                .iter()
-                .map(|j| DhJoint {
-                    a: j.a,
-                    alpha: j.alpha,
-                    d: j.d,
-                    offset: j.offset,
-                    min: j.min,
-                    max: j.max,
-                })
-                .collect(),
-        }
+        let joints: Vec<DhJoint> = self
+            .joint
+            .iter()
+            .map(|j| DhJoint {
+                a: j.a,
+                alpha: j.alpha,
+                d: j.d,
+                offset: j.offset,
+                min: j.min,
+                max: j.max,
+            })
+            .collect();
+        Arm::dh(V3::new(b(0), b(1), b(2)), self.link_radius, &joints)
     }
 }
 
@@ -233,18 +230,23 @@ pub(super) fn check_poses(cx: &Ctx, scene: &Scene) -> Result<(), SceneError> {
         } else {
             ""
         };
+        let name = |b: usize| &space.arm().bodies[b].name;
         for (item, q) in [("start", &scene.start), ("goal", &scene.goal)] {
             let what = match space.collision(&Point::<N>::from_column_slice(q)) {
                 None => continue,
                 Some(Collision::Limit { joint }) => format!("joint {joint} is outside its limits"),
                 Some(Collision::Bounds { link }) => {
-                    format!("link {link} leaves the bounds")
+                    format!("link {} leaves the bounds", name(link))
                 }
                 Some(Collision::Obstacle { link, obstacle }) => {
-                    format!("link {link} touches obstacle[{obstacle}]{how}")
+                    format!("link {} touches obstacle[{obstacle}]{how}", name(link))
                 }
                 Some(Collision::SelfCollision { link, other }) => {
-                    format!("link {link} touches link {other} (self-collision)")
+                    format!(
+                        "link {} touches link {} (self-collision)",
+                        name(link),
+                        name(other)
+                    )
                 }
             };
             return Err(cx.err(item, format!("the pose {q:?} collides: {what}")));

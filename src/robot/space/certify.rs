@@ -3,16 +3,18 @@
 
 use super::{ArmSpace, FLOOR_RAD, Gap, MAX_CERTIFY_STEPS, MAX_PROBE_LEVELS, PROBE_SPACING_RAD};
 use crate::geometry::{Point, Space};
-use crate::robot::{Pose, V3};
+use crate::robot::{MAX_CAPSULES, Pose, V3};
 
 impl<const N: usize> ArmSpace<N> {
     /// The largest fraction `δ` of the motion `dq` that is certified free from `q`. A point
     /// `x` of link `j` moves with speed at most `Σ_{k≤j} |dq_k| ρ_k`, where `ρ_k` is its
-    /// distance to joint `k`'s axis; `ρ_k` grows at most at `G_k = Σ_{k<i≤j} |dq_i| r_ij`
-    /// (only the joints after `k` move `x` relative to that axis). So over `[0, δ]` a capsule
-    /// piece moves at most `δ·P + δ²·Q/2`, with `P = Σ_k |dq_k| (ρ_k + radius)` (the larger
-    /// of its end points' distances: distance to a line is convex along a segment) and
-    /// `Q = Σ_k |dq_k| G_k` (`quad[j]`). `δ` is the largest with that below every obstacle
+    /// distance to joint `k`'s axis for a revolute joint and 1 for a prismatic one; a
+    /// revolute `ρ_k` grows at most at `G_k = Σ_{k<i≤j} |dq_i| r_ij` (only the joints after
+    /// `k` move `x` relative to that axis), a prismatic one stays 1. So over `[0, δ]` a
+    /// capsule piece moves at most `δ·P + δ²·Q/2`, with `P = Σ_k |dq_k| (ρ_k + radius)` (the
+    /// larger of its end points' distances: distance to a line is convex along a segment;
+    /// `|dq_k|` alone for a prismatic joint) and `Q = Σ_{k revolute} |dq_k| G_k`
+    /// (`quad[j]`). A piece of the base body `B_0` does not move. `δ` is the largest with that below every obstacle
     /// and bound distance minus the margin. For a non-adjacent pair of links `i < j`, the
     /// joints up to `i` carry both rigidly, so only the sums over `i < k ≤ j` (`rel_quad`)
     /// bound how far link `j` moves relative to link `i`. `None` when `q` itself is invalid.
@@ -27,19 +29,21 @@ impl<const N: usize> ArmSpace<N> {
         let mut pose = Pose::default();
         self.arm.pose_into(q.as_slice(), &mut pose);
         let (o, z, pieces) = (&pose.origins, &pose.axes, &pose.pieces);
-        let r = self.arm.link_radius;
         let m = self.margin;
         // Per piece, joint k's share of its linear movement rate, from the distances to the
         // axes now: |dq_k| (ρ_k + radius).
-        let mut terms = [[0.0; N]; 2 * crate::robot::MAX_JOINTS];
-        let mut lin = [0.0; 2 * crate::robot::MAX_JOINTS];
+        let mut terms = [[0.0; N]; MAX_CAPSULES];
+        let mut lin = [0.0; MAX_CAPSULES];
         for ((t, l), p) in terms.iter_mut().zip(&mut lin).zip(pieces) {
             *t = std::array::from_fn(|k| {
-                if k > p.link {
+                if k >= p.body {
                     return 0.0;
                 }
+                if !self.revolute[k] {
+                    return dq[k].abs();
+                }
                 let rho = |x: &V3| (x - o[k]).cross(&z[k]).norm();
-                dq[k].abs() * (rho(&p.a).max(rho(&p.b)) + r)
+                dq[k].abs() * (rho(&p.a).max(rho(&p.b)) + p.radius)
             });
             *l = t.iter().sum();
         }
@@ -59,12 +63,19 @@ impl<const N: usize> ArmSpace<N> {
         };
         // Each gap's linear and quadratic movement rates.
         let rates = |gap: Gap| match gap {
-            Gap::Piece(i) => (lin[i], quad[pieces[i].link]),
+            Gap::Piece(i) => match pieces[i].body {
+                0 => (0.0, 0.0),
+                b => (lin[i], quad[b - 1]),
+            },
             Gap::Pair(i, j) => {
-                // Joints up to link i move both pieces rigidly together: only the joints
+                // Joints before body bi move both pieces rigidly together: only the joints
                 // between them move the higher piece relative to the lower one.
-                let (li, lj) = (pieces[i].link, pieces[j].link);
-                (terms[j][li + 1..=lj].iter().sum(), rel_quad[li][lj])
+                let (bi, bj) = (pieces[i].body, pieces[j].body);
+                let q = match bi {
+                    0 => quad[bj - 1],
+                    _ => rel_quad[bi - 1][bj - 1],
+                };
+                (terms[j][bi..bj].iter().sum(), q)
             }
         };
         // A gap wider than this lets the rest of the motion (`need`) through: its exact value
@@ -98,19 +109,21 @@ impl<const N: usize> ArmSpace<N> {
         }
         let dq = b - a;
         let len = dq.norm();
-        // Per link j: Σ_{k≤j} |dq_k| G_k, the growth term of the movement bound.
+        // Per link j: Σ_{k≤j, revolute} |dq_k| G_k, the growth term of the movement bound.
         let quad: [f64; N] = std::array::from_fn(|j| {
             (0..=j)
+                .filter(|&k| self.revolute[k])
                 .map(|k| {
                     let g: f64 = (k + 1..=j).map(|i| dq[i].abs() * self.reach[i][j]).sum();
                     dq[k].abs() * g
                 })
                 .sum()
         });
-        // The same, relative to link i: Σ_{i<k≤j} |dq_k| G_k.
+        // The same, relative to link i: Σ_{i<k≤j, revolute} |dq_k| G_k.
         let rel_quad: [[f64; N]; N] = std::array::from_fn(|i| {
             std::array::from_fn(|j| {
                 (i + 1..=j)
+                    .filter(|&k| self.revolute[k])
                     .map(|k| {
                         let g: f64 = (k + 1..=j).map(|m| dq[m].abs() * self.reach[m][j]).sum();
                         dq[k].abs() * g
