@@ -327,6 +327,13 @@ impl Scene {
             message: e.to_string().trim_end().replace('\n', "\n  "),
         };
         let mut raw: RawScene = toml::from_str(text).map_err(parse_error)?;
+        if raw.robot.as_ref().is_some_and(|r| r.model.is_some()) {
+            return Err(SceneError::Invalid {
+                path: path.to_path_buf(),
+                item: "robot.model".into(),
+                problem: "is not a scene field (results files store the loaded URDF there)".into(),
+            });
+        }
         // An arm's step is in radians, and its default follows the joint limits.
         if raw.robot.is_some() {
             let table: toml::Table = toml::from_str(text).map_err(parse_error)?;

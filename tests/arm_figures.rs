@@ -56,7 +56,7 @@ fn rrt_connect_figure(scene: &Scene) -> Figure {
 #[test]
 fn ur5_links_are_capsules_of_the_link_radius_with_fading_ghosts() {
     let (scene, fig) = ur5_figure();
-    let radius = scene.robot.as_ref().unwrap().link_radius;
+    let radius = scene.robot.as_ref().unwrap().link_radius.unwrap();
     let capsules: Vec<(f64, u8)> = fig
         .items
         .iter()

@@ -293,8 +293,8 @@ pub fn cspace_raster(scene: &Scene) -> Raster {
 pub fn cspace_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> Figure {
     let robot = scene.robot.as_ref().expect("an arm scene");
     let mut joint = scene.clone();
-    joint.bounds_min = robot.joint.iter().map(|j| j.min).collect();
-    joint.bounds_max = robot.joint.iter().map(|j| j.max).collect();
+    joint.bounds_min = robot.limits().iter().map(|l| l.0).collect();
+    joint.bounds_max = robot.limits().iter().map(|l| l.1).collect();
     joint.obstacles.clear();
     joint.map = None;
     joint.robot = None;

@@ -20,6 +20,7 @@ pub mod capsule;
 pub mod dh;
 mod kinematics;
 pub mod space;
+pub mod urdf;
 
 use nalgebra::{IsometryMatrix3, Vector3};
 use smallvec::SmallVec;

@@ -1,6 +1,11 @@
-//! `[robot]`: a scene whose state is the joint vector of a DH arm of capsules (see
-//! [`crate::robot`]). `dim` is then the workspace dimension, `start` and `goal` are joint
-//! angles in radians, and `[planner] step` and `goal_tolerance` are in radians.
+//! `[robot]`: a scene whose state is the joint vector of an arm of capsules (see
+//! [`crate::robot`]), given as a DH table or read from a URDF ([`urdf`]). `dim` is then the
+//! workspace dimension, `start` and `goal` are joint values (radians; metres for a URDF's
+//! prismatic joints), and `[planner] step` and `goal_tolerance` are joint-space lengths.
+
+pub mod urdf;
+
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
@@ -41,27 +46,65 @@ pub struct JointSpec {
     pub max: f64,
 }
 
-/// `[robot]`: the arm.
+/// `[robot]`: the arm, a DH table (`link_radius`, `[[robot.joint]]`) or a URDF (`urdf`,
+/// `base_link`, `tip_link`, optional `srdf` and `link_padding`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RobotSpec {
-    /// Workspace position of the first joint (`dim` coordinates).
+    /// Workspace position of the first joint, or of the URDF's root link (`dim`
+    /// coordinates).
     pub base: Vec<f64>,
-    /// Radius of every link capsule, in scene units.
-    pub link_radius: f64,
-    /// Joints, base to tip.
+    /// DH arms: radius of every link capsule, in scene units.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link_radius: Option<f64>,
+    /// DH arms: joints, base to tip.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub joint: Vec<JointSpec>,
+    /// The URDF file, relative to the scene file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub urdf: Option<String>,
+    /// The URDF chain's first link.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_link: Option<String>,
+    /// The URDF chain's last link; the end effector is its frame's origin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tip_link: Option<String>,
+    /// A MoveIt SRDF, relative to the scene file: its `<disable_collisions>` pairs are not
+    /// checked for self-collision.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub srdf: Option<String>,
+    /// Added to the radius of every URDF capsule (metres; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link_padding: Option<f64>,
+    /// The URDF as loaded (filled by validation; stored in results files, never written in
+    /// a scene file).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<urdf::UrdfModel>,
 }
 
 impl RobotSpec {
     /// Number of joints.
     pub fn dof(&self) -> usize {
-        self.joint.len()
+        match &self.model {
+            Some(m) => m.joints.len(),
+            None => self.joint.len(),
+        }
+    }
+
+    /// The joint limits `(min, max)`, base to tip.
+    pub fn limits(&self) -> Vec<(f64, f64)> {
+        match &self.model {
+            Some(m) => m.joints.iter().map(|j| (j.min, j.max)).collect(),
+            None => self.joint.iter().map(|j| (j.min, j.max)).collect(),
+        }
     }
 
     /// The arm.
     pub fn arm(&self) -> Arm {
         let b = |i: usize| self.base.get(i).copied().unwrap_or(0.0);
+        if let Some(m) = &self.model {
+            return m.arm(V3::new(b(0), b(1), b(2)));
+        }
         let joints: Vec<DhJoint> = self
             .joint
             .iter()
@@ -74,7 +117,11 @@ impl RobotSpec {
                 max: j.max,
             })
             .collect();
-        Arm::dh(V3::new(b(0), b(1), b(2)), self.link_radius, &joints)
+        Arm::dh(
+            V3::new(b(0), b(1), b(2)),
+            self.link_radius.unwrap_or(0.0),
+            &joints,
+        )
     }
 }
 
@@ -127,18 +174,52 @@ impl Scene {
     }
 }
 
-/// Validates `[robot]` of a `dim`-D scene: shape of the table, then the start and goal
-/// (length, limits).
+/// Validates `[robot]` of a `dim`-D scene read from `path`: the URDF (loaded into
+/// `r.model` unless already there) or the DH table, then the start and goal (length,
+/// limits).
 pub(super) fn validate_robot(
     cx: &Ctx,
-    r: &RobotSpec,
+    r: &mut RobotSpec,
     dim: usize,
     start: &[f64],
     goal: &[f64],
+    path: &Path,
 ) -> Result<(), SceneError> {
     cx.vector("robot.base", &r.base, dim)?;
-    cx.positive("robot.link_radius", r.link_radius)?;
-    cx.coordinate("robot.link_radius", r.link_radius)?;
+    if r.urdf.is_some() || r.model.is_some() {
+        if dim != 3 {
+            return Err(cx.err("robot.urdf", "a URDF robot is spatial: use dim = 3"));
+        }
+        if r.link_radius.is_some() || !r.joint.is_empty() {
+            return Err(cx.err(
+                "robot.urdf",
+                "give a URDF or a DH table (link_radius, [[robot.joint]]), not both",
+            ));
+        }
+        match &r.model {
+            Some(m) => m.check(cx)?,
+            None => urdf::load(cx, r, path)?,
+        }
+        return validate_poses(cx, r, start, goal);
+    }
+    for (field, given) in [
+        ("base_link", r.base_link.is_some()),
+        ("tip_link", r.tip_link.is_some()),
+        ("srdf", r.srdf.is_some()),
+        ("link_padding", r.link_padding.is_some()),
+    ] {
+        if given {
+            return Err(cx.err(format!("robot.{field}"), "only with robot.urdf"));
+        }
+    }
+    let Some(radius) = r.link_radius else {
+        return Err(cx.err(
+            "robot.link_radius",
+            "missing: a DH arm needs link_radius (or give robot.urdf)",
+        ));
+    };
+    cx.positive("robot.link_radius", radius)?;
+    cx.coordinate("robot.link_radius", radius)?;
     let n = r.joint.len();
     if !(MIN_JOINTS..=MAX_JOINTS).contains(&n) {
         return Err(cx.err(
@@ -196,6 +277,14 @@ pub(super) fn validate_robot(
             ));
         }
     }
+    validate_poses(cx, r, start, goal)
+}
+
+/// Checks the start and goal against the robot's joints: count and limits.
+fn validate_poses(cx: &Ctx, r: &RobotSpec, start: &[f64], goal: &[f64]) -> Result<(), SceneError> {
+    let limits = r.limits();
+    let n = limits.len();
+    let unit = if r.model.is_some() { "" } else { " rad" };
     for (item, q) in [("start", start), ("goal", goal)] {
         if q.len() != n {
             return Err(cx.err(
@@ -203,16 +292,20 @@ pub(super) fn validate_robot(
                 format!("has {} joint angles, but the robot has {n} joints", q.len()),
             ));
         }
-        for (i, (v, j)) in q.iter().zip(&r.joint).enumerate() {
+        for (i, (v, &(min, max))) in q.iter().zip(&limits).enumerate() {
             cx.finite(&format!("{item}[{i}]"), *v)?;
-            if *v < j.min || *v > j.max {
+            if *v < min || *v > max {
+                let name = match &r.model {
+                    Some(m) => format!(" ({})", m.joints[i].name),
+                    None => String::new(),
+                };
                 return Err(cx.err(
                     format!("{item}[{i}]"),
                     format!(
-                        "{} rad is outside joint {i}'s limits [{}, {}]",
+                        "{}{unit} is outside joint {i}{name}'s limits [{}, {}]",
                         shortest(*v),
-                        shortest(j.min),
-                        shortest(j.max)
+                        shortest(min),
+                        shortest(max)
                     ),
                 ));
             }

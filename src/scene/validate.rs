@@ -384,13 +384,19 @@ pub(super) fn validate_with(
     };
     let ws_diag = validate_bounds(&cx, &bmin, &bmax, dim)?;
     // Steps and tolerances are relative to the state box: the map, or the joint limits.
-    let diag = match &raw.robot {
+    let diag = match &mut raw.robot {
         Some(r) => {
-            super::robot::validate_robot(&cx, r, dim, &raw.start, &raw.goal)?;
+            if r.urdf.is_some() && raw.units.as_deref() != Some("m") {
+                return Err(cx.err(
+                    "units",
+                    "a URDF robot is in metres: set units = \"m\" (and give the scene in metres)",
+                ));
+            }
+            super::robot::validate_robot(&cx, r, dim, &raw.start, &raw.goal, path)?;
             let diag = r
-                .joint
+                .limits()
                 .iter()
-                .map(|j| (j.max - j.min) * (j.max - j.min))
+                .map(|(min, max)| (max - min) * (max - min))
                 .sum::<f64>()
                 .sqrt();
             if !raw.step_given {
