@@ -354,8 +354,8 @@ fn shipped_scenes_check_ok() {
             .lines()
             .filter(|l| l.starts_with("ok "))
             .count(),
-        7,
-        "four paper scenes and three arm scenes"
+        8,
+        "four paper scenes and four arm scenes"
     );
 }
 

@@ -146,8 +146,8 @@ fn the_ur5_urdf_and_the_dh_ur5_scene_give_the_same_tool_frame() {
 }
 
 #[test]
-fn fitted_capsules_cover_every_mesh_vertex_and_report_their_volumes() {
-    for i in 0..ROBOTS.len() {
+fn every_collision_element_is_approximated_by_a_capsule_at_least_its_volume() {
+    for (i, spec) in ROBOTS.iter().enumerate() {
         let r = robot(i);
         let meshes = r
             .approximations
@@ -156,7 +156,7 @@ fn fitted_capsules_cover_every_mesh_vertex_and_report_their_volumes() {
         assert!(
             meshes.clone().count() >= 7,
             "{}: {:?}",
-            ROBOTS[i].0,
+            spec.0,
             r.approximations
         );
         for a in &r.approximations {

@@ -61,7 +61,7 @@ bounds = { min = [-1.0, -1.0, -0.5], max = [1.0, 1.0, 1.0] }
 start = [0.0, 0.5, 0.0]
 goal = [1.0, -0.5, 0.1]
 [[obstacle]]
-shape = "ball"
+shape = "sphere"
 center = [0.6, 0.0, 0.6]
 radius = 0.1
 [robot]
@@ -87,7 +87,10 @@ fn setup(urdf: &str, scene: &str) -> (tempfile::TempDir, PathBuf) {
 
 fn check(p: &Path) -> (Option<i32>, String) {
     let out = planfig(&["check", s(p)]);
-    (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 #[test]
@@ -119,11 +122,18 @@ fn a_urdf_of_every_joint_and_shape_loads_and_plans() {
     );
     // The end effector: the tool frame 0.05 past the slider, at q = 0 straight up then out.
     let e = robot.arm().end_effector(&[0.0, 0.0, 0.0]);
-    assert!((e - planfig::robot::V3::new(0.25, 0.0, 0.4)).norm() < 1e-12, "{e:?}");
+    assert!(
+        (e - planfig::robot::V3::new(0.25, 0.0, 0.4)).norm() < 1e-12,
+        "{e:?}"
+    );
     // It plans (and the run writes results).
     let out = tmp.path().join("out");
     let run = planfig(&["run", s(&p), "--out", s(&out)]);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
 }
 
 #[test]
@@ -197,11 +207,18 @@ fn bad_urdfs_are_exit_2_naming_the_file_and_the_element() {
         } else {
             "probe.urdf"
         };
-        assert!(err.contains(file) && err.contains(says), "expected {file} and {says:?} in {err}");
+        assert!(
+            err.contains(file) && err.contains(says),
+            "expected {file} and {says:?} in {err}"
+        );
     }
     // A mesh file that is not STL inside: named with the file.
     let (_tmp, p) = setup(URDF, SCENE);
-    std::fs::write(p.parent().unwrap().join("robot/meshes/tip.stl"), "solid x\nfacet oops").unwrap();
+    std::fs::write(
+        p.parent().unwrap().join("robot/meshes/tip.stl"),
+        "solid x\nfacet oops",
+    )
+    .unwrap();
     let (code, err) = check(&p);
     assert_eq!(code, Some(2));
     assert!(err.contains("tip.stl is not a readable STL file"), "{err}");
@@ -209,14 +226,18 @@ fn bad_urdfs_are_exit_2_naming_the_file_and_the_element() {
 
 #[test]
 fn srdf_pairs_are_skipped_and_padding_grows_the_capsules() {
-    // At q = (0, π, 0) the forearm folds back onto the upper arm: base and forearm
-    // (bodies 0 and 2) overlap, a self-collision, unless an SRDF disables that pair.
-    let folded = SCENE.replace("start = [0.0, 0.5, 0.0]", "start = [0.0, 3.1, 0.0]");
+    // At q = (0, π/2, 0) the forearm hangs down along the upper arm, and the slider's mesh
+    // (two joints from the upper arm) overlaps it: a self-collision, unless an SRDF
+    // disables that pair.
+    let folded = SCENE.replace("start = [0.0, 0.5, 0.0]", "start = [0.0, 1.5707963, 0.0]");
     let (_t, p) = setup(URDF, &folded);
     let (code, err) = check(&p);
     assert_eq!(code, Some(2), "{err}");
-    assert!(err.contains("link base touches link fore (self-collision)"), "{err}");
-    let srdf = r#"<robot name="probe"><disable_collisions link1="fore" link2="base" reason="Never"/></robot>"#;
+    assert!(
+        err.contains("link upper touches link slide (self-collision)"),
+        "{err}"
+    );
+    let srdf = r#"<robot name="probe"><disable_collisions link1="slide" link2="upper" reason="Never"/></robot>"#;
     let with = folded.replace(
         "tip_link = \"tool\"",
         "tip_link = \"tool\"\nsrdf = \"robot/probe.srdf\"",
@@ -226,7 +247,10 @@ fn srdf_pairs_are_skipped_and_padding_grows_the_capsules() {
     let (code, err) = check(&p2);
     assert_eq!(code, Some(0), "{err}\n{with}");
     // A padding that reaches the obstacle from the start pose is a collision.
-    let padded = SCENE.replace("tip_link = \"tool\"", "tip_link = \"tool\"\nlink_padding = 0.5");
+    let padded = SCENE.replace(
+        "tip_link = \"tool\"",
+        "tip_link = \"tool\"\nlink_padding = 0.5",
+    );
     let (_t3, p3) = setup(URDF, &padded);
     let (code, err) = check(&p3);
     assert_eq!(code, Some(2), "{err}");

@@ -30,9 +30,11 @@ pub fn fit_profile(c: &V3, u: &V3, profile: &[(f64, f64)]) -> Option<Capsule> {
     if profile.is_empty() || !rho_max.is_finite() {
         return None;
     }
-    let (tmin, tmax) = profile.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-        (a.0.min(p.0), a.1.max(p.0))
-    });
+    let (tmin, tmax) = profile
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+            (a.0.min(p.0), a.1.max(p.0))
+        });
     // The largest useful radius: the ball about the middle of the axial range.
     let mid = 0.5 * (tmin + tmax);
     let ball = profile
@@ -159,7 +161,10 @@ mod tests {
     #[test]
     fn a_sphere_profile_gives_the_ball_itself() {
         let c = fit_profile(&V3::zeros(), &V3::z(), &[(0.0, 2.0)]).unwrap();
-        assert!((c.a - c.b).norm() < 1e-12 && (c.radius - 2.0).abs() < 1e-9, "{c:?}");
+        assert!(
+            (c.a - c.b).norm() < 1e-12 && (c.radius - 2.0).abs() < 1e-9,
+            "{c:?}"
+        );
     }
 
     #[test]
@@ -210,7 +215,9 @@ mod tests {
                 let t = s * 2.1;
                 V3::new(along, r * t.cos(), r * t.sin())
             })
-            .map(|p| nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1) * p + V3::new(1.0, 2.0, 3.0))
+            .map(|p| {
+                nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1) * p + V3::new(1.0, 2.0, 3.0)
+            })
             .collect();
         let c = fit_points(&pts).unwrap();
         assert!(pts.iter().all(|p| covers(&c, p)));
@@ -229,8 +236,18 @@ mod tests {
             .map(|i| V3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64))
             .collect();
         let t = [
-            [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4],
-            [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5],
+            [0, 2, 1],
+            [1, 2, 3],
+            [4, 5, 6],
+            [5, 7, 6],
+            [0, 1, 4],
+            [1, 5, 4],
+            [2, 6, 3],
+            [3, 6, 7],
+            [0, 4, 2],
+            [2, 4, 6],
+            [1, 3, 5],
+            [3, 7, 5],
         ];
         assert!((mesh_volume(&v, &t) - 1.0).abs() < 1e-12);
     }

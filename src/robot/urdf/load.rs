@@ -33,10 +33,13 @@ fn frozen(j: &urdf_rs::Joint) -> Iso {
     };
     let axis = V3::from(j.axis.xyz.0);
     let motion = match j.joint_type {
-        JointType::Revolute | JointType::Continuous if axis.norm() > 0.0 => Iso::rotation(axis.normalize() * q),
-        JointType::Prismatic if axis.norm() > 0.0 => {
-            Iso::from_parts(Translation3::from(axis.normalize() * q), Rotation3::identity())
+        JointType::Revolute | JointType::Continuous if axis.norm() > 0.0 => {
+            Iso::rotation(axis.normalize() * q)
         }
+        JointType::Prismatic if axis.norm() > 0.0 => Iso::from_parts(
+            Translation3::from(axis.normalize() * q),
+            Rotation3::identity(),
+        ),
         _ => Iso::identity(),
     };
     iso(&j.origin) * motion
@@ -59,7 +62,9 @@ fn resolve(urdf: &Path, name: &str) -> Result<PathBuf, String> {
         return Ok(PathBuf::from(p));
     }
     if name.contains("://") {
-        return Err(format!("{name:?}: only relative paths, package:// and file:// are read"));
+        return Err(format!(
+            "{name:?}: only relative paths, package:// and file:// are read"
+        ));
     }
     Ok(dir.join(name))
 }
@@ -92,16 +97,29 @@ fn read_stl(
         UrdfError::File(f) => invalid(format!("cannot read {}: {}", file.display(), f.problem())),
         other => other,
     })?;
-    let mesh = stl_io::read_stl(&mut std::io::Cursor::new(bytes))
-        .map_err(|e| invalid(format!("{} is not a readable STL file: {e}", file.display())))?;
+    let mesh = stl_io::read_stl(&mut std::io::Cursor::new(bytes)).map_err(|e| {
+        invalid(format!(
+            "{} is not a readable STL file: {e}",
+            file.display()
+        ))
+    })?;
     let s = scale.unwrap_or([1.0; 3]);
     let vertices: Vec<V3> = mesh
         .vertices
         .iter()
-        .map(|v| V3::new(f64::from(v[0]) * s[0], f64::from(v[1]) * s[1], f64::from(v[2]) * s[2]))
+        .map(|v| {
+            V3::new(
+                f64::from(v[0]) * s[0],
+                f64::from(v[1]) * s[1],
+                f64::from(v[2]) * s[2],
+            )
+        })
         .collect();
     if vertices.is_empty() || vertices.iter().any(|v| !v.iter().all(|x| x.is_finite())) {
-        return Err(invalid(format!("{} has no vertices or a non-finite one", file.display())));
+        return Err(invalid(format!(
+            "{} has no vertices or a non-finite one",
+            file.display()
+        )));
     }
     let faces = mesh.faces.iter().map(|f| f.vertices).collect();
     Ok((vertices, faces))
@@ -126,26 +144,43 @@ fn capsule_of(
         if v.is_finite() && v >= 0.0 {
             Ok(())
         } else {
-            Err(invalid(what, format!("sizes must be finite and not negative, got {v}")))
+            Err(invalid(
+                what,
+                format!("sizes must be finite and not negative, got {v}"),
+            ))
         }
     };
     let (cap, shape) = match &col.geometry {
         Geometry::Sphere { radius } => {
             positive("sphere", *radius)?;
-            let c = Capsule { a: V3::zeros(), b: V3::zeros(), radius: *radius };
+            let c = Capsule {
+                a: V3::zeros(),
+                b: V3::zeros(),
+                radius: *radius,
+            };
             (c, None)
         }
         Geometry::Capsule { radius, length } => {
             positive("capsule", *radius)?;
             positive("capsule", *length)?;
             let h = V3::new(0.0, 0.0, 0.5 * length);
-            (Capsule { a: -h, b: h, radius: *radius }, None)
+            (
+                Capsule {
+                    a: -h,
+                    b: h,
+                    radius: *radius,
+                },
+                None,
+            )
         }
         Geometry::Cylinder { radius, length } => {
             positive("cylinder", *radius)?;
             positive("cylinder", *length)?;
             let v = std::f64::consts::PI * radius * radius * length;
-            (fit::fit_cylinder(*radius, *length).expect("a profile"), Some(("cylinder", v)))
+            (
+                fit::fit_cylinder(*radius, *length).expect("a profile"),
+                Some(("cylinder", v)),
+            )
         }
         Geometry::Box { size } => {
             for v in size.0 {
@@ -155,9 +190,17 @@ fn capsule_of(
             (fit::fit_box(size.0).expect("a profile"), Some(("box", v)))
         }
         Geometry::Mesh { filename, scale } => {
-            let (vertices, faces) = read_stl(urdf, &element("mesh"), filename, scale.as_ref().map(|s| s.0))?;
+            let (vertices, faces) = read_stl(
+                urdf,
+                &element("mesh"),
+                filename,
+                scale.as_ref().map(|s| s.0),
+            )?;
             let v = fit::mesh_volume(&vertices, &faces);
-            (fit::fit_points(&vertices).expect("vertices"), Some(("mesh", v)))
+            (
+                fit::fit_points(&vertices).expect("vertices"),
+                Some(("mesh", v)),
+            )
         }
     };
     let o = iso(&col.origin);
@@ -213,7 +256,10 @@ pub fn load(req: &UrdfRequest) -> Result<UrdfRobot, UrdfError> {
     let text = String::from_utf8(read(path)?).map_err(|e| {
         invalid(
             "robot".into(),
-            format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()),
+            format!(
+                "not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ),
         )
     })?;
     let robot = urdf_rs::read_from_string(&text)
@@ -221,7 +267,10 @@ pub fn load(req: &UrdfRequest) -> Result<UrdfRobot, UrdfError> {
     let mut links: HashMap<&str, &urdf_rs::Link> = HashMap::new();
     for l in &robot.links {
         if links.insert(&l.name, l).is_some() {
-            return Err(invalid(format!("link {:?}", l.name), "is defined twice".into()));
+            return Err(invalid(
+                format!("link {:?}", l.name),
+                "is defined twice".into(),
+            ));
         }
     }
     // Each link's parent joint, and each link's child joints.
@@ -305,7 +354,9 @@ pub fn load(req: &UrdfRequest) -> Result<UrdfRobot, UrdfError> {
             ref other => {
                 return Err(invalid(
                     format!("joint {:?}", j.name),
-                    format!("type {other:?} is not supported on the chain (revolute, continuous, prismatic, fixed)"),
+                    format!(
+                        "type {other:?} is not supported on the chain (revolute, continuous, prismatic, fixed)"
+                    ),
                 ));
             }
         };

@@ -20,7 +20,10 @@ pub fn disabled_pairs(
     let text = String::from_utf8(bytes).map_err(|e| {
         invalid(
             "robot".into(),
-            format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()),
+            format!(
+                "not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ),
         )
     })?;
     let doc = roxmltree::Document::parse(&text)

@@ -11,7 +11,9 @@ use super::super::SceneError;
 use super::super::validate::Ctx;
 use super::{MAX_JOINT_LIMIT, RobotSpec};
 use crate::robot::urdf::{Approximation, UrdfError, UrdfRequest};
-use crate::robot::{Arm, Body, Capsule, Iso, Joint, JointKind, MAX_CAPSULES, MAX_JOINTS, MIN_JOINTS, V3};
+use crate::robot::{
+    Arm, Body, Capsule, Iso, Joint, JointKind, MAX_CAPSULES, MAX_JOINTS, MIN_JOINTS, V3,
+};
 
 /// A rigid transform: translation and row-major rotation matrix.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -121,7 +123,11 @@ impl UrdfModel {
                 .iter()
                 .map(|b| ModelBody {
                     name: b.name.clone(),
-                    capsules: b.capsules.iter().map(|c| (c.a.into(), c.b.into(), c.radius)).collect(),
+                    capsules: b
+                        .capsules
+                        .iter()
+                        .map(|c| (c.a.into(), c.b.into(), c.radius))
+                        .collect(),
                 })
                 .collect(),
             tool: spec(&arm.tool),
@@ -186,29 +192,43 @@ impl UrdfModel {
         let bad = |what: String| Err(cx.err(item, what));
         let transform_ok = |t: &TransformSpec| {
             let m = Matrix3::from_fn(|r, c| t.rotation[r][c]);
-            t.xyz.iter().chain(t.rotation.iter().flatten()).all(|x| x.is_finite())
+            t.xyz
+                .iter()
+                .chain(t.rotation.iter().flatten())
+                .all(|x| x.is_finite())
                 && (m.transpose() * m - Matrix3::identity()).amax() < 1e-9
                 && m.determinant() > 0.0
         };
         let n = self.joints.len();
         if !(MIN_JOINTS..=MAX_JOINTS).contains(&n) {
-            return bad(format!("an arm has {MIN_JOINTS} to {MAX_JOINTS} joints, got {n}"));
+            return bad(format!(
+                "an arm has {MIN_JOINTS} to {MAX_JOINTS} joints, got {n}"
+            ));
         }
         if self.bodies.len() != n + 1 {
-            return bad(format!("{} bodies for {n} joints (one more needed)", self.bodies.len()));
+            return bad(format!(
+                "{} bodies for {n} joints (one more needed)",
+                self.bodies.len()
+            ));
         }
         if ![&self.root, &self.tool].into_iter().all(transform_ok) {
             return bad("root and tool must be finite rigid transforms".into());
         }
         for (i, j) in self.joints.iter().enumerate() {
             let axis = V3::from(j.axis);
-            if !transform_ok(&j.origin) || !((axis.norm() - 1.0).abs() < 1e-9) {
-                return bad(format!("joints[{i}]: origin must be a rigid transform, axis a unit vector"));
+            if !transform_ok(&j.origin)
+                || (axis.norm() - 1.0).abs().partial_cmp(&1e-9) != Some(std::cmp::Ordering::Less)
+            {
+                return bad(format!(
+                    "joints[{i}]: origin must be a rigid transform, axis a unit vector"
+                ));
             }
             if !(j.min.is_finite() && j.max.is_finite() && j.min < j.max)
                 || j.min.abs().max(j.max.abs()) > MAX_JOINT_LIMIT
             {
-                return bad(format!("joints[{i}]: limits must be finite, within ±{MAX_JOINT_LIMIT:.4}, min below max"));
+                return bad(format!(
+                    "joints[{i}]: limits must be finite, within ±{MAX_JOINT_LIMIT:.4}, min below max"
+                ));
             }
         }
         let caps: usize = self.bodies.iter().map(|b| b.capsules.len()).sum();
@@ -219,7 +239,10 @@ impl UrdfModel {
         for b in &self.bodies {
             for (a, e, r) in &b.capsules {
                 if !(finite(a) && finite(e) && r.is_finite() && *r >= 0.0) {
-                    return bad(format!("body {:?}: capsules must be finite with radius >= 0", b.name));
+                    return bad(format!(
+                        "body {:?}: capsules must be finite with radius >= 0",
+                        b.name
+                    ));
                 }
             }
         }
@@ -238,14 +261,20 @@ pub(in crate::scene) fn load(cx: &Ctx, r: &mut RobotSpec, path: &Path) -> Result
     let need = |field: &str, v: &Option<String>| -> Result<String, SceneError> {
         match v {
             Some(s) if !s.is_empty() => Ok(s.clone()),
-            _ => Err(cx.err(format!("robot.{field}"), "required with robot.urdf".to_string())),
+            _ => Err(cx.err(
+                format!("robot.{field}"),
+                "required with robot.urdf".to_string(),
+            )),
         }
     };
     let base_link = need("base_link", &r.base_link)?;
     let tip_link = need("tip_link", &r.tip_link)?;
     let padding = r.link_padding.unwrap_or(0.0);
     if !(padding.is_finite() && padding >= 0.0) {
-        return Err(cx.err("robot.link_padding", format!("must be finite and not negative, got {padding}")));
+        return Err(cx.err(
+            "robot.link_padding",
+            format!("must be finite and not negative, got {padding}"),
+        ));
     }
     let req = UrdfRequest {
         urdf: dir.join(&urdf),
@@ -267,7 +296,10 @@ pub(in crate::scene) fn load(cx: &Ctx, r: &mut RobotSpec, path: &Path) -> Result
     }
     let caps = robot.arm.capsules().count();
     if caps > MAX_CAPSULES {
-        return Err(cx.err("robot.urdf", format!("{caps} collision shapes on the chain, at most {MAX_CAPSULES}")));
+        return Err(cx.err(
+            "robot.urdf",
+            format!("{caps} collision shapes on the chain, at most {MAX_CAPSULES}"),
+        ));
     }
     r.model = Some(UrdfModel::of(&robot.arm, &robot.approximations));
     Ok(())
