@@ -18,7 +18,7 @@ use std::path::Path;
 
 use planfig::experiment::{RunRecord, reference, run_one};
 use planfig::path::PostStage;
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::scene::Scene;
 
 fn scene(name: &str) -> Scene {
@@ -38,7 +38,7 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-fn runs(scene: &Scene, planner: PlannerKind, n: u32) -> Vec<RunRecord> {
+fn runs(scene: &Scene, planner: PlannerId, n: u32) -> Vec<RunRecord> {
     (0..n)
         .map(|run| run_one(scene, planner, run, scene.experiment.seed))
         .collect()
@@ -54,7 +54,7 @@ fn first_solution(n: u32) {
     println!("|---|---|---|---|");
     for name in ["paper-2d", "paper-3d-env1"] {
         let s = scene(name);
-        let rs = runs(&s, PlannerKind::RrtConnect, n);
+        let rs = runs(&s, PlannerId::RRT_CONNECT, n);
         let solved = rs.iter().filter(|r| r.success).count();
         let plan = median(rs.iter().map(|r| r.plan_time_s).collect());
         let all = median(rs.iter().map(|r| r.time_s).collect());
@@ -72,7 +72,7 @@ fn per_iteration(n: u32) {
     println!("|---|---|---|---|---|");
     for name in ["paper-2d", "paper-3d-env1"] {
         for iters in [1_000u64, 10_000] {
-            for planner in [PlannerKind::RrtStar, PlannerKind::InformedRrtStar] {
+            for planner in [PlannerId::RRT_STAR, PlannerId::INFORMED_RRT_STAR] {
                 let mut s = scene(name);
                 s.planner.budget_iterations = iters;
                 s.planner.budget_time_s = None;
@@ -104,7 +104,7 @@ fn quality(n: u32) {
         let mut all: Vec<RunRecord> = Vec::new();
         let mut rows = Vec::new();
         for budget in [0.01, 0.1] {
-            for planner in [PlannerKind::RrtStar, PlannerKind::InformedRrtStar] {
+            for planner in [PlannerId::RRT_STAR, PlannerId::INFORMED_RRT_STAR] {
                 let mut s = scene(name);
                 s.planner.budget_iterations = u64::MAX / 2;
                 s.planner.budget_time_s = Some(budget);
@@ -143,7 +143,7 @@ fn shortcut(n: u32) {
         ] {
             let mut s = scene(name);
             s.planner.post = post.clone();
-            let rs = runs(&s, PlannerKind::Rrt, n);
+            let rs = runs(&s, PlannerId::RRT, n);
             let lens: Vec<f64> = rs
                 .iter()
                 .filter_map(|r| r.path.as_ref().map(|p| p.length_smoothed))
@@ -169,7 +169,7 @@ fn rrt_3d(n: u32) {
     println!("|---|---|---|---|---|");
     for name in ["paper-3d-env1", "paper-3d-env2", "paper-3d-env3"] {
         let s = scene(name);
-        for planner in [PlannerKind::Rrt, PlannerKind::Improved] {
+        for planner in [PlannerId::RRT, PlannerId::IMPROVED] {
             let rs = runs(&s, planner, n);
             let t = median(rs.iter().map(|r| r.plan_time_s).collect());
             let it = median(rs.iter().map(|r| r.iterations as f64).collect());

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use planfig::experiment::solve;
 use planfig::geometry::{Point, Space};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::scene::Scene;
 use rand::{RngExt, SeedableRng};
 
@@ -40,13 +40,7 @@ fn connect<const N: usize>(name: &str, runs: u32, target: &str) {
     let (mut plan, mut total, mut solved) = (Vec::new(), Vec::new(), 0);
     let (mut post, mut raw, mut smoothed) = (Vec::new(), Vec::new(), Vec::new());
     for run in 0..runs {
-        let s = solve(
-            &sc,
-            &space,
-            PlannerKind::RrtConnect,
-            run,
-            sc.experiment.seed,
-        );
+        let s = solve(&sc, &space, PlannerId::RRT_CONNECT, run, sc.experiment.seed);
         solved += usize::from(s.outcome.path.is_some());
         plan.push(s.plan_time_s);
         total.push(s.plan_time_s + s.post_time_s);

@@ -10,7 +10,7 @@ use std::hint::black_box;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use planfig::experiment::solve;
 use planfig::geometry::{Point, World};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::scene::generate::{ForestSpec, forest};
 use planfig::scene::{Scene, to_point};
 use rand::{RngExt, SeedableRng};
@@ -84,7 +84,7 @@ fn bench_forest_plan(c: &mut Criterion) {
         group.bench_function(BenchmarkId::new("rrt", label), |b| {
             b.iter(|| {
                 run = run.wrapping_add(1);
-                black_box(solve(&scene, &w, PlannerKind::Rrt, run, 1).plan_time_s)
+                black_box(solve(&scene, &w, PlannerId::RRT, run, 1).plan_time_s)
             })
         });
     }

@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 use planfig::experiment::solve;
 use planfig::geometry::{Point, World};
 use planfig::planner::nearest::NearestIndex;
-use planfig::planner::{PlannerKind, plan};
+use planfig::planner::{Builtin, PlannerId, plan};
 use planfig::scene::Scene;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -25,7 +25,7 @@ fn bench_solve<const D: usize>(
     id: BenchmarkId,
     scene: &Scene,
     world: &World<D>,
-    planner: PlannerKind,
+    planner: PlannerId,
 ) {
     let mut run = 0u32;
     group.bench_function(id, |b| {
@@ -49,7 +49,7 @@ fn bench_plans(c: &mut Criterion) {
         "paper-3d-env3",
     ] {
         let scene = Scene::load(Path::new(&format!("scenes/{name}.toml"))).expect("shipped scene");
-        for planner in PlannerKind::ALL {
+        for planner in PlannerId::builtins() {
             let id = BenchmarkId::new(planner.name(), name);
             match scene.dim {
                 2 => bench_solve(&mut group, id, &scene, &scene.world::<2>(), planner),
@@ -89,17 +89,10 @@ fn tiny_step<const D: usize>(scene: &str, n: usize) -> NearestData<D> {
         Point::<D>::from_column_slice(&scene.goal),
     );
     let mut rng = ChaCha8Rng::seed_from_u64(11);
-    let nodes = plan(
-        PlannerKind::Rrt,
-        &world,
-        start,
-        goal,
-        &scene.planner,
-        &mut rng,
-    )
-    .trees
-    .swap_remove(0)
-    .nodes;
+    let nodes = plan(Builtin::Rrt, &world, start, goal, &scene.planner, &mut rng)
+        .trees
+        .swap_remove(0)
+        .nodes;
     let span = world.upper - world.lower;
     let queries = (0..4096)
         .map(|_| world.lower + span.map(|s| s * rng.random::<f64>()))
@@ -199,15 +192,7 @@ fn bench_tiny_step_plan(c: &mut Criterion) {
                 seed += 1;
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
                 black_box(
-                    plan(
-                        PlannerKind::Rrt,
-                        &world,
-                        start,
-                        goal,
-                        &scene.planner,
-                        &mut rng,
-                    )
-                    .tree_nodes(),
+                    plan(Builtin::Rrt, &world, start, goal, &scene.planner, &mut rng).tree_nodes(),
                 )
             })
         });

@@ -9,7 +9,7 @@ use planfig::experiment::reference::exact;
 use planfig::experiment::replay;
 use planfig::figure::build::planner_figure;
 use planfig::figure::{Figure, FigureOptions, Item};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::render::plotters_png;
 use planfig::scene::Scene;
 
@@ -38,13 +38,13 @@ fn big_tree_2d() -> Figure {
     s.planner.step = 1.5;
     s.planner.goal_tolerance = Some(0.01);
     s.planner.max_iterations = 5800;
-    let r = replay(&s, PlannerKind::Rrt, 0, 1);
+    let r = replay(&s, PlannerId::RRT, 0, 1);
     planner_figure(&s, &r, exact(&s).as_ref(), &FigureOptions::default())
 }
 
 fn figure_3d() -> Figure {
     let s = scene("paper-3d-env1.toml");
-    let r = replay(&s, PlannerKind::Rrt, 0, s.experiment.seed);
+    let r = replay(&s, PlannerId::RRT, 0, s.experiment.seed);
     planner_figure(&s, &r, exact(&s).as_ref(), &FigureOptions::default())
 }
 

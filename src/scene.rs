@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point, World};
-use crate::planner::{PlannerKind, PlannerParams};
+use crate::planner::{PlannerId, PlannerParams};
 
 pub use files::{MAX_SCENE_BYTES, check_all, collect_scene_paths, load_all};
 
@@ -76,11 +76,11 @@ pub struct ExperimentParams {
     /// Runs for particular planners instead of `runs` (e.g. `{ rrt-star = 20 }`), so that
     /// the paper's pair keeps the paper's protocol while costlier planners run fewer.
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
-    pub runs_by_planner: std::collections::BTreeMap<PlannerKind, u32>,
+    pub runs_by_planner: std::collections::BTreeMap<PlannerId, u32>,
     /// The planner every other is compared with in tables and findings. Default: the first
     /// of `planners`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub baseline: Option<PlannerKind>,
+    pub baseline: Option<PlannerId>,
 }
 
 impl Default for ExperimentParams {
@@ -88,7 +88,7 @@ impl Default for ExperimentParams {
         ExperimentParams {
             runs: 20,
             seed: 1,
-            planners: PlannerKind::ALL
+            planners: PlannerId::builtins()
                 .iter()
                 .map(|p| p.name().to_string())
                 .collect(),
@@ -112,7 +112,7 @@ pub struct PaperValue {
 
 /// `[paper]`: the paper's reported values for this map, by planner (`rrt = { ... }`),
 /// shown beside ours in the report.
-pub type PaperValues = std::collections::BTreeMap<PlannerKind, PaperValue>;
+pub type PaperValues = std::collections::BTreeMap<PlannerId, PaperValue>;
 
 /// `[figure]`: optional camera settings for 3D figures.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -355,7 +355,7 @@ impl Scene {
     }
 
     /// The paper's values for a planner on this map, if the scene gives them.
-    pub fn paper_value(&self, planner: PlannerKind) -> Option<PaperValue> {
+    pub fn paper_value(&self, planner: PlannerId) -> Option<PaperValue> {
         self.paper.as_ref()?.get(&planner).copied()
     }
 

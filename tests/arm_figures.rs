@@ -14,7 +14,7 @@ use image::{RgbImage, RgbaImage};
 use planfig::experiment::replay;
 use planfig::figure::model::{Figure, Item};
 use planfig::figure::{FigureOptions, scene_figures};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::render::compose::underlay_rgb;
 use planfig::render::wgpu::WgpuRenderer;
 use planfig::render::{GeometryRenderer, composite, plotters_png, plotters_rgb};
@@ -41,7 +41,7 @@ fn ur5_figure() -> (Scene, Figure) {
 
 /// The RRT-Connect workspace figure (run 0) of a UR5 scene at 800 × 600.
 fn rrt_connect_figure(scene: &Scene) -> Figure {
-    let rep = replay(scene, PlannerKind::RrtConnect, 0, scene.experiment.seed);
+    let rep = replay(scene, PlannerId::RRT_CONNECT, 0, scene.experiment.seed);
     let opts = FigureOptions {
         width: 800,
         height: 600,

@@ -11,7 +11,7 @@ use common::{planfig, s};
 use planfig::experiment::{RunRecord, run_one};
 use planfig::geometry::{Point, Space};
 use planfig::path::PostStage;
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::scene::Scene;
 
 fn scene(name: &str) -> Scene {
@@ -66,7 +66,7 @@ fn verify<const N: usize>(scene: &Scene, r: &RunRecord) {
 /// Runs every planner on `scene` for seeds (runs) 0..50: every run must solve, and every
 /// reported path is re-verified densely.
 fn fifty_seeds<const N: usize>(sc: &Scene) {
-    for planner in PlannerKind::ALL {
+    for planner in PlannerId::builtins() {
         for run in 0..50 {
             let r = run_one(sc, planner, run, sc.experiment.seed);
             assert!(r.success, "{}: {planner}: run {run} unsolved", sc.name);
@@ -99,7 +99,7 @@ fn pillar() -> Scene {
 fn rrt_connect_solves_the_pillar_benchmark_scene() {
     let pillar = pillar();
     for run in 0..10 {
-        verify::<6>(&pillar, &run_one(&pillar, PlannerKind::RrtConnect, run, 1));
+        verify::<6>(&pillar, &run_one(&pillar, PlannerId::RRT_CONNECT, run, 1));
     }
 }
 
@@ -107,7 +107,7 @@ fn rrt_connect_solves_the_pillar_benchmark_scene() {
 fn pillar_median(sc: &Scene) -> f64 {
     let mut lengths: Vec<f64> = (0..51)
         .map(|run| {
-            let r = run_one(sc, PlannerKind::RrtConnect, run, sc.experiment.seed);
+            let r = run_one(sc, PlannerId::RRT_CONNECT, run, sc.experiment.seed);
             verify::<6>(sc, &r);
             r.path.unwrap().length_smoothed
         })

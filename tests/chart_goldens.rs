@@ -7,7 +7,7 @@ use std::path::Path;
 
 use planfig::diff::check_golden_exact;
 use planfig::experiment::{Metadata, Results, RunRecord, run_one};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::report::charts::{ChartKind, chart};
 use planfig::scene::Scene;
 
@@ -18,16 +18,17 @@ fn scene() -> Scene {
 
 /// Overwrites every value a chart shows with a synthetic one, so that the chart depends
 /// only on this function and the scene file (not on timings, nor on the planners' paths).
-fn synthetic(r: &mut RunRecord, planner: PlannerKind, run: u32) {
+fn synthetic(r: &mut RunRecord, planner: PlannerId, run: u32) {
     let i = f64::from(run);
     // A deterministic wiggle in 0–1.
     let w = f64::from((run * 7 + 3) % 11) / 10.0;
-    let (time, length, nodes) = match planner {
-        PlannerKind::Rrt => (6.0e-6 + 3.0e-6 * w, 104.0 + 9.0 * w, 3 + (run % 4) as usize),
-        _ => (4.0e-6 + 2.0e-6 * w, 101.0 + 6.0 * w, 3 + (run % 3) as usize),
+    let (time, length, nodes) = if planner == PlannerId::RRT {
+        (6.0e-6 + 3.0e-6 * w, 104.0 + 9.0 * w, 3 + (run % 4) as usize)
+    } else {
+        (4.0e-6 + 2.0e-6 * w, 101.0 + 6.0 * w, 3 + (run % 3) as usize)
     };
     // One slow outlier for the box plot, one failed run for the crosses and gaps.
-    let time = if planner == PlannerKind::Rrt && run == 11 {
+    let time = if planner == PlannerId::RRT && run == 11 {
         time * 6.0
     } else {
         time
@@ -35,7 +36,7 @@ fn synthetic(r: &mut RunRecord, planner: PlannerKind, run: u32) {
     r.plan_time_s = 0.8 * time;
     r.post_time_s = time - r.plan_time_s;
     r.time_s = time;
-    let failed = planner == PlannerKind::Improved && run == 5;
+    let failed = planner == PlannerId::IMPROVED && run == 5;
     r.success = !failed;
     if failed {
         r.path = None;
@@ -55,7 +56,7 @@ fn synthetic(r: &mut RunRecord, planner: PlannerKind, run: u32) {
 fn results() -> Results {
     let scene = scene();
     let mut runs = Vec::new();
-    for planner in [PlannerKind::Rrt, PlannerKind::Improved] {
+    for planner in [PlannerId::RRT, PlannerId::IMPROVED] {
         for run in 0..20 {
             let mut r = run_one(&scene, planner, run, scene.experiment.seed);
             synthetic(&mut r, planner, run);
@@ -74,6 +75,7 @@ fn results_of(scene: Scene, runs: Vec<RunRecord>) -> Results {
         figure_runs: vec![],
         reference: Default::default(),
         runs_file: None,
+        planners: planfig::planner::Planners::builtins(),
     }
 }
 
@@ -82,7 +84,7 @@ fn results_of(scene: Scene, runs: Vec<RunRecord>) -> Results {
 fn anytime_results() -> Results {
     use planfig::planner::{PlanStatus, TracePoint};
     let mut r = results();
-    r.runs.retain(|x| x.planner == PlannerKind::Rrt);
+    r.runs.retain(|x| x.planner == PlannerId::RRT);
     for x in &mut r.runs {
         let t = x.time_s;
         let l = x.path.as_ref().map(|p| p.length_raw);
@@ -93,7 +95,7 @@ fn anytime_results() -> Results {
     let template = r.runs[0].clone();
     for run in 0..20u32 {
         let mut x = template.clone();
-        x.planner = PlannerKind::RrtStar;
+        x.planner = PlannerId::RRT_STAR;
         x.run = run;
         let w = f64::from((run * 7 + 3) % 11) / 10.0;
         let first = 2.0e-5 * (1.0 + w) * if run < 3 { 20.0 } else { 1.0 };
@@ -137,7 +139,7 @@ fn arm_results() -> Results {
     let scene =
         Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/arm-planar-4link.toml"))
             .expect("scene loads");
-    let runs = [PlannerKind::Improved, PlannerKind::RrtConnect]
+    let runs = [PlannerId::IMPROVED, PlannerId::RRT_CONNECT]
         .into_iter()
         .map(|p| run_one(&scene, p, 0, scene.experiment.seed))
         .collect();

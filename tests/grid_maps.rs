@@ -9,7 +9,7 @@ use nalgebra::SVector;
 use planfig::experiment::run_one;
 use planfig::geometry::occupancy::OccupancyGrid;
 use planfig::geometry::{Obstacle, Point};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::scene::{Scene, load_all};
 use proptest::prelude::*;
 
@@ -310,7 +310,7 @@ fn every_planner_solves_the_shipped_maps_with_verified_paths() {
     for scene in scenes {
         let grid = scene.map.as_ref().unwrap().grid();
         let cells = squares(&grid);
-        for planner in PlannerKind::ALL {
+        for planner in PlannerId::builtins() {
             for seed in 0..20 {
                 let r = run_one(&scene, planner, 0, seed);
                 assert!(r.success, "{} {planner} seed {seed}", scene.name);
@@ -345,7 +345,7 @@ fn moving_ai_figures_put_row_zero_at_the_top_and_ros_figures_do_not() {
         ("map-ros-lab.toml", false),
     ] {
         let scene = Scene::load(&dir.join(file)).unwrap();
-        let r = vec![replay(&scene, PlannerKind::Rrt, 0, 1)];
+        let r = vec![replay(&scene, PlannerId::RRT, 0, 1)];
         let fig = &scene_figures(&scene, &r, None, &FigureOptions::default())[0];
         let area = fig.view.area();
         let low = fig.view.project([scene.start[0], scene.bounds_min[1], 0.0])[1];

@@ -353,10 +353,10 @@ fn goal_bias_is_a_probability_below_one() {
     }
     let s = accepted(&[("step = 20.0", "step = 20.0\ngoal_bias = 0.05")]);
     assert_eq!(s.planner.goal_bias, Some(0.05));
-    use planfig::planner::PlannerKind;
-    assert_eq!(s.planner.goal_bias_for(PlannerKind::Rrt), 0.05);
-    assert_eq!(s.planner.goal_bias_for(PlannerKind::RrtConnect), 0.0);
+    use planfig::planner::PlannerId;
+    assert_eq!(s.planner.goal_bias_for(PlannerId::RRT), 0.05);
+    assert_eq!(s.planner.goal_bias_for(PlannerId::RRT_CONNECT), 0.0);
     let s = accepted(&[]);
-    assert_eq!(s.planner.goal_bias_for(PlannerKind::Rrt), 0.0);
-    assert_eq!(s.planner.goal_bias_for(PlannerKind::RrtStar), 0.05);
+    assert_eq!(s.planner.goal_bias_for(PlannerId::RRT), 0.0);
+    assert_eq!(s.planner.goal_bias_for(PlannerId::RRT_STAR), 0.05);
 }

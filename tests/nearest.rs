@@ -7,7 +7,7 @@ use std::path::Path;
 use nalgebra::SVector;
 use planfig::geometry::Point;
 use planfig::planner::nearest::{NearestIndex, dist2, linear_nearest};
-use planfig::planner::{PlannerKind, plan};
+use planfig::planner::{Builtin, plan};
 use planfig::scene::Scene;
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
@@ -226,7 +226,7 @@ fn tiny_step_plan_nodes_are_answered_exactly() {
     );
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let out = plan(
-        PlannerKind::Rrt,
+        Builtin::Rrt,
         &scene.world::<2>(),
         start,
         goal,

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use planfig::experiment::{Metadata, PathMetrics, Results, RunRecord, metadata::Machine};
 use planfig::export::ompl::{self, ExportError, STATUS_ENUM, planner_name};
-use planfig::planner::{PlanStatus, PlannerKind, TracePoint};
+use planfig::planner::{PlanStatus, PlannerId, TracePoint};
 use planfig::scene::Scene;
 
 const SCENE: &str = r#"
@@ -23,7 +23,7 @@ min = [10.0, 10.0]
 max = [20.0, 20.0]
 "#;
 
-fn record(planner: PlannerKind, run: u32, status: PlanStatus) -> RunRecord {
+fn record(planner: PlannerId, run: u32, status: PlanStatus) -> RunRecord {
     let solved = status == PlanStatus::Solved;
     RunRecord {
         scene: "map-2d".into(),
@@ -65,15 +65,14 @@ fn record(planner: PlannerKind, run: u32, status: PlanStatus) -> RunRecord {
 /// rrt: one solved and one failed run; improved: only a failed run (time limit); rrt-star:
 /// an improving solved run (two trace entries at the same time) and a failed one.
 fn hand_built() -> Results {
-    use PlannerKind::{Improved, Rrt, RrtStar};
-    let mut star = record(RrtStar, 0, PlanStatus::Solved);
+    let mut star = record(PlannerId::RRT_STAR, 0, PlanStatus::Solved);
     star.cost_trace = vec![
         TracePoint(0.5, 40, Some(70.0)),
         TracePoint(0.6, 90, Some(65.0)),
         TracePoint(0.6, 91, Some(60.0)),
         TracePoint(0.75, 300, Some(60.0)),
     ];
-    let mut star_failed = record(RrtStar, 1, PlanStatus::MaxIterations);
+    let mut star_failed = record(PlannerId::RRT_STAR, 1, PlanStatus::MaxIterations);
     star_failed.cost_trace = vec![TracePoint(0.75, 300, None)];
     Results {
         metadata: Metadata {
@@ -94,14 +93,15 @@ fn hand_built() -> Results {
         // Deliberately out of order: the log sorts planners (registry) and runs (index).
         runs: vec![
             star_failed,
-            record(Rrt, 1, PlanStatus::MaxIterations),
-            record(Rrt, 0, PlanStatus::Solved),
-            record(Improved, 0, PlanStatus::MaxTime),
+            record(PlannerId::RRT, 1, PlanStatus::MaxIterations),
+            record(PlannerId::RRT, 0, PlanStatus::Solved),
+            record(PlannerId::IMPROVED, 0, PlanStatus::MaxTime),
             star,
         ],
         figure_runs: vec![],
         reference: Default::default(),
         runs_file: None,
+        planners: planfig::planner::Planners::builtins(),
     }
 }
 
@@ -346,7 +346,10 @@ fn a_time_limit_is_written_as_seconds_per_run() {
 
 #[test]
 fn planner_names_are_ompl_style_and_distinct() {
-    let names: Vec<String> = PlannerKind::ALL.into_iter().map(planner_name).collect();
+    let names: Vec<String> = PlannerId::builtins()
+        .into_iter()
+        .map(planner_name)
+        .collect();
     assert_eq!(
         names,
         [

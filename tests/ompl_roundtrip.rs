@@ -14,7 +14,7 @@ use std::process::Command;
 
 use common::{planfig, s};
 use planfig::experiment::output::read_results;
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 
 #[test]
 fn bad_input_exits_2_naming_the_file() {
@@ -131,7 +131,7 @@ fn a_real_run_round_trips_through_ompl_benchmark_statistics() {
     let progress: usize = results
         .runs
         .iter()
-        .filter(|r| r.planner == PlannerKind::RrtStar)
+        .filter(|r| r.planner == PlannerId::RRT_STAR)
         .map(|r| {
             let mut t: Vec<u64> = r.cost_trace.iter().map(|p| p.time_s().to_bits()).collect();
             t.dedup();

@@ -8,7 +8,7 @@ use planfig::geometry::{Obstacle, World};
 use planfig::path::{PostStage, polyline_length, prune::prune};
 use planfig::planner::PlannerParams;
 use planfig::planner::budget::TracePoint;
-use planfig::planner::{PlannerKind, plan};
+use planfig::planner::{Builtin, PlannerId, plan};
 use planfig::scene::Scene;
 
 /// The shipped point-robot scenes (the arm scenes have their own tests in `arm_scenes.rs`).
@@ -70,7 +70,7 @@ fn every_planner_solves_every_shipped_scene_for_100_seeds() {
         let optimum = planfig::experiment::reference::reference(&scene, std::iter::empty())
             .filter(|r| r.exact);
         assert_eq!(optimum.is_some(), scene.dim == 2, "exact optimum in 2D");
-        for planner in PlannerKind::ALL {
+        for planner in PlannerId::builtins() {
             for seed in 0..100 {
                 let r = run_one(&scene, planner, 0, seed);
                 assert!(
@@ -142,7 +142,7 @@ fn every_planner_solves_every_shipped_scene_for_100_seeds() {
 #[test]
 fn same_seed_gives_identical_trees_and_paths() {
     for scene in shipped() {
-        for planner in PlannerKind::ALL {
+        for planner in PlannerId::builtins() {
             let a = replay(&scene, planner, 3, 42);
             let b = replay(&scene, planner, 3, 42);
             assert_eq!(a.trees, b.trees);
@@ -162,15 +162,15 @@ fn same_seed_gives_identical_trees_and_paths() {
 fn run_streams_are_portable_chacha8() {
     use rand::Rng;
     // Pinned first outputs: any change of RNG or seeding scheme breaks reproducibility.
-    let mut rng = run_rng(1, PlannerKind::Improved, 0);
+    let mut rng = run_rng(1, PlannerId::IMPROVED, 0);
     let first = rng.next_u64();
     assert_eq!(
         first, 0x546a_768e_304f_f33a,
         "ChaCha8 stream of (seed 1, improved, run 0) changed"
     );
-    let mut again = run_rng(1, PlannerKind::Improved, 0);
+    let mut again = run_rng(1, PlannerId::IMPROVED, 0);
     assert_eq!(first, again.next_u64());
-    let mut other = run_rng(1, PlannerKind::Rrt, 0);
+    let mut other = run_rng(1, PlannerId::RRT, 0);
     assert_ne!(first, other.next_u64());
 }
 
@@ -214,9 +214,9 @@ fn improved_is_complete_behind_a_wall() {
     }]);
     let params = PlannerParams::default();
     for seed in 0..20 {
-        let mut rng = run_rng(seed, PlannerKind::Improved, 0);
+        let mut rng = run_rng(seed, PlannerId::IMPROVED, 0);
         let out = plan(
-            PlannerKind::Improved,
+            Builtin::Improved,
             &world,
             SVector::from([20.0, 50.0]),
             SVector::from([60.0, 50.0]),
@@ -254,10 +254,10 @@ fn unsolvable_query_is_a_failed_run_not_an_error() {
         max_iterations: 2000,
         ..PlannerParams::default()
     };
-    for kind in PlannerKind::ALL {
+    for kind in PlannerId::builtins() {
         let mut rng = run_rng(7, kind, 0);
         let out = plan(
-            kind,
+            kind.builtin().unwrap(),
             &world,
             SVector::from([10.0, 10.0]),
             SVector::from([75.0, 75.0]),
@@ -274,9 +274,9 @@ fn pruning_never_lengthens_and_stays_free() {
     for scene in shipped().into_iter().filter(|s| s.dim == 2) {
         let world = scene.world::<2>();
         for seed in 0..50 {
-            let mut rng = run_rng(seed, PlannerKind::Rrt, 0);
+            let mut rng = run_rng(seed, PlannerId::RRT, 0);
             let out = plan(
-                PlannerKind::Rrt,
+                Builtin::Rrt,
                 &world,
                 planfig::scene::to_point(&scene.start),
                 planfig::scene::to_point(&scene.goal),
@@ -302,7 +302,7 @@ fn mean_smoothed(scene: &Scene, post: Vec<PostStage>, runs: u32) -> f64 {
     let shortcut = s.planner.post.contains(&PostStage::Shortcut);
     let lengths: Vec<f64> = (0..runs)
         .map(|run| {
-            let r = run_one(&s, PlannerKind::Rrt, run, s.experiment.seed);
+            let r = run_one(&s, PlannerId::RRT, run, s.experiment.seed);
             let p = r.path.expect("standard RRT solves paper-2d");
             assert!(p.smoothed_collision_free);
             assert!(polyline_free(&s, &p.path_smoothed));
@@ -344,7 +344,7 @@ fn improved_needs_fewer_tree_nodes_than_standard() {
                 .sum::<f64>()
                 / 50.0
         };
-        let (rrt, imp) = (mean(PlannerKind::Rrt), mean(PlannerKind::Improved));
+        let (rrt, imp) = (mean(PlannerId::RRT), mean(PlannerId::IMPROVED));
         assert!(
             imp < rrt,
             "{}: improved {imp} vs rrt {rrt} tree nodes",

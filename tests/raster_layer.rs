@@ -10,7 +10,7 @@ use std::path::Path;
 use planfig::experiment::replay;
 use planfig::figure::raster::Raster;
 use planfig::figure::{Figure, FigureOptions, Item, scene_figures};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::render::wgpu::WgpuRenderer;
 use planfig::render::{GeometryRenderer, compose_png, plotters_png, plotters_svg};
 use planfig::scene::Scene;
@@ -18,7 +18,7 @@ use planfig::scene::Scene;
 /// The rrt figure of a shipped map scene, reduced to its raster layer.
 fn layer_only(file: &str) -> (Figure, Raster, usize) {
     let scene = Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(file)).unwrap();
-    let r = vec![replay(&scene, PlannerKind::Rrt, 0, 1)];
+    let r = vec![replay(&scene, PlannerId::RRT, 0, 1)];
     let mut fig = scene_figures(&scene, &r, None, &FigureOptions::default()).remove(0);
     let images: Vec<Raster> = fig
         .items

@@ -10,7 +10,7 @@ use std::path::Path;
 use brute::{Query, check_result, corners_out, grid16, visibility};
 use planfig::experiment::run_one;
 use planfig::geometry::{Obstacle, OrientedBox, Point};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::reference::{ReferenceError, ShortestPath, shortest_path_2d};
 use planfig::scene::{Scene, to_point};
 use proptest::prelude::*;
@@ -264,7 +264,7 @@ fn paper_map_optimum_bounds_every_rrt_path() {
         exact.length,
         scene.straight_line()
     );
-    for planner in PlannerKind::ALL {
+    for planner in PlannerId::builtins() {
         for seed in 0..10 {
             let m = run_one(&scene, planner, 0, seed).path.expect("solved");
             let mut lengths = vec![m.length_raw, m.length_pruned];

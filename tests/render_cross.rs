@@ -18,7 +18,7 @@ use planfig::diff::compare_images;
 use planfig::experiment::reference::exact;
 use planfig::experiment::replay;
 use planfig::figure::{Figure, FigureOptions, Item, scene_figures};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::render::wgpu::WgpuRenderer;
 use planfig::render::{GeometryRenderer, compose_png, plotters_png};
 use planfig::scene::Scene;
@@ -42,7 +42,7 @@ fn renderer() -> Option<WgpuRenderer> {
 
 fn figures(scene: &str) -> Vec<Figure> {
     let scene = Scene::load(Path::new(&format!("scenes/{scene}.toml"))).expect("shipped scene");
-    let replays: Vec<_> = PlannerKind::ALL
+    let replays: Vec<_> = PlannerId::builtins()
         .iter()
         .map(|&p| replay(&scene, p, 0, scene.experiment.seed))
         .collect();

@@ -15,7 +15,7 @@ use planfig::figure::model::{
     Figure, Item, MarkerShape, P3, PixelRect, Rgba, View, perspective_view, shade,
 };
 use planfig::figure::{FigureOptions, scene_figures};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::render::wgpu::WgpuRenderer;
 use planfig::render::{GeometryRenderer, RenderError};
 use planfig::scene::Scene;
@@ -32,7 +32,7 @@ fn root() -> PathBuf {
 fn figures(scene_file: &str) -> (Scene, Vec<Figure>) {
     let scene = Scene::load(&root().join("scenes").join(scene_file)).expect("scene loads");
     let seed = scene.experiment.seed;
-    let replays: Vec<_> = [PlannerKind::Rrt, PlannerKind::Improved]
+    let replays: Vec<_> = [PlannerId::RRT, PlannerId::IMPROVED]
         .into_iter()
         .map(|p| replay(&scene, p, 0, seed))
         .collect();

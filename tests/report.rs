@@ -9,7 +9,7 @@ use base64::Engine;
 use base64::engine::general_purpose::STANDARD;
 use common::hand_built::hand_built;
 use common::{ok, planfig, s, write_results};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::report::Manifest;
 use sha2::{Digest, Sha256};
 
@@ -243,7 +243,7 @@ fn figures_come_from_the_record_and_stale_ones_are_dropped() {
     // A recorded tree for the rrt figure run of map-2d; none for the others.
     r.figure_runs.push(planfig::experiment::FigureRun {
         scene: "map-2d".into(),
-        planner: PlannerKind::Rrt,
+        planner: PlannerId::RRT,
         run: 0,
         trees: vec![planfig::experiment::RecordedTree {
             nodes: vec![vec![10.0, 15.0], vec![40.0, 50.0], vec![80.0, 80.0]],
@@ -272,7 +272,7 @@ fn figures_come_from_the_record_and_stale_ones_are_dropped() {
     let fig = m.get("figures/map-2d-rrt.png").expect("figure listed");
     assert_eq!(
         (fig.scene.as_deref(), fig.planner),
-        (Some("map-2d"), Some(PlannerKind::Rrt))
+        (Some("map-2d"), Some(PlannerId::RRT))
     );
     assert_eq!(m.get("figures/map-2d-compare.png").unwrap().planner, None);
     let png = std::fs::read(tmp.path().join("figures/map-2d-rrt.png")).unwrap();

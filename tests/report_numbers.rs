@@ -5,7 +5,7 @@ mod common;
 
 use common::hand_built::hand_built;
 use common::{ok, planfig, s, write_results};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::report::bounds::{LengthSource, violations};
 use planfig::report::format::percent;
 use planfig::report::tables::{PaperMetric, scene_tables};
@@ -34,7 +34,7 @@ fn improvements_are_computed_from_the_numbers() {
     assert!((c(t2, PaperMetric::Time).ours.unwrap() + 75.0).abs() < 1e-9);
     assert!((c(t2, PaperMetric::Length).ours.unwrap() + 10.0).abs() < 1e-9);
     // Failed runs count in time but not in path metrics.
-    let imp = t2.row(PlannerKind::Improved).unwrap();
+    let imp = t2.row(PlannerId::IMPROVED).unwrap();
     assert_eq!((imp.runs, imp.successes), (2, 1));
     assert_eq!(imp.ours.length_smoothed_mean, Some(99.0));
     assert_eq!(imp.ours.length_raw_mean, Some(119.0));
@@ -78,15 +78,15 @@ fn improvements_are_computed_from_the_numbers() {
 #[test]
 fn lengths_below_the_straight_line_are_flagged() {
     let v = violations(&hand_built());
-    let found: Vec<(&str, PlannerKind, LengthSource)> = v
+    let found: Vec<(&str, PlannerId, LengthSource)> = v
         .iter()
         .map(|x| (x.scene.as_str(), x.planner, x.source))
         .collect();
     assert_eq!(
         found,
         vec![
-            ("map-2d", PlannerKind::Improved, LengthSource::Paper),
-            ("no-paper", PlannerKind::Rrt, LengthSource::Smoothed),
+            ("map-2d", PlannerId::IMPROVED, LengthSource::Paper),
+            ("no-paper", PlannerId::RRT, LengthSource::Smoothed),
         ]
     );
     assert!((v[0].straight_line - 9125f64.sqrt()).abs() < 1e-12);

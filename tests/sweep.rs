@@ -5,7 +5,7 @@ mod common;
 
 use common::{ok, planfig, s};
 use planfig::experiment::output::read_results;
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::report::sweep::{best_settings, sweep_groups};
 
 const SCENE: &str = r#"
@@ -64,7 +64,7 @@ fn a_swept_scene_runs_every_variant_and_reports_the_sweep() {
 
     // k is the improved planner's gravitational pull: standard RRT's runs are the same for
     // every k (same seeds), the improved planner's are not.
-    let lengths = |scene: &str, p: PlannerKind| -> Vec<Option<f64>> {
+    let lengths = |scene: &str, p: PlannerId| -> Vec<Option<f64>> {
         r.runs
             .iter()
             .filter(|x| x.scene == scene && x.planner == p)
@@ -72,12 +72,12 @@ fn a_swept_scene_runs_every_variant_and_reports_the_sweep() {
             .collect()
     };
     assert_eq!(
-        lengths("sw@k=0.5,step=10", PlannerKind::Rrt),
-        lengths("sw@k=3,step=10", PlannerKind::Rrt)
+        lengths("sw@k=0.5,step=10", PlannerId::RRT),
+        lengths("sw@k=3,step=10", PlannerId::RRT)
     );
     assert_ne!(
-        lengths("sw@k=0.5,step=10", PlannerKind::Improved),
-        lengths("sw@k=3,step=10", PlannerKind::Improved)
+        lengths("sw@k=0.5,step=10", PlannerId::IMPROVED),
+        lengths("sw@k=3,step=10", PlannerId::IMPROVED)
     );
 
     // The best setting is the variant with the least median smoothed length, computed here

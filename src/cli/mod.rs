@@ -19,7 +19,7 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::{CommandFactory, Parser, Subcommand};
 
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 
 /// planfig: plan robot paths with standard and improved RRT, measure them over seeded runs,
 /// and turn the results into figures and a report.
@@ -69,7 +69,7 @@ pub struct ExperimentArgs {
     pub seed: Option<u64>,
     /// Comma-separated planners (default: each scene's experiment.planners).
     #[arg(long, value_delimiter = ',', value_parser = parse_planner)]
-    pub planners: Option<Vec<PlannerKind>>,
+    pub planners: Option<Vec<PlannerId>>,
     /// Worker threads (default: all cores; 1 for the quietest timings; at most 4 × the
     /// cores).
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
@@ -110,7 +110,7 @@ fn open_session(choice: crate::render::RendererChoice) -> Result<crate::render::
     })
 }
 
-fn parse_planner(s: &str) -> Result<PlannerKind, String> {
+fn parse_planner(s: &str) -> Result<PlannerId, String> {
     s.parse()
 }
 
@@ -123,7 +123,7 @@ fn parse_renderer(s: &str) -> Result<crate::render::RendererChoice, String> {
 }
 
 /// `--planners` names each planner at most once (a repeated one would run every run twice).
-fn check_planners(planners: Option<&[PlannerKind]>) -> Result<(), String> {
+fn check_planners(planners: Option<&[PlannerId]>) -> Result<(), String> {
     let planners = planners.unwrap_or_default();
     for (i, p) in planners.iter().enumerate() {
         if planners[..i].contains(p) {

@@ -159,7 +159,7 @@ impl Executed {
             Executed::Streamed(s) => {
                 let mut results = s.results;
                 if let Some(f) = &results.runs_file {
-                    results.runs = stream::read_runs(&dir.join(&f.path), f)?;
+                    results.runs = stream::read_runs(&dir.join(&f.path), f, &results.planners)?;
                 }
                 Ok(results)
             }

@@ -15,7 +15,7 @@ pub mod verify;
 
 use serde::{Deserialize, Serialize};
 
-use crate::planner::PlannerKind;
+use crate::planner::{PlannerId, Planners};
 use crate::scene::Scene;
 pub use metadata::Metadata;
 pub use record::{PathMetrics, RunRecord};
@@ -51,7 +51,7 @@ pub struct FigureRun {
     /// Scene name.
     pub scene: String,
     /// Planner.
-    pub planner: PlannerKind,
+    pub planner: PlannerId,
     /// Run index (the record of that run is in [`Results::runs`]).
     pub run: u32,
     /// The planner's search tree(s) at the end of the run.
@@ -75,7 +75,7 @@ pub struct RunOptions {
     /// Seed instead of the scene's.
     pub seed: Option<u64>,
     /// Planners instead of the scene's.
-    pub planners: Option<Vec<PlannerKind>>,
+    pub planners: Option<Vec<PlannerId>>,
     /// Per-run wall-clock limit instead of the scene's `planner.max_time_s`.
     pub max_time_s: Option<f64>,
     /// Anytime iteration budget instead of the scene's `planner.budget_iterations`.
@@ -187,6 +187,11 @@ pub struct Results {
     /// more than [`stream::STREAM_ABOVE`] runs).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub runs_file: Option<stream::RunsFile>,
+    /// Every planner the result set knows (the built-ins and any declared one), with its
+    /// label, colours and stopping rule: how a saved result set's planner names read back.
+    /// Results written before the key existed hold built-ins only.
+    #[serde(default = "Planners::builtins")]
+    pub planners: Planners,
 }
 
 impl Results {
@@ -204,7 +209,9 @@ impl Results {
             figure_runs,
             reference: Default::default(),
             runs_file: None,
+            planners: Planners::default(),
         };
+        results.planners = results.planners_in_use();
         results.compute_references();
         results
     }
@@ -217,10 +224,32 @@ impl Results {
         }
     }
 
-    /// The planners that ran on a scene, in registry order.
-    pub fn planners_of(&self, scene: &str) -> Vec<PlannerKind> {
-        PlannerKind::ALL
-            .into_iter()
+    /// The planners the scenes name and the records hold (what [`Results::planners`] holds
+    /// for a new result set).
+    pub fn planners_in_use(&self) -> Planners {
+        let mut set = Planners::of(self.runs.iter().map(|r| r.planner));
+        for f in &self.figure_runs {
+            set.insert(f.planner);
+        }
+        for s in &self.scenes {
+            let e = &s.experiment;
+            for p in e.planners.iter().filter_map(|p| p.parse().ok()) {
+                set.insert(p);
+            }
+            for p in e.runs_by_planner.keys().chain(e.baseline.iter()) {
+                set.insert(*p);
+            }
+            for p in s.paper.iter().flat_map(|v| v.keys()) {
+                set.insert(*p);
+            }
+        }
+        set
+    }
+
+    /// The planners that ran on a scene, in planner order.
+    pub fn planners_of(&self, scene: &str) -> Vec<PlannerId> {
+        self.planners
+            .iter()
             .filter(|&p| self.runs.iter().any(|r| r.scene == scene && r.planner == p))
             .collect()
     }
@@ -229,7 +258,7 @@ impl Results {
     pub fn summaries(&self) -> Vec<Summary> {
         let mut out = Vec::new();
         for scene in &self.scenes {
-            for planner in PlannerKind::ALL {
+            for planner in self.planners.iter() {
                 let runs: Vec<&RunRecord> = self
                     .runs
                     .iter()
@@ -296,8 +325,8 @@ impl Results {
 
 /// The planners (each with its run count) and the seed a scene uses under the given
 /// overrides; `--runs` overrides every planner's count.
-pub fn plan_for(scene: &Scene, opts: &RunOptions) -> (Vec<(PlannerKind, u32)>, u64) {
-    let planners: Vec<PlannerKind> = opts.planners.clone().unwrap_or_else(|| {
+pub fn plan_for(scene: &Scene, opts: &RunOptions) -> (Vec<(PlannerId, u32)>, u64) {
+    let planners: Vec<PlannerId> = opts.planners.clone().unwrap_or_else(|| {
         scene
             .experiment
             .planners
@@ -305,7 +334,7 @@ pub fn plan_for(scene: &Scene, opts: &RunOptions) -> (Vec<(PlannerKind, u32)>, u
             .filter_map(|p| p.parse().ok())
             .collect()
     });
-    let runs = |p: &PlannerKind| {
+    let runs = |p: &PlannerId| {
         opts.runs.unwrap_or_else(|| {
             scene
                 .experiment

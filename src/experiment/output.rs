@@ -9,6 +9,7 @@ use serde::Serialize;
 use super::Results;
 use super::record::RunRow;
 use super::summary::{Metric, Stats, Summary};
+use crate::planner::Planners;
 
 /// `runs.csv` contents: one [`RunRow`] per run.
 pub fn runs_csv(results: &Results) -> Result<Vec<u8>> {
@@ -171,10 +172,22 @@ pub fn read_results(path: &Path) -> Result<Results> {
     if let Some(f) = &results.runs_file {
         let dir = path.parent().unwrap_or(Path::new("."));
         let file = dir.join(&f.path);
-        results.runs = super::stream::read_runs(&file, f)?;
+        results.runs = super::stream::read_runs(&file, f, &results.planners)?;
         super::verify::verify_runs(&results, &results.runs, &file)?;
     }
     Ok(results)
+}
+
+/// One JSON value of type `T` from the file `path` (a regular file of at most
+/// [`MAX_RESULTS_BYTES`]), parsed as it is read.
+fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
+    let mut file = crate::fsutil::open_regular(path, MAX_RESULTS_BYTES)?;
+    let parsed: serde_json::Result<T> =
+        serde_json::from_reader(std::io::BufReader::with_capacity(1 << 16, &mut file));
+    if file.exceeded() {
+        return Err(file.too_large().into());
+    }
+    parsed.with_context(|| format!("{}: not a planfig results file", path.display()))
 }
 
 /// Largest `results.json` accepted, in bytes (4 GiB): far above what a run embeds (at most
@@ -188,14 +201,15 @@ pub const MAX_RESULTS_BYTES: u64 = 4 << 30;
 /// never a FIFO or a device) of at most [`MAX_RESULTS_BYTES`], and it is parsed as it is
 /// read, never held whole in memory.
 pub fn read_results_header(path: &Path) -> Result<Results> {
-    let mut file = crate::fsutil::open_regular(path, MAX_RESULTS_BYTES)?;
-    let parsed: serde_json::Result<Results> =
-        serde_json::from_reader(std::io::BufReader::with_capacity(1 << 16, &mut file));
-    if file.exceeded() {
-        return Err(file.too_large().into());
+    // The planners first: the records' planner names are theirs (an imported "rrt" is not
+    // planfig's), whatever the order of the keys.
+    #[derive(serde::Deserialize)]
+    struct PlannersOnly {
+        #[serde(default = "Planners::builtins")]
+        planners: Planners,
     }
-    let results =
-        parsed.with_context(|| format!("{}: not a planfig results file", path.display()))?;
+    let planners = read_json::<PlannersOnly>(path)?.planners;
+    let results = planners.scope(|| read_json::<Results>(path))?;
     if let Some(f) = &results.runs_file
         && f.path != ResultFile::RunsJsonl.file_name()
     {

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::planner::{PlanStatus, PlannerKind, TracePoint};
+use crate::planner::{PlanStatus, PlannerId, TracePoint};
 
 /// Everything measured in one seeded run of one planner on one scene.
 ///
@@ -13,7 +13,7 @@ pub struct RunRecord {
     /// Scene name.
     pub scene: String,
     /// Planner.
-    pub planner: PlannerKind,
+    pub planner: PlannerId,
     /// Run index, 0-based.
     pub run: u32,
     /// Experiment seed; the run's stream is derived from (seed, planner, run).

@@ -11,7 +11,7 @@ use super::spaces::AnySpace;
 use super::{FigureRun, RecordedTree, Replay, RunOptions, seed};
 use crate::geometry::{Point, Space};
 use crate::path::{PostProcessed, polyline_length, post_process};
-use crate::planner::{self, PlannerKind, Tree};
+use crate::planner::{self, PlannerId, Tree};
 use crate::scene::{Scene, to_point};
 
 fn to_vecs<const D: usize>(points: &[Point<D>]) -> Vec<Vec<f64>> {
@@ -45,14 +45,26 @@ pub struct Solved<const D: usize> {
 pub fn solve<const D: usize>(
     scene: &Scene,
     world: &impl Space<D>,
-    planner: PlannerKind,
+    planner: PlannerId,
     run: u32,
     seed: u64,
 ) -> Solved<D> {
     let mut rng = seed::run_rng(seed, planner, run);
     let (start, goal) = (to_point::<D>(&scene.start), to_point::<D>(&scene.goal));
     let t0 = Instant::now();
-    let outcome = planner::plan(planner, world, start, goal, &scene.planner, &mut rng);
+    let outcome = match planner.builtin() {
+        Some(b) => planner::plan(b, world, start, goal, &scene.planner, &mut rng),
+        // A declared planner is solved by its own process (experiment::external); without
+        // one there is no path.
+        None => planner::PlanOutcome::first_solution_only(
+            vec![planner::Tree::rooted(start)],
+            None,
+            planner::PlanStatus::MaxIterations,
+            0,
+            0,
+            &planner::Budget::start(&scene.planner, planner.stopping()),
+        ),
+    };
     let plan_time_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     // The stages draw from the run's stream after the planner (shortcut attempts).
@@ -77,7 +89,7 @@ pub fn solve<const D: usize>(
 pub fn run_in<const D: usize>(
     scene: &Scene,
     world: &impl Space<D>,
-    planner: PlannerKind,
+    planner: PlannerId,
     run: u32,
     seed: u64,
 ) -> (RunRecord, Vec<Tree<D>>) {
@@ -146,7 +158,7 @@ pub fn run_in<const D: usize>(
 fn run_kept<const D: usize>(
     scene: &Scene,
     world: &impl Space<D>,
-    planner: PlannerKind,
+    planner: PlannerId,
     run: u32,
     seed: u64,
     keep: bool,
@@ -161,7 +173,7 @@ fn run_kept<const D: usize>(
 /// [`run_kept`] on a scene of any supported dimension.
 fn run_scene(
     scene: &Scene,
-    planner: PlannerKind,
+    planner: PlannerId,
     run: u32,
     seed: u64,
     keep: bool,
@@ -170,13 +182,13 @@ fn run_scene(
 }
 
 /// Runs one seeded query on a scene of any supported dimension.
-pub fn run_one(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> RunRecord {
+pub fn run_one(scene: &Scene, planner: PlannerId, run: u32, seed: u64) -> RunRecord {
     run_scene(scene, planner, run, seed, false).0
 }
 
 /// Runs one seeded query and keeps its tree, for figures of a scene that has no recorded
 /// results (`planfig render`).
-pub fn replay(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> Replay {
+pub fn replay(scene: &Scene, planner: PlannerId, run: u32, seed: u64) -> Replay {
     let (record, trees) = run_scene(scene, planner, run, seed, true);
     Replay {
         record,
@@ -188,7 +200,7 @@ pub fn replay(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> Repla
 #[derive(Debug, Clone, Copy)]
 struct Job {
     scene: usize,
-    planner: PlannerKind,
+    planner: PlannerId,
     run: u32,
     seed: u64,
 }
@@ -197,7 +209,7 @@ struct Job {
 /// does not grow with the run count before the first run finishes.
 struct Jobs {
     /// Per scene × planner: scene index, planner, runs, seed, index of its first job.
-    groups: Vec<(usize, PlannerKind, u32, u64, u64)>,
+    groups: Vec<(usize, PlannerId, u32, u64, u64)>,
     total: u64,
 }
 
@@ -233,7 +245,7 @@ pub fn total_runs(scenes: &[Scene], opts: &RunOptions) -> u64 {
 }
 
 /// The experiment's (scene, planner) groups in job order, with their run counts.
-pub fn job_groups(scenes: &[Scene], opts: &RunOptions) -> Vec<(String, PlannerKind, u32)> {
+pub fn job_groups(scenes: &[Scene], opts: &RunOptions) -> Vec<(String, PlannerId, u32)> {
     Jobs::new(scenes, opts)
         .groups
         .iter()

@@ -11,7 +11,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use super::{KeepPaths, Reference, Results, RunOptions};
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 use crate::scene::Scene;
 
 /// Which shard of how many.
@@ -66,7 +66,7 @@ pub enum ShardError {
         /// Scene name.
         scene: String,
         /// Planner.
-        planner: PlannerKind,
+        planner: PlannerId,
         /// Run index.
         run: u32,
     },
@@ -76,7 +76,7 @@ pub enum ShardError {
         /// Scene name.
         scene: String,
         /// Planner.
-        planner: PlannerKind,
+        planner: PlannerId,
         /// Run index.
         run: u32,
     },
@@ -122,7 +122,7 @@ pub struct ShardInfo {
     /// shard of one run.
     pub fingerprint: String,
     /// The experiment's (scene, planner) groups in job order, with their run counts.
-    pub groups: Vec<(String, PlannerKind, u32)>,
+    pub groups: Vec<(String, PlannerId, u32)>,
     /// Which runs kept their point lists (`--keep-paths`, resolved): `all`, `figure` or
     /// `none` (absent in shards written before planfig recorded it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -155,7 +155,7 @@ pub struct Checked {
     /// The scenes as run.
     pub scenes: Vec<Scene>,
     /// The experiment's (scene, planner) groups in job order, with their run counts.
-    pub groups: Vec<(String, PlannerKind, u32)>,
+    pub groups: Vec<(String, PlannerId, u32)>,
     /// The number of shards.
     pub count: u32,
     /// Each scene's reference: the exact optimum is the same in every shard, the best
@@ -262,18 +262,22 @@ pub fn merge(shards: Vec<(String, Results)>) -> Result<Results, ShardError> {
         ..
     } = check(&refs)?;
     // Experiment order: (group position, run).
-    let group_of: BTreeMap<(&str, PlannerKind), usize> = groups
+    let group_of: BTreeMap<(&str, PlannerId), usize> = groups
         .iter()
         .enumerate()
         .map(|(g, (s, p, _))| ((s.as_str(), *p), g))
         .collect();
     let expected: u64 = groups.iter().map(|g| u64::from(g.2)).sum();
     let (mut runs, mut figure_runs) = (Vec::new(), Vec::new());
+    let mut planners = crate::planner::Planners::default();
     for (_, r) in shards {
+        for p in r.planners.iter() {
+            planners.insert(p);
+        }
         runs.extend(r.runs);
         figure_runs.extend(r.figure_runs);
     }
-    let key = |scene: &str, planner: PlannerKind, run: u32| {
+    let key = |scene: &str, planner: PlannerId, run: u32| {
         (
             group_of
                 .get(&(scene, planner))
@@ -285,7 +289,7 @@ pub fn merge(shards: Vec<(String, Results)>) -> Result<Results, ShardError> {
     runs.sort_by_key(|r| key(&r.scene, r.planner, r.run));
     figure_runs.sort_by_key(|f| key(&f.scene, f.planner, f.run));
     let which = |r: &super::RunRecord| (r.scene.clone(), r.planner, r.run);
-    let runs_of = |scene: &str, planner: PlannerKind| {
+    let runs_of = |scene: &str, planner: PlannerId| {
         groups
             .iter()
             .find(|g| g.0 == scene && g.1 == planner)
@@ -322,6 +326,7 @@ pub fn merge(shards: Vec<(String, Results)>) -> Result<Results, ShardError> {
         figure_runs,
         reference,
         runs_file: None,
+        planners,
     })
 }
 

@@ -27,7 +27,7 @@ use super::reference::{self, Reference};
 use super::summary::Summary;
 use super::{FIGURE_RUN, FigureRun, KeepPaths, Metadata, RecordedTree, Results};
 use crate::fsutil::AtomicFile;
-use crate::planner::PlannerKind;
+use crate::planner::{PlannerId, Planners};
 use crate::scene::Scene;
 
 /// Above this many runs per command (or shard), records are streamed to `runs.jsonl`
@@ -101,7 +101,7 @@ impl<W: Write> Write for Hashing<W> {
 #[derive(Debug)]
 struct Group {
     scene: String,
-    planner: PlannerKind,
+    planner: PlannerId,
     spans: Vec<(u64, u64)>,
 }
 
@@ -228,6 +228,7 @@ impl RunStream {
         let (file, bytes, sha256) = out.finish();
         file.commit()?;
         let jsonl = dir.join(ResultFile::RunsJsonl.file_name());
+        let planners = Planners::of(groups.iter().map(|g| g.planner));
         let reference = references.unwrap_or_else(|| {
             scenes
                 .iter()
@@ -252,7 +253,7 @@ impl RunStream {
             let reference = reference.get(&g.scene);
             let reference_length = reference.map(|r| r.length);
             let mut read = |pass: usize, visit: &mut dyn FnMut(&RunRecord) -> Result<()>| {
-                for_each_in(&mut reader, &jsonl, &g.spans, &mut |r| {
+                for_each_in(&mut reader, &jsonl, &planners, &g.spans, &mut |r| {
                     if pass == 0 {
                         csv.serialize(RunRow::new(r, straight_line, reference_length))?;
                     }
@@ -281,14 +282,9 @@ impl RunStream {
             sha256: sha,
         });
         // The order of Results::summaries: scenes, then planners in registry order.
-        let position = |s: &Summary| {
-            (
-                scenes.iter().position(|x| x.name == s.scene),
-                PlannerKind::ALL.iter().position(|p| *p == s.planner),
-            )
-        };
+        let position = |s: &Summary| (scenes.iter().position(|x| x.name == s.scene), s.planner);
         summaries.sort_by_key(position);
-        let results = Results {
+        let mut results = Results {
             metadata,
             scenes,
             runs: figure_records,
@@ -299,7 +295,13 @@ impl RunStream {
                 runs: lines,
                 sha256,
             }),
+            planners: Planners::default(),
         };
+        let mut in_use = results.planners_in_use();
+        for p in planners.iter() {
+            in_use.insert(p);
+        }
+        results.planners = in_use;
         Ok(Streamed {
             results,
             summaries,
@@ -312,6 +314,7 @@ impl RunStream {
 fn for_each_in(
     reader: &mut BufReader<File>,
     path: &Path,
+    planners: &Planners,
     spans: &[(u64, u64)],
     visit: &mut dyn FnMut(&RunRecord) -> Result<()>,
 ) -> Result<()> {
@@ -323,7 +326,8 @@ fn for_each_in(
             if reader.read_line(&mut line)? == 0 {
                 bail!("{}: ends early", path.display());
             }
-            let r: RunRecord = serde_json::from_str(&line)
+            let r: RunRecord = planners
+                .scope(|| serde_json::from_str(&line))
                 .with_context(|| format!("{}: not a run record", path.display()))?;
             visit(&r)?;
         }
@@ -340,6 +344,7 @@ pub const MAX_RECORD_BYTES: u64 = 64 << 20;
 /// record count and SHA-256 that `results.json` names.
 pub struct RunsReader {
     path: PathBuf,
+    planners: Planners,
     reader: BufReader<File>,
     hasher: Sha256,
     expected: RunsFile,
@@ -349,8 +354,9 @@ pub struct RunsReader {
 }
 
 impl RunsReader {
-    /// Opens `path`, which `results.json` describes as `expected`.
-    pub fn open(path: &Path, expected: &RunsFile) -> Result<RunsReader> {
+    /// Opens `path`, which `results.json` describes as `expected`; planner names resolve
+    /// to `planners` first (those of that `results.json`).
+    pub fn open(path: &Path, expected: &RunsFile, planners: &Planners) -> Result<RunsReader> {
         let meta =
             std::fs::metadata(path).with_context(|| format!("cannot read {}", path.display()))?;
         if !meta.is_file() {
@@ -359,6 +365,7 @@ impl RunsReader {
         let file = File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
         Ok(RunsReader {
             path: path.to_path_buf(),
+            planners: planners.clone(),
             reader: BufReader::with_capacity(1 << 16, file),
             hasher: Sha256::new(),
             expected: expected.clone(),
@@ -403,13 +410,16 @@ impl RunsReader {
                     self.expected.runs
                 );
             }
-            let r: RunRecord = serde_json::from_str(text).with_context(|| {
-                format!(
-                    "{}: line {}: not a run record",
-                    self.path.display(),
-                    self.line_no
-                )
-            })?;
+            let r: RunRecord = self
+                .planners
+                .scope(|| serde_json::from_str(text))
+                .with_context(|| {
+                    format!(
+                        "{}: line {}: not a run record",
+                        self.path.display(),
+                        self.line_no
+                    )
+                })?;
             self.records += 1;
             return Ok(Some(r));
         }
@@ -442,8 +452,8 @@ impl RunsReader {
 }
 
 /// Reads every record of a `runs.jsonl` that `results.json` describes as `expected`.
-pub fn read_runs(path: &Path, expected: &RunsFile) -> Result<Vec<RunRecord>> {
-    let mut reader = RunsReader::open(path, expected)?;
+pub fn read_runs(path: &Path, expected: &RunsFile, planners: &Planners) -> Result<Vec<RunRecord>> {
+    let mut reader = RunsReader::open(path, expected, planners)?;
     let mut runs = Vec::new();
     while let Some(r) = reader.next_record()? {
         runs.push(r);

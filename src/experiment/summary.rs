@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use super::record::RunRecord;
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 
 /// Mean, median, extremes and sample standard deviation of one metric over successful runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -226,7 +226,7 @@ pub struct Summary {
     /// Scene name.
     pub scene: String,
     /// Planner.
-    pub planner: PlannerKind,
+    pub planner: PlannerId,
     /// Runs made.
     pub runs: usize,
     /// Runs that found a path.
@@ -261,7 +261,7 @@ impl Summary {
 /// Summarises the records of one scene and planner.
 pub fn summarize(
     scene: &str,
-    planner: PlannerKind,
+    planner: PlannerId,
     straight_line: f64,
     reference: Option<&super::Reference>,
     runs: &[&RunRecord],

@@ -39,7 +39,7 @@ use std::path::{Path, PathBuf};
 
 use crate::experiment::{Results, RunRecord};
 use crate::fsutil::OutputError;
-use crate::planner::{PlannerKind, Stopping};
+use crate::planner::{PlannerId, Stopping};
 use crate::scene::Scene;
 use crate::scene::sweep::{file_stem, valid_scene_name};
 pub use properties::status_index;
@@ -81,7 +81,7 @@ pub enum ExportError {
         /// The scene named by the run.
         scene: String,
         /// Its planner.
-        planner: PlannerKind,
+        planner: PlannerId,
         /// Its index.
         run: u32,
     },
@@ -91,7 +91,7 @@ pub enum ExportError {
         /// Scene name.
         scene: String,
         /// Planner.
-        planner: PlannerKind,
+        planner: PlannerId,
         /// Run index.
         run: u32,
     },
@@ -128,7 +128,7 @@ impl Log {
 }
 
 /// A planner's name in benchmark logs: `geometric_` and its OMPL name (`geometric_RRTstar`).
-pub fn planner_name(planner: PlannerKind) -> String {
+pub fn planner_name(planner: PlannerId) -> String {
     format!("geometric_{}", planner.info().ompl_name)
 }
 
@@ -137,7 +137,7 @@ pub fn planner_name(planner: PlannerKind) -> String {
 fn planner_runs<'a>(
     results: &'a Results,
     scene: &str,
-) -> Result<Vec<(PlannerKind, Vec<&'a RunRecord>)>, ExportError> {
+) -> Result<Vec<(PlannerId, Vec<&'a RunRecord>)>, ExportError> {
     let mut out = Vec::new();
     for planner in results.planners_of(scene) {
         let mut runs: Vec<&RunRecord> = results
@@ -271,7 +271,7 @@ pub fn format_log(results: &Results, scene: &Scene) -> Result<String, ExportErro
 }
 
 /// One planner's part of a log, from its name to the closing `.`.
-fn planner_block(out: &mut String, scene: &Scene, planner: PlannerKind, runs: &[&RunRecord]) {
+fn planner_block(out: &mut String, scene: &Scene, planner: PlannerId, runs: &[&RunRecord]) {
     let _ = writeln!(out, "{}", planner_name(planner));
     let common = properties::common_properties(scene, planner);
     let _ = writeln!(out, "{} common properties", common.len());

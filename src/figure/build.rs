@@ -5,7 +5,7 @@ use super::model::*;
 pub(super) use super::obstacles::obstacle_items;
 use super::reference::reference_line;
 use crate::experiment::{Reference, Replay};
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 use crate::scene::Scene;
 
 /// Output size options.
@@ -37,14 +37,14 @@ pub const START: Rgba = Rgba::hex(0x111111);
 pub const GOAL: Rgba = Rgba::hex(0x1f77b4);
 
 /// The colour of a planner's final path.
-pub fn planner_color(p: PlannerKind) -> Rgba {
+pub fn planner_color(p: PlannerId) -> Rgba {
     Rgba::hex(p.info().color)
 }
 
 /// Trees with more nodes than this are drawn without node markers.
 pub const MARKED_TREE_NODES: usize = 400;
 
-pub(super) fn tree_color(p: PlannerKind) -> Rgba {
+pub(super) fn tree_color(p: PlannerId) -> Rgba {
     let (c, a) = p.info().tree_color;
     Rgba::hex(c).alpha(a)
 }

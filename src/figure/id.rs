@@ -3,18 +3,18 @@
 //! names.
 
 use super::model::Figure;
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 use crate::scene::sweep::file_stem;
 
 /// What a figure shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum FigureKind {
     /// One planner's figure run: tree, raw path, pruned nodes, smoothed path.
-    Planner(PlannerKind),
+    Planner(PlannerId),
     /// Every planner's smoothed path of its figure run.
     Compare,
     /// A 2-joint arm's configuration space: C-obstacles, tree and paths over (q1, q2).
-    CSpace(PlannerKind),
+    CSpace(PlannerId),
 }
 
 /// Which figure of which scene.
@@ -28,7 +28,7 @@ pub struct FigureId {
 
 impl FigureId {
     /// The planner shown, for single-planner figures.
-    pub fn planner(&self) -> Option<PlannerKind> {
+    pub fn planner(&self) -> Option<PlannerId> {
         match self.kind {
             FigureKind::Planner(p) | FigureKind::CSpace(p) => Some(p),
             FigureKind::Compare => None,
@@ -66,9 +66,9 @@ mod tests {
         let scene = "s@k=1e-250,step=12.5".to_string();
         let longest = longest_file_name(
             &file_stem(&scene),
-            PlannerKind::ALL.iter().map(|p| p.name()),
+            PlannerId::builtins().iter().map(|p| p.name()),
         );
-        for p in PlannerKind::ALL {
+        for p in PlannerId::builtins() {
             for kind in [
                 FigureKind::Planner(p),
                 FigureKind::Compare,

@@ -13,7 +13,7 @@ use rand::Rng;
 use super::budget::Budget;
 use super::nearest::NearestIndex;
 use super::{
-    PlanOutcome, PlanStatus, PlannerKind, PlannerParams, Tree, goal_biased_sample, improved, rrt,
+    Builtin, PlanOutcome, PlanStatus, PlannerParams, Tree, goal_biased_sample, improved, rrt,
 };
 use crate::geometry::{Point, Space};
 
@@ -31,7 +31,7 @@ fn outcome<const D: usize>(
 
 /// Plans with `rrt` or `improved` until the first solution or a limit of `budget`.
 pub fn plan<const D: usize>(
-    kind: PlannerKind,
+    kind: Builtin,
     world: &impl Space<D>,
     start: Point<D>,
     goal: Point<D>,
@@ -40,7 +40,7 @@ pub fn plan<const D: usize>(
     rng: &mut impl Rng,
 ) -> PlanOutcome<D> {
     let tol = params.goal_tolerance();
-    let goal_bias = params.goal_bias_for(kind);
+    let goal_bias = params.goal_bias_for(kind.id());
     let mut tree = Tree::rooted(start);
     let mut index = NearestIndex::<D>::default();
     let mut checks = 0u64;
@@ -95,7 +95,7 @@ pub fn plan<const D: usize>(
         let q_near = tree.nodes[near_i];
 
         let pulled = match kind {
-            PlannerKind::Improved => improved::extend(&q_near, &q_rand, &goal, params),
+            Builtin::Improved => improved::extend(&q_near, &q_rand, &goal, params),
             _ => None,
         };
         let mut q_new = None;

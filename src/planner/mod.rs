@@ -25,7 +25,9 @@ use serde::{Deserialize, Serialize};
 use crate::geometry::{Point, Space};
 pub use budget::{Budget, TracePoint};
 pub use params::{KSchedule, PlannerParams};
-pub use registry::{PlannerInfo, PlannerKind, REGISTRY, Stopping};
+pub use registry::{
+    BUILTINS, Builtin, Declared, PALETTE, PlannerId, PlannerInfo, Planners, Source, Stopping,
+};
 
 /// A search tree: node positions and, for every node but the root, its parent.
 #[derive(Debug, Clone, PartialEq)]
@@ -185,20 +187,20 @@ pub fn goal_biased_sample<const D: usize>(
 
 /// Plans from `start` to `goal` in `world` with the chosen planner.
 pub fn plan<const D: usize>(
-    kind: PlannerKind,
+    kind: Builtin,
     world: &impl Space<D>,
     start: Point<D>,
     goal: Point<D>,
     params: &PlannerParams,
     rng: &mut impl Rng,
 ) -> PlanOutcome<D> {
-    let budget = Budget::start(params, kind.info().stopping);
+    let budget = Budget::start(params, kind.id().stopping());
     match kind {
-        PlannerKind::Rrt | PlannerKind::Improved => {
+        Builtin::Rrt | Builtin::Improved => {
             grow::plan(kind, world, start, goal, params, &budget, rng)
         }
-        PlannerKind::RrtConnect => connect::plan(world, start, goal, params, &budget, rng),
-        PlannerKind::RrtStar => star::plan(false, world, start, goal, params, &budget, rng),
-        PlannerKind::InformedRrtStar => star::plan(true, world, start, goal, params, &budget, rng),
+        Builtin::RrtConnect => connect::plan(world, start, goal, params, &budget, rng),
+        Builtin::RrtStar => star::plan(false, world, start, goal, params, &budget, rng),
+        Builtin::InformedRrtStar => star::plan(true, world, start, goal, params, &budget, rng),
     }
 }

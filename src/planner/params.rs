@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::PlannerKind;
+use super::{Builtin, PlannerId};
 use crate::path::{PostStage, default_post};
 
 /// The default goal bias of `rrt-star` and `informed-rrt-star` (OMPL's RRT* default).
@@ -86,13 +86,13 @@ impl PlannerParams {
     }
 
     /// The goal bias in effect for `kind` (see [`PlannerParams::goal_bias`]).
-    pub fn goal_bias_for(&self, kind: PlannerKind) -> f64 {
-        match kind {
-            PlannerKind::Rrt | PlannerKind::Improved => self.goal_bias.unwrap_or(0.0),
-            PlannerKind::RrtStar | PlannerKind::InformedRrtStar => {
+    pub fn goal_bias_for(&self, kind: PlannerId) -> f64 {
+        match kind.builtin() {
+            Some(Builtin::Rrt | Builtin::Improved) | None => self.goal_bias.unwrap_or(0.0),
+            Some(Builtin::RrtStar | Builtin::InformedRrtStar) => {
                 self.goal_bias.unwrap_or(GOAL_BIAS)
             }
-            PlannerKind::RrtConnect => 0.0,
+            Some(Builtin::RrtConnect) => 0.0,
         }
     }
 

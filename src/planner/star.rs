@@ -26,9 +26,7 @@ use smallvec::SmallVec;
 use super::budget::{Budget, Trace};
 use super::informed::InformedSampler;
 use super::nearest::{KeyIndex, NearestIndex};
-use super::{
-    PlanOutcome, PlannerKind, PlannerParams, Tree, goal_biased_sample, rrt, uniform_sample,
-};
+use super::{PlanOutcome, PlannerId, PlannerParams, Tree, goal_biased_sample, rrt, uniform_sample};
 use crate::geometry::space::BlockHint;
 use crate::geometry::{Point, Space};
 
@@ -205,9 +203,9 @@ pub fn plan<const D: usize>(
     let tol = params.goal_tolerance();
     let step = params.step;
     let goal_bias = params.goal_bias_for(if informed {
-        PlannerKind::InformedRrtStar
+        PlannerId::INFORMED_RRT_STAR
     } else {
-        PlannerKind::RrtStar
+        PlannerId::RRT_STAR
     });
     let mut t = StarTree::new(start);
     let mut checks = 0u64;

@@ -15,7 +15,7 @@ use super::cpu::{Canvas, draw_err, draw_geometry, draw_geometry_rgb};
 use super::{GeometryRenderer, NO_GPU_ENV, RenderError, gpu_disabled_by_env, wgpu};
 use crate::experiment;
 use crate::figure::{BuiltFigure, Figure, FigureId, FigureOptions, scene_figure_set};
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 use crate::scene::Scene;
 
 /// Which geometry renderer to use.
@@ -424,7 +424,7 @@ pub fn render_results(
 pub fn render_scene(
     session: &mut Session,
     scene: &Scene,
-    planners: &[PlannerKind],
+    planners: &[PlannerId],
     run: u32,
     seed: u64,
     opts: &FigureOptions,

@@ -3,7 +3,7 @@
 //! or the paper's) is flagged.
 
 use crate::experiment::{Metric, Results, RunRecord};
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 
 /// Relative slack for floating-point noise: a length counts as below the bound only when
 /// it is shorter than `straight_line × (1 − SLACK)`.
@@ -49,7 +49,7 @@ pub struct BoundViolation {
     /// Scene name.
     pub scene: String,
     /// Planner.
-    pub planner: PlannerKind,
+    pub planner: PlannerId,
     /// Which length.
     pub source: LengthSource,
     /// The (shortest) offending length, mm.
@@ -71,7 +71,7 @@ pub fn violations(results: &Results) -> Vec<BoundViolation> {
     let mut out = Vec::new();
     for scene in &results.scenes {
         let bound = scene.straight_line();
-        for planner in PlannerKind::ALL {
+        for planner in results.planners.iter() {
             let paper = scene.paper_value(planner);
             if let Some(len) = paper.and_then(|p| p.length)
                 && below(len, bound)

@@ -15,7 +15,7 @@ use super::plot::{
 };
 use crate::experiment::{Metric, Results, RunRecord, Stats};
 use crate::figure::build::planner_color;
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 use crate::scene::Scene;
 
 /// Pixel size of the per-run line charts.
@@ -100,7 +100,7 @@ impl Chart {
     }
 }
 
-pub(super) fn color(p: PlannerKind) -> RGBColor {
+pub(super) fn color(p: PlannerId) -> RGBColor {
     let c = planner_color(p);
     RGBColor(c.0, c.1, c.2)
 }
@@ -109,7 +109,7 @@ const BOUND_COLOR: RGBColor = RGBColor(0x2c, 0xa0, 0x2c);
 
 /// One planner's runs on one scene, in run order.
 pub(super) struct PlannerRuns<'a> {
-    pub(super) planner: PlannerKind,
+    pub(super) planner: PlannerId,
     pub(super) runs: Vec<&'a RunRecord>,
 }
 
@@ -137,8 +137,9 @@ impl PlannerRuns<'_> {
 }
 
 pub(super) fn planner_runs<'a>(results: &'a Results, scene: &str) -> Vec<PlannerRuns<'a>> {
-    PlannerKind::ALL
-        .into_iter()
+    results
+        .planners
+        .iter()
         .filter_map(|planner| {
             let mut runs: Vec<&RunRecord> = results
                 .runs
@@ -233,7 +234,7 @@ fn time_chart(scene: &Scene, groups: &[PlannerRuns]) -> LineSpec {
     }
 }
 
-fn paper_length(scene: &Scene, p: PlannerKind) -> Option<f64> {
+fn paper_length(scene: &Scene, p: PlannerId) -> Option<f64> {
     scene.paper_value(p)?.length
 }
 

@@ -5,7 +5,7 @@
 //! Sentences are plain text; the HTML layer escapes them.
 
 use crate::experiment::{Results, Summary};
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 
 use super::bounds::{BoundViolation, LengthSource};
 use super::format::{percent, time};
@@ -125,7 +125,7 @@ fn scene_paragraph(t: &SceneTable) -> Paragraph {
 
 fn overall(tables: &[SceneTable]) -> Vec<String> {
     // Per (planner, baseline) pair, over the scenes where both ran.
-    let mut pairs: Vec<(PlannerKind, PlannerKind)> = Vec::new();
+    let mut pairs: Vec<(PlannerId, PlannerId)> = Vec::new();
     for c in tables.iter().flat_map(|t| &t.comparisons) {
         if !pairs.contains(&(c.planner, c.baseline)) {
             pairs.push((c.planner, c.baseline));

@@ -5,7 +5,7 @@ use std::fmt::Write;
 
 use crate::experiment::{Metric, MetricUnit, Results, Summary};
 use crate::planner::KSchedule;
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 
 use super::bounds::{BoundViolation, LengthSource};
 use super::format::{escape, fixed, metric_value, percent, relative_change, time};
@@ -25,7 +25,7 @@ fn flagged(text: String, flag: bool, bound: f64) -> String {
     }
 }
 
-fn violates(v: &[BoundViolation], scene: &str, planner: PlannerKind, paper: bool) -> bool {
+fn violates(v: &[BoundViolation], scene: &str, planner: PlannerId, paper: bool) -> bool {
     v.iter().any(|x| {
         x.scene == scene
             && x.planner == planner
@@ -271,10 +271,11 @@ pub fn parameters(out: &mut String, results: &Results) {
     for sc in &results.scenes {
         let p = &sc.planner;
         let runs: Vec<_> = results.runs.iter().filter(|r| r.scene == sc.name).collect();
-        let mut counts: Vec<String> = PlannerKind::ALL
+        let mut counts: Vec<String> = results
+            .planners
             .iter()
             .filter_map(|k| {
-                let n = runs.iter().filter(|r| r.planner == *k).count();
+                let n = runs.iter().filter(|r| r.planner == k).count();
                 (n > 0).then(|| n.to_string())
             })
             .collect();

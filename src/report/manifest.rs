@@ -5,7 +5,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 use crate::render::{RendererInfo, RendererKind};
 
 /// What an artifact is.
@@ -48,7 +48,7 @@ pub struct ArtifactInfo {
     /// Scene it belongs to, if any.
     pub scene: Option<String>,
     /// Planner it shows, if exactly one.
-    pub planner: Option<PlannerKind>,
+    pub planner: Option<PlannerId>,
     /// Renderer that drew it (`plotters`, `wgpu`), for images.
     pub renderer: Option<RendererKind>,
     /// GPU adapter, when a GPU renderer drew it.
@@ -82,7 +82,7 @@ impl ArtifactInfo {
     }
 
     /// With its planner.
-    pub fn with_planner(mut self, planner: PlannerKind) -> ArtifactInfo {
+    pub fn with_planner(mut self, planner: PlannerId) -> ArtifactInfo {
         self.planner = Some(planner);
         self
     }

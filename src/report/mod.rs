@@ -159,7 +159,7 @@ pub fn figure_artifacts(figures: &[FigureFile]) -> Vec<Artifact> {
 #[cfg(test)]
 mod tests {
     use super::charts::{Chart, ChartKind};
-    use crate::planner::PlannerKind;
+    use crate::planner::PlannerId;
     use crate::scene::limits::longest_file_name;
 
     /// No chart file name is longer than the longest one `check` counts.
@@ -167,7 +167,7 @@ mod tests {
     fn chart_names_fit_the_longest_name_check_counts() {
         let scene = "s@k=1e-250".to_string();
         let stem = crate::scene::sweep::file_stem(&scene);
-        let longest = longest_file_name(&stem, PlannerKind::ALL.iter().map(|p| p.name()));
+        let longest = longest_file_name(&stem, PlannerId::builtins().iter().map(|p| p.name()));
         let no_planners = longest_file_name(&stem, []);
         for kind in ChartKind::ALL.into_iter().chain([ChartKind::Sweep]) {
             let chart = Chart {

@@ -10,7 +10,7 @@ use super::convergence::{LEVEL, median_band};
 use super::format::escape;
 use super::plot::{Axis, Curve, CurveSpec, PanelGrid, Quantity, render};
 use crate::experiment::{Results, RunRecord};
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 use crate::scene::Scene;
 
 /// Size of the sweep chart per panel.
@@ -44,7 +44,7 @@ pub fn sweep_groups(results: &Results) -> Vec<SweepGroup<'_>> {
     out
 }
 
-fn runs_of<'a>(results: &'a Results, scene: &str, planner: PlannerKind) -> Vec<&'a RunRecord> {
+fn runs_of<'a>(results: &'a Results, scene: &str, planner: PlannerId) -> Vec<&'a RunRecord> {
     results
         .runs
         .iter()
@@ -52,9 +52,10 @@ fn runs_of<'a>(results: &'a Results, scene: &str, planner: PlannerKind) -> Vec<&
         .collect()
 }
 
-fn planners(results: &Results, g: &SweepGroup) -> Vec<PlannerKind> {
-    PlannerKind::ALL
-        .into_iter()
+fn planners(results: &Results, g: &SweepGroup) -> Vec<PlannerId> {
+    results
+        .planners
+        .iter()
         .filter(|&p| {
             g.variants
                 .iter()
@@ -149,7 +150,7 @@ pub fn sweep_chart(results: &Results, g: &SweepGroup) -> anyhow::Result<Chart> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct BestSetting {
     /// The planner.
-    pub planner: PlannerKind,
+    pub planner: PlannerId,
     /// `(variant label, median smoothed length, median time)` with the least length.
     pub shortest: Option<(String, f64, f64)>,
     /// The same with the least median time.

@@ -5,7 +5,7 @@
 //! scene set works. A scene without `[paper]` values has only our columns filled.
 
 use crate::experiment::{Metric, Results, Summary};
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 use crate::scene::PaperValue;
 
 use super::format::relative_change;
@@ -90,7 +90,7 @@ impl Measured {
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlannerRow {
     /// The planner.
-    pub planner: PlannerKind,
+    pub planner: PlannerId,
     /// Runs made.
     pub runs: usize,
     /// Runs that found a path.
@@ -137,9 +137,9 @@ pub struct SceneTable {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Comparison {
     /// The planner compared.
-    pub planner: PlannerKind,
+    pub planner: PlannerId,
     /// The planner it is compared with.
-    pub baseline: PlannerKind,
+    pub baseline: PlannerId,
     /// Per metric.
     pub changes: Vec<Change>,
 }
@@ -153,7 +153,7 @@ impl Comparison {
 
 impl SceneTable {
     /// The row of a planner.
-    pub fn row(&self, planner: PlannerKind) -> Option<&PlannerRow> {
+    pub fn row(&self, planner: PlannerId) -> Option<&PlannerRow> {
         self.rows.iter().find(|r| r.planner == planner)
     }
 

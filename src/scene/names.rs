@@ -5,7 +5,7 @@ use std::path::Path;
 use super::limits::{MAX_FILE_NAME_BYTES, MAX_NAME_CHARS, longest_file_name};
 use super::validate::Ctx;
 use super::{SceneError, valid_name};
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 
 pub(super) fn validate_name(cx: &Ctx, name: &str) -> Result<(), SceneError> {
     let n = name.chars().count();
@@ -36,7 +36,8 @@ pub(super) fn check_file_names(
     planners: &[String],
 ) -> Result<(), SceneError> {
     let stem = super::sweep::file_stem(name);
-    let names = PlannerKind::ALL
+    let builtins = PlannerId::builtins();
+    let names = builtins
         .iter()
         .map(|p| p.name())
         .chain(planners.iter().map(String::as_str));

@@ -9,7 +9,7 @@ use super::names::{check_file_names, validate_name};
 use super::shapes::{check_endpoints, validate_obstacle};
 use super::{RawScene, Scene, SceneError, default_units};
 use crate::number::shortest;
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 
 /// `v` in scientific notation with at most six significant digits, for messages.
 fn sci(v: f64) -> String {
@@ -271,7 +271,7 @@ fn validate_experiment(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError> {
     }
     for (i, name) in e.planners.iter().enumerate() {
         let item = format!("experiment.planners[{i}]");
-        if let Err(e) = name.parse::<PlannerKind>() {
+        if let Err(e) = name.parse::<PlannerId>() {
             return Err(cx.err(item, e));
         }
         if let Some(j) = e.planners[..i].iter().position(|n| n == name) {

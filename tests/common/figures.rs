@@ -5,7 +5,7 @@ use std::path::Path;
 use planfig::experiment::reference::exact;
 use planfig::experiment::replay;
 use planfig::figure::{Figure, FigureOptions, scene_figures};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::scene::Scene;
 
 /// Every figure of `scenes/<scene>` at `w × h` pixels, scale 1.
@@ -19,7 +19,7 @@ pub fn scene_file_figures(path: &Path, w: u32, h: u32) -> Vec<Figure> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
     let scene = Scene::load(&path).expect("scene loads");
     let seed = scene.experiment.seed;
-    let replays: Vec<_> = PlannerKind::ALL
+    let replays: Vec<_> = PlannerId::builtins()
         .iter()
         .map(|&p| replay(&scene, p, 0, seed))
         .collect();

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use planfig::experiment::{Metadata, PathMetrics, Results, RunRecord, metadata::Machine};
-use planfig::planner::{PlanStatus, PlannerKind};
+use planfig::planner::{PlanStatus, PlannerId};
 use planfig::scene::Scene;
 
 pub const SCENE_2D: &str = r#"
@@ -38,7 +38,7 @@ goal = [3.0, 4.0]
 
 pub fn record(
     scene: &str,
-    planner: PlannerKind,
+    planner: PlannerId,
     run: u32,
     time_s: f64,
     path: Option<(usize, f64)>,
@@ -89,25 +89,25 @@ pub fn hand_built() -> Results {
         .iter()
         .map(|t| Scene::parse(t, Path::new("test.toml")).unwrap())
         .collect();
-    use PlannerKind::{Improved, Rrt};
     let runs = vec![
         // map-2d: rrt times 1, 3 (mean 2); improved 0.5, 0.5 (mean 0.5) -> −75 %.
         // lengths rrt 100, 120 (mean 110), improved 99 -> −10 %. One improved run fails.
-        record("map-2d", Rrt, 0, 1.0, Some((4, 100.0))),
-        record("map-2d", Rrt, 1, 3.0, Some((6, 120.0))),
-        record("map-2d", Improved, 0, 0.5, Some((3, 99.0))),
-        record("map-2d", Improved, 1, 0.5, None),
+        record("map-2d", PlannerId::RRT, 0, 1.0, Some((4, 100.0))),
+        record("map-2d", PlannerId::RRT, 1, 3.0, Some((6, 120.0))),
+        record("map-2d", PlannerId::IMPROVED, 0, 0.5, Some((3, 99.0))),
+        record("map-2d", PlannerId::IMPROVED, 1, 0.5, None),
         // env1: nodes 8 vs 6 -> −25 %; length 200 vs 150 -> −25 %; time 0.004 vs 0.001 -> −75 %.
-        record("env1", Rrt, 0, 0.004, Some((8, 200.0))),
-        record("env1", Improved, 0, 0.001, Some((6, 150.0))),
+        record("env1", PlannerId::RRT, 0, 0.004, Some((8, 200.0))),
+        record("env1", PlannerId::IMPROVED, 0, 0.001, Some((6, 150.0))),
         // no-paper: straight line 5; the smoothed length 4.9 is impossible and must be flagged.
-        record("no-paper", Rrt, 0, 0.01, Some((2, 4.9))),
-        record("no-paper", Improved, 0, 0.01, Some((2, 5.0))),
+        record("no-paper", PlannerId::RRT, 0, 0.01, Some((2, 4.9))),
+        record("no-paper", PlannerId::IMPROVED, 0, 0.01, Some((2, 5.0))),
     ];
     Results {
         figure_runs: vec![],
         reference: Default::default(),
         runs_file: None,
+        planners: planfig::planner::Planners::builtins(),
         metadata: Metadata {
             planfig_version: "test".into(),
             command_line: vec!["planfig".into(), "run".into()],

@@ -11,7 +11,7 @@ use super::{Checked, check};
 use crate::experiment::stream::{RunStream, RunsReader};
 use crate::experiment::verify::check_record;
 use crate::experiment::{RecordedTree, Results, RunRecord};
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 
 /// One shard's records, in its job order.
 pub enum ShardRuns {
@@ -29,6 +29,7 @@ impl ShardRuns {
             Some(f) => Ok(ShardRuns::File(Box::new(RunsReader::open(
                 &dir.join(&f.path),
                 f,
+                &results.planners,
             )?))),
             None => Ok(ShardRuns::Memory(
                 std::mem::take(&mut results.runs).into_iter(),
@@ -55,7 +56,7 @@ pub fn merge_into(
     let checked = check(&refs)?;
     // Each shard's place in the job order is its index.
     let mut by_index: Vec<Option<(String, ShardRuns)>> = (0..checked.count).map(|_| None).collect();
-    let mut trees: BTreeMap<(String, PlannerKind, u32), Vec<RecordedTree>> = BTreeMap::new();
+    let mut trees: BTreeMap<(String, PlannerId, u32), Vec<RecordedTree>> = BTreeMap::new();
     for (name, r, runs) in shards {
         for f in r.figure_runs {
             trees.insert((f.scene, f.planner, f.run), f.trees);

@@ -15,7 +15,7 @@ use anyhow::Result;
 use super::super::record::RunRecord;
 use super::super::reference::Reference;
 use super::super::summary::{Metric, Stats, Summary};
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 use crate::total_order;
 
 /// Groups of at most this many records are summarised from collected values (at most
@@ -72,7 +72,7 @@ struct Selection {
 /// Summarises one scene × planner whose `records` records `read` visits, exactly.
 pub fn summarize_passes(
     scene: &str,
-    planner: PlannerKind,
+    planner: PlannerId,
     straight_line: f64,
     reference: Option<&Reference>,
     records: u64,
@@ -248,7 +248,7 @@ mod tests {
         let success = v >= 0.0;
         RunRecord {
             scene: "s".into(),
-            planner: PlannerKind::Rrt,
+            planner: PlannerId::RRT,
             run,
             seed: 1,
             success,
@@ -295,7 +295,7 @@ mod tests {
         };
         let s = summarize_passes(
             "s",
-            PlannerKind::Rrt,
+            PlannerId::RRT,
             1.0,
             None,
             records.len() as u64,
@@ -325,7 +325,7 @@ mod tests {
             let records: Vec<RunRecord> =
                 vals.iter().enumerate().map(|(i, &v)| record(i as u32, v)).collect();
             let refs: Vec<&RunRecord> = records.iter().collect();
-            let memory = summarize("s", PlannerKind::Rrt, 1.0, None, &refs);
+            let memory = summarize("s", PlannerId::RRT, 1.0, None, &refs);
             prop_assert_eq!(&streamed(&records, 0), &memory);
             prop_assert_eq!(&streamed(&records, COLLECT_UP_TO), &memory);
         }

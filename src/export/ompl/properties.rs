@@ -3,7 +3,7 @@
 //! properties`) and over time (`G progress properties for each run`).
 
 use crate::experiment::RunRecord;
-use crate::planner::{PlanStatus, PlannerKind, Stopping};
+use crate::planner::{PlanStatus, PlannerId, Stopping};
 use crate::scene::Scene;
 
 /// A real number as OMPL's `toString` writes it, with `nan` and `inf` (which the script
@@ -192,7 +192,7 @@ pub(super) fn progress_line(r: &RunRecord) -> String {
 /// The wall-clock limit of a planner's runs in seconds, as planfig's budget applies it:
 /// `max_time_s` for the first-solution planners, the earlier of `budget_time_s` and
 /// `max_time_s` for the anytime ones.
-pub(super) fn time_limit(scene: &Scene, planner: PlannerKind) -> Option<f64> {
+pub(super) fn time_limit(scene: &Scene, planner: PlannerId) -> Option<f64> {
     let p = &scene.planner;
     match planner.info().stopping {
         Stopping::FirstSolution => p.max_time_s,
@@ -213,7 +213,7 @@ fn serde_name<T: serde::Serialize>(v: &T) -> String {
 
 /// A planner's common properties, `name = value`, sorted: the scene's `[planner]`
 /// parameters that the planner uses.
-pub(super) fn common_properties(scene: &Scene, planner: PlannerKind) -> Vec<String> {
+pub(super) fn common_properties(scene: &Scene, planner: PlannerId) -> Vec<String> {
     let p = &scene.planner;
     let post: Vec<String> = p.post.iter().map(serde_name).collect();
     let mut props = vec![
@@ -228,12 +228,12 @@ pub(super) fn common_properties(scene: &Scene, planner: PlannerKind) -> Vec<Stri
     }
     // The bias a planner samples with: always for the RRT* family (a default of its own),
     // for rrt and improved when the scene sets one; rrt-connect has none.
-    if planner != PlannerKind::RrtConnect
+    if planner != PlannerId::RRT_CONNECT
         && (planner.info().stopping == Stopping::Anytime || p.goal_bias.is_some())
     {
         props.push(format!("goal_bias = {}", real(p.goal_bias_for(planner))));
     }
-    if planner == PlannerKind::Improved {
+    if planner == PlannerId::IMPROVED {
         props.push(format!("k = {}", real(p.k)));
         props.push(format!("k_radius = {}", real(p.k_radius())));
         props.push(format!("k_schedule = {}", serde_name(&p.k_schedule)));
