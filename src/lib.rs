@@ -16,6 +16,7 @@ pub mod export;
 pub mod figure;
 pub mod fsutil;
 pub mod geometry;
+pub mod import;
 pub mod number;
 pub mod path;
 pub mod planner;
