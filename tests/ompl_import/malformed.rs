@@ -188,7 +188,7 @@ fn a_run_line_with_a_missing_value_is_refused() {
     let text = open_log();
     let first = line_of(&text, "10 runs") + 1;
     let lines: Vec<&str> = text.lines().collect();
-    let short = lines[first - 1].splitn(2, "; ").nth(1).unwrap().to_string();
+    let short = lines[first - 1].split_once("; ").unwrap().1.to_string();
     let mut l = lines.clone();
     l[first - 1] = &short;
     assert_error(

@@ -104,6 +104,9 @@ impl Db<'_> {
     }
 }
 
+/// A progress row: its run id and values.
+type ProgressRow = (i64, Vec<Option<Value>>);
+
 /// A stored value as a property of type `ty`.
 fn value(v: ValueRef<'_>, p: &Property) -> Result<Option<Value>, String> {
     let bad = |what: &str| {
@@ -446,9 +449,9 @@ fn read_planner(
     let mut pst = db.conn.prepare(&psql).map_err(&prog_at)?;
     let mut prows = pst.query([experiment, id]).map_err(&prog_at)?;
     // The next progress row not yet handed out: its run id and values.
-    let mut pending: Option<(i64, Vec<Option<Value>>)> = None;
+    let mut pending: Option<ProgressRow> = None;
     let read_progress =
-        |prows: &mut rusqlite::Rows<'_>| -> Result<Option<(i64, Vec<Option<Value>>)>, ImportError> {
+        |prows: &mut rusqlite::Rows<'_>| -> Result<Option<ProgressRow>, ImportError> {
             let Some(row) = prows.next().map_err(&prog_at)? else {
                 return Ok(None);
             };
