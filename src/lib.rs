@@ -24,4 +24,5 @@ pub mod render;
 pub mod report;
 pub mod robot;
 pub mod scene;
+pub mod stats;
 pub mod total_order;

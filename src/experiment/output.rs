@@ -31,6 +31,8 @@ struct SummaryPrefix<'a> {
     runs: usize,
     successes: usize,
     success_rate: f64,
+    success_ci_low: f64,
+    success_ci_high: f64,
     invalid_smoothed: usize,
     smoothing_fallbacks: usize,
     straight_line: f64,
@@ -47,6 +49,8 @@ impl<'a> SummaryPrefix<'a> {
             runs: s.runs,
             successes: s.successes,
             success_rate: s.success_rate,
+            success_ci_low: s.success_ci[0],
+            success_ci_high: s.success_ci[1],
             invalid_smoothed: s.invalid_smoothed,
             smoothing_fallbacks: s.smoothing_fallbacks,
             straight_line: s.straight_line,
@@ -87,7 +91,7 @@ pub fn summary_csv(summaries: &[Summary]) -> Result<Vec<u8>> {
             match s.stat(m) {
                 Some(st) => {
                     for v in st.values() {
-                        row.push_field(&v.to_string());
+                        row.push_field(&v.map_or(String::new(), |v| v.to_string()));
                     }
                 }
                 None => {

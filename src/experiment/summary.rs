@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 use super::record::RunRecord;
 use crate::planner::PlannerKind;
 
-/// Mean, median, extremes and sample standard deviation of one metric over successful runs.
+/// Mean, median with its confidence interval, extremes and sample standard deviation of
+/// one metric over successful runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Stats {
     /// Number of values.
@@ -16,6 +17,11 @@ pub struct Stats {
     pub mean: f64,
     /// Median (mean of the two middle values for even `n`).
     pub median: f64,
+    /// Distribution-free 95 % confidence interval of the median, `[x₍l₎, x₍n+1−l₎]` with
+    /// `l = binom.ppf(0.025, n, ½)` ([`crate::stats::median_ci_ranks`]); `None` (JSON
+    /// `null`) below 6 values, where `l < 1`.
+    #[serde(default)]
+    pub median_ci: Option<[f64; 2]>,
     /// Smallest value.
     pub min: f64,
     /// Largest value.
@@ -27,11 +33,28 @@ pub struct Stats {
 impl Stats {
     /// The statistics written to `summary.csv` (as `<metric>_<field>`), in order; the same
     /// as [`Stats::values`].
-    pub const FIELDS: [&'static str; 5] = ["mean", "median", "min", "max", "std"];
+    pub const FIELDS: [&'static str; 7] = [
+        "mean",
+        "median",
+        "median_ci_low",
+        "median_ci_high",
+        "min",
+        "max",
+        "std",
+    ];
 
-    /// The values of [`Stats::FIELDS`], in order.
-    pub fn values(&self) -> [f64; 5] {
-        [self.mean, self.median, self.min, self.max, self.std]
+    /// The values of [`Stats::FIELDS`], in order (`None` for a missing median interval).
+    pub fn values(&self) -> [Option<f64>; 7] {
+        let ci = self.median_ci;
+        [
+            Some(self.mean),
+            Some(self.median),
+            ci.map(|c| c[0]),
+            ci.map(|c| c[1]),
+            Some(self.min),
+            Some(self.max),
+            Some(self.std),
+        ]
     }
 
     /// Statistics of the values, or `None` when there are none.
@@ -54,6 +77,7 @@ impl Stats {
             n,
             mean,
             median: median_of_sorted(&v),
+            median_ci: crate::stats::median_ci_of_sorted(&v),
             min: v[0],
             max: v[n - 1],
             std: var.sqrt(),
@@ -233,6 +257,10 @@ pub struct Summary {
     pub successes: usize,
     /// `successes / runs`.
     pub success_rate: f64,
+    /// Clopper–Pearson 95 % interval of the success rate ([`crate::stats::success_ci`]);
+    /// `[0, 1]` with no runs.
+    #[serde(default = "no_runs_ci")]
+    pub success_ci: [f64; 2],
     /// Successful runs whose smoothed path failed verification (must be 0).
     pub invalid_smoothed: usize,
     /// Successful runs whose smoothing fell back to the polyline.
@@ -249,6 +277,11 @@ pub struct Summary {
     pub metrics: BTreeMap<Metric, Option<Stats>>,
     /// Smallest clearance over successful runs.
     pub min_clearance: Option<f64>,
+}
+
+/// The success interval of zero runs, for summaries written before the interval existed.
+fn no_runs_ci() -> [f64; 2] {
+    [0.0, 1.0]
 }
 
 impl Summary {
@@ -284,6 +317,7 @@ pub fn summarize(
         } else {
             successes as f64 / runs.len() as f64
         },
+        success_ci: crate::stats::success_ci(successes as u64, runs.len() as u64),
         invalid_smoothed: runs
             .iter()
             .filter(|r| r.path.as_ref().is_some_and(|p| !p.smoothed_collision_free))

@@ -7,10 +7,10 @@ use plotters::style::RGBColor;
 
 use super::charts::{PlannerRuns, color, planner_runs};
 use super::plot::{Axis, Curve, CurveSpec, PointMark, Quantity, RefLine};
-use super::stats::{clopper_pearson, median_interval};
 use crate::experiment::{Results, RunRecord};
 use crate::planner::Stopping;
 use crate::scene::Scene;
+use crate::stats::{clopper_pearson, median_ci_ranks};
 
 /// Confidence level of the bands.
 pub const LEVEL: f64 = 0.95;
@@ -48,13 +48,13 @@ pub fn median(sorted: &[f64]) -> f64 {
     }
 }
 
-/// `(median, band)` of values, the band from [`median_interval`] where both ends are
-/// finite.
+/// `(median, band)` of values, the band the 95 % interval of [`median_ci_ranks`] (as in
+/// `summary.json`) where both ends are finite.
 pub fn median_band(values: &mut [f64]) -> (Option<f64>, Option<(f64, f64)>) {
     values.sort_by(f64::total_cmp);
     let m = median(values);
-    let band = median_interval(values.len(), LEVEL)
-        .map(|(l, u)| (values[l], values[u]))
+    let band = median_ci_ranks(values.len())
+        .map(|(l, u)| (values[l - 1], values[u - 1]))
         .filter(|(l, u)| l.is_finite() && u.is_finite());
     (m.is_finite().then_some(m), band)
 }
@@ -189,7 +189,8 @@ pub fn success(results: &Results, scene: &Scene) -> Option<CurveSpec> {
                     .filter(|r| r.first_solution_time_s.is_some_and(|f| f <= t))
                     .count() as u64;
                 line.push((t, Some(k as f64 / n as f64)));
-                band.push((t, Some(clopper_pearson(k, n, LEVEL))));
+                let [lo, hi] = clopper_pearson(k, n, LEVEL);
+                band.push((t, Some((lo, hi))));
             }
             Curve {
                 label: format!("{} ({n} runs)", p.label()),

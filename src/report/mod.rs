@@ -18,7 +18,6 @@ pub mod joints;
 pub mod manifest;
 pub mod output;
 pub mod plot;
-pub mod stats;
 pub mod sweep;
 pub mod tables;
 

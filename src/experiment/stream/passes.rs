@@ -2,9 +2,11 @@
 //! in memory that does not grow with the number of runs.
 //!
 //! Up to [`COLLECT_UP_TO`] records the values are collected and summarised by
-//! [`Stats::of`]. Above it, each median is found by radix selection over the values'
-//! order-preserving 64-bit keys: four passes, each fixing 16 more bits of the key of the
-//! middle value(s) with one 65,536-bucket histogram per metric and rank. Means and sums run
+//! [`Stats::of`]. Above it, each median and the two order statistics that bound its
+//! confidence interval are found by radix selection over the values' order-preserving
+//! 64-bit keys: four passes, each fixing 16 more bits of the key of each wanted rank with
+//! one 65,536-bucket histogram per metric and rank. The interval is therefore as exact as
+//! the median, whatever the number of runs. Means and sums run
 //! in record order in both cases, so a streamed summary has the same bits as
 //! [`super::super::summary::summarize`] over the same records in memory.
 
@@ -65,8 +67,12 @@ struct Selection {
     min: f64,
     max: f64,
     sq: f64,
-    /// Per middle rank: the key bits fixed so far, the rank left within them, a histogram.
+    /// Per wanted rank (the middle one or two, then the two bounds of the median's
+    /// interval if it has one): the key bits fixed so far, the rank left within them, a
+    /// histogram.
     ranks: Vec<(u64, usize, Vec<u32>)>,
+    /// How many of `ranks` are middle ranks.
+    middle: usize,
 }
 
 /// Summarises one scene × planner whose `records` records `read` visits, exactly.
@@ -107,6 +113,7 @@ pub fn summarize_passes(
         } else {
             counts.successes as f64 / counts.runs as f64
         },
+        success_ci: crate::stats::success_ci(counts.successes as u64, counts.runs as u64),
         invalid_smoothed: counts.invalid_smoothed,
         smoothing_fallbacks: counts.smoothing_fallbacks,
         straight_line,
@@ -128,6 +135,7 @@ fn select(counts: &mut Counts, read: &mut Reader<'_>) -> Result<BTreeMap<Metric,
             max: f64::NEG_INFINITY,
             sq: 0.0,
             ranks: Vec::new(),
+            middle: 0,
         })
         .collect();
     // Pass 0: counts, sums, extremes and the histogram of the top digit (shared by both
@@ -151,12 +159,16 @@ fn select(counts: &mut Counts, read: &mut Reader<'_>) -> Result<BTreeMap<Metric,
         Ok(())
     })?;
     for (s, h) in sel.iter_mut().zip(top) {
-        let middle: &[usize] = match s.n {
-            0 => &[],
-            n if n % 2 == 1 => &[n / 2],
-            n => &[n / 2 - 1, n / 2],
+        let mut wanted: Vec<usize> = match s.n {
+            0 => vec![],
+            n if n % 2 == 1 => vec![n / 2],
+            n => vec![n / 2 - 1, n / 2],
         };
-        s.ranks = middle
+        s.middle = wanted.len();
+        if let Some((l, u)) = crate::stats::median_ci_ranks(s.n) {
+            wanted.extend([l - 1, u - 1]);
+        }
+        s.ranks = wanted
             .iter()
             .map(|&rank| {
                 let (digit, left) = locate(&h, rank);
@@ -202,7 +214,8 @@ fn select(counts: &mut Counts, read: &mut Reader<'_>) -> Result<BTreeMap<Metric,
         .zip(sel)
         .map(|(&m, s)| {
             let stats = (s.n > 0).then(|| {
-                let mid: Vec<f64> = s.ranks.iter().map(|r| total_order::value(r.0)).collect();
+                let picked: Vec<f64> = s.ranks.iter().map(|r| total_order::value(r.0)).collect();
+                let (mid, ci) = picked.split_at(s.middle);
                 let mean = s.sum / s.n as f64;
                 let var = if s.n > 1 {
                     s.sq / (s.n - 1) as f64
@@ -212,7 +225,8 @@ fn select(counts: &mut Counts, read: &mut Reader<'_>) -> Result<BTreeMap<Metric,
                 Stats {
                     n: s.n,
                     mean,
-                    median: super::super::summary::median_of_sorted(&mid),
+                    median: super::super::summary::median_of_sorted(mid),
+                    median_ci: (ci.len() == 2).then(|| [ci[0], ci[1]]),
                     min: s.min,
                     max: s.max,
                     std: var.sqrt(),
@@ -347,5 +361,26 @@ mod tests {
         let median = |s: &Summary| s.stat(Metric::FirstSolutionLength).unwrap().median;
         assert_eq!(median(&streamed(&records, 0)), 50.0);
         assert_eq!(median(&streamed(&nudged, 0)), 50f64.next_up());
+    }
+
+    /// The interval's bounds come from radix selection too: values 0..=100 put them at
+    /// `l − 1` and `101 − l`, and a one-ulp change of the lower one shows in the summary.
+    #[test]
+    fn streamed_median_interval_is_exact() {
+        let records: Vec<RunRecord> = (0..101)
+            .map(|i| record(i, f64::from(i * 37 % 101)))
+            .collect();
+        let (l, u) = crate::stats::median_ci_ranks(101).unwrap();
+        let ci = |s: &Summary| s.stat(Metric::FirstSolutionLength).unwrap().median_ci;
+        let low = (l - 1) as f64;
+        assert_eq!(ci(&streamed(&records, 0)), Some([low, (u - 1) as f64]));
+        let mut nudged = records.clone();
+        let r = nudged
+            .iter_mut()
+            .find(|r| r.first_solution_length == Some(low))
+            .unwrap();
+        r.first_solution_length = Some(low.next_up());
+        assert_eq!(ci(&streamed(&nudged, 0)).unwrap()[0], low.next_up());
+        assert_eq!(streamed(&records, 0).success_ci, crate::stats::success_ci(101, 101));
     }
 }
