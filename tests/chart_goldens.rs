@@ -146,7 +146,7 @@ fn arm_results() -> Results {
 
 fn check(kind: ChartKind) {
     let results = match kind {
-        ChartKind::Convergence | ChartKind::Success => anytime_results(),
+        ChartKind::Convergence | ChartKind::Solved => anytime_results(),
         ChartKind::Joints => arm_results(),
         _ => results(),
     };
@@ -184,8 +184,8 @@ fn golden_convergence_chart() {
 }
 
 #[test]
-fn golden_success_chart() {
-    check(ChartKind::Success);
+fn golden_solved_chart() {
+    check(ChartKind::Solved);
 }
 
 #[test]
@@ -207,11 +207,30 @@ fn joints_charts_only_for_arms_of_three_or_more_joints() {
 #[test]
 fn anytime_charts_only_for_scenes_with_an_anytime_planner() {
     let r = results();
-    for kind in [ChartKind::Convergence, ChartKind::Success] {
-        assert!(chart(&r, &r.scenes[0], kind).unwrap().is_none());
-        let a = anytime_results();
-        assert!(chart(&a, &a.scenes[0], kind).unwrap().is_some());
-    }
+    assert!(
+        chart(&r, &r.scenes[0], ChartKind::Convergence)
+            .unwrap()
+            .is_none()
+    );
+    let a = anytime_results();
+    assert!(
+        chart(&a, &a.scenes[0], ChartKind::Convergence)
+            .unwrap()
+            .is_some()
+    );
+}
+
+/// The solved chart is drawn for every scene with runs, first-solution planners only
+/// included, with one curve and band per planner.
+#[test]
+fn solved_chart_for_every_scene() {
+    let r = results();
+    let c = chart(&r, &r.scenes[0], ChartKind::Solved)
+        .unwrap()
+        .expect("drawn without an anytime planner");
+    assert_eq!(c.stem(), "paper-2d-solved");
+    assert!(c.svg.contains("Standard RRT (20 runs)") && c.svg.contains("Improved RRT (20 runs)"));
+    assert!(c.caption.contains("Clopper–Pearson"));
 }
 
 #[test]
@@ -222,7 +241,7 @@ fn every_chart_kind_has_a_golden_test() {
         ChartKind::Length,
         ChartKind::Box,
         ChartKind::Convergence,
-        ChartKind::Success,
+        ChartKind::Solved,
         ChartKind::Joints,
     ];
     assert_eq!(ChartKind::ALL.len(), tested.len());

@@ -139,6 +139,26 @@ fn the_issue_schema_is_accepted_and_runs() {
             .contains("length_smoothed_median")
     );
     assert_eq!(summary.lines().count(), 3);
+    // Intervals: the success rate's always, the median's from 6 values (3 runs here: null,
+    // empty cells).
+    let header: Vec<&str> = summary.lines().next().unwrap().split(',').collect();
+    for col in [
+        "success_ci_low",
+        "success_ci_high",
+        "time_s_median_ci_low",
+        "time_s_median_ci_high",
+    ] {
+        assert!(header.contains(&col), "summary.csv lacks {col}");
+    }
+    let js: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out_dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(js[0]["runs"], 3);
+    assert!(js[0]["metrics"]["time_s"]["median_ci"].is_null());
+    let ci = js[0]["success_ci"].as_array().unwrap();
+    assert!(ci[0].as_f64().unwrap() <= js[0]["success_rate"].as_f64().unwrap());
+    assert!(
+        out_dir.join("comparisons.csv").is_file() && out_dir.join("comparisons.json").is_file()
+    );
 }
 
 #[test]

@@ -112,10 +112,16 @@ fn manifest_hashes_match_files() {
         "runs.csv",
         "summary.csv",
         "summary.json",
+        "comparisons.csv",
+        "comparisons.json",
         "report.html",
     ] {
         assert!(listed.contains(&f), "{f} not in manifest");
     }
+    assert!(
+        listed.iter().any(|p| p.ends_with("-solved.png")),
+        "solved charts listed"
+    );
     for c in chart_files(tmp.path()) {
         let rel = format!("charts/{}", c.file_name().unwrap().to_str().unwrap());
         let a = manifest

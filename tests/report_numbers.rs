@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::hand_built::hand_built;
+use common::hand_built::{hand_built, record};
 use common::{ok, planfig, s, write_results};
 use planfig::planner::PlannerKind;
 use planfig::report::bounds::{LengthSource, violations};
@@ -117,7 +117,8 @@ fn report_of_hand_built_results_shows_flags_and_failures() {
 fn charts_count_failed_runs_and_pick_log_scale() {
     let r = hand_built();
     let all = charts::all_charts(&r).unwrap();
-    assert_eq!(all.len(), 3 * 3);
+    // time, length, box and solved for each of the three scenes.
+    assert_eq!(all.len(), 3 * 4);
     assert!(
         all.iter()
             .all(|c| c.png.starts_with(b"\x89PNG") && c.svg.contains("<svg"))
@@ -155,4 +156,77 @@ fn report_out_may_differ_from_the_results_directory() {
         "results.json is not in --out"
     );
     assert!(m.get("charts/env1-box.svg").is_some());
+}
+
+/// Findings name a direction only where the Holm-adjusted test is significant, and always
+/// carry n, both medians with their intervals, and p.
+#[test]
+fn findings_speak_of_differences_only_when_significant() {
+    use planfig::experiment::comparison::ComparisonRow;
+    use planfig::report::findings::findings;
+    let mut r = hand_built();
+    // map-2d: 30 runs each; improved 86× slower in time, lengths drawn from one range.
+    r.runs.retain(|x| x.scene != "map-2d");
+    for i in 0..30u32 {
+        let w = f64::from((i * 7 + 3) % 11);
+        let len = 100.0 + w;
+        let (rrt, imp) = (1e-3 * (1.0 + 0.01 * w), 86e-3 * (1.0 + 0.01 * w));
+        r.runs
+            .push(record("map-2d", PlannerKind::Rrt, i, rrt, Some((4, len))));
+        r.runs.push(record(
+            "map-2d",
+            PlannerKind::Improved,
+            i,
+            imp,
+            Some((4, len + 0.01)),
+        ));
+    }
+    let comparisons: Vec<ComparisonRow> = r.comparisons();
+    let f = findings(&r, &r.summaries(), &comparisons, &[]);
+    let map = f.scenes.iter().find(|s| s.scene == "map-2d").unwrap();
+    let row = &map.rows[0];
+    let time = row.time.as_ref().unwrap();
+    assert!(time.significant);
+    assert_eq!(time.words, "86× slower");
+    assert!(
+        time.detail.contains("n = 30") && time.detail.contains("p = "),
+        "{}",
+        time.detail
+    );
+    assert!(
+        time.detail.contains('['),
+        "medians carry intervals: {}",
+        time.detail
+    );
+    let length = row.length.as_ref().unwrap();
+    assert!(!length.significant, "{length:?}");
+    assert_eq!(length.words, "no significant difference");
+    // Two runs a side: no test, no direction.
+    let env = f.scenes.iter().find(|s| s.scene == "env1").unwrap();
+    assert_eq!(env.rows[0].time.as_ref().unwrap().words, "not tested");
+    // Only the significant comparison is a headline, then the count over the scenes.
+    assert_eq!(f.headlines.len(), 2, "{:?}", f.headlines);
+    assert!(
+        f.headlines[0].contains("86× slower than Standard RRT"),
+        "{}",
+        f.headlines[0]
+    );
+    assert!(
+        f.headlines[1].starts_with("Across 3 scenes"),
+        "{}",
+        f.headlines[1]
+    );
+    assert!(f.headlines[1].contains("slower on 1 and not significantly different on 2"));
+    // Negative control: the same data with a 1.5× difference reads as a percentage.
+    let mut r2 = r.clone();
+    for x in r2
+        .runs
+        .iter_mut()
+        .filter(|x| x.planner == PlannerKind::Improved)
+    {
+        x.time_s = x.time_s / 86.0 * 1.5;
+    }
+    let f2 = findings(&r2, &r2.summaries(), &r2.comparisons(), &[]);
+    let m2 = f2.scenes.iter().find(|s| s.scene == "map-2d").unwrap();
+    assert_eq!(m2.rows[0].time.as_ref().unwrap().words, "50\u{a0}% slower");
 }

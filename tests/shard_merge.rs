@@ -86,6 +86,15 @@ fn four_slurm_shards_merge_into_the_unsharded_run() {
     }
     assert_eq!(m.figure_runs, w.figure_runs, "the figure runs' trees");
     assert_eq!(m.reference, w.reference);
+    // The merge writes the summaries' intervals and the comparisons of the merged records.
+    let compared: Vec<planfig::experiment::comparison::ComparisonRow> =
+        serde_json::from_slice(&std::fs::read(merged.join("comparisons.json")).unwrap()).unwrap();
+    assert_eq!(compared, m.comparisons());
+    assert!(!compared.is_empty());
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(merged.join("summary.json")).unwrap()).unwrap();
+    assert!(summary[0]["success_ci"].is_array(), "{}", summary[0]);
+    assert!(summary[0]["metrics"]["time_s"].get("median_ci").is_some());
     // Each shard held about a quarter of the runs, none twice.
     let sizes: Vec<usize> = dirs
         .iter()

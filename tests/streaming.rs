@@ -106,6 +106,21 @@ fn streamed_records_and_summaries_equal_the_in_memory_ones() {
     let written: Vec<Summary> =
         serde_json::from_slice(&std::fs::read(streamed.join("summary.json")).unwrap()).unwrap();
     assert_eq!(written, recomputed);
+    // So are the comparisons (the rank tests need every value, collected on the first pass).
+    let compared: Vec<planfig::experiment::comparison::ComparisonRow> =
+        serde_json::from_slice(&std::fs::read(streamed.join("comparisons.json")).unwrap()).unwrap();
+    assert_eq!(compared, full.comparisons());
+    assert_eq!(
+        compared.len(),
+        4 * 2,
+        "four planners against rrt, two metrics"
+    );
+    assert!(
+        written.iter().all(|s| s
+            .stat(planfig::experiment::Metric::TimeS)
+            .is_some_and(|t| t.median_ci.is_some())),
+        "12 runs have a median interval"
+    );
 
     // The manifest lists runs.jsonl with its true size and hash.
     let manifest: serde_json::Value =

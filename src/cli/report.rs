@@ -1,5 +1,6 @@
 //! `planfig report`: redraw the figures from the recorded figure runs and rebuild the
-//! charts, `report.html` and `manifest.json` from saved results; nothing is planned again.
+//! charts, `report.html`, `comparisons.csv`, `comparisons.json` and `manifest.json` from
+//! saved results; nothing is planned again.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -68,6 +69,7 @@ pub fn report(args: &ReportArgs) -> Result<ExitCode> {
     )?;
     let mut artifacts = report::figure_artifacts(&figures);
     artifacts.extend(report::report_artifacts(&results, &figures)?);
+    artifacts.extend(report::comparison_artifacts(&results)?);
     let manifest = report::write_generation(
         out.path(),
         &artifacts,

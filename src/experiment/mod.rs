@@ -1,6 +1,7 @@
 //! Seeded experiments: many runs of each planner on each scene, with their metrics, and the
 //! recorded trees that figures are drawn from.
 
+pub mod comparison;
 pub mod metadata;
 pub mod output;
 pub mod record;
@@ -247,6 +248,24 @@ impl Results {
             }
         }
         out
+    }
+
+    /// The comparisons of every planner with its scene's baseline (`comparisons.csv`).
+    pub fn comparisons(&self) -> Vec<comparison::ComparisonRow> {
+        let mut groups = Vec::new();
+        for scene in &self.scenes {
+            for planner in PlannerKind::ALL {
+                let runs = self
+                    .runs
+                    .iter()
+                    .filter(|r| r.scene == scene.name && r.planner == planner);
+                if runs.clone().next().is_some() {
+                    let values = comparison::Compared::of(runs);
+                    groups.push((scene.name.clone(), planner, values));
+                }
+            }
+        }
+        comparison::comparisons(&self.scenes, &groups)
     }
 
     /// The reference of a scene, if one is known.

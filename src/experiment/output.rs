@@ -1,4 +1,5 @@
-//! Result files: `results.json`, `runs.csv`, `summary.csv`, `summary.json`.
+//! Result files: `results.json`, `runs.csv`, `summary.csv`, `summary.json`,
+//! `comparisons.csv`, `comparisons.json`.
 
 use std::path::Path;
 
@@ -7,6 +8,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use super::Results;
+use super::comparison::{ComparisonRow, comparisons_csv};
 use super::record::RunRow;
 use super::summary::{Metric, Stats, Summary};
 
@@ -119,6 +121,10 @@ pub enum ResultFile {
     SummaryJson,
     /// `runs.jsonl`: every run record, one JSON object per line.
     RunsJsonl,
+    /// `comparisons.csv`: each planner against its scene's baseline.
+    ComparisonsCsv,
+    /// `comparisons.json`: the same rows as JSON.
+    ComparisonsJson,
 }
 
 impl ResultFile {
@@ -130,6 +136,8 @@ impl ResultFile {
             ResultFile::SummaryCsv => "summary.csv",
             ResultFile::SummaryJson => "summary.json",
             ResultFile::RunsJsonl => "runs.jsonl",
+            ResultFile::ComparisonsCsv => "comparisons.csv",
+            ResultFile::ComparisonsJson => "comparisons.json",
         }
     }
 }
@@ -144,27 +152,39 @@ pub fn runs_jsonl(results: &Results) -> Result<Vec<u8>> {
     Ok(out)
 }
 
-/// The five result files of results held in memory, and their contents.
+/// The result files of results held in memory, and their contents.
 pub fn result_files(results: &Results) -> Result<Vec<(ResultFile, Vec<u8>)>> {
     let summaries = results.summaries();
-    let mut files = summary_files(results, &summaries)?;
+    let mut files = summary_files(results, &summaries, &results.comparisons())?;
     files.push((ResultFile::RunsCsv, runs_csv(results)?));
     files.push((ResultFile::RunsJsonl, runs_jsonl(results)?));
     Ok(files)
 }
 
-/// `results.json`, `summary.csv` and `summary.json` of these results and summaries (all a
-/// streamed run writes at its end).
+/// `results.json`, `summary.csv`, `summary.json`, `comparisons.csv` and `comparisons.json`
+/// of these results, summaries and comparisons (all a streamed run writes at its end).
 pub fn summary_files(
     results: &Results,
     summaries: &[Summary],
+    comparisons: &[ComparisonRow],
 ) -> Result<Vec<(ResultFile, Vec<u8>)>> {
     let json = serde_json::to_vec(results).context("cannot serialise results")?;
     let sj = serde_json::to_vec_pretty(summaries).context("cannot serialise summary")?;
-    Ok(vec![
+    let mut files = vec![
         (ResultFile::Results, json),
         (ResultFile::SummaryCsv, summary_csv(summaries)?),
         (ResultFile::SummaryJson, sj),
+    ];
+    files.extend(comparison_files(comparisons)?);
+    Ok(files)
+}
+
+/// `comparisons.csv` and `comparisons.json` of these rows.
+pub fn comparison_files(comparisons: &[ComparisonRow]) -> Result<Vec<(ResultFile, Vec<u8>)>> {
+    let cj = serde_json::to_vec_pretty(comparisons).context("cannot serialise comparisons")?;
+    Ok(vec![
+        (ResultFile::ComparisonsCsv, comparisons_csv(comparisons)?),
+        (ResultFile::ComparisonsJson, cj),
     ])
 }
 

@@ -21,6 +21,7 @@ use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
+use super::comparison::{self, Compared, ComparisonRow};
 use super::output::ResultFile;
 use super::record::{RunRecord, RunRow};
 use super::reference::{self, Reference};
@@ -132,6 +133,8 @@ pub struct Streamed {
     pub results: Results,
     /// One summary per scene × planner, in the order of [`Results::summaries`].
     pub summaries: Vec<Summary>,
+    /// The comparisons with each scene's baseline, as [`Results::comparisons`] gives them.
+    pub comparisons: Vec<ComparisonRow>,
     /// `runs.jsonl` and `runs.csv`, already in place.
     pub written: Vec<WrittenFile>,
 }
@@ -246,7 +249,11 @@ impl RunStream {
         let mut csv = csv::Writer::from_writer(Hashing::new(AtomicFile::create(&csv_path)?));
         let mut reader = BufReader::with_capacity(1 << 16, File::open(&jsonl)?);
         let mut summaries = Vec::with_capacity(groups.len());
+        // The compared metrics' values (16 bytes a run), collected on the first pass: the
+        // rank test needs every value of both samples.
+        let mut compared = Vec::with_capacity(groups.len());
         for g in &groups {
+            let mut values = Compared::default();
             let scene = scenes.iter().find(|s| s.name == g.scene);
             let straight_line = scene.map_or(f64::NAN, Scene::straight_line);
             let reference = reference.get(&g.scene);
@@ -255,6 +262,7 @@ impl RunStream {
                 for_each_in(&mut reader, &jsonl, &g.spans, &mut |r| {
                     if pass == 0 {
                         csv.serialize(RunRow::new(r, straight_line, reference_length))?;
+                        values.add(r);
                     }
                     visit(r)
                 })
@@ -268,6 +276,7 @@ impl RunStream {
                 passes::COLLECT_UP_TO,
                 &mut read,
             )?);
+            compared.push((g.scene.clone(), g.planner, values));
         }
         let (file, bytes, sha) = csv
             .into_inner()
@@ -288,6 +297,13 @@ impl RunStream {
             )
         };
         summaries.sort_by_key(position);
+        compared.sort_by_key(|c| {
+            (
+                scenes.iter().position(|x| x.name == c.0),
+                PlannerKind::ALL.iter().position(|p| *p == c.1),
+            )
+        });
+        let comparisons = comparison::comparisons(&scenes, &compared);
         let results = Results {
             metadata,
             scenes,
@@ -303,6 +319,7 @@ impl RunStream {
         Ok(Streamed {
             results,
             summaries,
+            comparisons,
             written,
         })
     }

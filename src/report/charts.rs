@@ -1,6 +1,7 @@
 //! The report's charts, per scene: running time per run (the paper's Figure 4), smoothed
-//! path length per run (Figure 5), and Planner-Arena-style box plots of time, pruned path
-//! nodes and smoothed length. Each is drawn to PNG and SVG.
+//! path length per run (Figure 5), Planner-Arena-style box plots of time, pruned path
+//! nodes and smoothed length (with the medians' 95 % intervals), the convergence of anytime
+//! planners and the fraction of runs solved by time t. Each is drawn to PNG and SVG.
 //!
 //! Failed runs have no path metrics: they are left out of the path charts but counted in
 //! every legend (`Improved RRT (98/100 solved)`); in the time chart they are crosses.
@@ -39,8 +40,9 @@ pub enum ChartKind {
     Box,
     /// Median best length against time (scenes with an anytime planner).
     Convergence,
-    /// Share of runs solved against time (scenes with an anytime planner).
-    Success,
+    /// Fraction of runs solved by time t, per planner, with Clopper–Pearson bands (every
+    /// scene).
+    Solved,
     /// Median time and length against each swept parameter (of a swept scene's base name;
     /// drawn by [`super::sweep`], not per scene).
     Sweep,
@@ -56,7 +58,7 @@ impl ChartKind {
         ChartKind::Length,
         ChartKind::Box,
         ChartKind::Convergence,
-        ChartKind::Success,
+        ChartKind::Solved,
         ChartKind::Joints,
     ];
 
@@ -67,7 +69,7 @@ impl ChartKind {
             ChartKind::Length => "length",
             ChartKind::Box => "box",
             ChartKind::Convergence => "convergence",
-            ChartKind::Success => "success",
+            ChartKind::Solved => "solved",
             ChartKind::Sweep => "sweep",
             ChartKind::Joints => "joints",
         }
@@ -341,7 +343,11 @@ fn box_chart(scene: &Scene, groups: &[PlannerRuns]) -> BoxSpec {
         })
         .collect();
     BoxSpec {
-        caption: format!("{}: distributions ({})", scene.name, runs_caption(groups)),
+        caption: format!(
+            "{}: distributions ({}; dark bars: 95 % interval of the median)",
+            scene.name,
+            runs_caption(groups)
+        ),
         panels,
         legend: groups
             .iter()
@@ -369,16 +375,19 @@ pub fn chart(results: &Results, scene: &Scene, kind: ChartKind) -> Result<Option
             let s = box_chart(scene, &groups);
             (s.caption.clone(), render(&s, BOX_SIZE)?)
         }
-        ChartKind::Convergence | ChartKind::Success => {
+        ChartKind::Convergence => {
             if !convergence::has_anytime(results, &scene.name) {
                 return Ok(None);
             }
-            let spec = if kind == ChartKind::Convergence {
-                convergence::convergence(results, scene)
-            } else {
-                convergence::success(results, scene)
+            let Some(s) = convergence::convergence(results, scene) else {
+                return Ok(None);
             };
-            let Some(s) = spec else { return Ok(None) };
+            (s.caption.clone(), render(&s, LINE_SIZE)?)
+        }
+        ChartKind::Solved => {
+            let Some(s) = convergence::solved(results, scene) else {
+                return Ok(None);
+            };
             (s.caption.clone(), render(&s, LINE_SIZE)?)
         }
         ChartKind::Sweep => return Ok(None),

@@ -1,6 +1,7 @@
 //! The anytime charts of a scene: how the best path length falls with time (median and a
 //! 95 % nonparametric confidence band from order statistics, unsolved runs counting as +∞)
-//! and how the share of solved runs grows (with Clopper–Pearson intervals). Planners that
+//! and, for every scene, how the fraction of solved runs grows (with Clopper–Pearson
+//! intervals). Planners that
 //! stop at their first solution appear as one point at their median first-solution time.
 
 use plotters::style::RGBColor;
@@ -70,6 +71,26 @@ fn grid(groups: &[PlannerRuns]) -> Option<Vec<f64>> {
     let hi = runs
         .flat_map(|r| r.cost_trace.last().map(|p| p.time_s()))
         .fold(0.0_f64, f64::max);
+    grid_between(lo, hi)
+}
+
+/// A log-spaced time grid over every run's first-solution time and running time (the
+/// solved chart: planners that stop at their first solution have no trace).
+fn solved_grid(groups: &[PlannerRuns]) -> Option<Vec<f64>> {
+    let times: Vec<f64> = groups
+        .iter()
+        .flat_map(|g| g.runs.iter())
+        .flat_map(|r| [r.first_solution_time_s, Some(r.time_s)])
+        .flatten()
+        .filter(|t| *t > 0.0 && t.is_finite())
+        .collect();
+    let lo = times.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = times.iter().copied().fold(0.0_f64, f64::max);
+    grid_between(lo, hi)
+}
+
+/// [`GRID_POINTS`] log-spaced times from just below `lo` to `hi`.
+fn grid_between(lo: f64, hi: f64) -> Option<Vec<f64>> {
     if !lo.is_finite() || hi <= 0.0 {
         return None;
     }
@@ -173,10 +194,11 @@ pub fn convergence(results: &Results, scene: &Scene) -> Option<CurveSpec> {
     })
 }
 
-/// The success chart: the share of runs solved by each time, with Clopper–Pearson bands.
-pub fn success(results: &Results, scene: &Scene) -> Option<CurveSpec> {
+/// The solved chart (`<scene>-solved`): for every planner, the fraction of runs solved by
+/// each time (first solution at or before it), with its Clopper–Pearson 95 % band.
+pub fn solved(results: &Results, scene: &Scene) -> Option<CurveSpec> {
     let groups = planner_runs(results, &scene.name);
-    let grid = grid(&groups)?;
+    let grid = solved_grid(&groups)?;
     let curves = groups
         .iter()
         .map(|PlannerRuns { planner: p, runs }| {
@@ -202,13 +224,13 @@ pub fn success(results: &Results, scene: &Scene) -> Option<CurveSpec> {
         .collect();
     Some(CurveSpec {
         caption: format!(
-            "{}: share of runs solved against time ({:.0} % Clopper–Pearson bands)",
+            "{}: fraction of runs solved by time t ({:.0} % Clopper–Pearson bands)",
             scene.name,
             LEVEL * 100.0
         ),
         x: time_axis(&grid),
         y: Axis::fit(
-            "share of runs solved",
+            "fraction of runs solved",
             "",
             Quantity::Plain,
             &[0.0, 1.0],

@@ -2,14 +2,21 @@
 //! and alerts for anything that must not go unnoticed (invalid smoothed paths, lengths
 //! below the straight-line bound, failed runs).
 //!
+//! A planner is "faster" or "shorter" than the baseline only where the Holm-adjusted
+//! Mann–Whitney test of `comparisons.csv` is significant; every statement carries both n,
+//! both medians with their 95 % intervals, and p ([`super::verdict`]). The few significant
+//! comparisons with the smallest adjusted p-values are headline sentences; every
+//! comparison is in one compact table per scene.
+//!
 //! Sentences are plain text; the HTML layer escapes them.
 
-use crate::experiment::{Results, Summary};
+use crate::experiment::comparison::ComparisonRow;
+use crate::experiment::{Metric, Results, Summary};
 use crate::planner::PlannerKind;
 
 use super::bounds::{BoundViolation, LengthSource};
-use super::format::{percent, time};
-use super::tables::{Comparison, PaperMetric, SceneTable};
+use super::format::fixed;
+use super::verdict::{Verdict, verdict};
 
 /// How serious an alert is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -31,13 +38,34 @@ pub struct Alert {
     pub text: String,
 }
 
-/// A lead sentence with its supporting points.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
-pub struct Paragraph {
-    /// The lead sentence.
-    pub lead: String,
-    /// One sentence per compared metric.
-    pub points: Vec<String>,
+/// One planner against the scene's baseline: time, length and success.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FindingRow {
+    /// The planner.
+    pub planner: PlannerKind,
+    /// Running time (over all runs).
+    pub time: Option<Verdict>,
+    /// Smoothed path length (over successful runs).
+    pub length: Option<Verdict>,
+    /// Its success count and rate with the Clopper–Pearson interval.
+    pub success: String,
+}
+
+/// One scene's compact table of findings.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SceneFindings {
+    /// Scene name.
+    pub scene: String,
+    /// Scene title (unescaped).
+    pub title: String,
+    /// Dimension.
+    pub dim: usize,
+    /// The baseline planner.
+    pub baseline: PlannerKind,
+    /// The baseline's success.
+    pub baseline_success: String,
+    /// Every other planner against the baseline.
+    pub rows: Vec<FindingRow>,
 }
 
 /// Alerts and computed sentences.
@@ -45,115 +73,176 @@ pub struct Paragraph {
 pub struct Findings {
     /// Alerts, most severe first.
     pub alerts: Vec<Alert>,
-    /// One paragraph per scene, then the overall ones.
-    pub paragraphs: Vec<Paragraph>,
+    /// The few significant headline sentences (and the overall counts), above the tables.
+    pub headlines: Vec<String>,
+    /// One compact table per scene with a baseline and another planner.
+    pub scenes: Vec<SceneFindings>,
+    /// Closing sentences (path verification).
+    pub closing: Vec<String>,
 }
 
-fn agreement(ours: f64, paper: Option<f64>) -> &'static str {
-    match paper {
-        Some(p) if p.signum() == ours.signum() => "; same direction as the paper",
-        Some(_) => "; opposite direction to the paper",
-        None => "",
-    }
+/// At most this many significant comparisons become headline sentences.
+pub const MAX_HEADLINES: usize = 5;
+
+/// `k/n, rate % [low, high] %` of a summary.
+pub fn success_text(s: &Summary) -> String {
+    let [l, h] = s.success_ci;
+    format!(
+        "{}/{} solved, {}\u{a0}% [{}, {}]",
+        s.successes,
+        s.runs,
+        fixed(100.0 * s.success_rate, 1),
+        fixed(100.0 * l, 1),
+        fixed(100.0 * h, 1)
+    )
 }
 
-fn metric_sentence(t: &SceneTable, cmp: &Comparison, metric: PaperMetric) -> Option<String> {
-    let (rrt, imp) = (t.row(cmp.baseline)?, t.row(cmp.planner)?);
-    let (a, b) = (metric.ours(&rrt.ours)?, metric.ours(&imp.ours)?);
-    let c = cmp.change(metric)?;
-    let u = &t.units;
-    let ours = c.ours?;
-    let paper_vals = rrt
-        .paper
-        .zip(imp.paper)
-        .and_then(|(x, y)| Some((metric.paper(&x)?, metric.paper(&y)?)));
-    let (what, ours_vals, paper) = match metric {
-        PaperMetric::Time => (
-            "Median running time (planning + post-processing; the paper gives means)",
-            format!("{} vs {}", time(b), time(a)),
-            paper_vals.map(|(pa, pb)| format!("{pb}\u{a0}s vs {pa}\u{a0}s")),
-        ),
-        PaperMetric::Nodes => (
-            "Mean pruned path nodes",
-            format!("{b:.2} vs {a:.2}"),
-            paper_vals.map(|(pa, pb)| format!("{pb} vs {pa}")),
-        ),
-        PaperMetric::Length => (
-            "Mean smoothed path length",
-            format!("{b:.2}\u{a0}{u} vs {a:.2}\u{a0}{u}"),
-            paper_vals.map(|(pa, pb)| format!("{pb}\u{a0}{u} vs {pa}\u{a0}{u}")),
-        ),
-    };
-    let paper = match (paper, c.paper) {
-        (Some(v), Some(pc)) => format!(" (paper: {v}, {})", percent(pc)),
-        _ => String::new(),
-    };
-    Some(format!(
-        "{what}, {} vs {}: {ours_vals}, {}{paper}{}.",
-        cmp.planner.label(),
-        cmp.baseline.label(),
-        percent(ours),
-        agreement(ours, c.paper)
-    ))
-}
-
-fn scene_paragraph(t: &SceneTable) -> Paragraph {
-    let solved: Vec<String> = t
-        .rows
+fn summary_of<'a>(summaries: &'a [Summary], scene: &str, p: PlannerKind) -> Option<&'a Summary> {
+    summaries
         .iter()
-        .map(|r| format!("{} solved {}/{}", r.planner.label(), r.successes, r.runs))
-        .collect();
-    Paragraph {
-        lead: format!(
-            "{} ({}, {}D): {}.",
-            t.title,
-            t.scene,
-            t.dim,
-            solved.join(", ")
-        ),
-        points: t
-            .comparisons
-            .iter()
-            .flat_map(|cmp| {
-                [PaperMetric::Time, PaperMetric::Nodes, PaperMetric::Length]
-                    .into_iter()
-                    .filter_map(move |m| metric_sentence(t, cmp, m))
-            })
-            .collect(),
+        .find(|s| s.scene == scene && s.planner == p)
+}
+
+fn metric_label(metric: Metric) -> &'static str {
+    match metric {
+        Metric::TimeS => "running time",
+        _ => "smoothed path length",
     }
 }
 
-fn overall(tables: &[SceneTable]) -> Vec<String> {
-    // Per (planner, baseline) pair, over the scenes where both ran.
+/// The per-scene tables and the headline sentences.
+fn scene_findings(
+    results: &Results,
+    summaries: &[Summary],
+    comparisons: &[ComparisonRow],
+) -> (Vec<SceneFindings>, Vec<String>) {
+    let mut scenes = Vec::new();
+    let mut significant: Vec<(f64, String)> = Vec::new();
+    for scene in &results.scenes {
+        let rows: Vec<&ComparisonRow> = comparisons
+            .iter()
+            .filter(|c| c.scene == scene.name)
+            .collect();
+        let Some(baseline) = rows.first().map(|r| r.baseline) else {
+            continue;
+        };
+        let base = summary_of(summaries, &scene.name, baseline);
+        let units = scene.path_units();
+        let mut planners: Vec<PlannerKind> = rows.iter().map(|r| r.planner).collect();
+        planners.sort();
+        planners.dedup();
+        let table_rows = planners
+            .into_iter()
+            .map(|planner| {
+                let ours = summary_of(summaries, &scene.name, planner);
+                let mut of = |metric: Metric| {
+                    let row = rows
+                        .iter()
+                        .find(|r| r.planner == planner && r.metric == metric)?;
+                    let v = verdict(row, ours, base, units);
+                    if v.significant {
+                        significant.push((
+                            row.p_holm.unwrap_or(1.0),
+                            format!(
+                                "{}: {} is {} than {} in {} ({}).",
+                                scene.title,
+                                planner.label(),
+                                v.words,
+                                baseline.label(),
+                                metric_label(metric),
+                                v.detail
+                            ),
+                        ));
+                    }
+                    Some(v)
+                };
+                FindingRow {
+                    planner,
+                    time: of(Metric::TimeS),
+                    length: of(Metric::LengthSmoothed),
+                    success: ours.map_or_else(String::new, success_text),
+                }
+            })
+            .collect();
+        scenes.push(SceneFindings {
+            scene: scene.name.clone(),
+            title: scene.title.clone(),
+            dim: scene.dim,
+            baseline,
+            baseline_success: base.map_or_else(String::new, success_text),
+            rows: table_rows,
+        });
+    }
+    significant.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let tested = comparisons.iter().filter(|c| c.p_value.is_some()).count();
+    let mut headlines: Vec<String> = significant
+        .iter()
+        .take(MAX_HEADLINES)
+        .map(|s| s.1.clone())
+        .collect();
+    if significant.len() > MAX_HEADLINES {
+        headlines.push(format!(
+            "{} more significant differences are in the tables below.",
+            significant.len() - MAX_HEADLINES
+        ));
+    }
+    if significant.is_empty() && !comparisons.is_empty() {
+        headlines.push(format!(
+            "No difference from the baseline is significant at these run counts ({tested} \
+             Mann–Whitney tests, Holm–Bonferroni, α = 0.05)."
+        ));
+    }
+    (scenes, headlines)
+}
+
+/// Per (planner, baseline) pair over several scenes: on how many each metric was
+/// significantly lower, higher, or not different.
+fn overall(comparisons: &[ComparisonRow]) -> Vec<String> {
     let mut pairs: Vec<(PlannerKind, PlannerKind)> = Vec::new();
-    for c in tables.iter().flat_map(|t| &t.comparisons) {
+    for c in comparisons {
         if !pairs.contains(&(c.planner, c.baseline)) {
             pairs.push((c.planner, c.baseline));
         }
     }
     pairs
         .into_iter()
-        .map(|(planner, baseline)| {
-            let cmps: Vec<&Comparison> = tables
-                .iter()
-                .flat_map(|t| &t.comparisons)
-                .filter(|c| c.planner == planner && c.baseline == baseline)
-                .collect();
-            let count = |m: PaperMetric| {
-                cmps.iter()
-                    .filter(|c| c.change(m).and_then(|c| c.ours).is_some_and(|c| c < 0.0))
-                    .count()
+        .filter_map(|(planner, baseline)| {
+            let of = |metric: Metric| -> Vec<&ComparisonRow> {
+                comparisons
+                    .iter()
+                    .filter(|c| c.planner == planner && c.baseline == baseline)
+                    .filter(|c| c.metric == metric)
+                    .collect()
             };
-            format!(
-                "Across {} scene(s) with both, {} had a lower median running time than {} on {}, \
-                 fewer pruned path nodes on {} and the shorter mean smoothed path on {}.",
-                cmps.len(),
-                planner.label(),
-                baseline.label(),
-                count(PaperMetric::Time),
-                count(PaperMetric::Nodes),
-                count(PaperMetric::Length)
-            )
+            let counts = |metric: Metric, lower: &str, higher: &str| {
+                let rows = of(metric);
+                let sig = |f: fn(f64, f64) -> bool| {
+                    rows.iter()
+                        .filter(|c| c.significant)
+                        .filter(|c| {
+                            c.median
+                                .zip(c.median_baseline)
+                                .is_some_and(|(a, b)| f(a, b))
+                        })
+                        .count()
+                };
+                let (lo, hi) = (sig(|a, b| a < b), sig(|a, b| a > b));
+                format!(
+                    "{lower} on {lo}, {higher} on {hi} and not significantly different on {}",
+                    rows.len() - lo - hi
+                )
+            };
+            let scenes = of(Metric::TimeS).len();
+            (scenes > 1).then(|| {
+                format!(
+                    "Across {scenes} scenes, {} against {}: {} (running time); {} (smoothed \
+                     length).",
+                    planner.label(),
+                    baseline.label(),
+                    counts(Metric::TimeS, "faster", "slower"),
+                    counts(Metric::LengthSmoothed, "shorter", "longer")
+                )
+            })
         })
         .collect()
 }
@@ -187,7 +276,7 @@ fn violation_text(v: &BoundViolation, u: &str) -> String {
 pub fn findings(
     results: &Results,
     summaries: &[Summary],
-    tables: &[SceneTable],
+    comparisons: &[ComparisonRow],
     violations: &[BoundViolation],
 ) -> Findings {
     let mut alerts = Vec::new();
@@ -242,16 +331,14 @@ pub fn findings(
         .map(|s| s.successes - s.invalid_smoothed)
         .sum();
     let solved: usize = summaries.iter().map(|s| s.successes).sum();
-    let mut paragraphs: Vec<Paragraph> = tables.iter().map(scene_paragraph).collect();
-    for lead in overall(tables) {
-        paragraphs.push(Paragraph {
-            lead,
-            points: Vec::new(),
-        });
+    let (scenes, mut headlines) = scene_findings(results, summaries, comparisons);
+    headlines.extend(overall(comparisons));
+    Findings {
+        alerts,
+        headlines,
+        scenes,
+        closing: vec![format!(
+            "{valid} of {solved} smoothed paths were verified collision-free."
+        )],
     }
-    paragraphs.push(Paragraph {
-        lead: format!("{valid} of {solved} smoothed paths were verified collision-free."),
-        points: Vec::new(),
-    });
-    Findings { alerts, paragraphs }
 }

@@ -14,6 +14,7 @@ use super::findings::{Findings, Level};
 use super::format::escape;
 use super::html_tables::{comparison_table, definitions, parameters, scene_stats};
 use super::tables::Table;
+use crate::experiment::comparison::ComparisonRow;
 use crate::experiment::{Results, Summary};
 use crate::figure::FigureKind;
 use crate::render::{FigureFile, Format, RendererInfo};
@@ -24,6 +25,8 @@ pub struct ReportData<'a> {
     pub results: &'a Results,
     /// Their summaries.
     pub summaries: &'a [Summary],
+    /// Every planner against its scene's baseline (`comparisons.csv`).
+    pub comparisons: &'a [ComparisonRow],
     /// Comparison tables.
     pub tables: &'a [Table],
     /// Lengths below the straight line.
@@ -71,8 +74,9 @@ tr.change td{background:#fff6ea;font-weight:600}
 .alert.note{border-color:#8a8f98;background:#f1f2f4}
 .alert.ok{border-color:#2ca02c;background:#e9f6e9}
 ul.findings>li{margin:.7rem 0}
-ul.findings ul{margin:.2rem 0;padding-left:1.2rem}
-ul.findings ul li{margin:.15rem 0}
+table.findings td small{white-space:normal}
+table.findings td{min-width:12rem}
+strong.sig{color:#0b57d0}
 dl.defs dt{font-weight:700;margin-top:.7rem}
 dl.defs dd{margin:.1rem 0 0 1rem}
 dl.prov{display:grid;grid-template-columns:max-content 1fr;gap:.25rem 1.2rem}
@@ -116,12 +120,13 @@ fn img(out: &mut String, mime: &str, bytes: &[u8], alt: &str, size: Option<(u32,
 pub fn render(d: &ReportData) -> String {
     let mut out = String::with_capacity(1 << 20);
     let m = &d.results.metadata;
+    let title = escape(&super::html_findings::title(d.results));
     let _ = write!(
         out,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\
-         <title>planfig report: standard vs improved RRT</title><style>{CSS}</style></head><body><main>\
-         <header><h1>Standard vs improved RRT: experiment report</h1>\
+         <title>planfig report: {title}</title><style>{CSS}</style></head><body><main>\
+         <header><h1>{title}: experiment report</h1>\
          <p class=\"meta\">{} scene(s), {} runs · results from {} · planfig {}</p>\
          <nav><ul><li><a href=\"#summary\">Summary</a></li><li><a href=\"#scenes\">Scenes</a></li>\
          <li><a href=\"#tables\">Tables</a></li><li><a href=\"#method\">Method</a></li>\
@@ -166,19 +171,8 @@ fn summary(out: &mut String, d: &ReportData) {
              length is below its straight-line bound.</div>",
         );
     }
-    out.push_str("<ul class=\"findings\">");
-    for p in &d.findings.paragraphs {
-        let _ = write!(out, "<li><strong>{}</strong>", escape(&p.lead));
-        if !p.points.is_empty() {
-            out.push_str("<ul>");
-            for point in &p.points {
-                let _ = write!(out, "<li>{}</li>", escape(point));
-            }
-            out.push_str("</ul>");
-        }
-        out.push_str("</li>");
-    }
-    out.push_str("</ul></section>");
+    super::html_findings::findings(out, d.findings);
+    out.push_str("</section>");
 }
 
 fn scenes(out: &mut String, d: &ReportData) {
@@ -269,6 +263,7 @@ fn tables(out: &mut String, d: &ReportData) {
             out.push_str("<p class=\"meta\">These scenes carry no <code>[paper]</code> values: only our columns are filled.</p>");
         }
     }
+    super::html_findings::claims(out, d.tables, d.comparisons);
     out.push_str("<h3>What the columns mean</h3>");
     definitions(out);
     out.push_str("</section>");

@@ -202,7 +202,7 @@ pub fn scene_stats(out: &mut String, summaries: &[&Summary], units: &str) {
     let _ = write!(
         out,
         "<div class=\"scroll\"><table class=\"stats\"><thead><tr><th class=\"l\">Planner</th><th>Solved</th>\
-         <th>Success rate</th><th>Invalid smoothed paths</th><th>Smoothing fallbacks</th>\
+         <th>Success rate [95 % CI]</th><th>Invalid smoothed paths</th><th>Smoothing fallbacks</th>\
          <th>Min clearance ({})</th></tr></thead><tbody>",
         escape(units)
     );
@@ -214,11 +214,13 @@ pub fn scene_stats(out: &mut String, summaries: &[&Summary], units: &str) {
         };
         let _ = write!(
             out,
-            "<tr><td class=\"l\">{}</td><td>{}/{}</td><td>{}</td><td>{invalid}</td><td>{}</td><td>{}</td></tr>",
+            "<tr><td class=\"l\">{}</td><td>{}/{}</td><td>{} % [{}, {}]</td><td>{invalid}</td><td>{}</td><td>{}</td></tr>",
             s.planner.label(),
             s.successes,
             s.runs,
-            fixed(100.0 * s.success_rate, 1) + " %",
+            fixed(100.0 * s.success_rate, 1),
+            fixed(100.0 * s.success_ci[0], 1),
+            fixed(100.0 * s.success_ci[1], 1),
             s.smoothing_fallbacks,
             opt(s.min_clearance, |c| fixed(c, 3)),
         );
@@ -226,7 +228,7 @@ pub fn scene_stats(out: &mut String, summaries: &[&Summary], units: &str) {
     out.push_str("</tbody></table></div>");
     out.push_str(
         "<div class=\"scroll\"><table class=\"stats\"><thead><tr><th class=\"l\">Metric</th>\
-         <th class=\"l\">Planner</th><th>n</th><th>mean</th><th>median</th><th>min</th><th>max</th>\
+         <th class=\"l\">Planner</th><th>n</th><th>mean</th><th>median</th><th>median 95 % CI</th><th>min</th><th>max</th>\
          <th>std</th></tr></thead><tbody>",
     );
     for metric in Metric::ALL {
@@ -247,11 +249,16 @@ pub fn scene_stats(out: &mut String, summaries: &[&Summary], units: &str) {
             };
             let _ = write!(
                 out,
-                "<tr>{head}<td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                "<tr>{head}<td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                 s.planner.label(),
                 st.n,
                 f(st.mean),
                 f(st.median),
+                st.median_ci.map_or("– (n < 6)".into(), |[l, h]| format!(
+                    "[{}, {}]",
+                    f(l),
+                    f(h)
+                )),
                 f(st.min),
                 f(st.max),
                 f(st.std)

@@ -14,9 +14,9 @@ use crate::render::{RendererInfo, RendererKind};
 pub enum ArtifactKind {
     /// `results.json`, `runs.jsonl`.
     Results,
-    /// `runs.csv`, `summary.csv`.
+    /// `runs.csv`, `summary.csv`, `comparisons.csv`.
     Csv,
-    /// `summary.json`.
+    /// `summary.json`, `comparisons.json`.
     Summary,
     /// A chart under `charts/`.
     Chart,

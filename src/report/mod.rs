@@ -13,6 +13,7 @@ pub mod figures;
 pub mod findings;
 pub mod format;
 pub mod html;
+pub mod html_findings;
 pub mod html_tables;
 pub mod joints;
 pub mod manifest;
@@ -20,6 +21,7 @@ pub mod output;
 pub mod plot;
 pub mod sweep;
 pub mod tables;
+pub mod verdict;
 
 use anyhow::{Result, bail};
 
@@ -27,7 +29,9 @@ use crate::experiment::Results;
 use crate::render::{FigureFile, RendererInfo};
 use crate::scene::sweep::valid_scene_name;
 pub use manifest::{ArtifactInfo, ArtifactKind, Manifest};
-pub use output::{Artifact, result_artifacts, streamed_artifacts, write_generation};
+pub use output::{
+    Artifact, comparison_artifacts, result_artifacts, streamed_artifacts, write_generation,
+};
 
 /// Rejects results that a hand-edited file made inconsistent: scene names that could not
 /// be file names, records whose `success` disagrees with their path.
@@ -96,13 +100,13 @@ pub fn build(results: &Results, figures: &[FigureFile]) -> Result<Built> {
     let render = renderer_of(figures);
     let summaries = results.summaries();
     let tables = tables::tables(results);
-    let scene_tables: Vec<tables::SceneTable> =
-        tables.iter().flat_map(|t| t.scenes.clone()).collect();
     let violations = bounds::violations(results);
-    let findings = findings::findings(results, &summaries, &scene_tables, &violations);
+    let comparisons = results.comparisons();
+    let findings = findings::findings(results, &summaries, &comparisons, &violations);
     let html = html::render(&html::ReportData {
         results,
         summaries: &summaries,
+        comparisons: &comparisons,
         tables: &tables,
         violations: &violations,
         findings: &findings,

@@ -47,8 +47,10 @@ impl Artifact {
 fn kind_of(file: ResultFile) -> ArtifactKind {
     match file {
         ResultFile::Results | ResultFile::RunsJsonl => ArtifactKind::Results,
-        ResultFile::SummaryJson => ArtifactKind::Summary,
-        ResultFile::RunsCsv | ResultFile::SummaryCsv => ArtifactKind::Csv,
+        ResultFile::SummaryJson | ResultFile::ComparisonsJson => ArtifactKind::Summary,
+        ResultFile::RunsCsv | ResultFile::SummaryCsv | ResultFile::ComparisonsCsv => {
+            ArtifactKind::Csv
+        }
     }
 }
 
@@ -64,9 +66,18 @@ fn artifacts_of(files: Vec<(ResultFile, Vec<u8>)>) -> Vec<Artifact> {
         .collect()
 }
 
-/// `results.json`, `runs.jsonl`, `runs.csv`, `summary.csv` and `summary.json` as artifacts.
+/// `results.json`, `runs.jsonl`, `runs.csv`, `summary.csv`, `summary.json`,
+/// `comparisons.csv` and `comparisons.json` as artifacts.
 pub fn result_artifacts(results: &Results) -> Result<Vec<Artifact>> {
     Ok(artifacts_of(output::result_files(results)?))
+}
+
+/// `comparisons.csv` and `comparisons.json` of saved results, as `report` rewrites them
+/// (results saved before these files existed get them too).
+pub fn comparison_artifacts(results: &Results) -> Result<Vec<Artifact>> {
+    Ok(artifacts_of(output::comparison_files(
+        &results.comparisons(),
+    )?))
 }
 
 /// The result files of a streamed run: `runs.jsonl` and `runs.csv`, already written, and
@@ -75,6 +86,7 @@ pub fn streamed_artifacts(streamed: &Streamed) -> Result<Vec<Artifact>> {
     let mut out = artifacts_of(output::summary_files(
         &streamed.results,
         &streamed.summaries,
+        &streamed.comparisons,
     )?);
     for w in &streamed.written {
         let mut info = ArtifactInfo::new(w.file.file_name(), kind_of(w.file), &[]);

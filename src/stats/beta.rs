@@ -221,7 +221,11 @@ mod tests {
             for &p in &[1e-10, 0.025, 0.5, 0.975, 0.999] {
                 let x = beta_inc_inv(a, b, p);
                 let (lo, hi) = beta_inc_tails(a, b, x);
-                let err = if p > 0.5 { hi / (1.0 - p) - 1.0 } else { lo / p - 1.0 };
+                let err = if p > 0.5 {
+                    hi / (1.0 - p) - 1.0
+                } else {
+                    lo / p - 1.0
+                };
                 assert!(err.abs() < 1e-9, "a {a} b {b} p {p}: x {x}, err {err}");
             }
         }

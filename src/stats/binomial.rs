@@ -111,7 +111,10 @@ mod tests {
     fn clopper_pearson_edges() {
         let [l, h] = clopper_pearson(0, 10, 0.95);
         // 1 − 0.025^(1/10), the closed form for k = 0.
-        assert!(l == 0.0 && (h - (1.0 - 0.025f64.powf(0.1))).abs() < 1e-14, "{h}");
+        assert!(
+            l == 0.0 && (h - (1.0 - 0.025f64.powf(0.1))).abs() < 1e-14,
+            "{h}"
+        );
         let [l, h] = clopper_pearson(10, 10, 0.95);
         assert!((l - 0.025f64.powf(0.1)).abs() < 1e-14 && h == 1.0, "{l}");
         assert_eq!(clopper_pearson(0, 0, 0.95), [0.0, 1.0]);

@@ -138,7 +138,10 @@ mod tests {
         // Sorted: 0.005×4 = 0.02, 0.01×3 = 0.03, 0.03×2 = 0.06, 0.04×1 → max 0.06.
         let want = [Some(0.03), None, Some(0.06), Some(0.06), Some(0.02)];
         for (a, b) in h.iter().zip(want) {
-            assert!((a.unwrap_or(-1.0) - b.unwrap_or(-1.0)).abs() < 1e-15, "{h:?}");
+            assert!(
+                (a.unwrap_or(-1.0) - b.unwrap_or(-1.0)).abs() < 1e-15,
+                "{h:?}"
+            );
         }
         assert_eq!(holm(&[Some(0.9), Some(0.8)]), vec![Some(1.0), Some(1.0)]);
         assert!(holm(&[]).is_empty());

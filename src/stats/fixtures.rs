@@ -16,7 +16,11 @@ fn num(v: &Value) -> f64 {
 }
 
 fn nums(v: &Value) -> Vec<f64> {
-    v.as_array().expect("fixture array").iter().map(num).collect()
+    v.as_array()
+        .expect("fixture array")
+        .iter()
+        .map(num)
+        .collect()
 }
 
 /// Whether `got` is within [`TOLERANCE`] of `want`, relative (exact for zeros).
@@ -33,7 +37,10 @@ fn binomial_quantile_matches_scipy() {
         let (n, l) = (row[0].as_u64().unwrap(), row[1].as_u64().unwrap());
         assert_eq!(binomial_ppf(0.025, n, 0.5), l, "n = {n}");
         let ranks = median_ci_ranks(n as usize);
-        assert_eq!(ranks, (l >= 1).then(|| (l as usize, n as usize + 1 - l as usize)));
+        assert_eq!(
+            ranks,
+            (l >= 1).then(|| (l as usize, n as usize + 1 - l as usize))
+        );
     }
 }
 
@@ -43,30 +50,51 @@ fn incomplete_beta_matches_scipy() {
     for row in f["inc"].as_array().unwrap() {
         let v = nums(row);
         let got = beta_inc(v[0], v[1], v[2]);
-        assert!(close(got, v[3]), "I_{}({}, {}) = {got}, scipy {}", v[2], v[0], v[1], v[3]);
+        assert!(
+            close(got, v[3]),
+            "I_{}({}, {}) = {got}, scipy {}",
+            v[2],
+            v[0],
+            v[1],
+            v[3]
+        );
     }
     for row in f["inv"].as_array().unwrap() {
         let v = nums(row);
         let got = beta_inc_inv(v[0], v[1], v[2]);
-        assert!(close(got, v[3]), "inv({}, {}, {}) = {got}, scipy {}", v[0], v[1], v[2], v[3]);
+        assert!(
+            close(got, v[3]),
+            "inv({}, {}, {}) = {got}, scipy {}",
+            v[0],
+            v[1],
+            v[2],
+            v[3]
+        );
     }
 }
 
 #[test]
 fn clopper_pearson_matches_scipy() {
-    let f = fixture(include_str!("../../tests/fixtures/stats/clopper_pearson.json"));
+    let f = fixture(include_str!(
+        "../../tests/fixtures/stats/clopper_pearson.json"
+    ));
     let rows = f["rows"].as_array().unwrap();
     // k = 0 and k = n for every n = 1..60.
-    let edges = rows
-        .iter()
-        .filter(|r| r[0] == 0 || r[0] == r[1])
-        .count();
+    let edges = rows.iter().filter(|r| r[0] == 0 || r[0] == r[1]).count();
     assert!(edges >= 120);
     for row in rows {
         let (k, n) = (row[0].as_u64().unwrap(), row[1].as_u64().unwrap());
         let [lo, hi] = success_ci(k, n);
-        assert!(close(lo, num(&row[2])), "{k}/{n}: low {lo}, scipy {}", row[2]);
-        assert!(close(hi, num(&row[3])), "{k}/{n}: high {hi}, scipy {}", row[3]);
+        assert!(
+            close(lo, num(&row[2])),
+            "{k}/{n}: low {lo}, scipy {}",
+            row[2]
+        );
+        assert!(
+            close(hi, num(&row[3])),
+            "{k}/{n}: high {hi}, scipy {}",
+            row[3]
+        );
     }
 }
 

@@ -23,7 +23,6 @@ mod fixtures;
 
 pub use beta::{beta_inc, beta_inc_inv, beta_inc_tails};
 pub use binomial::{
-    binomial_cdf, binomial_ppf, clopper_pearson, median_ci_of_sorted, median_ci_ranks,
-    success_ci,
+    binomial_cdf, binomial_ppf, clopper_pearson, median_ci_of_sorted, median_ci_ranks, success_ci,
 };
 pub use compare::{MannWhitney, holm, mann_whitney};

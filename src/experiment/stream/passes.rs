@@ -381,6 +381,9 @@ mod tests {
             .unwrap();
         r.first_solution_length = Some(low.next_up());
         assert_eq!(ci(&streamed(&nudged, 0)).unwrap()[0], low.next_up());
-        assert_eq!(streamed(&records, 0).success_ci, crate::stats::success_ci(101, 101));
+        assert_eq!(
+            streamed(&records, 0).success_ci,
+            crate::stats::success_ci(101, 101)
+        );
     }
 }

@@ -1,5 +1,6 @@
 //! Box-plot panels side by side: Tukey boxes (quartiles, whiskers within 1.5 IQR, outliers)
-//! per planner, one panel per metric, and the legend row.
+//! per planner, with the distribution-free 95 % interval of the median as a dark bar across
+//! the median line, one panel per metric, and the legend row.
 
 use anyhow::Result;
 use plotters::coord::Shift;
@@ -51,6 +52,8 @@ struct BoxStats {
     low: f64,
     high: f64,
     outliers: Vec<f64>,
+    /// The 95 % interval of the median ([`crate::stats::median_ci_of_sorted`]).
+    median_ci: Option<[f64; 2]>,
 }
 
 fn box_stats(values: &[f64]) -> Option<BoxStats> {
@@ -58,6 +61,8 @@ fn box_stats(values: &[f64]) -> Option<BoxStats> {
         return None;
     }
     let q = Quartiles::new(values);
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
     let [_, q1, _, q3, _] = q.values().map(f64::from);
     let iqr = q3 - q1;
     let (lf, hf) = (q1 - 1.5 * iqr, q3 + 1.5 * iqr);
@@ -79,6 +84,7 @@ fn box_stats(values: &[f64]) -> Option<BoxStats> {
             .copied()
             .filter(|v| *v < lf || *v > hf)
             .collect(),
+        median_ci: crate::stats::median_ci_of_sorted(&sorted),
     })
 }
 
@@ -136,6 +142,19 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &BoxPane
                 Rectangle::new([(x - w, p(b.q1)), (x + w, p(b.q3))], style),
             ])
             .map_err(err)?;
+        if let Some([lo, hi]) = b.median_ci {
+            // The median's interval: a dark bar narrower than the box.
+            let bw = 0.45 * w;
+            chart
+                .draw_series([
+                    Rectangle::new(
+                        [(x - bw, p(lo)), (x + bw, p(hi))],
+                        g.color.mix(0.7).filled(),
+                    ),
+                    Rectangle::new([(x - bw, p(lo)), (x + bw, p(hi))], BLACK.stroke_width(1)),
+                ])
+                .map_err(err)?;
+        }
         chart
             .draw_series([
                 PathElement::new(
@@ -188,5 +207,8 @@ mod tests {
         assert_eq!((b.low, b.high), (1.0, 4.0));
         assert_eq!(b.outliers, vec![100.0]);
         assert_eq!(b.median, 3.0);
+        assert_eq!(b.median_ci, None, "5 values have no interval");
+        let v: Vec<f64> = (1..=100).map(f64::from).collect();
+        assert_eq!(box_stats(&v).unwrap().median_ci, Some([40.0, 61.0]));
     }
 }
