@@ -1,4 +1,5 @@
-//! Result files: `results.json`, `runs.csv`, `summary.csv`, `summary.json`.
+//! Result files: `results.json`, `runs.csv`, `summary.csv`, `summary.json`,
+//! `comparisons.csv`, `comparisons.json`.
 
 use std::path::Path;
 
@@ -7,6 +8,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use super::Results;
+use super::comparison::{ComparisonRow, comparisons_csv};
 use super::record::RunRow;
 use super::summary::{Metric, Stats, Summary};
 use crate::planner::Planners;
@@ -32,6 +34,8 @@ struct SummaryPrefix<'a> {
     runs: usize,
     successes: usize,
     success_rate: f64,
+    success_ci_low: f64,
+    success_ci_high: f64,
     invalid_smoothed: usize,
     smoothing_fallbacks: usize,
     straight_line: f64,
@@ -48,6 +52,8 @@ impl<'a> SummaryPrefix<'a> {
             runs: s.runs,
             successes: s.successes,
             success_rate: s.success_rate,
+            success_ci_low: s.success_ci[0],
+            success_ci_high: s.success_ci[1],
             invalid_smoothed: s.invalid_smoothed,
             smoothing_fallbacks: s.smoothing_fallbacks,
             straight_line: s.straight_line,
@@ -88,7 +94,7 @@ pub fn summary_csv(summaries: &[Summary]) -> Result<Vec<u8>> {
             match s.stat(m) {
                 Some(st) => {
                     for v in st.values() {
-                        row.push_field(&v.to_string());
+                        row.push_field(&v.map_or(String::new(), |v| v.to_string()));
                     }
                 }
                 None => {
@@ -116,6 +122,10 @@ pub enum ResultFile {
     SummaryJson,
     /// `runs.jsonl`: every run record, one JSON object per line.
     RunsJsonl,
+    /// `comparisons.csv`: each planner against its scene's baseline.
+    ComparisonsCsv,
+    /// `comparisons.json`: the same rows as JSON.
+    ComparisonsJson,
 }
 
 impl ResultFile {
@@ -127,6 +137,8 @@ impl ResultFile {
             ResultFile::SummaryCsv => "summary.csv",
             ResultFile::SummaryJson => "summary.json",
             ResultFile::RunsJsonl => "runs.jsonl",
+            ResultFile::ComparisonsCsv => "comparisons.csv",
+            ResultFile::ComparisonsJson => "comparisons.json",
         }
     }
 }
@@ -141,27 +153,39 @@ pub fn runs_jsonl(results: &Results) -> Result<Vec<u8>> {
     Ok(out)
 }
 
-/// The five result files of results held in memory, and their contents.
+/// The result files of results held in memory, and their contents.
 pub fn result_files(results: &Results) -> Result<Vec<(ResultFile, Vec<u8>)>> {
     let summaries = results.summaries();
-    let mut files = summary_files(results, &summaries)?;
+    let mut files = summary_files(results, &summaries, &results.comparisons())?;
     files.push((ResultFile::RunsCsv, runs_csv(results)?));
     files.push((ResultFile::RunsJsonl, runs_jsonl(results)?));
     Ok(files)
 }
 
-/// `results.json`, `summary.csv` and `summary.json` of these results and summaries (all a
-/// streamed run writes at its end).
+/// `results.json`, `summary.csv`, `summary.json`, `comparisons.csv` and `comparisons.json`
+/// of these results, summaries and comparisons (all a streamed run writes at its end).
 pub fn summary_files(
     results: &Results,
     summaries: &[Summary],
+    comparisons: &[ComparisonRow],
 ) -> Result<Vec<(ResultFile, Vec<u8>)>> {
     let json = serde_json::to_vec(results).context("cannot serialise results")?;
     let sj = serde_json::to_vec_pretty(summaries).context("cannot serialise summary")?;
-    Ok(vec![
+    let mut files = vec![
         (ResultFile::Results, json),
         (ResultFile::SummaryCsv, summary_csv(summaries)?),
         (ResultFile::SummaryJson, sj),
+    ];
+    files.extend(comparison_files(comparisons)?);
+    Ok(files)
+}
+
+/// `comparisons.csv` and `comparisons.json` of these rows.
+pub fn comparison_files(comparisons: &[ComparisonRow]) -> Result<Vec<(ResultFile, Vec<u8>)>> {
+    let cj = serde_json::to_vec_pretty(comparisons).context("cannot serialise comparisons")?;
+    Ok(vec![
+        (ResultFile::ComparisonsCsv, comparisons_csv(comparisons)?),
+        (ResultFile::ComparisonsJson, cj),
     ])
 }
 
