@@ -115,11 +115,17 @@ pub fn verdict(
     units: &str,
 ) -> Verdict {
     let (m, mb) = (row.median, row.median_baseline);
-    let unit = TimeUnit::for_seconds(mb.or(m).unwrap_or(0.0));
+    // Each side in its own time unit ("28.0 ms" against "11.9 µs").
     let side = |median: Option<f64>, s: Option<&Summary>, n: usize| match median {
         Some(v) => format!(
             "{}, n = {n}",
-            median_text(row.metric, v, ci_of(s, row.metric), units, unit)
+            median_text(
+                row.metric,
+                v,
+                ci_of(s, row.metric),
+                units,
+                TimeUnit::for_seconds(v)
+            )
         ),
         None => format!("no value, n = {n}"),
     };
