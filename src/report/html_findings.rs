@@ -27,6 +27,7 @@ pub fn title(results: &Results) -> String {
     match titles.len() {
         0 => "planfig experiment".into(),
         1..=3 => titles.join(", "),
+        4 => format!("{} and 1 more scene", titles[..3].join(", ")),
         n => format!("{} and {} more scenes", titles[..3].join(", "), n - 3),
     }
 }
