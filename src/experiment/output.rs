@@ -246,3 +246,53 @@ pub fn read_results_header(path: &Path) -> Result<Results> {
     super::verify::verify(&results, path)?;
     Ok(results)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planner::{Declared, PlannerId, Stopping};
+
+    /// A saved result set whose planner is named like a built-in but is not one (an
+    /// imported OMPL `rrt`) reads back as its own planner, with its label and colour.
+    #[test]
+    fn a_declared_planner_named_like_a_builtin_reads_back_as_itself() {
+        let scene = crate::scene::Scene::parse(
+            "name = \"t\"\ndim = 2\nbounds = { min = [0.0, 0.0], max = [10.0, 10.0] }\n\
+             start = [1.0, 1.0]\ngoal = [9.0, 9.0]\n[experiment]\nruns = 1\nplanners = [\"rrt\"]\n",
+            Path::new("t.toml"),
+        )
+        .unwrap();
+        let theirs = PlannerId::intern(&Declared {
+            name: "rrt",
+            label: "geometric_RRT",
+            ompl_name: "RRT",
+            stream_id: 77,
+            color: 0x112233,
+            tree_color: (0x445566, 90),
+            stopping: Stopping::FirstSolution,
+        });
+        let mut record = crate::experiment::run_one(&scene, PlannerId::RRT, 0, 1);
+        record.planner = theirs;
+        let mut results = Results::new(
+            crate::experiment::Metadata::collect(1, false),
+            vec![scene],
+            vec![record],
+            vec![],
+        );
+        results.planners = crate::planner::Planners::of([theirs]);
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("results.json");
+        let json = result_files(&results).unwrap().remove(0).1;
+        std::fs::write(&path, &json).unwrap();
+        let back = read_results(&path).unwrap();
+        assert_eq!(back.runs[0].planner, theirs);
+        assert_eq!(back.runs[0].planner.label(), "geometric_RRT");
+        assert_eq!(back.summaries()[0].planner, theirs);
+        // Negative control: without the `planners` key the name is the built-in's.
+        let mut v: serde_json::Value = serde_json::from_slice(&json).unwrap();
+        v.as_object_mut().unwrap().remove("planners");
+        std::fs::write(&path, serde_json::to_vec(&v).unwrap()).unwrap();
+        let old = read_results(&path).unwrap();
+        assert_eq!(old.runs[0].planner, PlannerId::RRT);
+    }
+}
