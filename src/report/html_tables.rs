@@ -5,7 +5,7 @@ use std::fmt::Write;
 
 use crate::experiment::{Metric, MetricUnit, Results, Summary};
 use crate::planner::KSchedule;
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 
 use super::bounds::{BoundViolation, LengthSource};
 use super::format::{escape, fixed, metric_value, percent, relative_change, time};
@@ -25,7 +25,7 @@ fn flagged(text: String, flag: bool, bound: f64) -> String {
     }
 }
 
-fn violates(v: &[BoundViolation], scene: &str, planner: PlannerKind, paper: bool) -> bool {
+fn violates(v: &[BoundViolation], scene: &str, planner: PlannerId, paper: bool) -> bool {
     v.iter().any(|x| {
         x.scene == scene
             && x.planner == planner
@@ -202,7 +202,7 @@ pub fn scene_stats(out: &mut String, summaries: &[&Summary], units: &str) {
     let _ = write!(
         out,
         "<div class=\"scroll\"><table class=\"stats\"><thead><tr><th class=\"l\">Planner</th><th>Solved</th>\
-         <th>Success rate</th><th>Invalid smoothed paths</th><th>Smoothing fallbacks</th>\
+         <th>Success rate [95 % CI]</th><th>Invalid smoothed paths</th><th>Smoothing fallbacks</th>\
          <th>Min clearance ({})</th></tr></thead><tbody>",
         escape(units)
     );
@@ -214,11 +214,13 @@ pub fn scene_stats(out: &mut String, summaries: &[&Summary], units: &str) {
         };
         let _ = write!(
             out,
-            "<tr><td class=\"l\">{}</td><td>{}/{}</td><td>{}</td><td>{invalid}</td><td>{}</td><td>{}</td></tr>",
+            "<tr><td class=\"l\">{}</td><td>{}/{}</td><td>{} % [{}, {}]</td><td>{invalid}</td><td>{}</td><td>{}</td></tr>",
             s.planner.label(),
             s.successes,
             s.runs,
-            fixed(100.0 * s.success_rate, 1) + " %",
+            fixed(100.0 * s.success_rate, 1),
+            fixed(100.0 * s.success_ci[0], 1),
+            fixed(100.0 * s.success_ci[1], 1),
             s.smoothing_fallbacks,
             opt(s.min_clearance, |c| fixed(c, 3)),
         );
@@ -226,7 +228,7 @@ pub fn scene_stats(out: &mut String, summaries: &[&Summary], units: &str) {
     out.push_str("</tbody></table></div>");
     out.push_str(
         "<div class=\"scroll\"><table class=\"stats\"><thead><tr><th class=\"l\">Metric</th>\
-         <th class=\"l\">Planner</th><th>n</th><th>mean</th><th>median</th><th>min</th><th>max</th>\
+         <th class=\"l\">Planner</th><th>n</th><th>mean</th><th>median</th><th>median 95 % CI</th><th>min</th><th>max</th>\
          <th>std</th></tr></thead><tbody>",
     );
     for metric in Metric::ALL {
@@ -247,11 +249,16 @@ pub fn scene_stats(out: &mut String, summaries: &[&Summary], units: &str) {
             };
             let _ = write!(
                 out,
-                "<tr>{head}<td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                "<tr>{head}<td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                 s.planner.label(),
                 st.n,
                 f(st.mean),
                 f(st.median),
+                st.median_ci.map_or("– (n < 6)".into(), |[l, h]| format!(
+                    "[{}, {}]",
+                    f(l),
+                    f(h)
+                )),
                 f(st.min),
                 f(st.max),
                 f(st.std)
@@ -271,10 +278,11 @@ pub fn parameters(out: &mut String, results: &Results) {
     for sc in &results.scenes {
         let p = &sc.planner;
         let runs: Vec<_> = results.runs.iter().filter(|r| r.scene == sc.name).collect();
-        let mut counts: Vec<String> = PlannerKind::ALL
+        let mut counts: Vec<String> = results
+            .planners
             .iter()
             .filter_map(|k| {
-                let n = runs.iter().filter(|r| r.planner == *k).count();
+                let n = runs.iter().filter(|r| r.planner == k).count();
                 (n > 0).then(|| n.to_string())
             })
             .collect();
