@@ -2,6 +2,12 @@
 //! post-processing), and certified motion checks per second on the UR5 (random valid start
 //! configurations, motions of one planner step in a random direction), each next to the
 //! robot-arm issue's target. `cargo bench --bench arms`.
+//!
+//! `cargo bench --bench arms -- solve-rates [--runs N] [SCENE...]`: instead, the solve rate of
+//! every planner with each scene's own settings (default 20 runs; the shipped arm scenes,
+//! the pillar scene and the untuned ones in `benches/scenes`), the median plan time and
+//! iterations, and whether the defaults rule holds: where `rrt-connect` solves every run,
+//! each planner solves at least 90 %.
 
 use std::path::Path;
 use std::time::Instant;
@@ -100,7 +106,94 @@ fn motion_checks<const N: usize>(name: &str) {
     );
 }
 
+/// The arm scenes of `solve-rates` when none is named.
+const RATE_SCENES: [&str; 8] = [
+    "scenes/arm-planar-2link.toml",
+    "scenes/arm-planar-4link.toml",
+    "scenes/arm-ur5-table.toml",
+    "benches/scenes/arm-6dof-pillar.toml",
+    "benches/scenes/arm-6dof-small-step.toml",
+    "benches/scenes/arm-6dof-ball.toml",
+    "benches/scenes/arm-7dof-cell.toml",
+    "benches/scenes/arm-planar-3link-slot.toml",
+];
+
+/// Solved runs, median plan time (s) and median iterations of one planner.
+fn rate<const N: usize>(sc: &Scene, kind: PlannerKind, runs: u32) -> (u32, f64, f64) {
+    let space = sc.arm_space::<N>();
+    let (mut solved, mut times, mut its) = (0, Vec::new(), Vec::new());
+    for run in 0..runs {
+        let s = solve(sc, &space, kind, run, sc.experiment.seed);
+        solved += u32::from(s.outcome.path.is_some());
+        times.push(s.plan_time_s);
+        its.push(s.outcome.iterations as f64);
+    }
+    (solved, median(times), median(its))
+}
+
+fn solve_rates(args: &[String]) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut runs = 20;
+    let mut names: Vec<String> = Vec::new();
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--runs" => runs = it.next().and_then(|v| v.parse().ok()).expect("--runs N"),
+            "--bench" => {}
+            s => names.push(s.to_string()),
+        }
+    }
+    if names.is_empty() {
+        names = RATE_SCENES.iter().map(|s| s.to_string()).collect();
+    }
+    println!("| scene | step | planner | solved | median plan ms | median iterations |");
+    println!("|---|---|---|---|---|---|");
+    let mut broken = Vec::new();
+    for name in &names {
+        let sc = Scene::load(&root.join(name)).unwrap_or_else(|e| panic!("{e}"));
+        let mut rows = Vec::new();
+        for kind in PlannerKind::ALL {
+            let r = match sc.state_dim() {
+                2 => rate::<2>(&sc, kind, runs),
+                3 => rate::<3>(&sc, kind, runs),
+                4 => rate::<4>(&sc, kind, runs),
+                5 => rate::<5>(&sc, kind, runs),
+                6 => rate::<6>(&sc, kind, runs),
+                7 => rate::<7>(&sc, kind, runs),
+                n => panic!("{n} joints"),
+            };
+            println!(
+                "| {} | {:.3} | {kind} | {}/{runs} | {:.2} | {:.0} |",
+                sc.name,
+                sc.planner.step,
+                r.0,
+                r.1 * 1e3,
+                r.2
+            );
+            rows.push((kind, r.0));
+        }
+        let connect_all = rows
+            .iter()
+            .any(|&(k, n)| k == PlannerKind::RrtConnect && n == runs);
+        for (k, n) in rows {
+            if connect_all && f64::from(n) < 0.9 * f64::from(runs) {
+                broken.push(format!("{}: {k} {n}/{runs}", sc.name));
+            }
+        }
+    }
+    if broken.is_empty() {
+        println!("defaults rule holds: every planner >= 90 % where rrt-connect solves all");
+    } else {
+        println!("defaults rule BROKEN: {}", broken.join("; "));
+    }
+}
+
 fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if let Some(i) = args.iter().position(|a| a == "solve-rates") {
+        solve_rates(&args[i + 1..]);
+        return;
+    }
     connect::<2>("arm-planar-2link.toml", 51, "report");
     connect::<4>("arm-planar-4link.toml", 51, "<= 200 µs");
     connect::<6>("arm-ur5-table.toml", 51, "<= 2 ms");

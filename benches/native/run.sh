@@ -6,7 +6,8 @@
 #   benches/native/run.sh [SECONDS] [RUNS] [PLANNER] [SCENE...]
 #     defaults: 0.1 s, 41 runs, informed (or: star), scenes/paper-2d.toml scenes/paper-3d-env1.toml
 #
-# Needs g++ and OMPL's headers and library (Debian: apt-get install libompl-dev).
+# Needs g++ and OMPL's headers and library (Debian: apt-get install libompl-dev). Arm scenes:
+# cargo bench --bench native_arms (ompl_arm.cpp, side by side with planfig).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 seconds="${1:-0.1}"
@@ -15,15 +16,7 @@ planner="${3:-informed}"
 shift $(( $# < 3 ? $# : 3 ))
 scenes=("$@")
 [ ${#scenes[@]} -gt 0 ] || scenes=("$here/../../scenes/paper-2d.toml" "$here/../../scenes/paper-3d-env1.toml")
-inc="$(ls -d /usr/include/ompl-* 2>/dev/null | sort -V | tail -1)"
-if [ -z "$inc" ]; then
-  echo "run.sh: OMPL's headers are missing (apt-get install libompl-dev)" >&2
-  exit 2
-fi
-bin="${TMPDIR:-/tmp}/planfig-ompl-native"
-if [ ! -x "$bin" ] || [ "$here/ompl_native.cpp" -nt "$bin" ]; then
-  g++ -O2 -DNDEBUG -std=c++17 -I"$inc" -I/usr/include/eigen3 "$here/ompl_native.cpp" -o "$bin" -lompl
-fi
+bin="$("$here/build.sh" ompl_native)"
 for s in "${scenes[@]}"; do
   txt="$(python3 "$here/scene_txt.py" "$s")" || exit 2
   printf '%s: ' "$(basename "$s" .toml)"

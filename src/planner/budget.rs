@@ -5,6 +5,7 @@ use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
+use super::params::BudgetFrom;
 use super::{FirstSolution, PlanStatus, PlannerParams, Stopping};
 
 /// How many iterations pass between two looks at the clock under a time limit (a look
@@ -18,6 +19,8 @@ pub struct Budget {
     /// Iterations allowed.
     pub iterations: u64,
     deadline: Option<Instant>,
+    /// An anytime budget that starts at the first solution: its iterations and seconds.
+    pending: Option<(u64, Option<f64>)>,
 }
 
 fn deadline(start: Instant, seconds: Option<f64>) -> Option<Instant> {
@@ -29,14 +32,23 @@ impl Budget {
     ///
     /// First-solution planners stop at `max_iterations` or `max_time_s`. Anytime planners
     /// run `budget_iterations` (capped by `max_iterations`) or until the earlier of
-    /// `budget_time_s` and `max_time_s`.
+    /// `budget_time_s` and `max_time_s`, counted from the start of the query, or with
+    /// `budget_from = "first-solution"` from their first solution
+    /// ([`Budget::first_solution`]; before it only `max_iterations` and `max_time_s` bound
+    /// them).
     pub fn start(params: &PlannerParams, stopping: Stopping) -> Budget {
         let start = Instant::now();
+        let first_solution = Budget {
+            start,
+            iterations: params.max_iterations,
+            deadline: deadline(start, params.max_time_s),
+            pending: None,
+        };
         match stopping {
-            Stopping::FirstSolution => Budget {
-                start,
-                iterations: params.max_iterations,
-                deadline: deadline(start, params.max_time_s),
+            Stopping::FirstSolution => first_solution,
+            Stopping::Anytime if params.budget_from() == BudgetFrom::FirstSolution => Budget {
+                pending: Some((params.budget_iterations, params.budget_time_s)),
+                ..first_solution
             },
             Stopping::Anytime => {
                 let t = match (params.budget_time_s, params.max_time_s) {
@@ -47,7 +59,21 @@ impl Budget {
                     start,
                     iterations: params.budget_iterations.min(params.max_iterations),
                     deadline: deadline(start, t),
+                    pending: None,
                 }
+            }
+        }
+    }
+
+    /// Tells the budget that the first solution was found at `iteration` (0: before the
+    /// first). A budget counted from the first solution starts now: the query then ends at
+    /// the earlier of `iteration + budget_iterations` and `max_iterations`, and of
+    /// `budget_time_s` from now and `max_time_s` from the start. Otherwise nothing changes.
+    pub fn first_solution(&mut self, iteration: u64) {
+        if let Some((n, seconds)) = self.pending.take() {
+            self.iterations = self.iterations.min(iteration.saturating_add(n));
+            if let Some(d) = deadline(Instant::now(), seconds) {
+                self.deadline = Some(self.deadline.map_or(d, |m| m.min(d)));
             }
         }
     }

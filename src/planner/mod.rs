@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point, Space};
 pub use budget::{Budget, TracePoint};
-pub use params::{KSchedule, PlannerParams};
+pub use params::{BudgetFrom, KSchedule, PlannerParams};
 pub use registry::{PlannerInfo, PlannerKind, REGISTRY, Stopping};
 
 /// A search tree: node positions and, for every node but the root, its parent.

@@ -12,6 +12,18 @@ pub const GOAL_BIAS: f64 = 0.05;
 /// The default `budget_iterations` of anytime planners.
 pub const DEFAULT_BUDGET_ITERATIONS: u64 = 2000;
 
+/// Where an anytime planner's budget (`budget_iterations`, `budget_time_s`) counts from
+/// (`[planner] budget_from`).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum BudgetFrom {
+    /// `"start"`: from the start of the query (a run may end its budget without a solution).
+    Start,
+    /// `"first-solution"`: from the first solution; before it the planner runs on, bounded
+    /// only by `max_iterations` and `max_time_s`, like a first-solution planner.
+    FirstSolution,
+}
+
 /// `[planner]` parameters. Every field is optional in the file; defaults are documented here.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
@@ -38,10 +50,16 @@ pub struct PlannerParams {
     /// Default: none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub budget_time_s: Option<f64>,
-    /// Probability of sampling the goal itself instead of a uniform sample. Default: 0 for
-    /// the paper's `rrt` and `improved` (the paper has none), [`GOAL_BIAS`] for `rrt-star`
-    /// and `informed-rrt-star` (before a solution; OMPL's default); `rrt-connect` grows a
-    /// tree from the goal and ignores it. Joint spaces of 6 joints want one for `rrt`.
+    /// Where the anytime budget counts from ([`BudgetFrom`]). Default: `"first-solution"`
+    /// in an arm scene (an anytime planner never ends its budget before it has a path at
+    /// all), `"start"` elsewhere (the paper scenes' settings).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub budget_from: Option<BudgetFrom>,
+    /// Probability of sampling the goal itself instead of a uniform sample. Default: in an
+    /// arm scene [`GOAL_BIAS`] for every planner (OMPL's default, where the paper says
+    /// nothing); elsewhere 0 for the paper's `rrt` and `improved` (the paper has none) and
+    /// [`GOAL_BIAS`] for `rrt-star` and `informed-rrt-star` (before a solution; OMPL's
+    /// default). `rrt-connect` grows a tree from the goal and ignores it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal_bias: Option<f64>,
     /// Post-processing stages, in order (default `["prune", "bspline"]`, the paper's).
@@ -65,6 +83,7 @@ impl Default for PlannerParams {
             max_time_s: None,
             budget_iterations: DEFAULT_BUDGET_ITERATIONS,
             budget_time_s: None,
+            budget_from: None,
             goal_bias: None,
             post: default_post(),
             clearance: 0.0,
@@ -83,6 +102,12 @@ impl PlannerParams {
     /// The k-schedule radius in effect (defaults to twice the step).
     pub fn k_radius(&self) -> f64 {
         self.k_radius.unwrap_or(2.0 * self.step)
+    }
+
+    /// Where the anytime budget counts from (see [`PlannerParams::budget_from`]; `"start"`
+    /// when unset).
+    pub fn budget_from(&self) -> BudgetFrom {
+        self.budget_from.unwrap_or(BudgetFrom::Start)
     }
 
     /// The goal bias in effect for `kind` (see [`PlannerParams::goal_bias`]).

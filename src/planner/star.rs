@@ -202,6 +202,8 @@ pub fn plan<const D: usize>(
     budget: &Budget,
     rng: &mut impl Rng,
 ) -> PlanOutcome<D> {
+    // A budget counted from the first solution moves its end when that solution comes.
+    let mut budget = *budget;
     let tol = params.goal_tolerance();
     let step = params.step;
     let goal_bias = params.goal_bias_for(if informed {
@@ -241,12 +243,16 @@ pub fn plan<const D: usize>(
     {
         t.at_goal[0] = true;
         best = Some((0, goal_cost(&t, 0)));
-        trace.improve(budget, 0, goal_cost(&t, 0));
+        trace.improve(&budget, 0, goal_cost(&t, 0));
+        budget.first_solution(0);
     }
 
     let mut iterations = 0;
     let mut timed_out = false;
-    for it in 1..=budget.iterations {
+    // (`budget.iterations` may fall at the first solution.)
+    let mut it = 0;
+    while it < budget.iterations {
+        it += 1;
         if budget.out_of_time(it) {
             timed_out = true;
             break;
@@ -357,7 +363,10 @@ pub fn plan<const D: usize>(
                 }
             }
             if let Some((_, bc)) = best {
-                trace.improve(budget, it, bc);
+                if trace.best().is_none() {
+                    budget.first_solution(it);
+                }
+                trace.improve(&budget, it, bc);
             }
         }
 
@@ -387,7 +396,7 @@ pub fn plan<const D: usize>(
         p
     });
     let status = budget.end_status(path.is_some(), timed_out);
-    PlanOutcome::from_trace(vec![tree], path, status, iterations, checks, trace, budget)
+    PlanOutcome::from_trace(vec![tree], path, status, iterations, checks, trace, &budget)
 }
 
 #[cfg(test)]

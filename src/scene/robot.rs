@@ -1,6 +1,12 @@
 //! `[robot]`: a scene whose state is the joint vector of a DH arm of capsules (see
 //! [`crate::robot`]). `dim` is then the workspace dimension, `start` and `goal` are joint
 //! angles in radians, and `[planner] step` and `goal_tolerance` are in radians.
+//!
+//! Where the paper says nothing, an arm scene takes OMPL's defaults: the step is OMPL's
+//! default range ([`ARM_STEP_FRACTION`]), every planner samples the goal with probability
+//! [`crate::planner::params::GOAL_BIAS`] (`rrt` and `improved` too), and the anytime
+//! planners' budget counts from their first solution (`budget_from = "first-solution"`),
+//! so that they never end it without a path. A scene may set each of these itself.
 
 use serde::{Deserialize, Serialize};
 

@@ -396,6 +396,13 @@ pub(super) fn validate_with(
             if !raw.step_given {
                 raw.planner.step = super::robot::ARM_STEP_FRACTION * diag;
             }
+            // OMPL's defaults where the paper says nothing (`scene::robot` docs).
+            raw.planner
+                .goal_bias
+                .get_or_insert(crate::planner::params::GOAL_BIAS);
+            raw.planner
+                .budget_from
+                .get_or_insert(crate::planner::BudgetFrom::FirstSolution);
             diag
         }
         None => ws_diag,

@@ -1,5 +1,8 @@
 //! Conservative advancement of a straight joint-space motion: the movement bound of the
-//! module above, the largest certified step from a configuration, and the advancement loop.
+//! module above, the largest certified interval around a configuration, and the covering
+//! of the motion by such intervals.
+
+use std::collections::VecDeque;
 
 use super::{ArmSpace, FLOOR_RAD, Gap, MAX_CERTIFY_STEPS, MAX_PROBE_LEVELS, PROBE_SPACING_RAD};
 use crate::geometry::{Point, Space};
@@ -84,47 +87,52 @@ impl<const N: usize> ArmSpace<N> {
         Some(frac)
     }
 
+    /// Per link `j`, the growth term of the movement bound, `Σ_{k≤j} |dq_k| G_k`, and the
+    /// same relative to link `i`, `Σ_{i<k≤j} |dq_k| G_k` (see [`Self::safe_fraction`]).
+    fn growth(&self, dq: &Point<N>) -> ([f64; N], [[f64; N]; N]) {
+        let g = |k: usize, j: usize| -> f64 {
+            (k + 1..=j).map(|i| dq[i].abs() * self.reach[i][j]).sum()
+        };
+        let quad = std::array::from_fn(|j| (0..=j).map(|k| dq[k].abs() * g(k, j)).sum());
+        let rel_quad = std::array::from_fn(|i| {
+            std::array::from_fn(|j| (i + 1..=j).map(|k| dq[k].abs() * g(k, j)).sum())
+        });
+        (quad, rel_quad)
+    }
+
     /// Whether the straight motion `a → b` is valid, certified by conservative advancement
     /// (module docs); also returns the number of clearance evaluations made.
     ///
-    /// From `s = 0`, each evaluation certifies the sub-motion `[s, s + δ]` with the largest
-    /// `δ` the bound allows ([`Self::safe_fraction`]: the point bisection would converge to,
-    /// in fewer evaluations) and moves on. The motion is invalid when a configuration on it
-    /// is invalid (the end, or, once the steps get short, one of eight configurations
-    /// ahead: a definite answer), or when a certified step is shorter than [`FLOOR_RAD`].
+    /// An evaluation at `s` ([`Self::safe_fraction`]) certifies the whole interval
+    /// `[s − δ, s + δ]`: the movement bound depends on `|Δq|` only, so it holds in both
+    /// directions. The end `b` is evaluated first (a colliding end is a definite and common
+    /// answer), then, for a long motion, dyadic probes look for a colliding configuration
+    /// (much cheaper than certifying toward it), then the start `a`. What is left uncovered
+    /// is a list of gaps, taken first in, first out (so that a collision ahead is met
+    /// early): each is evaluated at its midpoint, where one evaluation covers twice what a
+    /// step from the gap's edge covers, and split into the parts that stay uncovered. The
+    /// motion is invalid when an evaluated configuration is invalid (a definite answer),
+    /// when a certified half-width is shorter than [`FLOOR_RAD`], or after
+    /// [`MAX_CERTIFY_STEPS`] evaluations.
     pub fn certify_motion(&self, a: &Point<N>, b: &Point<N>) -> (bool, usize) {
         if !(self.in_bounds(a) && self.in_bounds(b)) {
             return (false, 0);
         }
         let dq = b - a;
         let len = dq.norm();
-        // Per link j: Σ_{k≤j} |dq_k| G_k, the growth term of the movement bound.
-        let quad: [f64; N] = std::array::from_fn(|j| {
-            (0..=j)
-                .map(|k| {
-                    let g: f64 = (k + 1..=j).map(|i| dq[i].abs() * self.reach[i][j]).sum();
-                    dq[k].abs() * g
-                })
-                .sum()
-        });
-        // The same, relative to link i: Σ_{i<k≤j} |dq_k| G_k.
-        let rel_quad: [[f64; N]; N] = std::array::from_fn(|i| {
-            std::array::from_fn(|j| {
-                (i + 1..=j)
-                    .map(|k| {
-                        let g: f64 = (k + 1..=j).map(|m| dq[m].abs() * self.reach[m][j]).sum();
-                        dq[k].abs() * g
-                    })
-                    .sum()
-            })
-        });
+        let (quad, rel_quad) = self.growth(&dq);
+        let eval =
+            |s: f64, need: f64| self.safe_fraction(&(a + dq * s), need, &dq, &quad, &rel_quad);
         let mut steps = 1;
-        if self.collision(b).is_some() {
+        let Some(from_b) = eval(1.0, 1.0) else {
             return (false, steps);
+        };
+        if from_b >= 1.0 {
+            return (true, steps);
         }
         // A long motion is most often blocked (RRT*'s neighbours, shortcuts): look for a
-        // colliding configuration at dyadic points first, which is much cheaper than
-        // advancing toward it. A colliding configuration is a definite answer.
+        // colliding configuration at dyadic points first. A colliding configuration is a
+        // definite answer.
         let probes = (len / PROBE_SPACING_RAD).ceil() as usize;
         if probes >= 2 {
             let levels = probes
@@ -142,36 +150,32 @@ impl<const N: usize> ArmSpace<N> {
                 }
             }
         }
-        let mut s = 0.0;
-        let mut probed = false;
-        loop {
+        steps += 1;
+        let Some(from_a) = eval(0.0, 1.0 - from_b) else {
+            return (false, steps);
+        };
+        let mut gaps: VecDeque<(f64, f64)> = VecDeque::new();
+        if from_a + from_b < 1.0 {
+            gaps.push_back((from_a, 1.0 - from_b));
+        }
+        while let Some((lo, hi)) = gaps.pop_front() {
             steps += 1;
             if steps > MAX_CERTIFY_STEPS {
                 return (false, steps);
             }
-            let Some(delta) = self.safe_fraction(&(a + dq * s), 1.0 - s, &dq, &quad, &rel_quad)
-            else {
+            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+            let Some(delta) = eval(mid, half) else {
                 return (false, steps);
             };
-            if s + delta >= 1.0 {
-                return (true, steps);
+            if delta >= half {
+                continue;
             }
             if delta * len < FLOOR_RAD {
                 return (false, steps);
             }
-            s += delta;
-            // Short steps: a tight passage or a collision ahead. Look for a colliding
-            // configuration on the rest of the motion before creeping toward it.
-            if !probed && steps > 4 {
-                probed = true;
-                for i in 1..=8 {
-                    steps += 1;
-                    let t = s + (1.0 - s) * f64::from(i) / 9.0;
-                    if self.collision(&(a + dq * t)).is_some() {
-                        return (false, steps);
-                    }
-                }
-            }
+            gaps.push_back((lo, mid - delta));
+            gaps.push_back((mid + delta, hi));
         }
+        (true, steps)
     }
 }

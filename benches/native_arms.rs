@@ -1,0 +1,217 @@
+//! planfig side by side with native OMPL on arm scenes: for each scene and step, the same
+//! runs of planfig's `rrt-connect` and `rrt` (certified motions) and of OMPL's RRTConnect
+//! and RRT (`benches/native/ompl_arm.cpp`: the same joint space and limits, the same capsule
+//! chain and obstacles, the same range and goal tolerance, OMPL's DiscreteMotionValidator
+//! at `--resolution` rad), in one run of this bench, with median plan times and raw path
+//! lengths printed side by side and planfig's time as a multiple of OMPL's.
+//!
+//! `cargo bench --bench native_arms -- [--runs N] [--resolution RAD] [--steps LIST]
+//! [SCENE...]`: `--steps` takes numbers (radians), `scene` (the scene's own step) and
+//! `default` (an arm's default, 0.2 × the diagonal of the joint limits, OMPL's default
+//! range); default `0.3,scene,default`, 21 runs, 0.03 rad, and the shipped and bench arm
+//! scenes. Needs g++ and libompl-dev (the binary is built by `benches/native/build.sh`).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use planfig::experiment::solve;
+use planfig::export::native_arm::arm_text;
+use planfig::planner::PlannerKind;
+use planfig::scene::Scene;
+use planfig::scene::robot::ARM_STEP_FRACTION;
+
+const DEFAULT_SCENES: [&str; 6] = [
+    "scenes/arm-ur5-table.toml",
+    "benches/scenes/arm-6dof-pillar.toml",
+    "benches/scenes/arm-6dof-small-step.toml",
+    "benches/scenes/arm-6dof-ball.toml",
+    "benches/scenes/arm-7dof-cell.toml",
+    "benches/scenes/arm-planar-3link-slot.toml",
+];
+
+/// Solved runs, median plan time (s) and median raw length of one planner's runs.
+#[derive(Debug, Clone, Copy)]
+struct Side {
+    solved: usize,
+    runs: usize,
+    time_s: f64,
+    length: f64,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn planfig_side<const N: usize>(sc: &Scene, kind: PlannerKind, runs: u32) -> Side {
+    let space = sc.arm_space::<N>();
+    let (mut times, mut lengths, mut solved) = (Vec::new(), Vec::new(), 0);
+    for run in 0..runs {
+        let s = solve(sc, &space, kind, run, sc.experiment.seed);
+        times.push(s.plan_time_s);
+        match &s.outcome.path {
+            Some(p) => {
+                solved += 1;
+                lengths.push(planfig::path::polyline_length(p));
+            }
+            None => lengths.push(f64::INFINITY),
+        }
+    }
+    Side {
+        solved,
+        runs: runs as usize,
+        time_s: median(times),
+        length: median(lengths),
+    }
+}
+
+fn planfig_any(sc: &Scene, kind: PlannerKind, runs: u32) -> Side {
+    match sc.state_dim() {
+        2 => planfig_side::<2>(sc, kind, runs),
+        3 => planfig_side::<3>(sc, kind, runs),
+        4 => planfig_side::<4>(sc, kind, runs),
+        5 => planfig_side::<5>(sc, kind, runs),
+        6 => planfig_side::<6>(sc, kind, runs),
+        7 => planfig_side::<7>(sc, kind, runs),
+        n => panic!("{n} joints"),
+    }
+}
+
+fn ompl_side(bin: &Path, text: &str, which: &str, runs: u32, resolution: f64) -> Side {
+    let mut child = Command::new(bin)
+        .args([which, &runs.to_string(), &resolution.to_string(), "1", "20"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("run ompl_arm");
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(text.as_bytes())
+        .expect("write the scene");
+    let out = child.wait_with_output().expect("ompl_arm output");
+    assert!(out.status.success(), "ompl_arm failed: {:?}", out.status);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let summary = stdout
+        .lines()
+        .find(|l| l.starts_with("summary "))
+        .expect("a summary line");
+    let w: Vec<&str> = summary.split_whitespace().collect();
+    let num = |key: &str| -> f64 {
+        let i = w.iter().position(|x| *x == key).expect(key);
+        w[i + 1].parse().expect(key)
+    };
+    Side {
+        solved: num("solved") as usize,
+        runs: num("runs") as usize,
+        time_s: num("median_time_s"),
+        length: num("median_length"),
+    }
+}
+
+fn main() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut args = std::env::args().skip(1);
+    let (mut runs, mut resolution) = (21u32, 0.03f64);
+    let mut steps = vec!["0.3".to_string(), "scene".into(), "default".into()];
+    let mut scenes: Vec<PathBuf> = Vec::new();
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--bench" => {}
+            "--runs" => runs = args.next().and_then(|v| v.parse().ok()).expect("--runs N"),
+            "--resolution" => {
+                resolution = args
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--resolution")
+            }
+            "--steps" => {
+                steps = args
+                    .next()
+                    .expect("--steps LIST")
+                    .split(',')
+                    .map(String::from)
+                    .collect()
+            }
+            s => scenes.push(root.join(s)),
+        }
+    }
+    if scenes.is_empty() {
+        scenes = DEFAULT_SCENES.iter().map(|s| root.join(s)).collect();
+    }
+    let built = Command::new(root.join("benches/native/build.sh"))
+        .arg("ompl_arm")
+        .output()
+        .expect("benches/native/build.sh");
+    assert!(
+        built.status.success(),
+        "{}",
+        String::from_utf8_lossy(&built.stderr)
+    );
+    let bin = PathBuf::from(String::from_utf8_lossy(&built.stdout).trim());
+    println!(
+        "{runs} runs each; OMPL: DiscreteMotionValidator at {resolution} rad; plan time \
+         (median ms) and raw joint-space length (median rad); ratio = planfig / OMPL time"
+    );
+    println!(
+        "| scene | step | planner | planfig solved | planfig ms | planfig length | OMPL solved \
+         | OMPL ms | OMPL length | ratio |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for path in &scenes {
+        let base = Scene::load(path).unwrap_or_else(|e| panic!("{e}"));
+        let diag = base
+            .robot
+            .as_ref()
+            .expect("an arm scene")
+            .joint
+            .iter()
+            .map(|j| (j.max - j.min).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let mut done: Vec<f64> = Vec::new();
+        for s in &steps {
+            let step = match s.as_str() {
+                "scene" => base.planner.step,
+                "default" => ARM_STEP_FRACTION * diag,
+                v => v.parse().expect("--steps: numbers, scene or default"),
+            };
+            if done.iter().any(|d| (d - step).abs() < 1e-9) {
+                continue;
+            }
+            done.push(step);
+            let mut sc = base.clone();
+            sc.planner.step = step;
+            let text = arm_text(&sc);
+            for (kind, which) in [
+                (PlannerKind::RrtConnect, "connect"),
+                (PlannerKind::Rrt, "rrt"),
+            ] {
+                let ours = planfig_any(&sc, kind, runs);
+                let theirs = ompl_side(&bin, &text, which, runs, resolution);
+                println!(
+                    "| {} | {step:.3} | {kind} | {}/{} | {:.3} | {:.2} | {}/{} | {:.3} | {:.2} | {:.2} |",
+                    sc.name,
+                    ours.solved,
+                    ours.runs,
+                    ours.time_s * 1e3,
+                    ours.length,
+                    theirs.solved,
+                    theirs.runs,
+                    theirs.time_s * 1e3,
+                    theirs.length,
+                    ours.time_s / theirs.time_s
+                );
+            }
+        }
+    }
+}
