@@ -6,10 +6,10 @@
 //! lengths printed side by side and planfig's time as a multiple of OMPL's.
 //!
 //! `cargo bench --bench native_arms -- [--runs N] [--resolution RAD] [--steps LIST]
-//! [SCENE...]`: `--steps` takes numbers (radians), `scene` (the scene's own step) and
-//! `default` (an arm's default, 0.2 × the diagonal of the joint limits, OMPL's default
-//! range); default `0.3,scene,default`, 21 runs, 0.03 rad, and the shipped and bench arm
-//! scenes. Needs g++ and libompl-dev (the binary is built by `benches/native/build.sh`).
+//! [--planners connect,rrt] [SCENE...]`: `--steps` takes numbers (radians), `scene` (the
+//! scene's own step) and `default` (an arm's default, 0.2 × the diagonal of the joint limits,
+//! OMPL's default range); default `0.3,scene,default`, 21 runs, 0.03 rad, both planners, and
+//! the UR5, pillar and untuned arm scenes. Needs g++ and libompl-dev (the binary is built by `benches/native/build.sh`).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -124,6 +124,10 @@ fn main() {
     let (mut runs, mut resolution) = (21u32, 0.03f64);
     let mut steps = vec!["0.3".to_string(), "scene".into(), "default".into()];
     let mut scenes: Vec<PathBuf> = Vec::new();
+    let mut planners = vec![
+        (PlannerKind::RrtConnect, "connect"),
+        (PlannerKind::Rrt, "rrt"),
+    ];
     while let Some(a) = args.next() {
         match a.as_str() {
             "--bench" => {}
@@ -141,6 +145,10 @@ fn main() {
                     .split(',')
                     .map(String::from)
                     .collect()
+            }
+            "--planners" => {
+                let list = args.next().expect("--planners connect,rrt");
+                planners.retain(|(_, w)| list.split(',').any(|x| x == *w));
             }
             s => scenes.push(root.join(s)),
         }

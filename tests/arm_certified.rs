@@ -2,7 +2,8 @@
 //! certified free has a colliding configuration among 1,000 samples, over random planar and
 //! spatial arms and scenes of balls, boxes, turned boxes and cylinders. Controls: the random cases include motions whose end points are
 //! valid but which collide in between (an end-point check would pass them), and motions the
-//! check certifies (the property is not vacuous).
+//! check certifies (the property is not vacuous). Negative control: the same cases and
+//! sampling catch an optimistic check (certified half-widths four times too large).
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -50,7 +51,8 @@ fn case() -> impl Strategy<Value = Case> {
     })
 }
 
-fn check<const N: usize>(c: &Case) -> Result<(), TestCaseError> {
+/// The space and the motion of a case.
+fn setup<const N: usize>(c: &Case) -> (ArmSpace<N>, Point<N>, Point<N>) {
     let arm = Arm {
         base: V3::zeros(),
         link_radius: 2.0,
@@ -105,7 +107,17 @@ fn check<const N: usize>(c: &Case) -> Result<(), TestCaseError> {
         Point::<N>::from_column_slice(&c.a),
         Point::<N>::from_column_slice(&c.b),
     );
-    let dense_free = (0..=1000).all(|i| space.point_free(&(a + (b - a) * (i as f64 / 1000.0))));
+    (space, a, b)
+}
+
+/// Whether 1,001 evenly spaced configurations of the motion are all valid.
+fn dense<const N: usize>(space: &ArmSpace<N>, a: &Point<N>, b: &Point<N>) -> bool {
+    (0..=1000).all(|i| space.point_free(&(a + (b - a) * (i as f64 / 1000.0))))
+}
+
+fn check<const N: usize>(c: &Case) -> Result<(), TestCaseError> {
+    let (space, a, b) = setup::<N>(c);
+    let dense_free = dense(&space, &a, &b);
     if space.point_free(&a) && space.point_free(&b) && !dense_free {
         ENDS_FREE_MIDDLE_NOT.fetch_add(1, Ordering::Relaxed);
     }
@@ -151,6 +163,40 @@ fn the_cases_include_certified_motions_and_end_point_traps() {
     let traps = ENDS_FREE_MIDDLE_NOT.load(Ordering::Relaxed);
     assert!(certified >= 20, "only {certified} motions certified");
     assert!(traps >= 20, "only {traps} end-point traps");
+}
+
+static OPTIMISTIC_CAUGHT: AtomicUsize = AtomicUsize::new(0);
+
+/// A case checked with half-widths four times too large (unsound): counts the motions it
+/// passes that dense sampling refuses.
+fn optimistic<const N: usize>(c: &Case) -> Result<(), TestCaseError> {
+    let (space, a, b) = setup::<N>(c);
+    if space.certify_motion_scaled(&a, &b, 4.0).0 && !dense(&space, &a, &b) {
+        OPTIMISTIC_CAUGHT.fetch_add(1, Ordering::Relaxed);
+    }
+    Ok(())
+}
+
+/// Negative control of the property: the same cases and dense sampling catch a check whose
+/// certified half-widths are four times too large.
+#[test]
+fn dense_sampling_catches_an_optimistic_check() {
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig::with_cases(400));
+    runner
+        .run(&case(), |c| match c.a.len() {
+            2 => optimistic::<2>(&c),
+            3 => optimistic::<3>(&c),
+            4 => optimistic::<4>(&c),
+            5 => optimistic::<5>(&c),
+            6 => optimistic::<6>(&c),
+            _ => optimistic::<7>(&c),
+        })
+        .unwrap();
+    let caught = OPTIMISTIC_CAUGHT.load(Ordering::Relaxed);
+    assert!(
+        caught >= 3,
+        "dense sampling caught the optimistic check only {caught} times"
+    );
 }
 
 #[test]

@@ -115,14 +115,24 @@ impl<const N: usize> ArmSpace<N> {
     /// when a certified half-width is shorter than [`FLOOR_RAD`], or after
     /// [`MAX_CERTIFY_STEPS`] evaluations.
     pub fn certify_motion(&self, a: &Point<N>, b: &Point<N>) -> (bool, usize) {
+        self.certify_motion_scaled(a, b, 1.0)
+    }
+
+    /// [`Self::certify_motion`] with every certified half-width multiplied by `scale`: 1 is
+    /// the certified check; above 1 it is unsound, which the tests' negative control uses to
+    /// show that their dense sampling catches an optimistic check.
+    #[doc(hidden)]
+    pub fn certify_motion_scaled(&self, a: &Point<N>, b: &Point<N>, scale: f64) -> (bool, usize) {
         if !(self.in_bounds(a) && self.in_bounds(b)) {
             return (false, 0);
         }
         let dq = b - a;
         let len = dq.norm();
         let (quad, rel_quad) = self.growth(&dq);
-        let eval =
-            |s: f64, need: f64| self.safe_fraction(&(a + dq * s), need, &dq, &quad, &rel_quad);
+        let eval = |s: f64, need: f64| {
+            self.safe_fraction(&(a + dq * s), need, &dq, &quad, &rel_quad)
+                .map(|d| d * scale)
+        };
         let mut steps = 1;
         let Some(from_b) = eval(1.0, 1.0) else {
             return (false, steps);
