@@ -199,7 +199,15 @@ fn main() {
             done.push(step);
             let mut sc = base.clone();
             sc.planner.step = step;
-            let text = arm_text(&sc);
+            let text = match sc.state_dim() {
+                2 => arm_text(&sc, sc.arm_space::<2>().arm()),
+                3 => arm_text(&sc, sc.arm_space::<3>().arm()),
+                4 => arm_text(&sc, sc.arm_space::<4>().arm()),
+                5 => arm_text(&sc, sc.arm_space::<5>().arm()),
+                6 => arm_text(&sc, sc.arm_space::<6>().arm()),
+                7 => arm_text(&sc, sc.arm_space::<7>().arm()),
+                n => panic!("{n} joints"),
+            };
             for (kind, which) in [
                 (PlannerKind::RrtConnect, "connect"),
                 (PlannerKind::Rrt, "rrt"),

@@ -12,17 +12,19 @@
 //
 // The scene text (planfig::export::native_arm writes it) has the lines
 //   arm JOINTS AXES / lo q.. / hi q.. / start q.. / goal q.. / wlo x y z / whi x y z /
-//   step s / goal_tolerance t / clearance c / radius r /
-//   joint R00 R01 R02 t0 R10 R11 R12 t1 R20 R21 R22 t2 ux uy uz   (one per joint: the fixed
-//       transform from the parent link's frame, then a rotation by q about the unit axis u)
-//   capsule LINK ax ay az bx by bz   (a segment in link LINK's frame, grown by the radius)
-//   pair I J                         (capsules I and J are checked against each other)
+//   step s / goal_tolerance t / clearance c /
+//   base R00 R01 R02 t0 R10 R11 R12 t1 R20 R21 R22 t2   (the world frame of body 0)
+//   joint revolute|prismatic <12 numbers> ux uy uz   (one per joint: its origin in the frame
+//       of the body before it, then a turn by q about, or a slide by q along, the unit axis
+//       u; joint k moves body k + 1)
+//   capsule BODY RADIUS ax ay az bx by bz   (a segment in body BODY's frame, grown by RADIUS)
+//   pair I J                                (capsules I and J are checked against each other)
 //   sphere r c.. / box min.. max.. / obox c.. half.. R.. / cylinder r half_length c.. R..
 // A state is valid when it is within the joint limits, every capsule's end points are at
-// least the radius inside the workspace bounds on the first AXES axes, every capsule is
-// farther than the radius from every obstacle grown by the clearance (balls by the
+// least its radius inside the workspace bounds on the first AXES axes, every capsule is
+// farther than its radius from every obstacle grown by the clearance (balls by the
 // clearance, boxes and cylinders by it along every axis, as planfig inflates them), and
-// every listed pair is farther apart than twice the radius.
+// every listed pair is farther apart than the sum of their radii.
 //
 // Not part of CI: a developer's measurement.
 #include <ompl/base/ProblemDefinition.h>
@@ -168,23 +170,38 @@ struct Frame {
     }
 };
 
-// Distance from the segment la + t d (local coordinates) to the capped cylinder about z:
-// g(t) is convex, minimised by golden-section search to 1e-12 of the segment.
+// Distance from the segment la + t d (local coordinates) to the capped cylinder about z, as
+// planfig's: g(t), the distance from the segment's point to the cylinder, is convex, so the
+// tangents at two points whose slopes differ in sign meet below the minimum; cutting planes
+// there (alternating with bisection) close the gap to 1e-10 relative.
 static double seg_cylinder(V la, V lb, double r, double hl) {
     V d = sub(lb, la);
-    auto g = [&](double t) {
+    auto vs = [&](double t, double &slope) {
         V q = add(la, mul(d, t));
         double rho = std::hypot(q[0], q[1]);
-        return std::hypot(std::max(rho - r, 0.0), std::max(std::fabs(q[2]) - hl, 0.0));
+        double keep = rho > r ? 1 - r / rho : 0;
+        V off{q[0] * keep, q[1] * keep, q[2] > hl ? q[2] - hl : (q[2] < -hl ? q[2] + hl : 0)};
+        double g = norm(off);
+        slope = g > 0 ? dot(off, d) / g : 0;
+        return g;
     };
-    double lo = 0, hi = 1;
-    const double phi = 0.5 * (std::sqrt(5.0) - 1);
-    double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo), f1 = g(x1), f2 = g(x2);
-    while (hi - lo > 1e-12) {
-        if (f1 <= f2) { hi = x2; x2 = x1; f2 = f1; x1 = hi - phi * (hi - lo); f1 = g(x1); }
-        else { lo = x1; x1 = x2; f1 = f2; x2 = lo + phi * (hi - lo); f2 = g(x2); }
+    double l = 0, sl = 0, gl = vs(0, sl);
+    if (!(sl < 0)) return gl;
+    double rr = 1, sr = 0, gr = vs(1, sr);
+    if (!(sr > 0)) return gr;
+    double upper = std::min(gl, gr), lower = 0;
+    for (int k = 0; k < 100; ++k) {
+        double t = (gr - gl + sl * l - sr * rr) / (sl - sr);
+        lower = std::min(gl + sl * (t - l), upper);
+        if (upper - lower <= 1e-10 * upper) break;
+        if (k % 2 == 1 || !(t > l && t < rr)) t = 0.5 * (l + rr);
+        double s = 0, g = vs(t, s);
+        upper = std::min(upper, g);
+        if (s < 0) { l = t; gl = g; sl = s; }
+        else if (s > 0) { rr = t; gr = g; sr = s; }
+        else return g;
     }
-    return std::min({g(0), g(1), f1, f2});
+    return std::max(lower, 0.0);
 }
 
 struct Obstacle {
@@ -207,10 +224,12 @@ struct Arm {
     int n = 0, axes = 3;
     std::vector<double> lo, hi, start, goal;
     V wlo{}, whi{};
-    double step = 0, tol = 0, clearance = 0, radius = 0;
+    double step = 0, tol = 0, clearance = 0;
+    Tf base;
     std::vector<Tf> fixed;
     std::vector<V> axis;
-    struct Capsule { int link; V a, b; };
+    std::vector<bool> prismatic;
+    struct Capsule { int body; double r; V a, b; };
     std::vector<Capsule> capsules;
     std::vector<std::pair<int, int>> pairs;
     std::vector<Obstacle> obstacles;
@@ -218,25 +237,35 @@ struct Arm {
     bool valid(const double *q) const {
         for (int i = 0; i < n; ++i)
             if (!(q[i] >= lo[i] && q[i] <= hi[i])) return false;
-        std::array<Tf, 16> link;
-        Tf t;
+        std::array<Tf, 17> body;
+        Tf t = base;
+        body[0] = t;
         for (int i = 0; i < n; ++i) {
-            t = t.then(fixed[i]).then(rotation(axis[i], q[i]));
-            link[i] = t;
+            t = t.then(fixed[i]);
+            if (prismatic[i]) {
+                Tf s;
+                s.t = mul(axis[i], q[i]);
+                t = t.then(s);
+            } else {
+                t = t.then(rotation(axis[i], q[i]));
+            }
+            body[i + 1] = t;
         }
         std::array<std::pair<V, V>, 64> w;
         for (size_t k = 0; k < capsules.size(); ++k) {
             const auto &c = capsules[k];
-            V p = link[c.link].apply(c.a), e = link[c.link].apply(c.b);
+            V p = body[c.body].apply(c.a), e = body[c.body].apply(c.b);
             for (int i = 0; i < axes; ++i)
                 for (V x : {p, e})
-                    if (!(std::min(x[i] - wlo[i], whi[i] - x[i]) - radius >= 0)) return false;
+                    if (!(std::min(x[i] - wlo[i], whi[i] - x[i]) - c.r >= 0)) return false;
             for (const auto &o : obstacles)
-                if (!(o.distance(p, e) - radius > 0)) return false;
+                if (!(o.distance(p, e) - c.r > 0)) return false;
             w[k] = {p, e};
         }
         for (auto [i, j] : pairs)
-            if (!(seg_seg(w[i].first, w[i].second, w[j].first, w[j].second) - 2 * radius > 0))
+            if (!(seg_seg(w[i].first, w[i].second, w[j].first, w[j].second) - capsules[i].r -
+                      capsules[j].r >
+                  0))
                 return false;
         return true;
     }
@@ -284,18 +313,25 @@ static Arm read_arm(std::istream &in) {
         else if (key == "step") ss >> a.step;
         else if (key == "goal_tolerance") ss >> a.tol;
         else if (key == "clearance") ss >> a.clearance;
-        else if (key == "radius") ss >> a.radius;
-        else if (key == "joint") {
+        else if (key == "base" || key == "joint") {
+            std::string kind;
+            if (key == "joint") ss >> kind;
             Tf t;
             for (int i = 0; i < 3; ++i) {
                 for (int j = 0; j < 3; ++j) ss >> t.R[i][j];
                 ss >> t.t[i];
             }
-            a.fixed.push_back(t);
-            a.axis.push_back(v3(ss));
+            if (key == "base") {
+                a.base = t;
+            } else {
+                a.fixed.push_back(t);
+                a.axis.push_back(v3(ss));
+                a.prismatic.push_back(kind == "prismatic");
+                if (kind != "prismatic" && kind != "revolute") bad_line = line;
+            }
         } else if (key == "capsule") {
             Arm::Capsule c{};
-            ss >> c.link;
+            ss >> c.body >> c.r;
             c.a = v3(ss);
             c.b = v3(ss);
             a.capsules.push_back(c);
@@ -356,7 +392,7 @@ int main(int argc, char **argv) {
     bool ok = arm.n >= 1 && arm.n <= 16 && int(arm.fixed.size()) == arm.n &&
               int(arm.lo.size()) == arm.n && arm.capsules.size() <= 64 && arm.step > 0 &&
               runs > 0 && resolution > 0 && (which == "connect" || which == "rrt");
-    for (const auto &c : arm.capsules) ok = ok && c.link >= 0 && c.link < arm.n;
+    for (const auto &c : arm.capsules) ok = ok && c.body >= 0 && c.body <= arm.n;
     for (auto [i, j] : arm.pairs) ok = ok && i >= 0 && j >= 0 && i < int(arm.capsules.size()) && j < int(arm.capsules.size());
     if (!ok) {
         std::fprintf(stderr, "ompl_arm: no usable arm scene on standard input or bad arguments\n");
