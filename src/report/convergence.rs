@@ -1,16 +1,17 @@
 //! The anytime charts of a scene: how the best path length falls with time (median and a
 //! 95 % nonparametric confidence band from order statistics, unsolved runs counting as +∞)
-//! and how the share of solved runs grows (with Clopper–Pearson intervals). Planners that
+//! and, for every scene, how the fraction of solved runs grows (with Clopper–Pearson
+//! intervals). Planners that
 //! stop at their first solution appear as one point at their median first-solution time.
 
 use plotters::style::RGBColor;
 
 use super::charts::{PlannerRuns, color, planner_runs};
 use super::plot::{Axis, Curve, CurveSpec, PointMark, Quantity, RefLine};
-use super::stats::{clopper_pearson, median_interval};
 use crate::experiment::{Results, RunRecord};
 use crate::planner::Stopping;
 use crate::scene::Scene;
+use crate::stats::{clopper_pearson, median_ci_ranks};
 
 /// Confidence level of the bands.
 pub const LEVEL: f64 = 0.95;
@@ -48,13 +49,13 @@ pub fn median(sorted: &[f64]) -> f64 {
     }
 }
 
-/// `(median, band)` of values, the band from [`median_interval`] where both ends are
-/// finite.
+/// `(median, band)` of values, the band the 95 % interval of [`median_ci_ranks`] (as in
+/// `summary.json`) where both ends are finite.
 pub fn median_band(values: &mut [f64]) -> (Option<f64>, Option<(f64, f64)>) {
     values.sort_by(f64::total_cmp);
     let m = median(values);
-    let band = median_interval(values.len(), LEVEL)
-        .map(|(l, u)| (values[l], values[u]))
+    let band = median_ci_ranks(values.len())
+        .map(|(l, u)| (values[l - 1], values[u - 1]))
         .filter(|(l, u)| l.is_finite() && u.is_finite());
     (m.is_finite().then_some(m), band)
 }
@@ -70,6 +71,26 @@ fn grid(groups: &[PlannerRuns]) -> Option<Vec<f64>> {
     let hi = runs
         .flat_map(|r| r.cost_trace.last().map(|p| p.time_s()))
         .fold(0.0_f64, f64::max);
+    grid_between(lo, hi)
+}
+
+/// A log-spaced time grid over every run's first-solution time and running time (the
+/// solved chart: planners that stop at their first solution have no trace).
+fn solved_grid(groups: &[PlannerRuns]) -> Option<Vec<f64>> {
+    let times: Vec<f64> = groups
+        .iter()
+        .flat_map(|g| g.runs.iter())
+        .flat_map(|r| [r.first_solution_time_s, Some(r.time_s)])
+        .flatten()
+        .filter(|t| *t > 0.0 && t.is_finite())
+        .collect();
+    let lo = times.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = times.iter().copied().fold(0.0_f64, f64::max);
+    grid_between(lo, hi)
+}
+
+/// [`GRID_POINTS`] log-spaced times from just below `lo` to `hi`.
+fn grid_between(lo: f64, hi: f64) -> Option<Vec<f64>> {
     if !lo.is_finite() || hi <= 0.0 {
         return None;
     }
@@ -173,10 +194,11 @@ pub fn convergence(results: &Results, scene: &Scene) -> Option<CurveSpec> {
     })
 }
 
-/// The success chart: the share of runs solved by each time, with Clopper–Pearson bands.
-pub fn success(results: &Results, scene: &Scene) -> Option<CurveSpec> {
+/// The solved chart (`<scene>-solved`): for every planner, the fraction of runs solved by
+/// each time (first solution at or before it), with its Clopper–Pearson 95 % band.
+pub fn solved(results: &Results, scene: &Scene) -> Option<CurveSpec> {
     let groups = planner_runs(results, &scene.name);
-    let grid = grid(&groups)?;
+    let grid = solved_grid(&groups)?;
     let curves = groups
         .iter()
         .map(|PlannerRuns { planner: p, runs }| {
@@ -189,7 +211,8 @@ pub fn success(results: &Results, scene: &Scene) -> Option<CurveSpec> {
                     .filter(|r| r.first_solution_time_s.is_some_and(|f| f <= t))
                     .count() as u64;
                 line.push((t, Some(k as f64 / n as f64)));
-                band.push((t, Some(clopper_pearson(k, n, LEVEL))));
+                let [lo, hi] = clopper_pearson(k, n, LEVEL);
+                band.push((t, Some((lo, hi))));
             }
             Curve {
                 label: format!("{} ({n} runs)", p.label()),
@@ -201,13 +224,13 @@ pub fn success(results: &Results, scene: &Scene) -> Option<CurveSpec> {
         .collect();
     Some(CurveSpec {
         caption: format!(
-            "{}: share of runs solved against time ({:.0} % Clopper–Pearson bands)",
+            "{}: fraction of runs solved by time t ({:.0} % Clopper–Pearson bands)",
             scene.name,
             LEVEL * 100.0
         ),
         x: time_axis(&grid),
         y: Axis::fit(
-            "share of runs solved",
+            "fraction of runs solved",
             "",
             Quantity::Plain,
             &[0.0, 1.0],
