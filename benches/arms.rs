@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use planfig::experiment::solve;
 use planfig::geometry::{Point, Space};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::scene::Scene;
 use rand::{RngExt, SeedableRng};
 
@@ -46,13 +46,7 @@ fn connect<const N: usize>(name: &str, runs: u32, target: &str) {
     let (mut plan, mut total, mut solved) = (Vec::new(), Vec::new(), 0);
     let (mut post, mut raw, mut smoothed) = (Vec::new(), Vec::new(), Vec::new());
     for run in 0..runs {
-        let s = solve(
-            &sc,
-            &space,
-            PlannerKind::RrtConnect,
-            run,
-            sc.experiment.seed,
-        );
+        let s = solve(&sc, &space, PlannerId::RRT_CONNECT, run, sc.experiment.seed);
         solved += usize::from(s.outcome.path.is_some());
         plan.push(s.plan_time_s);
         total.push(s.plan_time_s + s.post_time_s);
@@ -119,7 +113,7 @@ const RATE_SCENES: [&str; 8] = [
 ];
 
 /// Solved runs, median plan time (s) and median iterations of one planner.
-fn rate<const N: usize>(sc: &Scene, kind: PlannerKind, runs: u32) -> (u32, f64, f64) {
+fn rate<const N: usize>(sc: &Scene, kind: PlannerId, runs: u32) -> (u32, f64, f64) {
     let space = sc.arm_space::<N>();
     let (mut solved, mut times, mut its) = (0, Vec::new(), Vec::new());
     for run in 0..runs {
@@ -152,7 +146,7 @@ fn solve_rates(args: &[String]) {
     for name in &names {
         let sc = Scene::load(&root.join(name)).unwrap_or_else(|e| panic!("{e}"));
         let mut rows = Vec::new();
-        for kind in PlannerKind::ALL {
+        for kind in PlannerId::builtins() {
             let r = match sc.state_dim() {
                 2 => rate::<2>(&sc, kind, runs),
                 3 => rate::<3>(&sc, kind, runs),
@@ -174,7 +168,7 @@ fn solve_rates(args: &[String]) {
         }
         let connect_all = rows
             .iter()
-            .any(|&(k, n)| k == PlannerKind::RrtConnect && n == runs);
+            .any(|&(k, n)| k == PlannerId::RRT_CONNECT && n == runs);
         for (k, n) in rows {
             if connect_all && f64::from(n) < 0.9 * f64::from(runs) {
                 broken.push(format!("{}: {k} {n}/{runs}", sc.name));

@@ -17,7 +17,7 @@ use std::process::{Command, Stdio};
 
 use planfig::experiment::solve;
 use planfig::export::native_arm::arm_text;
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::scene::Scene;
 use planfig::scene::robot::ARM_STEP_FRACTION;
 
@@ -51,7 +51,7 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-fn planfig_side<const N: usize>(sc: &Scene, kind: PlannerKind, runs: u32) -> Side {
+fn planfig_side<const N: usize>(sc: &Scene, kind: PlannerId, runs: u32) -> Side {
     let space = sc.arm_space::<N>();
     let (mut times, mut lengths, mut solved) = (Vec::new(), Vec::new(), 0);
     for run in 0..runs {
@@ -73,7 +73,7 @@ fn planfig_side<const N: usize>(sc: &Scene, kind: PlannerKind, runs: u32) -> Sid
     }
 }
 
-fn planfig_any(sc: &Scene, kind: PlannerKind, runs: u32) -> Side {
+fn planfig_any(sc: &Scene, kind: PlannerId, runs: u32) -> Side {
     match sc.state_dim() {
         2 => planfig_side::<2>(sc, kind, runs),
         3 => planfig_side::<3>(sc, kind, runs),
@@ -124,10 +124,7 @@ fn main() {
     let (mut runs, mut resolution) = (21u32, 0.03f64);
     let mut steps = vec!["0.3".to_string(), "scene".into(), "default".into()];
     let mut scenes: Vec<PathBuf> = Vec::new();
-    let mut planners = vec![
-        (PlannerKind::RrtConnect, "connect"),
-        (PlannerKind::Rrt, "rrt"),
-    ];
+    let mut planners = vec![(PlannerId::RRT_CONNECT, "connect"), (PlannerId::RRT, "rrt")];
     while let Some(a) = args.next() {
         match a.as_str() {
             "--bench" => {}
@@ -208,10 +205,7 @@ fn main() {
                 7 => arm_text(&sc, sc.arm_space::<7>().arm()),
                 n => panic!("{n} joints"),
             };
-            for (kind, which) in [
-                (PlannerKind::RrtConnect, "connect"),
-                (PlannerKind::Rrt, "rrt"),
-            ] {
+            for (kind, which) in [(PlannerId::RRT_CONNECT, "connect"), (PlannerId::RRT, "rrt")] {
                 let ours = planfig_any(&sc, kind, runs);
                 let theirs = ompl_side(&bin, &text, which, runs, resolution);
                 println!(

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use planfig::experiment::run_one;
 use planfig::planner::params::GOAL_BIAS;
-use planfig::planner::{BudgetFrom, PlanStatus, PlannerKind};
+use planfig::planner::{BudgetFrom, PlanStatus, PlannerId};
 use planfig::scene::{Scene, SceneError};
 
 fn load(rel: &str) -> Scene {
@@ -41,11 +41,7 @@ fn arm_scenes_default_to_ompls_goal_bias_and_budgets_from_the_first_solution() {
     let arm = parse(ARM).unwrap();
     assert_eq!(arm.planner.goal_bias, Some(GOAL_BIAS));
     assert_eq!(arm.planner.budget_from, Some(BudgetFrom::FirstSolution));
-    for kind in [
-        PlannerKind::Rrt,
-        PlannerKind::Improved,
-        PlannerKind::RrtStar,
-    ] {
+    for kind in [PlannerId::RRT, PlannerId::IMPROVED, PlannerId::RRT_STAR] {
         assert_eq!(arm.planner.goal_bias_for(kind), GOAL_BIAS, "{kind}");
     }
     // A scene's own values win.
@@ -59,7 +55,7 @@ fn arm_scenes_default_to_ompls_goal_bias_and_budgets_from_the_first_solution() {
     // improved, budgets from the start).
     let paper = load("scenes/paper-2d.toml");
     assert_eq!(paper.planner.goal_bias, None);
-    assert_eq!(paper.planner.goal_bias_for(PlannerKind::Rrt), 0.0);
+    assert_eq!(paper.planner.goal_bias_for(PlannerId::RRT), 0.0);
     assert_eq!(paper.planner.budget_from(), BudgetFrom::Start);
 }
 
@@ -88,7 +84,7 @@ fn short_budget(n: u64, from: &str) -> Scene {
 
 #[test]
 fn a_budget_from_the_first_solution_runs_on_until_a_solution_then_its_budget() {
-    for kind in [PlannerKind::RrtStar, PlannerKind::InformedRrtStar] {
+    for kind in [PlannerId::RRT_STAR, PlannerId::INFORMED_RRT_STAR] {
         let sc = short_budget(5, "first-solution");
         for run in 0..5 {
             let r = run_one(&sc, kind, run, 1);
@@ -121,7 +117,7 @@ fn a_budget_from_the_first_solution_still_ends_at_max_iterations() {
                 "[planner]\nbudget_from = \"first-solution\"\n",
             );
     let sc = Scene::parse(&text, Path::new("paper-2d.toml")).unwrap();
-    let r = run_one(&sc, PlannerKind::RrtStar, 0, 1);
+    let r = run_one(&sc, PlannerId::RRT_STAR, 0, 1);
     assert!(!r.success);
     assert_eq!(r.status, PlanStatus::MaxIterations);
     assert_eq!(r.iterations, 3);
@@ -133,11 +129,7 @@ fn the_untuned_small_step_arm_is_solved_by_rrt_and_improved() {
     // goal bias `rrt` solved 1 of 10 runs in 100,000 iterations. With the arm default every
     // run solves.
     let sc = load("benches/scenes/arm-6dof-small-step.toml");
-    for kind in [
-        PlannerKind::Rrt,
-        PlannerKind::Improved,
-        PlannerKind::RrtConnect,
-    ] {
+    for kind in [PlannerId::RRT, PlannerId::IMPROVED, PlannerId::RRT_CONNECT] {
         for run in 0..6 {
             let r = run_one(&sc, kind, run, sc.experiment.seed);
             assert!(r.success, "{kind} run {run}: {:?}", r.status);

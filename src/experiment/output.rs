@@ -11,6 +11,7 @@ use super::Results;
 use super::comparison::{ComparisonRow, comparisons_csv};
 use super::record::RunRow;
 use super::summary::{Metric, Stats, Summary};
+use crate::planner::Planners;
 
 /// `runs.csv` contents: one [`RunRow`] per run.
 pub fn runs_csv(results: &Results) -> Result<Vec<u8>> {
@@ -195,10 +196,22 @@ pub fn read_results(path: &Path) -> Result<Results> {
     if let Some(f) = &results.runs_file {
         let dir = path.parent().unwrap_or(Path::new("."));
         let file = dir.join(&f.path);
-        results.runs = super::stream::read_runs(&file, f)?;
+        results.runs = super::stream::read_runs(&file, f, &results.planners)?;
         super::verify::verify_runs(&results, &results.runs, &file)?;
     }
     Ok(results)
+}
+
+/// One JSON value of type `T` from the file `path` (a regular file of at most
+/// [`MAX_RESULTS_BYTES`]), parsed as it is read.
+fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
+    let mut file = crate::fsutil::open_regular(path, MAX_RESULTS_BYTES)?;
+    let parsed: serde_json::Result<T> =
+        serde_json::from_reader(std::io::BufReader::with_capacity(1 << 16, &mut file));
+    if file.exceeded() {
+        return Err(file.too_large().into());
+    }
+    parsed.with_context(|| format!("{}: not a planfig results file", path.display()))
 }
 
 /// Largest `results.json` accepted, in bytes (4 GiB): far above what a run embeds (at most
@@ -212,14 +225,15 @@ pub const MAX_RESULTS_BYTES: u64 = 4 << 30;
 /// never a FIFO or a device) of at most [`MAX_RESULTS_BYTES`], and it is parsed as it is
 /// read, never held whole in memory.
 pub fn read_results_header(path: &Path) -> Result<Results> {
-    let mut file = crate::fsutil::open_regular(path, MAX_RESULTS_BYTES)?;
-    let parsed: serde_json::Result<Results> =
-        serde_json::from_reader(std::io::BufReader::with_capacity(1 << 16, &mut file));
-    if file.exceeded() {
-        return Err(file.too_large().into());
+    // The planners first: the records' planner names are theirs (an imported "rrt" is not
+    // planfig's), whatever the order of the keys.
+    #[derive(serde::Deserialize)]
+    struct PlannersOnly {
+        #[serde(default = "Planners::builtins")]
+        planners: Planners,
     }
-    let results =
-        parsed.with_context(|| format!("{}: not a planfig results file", path.display()))?;
+    let planners = read_json::<PlannersOnly>(path)?.planners;
+    let results = planners.scope(|| read_json::<Results>(path))?;
     if let Some(f) = &results.runs_file
         && f.path != ResultFile::RunsJsonl.file_name()
     {
@@ -231,4 +245,54 @@ pub fn read_results_header(path: &Path) -> Result<Results> {
     }
     super::verify::verify(&results, path)?;
     Ok(results)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planner::{Declared, PlannerId, Stopping};
+
+    /// A saved result set whose planner is named like a built-in but is not one (an
+    /// imported OMPL `rrt`) reads back as its own planner, with its label and colour.
+    #[test]
+    fn a_declared_planner_named_like_a_builtin_reads_back_as_itself() {
+        let scene = crate::scene::Scene::parse(
+            "name = \"t\"\ndim = 2\nbounds = { min = [0.0, 0.0], max = [10.0, 10.0] }\n\
+             start = [1.0, 1.0]\ngoal = [9.0, 9.0]\n[experiment]\nruns = 1\nplanners = [\"rrt\"]\n",
+            Path::new("t.toml"),
+        )
+        .unwrap();
+        let theirs = PlannerId::intern(&Declared {
+            name: "rrt",
+            label: "geometric_RRT",
+            ompl_name: "RRT",
+            stream_id: 77,
+            color: 0x112233,
+            tree_color: (0x445566, 90),
+            stopping: Stopping::FirstSolution,
+        });
+        let mut record = crate::experiment::run_one(&scene, PlannerId::RRT, 0, 1);
+        record.planner = theirs;
+        let mut results = Results::new(
+            crate::experiment::Metadata::collect(1, false),
+            vec![scene],
+            vec![record],
+            vec![],
+        );
+        results.planners = crate::planner::Planners::of([theirs]);
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("results.json");
+        let json = result_files(&results).unwrap().remove(0).1;
+        std::fs::write(&path, &json).unwrap();
+        let back = read_results(&path).unwrap();
+        assert_eq!(back.runs[0].planner, theirs);
+        assert_eq!(back.runs[0].planner.label(), "geometric_RRT");
+        assert_eq!(back.summaries()[0].planner, theirs);
+        // Negative control: without the `planners` key the name is the built-in's.
+        let mut v: serde_json::Value = serde_json::from_slice(&json).unwrap();
+        v.as_object_mut().unwrap().remove("planners");
+        std::fs::write(&path, serde_json::to_vec(&v).unwrap()).unwrap();
+        let old = read_results(&path).unwrap();
+        assert_eq!(old.runs[0].planner, PlannerId::RRT);
+    }
 }
