@@ -78,10 +78,14 @@ fn per_iteration(n: u32) {
                 s.planner.budget_time_s = None;
                 let k = if iters > 1000 { n.div_ceil(4) } else { n };
                 let rs = runs(&s, planner, k);
-                let nodes = median(rs.iter().map(|r| r.tree_nodes as f64).collect());
+                let nodes = median(
+                    rs.iter()
+                        .map(|r| r.tree_nodes.unwrap_or(0) as f64)
+                        .collect(),
+                );
                 let us = median(
                     rs.iter()
-                        .map(|r| r.plan_time_s * 1e6 / r.iterations.max(1) as f64)
+                        .map(|r| r.plan_time_s * 1e6 / r.iterations.unwrap_or(0).max(1) as f64)
                         .collect(),
                 );
                 println!("| {name} | {planner} | {iters} | {nodes:.0} | {us:.2} |");
@@ -109,7 +113,11 @@ fn quality(n: u32) {
                 s.planner.budget_iterations = u64::MAX / 2;
                 s.planner.budget_time_s = Some(budget);
                 let rs = runs(&s, planner, if budget > 0.05 { n.div_ceil(4) } else { n });
-                let it = median(rs.iter().map(|r| r.iterations as f64).collect());
+                let it = median(
+                    rs.iter()
+                        .map(|r| r.iterations.unwrap_or(0) as f64)
+                        .collect(),
+                );
                 let len = median(rs.iter().filter_map(raw).collect());
                 rows.push((planner, budget, it, len));
                 all.extend(rs);
@@ -172,10 +180,14 @@ fn rrt_3d(n: u32) {
         for planner in [PlannerId::RRT, PlannerId::IMPROVED] {
             let rs = runs(&s, planner, n);
             let t = median(rs.iter().map(|r| r.plan_time_s).collect());
-            let it = median(rs.iter().map(|r| r.iterations as f64).collect());
+            let it = median(
+                rs.iter()
+                    .map(|r| r.iterations.unwrap_or(0) as f64)
+                    .collect(),
+            );
             let ns = median(
                 rs.iter()
-                    .map(|r| r.plan_time_s * 1e9 / r.iterations.max(1) as f64)
+                    .map(|r| r.plan_time_s * 1e9 / r.iterations.unwrap_or(0).max(1) as f64)
                     .collect(),
             );
             println!(

@@ -263,9 +263,29 @@ pub struct Scene {
     /// For a variant of a swept scene (`[sweep]`): its base scene and parameter values.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<sweep::Variant>,
+    /// For a scene imported from another tool's benchmark results (`planfig import-ompl`):
+    /// where it comes from. Such a scene has no geometry (`dim` 0, no bounds, start, goal or
+    /// obstacles), so it has no figures.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub imported: Option<ImportedScene>,
     /// The file it was read from.
     #[serde(skip)]
     pub source: PathBuf,
+}
+
+/// Where an imported scene comes from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImportedScene {
+    /// The input's format: `ompl-log` or `planner-arena-db`.
+    pub format: String,
+    /// The input file, as given.
+    pub file: String,
+    /// The experiment's name there.
+    pub experiment: String,
+    /// The straight-line start–goal distance, when the input says (a log planfig wrote).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub straight_line: Option<f64>,
 }
 
 /// The default length unit.
@@ -374,8 +394,12 @@ impl Scene {
         self.robot.as_ref().map_or(self.dim, robot::RobotSpec::dof)
     }
 
-    /// Straight-line distance from start to goal: a lower bound on any path's length.
+    /// Straight-line distance from start to goal: a lower bound on any path's length. An
+    /// imported scene's is the one its input gives, else NaN (unknown).
     pub fn straight_line(&self) -> f64 {
+        if let Some(i) = &self.imported {
+            return i.straight_line.unwrap_or(f64::NAN);
+        }
         self.start
             .iter()
             .zip(&self.goal)

@@ -53,7 +53,7 @@ fn verify<const N: usize>(scene: &Scene, r: &RunRecord) {
             r.run
         );
     }
-    assert!(p.smoothed_collision_free);
+    assert!(p.smoothed_collision_free.unwrap());
     let ee = p.ee_path_smoothed.as_ref().expect("end-effector path");
     assert_eq!(ee.len(), p.path_smoothed.len());
     assert_eq!(ee[0].len(), scene.dim);

@@ -45,7 +45,7 @@ fn synthetic(r: &mut RunRecord, planner: PlannerId, run: u32) {
         r.first_solution_length = None;
     } else {
         let p = r.path.as_mut().expect("the real run solved");
-        p.path_nodes_pruned = nodes;
+        p.path_nodes_pruned = Some(nodes);
         p.length_smoothed = length + 0.01 * i;
         r.first_solution_time_s = Some(0.5 * time);
     }

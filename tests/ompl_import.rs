@@ -8,6 +8,8 @@
 //! (`.venv-ompl`, required when `PLANFIG_REQUIRE_OMPL=1`) the fixtures are also made afresh
 //! and checked the same way.
 
+#[path = "ompl_import/cli.rs"]
+mod cli;
 mod common;
 #[path = "ompl_import/malformed.rs"]
 mod malformed;
@@ -18,20 +20,20 @@ use std::process::Command;
 use planfig::experiment::summary::median_of_sorted;
 use planfig::import::ompl::{self, Experiment, Planner, Run, Sink, Value};
 
-fn fixtures() -> PathBuf {
+pub fn fixtures() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/ompl_import")
 }
 
 /// What the tests count per experiment × planner.
 #[derive(Debug, Default, Clone, PartialEq)]
-struct Counted {
-    experiment: String,
-    planner: String,
-    runs: u64,
+pub struct Counted {
+    pub experiment: String,
+    pub planner: String,
+    pub runs: u64,
     /// Solved and not approximate.
-    successes: u64,
-    times: Vec<f64>,
-    progress_samples: u64,
+    pub successes: u64,
+    pub times: Vec<f64>,
+    pub progress_samples: u64,
 }
 
 #[derive(Default)]
@@ -82,7 +84,7 @@ fn count(path: &Path) -> Vec<Counted> {
     c.blocks
 }
 
-fn median(v: &[f64]) -> f64 {
+pub fn median(v: &[f64]) -> f64 {
     let mut v = v.to_vec();
     v.sort_by(f64::total_cmp);
     median_of_sorted(&v)
@@ -90,7 +92,7 @@ fn median(v: &[f64]) -> f64 {
 
 /// Per experiment × planner in the database, straight from SQL: run count, successes
 /// (`solved` and not `approximate_solution`), every `time`, and progress rows.
-fn from_sql(db: &Path) -> Vec<Counted> {
+pub fn from_sql(db: &Path) -> Vec<Counted> {
     let c = rusqlite::Connection::open(db).unwrap();
     let mut st = c
         .prepare(
@@ -155,7 +157,7 @@ fn assert_matches(logs: &[PathBuf], db: &Path) {
     }
 }
 
-fn fixture_logs(dir: &Path) -> Vec<PathBuf> {
+pub fn fixture_logs(dir: &Path) -> Vec<PathBuf> {
     vec![
         dir.join("circles2d.open.log"),
         dir.join("circles2d.walled-in.log"),

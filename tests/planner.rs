@@ -76,7 +76,8 @@ fn every_planner_solves_every_shipped_scene_for_100_seeds() {
                 assert!(
                     r.success,
                     "{} {planner} seed {seed} failed after {} iterations",
-                    scene.name, r.iterations
+                    scene.name,
+                    r.iterations.unwrap()
                 );
                 assert!(
                     trace_is_monotone(&r.cost_trace),
@@ -93,7 +94,7 @@ fn every_planner_solves_every_shipped_scene_for_100_seeds() {
                     p.length_raw
                 );
                 assert!(
-                    p.smoothed_collision_free,
+                    p.smoothed_collision_free.unwrap(),
                     "{} {planner} seed {seed}",
                     scene.name
                 );
@@ -107,14 +108,14 @@ fn every_planner_solves_every_shipped_scene_for_100_seeds() {
                 let sm = &p.path_smoothed;
                 assert_eq!(sm.first().unwrap(), &scene.start);
                 assert_eq!(sm.last().unwrap(), &scene.goal);
-                let (lr, lp, ls) = (p.length_raw, p.length_pruned, p.length_smoothed);
+                let (lr, lp, ls) = (p.length_raw, p.length_pruned.unwrap(), p.length_smoothed);
                 let sl = scene.straight_line();
                 assert!(lp <= lr + 1e-9 && ls <= lp + 1e-9, "{lr} {lp} {ls}");
                 assert!(ls >= sl - 1e-9, "no path is shorter than the straight line");
                 assert!(p.min_clearance.unwrap() > 0.0);
                 // No path is shorter than the exact optimum (2D) or the straight line.
                 if let Some(opt) = &optimum {
-                    for l in [p.length_raw, p.length_pruned, p.length_smoothed] {
+                    for l in [p.length_raw, p.length_pruned.unwrap(), p.length_smoothed] {
                         assert!(
                             l >= opt.length - 1e-9 * opt.length,
                             "{} {planner} seed {seed}: {l} is shorter than the optimum {}",
@@ -304,11 +305,11 @@ fn mean_smoothed(scene: &Scene, post: Vec<PostStage>, runs: u32) -> f64 {
         .map(|run| {
             let r = run_one(&s, PlannerId::RRT, run, s.experiment.seed);
             let p = r.path.expect("standard RRT solves paper-2d");
-            assert!(p.smoothed_collision_free);
+            assert!(p.smoothed_collision_free.unwrap());
             assert!(polyline_free(&s, &p.path_smoothed));
             assert_eq!(p.length_shortcut.is_some(), shortcut);
             if let Some(l) = p.length_shortcut {
-                assert!(l <= p.length_pruned + 1e-9);
+                assert!(l <= p.length_pruned.unwrap() + 1e-9);
             }
             p.length_smoothed
         })
@@ -340,7 +341,7 @@ fn improved_needs_fewer_tree_nodes_than_standard() {
     for scene in shipped() {
         let mean = |p| {
             (0..50)
-                .map(|r| experiment::run_one(&scene, p, r, 1).tree_nodes as f64)
+                .map(|r| experiment::run_one(&scene, p, r, 1).tree_nodes.unwrap() as f64)
                 .sum::<f64>()
                 / 50.0
         };

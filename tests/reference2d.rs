@@ -267,8 +267,8 @@ fn paper_map_optimum_bounds_every_rrt_path() {
     for planner in PlannerId::builtins() {
         for seed in 0..10 {
             let m = run_one(&scene, planner, 0, seed).path.expect("solved");
-            let mut lengths = vec![m.length_raw, m.length_pruned];
-            if m.smoothed_collision_free {
+            let mut lengths = vec![m.length_raw, m.length_pruned.unwrap()];
+            if m.smoothed_collision_free.unwrap() {
                 lengths.push(m.length_smoothed);
             }
             for l in lengths {

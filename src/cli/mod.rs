@@ -7,6 +7,7 @@ mod diff;
 mod export_ompl;
 pub mod figures;
 mod generate;
+mod import_ompl;
 mod merge;
 pub mod output;
 mod render;
@@ -46,6 +47,8 @@ enum Command {
     Diff(diff::DiffArgs),
     /// Write one OMPL benchmark log per scene (for ompl_benchmark_statistics.py).
     ExportOmpl(export_ompl::ExportOmplArgs),
+    /// Turn OMPL benchmark logs and Planner Arena databases into a results folder.
+    ImportOmpl(import_ompl::ImportOmplArgs),
     /// Generate a scene file (a seeded random forest of obstacles).
     Gen(generate::GenArgs),
     /// Put the output folders of a sharded run (`run --shard`) back together.
@@ -161,6 +164,7 @@ pub fn run() -> Result<ExitCode> {
         Command::Render(args) => render::run(&args),
         Command::Diff(args) => diff::run(&args),
         Command::ExportOmpl(args) => export_ompl::run(&args),
+        Command::ImportOmpl(args) => import_ompl::run(&args),
         Command::Gen(args) => generate::gen_scene(&args),
         Command::Merge(args) => merge::run(&args),
     }

@@ -27,6 +27,76 @@ pub struct Metadata {
     /// the shards together and clears it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<super::shard::ShardInfo>,
+    /// Set for imported results (`planfig import-ompl`): where the runs were made.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<Source>,
+}
+
+/// Where imported results come from: the first experiment's machine, library version and
+/// date, and every experiment read.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Source {
+    /// The machine the first experiment ran on (its `Running on` host).
+    pub machine: String,
+    /// The library and version that wrote it, as Planner Arena shows them (`OMPL 2.0.1`).
+    pub ompl_version: String,
+    /// When it started, as written.
+    pub date: String,
+    /// Every experiment read, in input order.
+    pub experiments: Vec<SourceExperiment>,
+}
+
+/// One imported experiment, as its input describes it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SourceExperiment {
+    /// The input file, as given.
+    pub file: String,
+    /// `ompl-log` or `planner-arena-db`.
+    pub format: String,
+    /// The experiment's name there.
+    pub experiment: String,
+    /// The planfig scene it became.
+    pub scene: String,
+    /// The library that wrote it (`OMPL`, `MoveIt!`, `planfig`).
+    pub library: String,
+    /// Its version.
+    pub version: String,
+    /// The machine (`Running on`).
+    pub machine: String,
+    /// The CPU information text, when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cpuinfo: Option<String>,
+    /// When it started.
+    pub date: String,
+    /// The random seed, as written.
+    pub seed: String,
+    /// Seconds per run.
+    pub time_limit_s: Option<f64>,
+    /// Megabytes per run.
+    pub memory_limit_mb: Option<f64>,
+    /// Runs per planner, when given.
+    pub run_count: Option<i64>,
+    /// Seconds spent to collect the data.
+    pub total_time_s: Option<f64>,
+    /// The setup text.
+    pub setup: String,
+    /// The experiment properties.
+    pub properties: std::collections::BTreeMap<String, serde_json::Value>,
+    /// Its planners: OMPL's name as written, planfig's name, and the common properties.
+    pub planners: Vec<SourcePlanner>,
+}
+
+/// One planner of an imported experiment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SourcePlanner {
+    /// The name as written (`geometric_RRTConnect`).
+    pub ompl_name: String,
+    /// planfig's name (`rrtconnect`).
+    pub name: String,
+    /// Its common properties, `name = value` as written.
+    pub settings: Vec<String>,
+    /// Its runs in this experiment.
+    pub runs: u64,
 }
 
 /// The machine class, for honest timing comparisons.
@@ -54,6 +124,7 @@ impl Metadata {
             threads,
             time_limited,
             shard: None,
+            source: None,
         }
     }
 }

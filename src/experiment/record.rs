@@ -22,12 +22,15 @@ pub struct RunRecord {
     pub success: bool,
     /// Why the planner stopped: `solved`, `max_iterations` or `max_time`.
     pub status: PlanStatus,
-    /// Samples drawn.
-    pub iterations: u64,
-    /// Nodes in the tree at the end (goal included on success).
-    pub tree_nodes: usize,
-    /// Segment collision tests (planning and pruning).
-    pub collision_checks: u64,
+    /// Samples drawn (absent for an imported run whose log does not say).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<u64>,
+    /// Nodes in the tree at the end (goal included on success); absent when not known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tree_nodes: Option<usize>,
+    /// Segment collision tests (planning and pruning); absent when not known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub collision_checks: Option<u64>,
     /// Tree growth time, seconds.
     pub plan_time_s: f64,
     /// Pruning and smoothing time, seconds.
@@ -46,30 +49,42 @@ pub struct RunRecord {
     /// The arm's number of joints, for arm scenes (whose paths are joint vectors).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robot_dof: Option<usize>,
+    /// An imported run's other properties, by name (`planfig import-ompl`).
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub extra: std::collections::BTreeMap<String, serde_json::Value>,
 }
 
 /// The path of a successful run and what was measured on it. Lengths are in the scene's
 /// units.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PathMetrics {
-    /// Nodes of the raw tree path, start and goal included.
-    pub path_nodes_raw: usize,
-    /// Nodes of the pruned path (the paper's "number of path nodes").
-    pub path_nodes_pruned: usize,
+    /// Nodes of the raw tree path, start and goal included (absent when not known: an
+    /// imported run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub path_nodes_raw: Option<usize>,
+    /// Nodes of the pruned path (the paper's "number of path nodes"); absent when not known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub path_nodes_pruned: Option<usize>,
     /// Length of the raw tree path.
     pub length_raw: f64,
-    /// Length of the pruned polyline.
-    pub length_pruned: f64,
+    /// Length of the pruned polyline; absent when not known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length_pruned: Option<f64>,
     /// Length after the shortcut stage; `null` when the stage is off.
     pub length_shortcut: Option<f64>,
     /// Exact length of the smoothed B-spline (or of the polyline on fallback).
     pub length_smoothed: f64,
-    /// Every sampled segment of `path_smoothed` was verified free.
-    pub smoothed_collision_free: bool,
-    /// Control points inserted to repair colliding spans.
-    pub smoothing_repairs: u32,
-    /// Smoothing could not be repaired; `path_smoothed` is the pruned polyline.
-    pub smoothing_fallback: bool,
+    /// Every sampled segment of `path_smoothed` was verified free (absent when not known:
+    /// an imported run, verified by the tool that made it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub smoothed_collision_free: Option<bool>,
+    /// Control points inserted to repair colliding spans; absent when not known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub smoothing_repairs: Option<u32>,
+    /// Smoothing could not be repaired; `path_smoothed` is the pruned polyline. Absent when
+    /// not known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub smoothing_fallback: Option<bool>,
     /// Smallest distance from the smoothed path to an obstacle (not inflated); `None`
     /// when the map has no obstacles.
     pub min_clearance: Option<f64>,
@@ -127,11 +142,11 @@ pub struct RunRow<'a> {
     /// Why the planner stopped.
     pub status: PlanStatus,
     /// Samples drawn.
-    pub iterations: u64,
+    pub iterations: Option<u64>,
     /// Tree nodes.
-    pub tree_nodes: usize,
+    pub tree_nodes: Option<usize>,
     /// Segment collision tests.
-    pub collision_checks: u64,
+    pub collision_checks: Option<u64>,
     /// Tree growth time, seconds.
     pub plan_time_s: f64,
     /// Post-processing time, seconds.
@@ -189,15 +204,15 @@ impl<'a> RunRow<'a> {
             time_s: r.time_s,
             first_solution_time_s: r.first_solution_time_s,
             first_solution_length: r.first_solution_length,
-            path_nodes_raw: p.map(|p| p.path_nodes_raw),
-            path_nodes_pruned: p.map(|p| p.path_nodes_pruned),
+            path_nodes_raw: p.and_then(|p| p.path_nodes_raw),
+            path_nodes_pruned: p.and_then(|p| p.path_nodes_pruned),
             length_raw: p.map(|p| p.length_raw),
-            length_pruned: p.map(|p| p.length_pruned),
+            length_pruned: p.and_then(|p| p.length_pruned),
             length_shortcut: p.and_then(|p| p.length_shortcut),
             length_smoothed: p.map(|p| p.length_smoothed),
-            smoothed_collision_free: p.map(|p| p.smoothed_collision_free),
-            smoothing_repairs: p.map(|p| p.smoothing_repairs),
-            smoothing_fallback: p.map(|p| p.smoothing_fallback),
+            smoothed_collision_free: p.and_then(|p| p.smoothed_collision_free),
+            smoothing_repairs: p.and_then(|p| p.smoothing_repairs),
+            smoothing_fallback: p.and_then(|p| p.smoothing_fallback),
             min_clearance: p.and_then(|p| p.min_clearance),
             straight_line,
             reference_length: reference,

@@ -24,10 +24,11 @@ pub fn best_found<'a>(runs: impl Iterator<Item = &'a RunRecord>) -> Option<Refer
     for r in runs {
         let Some(p) = &r.path else { continue };
         for (len, pts) in [
-            (p.length_smoothed, &p.path_smoothed),
+            (Some(p.length_smoothed), &p.path_smoothed),
             (p.length_pruned, &p.path_pruned),
-            (p.length_raw, &p.path_raw),
+            (Some(p.length_raw), &p.path_raw),
         ] {
+            let Some(len) = len else { continue };
             if best.as_ref().is_none_or(|b| len < b.length) {
                 best = Some(Reference {
                     length: len,

@@ -107,9 +107,9 @@ pub fn run_in<const D: usize>(
         seed,
         success: false,
         status: outcome.status,
-        iterations: outcome.iterations,
-        tree_nodes: outcome.tree_nodes(),
-        collision_checks: outcome.collision_checks,
+        iterations: Some(outcome.iterations),
+        tree_nodes: Some(outcome.tree_nodes()),
+        collision_checks: Some(outcome.collision_checks + post.as_ref().map_or(0, |p| p.checks)),
         plan_time_s,
         post_time_s: 0.0,
         time_s: plan_time_s,
@@ -118,30 +118,30 @@ pub fn run_in<const D: usize>(
         cost_trace: outcome.cost_trace.clone(),
         path: None,
         robot_dof: scene.robot.as_ref().map(|r| r.dof()),
+        extra: Default::default(),
     };
     if let (Some(raw), Some(post)) = (&outcome.path, post) {
         let PostProcessed {
             pruned,
             shortcut,
             smoothed,
-            checks,
+            ..
         } = post;
-        record.collision_checks += checks;
         record.post_time_s = post_time_s;
         record.time_s = plan_time_s + post_time_s;
         let clearance = world.min_clearance(&smoothed.points);
         let ee = world.workspace_trace(&smoothed.points);
         record.success = true;
         record.path = Some(PathMetrics {
-            path_nodes_raw: raw.len(),
-            path_nodes_pruned: pruned.len(),
+            path_nodes_raw: Some(raw.len()),
+            path_nodes_pruned: Some(pruned.len()),
             length_raw: polyline_length(raw),
-            length_pruned: polyline_length(&pruned),
+            length_pruned: Some(polyline_length(&pruned)),
             length_shortcut: shortcut.as_deref().map(polyline_length),
             length_smoothed: smoothed.length,
-            smoothed_collision_free: smoothed.collision_free,
-            smoothing_repairs: smoothed.repairs,
-            smoothing_fallback: smoothed.fallback,
+            smoothed_collision_free: Some(smoothed.collision_free),
+            smoothing_repairs: Some(smoothed.repairs),
+            smoothing_fallback: Some(smoothed.fallback),
             min_clearance: clearance.is_finite().then_some(clearance),
             path_raw: to_vecs(raw),
             path_pruned: to_vecs(&pruned),

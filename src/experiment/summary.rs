@@ -200,12 +200,12 @@ impl Metric {
             Metric::TimeS => Some(r.time_s),
             Metric::PlanTimeS => Some(r.plan_time_s),
             Metric::PostTimeS => Some(r.post_time_s),
-            Metric::Iterations => Some(r.iterations as f64),
-            Metric::TreeNodes => Some(r.tree_nodes as f64),
-            Metric::PathNodesRaw => p.map(|p| p.path_nodes_raw as f64),
-            Metric::PathNodesPruned => p.map(|p| p.path_nodes_pruned as f64),
+            Metric::Iterations => r.iterations.map(|n| n as f64),
+            Metric::TreeNodes => r.tree_nodes.map(|n| n as f64),
+            Metric::PathNodesRaw => p.and_then(|p| p.path_nodes_raw).map(|n| n as f64),
+            Metric::PathNodesPruned => p.and_then(|p| p.path_nodes_pruned).map(|n| n as f64),
             Metric::LengthRaw => p.map(|p| p.length_raw),
-            Metric::LengthPruned => p.map(|p| p.length_pruned),
+            Metric::LengthPruned => p.and_then(|p| p.length_pruned),
             Metric::LengthShortcut => p.and_then(|p| p.length_shortcut),
             Metric::LengthSmoothed => p.map(|p| p.length_smoothed),
             Metric::FirstSolutionTimeS => r.first_solution_time_s,
@@ -286,11 +286,19 @@ pub fn summarize(
         },
         invalid_smoothed: runs
             .iter()
-            .filter(|r| r.path.as_ref().is_some_and(|p| !p.smoothed_collision_free))
+            .filter(|r| {
+                r.path
+                    .as_ref()
+                    .is_some_and(|p| p.smoothed_collision_free == Some(false))
+            })
             .count(),
         smoothing_fallbacks: runs
             .iter()
-            .filter(|r| r.path.as_ref().is_some_and(|p| p.smoothing_fallback))
+            .filter(|r| {
+                r.path
+                    .as_ref()
+                    .is_some_and(|p| p.smoothing_fallback == Some(true))
+            })
             .count(),
         straight_line,
         reference_length: reference.map(|r| r.length),

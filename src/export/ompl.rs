@@ -48,6 +48,10 @@ use text::{block, coords, ompl_date, one_word};
 
 /// OMPL's `ompl::base::PlannerStatus::TIMEOUT`.
 pub const TIMEOUT: u8 = 4;
+/// OMPL's `ompl::base::PlannerStatus::UNKNOWN`.
+pub const UNKNOWN_STATUS: u8 = 0;
+/// OMPL's `ompl::base::PlannerStatus::APPROXIMATE_SOLUTION`.
+pub const APPROXIMATE_SOLUTION: u8 = 5;
 /// OMPL's `ompl::base::PlannerStatus::EXACT_SOLUTION`.
 pub const EXACT_SOLUTION: u8 = 6;
 

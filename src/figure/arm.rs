@@ -184,7 +184,10 @@ pub fn arm_planner_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) 
             p.length_smoothed, scene.units
         ));
     } else {
-        subtitle.push_str(&format!("no path in {} iterations", r.iterations));
+        subtitle.push_str(&format!(
+            "no path in {} iterations",
+            super::build::known(r.iterations)
+        ));
     }
     add_poses(scene, &arm, style, &mut items, &mut legend);
     lay.figure(

@@ -237,19 +237,24 @@ pub(super) fn points(path: &[Vec<f64>]) -> Vec<P3> {
     path.iter().map(|p| p3(p)).collect()
 }
 
+/// A count for captions: `?` when the record does not know it (an imported run).
+pub(super) fn known<T: std::fmt::Display>(v: Option<T>) -> String {
+    v.map_or_else(|| "?".to_string(), |v| v.to_string())
+}
+
 pub(super) fn fmt_metrics(r: &crate::experiment::RunRecord, units: &str) -> String {
     match &r.path {
         Some(p) => format!(
             "{}: smoothed {:.2} {units}, {} path nodes, {} tree nodes",
             r.planner.label(),
             p.length_smoothed,
-            p.path_nodes_pruned,
-            r.tree_nodes
+            known(p.path_nodes_pruned),
+            known(r.tree_nodes)
         ),
         None => format!(
             "{}: no path in {} iterations",
             r.planner.label(),
-            r.iterations
+            known(r.iterations)
         ),
     }
 }
@@ -330,7 +335,7 @@ pub fn planner_figure(
             swatch: Swatch::Line(Rgba::hex(0x222222), raw_w),
         });
         legend.push(LegendEntry {
-            label: format!("Pruned nodes ({})", p.path_nodes_pruned),
+            label: format!("Pruned nodes ({})", known(p.path_nodes_pruned)),
             swatch: Swatch::Marker(planner_color(planner), MarkerShape::Circle),
         });
         legend.push(LegendEntry {

@@ -20,8 +20,10 @@
 //! database made from it read the same. Values `nan`, `inf` and `-inf` are missing values,
 //! as the script stores them (`NULL`).
 
+pub mod build;
 pub mod db;
 pub mod log;
+pub mod mapping;
 pub mod names;
 mod value;
 

@@ -75,6 +75,12 @@ pub enum PlanStatus {
     MaxIterations,
     /// The time limit (`max_time_s`, or `budget_time_s`) ended the query without a path.
     MaxTime,
+    /// An imported run that found only an approximate solution (OMPL's `approximate
+    /// solution`): not a success.
+    Approximate,
+    /// An imported run that ended without a solution for another reason than a limit
+    /// (OMPL's status, kept in the record's `extra`, says which).
+    Failed,
 }
 
 /// The first solution of a query.

@@ -185,18 +185,33 @@ fn scenes(out: &mut String, d: &ReportData) {
     out.push_str("<section id=\"scenes\"><h2>Scenes: figures and charts</h2>");
     for sc in &d.results.scenes {
         let name = escape(&sc.name);
-        let _ = write!(
-            out,
-            "<article id=\"scene-{name}\"><h3>{}</h3><p class=\"meta\"><code>{name}</code> · {}D · {} \
-             obstacle(s) · start {:?} → goal {:?} · straight line {:.2} {}</p>",
-            escape(&sc.title),
-            sc.dim,
-            sc.obstacles.len(),
-            sc.start,
-            sc.goal,
-            sc.straight_line(),
-            escape(sc.path_units())
-        );
+        if let Some(i) = &sc.imported {
+            let _ = write!(
+                out,
+                "<article id=\"scene-{name}\"><h3>{}</h3><p class=\"meta\"><code>{name}</code> · \
+                 imported from {} (experiment {}, {}). <strong>No figures:</strong> an OMPL \
+                 benchmark log or Planner Arena database records measurements, not the scene's \
+                 geometry, trees or paths, so there is nothing to draw; the charts and tables \
+                 below are the imported runs'.</p>",
+                escape(&sc.title),
+                escape(&i.file),
+                escape(&i.experiment),
+                escape(&i.format)
+            );
+        } else {
+            let _ = write!(
+                out,
+                "<article id=\"scene-{name}\"><h3>{}</h3><p class=\"meta\"><code>{name}</code> · {}D · {} \
+                 obstacle(s) · start {:?} → goal {:?} · straight line {:.2} {}</p>",
+                escape(&sc.title),
+                sc.dim,
+                sc.obstacles.len(),
+                sc.start,
+                sc.goal,
+                sc.straight_line(),
+                escape(sc.path_units())
+            );
+        }
         // One image per figure: PNG when both formats were drawn.
         let mut figs: Vec<&FigureFile> = Vec::new();
         for f in d.figures.iter().filter(|f| f.id.scene == sc.name) {
@@ -230,7 +245,7 @@ fn scenes(out: &mut String, d: &ReportData) {
                 );
             }
             out.push_str("</div>");
-        } else {
+        } else if sc.imported.is_none() {
             out.push_str("<p class=\"meta\">No figures for this scene (run <code>planfig figures</code>).</p>");
         }
         out.push_str("<div class=\"charts\">");

@@ -52,6 +52,9 @@ impl Scene {
             item: item.into(),
             problem,
         };
+        if self.imported.is_some() {
+            return self.revalidate_imported(file);
+        }
         let base = match &self.sweep {
             Some(v) => {
                 if !valid_scene_name(&self.name) || !self.name.starts_with(&format!("{}@", v.base))
@@ -96,5 +99,45 @@ impl Scene {
         };
         let scene = validate_with(raw, self.map.clone(), file)?;
         check_file_names(file, &self.name, &scene.experiment.planners)
+    }
+
+    /// An imported scene: a valid name and no geometry at all.
+    fn revalidate_imported(&self, file: &Path) -> Result<(), SceneError> {
+        let invalid = |item: &str, problem: &str| SceneError::Invalid {
+            path: file.to_path_buf(),
+            item: item.into(),
+            problem: problem.into(),
+        };
+        if !super::valid_name(&self.name) {
+            return Err(invalid("name", "must match [a-z0-9][a-z0-9-]*"));
+        }
+        let empty = self.dim == 0
+            && self.bounds_min.is_empty()
+            && self.bounds_max.is_empty()
+            && self.start.is_empty()
+            && self.goal.is_empty()
+            && self.obstacles.is_empty()
+            && self.map.is_none()
+            && self.robot.is_none()
+            && self.sweep.is_none();
+        if !empty {
+            return Err(invalid(
+                "imported",
+                "an imported scene has no geometry (dim 0, no bounds, start, goal, obstacles, \
+                 map or robot)",
+            ));
+        }
+        if self
+            .imported
+            .as_ref()
+            .and_then(|i| i.straight_line)
+            .is_some_and(|l| !(l.is_finite() && l >= 0.0))
+        {
+            return Err(invalid(
+                "imported.straight_line",
+                "must be a finite number ≥ 0",
+            ));
+        }
+        check_file_names(file, &self.name, &self.experiment.planners)
     }
 }

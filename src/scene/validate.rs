@@ -441,6 +441,7 @@ pub(super) fn validate_with(
         map,
         robot: raw.robot,
         sweep: None,
+        imported: None,
         source: path.to_path_buf(),
     };
     if scene.robot.is_some() {

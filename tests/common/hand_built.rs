@@ -54,9 +54,9 @@ pub fn record(
         } else {
             PlanStatus::MaxIterations
         },
-        iterations: 10,
-        tree_nodes: 11,
-        collision_checks: 20,
+        iterations: Some(10),
+        tree_nodes: Some(11),
+        collision_checks: Some(20),
         plan_time_s: time_s * 0.75,
         post_time_s: time_s * 0.25,
         time_s,
@@ -64,15 +64,15 @@ pub fn record(
         first_solution_length: path.map(|(_, l)| l + 20.0),
         cost_trace: vec![],
         path: path.map(|(n, l)| PathMetrics {
-            path_nodes_raw: n + 3,
-            path_nodes_pruned: n,
+            path_nodes_raw: Some(n + 3),
+            path_nodes_pruned: Some(n),
             length_raw: l + 20.0,
-            length_pruned: l + 1.0,
+            length_pruned: Some(l + 1.0),
             length_shortcut: None,
             length_smoothed: l,
-            smoothed_collision_free: true,
-            smoothing_repairs: 0,
-            smoothing_fallback: false,
+            smoothed_collision_free: Some(true),
+            smoothing_repairs: Some(0),
+            smoothing_fallback: Some(false),
             min_clearance: Some(1.0),
             path_raw: vec![],
             path_pruned: vec![],
@@ -81,6 +81,7 @@ pub fn record(
             ee_length_smoothed: None,
         }),
         robot_dof: None,
+        extra: Default::default(),
     }
 }
 
@@ -121,6 +122,7 @@ pub fn hand_built() -> Results {
             threads: 1,
             time_limited: false,
             shard: None,
+            source: None,
         },
         scenes,
         runs,

@@ -48,8 +48,8 @@ impl Counts {
             self.successes += 1;
         }
         if let Some(p) = &r.path {
-            self.invalid_smoothed += usize::from(!p.smoothed_collision_free);
-            self.smoothing_fallbacks += usize::from(p.smoothing_fallback);
+            self.invalid_smoothed += usize::from(p.smoothed_collision_free == Some(false));
+            self.smoothing_fallbacks += usize::from(p.smoothing_fallback == Some(true));
             if let Some(c) = p.min_clearance {
                 self.min_clearance = Some(self.min_clearance.map_or(c, |m| m.min(c)));
             }
@@ -257,9 +257,9 @@ mod tests {
             } else {
                 PlanStatus::MaxIterations
             },
-            iterations: (v.abs() * 7.0) as u64,
-            tree_nodes: (v.abs() * 3.0) as usize,
-            collision_checks: 0,
+            iterations: Some((v.abs() * 7.0) as u64),
+            tree_nodes: Some((v.abs() * 3.0) as usize),
+            collision_checks: Some(0),
             plan_time_s: v.abs() * 1e-6,
             post_time_s: 0.0,
             time_s: v.abs() * 1e-6,
@@ -267,15 +267,15 @@ mod tests {
             first_solution_length: success.then_some(v),
             cost_trace: Vec::new(),
             path: success.then(|| crate::experiment::PathMetrics {
-                path_nodes_raw: 3,
-                path_nodes_pruned: 2,
+                path_nodes_raw: Some(3),
+                path_nodes_pruned: Some(2),
                 length_raw: v + 1.0,
-                length_pruned: v + 0.5,
+                length_pruned: Some(v + 0.5),
                 length_shortcut: None,
                 length_smoothed: v,
-                smoothed_collision_free: true,
-                smoothing_repairs: 0,
-                smoothing_fallback: false,
+                smoothed_collision_free: Some(true),
+                smoothing_repairs: Some(0),
+                smoothing_fallback: Some(false),
                 min_clearance: Some(v / 10.0),
                 path_raw: Vec::new(),
                 path_pruned: Vec::new(),
@@ -284,6 +284,7 @@ mod tests {
                 ee_length_smoothed: None,
             }),
             robot_dof: None,
+            extra: Default::default(),
         }
     }
 

@@ -29,6 +29,8 @@ pub fn status_index(status: PlanStatus) -> u8 {
     match status {
         PlanStatus::Solved => super::EXACT_SOLUTION,
         PlanStatus::MaxIterations | PlanStatus::MaxTime => super::TIMEOUT,
+        PlanStatus::Approximate => super::APPROXIMATE_SOLUTION,
+        PlanStatus::Failed => super::UNKNOWN_STATUS,
     }
 }
 
@@ -58,7 +60,7 @@ pub(super) const RUN_PROPERTIES: &[RunProperty] = &[
     },
     RunProperty {
         name: "collision checks INTEGER",
-        value: |r| Some(r.collision_checks.to_string()),
+        value: |r| r.collision_checks.map(|n| n.to_string()),
     },
     // The tree path is made of collision-checked edges: correct by construction.
     RunProperty {
@@ -75,21 +77,21 @@ pub(super) const RUN_PROPERTIES: &[RunProperty] = &[
     },
     RunProperty {
         name: "graph states INTEGER",
-        value: |r| Some(r.tree_nodes.to_string()),
+        value: |r| r.tree_nodes.map(|n| n.to_string()),
     },
     RunProperty {
         name: "iterations INTEGER",
-        value: |r| Some(r.iterations.to_string()),
+        value: |r| r.iterations.map(|n| n.to_string()),
     },
     RunProperty {
         name: "pruned solution length REAL",
-        value: |r| r.path.as_ref().map(|p| real(p.length_pruned)),
+        value: |r| r.path.as_ref()?.length_pruned.map(real),
     },
     RunProperty {
         name: "pruned solution segments INTEGER",
         value: |r| {
             let p = r.path.as_ref()?;
-            Some(p.path_nodes_pruned.saturating_sub(1).to_string())
+            Some(p.path_nodes_pruned?.saturating_sub(1).to_string())
         },
     },
     RunProperty {
@@ -106,7 +108,7 @@ pub(super) const RUN_PROPERTIES: &[RunProperty] = &[
     },
     RunProperty {
         name: "simplified correct solution BOOLEAN",
-        value: |r| r.path.as_ref().map(|p| boolean(p.smoothed_collision_free)),
+        value: |r| r.path.as_ref()?.smoothed_collision_free.map(boolean),
     },
     // No obstacles: infinite clearance (`inf`, stored as NULL).
     RunProperty {
@@ -124,16 +126,17 @@ pub(super) const RUN_PROPERTIES: &[RunProperty] = &[
         name: "simplified solution segments INTEGER",
         value: |r| {
             let p = r.path.as_ref()?;
-            Some(p.path_smoothed.len().saturating_sub(1).to_string())
+            // Unknown when the point list was not kept.
+            (!p.path_smoothed.is_empty()).then(|| (p.path_smoothed.len() - 1).to_string())
         },
     },
     RunProperty {
         name: "smoothing fallback BOOLEAN",
-        value: |r| r.path.as_ref().map(|p| boolean(p.smoothing_fallback)),
+        value: |r| r.path.as_ref()?.smoothing_fallback.map(boolean),
     },
     RunProperty {
         name: "smoothing repairs INTEGER",
-        value: |r| r.path.as_ref().map(|p| p.smoothing_repairs.to_string()),
+        value: |r| r.path.as_ref()?.smoothing_repairs.map(|n| n.to_string()),
     },
     RunProperty {
         name: "solution length REAL",
@@ -143,7 +146,7 @@ pub(super) const RUN_PROPERTIES: &[RunProperty] = &[
         name: "solution segments INTEGER",
         value: |r| {
             let p = r.path.as_ref()?;
-            Some(p.path_nodes_raw.saturating_sub(1).to_string())
+            Some(p.path_nodes_raw?.saturating_sub(1).to_string())
         },
     },
     RunProperty {
