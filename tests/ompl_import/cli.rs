@@ -121,15 +121,8 @@ fn bad_input_exits_2_and_leaves_the_output_folder_alone() {
     std::fs::write(out.join("keep.txt"), "earlier").unwrap();
     let text = std::fs::read_to_string(fixtures().join("circles2d.open.log")).unwrap();
     let bad = tmp.path().join("bad.log");
-    std::fs::write(
-        &bad,
-        text.replacen("10 runs\n", "9 runs\n", 1).replacen(
-            "10 runs per planner",
-            "10 runs per planner",
-            1,
-        ),
-    )
-    .unwrap();
+    // The first planner block says 9 runs before its ten run lines.
+    std::fs::write(&bad, text.replacen("\n10 runs\n", "\n9 runs\n", 1)).unwrap();
     let good = fixtures().join("circles2d.walled-in.log");
     let o = planfig(&["import-ompl", s(&good), s(&bad), "--out", s(&out)]);
     let err = String::from_utf8_lossy(&o.stderr);
