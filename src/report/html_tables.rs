@@ -120,6 +120,9 @@ fn scene_rows(out: &mut String, table: &Table, st: &SceneTable, violations: &[Bo
         for m in &table.metrics {
             let pv = r.paper.and_then(|p| m.paper(&p));
             let (mut paper, mut ours) = (paper_cell(*m, pv), ours_cell(*m, m.ours(&r.ours)));
+            if let (PaperMetric::Time, Some([lo, hi])) = (m, r.ours.time_median_ci) {
+                ours = format!("{ours}<br><small>[{}, {}]</small>", time(lo), time(hi));
+            }
             if *m == PaperMetric::Length {
                 paper = flagged(
                     paper,
@@ -175,7 +178,7 @@ fn scene_rows(out: &mut String, table: &Table, st: &SceneTable, violations: &[Bo
 pub fn definitions(out: &mut String) {
     out.push_str(
         "<dl class=\"defs\">\
-<dt>Running time</dt><dd><em>Ours</em>: median over all runs (failed ones included) of the wall time of one \
+<dt>Running time</dt><dd><em>Ours</em>: median, with its distribution-free 95 % interval below it, over all runs (failed ones included) of the wall time of one \
 planning query plus its post-processing (pruning, B-spline smoothing and its collision verification), \
 measured in Rust on the machine under Provenance (<code>time_s = plan_time_s + post_time_s</code>). \
 <em>Paper</em>: the mean running time the paper reports, measured in MATLAB on its own machine. The absolute \

@@ -59,6 +59,8 @@ pub struct Measured {
     /// the mean: a run of microseconds that the OS preempts once reads as milliseconds, and
     /// one such run would dominate the mean of a hundred.
     pub time_median: Option<f64>,
+    /// The 95 % interval of that median (`None` below 6 runs).
+    pub time_median_ci: Option<[f64; 2]>,
     /// Mean pruned node count over successful runs.
     pub nodes_pruned_mean: Option<f64>,
     /// Mean raw tree-path node count over successful runs.
@@ -77,6 +79,7 @@ impl Measured {
         let mean = |m: Metric| s.stat(m).map(|st| st.mean);
         Measured {
             time_median: s.stat(Metric::TimeS).map(|st| st.median),
+            time_median_ci: s.stat(Metric::TimeS).and_then(|st| st.median_ci),
             nodes_pruned_mean: mean(Metric::PathNodesPruned),
             nodes_raw_mean: mean(Metric::PathNodesRaw),
             length_smoothed_mean: mean(Metric::LengthSmoothed),

@@ -52,10 +52,21 @@ fn ln_prefactor(a: f64, b: f64, x: f64) -> f64 {
         - stirling_remainder(b)
 }
 
+/// Denominators smaller than this are replaced by it (Lentz's guard against zero).
+const TINY: f64 = 1e-300;
+
+/// One step of the modified Lentz algorithm with partial numerator `aa`: updates `c` and
+/// `d` and returns the factor `c d` the fraction's value is multiplied by.
+fn lentz_step(aa: f64, c: &mut f64, d: &mut f64) -> f64 {
+    let guard = |v: f64| if v.abs() < TINY { TINY } else { v };
+    *d = 1.0 / guard(1.0 + aa * *d);
+    *c = guard(1.0 + aa / *c);
+    *d * *c
+}
+
 /// The continued fraction of `I_x(a, b)` (Numerical Recipes eq. 6.4.5), modified Lentz;
 /// `y = 1 − x`, passed separately because it may be known more precisely than `1.0 - x`.
 fn continued_fraction(a: f64, b: f64, x: f64, y: f64) -> f64 {
-    const TINY: f64 = 1e-300;
     let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
     let mut c = 1.0;
     // The first denominator 1 − (a + b) x / (a + 1) nearly cancels close to the switch
@@ -78,28 +89,13 @@ fn continued_fraction(a: f64, b: f64, x: f64, y: f64) -> f64 {
     for m in 1..=cap {
         let m = m as f64;
         let m2 = 2.0 * m;
-        let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < TINY {
-            d = TINY;
-        }
-        c = 1.0 + aa / c;
-        if c.abs() < TINY {
-            c = TINY;
-        }
-        d = 1.0 / d;
-        h *= d * c;
-        let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < TINY {
-            d = TINY;
-        }
-        c = 1.0 + aa / c;
-        if c.abs() < TINY {
-            c = TINY;
-        }
-        d = 1.0 / d;
-        let del = d * c;
+        // The even and the odd step of the fraction.
+        h *= lentz_step(m * (b - m) * x / ((qam + m2) * (a + m2)), &mut c, &mut d);
+        let del = lentz_step(
+            -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2)),
+            &mut c,
+            &mut d,
+        );
         h *= del;
         if (del - 1.0).abs() <= f64::EPSILON {
             break;
