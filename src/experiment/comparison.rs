@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::record::RunRecord;
 use super::summary::{Metric, median_of_sorted};
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 use crate::scene::Scene;
 use crate::stats::{holm, mann_whitney};
 
@@ -29,9 +29,9 @@ pub struct ComparisonRow {
     /// The metric (`time_s`, `length_smoothed`).
     pub metric: Metric,
     /// The planner compared.
-    pub planner: PlannerKind,
+    pub planner: PlannerId,
     /// The scene's baseline planner.
-    pub baseline: PlannerKind,
+    pub baseline: PlannerId,
     /// The planner's values.
     pub n: usize,
     /// The baseline's values.
@@ -79,7 +79,7 @@ impl Compared {
 
 /// The baseline of a scene among the planners that ran on it (in registry order): its
 /// `[experiment] baseline` when that ran, else the first that ran.
-pub fn baseline_of(scene: &Scene, ran: &[PlannerKind]) -> Option<PlannerKind> {
+pub fn baseline_of(scene: &Scene, ran: &[PlannerId]) -> Option<PlannerId> {
     scene
         .experiment
         .baseline
@@ -101,13 +101,13 @@ fn median(v: &[f64]) -> Option<f64> {
 /// metric, then planner by planner; Holm's adjustment runs over all of them.
 pub fn comparisons(
     scenes: &[Scene],
-    groups: &[(String, PlannerKind, Compared)],
+    groups: &[(String, PlannerId, Compared)],
 ) -> Vec<ComparisonRow> {
     let mut rows = Vec::new();
     for scene in scenes {
-        let ran: Vec<&(String, PlannerKind, Compared)> =
+        let ran: Vec<&(String, PlannerId, Compared)> =
             groups.iter().filter(|g| g.0 == scene.name).collect();
-        let kinds: Vec<PlannerKind> = ran.iter().map(|g| g.1).collect();
+        let kinds: Vec<PlannerId> = ran.iter().map(|g| g.1).collect();
         let Some(base) = baseline_of(scene, &kinds) else {
             continue;
         };
@@ -188,7 +188,7 @@ pub fn comparisons_csv(rows: &[ComparisonRow]) -> anyhow::Result<Vec<u8>> {
 mod tests {
     use super::*;
 
-    fn scene(name: &str, baseline: Option<PlannerKind>) -> Scene {
+    fn scene(name: &str, baseline: Option<PlannerId>) -> Scene {
         let text = "name = \"x\"\ndim = 2\nbounds = { min = [0.0, 0.0], max = [10.0, 10.0] }\n\
                     start = [1.0, 1.0]\ngoal = [9.0, 9.0]\n";
         let mut s = Scene::parse(text, std::path::Path::new("x.toml")).expect("scene");
@@ -208,21 +208,21 @@ mod tests {
         let a: Vec<f64> = (0..8).map(|i| 1.0 + f64::from(i)).collect();
         let b: Vec<f64> = (0..8).map(|i| 20.0 + f64::from(i)).collect();
         let groups = vec![
-            ("s".to_string(), PlannerKind::Rrt, values(&a, &a)),
-            ("s".to_string(), PlannerKind::Improved, values(&b, &a[..4])),
-            ("t".to_string(), PlannerKind::Rrt, values(&b, &b)),
-            ("t".to_string(), PlannerKind::RrtConnect, values(&a, &b)),
+            ("s".to_string(), PlannerId::RRT, values(&a, &a)),
+            ("s".to_string(), PlannerId::IMPROVED, values(&b, &a[..4])),
+            ("t".to_string(), PlannerId::RRT, values(&b, &b)),
+            ("t".to_string(), PlannerId::RRT_CONNECT, values(&a, &b)),
         ];
-        let scenes = [scene("s", None), scene("t", Some(PlannerKind::RrtConnect))];
+        let scenes = [scene("s", None), scene("t", Some(PlannerId::RRT_CONNECT))];
         let rows = comparisons(&scenes, &groups);
         assert_eq!(rows.len(), 4);
         // Scene s: rrt is the first that ran; scene t: its declared baseline.
         assert_eq!(
             (rows[0].planner, rows[0].baseline),
-            (PlannerKind::Improved, PlannerKind::Rrt)
+            (PlannerId::IMPROVED, PlannerId::RRT)
         );
-        assert_eq!(rows[2].baseline, PlannerKind::RrtConnect);
-        assert_eq!(rows[2].planner, PlannerKind::Rrt);
+        assert_eq!(rows[2].baseline, PlannerId::RRT_CONNECT);
+        assert_eq!(rows[2].planner, PlannerId::RRT);
         // Time on s: 8 vs 8 disjoint values.
         let t = mann_whitney(&b, &a).unwrap();
         assert_eq!(
@@ -265,7 +265,7 @@ mod tests {
 
     #[test]
     fn a_scene_with_one_planner_has_no_rows() {
-        let groups = vec![("s".to_string(), PlannerKind::Rrt, values(&[1.0], &[1.0]))];
+        let groups = vec![("s".to_string(), PlannerId::RRT, values(&[1.0], &[1.0]))];
         assert!(comparisons(&[scene("s", None)], &groups).is_empty());
     }
 }
