@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point, Space};
 pub use budget::{Budget, TracePoint};
-pub use params::{KSchedule, PlannerParams};
+pub use params::{BudgetFrom, KSchedule, PlannerParams};
 pub use registry::{
     BUILTINS, Builtin, Declared, PALETTE, PlannerId, PlannerInfo, Planners, Source, Stopping,
 };
@@ -75,6 +75,12 @@ pub enum PlanStatus {
     MaxIterations,
     /// The time limit (`max_time_s`, or `budget_time_s`) ended the query without a path.
     MaxTime,
+    /// An imported run that found only an approximate solution (OMPL's `approximate
+    /// solution`): not a success.
+    Approximate,
+    /// An imported run that ended without a solution for another reason than a limit
+    /// (OMPL's status, kept in the record's `extra`, says which).
+    Failed,
 }
 
 /// The first solution of a query.

@@ -2,6 +2,12 @@
 //! [`crate::robot`]), given as a DH table or read from a URDF ([`urdf`]). `dim` is then the
 //! workspace dimension, `start` and `goal` are joint values (radians; metres for a URDF's
 //! prismatic joints), and `[planner] step` and `goal_tolerance` are joint-space lengths.
+//!
+//! Where the paper says nothing, an arm scene takes OMPL's defaults: the step is OMPL's
+//! default range ([`ARM_STEP_FRACTION`]), every planner samples the goal with probability
+//! [`crate::planner::params::GOAL_BIAS`] (`rrt` and `improved` too), and the anytime
+//! planners' budget counts from their first solution (`budget_from = "first-solution"`),
+//! so that they never end it without a path. A scene may set each of these itself.
 
 pub mod urdf;
 
