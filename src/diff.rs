@@ -13,6 +13,7 @@ use image::{Rgb, RgbImage};
 use crate::fsutil::write_atomic;
 use crate::render::encode_png;
 
+pub mod frames;
 pub mod golden;
 
 pub use golden::{
@@ -61,9 +62,31 @@ pub enum DiffError {
         /// Its size.
         actual: (u32, u32),
     },
+    /// Two animations (or an animation and a still image) with different frame counts.
+    #[error(
+        "frame counts differ: {} has {} but {} has {}",
+        .expected_path.display(), frames(.expected), .actual_path.display(), frames(.actual)
+    )]
+    FrameCountMismatch {
+        /// The expected file.
+        expected_path: PathBuf,
+        /// Its frames (`None`: a still image).
+        expected: Option<usize>,
+        /// The actual file.
+        actual_path: PathBuf,
+        /// Its frames.
+        actual: Option<usize>,
+    },
     /// The comparison itself failed.
     #[error("comparison failed: {0}")]
     Compare(String),
+}
+
+fn frames(n: &Option<usize>) -> String {
+    match n {
+        Some(n) => format!("{n} frames"),
+        None => "no frames (a still image)".into(),
+    }
 }
 
 /// The result of comparing two images.
@@ -74,6 +97,8 @@ pub struct Comparison {
     /// The similarity map made visible: a faint copy of the expected image with
     /// differences in colour (red: structure/luma, green/blue: colour).
     pub difference: RgbImage,
+    /// For animations: the worst frame (0-based, the one scored and shown) and the count.
+    pub frame: Option<(usize, usize)>,
 }
 
 impl Comparison {
@@ -145,12 +170,27 @@ pub fn compare_images(expected: &RgbImage, actual: &RgbImage) -> Result<Comparis
         let d = map.get_pixel(x, y);
         Rgb([0, 1, 2].map(|c| d[c].saturating_mul(4).max(ghost)))
     });
-    Ok(Comparison { score, difference })
+    Ok(Comparison {
+        score,
+        difference,
+        frame: None,
+    })
 }
 
 /// Compares two image files; a size mismatch names both files.
 pub fn compare_files(expected: &Path, actual: &Path) -> Result<Comparison, DiffError> {
-    let (e, a) = (load_image(expected)?, load_image(actual)?);
+    let read = |p: &Path| {
+        crate::fsutil::read_regular(p, MAX_IMAGE_BYTES).map_err(|e| DiffError::Read {
+            path: p.to_path_buf(),
+            reason: e.problem(),
+        })
+    };
+    let (eb, ab) = (read(expected)?, read(actual)?);
+    let (ef, af) = (frames::apng_frames(&eb), frames::apng_frames(&ab));
+    if ef.is_some() || af.is_some() {
+        return frames::compare_animations((expected, &eb, ef), (actual, &ab, af));
+    }
+    let (e, a) = (decode_png(&eb, expected)?, decode_png(&ab, actual)?);
     compare_images(&e, &a).map_err(|err| match err {
         DiffError::SizeMismatch {
             expected: es,

@@ -184,8 +184,9 @@ fn report_renders_in_chromium() {
     // Four scenes × (five planners' trees + one comparison) figures, and five charts each.
     let trees = html.matches(": tree and path\"").count();
     let compares = html.matches("every planner&#39;s smoothed path\"").count();
-    assert_eq!((trees, compares), (4 * 5, 4), "figures embedded");
-    assert_eq!(img_tags, 4 * 6 + 4 * 5, "24 figures and 20 charts");
+    let animations = html.matches(": animation\"").count();
+    assert_eq!((trees, compares, animations), (4 * 5, 4, 4 * 5), "figures embedded");
+    assert_eq!(img_tags, 4 * 6 + 4 * 5 + 4 * 5, "24 figures, 20 charts, 20 animations");
 
     // Every image decodes and nothing is fetched, at desktop width.
     let desk = probe(&bin, tmp.path(), &html, "desktop", "1280,2000");
@@ -199,6 +200,12 @@ fn report_renders_in_chromium() {
         desk.sizes.iter().filter(|&&s| s == (1600, 1200)).count(),
         4 * 6,
         "every figure decodes at its size: {:?}",
+        desk.sizes
+    );
+    assert_eq!(
+        desk.sizes.iter().filter(|&&s| s == (480, 360)).count(),
+        4 * 5,
+        "every animation decodes at its size: {:?}",
         desk.sizes
     );
     assert_eq!(desk.fetched, 0, "the report fetched a resource");
@@ -249,4 +256,87 @@ fn report_renders_in_chromium() {
         "screenshot looks blank ({} colours)",
         colours.len()
     );
+}
+
+/// A screenshot of `page` (a file URL with an optional fragment) after `ms` milliseconds of
+/// virtual time.
+fn shot_at(bin: &Path, tmp: &Path, url: &str, ms: u32, name: &str) -> image::RgbImage {
+    let shot = tmp.join(format!("{name}.png"));
+    chromium(
+        bin,
+        &tmp.join(format!("profile-{name}")),
+        &[
+            format!("--screenshot={}", shot.display()),
+            "--window-size=1280,1100".into(),
+            format!("--virtual-time-budget={ms}"),
+        ],
+        url,
+    );
+    image::open(&shot).expect("screenshot decodes").to_rgb8()
+}
+
+/// The report's animations play: two screenshots of the first scene's figures, taken at
+/// different times, differ. Control: the same report with every animation replaced by its
+/// still figure gives two equal screenshots.
+#[test]
+fn report_animations_play_in_chromium() {
+    let Some(bin) = find_chromium() else {
+        if std::env::var("PLANFIG_REQUIRE_BROWSER").as_deref() == Ok("1") {
+            panic!("chromium not found and PLANFIG_REQUIRE_BROWSER=1");
+        }
+        println!("SKIP browser test: chromium not found");
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("out");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/paper-scenes/paper-2d.toml");
+    planfig(&[
+        "figures",
+        scene.to_str().unwrap(),
+        "--runs",
+        "1",
+        "--planners",
+        "improved",
+        "--renderer",
+        "plotters",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let report = dir.join("report.html");
+    let html = std::fs::read_to_string(&report).unwrap();
+    assert_eq!(html.matches(": animation\"").count(), 1);
+    let url = format!("file://{}#scene-paper-2d", report.display());
+    let early = shot_at(&bin, tmp.path(), &url, 300, "early");
+    let late = shot_at(&bin, tmp.path(), &url, 2600, "late");
+    let changed = early.pixels().zip(late.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > 500, "the animation did not change ({changed} pixels differ)");
+
+    // Control: the animation's bytes replaced by a still PNG of the same size.
+    let still = image::RgbImage::from_pixel(480, 360, image::Rgb([200, 200, 200]));
+    let mut png = Vec::new();
+    still
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .unwrap();
+    use base64::Engine;
+    let b64 = |b: &[u8]| base64::engine::general_purpose::STANDARD.encode(b);
+    let start = html.find("data:image/png;base64,").unwrap();
+    // The animation is the second image of the scene (after the planner's still figure).
+    let anim_at = html[start + 1..]
+        .find("data:image/png;base64,")
+        .map(|i| start + 1 + i)
+        .unwrap();
+    let anim_end = anim_at + html[anim_at..].find('"').unwrap();
+    let frozen = format!(
+        "{}data:image/png;base64,{}{}",
+        &html[..anim_at],
+        b64(&png),
+        &html[anim_end..]
+    );
+    let page = tmp.path().join("frozen.html");
+    std::fs::write(&page, frozen).unwrap();
+    let url = format!("file://{}#scene-paper-2d", page.display());
+    let a = shot_at(&bin, tmp.path(), &url, 300, "frozen-early");
+    let b = shot_at(&bin, tmp.path(), &url, 2600, "frozen-late");
+    let same = a.pixels().zip(b.pixels()).filter(|(x, y)| x != y).count();
+    assert_eq!(same, 0, "control: a still page changed between screenshots");
 }

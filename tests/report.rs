@@ -249,6 +249,7 @@ fn figures_come_from_the_record_and_stale_ones_are_dropped() {
             nodes: vec![vec![10.0, 15.0], vec![40.0, 50.0], vec![80.0, 80.0]],
             parents: vec![0, 0, 1],
         }],
+        events: None,
     });
     write_results(tmp.path(), &r).unwrap();
     // A figure a previous generation listed, which this record no longer produces.

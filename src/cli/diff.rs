@@ -69,6 +69,14 @@ fn refuse_input_as_output(args: &DiffArgs, what: &str) -> Result<()> {
     Ok(())
 }
 
+/// For animations: which frame gave the score.
+fn worst_frame(c: &Comparison) -> String {
+    match c.frame {
+        Some((k, n)) => format!(" (worst frame {} of {n})", k + 1),
+        None => String::new(),
+    }
+}
+
 fn verdict(c: &Comparison, tolerance: f64) -> &'static str {
     if c.score == 0.0 {
         "identical"
@@ -99,9 +107,10 @@ pub fn run(args: &DiffArgs) -> Result<ExitCode> {
                 write_difference(p, &c)?;
             }
             output::line(format_args!(
-                "score {:.6} (tolerance {tol}): {}",
+                "score {:.6} (tolerance {tol}): {}{}",
                 c.score,
-                verdict(&c, tol)
+                verdict(&c, tol),
+                worst_frame(&c)
             ))?;
             Ok(if c.within(tol) {
                 ExitCode::SUCCESS
@@ -148,10 +157,11 @@ fn folders(args: &DiffArgs, tol: f64) -> Result<ExitCode> {
         match &p.result {
             Ok(c) => {
                 output::line(format_args!(
-                    "{:<40} score {:.6}: {}",
+                    "{:<40} score {:.6}: {}{}",
                     p.name,
                     c.score,
-                    verdict(c, tol)
+                    verdict(c, tol),
+                    worst_frame(c)
                 ))?;
                 different |= !c.within(tol);
                 if let Some(dir) = &args.diff_out {

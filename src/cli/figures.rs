@@ -7,6 +7,8 @@ use anyhow::Result;
 
 use super::ExperimentArgs;
 use crate::figure::FigureOptions;
+use crate::figure::animation::AnimationOptions;
+use crate::render::animate::animate_results;
 use crate::fsutil::OutputDir;
 use crate::render::{Format, RendererChoice, render_results};
 use crate::report::{self, ArtifactKind};
@@ -36,12 +38,17 @@ pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
     let summaries = executed.summaries();
     // The report charts every run: a streamed run's records are read back for it.
     let results = executed.into_complete(out.path())?;
-    let figures = render_results(
+    let mut figures = render_results(
         &mut session,
         &results,
         &FigureOptions::default(),
         Format::Png,
     )?;
+    figures.extend(animate_results(
+        &mut session,
+        &results,
+        &AnimationOptions::report(),
+    )?);
     artifacts.extend(report::figure_artifacts(&figures));
     artifacts.extend(report::report_artifacts(&results, &figures)?);
     let manifest = report::write_generation(out.path(), &artifacts, &ArtifactKind::ALL)?;

@@ -2,6 +2,7 @@
 //!
 //! Exit codes: 0 success, 1 a comparison beyond tolerance (`diff`), 2 bad input or usage.
 
+mod animate;
 mod check;
 mod diff;
 mod export_ompl;
@@ -42,6 +43,9 @@ enum Command {
     Figures(figures::FiguresArgs),
     /// Replay each scene's seeded run and write its figures to OUT/figures/.
     Render(render::RenderArgs),
+    /// Replay each scene's seeded run and write one animation per planner to
+    /// OUT/animations/.
+    Animate(animate::AnimateArgs),
     /// Compare two PNGs (or two folders of PNGs) perceptually; exit 1 beyond tolerance.
     Diff(diff::DiffArgs),
     /// Write one OMPL benchmark log per scene (for ompl_benchmark_statistics.py).
@@ -159,6 +163,7 @@ pub fn run() -> Result<ExitCode> {
         Command::Report(args) => report::report(&args),
         Command::Figures(args) => figures::figures(&args),
         Command::Render(args) => render::run(&args),
+        Command::Animate(args) => animate::run(&args),
         Command::Diff(args) => diff::run(&args),
         Command::ExportOmpl(args) => export_ompl::run(&args),
         Command::Gen(args) => generate::gen_scene(&args),

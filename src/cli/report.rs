@@ -8,6 +8,8 @@ use anyhow::Result;
 
 use crate::experiment::output;
 use crate::figure::FigureOptions;
+use crate::figure::animation::AnimationOptions;
+use crate::render::animate::animate_results;
 use crate::fsutil::OutputDir;
 use crate::render::{Format, RendererChoice, render_results};
 use crate::report::{self, ArtifactKind, Manifest};
@@ -60,12 +62,17 @@ pub fn report(args: &ReportArgs) -> Result<ExitCode> {
     let mut session = super::open_session(args.renderer)?;
     let dir = args.out_dir();
     let out = OutputDir::begin(&dir)?;
-    let figures = render_results(
+    let mut figures = render_results(
         &mut session,
         &results,
         &FigureOptions::default(),
         Format::Png,
     )?;
+    figures.extend(animate_results(
+        &mut session,
+        &results,
+        &AnimationOptions::report(),
+    )?);
     let mut artifacts = report::figure_artifacts(&figures);
     artifacts.extend(report::report_artifacts(&results, &figures)?);
     let manifest = report::write_generation(
@@ -75,6 +82,7 @@ pub fn report(args: &ReportArgs) -> Result<ExitCode> {
             ArtifactKind::Figure,
             ArtifactKind::Chart,
             ArtifactKind::Report,
+            ArtifactKind::Animation,
         ],
     )?;
     out.commit()?;

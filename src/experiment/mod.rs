@@ -15,7 +15,7 @@ pub mod verify;
 
 use serde::{Deserialize, Serialize};
 
-use crate::planner::PlannerKind;
+use crate::planner::{EventLog, PlannerKind};
 use crate::scene::Scene;
 pub use metadata::Metadata;
 pub use record::{PathMetrics, RunRecord};
@@ -56,6 +56,33 @@ pub struct FigureRun {
     pub run: u32,
     /// The planner's search tree(s) at the end of the run.
     pub trees: Vec<RecordedTree>,
+    /// What the planner did, in order ([`crate::planner::events`]), for animations; absent
+    /// in results written before event logs existed (animations then rebuild the trees
+    /// node by node).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub events: Option<EventLog>,
+}
+
+impl FigureRun {
+    /// The figure run of `record` with what was recorded.
+    pub fn of(record: &RunRecord, data: FigureData) -> FigureRun {
+        FigureRun {
+            scene: record.scene.clone(),
+            planner: record.planner,
+            run: record.run,
+            trees: data.trees,
+            events: data.events,
+        }
+    }
+}
+
+/// What a figure run records beyond its run record.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FigureData {
+    /// The planner's search tree(s) at the end of the run.
+    pub trees: Vec<RecordedTree>,
+    /// Its event log.
+    pub events: Option<EventLog>,
 }
 
 /// A run with its trees: everything a figure draws.
@@ -65,6 +92,8 @@ pub struct Replay {
     pub record: RunRecord,
     /// The planner's search tree(s).
     pub trees: Vec<RecordedTree>,
+    /// The planner's event log, when one was recorded.
+    pub events: Option<EventLog>,
 }
 
 /// Overrides of the scenes' `[experiment]` and `[planner]` settings.
@@ -286,6 +315,7 @@ impl Results {
                 Some(Replay {
                     record: record.clone(),
                     trees: f.trees.clone(),
+                    events: f.events.clone(),
                 })
             })
             .collect();

@@ -8,10 +8,10 @@ use rayon::prelude::*;
 use super::record::{PathMetrics, RunRecord};
 use super::shard::Shard;
 use super::spaces::AnySpace;
-use super::{FigureRun, RecordedTree, Replay, RunOptions, seed};
+use super::{FigureData, FigureRun, RecordedTree, Replay, RunOptions, seed};
 use crate::geometry::{Point, Space};
 use crate::path::{PostProcessed, polyline_length, post_process};
-use crate::planner::{self, PlannerKind, Tree};
+use crate::planner::{self, EventLog, PlannerKind, Recorder, Tree};
 use crate::scene::{Scene, to_point};
 
 fn to_vecs<const D: usize>(points: &[Point<D>]) -> Vec<Vec<f64>> {
@@ -49,10 +49,23 @@ pub fn solve<const D: usize>(
     run: u32,
     seed: u64,
 ) -> Solved<D> {
+    solve_recorded(scene, world, planner, run, seed, &mut ())
+}
+
+/// [`solve`], telling `rec` the planner's events (the figure run's event log).
+pub fn solve_recorded<const D: usize>(
+    scene: &Scene,
+    world: &impl Space<D>,
+    planner: PlannerKind,
+    run: u32,
+    seed: u64,
+    rec: &mut impl Recorder<D>,
+) -> Solved<D> {
     let mut rng = seed::run_rng(seed, planner, run);
     let (start, goal) = (to_point::<D>(&scene.start), to_point::<D>(&scene.goal));
     let t0 = Instant::now();
-    let outcome = planner::plan(planner, world, start, goal, &scene.planner, &mut rng);
+    let outcome =
+        planner::plan_recorded(planner, world, start, goal, &scene.planner, &mut rng, rec);
     let plan_time_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     // The stages draw from the run's stream after the planner (shortcut attempts).
@@ -81,12 +94,24 @@ pub fn run_in<const D: usize>(
     run: u32,
     seed: u64,
 ) -> (RunRecord, Vec<Tree<D>>) {
+    run_in_recorded(scene, world, planner, run, seed, &mut ())
+}
+
+/// [`run_in`], telling `rec` the planner's events.
+pub fn run_in_recorded<const D: usize>(
+    scene: &Scene,
+    world: &impl Space<D>,
+    planner: PlannerKind,
+    run: u32,
+    seed: u64,
+    rec: &mut impl Recorder<D>,
+) -> (RunRecord, Vec<Tree<D>>) {
     let Solved {
         outcome,
         post,
         plan_time_s,
         post_time_s,
-    } = solve(scene, world, planner, run, seed);
+    } = solve_recorded(scene, world, planner, run, seed, rec);
 
     let mut record = RunRecord {
         scene: scene.name.clone(),
@@ -141,8 +166,8 @@ pub fn run_in<const D: usize>(
     (record, outcome.trees)
 }
 
-/// One seeded query with its record, and the recorded trees when `keep` is set (converting
-/// a tree nobody draws would cost a copy of every node).
+/// One seeded query with its record, and when `keep` is set its recorded trees and event
+/// log (converting a tree nobody draws would cost a copy of every node).
 fn run_kept<const D: usize>(
     scene: &Scene,
     world: &impl Space<D>,
@@ -150,12 +175,17 @@ fn run_kept<const D: usize>(
     run: u32,
     seed: u64,
     keep: bool,
-) -> (RunRecord, Option<Vec<RecordedTree>>) {
-    let (record, trees) = run_in(scene, world, planner, run, seed);
-    (
-        record,
-        keep.then(|| trees.iter().map(RecordedTree::of).collect()),
-    )
+) -> (RunRecord, Option<FigureData>) {
+    if !keep {
+        return (run_in(scene, world, planner, run, seed).0, None);
+    }
+    let mut log = EventLog::default();
+    let (record, trees) = run_in_recorded(scene, world, planner, run, seed, &mut log);
+    let data = FigureData {
+        trees: trees.iter().map(RecordedTree::of).collect(),
+        events: Some(log),
+    };
+    (record, Some(data))
 }
 
 /// [`run_kept`] on a scene of any supported dimension.
@@ -165,7 +195,7 @@ fn run_scene(
     run: u32,
     seed: u64,
     keep: bool,
-) -> (RunRecord, Option<Vec<RecordedTree>>) {
+) -> (RunRecord, Option<FigureData>) {
     crate::with_space!(&AnySpace::of(scene), s => run_kept(scene, s, planner, run, seed, keep))
 }
 
@@ -177,10 +207,12 @@ pub fn run_one(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> RunR
 /// Runs one seeded query and keeps its tree, for figures of a scene that has no recorded
 /// results (`planfig render`).
 pub fn replay(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> Replay {
-    let (record, trees) = run_scene(scene, planner, run, seed, true);
+    let (record, data) = run_scene(scene, planner, run, seed, true);
+    let data = data.unwrap_or_default();
     Replay {
         record,
-        trees: trees.unwrap_or_default(),
+        trees: data.trees,
+        events: data.events,
     }
 }
 
@@ -256,8 +288,7 @@ pub fn shard_runs(total: u64, shard: Shard) -> u64 {
 const BATCH: usize = 4096;
 
 /// A consumer of run records in experiment order (with the trees of figure runs).
-pub type RecordSink<'a> =
-    dyn FnMut(RunRecord, Option<Vec<RecordedTree>>) -> anyhow::Result<()> + 'a;
+pub type RecordSink<'a> = dyn FnMut(RunRecord, Option<FigureData>) -> anyhow::Result<()> + 'a;
 
 /// Runs every scene × planner × run (of `shard`, or all) on the current rayon pool, in
 /// batches of [`BATCH`] jobs, and hands each record to `sink` in scene, planner, run order,
@@ -279,7 +310,7 @@ pub fn run_each(
     let (first, step) = (shard.index as usize, shard.count as usize);
     let mine = total.saturating_sub(first).div_ceil(step);
     for batch in (0..mine).step_by(BATCH) {
-        let done: Vec<(RunRecord, Option<Vec<RecordedTree>>)> = (batch..(batch + BATCH).min(mine))
+        let done: Vec<(RunRecord, Option<FigureData>)> = (batch..(batch + BATCH).min(mine))
             .into_par_iter()
             .with_min_len(8)
             .map(|k| {
@@ -310,14 +341,9 @@ pub fn run_all(
 ) -> (Vec<RunRecord>, Vec<FigureRun>) {
     let mut records = Vec::new();
     let mut figure_runs = Vec::new();
-    let collected = run_each(scenes, opts, shard, progress, &mut |record, trees| {
-        if let Some(trees) = trees {
-            figure_runs.push(FigureRun {
-                scene: record.scene.clone(),
-                planner: record.planner,
-                run: record.run,
-                trees,
-            });
+    let collected = run_each(scenes, opts, shard, progress, &mut |record, data| {
+        if let Some(data) = data {
+            figure_runs.push(FigureRun::of(&record, data));
         }
         records.push(record);
         Ok(())

@@ -25,7 +25,7 @@ use super::output::ResultFile;
 use super::record::{RunRecord, RunRow};
 use super::reference::{self, Reference};
 use super::summary::Summary;
-use super::{FIGURE_RUN, FigureRun, KeepPaths, Metadata, RecordedTree, Results};
+use super::{FIGURE_RUN, FigureData, FigureRun, KeepPaths, Metadata, Results};
 use crate::fsutil::AtomicFile;
 use crate::planner::PlannerKind;
 use crate::scene::Scene;
@@ -154,7 +154,7 @@ impl RunStream {
     }
 
     /// Appends the next record in experiment order, with its trees when it is a figure run.
-    pub fn push(&mut self, mut record: RunRecord, trees: Option<Vec<RecordedTree>>) -> Result<()> {
+    pub fn push(&mut self, mut record: RunRecord, data: Option<FigureData>) -> Result<()> {
         // The best path found is taken before `keep` drops point lists.
         if let Some(b) = reference::best_found(std::iter::once(&record))
             && self
@@ -165,13 +165,8 @@ impl RunStream {
             self.best.insert(record.scene.clone(), b);
         }
         self.keep.apply(&mut record);
-        if let Some(trees) = trees {
-            self.figure_runs.push(FigureRun {
-                scene: record.scene.clone(),
-                planner: record.planner,
-                run: record.run,
-                trees,
-            });
+        if let Some(data) = data {
+            self.figure_runs.push(FigureRun::of(&record, data));
         }
         let offset = self.out.bytes;
         match self.groups.last_mut() {

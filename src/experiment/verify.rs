@@ -79,6 +79,44 @@ fn verify_figure_run(results: &Results, f: &FigureRun, file: &Path) -> Result<()
             )
         })?;
     }
+    if let Some(log) = &f.events {
+        check_events(f, log).map_err(|problem| {
+            anyhow!(
+                "{}: scene {:?}, planner {}, run {}: figure_runs events: {problem}",
+                file.display(),
+                f.scene,
+                f.planner,
+                f.run
+            )
+        })?;
+    }
+    Ok(())
+}
+
+/// An event log replays, from the recorded trees' roots, to exactly the recorded trees.
+pub fn check_events(f: &FigureRun, log: &crate::planner::EventLog) -> Result<(), String> {
+    let roots: Vec<Vec<f64>> = f
+        .trees
+        .iter()
+        .map(|t| t.nodes.first().cloned().unwrap_or_default())
+        .collect();
+    let trees = log.replay(&roots).map_err(|e| e.to_string())?;
+    for (k, (got, want)) in trees.iter().zip(&f.trees).enumerate() {
+        if got.nodes.len() != want.nodes.len() {
+            return Err(format!(
+                "replay gives tree {k} {} nodes, the recorded tree has {}",
+                got.nodes.len(),
+                want.nodes.len()
+            ));
+        }
+        let differs = (0..want.nodes.len())
+            .find(|&i| got.nodes[i] != want.nodes[i] || got.parents[i] != want.parents[i]);
+        if let Some(i) = differs {
+            return Err(format!(
+                "replay and recorded tree {k} differ at node {i} (position or parent)"
+            ));
+        }
+    }
     Ok(())
 }
 

@@ -28,7 +28,8 @@ const START_POSE: Rgba = Rgba::hex(0x333333);
 /// The goal pose's colour.
 const GOAL_POSE: Rgba = Rgba::hex(0x2ca02c);
 
-fn arm_of(scene: &Scene) -> Arm {
+/// The arm of an arm scene.
+pub(crate) fn arm_of(scene: &Scene) -> Arm {
     scene.robot.as_ref().expect("an arm scene").arm()
 }
 
@@ -46,14 +47,14 @@ fn arm_polyline(arm: &Arm, q: &[f64]) -> Vec<P3> {
 /// How the poses of an arm are drawn: the pixel width of 2D links (and of the legend's
 /// swatches), and whether the scene is 3D (links as capsules of the arm's link radius).
 #[derive(Debug, Clone, Copy)]
-struct PoseStyle {
+pub(crate) struct PoseStyle {
     width_px: f32,
     capsules: bool,
 }
 
 /// The items of one pose: in 3D one capsule per capsule piece, in 2D the links as wide lines
 /// and the joints as discs of the same width.
-fn pose_items(arm: &Arm, q: &[f64], color: Rgba, style: PoseStyle) -> Vec<Item> {
+pub(crate) fn pose_items(arm: &Arm, q: &[f64], color: Rgba, style: PoseStyle) -> Vec<Item> {
     if style.capsules {
         return arm
             .pieces(q)
@@ -90,7 +91,7 @@ pub const MIN_CAPSULE_PX: f64 = 3.0;
 
 /// The pose style of a figure: link width in pixels, the capsule's diameter at the base's
 /// scale (at least 2 px); capsules in 3D unless narrower than [`MIN_CAPSULE_PX`].
-fn pose_style(fig_area: PixelRect, scene: &Scene, arm: &Arm) -> PoseStyle {
+pub(crate) fn pose_style(fig_area: PixelRect, scene: &Scene, arm: &Arm) -> PoseStyle {
     let px_per_unit = fig_area.width() / (scene.bounds_max[0] - scene.bounds_min[0]);
     let diameter_px = 2.0 * arm.link_radius * px_per_unit;
     PoseStyle {
@@ -205,8 +206,7 @@ fn add_poses(
     legend: &mut Vec<LegendEntry>,
 ) {
     let w = style.width_px;
-    items.extend(pose_items(arm, &scene.start, START_POSE, style));
-    items.extend(pose_items(arm, &scene.goal, GOAL_POSE, style));
+    items.extend(start_goal_items(scene, arm, style));
     legend.push(LegendEntry {
         label: "Start pose".into(),
         swatch: Swatch::Line(START_POSE, w.min(12.0)),
@@ -215,6 +215,13 @@ fn add_poses(
         label: "Goal pose".into(),
         swatch: Swatch::Line(GOAL_POSE, w.min(12.0)),
     });
+}
+
+/// The start and goal poses' items.
+pub(crate) fn start_goal_items(scene: &Scene, arm: &Arm, style: PoseStyle) -> Vec<Item> {
+    let mut items = pose_items(arm, &scene.start, START_POSE, style);
+    items.extend(pose_items(arm, &scene.goal, GOAL_POSE, style));
+    items
 }
 
 /// Every planner's end-effector trace, with the start and goal poses.

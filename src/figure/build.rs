@@ -185,7 +185,8 @@ fn view_for(scene: &Scene, area: PixelRect) -> View {
     }
 }
 
-fn endpoint_items(scene: &Scene, u: f64) -> Vec<Item> {
+/// The start and goal markers of a point-robot figure.
+pub(crate) fn endpoint_items(scene: &Scene, u: f64) -> Vec<Item> {
     vec![
         Item::Markers {
             points: vec![p3(&scene.start)],

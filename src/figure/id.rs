@@ -15,6 +15,8 @@ pub enum FigureKind {
     Compare,
     /// A 2-joint arm's configuration space: C-obstacles, tree and paths over (q1, q2).
     CSpace(PlannerKind),
+    /// The animation of one planner's figure run (`animations/<scene>-<planner>.png`).
+    Animation(PlannerKind),
 }
 
 /// Which figure of which scene.
@@ -30,16 +32,19 @@ impl FigureId {
     /// The planner shown, for single-planner figures.
     pub fn planner(&self) -> Option<PlannerKind> {
         match self.kind {
-            FigureKind::Planner(p) | FigureKind::CSpace(p) => Some(p),
+            FigureKind::Planner(p) | FigureKind::CSpace(p) | FigureKind::Animation(p) => Some(p),
             FigureKind::Compare => None,
         }
     }
 
-    /// The file stem: `<scene>-<planner>`, `<scene>-<planner>-cspace` or `<scene>-compare`
-    /// (a sweep variant's name as a safe file stem).
+    /// The file stem: `<scene>-<planner>` (a still or an animation),
+    /// `<scene>-<planner>-cspace` or `<scene>-compare` (a sweep variant's name as a safe
+    /// file stem).
     pub fn stem(&self) -> String {
         match self.kind {
-            FigureKind::Planner(p) => format!("{}-{}", file_stem(&self.scene), p.name()),
+            FigureKind::Planner(p) | FigureKind::Animation(p) => {
+                format!("{}-{}", file_stem(&self.scene), p.name())
+            }
             FigureKind::Compare => format!("{}-compare", file_stem(&self.scene)),
             FigureKind::CSpace(p) => format!("{}-{}-cspace", file_stem(&self.scene), p.name()),
         }
@@ -73,6 +78,7 @@ mod tests {
                 FigureKind::Planner(p),
                 FigureKind::Compare,
                 FigureKind::CSpace(p),
+                FigureKind::Animation(p),
             ] {
                 let stem = FigureId {
                     scene: scene.clone(),

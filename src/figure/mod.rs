@@ -1,6 +1,7 @@
 //! Figures: a backend-neutral description ([`model`]) built from scenes and runs
 //! ([`build`]; arms in [`arm`]), with the 2D optimum as a dashed line ([`mod@reference`]).
 
+pub mod animation;
 pub mod arm;
 pub mod build;
 pub mod id;

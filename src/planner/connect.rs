@@ -7,6 +7,7 @@
 use rand::Rng;
 
 use super::budget::Budget;
+use super::events::Recorder;
 use super::nearest::NearestIndex;
 use super::{PlanOutcome, PlanStatus, PlannerParams, Tree, rrt, uniform_sample};
 use crate::geometry::{Point, Space};
@@ -15,6 +16,8 @@ use crate::geometry::{Point, Space};
 struct Growing<const D: usize> {
     tree: Tree<D>,
     index: NearestIndex<D>,
+    /// 0 for the start tree, 1 for the goal tree (in the event log).
+    id: u8,
 }
 
 /// What one EXTEND step did.
@@ -28,11 +31,11 @@ enum Step {
 }
 
 impl<const D: usize> Growing<D> {
-    fn new(root: Point<D>) -> Self {
+    fn new(root: Point<D>, id: u8) -> Self {
         let tree = Tree::rooted(root);
         let mut index = NearestIndex::default();
         index.inserted(&tree.nodes);
-        Growing { tree, index }
+        Growing { tree, index, id }
     }
 
     fn last(&self) -> usize {
@@ -40,7 +43,14 @@ impl<const D: usize> Growing<D> {
     }
 
     /// EXTEND toward `q` from the nearest node by at most `step`.
-    fn extend(&mut self, world: &impl Space<D>, q: &Point<D>, step: f64, checks: &mut u64) -> Step {
+    fn extend(
+        &mut self,
+        world: &impl Space<D>,
+        q: &Point<D>,
+        step: f64,
+        checks: &mut u64,
+        rec: &mut impl Recorder<D>,
+    ) -> Step {
         let near_i = self.index.nearest(&self.tree.nodes, q);
         let q_near = self.tree.nodes[near_i];
         // `None`: the target is already a node; nothing is added.
@@ -53,6 +63,7 @@ impl<const D: usize> Growing<D> {
         }
         self.tree.nodes.push(q_new);
         self.tree.parents.push(near_i as u32);
+        rec.added(self.id, near_i, &q_new);
         self.index.inserted(&self.tree.nodes);
         if q_new == *q {
             Step::Reached
@@ -71,12 +82,13 @@ impl<const D: usize> Growing<D> {
         step: f64,
         budget: &Budget,
         checks: &mut u64,
+        rec: &mut impl Recorder<D>,
     ) -> Step {
         if self.tree.nodes[self.index.nearest(&self.tree.nodes, q)] == *q {
             return Step::Reached;
         }
         for k in 1..=budget.iterations {
-            match self.extend(world, q, step, checks) {
+            match self.extend(world, q, step, checks, rec) {
                 Step::Advanced => {
                     if k.is_multiple_of(super::budget::CLOCK_EVERY) && budget.past_deadline() {
                         return Step::Advanced;
@@ -99,17 +111,19 @@ impl<const D: usize> Growing<D> {
     }
 }
 
-/// Plans with RRT-Connect until the trees connect or a limit of `budget` ends the query.
-pub fn plan<const D: usize>(
+/// Plans with RRT-Connect until the trees connect or a limit of `budget` ends the query,
+/// telling `rec` what happens.
+pub fn plan<const D: usize, R: Recorder<D>>(
     world: &impl Space<D>,
     start: Point<D>,
     goal: Point<D>,
     params: &PlannerParams,
     budget: &Budget,
     rng: &mut impl Rng,
+    rec: &mut R,
 ) -> PlanOutcome<D> {
-    let mut from_start = Growing::new(start);
-    let mut from_goal = Growing::new(goal);
+    let mut from_start = Growing::new(start, 0);
+    let mut from_goal = Growing::new(goal, 1);
     let mut checks = 0u64;
     let finish = |a: Growing<D>, b: Growing<D>, path, status, iterations, checks| {
         PlanOutcome::first_solution_only(
@@ -128,6 +142,7 @@ pub fn plan<const D: usize>(
     // The straight connection first: it costs one check and is the optimum when free.
     checks += 1;
     if world.segment_free(&start, &goal) {
+        rec.solution(0, (goal - start).norm());
         let path = Some(vec![start, goal]);
         return finish(from_start, from_goal, path, PlanStatus::Solved, 0, checks);
     }
@@ -145,6 +160,7 @@ pub fn plan<const D: usize>(
             );
         }
         let q_rand = uniform_sample(world, rng);
+        rec.sample(&q_rand);
         // Odd iterations extend the start tree, even ones the goal tree.
         let start_turn = it % 2 == 1;
         let (a, b) = if start_turn {
@@ -152,12 +168,12 @@ pub fn plan<const D: usize>(
         } else {
             (&mut from_goal, &mut from_start)
         };
-        if matches!(a.extend(world, &q_rand, step, &mut checks), Step::Trapped) {
+        if matches!(a.extend(world, &q_rand, step, &mut checks, rec), Step::Trapped) {
             continue;
         }
         let q_new = a.tree.nodes[a.last()];
         if matches!(
-            b.connect(world, &q_new, step, budget, &mut checks),
+            b.connect(world, &q_new, step, budget, &mut checks, rec),
             Step::Reached
         ) {
             let (ia, ib) = (a.last(), b.node_at(&q_new));
@@ -167,6 +183,10 @@ pub fn plan<const D: usize>(
             to_a.extend(to_b);
             if !start_turn {
                 to_a.reverse();
+            }
+            if R::ON {
+                let meet = if start_turn { ia } else { ib };
+                rec.solution(meet, crate::path::polyline_length(&to_a));
             }
             return finish(
                 from_start,

@@ -11,6 +11,7 @@
 use rand::Rng;
 
 use super::budget::Budget;
+use super::events::Recorder;
 use super::nearest::NearestIndex;
 use super::{
     PlanOutcome, PlanStatus, PlannerKind, PlannerParams, Tree, goal_biased_sample, improved, rrt,
@@ -29,8 +30,10 @@ fn outcome<const D: usize>(
     PlanOutcome::first_solution_only(vec![tree], path, status, iterations, checks, budget)
 }
 
-/// Plans with `rrt` or `improved` until the first solution or a limit of `budget`.
-pub fn plan<const D: usize>(
+/// Plans with `rrt` or `improved` until the first solution or a limit of `budget`,
+/// telling `rec` what happens.
+#[allow(clippy::too_many_arguments)]
+pub fn plan<const D: usize, R: Recorder<D>>(
     kind: PlannerKind,
     world: &impl Space<D>,
     start: Point<D>,
@@ -38,6 +41,7 @@ pub fn plan<const D: usize>(
     params: &PlannerParams,
     budget: &Budget,
     rng: &mut impl Rng,
+    rec: &mut R,
 ) -> PlanOutcome<D> {
     let tol = params.goal_tolerance();
     let goal_bias = params.goal_bias_for(kind);
@@ -52,16 +56,20 @@ pub fn plan<const D: usize>(
         }
     };
 
-    let finish = |mut tree: Tree<D>, from: usize, iterations, checks| {
+    let finish = |mut tree: Tree<D>, from: usize, iterations, checks, rec: &mut R| {
         // A node that landed exactly on the goal is the goal; do not add it twice.
         let last = if tree.nodes[from] == goal {
             from
         } else {
             tree.nodes.push(goal);
             tree.parents.push(from as u32);
+            rec.added(0, from, &goal);
             tree.nodes.len() - 1
         };
         let path = tree.path_to(last);
+        if R::ON {
+            rec.solution(last, crate::path::polyline_length(&path));
+        }
         outcome(
             tree,
             Some(path),
@@ -83,7 +91,7 @@ pub fn plan<const D: usize>(
         );
     }
     if reaches_goal(&start, &mut checks) {
-        return finish(tree, 0, 0, checks);
+        return finish(tree, 0, 0, checks, rec);
     }
 
     for it in 1..=budget.iterations {
@@ -91,11 +99,19 @@ pub fn plan<const D: usize>(
             return outcome(tree, None, PlanStatus::MaxTime, it - 1, checks, budget);
         }
         let q_rand = goal_biased_sample(world, &goal, goal_bias, rng);
+        rec.sample(&q_rand);
         let near_i = index.nearest(&tree.nodes, &q_rand);
         let q_near = tree.nodes[near_i];
 
         let pulled = match kind {
-            PlannerKind::Improved => improved::extend(&q_near, &q_rand, &goal, params),
+            PlannerKind::Improved => {
+                if R::ON
+                    && let Some(v) = improved::pull(&q_near, &goal, params)
+                {
+                    rec.pull(near_i, &v);
+                }
+                improved::extend(&q_near, &q_rand, &goal, params)
+            }
             _ => None,
         };
         let mut q_new = None;
@@ -119,10 +135,11 @@ pub fn plan<const D: usize>(
 
         tree.nodes.push(q_new);
         tree.parents.push(near_i as u32);
+        rec.added(0, near_i, &q_new);
         index.inserted(&tree.nodes);
         let new_i = tree.nodes.len() - 1;
         if reaches_goal(&q_new, &mut checks) {
-            return finish(tree, new_i, it, checks);
+            return finish(tree, new_i, it, checks, rec);
         }
     }
     outcome(

@@ -33,3 +33,15 @@ pub fn extend<const D: usize>(
     }
     Some(q_near + d * params.step)
 }
+
+/// The goal-pull term of eq. 3 as a displacement: `S·k(d)·(q_goal − q_near)/d`, `d =
+/// ‖q_goal − q_near‖` (what animations draw); `None` at the goal.
+pub fn pull<const D: usize>(
+    q_near: &Point<D>,
+    q_goal: &Point<D>,
+    params: &PlannerParams,
+) -> Option<Point<D>> {
+    let to_goal = q_goal - q_near;
+    let dg = to_goal.norm();
+    (dg > 0.0).then(|| to_goal * (params.k_at(dg) / dg * params.step))
+}

@@ -10,6 +10,7 @@
 
 pub mod budget;
 pub mod connect;
+pub mod events;
 pub mod grow;
 pub mod improved;
 pub mod informed;
@@ -24,6 +25,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point, Space};
 pub use budget::{Budget, TracePoint};
+pub use events::{Event, EventLog, Recorder};
 pub use params::{KSchedule, PlannerParams};
 pub use registry::{PlannerInfo, PlannerKind, REGISTRY, Stopping};
 
@@ -192,13 +194,28 @@ pub fn plan<const D: usize>(
     params: &PlannerParams,
     rng: &mut impl Rng,
 ) -> PlanOutcome<D> {
+    plan_recorded(kind, world, start, goal, params, rng, &mut ())
+}
+
+/// [`plan`], telling `rec` every event of the query (see [`events`]); the outcome is the
+/// same as without a recorder.
+pub fn plan_recorded<const D: usize>(
+    kind: PlannerKind,
+    world: &impl Space<D>,
+    start: Point<D>,
+    goal: Point<D>,
+    params: &PlannerParams,
+    rng: &mut impl Rng,
+    rec: &mut impl Recorder<D>,
+) -> PlanOutcome<D> {
     let budget = Budget::start(params, kind.info().stopping);
+    let b = &budget;
     match kind {
         PlannerKind::Rrt | PlannerKind::Improved => {
-            grow::plan(kind, world, start, goal, params, &budget, rng)
+            grow::plan(kind, world, start, goal, params, b, rng, rec)
         }
-        PlannerKind::RrtConnect => connect::plan(world, start, goal, params, &budget, rng),
-        PlannerKind::RrtStar => star::plan(false, world, start, goal, params, &budget, rng),
-        PlannerKind::InformedRrtStar => star::plan(true, world, start, goal, params, &budget, rng),
+        PlannerKind::RrtConnect => connect::plan(world, start, goal, params, b, rng, rec),
+        PlannerKind::RrtStar => star::plan(false, world, start, goal, params, b, rng, rec),
+        PlannerKind::InformedRrtStar => star::plan(true, world, start, goal, params, b, rng, rec),
     }
 }

@@ -24,6 +24,7 @@ use rand::Rng;
 use smallvec::SmallVec;
 
 use super::budget::{Budget, Trace};
+use super::events::Recorder;
 use super::informed::InformedSampler;
 use super::nearest::{KeyIndex, NearestIndex};
 use super::{
@@ -192,8 +193,10 @@ impl<const D: usize> StarTree<D> {
     }
 }
 
-/// Plans with RRT* (`informed = false`) or Informed RRT* until the budget ends.
-pub fn plan<const D: usize>(
+/// Plans with RRT* (`informed = false`) or Informed RRT* until the budget ends, telling
+/// `rec` what happens.
+#[allow(clippy::too_many_arguments)]
+pub fn plan<const D: usize, R: Recorder<D>>(
     informed: bool,
     world: &impl Space<D>,
     start: Point<D>,
@@ -201,6 +204,7 @@ pub fn plan<const D: usize>(
     params: &PlannerParams,
     budget: &Budget,
     rng: &mut impl Rng,
+    rec: &mut R,
 ) -> PlanOutcome<D> {
     let tol = params.goal_tolerance();
     let step = params.step;
@@ -241,6 +245,7 @@ pub fn plan<const D: usize>(
     {
         t.at_goal[0] = true;
         best = Some((0, goal_cost(&t, 0)));
+        rec.solution(0, goal_cost(&t, 0));
         trace.improve(budget, 0, goal_cost(&t, 0));
     }
 
@@ -266,6 +271,7 @@ pub fn plan<const D: usize>(
             }
             _ => goal_biased_sample(world, &goal, goal_bias, rng),
         };
+        rec.sample(&q_rand);
         let near_i = t.index.nearest(&t.nodes, &q_rand);
         let q_near = t.nodes[near_i];
         let Some(q_new) = rrt::extend(&q_near, &q_rand, step) else {
@@ -323,6 +329,7 @@ pub fn plan<const D: usize>(
             parent = c;
         }
         let new_i = t.push(q_new, parent.1, parent.0);
+        rec.added(0, parent.1, &q_new);
 
         // Rewire the neighbours the new node reaches more cheaply.
         touched.clear();
@@ -335,6 +342,7 @@ pub fn plan<const D: usize>(
                 checks += 1;
                 if world.segment_free_hinted(&q_new, &t.nodes[i], &mut hint) {
                     t.reparent(i, new_i, c, &mut touched);
+                    rec.rewired(i, new_i);
                 }
             }
         }
@@ -347,6 +355,7 @@ pub fn plan<const D: usize>(
             touched.push(new_i as u32);
         }
         if !touched.is_empty() {
+            let before = best;
             // The old best's cost can only have fallen (then it is in `touched`), so the
             // least of it and the touched nodes is the least over every goal node.
             for &i in &touched {
@@ -356,8 +365,11 @@ pub fn plan<const D: usize>(
                     best = Some((i, c));
                 }
             }
-            if let Some((_, bc)) = best {
+            if let Some((bi, bc)) = best {
                 trace.improve(budget, it, bc);
+                if R::ON && before != best {
+                    rec.solution(bi, bc);
+                }
             }
         }
 
@@ -374,6 +386,7 @@ pub fn plan<const D: usize>(
                 .map(|(x, &g)| g || (x - start).norm() + (x - goal).norm() <= c_best)
                 .collect();
             let map = t.retain(&mut keep);
+            rec.pruned(&map);
             best = best.map(|(i, c)| (map[i].expect("the best node is kept") as usize, c));
         }
     }

@@ -360,6 +360,46 @@ impl Session {
     }
 }
 
+impl Session {
+    /// Draws `fig`'s geometry over `under`, its chrome underlay (no overlay), with the
+    /// session's renderer; a GPU failure falls back to plotters as [`Session::render`] does.
+    pub fn geometry_over(
+        &mut self,
+        fig: &Figure,
+        under: &mut RgbImage,
+    ) -> Result<RendererInfo, RenderError> {
+        if let Some(gpu) = self.gpu.as_mut() {
+            match gpu.render_geometry(fig) {
+                Ok(g) => {
+                    composite(under, &g)?;
+                    return Ok(RendererInfo {
+                        renderer: RendererKind::Wgpu,
+                        adapter: Some(gpu.adapter_name()),
+                    });
+                }
+                Err(e @ (RenderError::Gpu(_) | RenderError::NoAdapter(_))) => {
+                    eprintln!(
+                        "planfig: warning: wgpu failed on {} ({e}); using plotters from now on",
+                        fig.name
+                    );
+                    self.gpu = None;
+                    self.description = format!("plotters (wgpu failed mid-run: {e})");
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        draw_geometry_rgb(under, fig)?;
+        Ok(RendererInfo::plotters())
+    }
+}
+
+/// Draws the chrome overlay (plot frame, legend) of `fig` onto `img`.
+pub fn overlay_rgb(fig: &Figure, img: &mut RgbImage) -> Result<(), RenderError> {
+    draw_on_buffer(img, fig, |db| {
+        chrome::draw_overlay(db, fig, TextMode::Raster)
+    })
+}
+
 /// A figure rendered to a file's bytes, with its identity; nothing is written yet.
 #[derive(Debug, Clone)]
 pub struct FigureFile {

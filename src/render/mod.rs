@@ -6,10 +6,13 @@
 //! full figure size (transparent where nothing is drawn, clipped to the plot area), which
 //! is composited over the chrome. The plotters renderer draws the same geometry directly.
 
+pub mod animate;
+pub mod apng;
 pub mod chrome;
 pub mod compose;
 pub mod cpu;
 pub mod font;
+pub mod gifenc;
 pub mod ticks;
 pub mod wgpu;
 

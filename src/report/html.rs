@@ -206,6 +206,15 @@ fn scenes(out: &mut String, d: &ReportData) {
                 None => figs.push(f),
             }
         }
+        // Each planner's animation right after its still figure.
+        let mut ordered: Vec<&FigureFile> = Vec::new();
+        for f in figs.iter().filter(|f| !matches!(f.id.kind, FigureKind::Animation(_))) {
+            ordered.push(f);
+            if let FigureKind::Planner(p) = f.id.kind {
+                ordered.extend(figs.iter().filter(|a| a.id.kind == FigureKind::Animation(p)));
+            }
+        }
+        let figs = ordered;
         if !figs.is_empty() {
             out.push_str("<div class=\"figs\">");
             for f in &figs {
@@ -213,6 +222,7 @@ fn scenes(out: &mut String, d: &ReportData) {
                     FigureKind::Planner(p) => format!("{}: tree and path", p.label()),
                     FigureKind::Compare => "every planner's smoothed path".to_string(),
                     FigureKind::CSpace(p) => format!("{}: configuration space", p.label()),
+                    FigureKind::Animation(p) => format!("{}: animation", p.label()),
                 };
                 out.push_str("<figure>");
                 img(

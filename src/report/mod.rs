@@ -147,7 +147,11 @@ pub fn figure_artifacts(figures: &[FigureFile]) -> Vec<Artifact> {
     figures
         .iter()
         .map(|f| {
-            let mut info = ArtifactInfo::new(&f.rel_path, ArtifactKind::Figure, &f.rendered.bytes)
+            let kind = match f.id.kind {
+                crate::figure::FigureKind::Animation(_) => ArtifactKind::Animation,
+                _ => ArtifactKind::Figure,
+            };
+            let mut info = ArtifactInfo::new(&f.rel_path, kind, &f.rendered.bytes)
                 .with_scene(&f.id.scene)
                 .with_renderer(f.rendered.renderer.clone());
             info.planner = f.id.planner();

@@ -10,7 +10,7 @@ use anyhow::{Result, bail};
 use super::{Checked, check};
 use crate::experiment::stream::{RunStream, RunsReader};
 use crate::experiment::verify::check_record;
-use crate::experiment::{RecordedTree, Results, RunRecord};
+use crate::experiment::{FigureData, Results, RunRecord};
 use crate::planner::PlannerKind;
 
 /// One shard's records, in its job order.
@@ -55,10 +55,14 @@ pub fn merge_into(
     let checked = check(&refs)?;
     // Each shard's place in the job order is its index.
     let mut by_index: Vec<Option<(String, ShardRuns)>> = (0..checked.count).map(|_| None).collect();
-    let mut trees: BTreeMap<(String, PlannerKind, u32), Vec<RecordedTree>> = BTreeMap::new();
+    let mut trees: BTreeMap<(String, PlannerKind, u32), FigureData> = BTreeMap::new();
     for (name, r, runs) in shards {
         for f in r.figure_runs {
-            trees.insert((f.scene, f.planner, f.run), f.trees);
+            let data = FigureData {
+                trees: f.trees,
+                events: f.events,
+            };
+            trees.insert((f.scene, f.planner, f.run), data);
         }
         let index = r.metadata.shard.as_ref().map_or(0, |s| s.shard.index);
         by_index[index as usize] = Some((name, runs));

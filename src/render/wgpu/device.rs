@@ -140,6 +140,7 @@ impl WgpuRenderer {
             images: GrowBuffer::default(),
             solid_vertices: GrowBuffer::default(),
             image_layout,
+            raster_cache: Vec::new(),
             targets: None,
             uncaptured,
             lost,

@@ -93,14 +93,21 @@ impl WgpuRenderer {
             bytemuck::cast_slice(&batch.capsules),
             "planfig capsules",
         );
-        let raster_groups: Vec<wgpu::BindGroup> = batch
-            .rasters
-            .iter()
-            .map(|r| raster_bind_group(device, queue, &self.image_layout, r))
-            .collect();
+        // Raster layers keep their textures while they stay the same.
+        let same = self.raster_cache.len() == batch.rasters.len()
+            && self.raster_cache.iter().zip(&batch.rasters).all(|(c, r)| c.0 == *r);
+        if !same {
+            self.raster_cache = batch
+                .rasters
+                .iter()
+                .map(|r| (r.clone(), raster_bind_group(device, queue, &self.image_layout, r)))
+                .collect();
+        }
+
         let (width, height) = (fig.width, fig.height);
         self.targets(width, height);
         let t = self.targets.as_ref().expect("targets exist");
+        let raster_groups: Vec<&wgpu::BindGroup> = self.raster_cache.iter().map(|c| &c.1).collect();
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -200,7 +207,7 @@ impl WgpuRenderer {
                             pass.draw_indexed(indices, 0, range);
                         }
                         DrawKind::Image(k) => {
-                            pass.set_bind_group(1, &raster_groups[k], &[]);
+                            pass.set_bind_group(1, raster_groups[k], &[]);
                             pass.set_vertex_buffer(0, buffer.slice(..));
                             pass.draw(0..6, range);
                         }

@@ -71,6 +71,9 @@ pub struct WgpuRenderer {
     solid_vertices: GrowBuffer,
     /// Layout of the image pipeline's texture bind group.
     image_layout: wgpu::BindGroupLayout,
+    /// The last frame's raster layers with their textures, reused while they stay the same
+    /// (an animation uploads its map once).
+    raster_cache: Vec<(crate::figure::raster::Raster, wgpu::BindGroup)>,
     targets: Option<Targets>,
     /// Errors reported outside any error scope (e.g. by the device itself).
     uncaptured: Arc<Mutex<Vec<String>>>,
@@ -91,6 +94,23 @@ impl WgpuRenderer {
     /// expensive part of a frame on software adapters (lavapipe).
     pub fn set_msaa_2d(&mut self, on: bool) {
         self.msaa_2d = on;
+    }
+
+    /// Bytes written into the instance buffers since the renderer was made: only what
+    /// changed from one frame to the next is written.
+    pub fn uploaded_bytes(&self) -> u64 {
+        [
+            &self.lines,
+            &self.markers,
+            &self.shapes,
+            &self.meshes,
+            &self.capsules,
+            &self.images,
+            &self.solid_vertices,
+        ]
+        .iter()
+        .map(|b| b.written)
+        .sum()
     }
 }
 

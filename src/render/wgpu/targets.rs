@@ -10,11 +10,21 @@ use crate::render::RenderError;
 /// How long to wait for the GPU to finish one figure before reporting an error.
 const GPU_TIMEOUT: Duration = Duration::from_secs(120);
 
-/// A vertex buffer that grows (to the next power of two) when a frame needs more room.
+/// A vertex buffer that grows (to the next power of two) when a frame needs more room, and
+/// keeps a copy of what it holds: a frame writes only the blocks that changed since the last
+/// one (an animation's obstacles are uploaded once, its tree only where it grew or was
+/// rewired).
 #[derive(Default)]
 pub(super) struct GrowBuffer {
     pub(super) buffer: Option<wgpu::Buffer>,
+    /// What the buffer holds from its start.
+    shadow: Vec<u8>,
+    /// Bytes written to the GPU since the renderer was made (for tests and benches).
+    pub(super) written: u64,
 }
+
+/// Granularity of partial uploads, bytes (a multiple of `wgpu::COPY_BUFFER_ALIGNMENT`).
+const BLOCK: usize = 4096;
 
 impl GrowBuffer {
     pub(super) fn upload(
@@ -35,10 +45,30 @@ impl GrowBuffer {
                 usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }));
+            self.shadow.clear();
         }
-        if let Some(b) = &self.buffer {
-            queue.write_buffer(b, 0, bytes);
+        let Some(b) = &self.buffer else { return };
+        // Runs of changed blocks, each written once.
+        let mut start = None;
+        let blocks = bytes.len().div_ceil(BLOCK);
+        for k in 0..=blocks {
+            let changed = k < blocks && {
+                let (lo, hi) = (k * BLOCK, ((k + 1) * BLOCK).min(bytes.len()));
+                self.shadow.get(lo..hi) != Some(&bytes[lo..hi])
+            };
+            match (changed, start) {
+                (true, None) => start = Some(k),
+                (false, Some(s)) => {
+                    let (lo, hi) = (s * BLOCK, (k * BLOCK).min(bytes.len()));
+                    queue.write_buffer(b, lo as u64, &bytes[lo..hi]);
+                    self.written += (hi - lo) as u64;
+                    start = None;
+                }
+                _ => {}
+            }
         }
+        self.shadow.clear();
+        self.shadow.extend_from_slice(bytes);
     }
 }
 

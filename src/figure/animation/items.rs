@@ -1,0 +1,393 @@
+//! The display list of one animation frame, in the still figure's draw order: obstacles,
+//! trees, the latest iteration's sample, extension and pull, the best path and the informed
+//! ellipse, the raw path, the B-spline, the pruned nodes, the reference, start and goal.
+
+use super::timeline::Stage;
+use crate::experiment::{Reference, Replay};
+use crate::figure::arm::{PoseStyle, arm_of, pose_items, pose_style, start_goal_items};
+use crate::figure::build::{
+    MARKED_TREE_NODES, layout, obstacle_items, p3, planner_color, tree_color,
+};
+use crate::figure::model::{Figure, Item, MarkerShape, P3, Rgba, View};
+use crate::figure::reference::reference_line;
+use crate::planner::events::Replayer;
+use crate::planner::{Event, EventLog, PlannerKind, Stopping};
+use crate::robot::Arm;
+use crate::scene::Scene;
+
+/// The latest sample.
+const SAMPLE: Rgba = Rgba::hex(0x9467bd);
+/// The improved RRT's goal pull.
+const PULL: Rgba = Rgba::hex(0x2ca02c);
+/// Raw and best paths.
+const RAW: Rgba = Rgba::hex(0x222222);
+/// The informed ellipse.
+const ELLIPSE: Rgba = Rgba(0x55, 0x55, 0x55, 190);
+/// Points on each informed ellipse.
+const ELLIPSE_POINTS: usize = 97;
+
+/// What every frame of one animation draws from: fixed items, styles and paths.
+#[derive(Debug, Clone)]
+pub(super) struct Parts {
+    obstacles: Vec<Item>,
+    endpoints: Vec<Item>,
+    reference: Option<Item>,
+    u: f64,
+    planner: PlannerKind,
+    mark_nodes: bool,
+    start: Vec<f64>,
+    goal: Vec<f64>,
+    raw: Vec<Vec<f64>>,
+    pruned: Vec<Vec<f64>>,
+    smoothed: Vec<Vec<f64>>,
+    /// Raw path nodes that pruning removes.
+    removed: Vec<Vec<f64>>,
+    /// How far removed nodes fall (world units, down the y or z axis).
+    drop: P3,
+    arm: Option<(Arm, PoseStyle)>,
+    /// Informed RRT* on a point robot: draw the ellipse of the best cost.
+    informed: bool,
+}
+
+impl Parts {
+    pub(super) fn new(
+        scene: &Scene,
+        replay: &Replay,
+        reference: Option<&Reference>,
+        still: &Figure,
+        opts: &crate::figure::FigureOptions,
+    ) -> Parts {
+        let lay = layout(scene, opts);
+        let u = still.scale;
+        let r = &replay.record;
+        let arm = scene.robot.as_ref().map(|_| {
+            let a = arm_of(scene);
+            let style = pose_style(still.view.area(), scene, &a);
+            (a, style)
+        });
+        let endpoints = match &arm {
+            Some((a, style)) => start_goal_items(scene, a, *style),
+            None => crate::figure::build::endpoint_items(scene, u),
+        };
+        let px_per_unit = lay.area.width() / (scene.bounds_max[0] - scene.bounds_min[0]);
+        let reference = (scene.dim == 2 && arm.is_none())
+            .then(|| reference_line(reference, px_per_unit, u, &scene.units))
+            .flatten()
+            .map(|(item, _)| item);
+        let (raw, pruned, smoothed) = match &r.path {
+            Some(p) => (
+                p.path_raw.clone(),
+                p.path_pruned.clone(),
+                p.path_smoothed.clone(),
+            ),
+            None => Default::default(),
+        };
+        let removed = raw
+            .iter()
+            .filter(|q| !pruned.contains(q))
+            .cloned()
+            .collect();
+        let axis = if scene.dim == 3 { 2 } else { 1 };
+        let mut drop = [0.0; 3];
+        drop[axis] = -0.12 * (scene.bounds_max[axis] - scene.bounds_min[axis]);
+        let nodes: usize = replay.trees.iter().map(|t| t.nodes.len()).sum();
+        Parts {
+            obstacles: obstacle_items(scene),
+            endpoints,
+            reference,
+            u,
+            planner: r.planner,
+            mark_nodes: nodes <= MARKED_TREE_NODES && arm.is_none(),
+            start: scene.start.clone(),
+            goal: scene.goal.clone(),
+            raw,
+            pruned,
+            smoothed,
+            removed,
+            drop,
+            informed: r.planner == PlannerKind::InformedRrtStar
+                && arm.is_none()
+                && scene.dim <= 3,
+            arm,
+        }
+    }
+
+    /// A state as a figure point: itself for a point robot, the end effector for an arm.
+    fn at(&self, q: &[f64]) -> P3 {
+        match &self.arm {
+            Some((a, _)) => {
+                let e = a.end_effector(q);
+                [e[0], e[1], e[2]]
+            }
+            None => p3(q),
+        }
+    }
+
+    fn polyline(&self, states: &[Vec<f64>], color: Rgba, width: f64) -> Item {
+        Item::Polyline {
+            points: states.iter().map(|q| self.at(q)).collect(),
+            color,
+            width_px: (width * self.u) as f32,
+        }
+    }
+
+    fn markers(&self, points: Vec<P3>, color: Rgba, size: f64, outline: bool) -> Item {
+        Item::Markers {
+            points,
+            color,
+            size_px: (size * self.u) as f32,
+            shape: MarkerShape::Circle,
+            outline: outline.then_some(Rgba::hex(0xffffff)),
+        }
+    }
+
+    /// The items of a frame of `stage` with the trees of `rep`.
+    pub(super) fn items(
+        &self,
+        stage: Stage,
+        rep: &Replayer,
+        log: &EventLog,
+        _view: &View,
+    ) -> Vec<Item> {
+        let mut items = self.obstacles.clone();
+        self.trees(rep, &mut items);
+        let arm = self.arm.is_some();
+        // The still's path styles: raw 2.4, B-spline 6 (arms: the end-effector trace, 3),
+        // pruned nodes 13 px at scale 1.
+        let spline = |items: &mut Vec<Item>, t: f64| {
+            let part = prefix(&self.smoothed, t);
+            if arm {
+                items.push(self.polyline(&part, RAW.alpha(255), 3.0));
+                if let (Some((a, style)), Some(q)) = (&self.arm, part.last()) {
+                    items.extend(pose_items(a, q, planner_color(self.planner), *style));
+                }
+            } else {
+                items.push(self.polyline(&part, planner_color(self.planner), 6.0));
+            }
+        };
+        let pruned_markers = |items: &mut Vec<Item>, alpha: u8| {
+            let pts = self.pruned.iter().map(|q| self.at(q)).collect();
+            let c = planner_color(self.planner).alpha(alpha);
+            items.push(self.markers(pts, c, 13.0, true));
+        };
+        match stage {
+            Stage::Grow { events, latest } => {
+                self.best_path(rep, &mut items);
+                self.latest(rep, &log.events[latest.min(events)..events], &mut items);
+            }
+            Stage::Path(t) => items.push(self.polyline(&prefix(&self.raw, t), RAW, 2.4)),
+            Stage::Prune(t) => {
+                items.push(self.polyline(&self.raw, RAW, 2.4));
+                let fall: Vec<P3> = self
+                    .removed
+                    .iter()
+                    .map(|q| {
+                        let p = self.at(q);
+                        [0, 1, 2].map(|i| p[i] + self.drop[i] * t * t)
+                    })
+                    .collect();
+                let fade = (255.0 * (1.0 - t)).round() as u8;
+                items.push(self.markers(fall, RAW.alpha(fade), 11.0, false));
+                pruned_markers(&mut items, (255.0 * t).round() as u8);
+            }
+            Stage::Spline(t) => {
+                if !arm {
+                    items.push(self.polyline(&self.raw, RAW, 2.4));
+                }
+                spline(&mut items, t);
+                if !arm {
+                    pruned_markers(&mut items, 255);
+                }
+            }
+            Stage::Hold => {}
+        }
+        if !matches!(stage, Stage::Grow { .. })
+            && let Some(r) = &self.reference
+        {
+            items.push(r.clone());
+        }
+        items.extend(self.endpoints.iter().cloned());
+        items
+    }
+
+    /// The trees, as the still draws them (arms: their end-effector images).
+    fn trees(&self, rep: &Replayer, items: &mut Vec<Item>) {
+        let base = tree_color(self.planner);
+        for (k, t) in rep.trees.iter().enumerate() {
+            let color = if k == 0 { base } else { base.darker(0.55) };
+            let pts: Vec<P3> = t.nodes.iter().map(|q| self.at(q)).collect();
+            items.push(Item::Segments {
+                segments: (1..pts.len())
+                    .map(|i| (pts[t.parents[i] as usize], pts[i]))
+                    .collect(),
+                color,
+                width_px: (1.6 * self.u) as f32,
+            });
+            if self.mark_nodes {
+                items.push(self.markers(pts, color, 5.0, false));
+            }
+        }
+    }
+
+    /// Anytime planners: the best path so far, and Informed RRT*'s ellipse of its length.
+    fn best_path(&self, rep: &Replayer, items: &mut Vec<Item>) {
+        if self.planner.info().stopping != Stopping::Anytime {
+            return;
+        }
+        let Some((node, cost)) = rep.best else { return };
+        let Some(t) = rep.trees.first() else { return };
+        if node as usize >= t.nodes.len() {
+            return;
+        }
+        let mut path = t.path_to(node as usize);
+        if path.last() != Some(&self.goal) {
+            path.push(self.goal.clone());
+        }
+        if self.informed {
+            for e in ellipses(&self.start, &self.goal, cost) {
+                items.push(Item::Polyline {
+                    points: e,
+                    color: ELLIPSE,
+                    width_px: (1.5 * self.u) as f32,
+                });
+            }
+        }
+        items.push(self.polyline(&path, RAW, 2.4));
+    }
+
+    /// The latest iteration: its sample, the edges it added and the improved RRT's pull.
+    fn latest(&self, rep: &Replayer, events: &[Event], items: &mut Vec<Item>) {
+        let mut edges = Vec::new();
+        let mut samples = Vec::new();
+        for e in events {
+            match e {
+                Event::Sample(q) => samples.push(self.at(q)),
+                Event::Add(tree, _, q) => {
+                    let Some(t) = rep.trees.get(*tree as usize) else {
+                        continue;
+                    };
+                    if let Some(i) = t.nodes.iter().rposition(|n| n == q) {
+                        edges.push((self.at(&t.nodes[t.parents[i] as usize]), self.at(q)));
+                    }
+                }
+                Event::Pull(near, v) => {
+                    let Some(n) = rep.trees.first().and_then(|t| t.nodes.get(*near as usize))
+                    else {
+                        continue;
+                    };
+                    let tip: Vec<f64> = n.iter().zip(v).map(|(a, b)| a + b).collect();
+                    items.push(Item::Segments {
+                        segments: vec![(self.at(n), self.at(&tip))],
+                        color: PULL,
+                        width_px: (2.5 * self.u) as f32,
+                    });
+                    items.push(self.markers(vec![self.at(&tip)], PULL, 7.0, false));
+                }
+                _ => {}
+            }
+        }
+        if !edges.is_empty() {
+            items.push(Item::Segments {
+                segments: edges,
+                color: planner_color(self.planner),
+                width_px: (3.0 * self.u) as f32,
+            });
+        }
+        if !samples.is_empty() {
+            items.push(Item::Markers {
+                points: samples,
+                color: SAMPLE,
+                size_px: (9.0 * self.u) as f32,
+                shape: MarkerShape::Square,
+                outline: Some(Rgba::hex(0xffffff)),
+            });
+        }
+    }
+}
+
+/// The points within share `t` (0 … 1) of a polyline's length, the last one interpolated.
+pub fn prefix(path: &[Vec<f64>], t: f64) -> Vec<Vec<f64>> {
+    let d = |a: &[f64], b: &[f64]| crate::path::vec_distance(a, b);
+    let total: f64 = path.windows(2).map(|w| d(&w[0], &w[1])).sum();
+    if path.len() < 2 || t >= 1.0 || total.is_nan() || total <= 0.0 {
+        return if t > 0.0 { path.to_vec() } else { path.iter().take(1).cloned().collect() };
+    }
+    let want = total * t.max(0.0);
+    let mut out = vec![path[0].clone()];
+    let mut run = 0.0;
+    for w in path.windows(2) {
+        let l = d(&w[0], &w[1]);
+        if run + l >= want {
+            let f = if l > 0.0 { (want - run) / l } else { 0.0 };
+            out.push(w[0].iter().zip(&w[1]).map(|(a, b)| a + (b - a) * f).collect());
+            return out;
+        }
+        run += l;
+        out.push(w[1].clone());
+    }
+    out
+}
+
+/// The informed set's boundary for cost `c`: the ellipse in the plane of start, goal and
+/// each axis across (one in 2D, two in 3D), as figure points.
+pub fn ellipses(start: &[f64], goal: &[f64], c: f64) -> Vec<Vec<P3>> {
+    let (s, g) = (p3(start), p3(goal));
+    let d: [f64; 3] = [0, 1, 2].map(|i| g[i] - s[i]);
+    let c_min = d.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if !(c_min > 0.0 && c >= c_min && c.is_finite()) {
+        return Vec::new();
+    }
+    let e1 = d.map(|v| v / c_min);
+    // An axis across: perpendicular to e1 in the xy plane when possible.
+    let mut e2 = [-e1[1], e1[0], 0.0];
+    let n2 = (e2[0] * e2[0] + e2[1] * e2[1]).sqrt();
+    e2 = if n2 > 1e-9 { e2.map(|v| v / n2) } else { [1.0, 0.0, 0.0] };
+    let e3 = [
+        e1[1] * e2[2] - e1[2] * e2[1],
+        e1[2] * e2[0] - e1[0] * e2[2],
+        e1[0] * e2[1] - e1[1] * e2[0],
+    ];
+    let centre = [0, 1, 2].map(|i| 0.5 * (s[i] + g[i]));
+    let (a, b) = (0.5 * c, 0.5 * (c * c - c_min * c_min).max(0.0).sqrt());
+    let across: Vec<[f64; 3]> = if start.len() == 2 { vec![e2] } else { vec![e2, e3] };
+    across
+        .iter()
+        .map(|e| {
+            (0..ELLIPSE_POINTS)
+                .map(|k| {
+                    let th = std::f64::consts::TAU * k as f64 / (ELLIPSE_POINTS - 1) as f64;
+                    let (ca, sb) = (a * th.cos(), b * th.sin());
+                    [0, 1, 2].map(|i| centre[i] + ca * e1[i] + sb * e[i])
+                })
+                .collect()
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn prefixes_follow_the_length() {
+        let p = vec![vec![0.0, 0.0], vec![2.0, 0.0], vec![2.0, 2.0]];
+        assert_eq!(prefix(&p, 0.25), vec![vec![0.0, 0.0], vec![1.0, 0.0]]);
+        assert_eq!(prefix(&p, 0.75), vec![vec![0.0, 0.0], vec![2.0, 0.0], vec![2.0, 1.0]]);
+        assert_eq!(prefix(&p, 1.0), p);
+        assert_eq!(prefix(&p, 0.0).len(), 1);
+    }
+
+    #[test]
+    fn ellipse_points_have_the_cost_as_focal_sum() {
+        let (s, g) = (vec![10.0, 15.0], vec![80.0, 80.0]);
+        for c in [100.0, 150.0] {
+            let e = ellipses(&s, &g, c);
+            assert_eq!(e.len(), 1);
+            for p in &e[0] {
+                let f = |q: &[f64]| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+                assert!((f(&s) + f(&g) - c).abs() < 1e-9);
+            }
+        }
+        assert!(ellipses(&s, &g, 50.0).is_empty(), "shorter than the straight line");
+    }
+}

@@ -1,0 +1,252 @@
+//! Rendering an [`Animation`]: every frame through the session's renderer (wgpu on one
+//! device, or plotters) over the figure's chrome, encoded as an animated PNG on a worker
+//! thread while the next frames render.
+//!
+//! Each frame is composed exactly as the still figure is: chrome underlay, geometry,
+//! overlay. The underlay is drawn once per camera (once for a 2D animation, once per frame
+//! of a 3D one while the camera orbits), so the held last frames are the still figure
+//! pixel for pixel with plotters and within the goldens' tolerance with wgpu.
+
+use std::sync::mpsc::sync_channel;
+
+use anyhow::Context;
+use image::RgbImage;
+
+use super::compose::{
+    FigureFile, Format, RenderedFigure, RendererInfo, Session, overlay_rgb, underlay_rgb,
+};
+use super::{RenderError, apng};
+use crate::figure::animation::{Animation, AnimationOptions, timeline};
+use crate::figure::Figure;
+use crate::figure::model::View;
+use crate::figure::{FigureId, FigureKind};
+
+/// Frames rendered ahead of the encoder at most.
+const QUEUE: usize = 4;
+
+/// How an animation is encoded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AnimFormat {
+    /// Animated PNG (`.png`): full colour, plays in every current browser.
+    Apng,
+    /// GIF (`.gif`) with a fixed 256-colour palette.
+    Gif,
+}
+
+impl AnimFormat {
+    /// File extension without the dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            AnimFormat::Apng => "png",
+            AnimFormat::Gif => "gif",
+        }
+    }
+}
+
+impl std::str::FromStr for AnimFormat {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "apng" => Ok(AnimFormat::Apng),
+            "gif" => Ok(AnimFormat::Gif),
+            _ => Err(format!("unknown animation format {s:?} (expected apng or gif)")),
+        }
+    }
+}
+
+/// An encoded animation.
+#[derive(Debug, Clone)]
+pub struct RenderedAnimation {
+    /// The animated PNG.
+    pub bytes: Vec<u8>,
+    /// Its frames.
+    pub frames: usize,
+    /// Its length in milliseconds (the sum of the frame delays).
+    pub duration_ms: u64,
+    /// Which renderer drew the frames.
+    pub renderer: RendererInfo,
+}
+
+/// The pixel rectangle `[x0, x1) × [y0, y1)` the legend may draw in: from its box's top
+/// left corner (with a margin) to the image's right and bottom edges (a long legend
+/// overflows its box in a small figure).
+fn legend_rect(fig: &Figure) -> (u32, u32, u32, u32) {
+    let a = fig.legend_area;
+    let clip = |v: f64, max: u32| v.clamp(0.0, f64::from(max)) as u32;
+    (
+        clip(a.x0.floor() - 2.0, fig.width),
+        clip(a.y0.floor() - 2.0, fig.height),
+        fig.width,
+        fig.height,
+    )
+}
+
+/// Copies the rectangle `r` of `from` into `to`.
+fn copy_rect(from: &RgbImage, to: &mut RgbImage, (x0, y0, x1, y1): (u32, u32, u32, u32)) {
+    let row = from.width() as usize * 3;
+    for y in y0..y1 {
+        let s = y as usize * row;
+        to.as_mut()[s + x0 as usize * 3..s + x1 as usize * 3]
+            .copy_from_slice(&from.as_raw()[s + x0 as usize * 3..s + x1 as usize * 3]);
+    }
+}
+
+/// Renders every frame of `anim` as an RGB image, in order, handing each to `sink`.
+///
+/// A frame is composed as the still is (underlay, geometry, overlay) with the chrome drawn
+/// as seldom as possible: the underlay once per camera position; in 2D the legend (which
+/// lies outside the plot area, where no geometry is drawn) copied from the still's chrome
+/// and only the plot frame drawn per frame.
+pub fn render_frames(
+    session: &mut Session,
+    anim: &Animation,
+    sink: &mut dyn FnMut(RgbImage) -> Result<(), RenderError>,
+) -> Result<RendererInfo, RenderError> {
+    let mut chrome = anim.chrome();
+    let mut with_legend = underlay_rgb(&chrome)?;
+    overlay_rgb(&chrome, &mut with_legend)?;
+    chrome.legend.clear();
+    let legend = legend_rect(&anim.still);
+    let mut under: Option<(View, RgbImage)> = None;
+    let mut used: Option<RendererInfo> = None;
+    for (fig, _) in anim.frames() {
+        if under.as_ref().is_none_or(|(v, _)| *v != fig.view) {
+            under = Some((fig.view.clone(), underlay_rgb(&fig)?));
+        }
+        let mut img = under.as_ref().map(|(_, u)| u.clone()).expect("set above");
+        let info = session.geometry_over(&fig, &mut img)?;
+        if fig.is_3d() {
+            // The axes' labels move with the camera and may reach the legend's columns.
+            overlay_rgb(&fig, &mut img)?;
+        } else {
+            // The plot frame (the overlay without its legend), then the legend's pixels.
+            overlay_rgb(&chrome, &mut img)?;
+            copy_rect(&with_legend, &mut img, legend);
+        }
+        if used.as_ref().is_some_and(|u| *u != info) {
+            return Err(RenderError::Gpu(
+                "the renderer changed during the animation".into(),
+            ));
+        }
+        used = Some(info);
+        sink(img)?;
+    }
+    Ok(used.unwrap_or_else(RendererInfo::plotters))
+}
+
+/// Renders and encodes `anim` as an animated PNG or a GIF. Frames are encoded on a worker thread
+/// while the next ones render. When the GPU fails part way, the whole animation is drawn
+/// again with plotters, so that one renderer draws every frame.
+pub fn render_animation(
+    session: &mut Session,
+    anim: &Animation,
+    format: AnimFormat,
+) -> anyhow::Result<RenderedAnimation> {
+    let delays = timeline::delays_ms(anim.len(), anim.fps);
+    let (w, h) = (anim.still.width, anim.still.height);
+    for _attempt in 0..2 {
+        let (bytes, drawn) = std::thread::scope(|s| {
+            let (tx, rx) = sync_channel::<RgbImage>(QUEUE);
+            let delays = &delays;
+            let encoder = s.spawn(move || {
+                let frames = rx.into_iter().zip(delays.iter().copied());
+                match format {
+                    AnimFormat::Apng => apng::encode_apng(w, h, delays.len(), frames),
+                    AnimFormat::Gif => super::gifenc::encode_gif(w, h, delays.len(), frames),
+                }
+            });
+            let drawn = render_frames(session, anim, &mut |img| {
+                tx.send(img)
+                    .map_err(|_| RenderError::Encode("the encoder stopped".into()))
+            });
+            drop(tx);
+            let encoded = encoder
+                .join()
+                .unwrap_or_else(|_| Err(RenderError::Encode("the encoder panicked".into())));
+            (encoded, drawn)
+        });
+        match drawn {
+            Ok(renderer) => {
+                return Ok(RenderedAnimation {
+                    bytes: bytes.with_context(|| format!("cannot encode {}", anim.still.name))?,
+                    frames: anim.len(),
+                    duration_ms: delays.iter().sum(),
+                    renderer,
+                });
+            }
+            Err(RenderError::Gpu(_)) if !session.uses_gpu() => continue,
+            Err(e) => {
+                return Err(e).with_context(|| format!("cannot render {}", anim.still.name));
+            }
+        }
+    }
+    anyhow::bail!("cannot render {}: the renderer failed twice", anim.still.name)
+}
+
+/// The animation of one figure run as a file under `animations/`.
+fn animation_file(
+    session: &mut Session,
+    scene: &crate::scene::Scene,
+    replay: &crate::experiment::Replay,
+    reference: Option<&crate::experiment::Reference>,
+    opts: &AnimationOptions,
+    format: AnimFormat,
+) -> anyhow::Result<FigureFile> {
+    let anim = crate::figure::animation::animation(scene, replay, reference, opts);
+    let r = render_animation(session, &anim, format)?;
+    Ok(FigureFile {
+        rel_path: format!("animations/{}.{}", anim.id.stem(), format.extension()),
+        id: FigureId {
+            scene: scene.name.clone(),
+            kind: FigureKind::Animation(replay.record.planner),
+        },
+        format: Format::Png,
+        rendered: RenderedFigure {
+            bytes: r.bytes,
+            renderer: r.renderer,
+        },
+    })
+}
+
+/// Animates every recorded figure run of a result set as APNG (nothing is planned again).
+pub fn animate_results(
+    session: &mut Session,
+    results: &crate::experiment::Results,
+    opts: &AnimationOptions,
+) -> anyhow::Result<Vec<FigureFile>> {
+    let mut out = Vec::new();
+    for scene in &results.scenes {
+        let reference = results.reference_of(&scene.name);
+        for replay in results.replays(&scene.name) {
+            out.push(animation_file(
+                session,
+                scene,
+                &replay,
+                reference,
+                opts,
+                AnimFormat::Apng,
+            )?);
+        }
+    }
+    Ok(out)
+}
+
+/// Replays run `run` of each planner (with `seed`) and animates it (`planfig animate`).
+pub fn animate_scene(
+    session: &mut Session,
+    scene: &crate::scene::Scene,
+    planners: &[crate::planner::PlannerKind],
+    run: u32,
+    seed: u64,
+    opts: &AnimationOptions,
+    format: AnimFormat,
+) -> anyhow::Result<Vec<FigureFile>> {
+    let reference = crate::experiment::reference::exact(scene);
+    planners
+        .iter()
+        .map(|&p| {
+            let replay = crate::experiment::replay(scene, p, run, seed);
+            animation_file(session, scene, &replay, reference.as_ref(), opts, format)
+        })
+        .collect()
+}
