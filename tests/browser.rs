@@ -203,7 +203,7 @@ fn report_renders_in_chromium() {
         desk.sizes
     );
     assert_eq!(
-        desk.sizes.iter().filter(|&&s| s == (480, 360)).count(),
+        desk.sizes.iter().filter(|&&s| s == (400, 300)).count(),
         4 * 5,
         "every animation decodes at its size: {:?}",
         desk.sizes
@@ -312,7 +312,7 @@ fn report_animations_play_in_chromium() {
     assert!(changed > 500, "the animation did not change ({changed} pixels differ)");
 
     // Control: the animation's bytes replaced by a still PNG of the same size.
-    let still = image::RgbImage::from_pixel(480, 360, image::Rgb([200, 200, 200]));
+    let still = image::RgbImage::from_pixel(400, 300, image::Rgb([200, 200, 200]));
     let mut png = Vec::new();
     still
         .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)

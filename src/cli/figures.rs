@@ -44,11 +44,7 @@ pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
         &FigureOptions::default(),
         Format::Png,
     )?;
-    figures.extend(animate_results(
-        &mut session,
-        &results,
-        &AnimationOptions::report(),
-    )?);
+    figures.extend(animate_results(&results, &AnimationOptions::report())?);
     artifacts.extend(report::figure_artifacts(&figures));
     artifacts.extend(report::report_artifacts(&results, &figures)?);
     let manifest = report::write_generation(out.path(), &artifacts, &ArtifactKind::ALL)?;

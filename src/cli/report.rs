@@ -68,11 +68,7 @@ pub fn report(args: &ReportArgs) -> Result<ExitCode> {
         &FigureOptions::default(),
         Format::Png,
     )?;
-    figures.extend(animate_results(
-        &mut session,
-        &results,
-        &AnimationOptions::report(),
-    )?);
+    figures.extend(animate_results(&results, &AnimationOptions::report())?);
     let mut artifacts = report::figure_artifacts(&figures);
     artifacts.extend(report::report_artifacts(&results, &figures)?);
     let manifest = report::write_generation(

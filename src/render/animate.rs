@@ -208,27 +208,33 @@ fn animation_file(
     })
 }
 
-/// Animates every recorded figure run of a result set as APNG (nothing is planned again).
+/// Animates every recorded figure run of a result set as APNG (nothing is planned again),
+/// drawn by plotters, one animation per task on the current rayon pool, in scene and
+/// planner order. (For the report's small frames plotters is the faster renderer on a
+/// software adapter, and it draws on every core; `planfig animate --renderer wgpu` draws
+/// with wgpu.)
 pub fn animate_results(
-    session: &mut Session,
     results: &crate::experiment::Results,
     opts: &AnimationOptions,
 ) -> anyhow::Result<Vec<FigureFile>> {
-    let mut out = Vec::new();
-    for scene in &results.scenes {
-        let reference = results.reference_of(&scene.name);
-        for replay in results.replays(&scene.name) {
-            out.push(animation_file(
-                session,
-                scene,
-                &replay,
-                reference,
-                opts,
-                AnimFormat::Apng,
-            )?);
-        }
-    }
-    Ok(out)
+    use rayon::prelude::*;
+    let jobs: Vec<_> = results
+        .scenes
+        .iter()
+        .flat_map(|scene| {
+            let reference = results.reference_of(&scene.name);
+            results
+                .replays(&scene.name)
+                .into_iter()
+                .map(move |r| (scene, r, reference))
+        })
+        .collect();
+    jobs.into_par_iter()
+        .map(|(scene, replay, reference)| {
+            let mut session = Session::quiet(super::RendererChoice::Plotters)?;
+            animation_file(&mut session, scene, &replay, reference, opts, AnimFormat::Apng)
+        })
+        .collect()
 }
 
 /// Replays run `run` of each planner (with `seed`) and animates it (`planfig animate`).

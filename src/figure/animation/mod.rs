@@ -49,17 +49,17 @@ impl Default for AnimationOptions {
 }
 
 impl AnimationOptions {
-    /// What `planfig figures` and `planfig report` draw for every figure run: 480 × 360,
-    /// 10 frames per second, 4 s (40 frames), so that `make figures` keeps its time budget.
+    /// What `planfig figures` and `planfig report` draw for every figure run: 400 × 300,
+    /// 8 frames per second, 3 s (24 frames), so that `make figures` keeps its time budget.
     pub fn report() -> AnimationOptions {
         AnimationOptions {
             figure: FigureOptions {
-                width: 480,
-                height: 360,
+                width: 400,
+                height: 300,
                 scale: 1.0,
             },
-            fps: 10.0,
-            duration_s: 4.0,
+            fps: 8.0,
+            duration_s: 3.0,
         }
     }
 
