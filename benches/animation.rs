@@ -74,12 +74,18 @@ fn bench(c: &mut Criterion) {
     let anim = animation(&scene, &r, exact(&scene).as_ref(), &opts);
     let mut g = c.benchmark_group(format!("animation_3d_{n}_frames"));
     g.sample_size(10);
-    g.bench_function("geometry/wgpu", |b| b.iter(|| wgpu_geometry(&mut gpu, &figs)));
+    g.bench_function("geometry/wgpu", |b| {
+        b.iter(|| wgpu_geometry(&mut gpu, &figs))
+    });
     g.bench_function("geometry/plotters", |b| b.iter(|| plotters_geometry(&figs)));
     let mut wgpu_session = Session::quiet(RendererChoice::Wgpu).expect("wgpu session");
     let mut cpu_session = Session::quiet(RendererChoice::Plotters).expect("plotters session");
-    g.bench_function("frames/wgpu", |b| b.iter(|| whole(&mut wgpu_session, &anim)));
-    g.bench_function("frames/plotters", |b| b.iter(|| whole(&mut cpu_session, &anim)));
+    g.bench_function("frames/wgpu", |b| {
+        b.iter(|| whole(&mut wgpu_session, &anim))
+    });
+    g.bench_function("frames/plotters", |b| {
+        b.iter(|| whole(&mut cpu_session, &anim))
+    });
     g.finish();
 
     // The closing note: frame rates measured once more, side by side.
@@ -96,8 +102,14 @@ fn bench(c: &mut Criterion) {
         "animation frames ({n} frames, 800x600, RRT* on paper-3d-env1, {} nodes):",
         r.record.tree_nodes
     );
-    println!("  geometry: wgpu {gw:.1} frames/s, plotters {gp:.1} frames/s, ratio {:.2}", gw / gp);
-    println!("  whole frames: wgpu {fw:.1} frames/s, plotters {fp:.1} frames/s, ratio {:.2}", fw / fp);
+    println!(
+        "  geometry: wgpu {gw:.1} frames/s, plotters {gp:.1} frames/s, ratio {:.2}",
+        gw / gp
+    );
+    println!(
+        "  whole frames: wgpu {fw:.1} frames/s, plotters {fp:.1} frames/s, ratio {:.2}",
+        fw / fp
+    );
 }
 
 criterion_group!(benches, bench);

@@ -42,10 +42,26 @@ fn event_logs_replay_to_the_final_trees_for_every_planner() {
             check_events(&f, log).unwrap_or_else(|e| panic!("{what}: {e}"));
             // Recording does not change the run.
             let plain = run_one(&scene, planner, 0, scene.experiment.seed);
-            assert_eq!(plain.without_timings(), r.record.without_timings(), "{what}");
-            assert_eq!(log.iterations() as u64, r.record.iterations, "{what}: one sample per iteration");
-            rewired += log.events.iter().filter(|e| matches!(e, Event::Rewire(..))).count();
-            pruned += log.events.iter().filter(|e| matches!(e, Event::Prune(_))).count();
+            assert_eq!(
+                plain.without_timings(),
+                r.record.without_timings(),
+                "{what}"
+            );
+            assert_eq!(
+                log.iterations() as u64,
+                r.record.iterations,
+                "{what}: one sample per iteration"
+            );
+            rewired += log
+                .events
+                .iter()
+                .filter(|e| matches!(e, Event::Rewire(..)))
+                .count();
+            pruned += log
+                .events
+                .iter()
+                .filter(|e| matches!(e, Event::Prune(_)))
+                .count();
             connect_goal_tree += log
                 .events
                 .iter()
@@ -58,7 +74,10 @@ fn event_logs_replay_to_the_final_trees_for_every_planner() {
                 );
             }
             if planner == PlannerKind::Improved {
-                assert!(log.events.iter().any(|e| matches!(e, Event::Pull(..))), "{what}");
+                assert!(
+                    log.events.iter().any(|e| matches!(e, Event::Pull(..))),
+                    "{what}"
+                );
             }
 
             // Negative controls: the last structural event dropped, or the last added
@@ -70,7 +89,10 @@ fn event_logs_replay_to_the_final_trees_for_every_planner() {
             if let Some(k) = last {
                 let mut bad = log.clone();
                 bad.events.remove(k);
-                assert!(check_events(&f, &bad).is_err(), "{what}: control (dropped event)");
+                assert!(
+                    check_events(&f, &bad).is_err(),
+                    "{what}: control (dropped event)"
+                );
             }
             // (The last node added: no later rewiring can hide the change.)
             if let Some(k) = log
@@ -158,7 +180,10 @@ fn small(fps: f64, duration_s: f64) -> AnimationOptions {
 /// node count never falls except where the planner pruned; the last frame is the still.
 #[test]
 fn frame_count_and_duration_for_tiny_and_huge_runs() {
-    for (scene, iterations) in [(scene_2d(false, 100), 1u64), (scene_2d(true, 100_000), 100_000)] {
+    for (scene, iterations) in [
+        (scene_2d(false, 100), 1u64),
+        (scene_2d(true, 100_000), 100_000),
+    ] {
         let r = replay(&scene, PlannerKind::Rrt, 0, 1);
         assert_eq!(r.record.iterations, iterations);
         let opts = small(10.0, 3.0);
@@ -186,7 +211,11 @@ fn frame_count_and_duration_for_tiny_and_huge_runs() {
         for w in frames.windows(2) {
             assert!(w[1].1.nodes >= w[0].1.nodes || w[1].1.pruned);
         }
-        assert_eq!(frames.last().unwrap().0, anim.still, "the last frame is the still");
+        assert_eq!(
+            frames.last().unwrap().0,
+            anim.still,
+            "the last frame is the still"
+        );
         let grow: Vec<usize> = anim
             .stages()
             .iter()
@@ -196,7 +225,11 @@ fn frame_count_and_duration_for_tiny_and_huge_runs() {
             })
             .collect();
         let log = r.events.as_ref().unwrap();
-        assert_eq!(*grow.last().unwrap(), log.events.len(), "growth ends on the full log");
+        assert_eq!(
+            *grow.last().unwrap(),
+            log.events.len(),
+            "growth ends on the full log"
+        );
         if iterations > 1000 {
             // Every growth frame advances by about the same number of iterations.
             let per = (iterations as usize).div_ceil(grow.len() - 1);
@@ -204,7 +237,10 @@ fn frame_count_and_duration_for_tiny_and_huge_runs() {
             let iters_at = |e: usize| starts.partition_point(|&s| s < e);
             for w in grow.windows(2) {
                 let d = iters_at(w[1]) - iters_at(w[0]);
-                assert!(d <= per + 1, "{d} iterations in one frame (expected ≤ {per})");
+                assert!(
+                    d <= per + 1,
+                    "{d} iterations in one frame (expected ≤ {per})"
+                );
             }
         }
     }
@@ -267,11 +303,22 @@ fn apng_round_trip_ends_on_the_still_figure() {
                 .collect();
             let _ = last.save(format!("/tmp/anim-last-{name}.png"));
             let _ = still.save(format!("/tmp/anim-still-{name}.png"));
-            panic!("{name}: last frame != still: {} pixels, e.g. {:?}", diff.len(), &diff[..diff.len().min(8)]);
+            panic!(
+                "{name}: last frame != still: {} pixels, e.g. {:?}",
+                diff.len(),
+                &diff[..diff.len().min(8)]
+            );
         }
-        assert!(frames[0].0 != still, "{name}: control: the first frame is not the still");
+        assert!(
+            frames[0].0 != still,
+            "{name}: control: the first frame is not the still"
+        );
         let raw = (still.width() * still.height() * 3) as usize * frames.len();
-        assert!(out.bytes.len() * 4 < raw, "{name}: {} bytes for {raw}", out.bytes.len());
+        assert!(
+            out.bytes.len() * 4 < raw,
+            "{name}: {} bytes for {raw}",
+            out.bytes.len()
+        );
     }
 }
 
@@ -301,8 +348,16 @@ fn golden_animation(session: &mut Session, scene: &str, planner: PlannerKind) ->
 #[test]
 fn golden_animations() {
     let cases = [
-        ("paper-2d.toml", PlannerKind::Improved, "anim-paper-2d-improved"),
-        ("paper-3d-env1.toml", PlannerKind::RrtConnect, "anim-paper-3d-env1-rrt-connect"),
+        (
+            "paper-2d.toml",
+            PlannerKind::Improved,
+            "anim-paper-2d-improved",
+        ),
+        (
+            "paper-3d-env1.toml",
+            PlannerKind::RrtConnect,
+            "anim-paper-3d-env1-rrt-connect",
+        ),
     ];
     let mut plotters = Session::quiet(RendererChoice::Plotters).unwrap();
     for (scene, planner, name) in cases {
@@ -325,7 +380,11 @@ fn golden_animations() {
         let actual = tmp.path().join("actual.png");
         std::fs::write(&actual, &bytes).unwrap();
         let c = compare_files(&golden, &actual).unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert_eq!(c.frame.map(|f| f.1), Some(6), "{name}: every frame compared");
+        assert_eq!(
+            c.frame.map(|f| f.1),
+            Some(6),
+            "{name}: every frame compared"
+        );
         assert!(
             c.within(DEFAULT_TOLERANCE),
             "{name}: worst frame {:?} scores {}",
@@ -353,7 +412,9 @@ fn diff_compares_animations_frame_by_frame() {
             }
         }
         let anim = animation(&scene, &r, exact(&scene).as_ref(), &small(fps, 2.0));
-        let bytes = render_animation(session, &anim, AnimFormat::Apng).unwrap().bytes;
+        let bytes = render_animation(session, &anim, AnimFormat::Apng)
+            .unwrap()
+            .bytes;
         let path = tmp.path().join(name);
         std::fs::write(&path, bytes).unwrap();
         path
@@ -363,30 +424,53 @@ fn diff_compares_animations_frame_by_frame() {
     let c = write("c.png", 5.0, &mut session, true);
     let d = write("d.png", 4.0, &mut session, false);
     let still = tmp.path().join("still.png");
-    std::fs::write(&still, planfig::render::plotters_png(&animation(&scene, &r, None, &small(5.0, 2.0)).still).unwrap()).unwrap();
+    std::fs::write(
+        &still,
+        planfig::render::plotters_png(&animation(&scene, &r, None, &small(5.0, 2.0)).still)
+            .unwrap(),
+    )
+    .unwrap();
     let run = |x: &Path, y: &Path, extra: &[&str]| {
         let mut args = vec!["diff", common::s(x), common::s(y)];
         args.extend_from_slice(extra);
-        std::process::Command::new(common::bin()).args(&args).output().unwrap()
+        std::process::Command::new(common::bin())
+            .args(&args)
+            .output()
+            .unwrap()
     };
     let same = run(&a, &b, &[]);
-    assert_eq!(same.status.code(), Some(0), "{}", String::from_utf8_lossy(&same.stdout));
+    assert_eq!(
+        same.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&same.stdout)
+    );
     assert!(String::from_utf8_lossy(&same.stdout).contains("identical (worst frame"));
     let diff_png = tmp.path().join("diff.png");
-    let changed = run(&a, &c, &["--tolerance", "0", "--diff-out", common::s(&diff_png)]);
+    let changed = run(
+        &a,
+        &c,
+        &["--tolerance", "0", "--diff-out", common::s(&diff_png)],
+    );
     let text = String::from_utf8_lossy(&changed.stdout);
     assert_eq!(changed.status.code(), Some(1), "{text}");
     let cmp = compare_files(&a, &c).unwrap();
     let (k, n) = cmp.frame.unwrap();
     assert_eq!(n, 10);
-    assert!(text.contains(&format!("worst frame {} of 10", k + 1)), "{text}");
+    assert!(
+        text.contains(&format!("worst frame {} of 10", k + 1)),
+        "{text}"
+    );
     assert!(k >= 5, "the raw path is drawn late (frame {k})");
     let img = image::open(&diff_png).unwrap().to_rgb8();
     assert_eq!(img.dimensions(), (320, 240));
     let counts = run(&a, &d, &[]);
     assert_eq!(counts.status.code(), Some(2));
     let err = String::from_utf8_lossy(&counts.stderr);
-    assert!(err.contains("10 frames") && err.contains("8 frames"), "{err}");
+    assert!(
+        err.contains("10 frames") && err.contains("8 frames"),
+        "{err}"
+    );
     let mixed = run(&a, &still, &[]);
     assert_eq!(mixed.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&mixed.stderr).contains("a still image"));

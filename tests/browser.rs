@@ -185,8 +185,16 @@ fn report_renders_in_chromium() {
     let trees = html.matches(": tree and path\"").count();
     let compares = html.matches("every planner&#39;s smoothed path\"").count();
     let animations = html.matches(": animation\"").count();
-    assert_eq!((trees, compares, animations), (4 * 5, 4, 4 * 5), "figures embedded");
-    assert_eq!(img_tags, 4 * 6 + 4 * 5 + 4 * 5, "24 figures, 20 charts, 20 animations");
+    assert_eq!(
+        (trees, compares, animations),
+        (4 * 5, 4, 4 * 5),
+        "figures embedded"
+    );
+    assert_eq!(
+        img_tags,
+        4 * 6 + 4 * 5 + 4 * 5,
+        "24 figures, 20 charts, 20 animations"
+    );
 
     // Every image decodes and nothing is fetched, at desktop width.
     let desk = probe(&bin, tmp.path(), &html, "desktop", "1280,2000");
@@ -308,8 +316,15 @@ fn report_animations_play_in_chromium() {
     let url = format!("file://{}#scene-paper-2d", report.display());
     let early = shot_at(&bin, tmp.path(), &url, 300, "early");
     let late = shot_at(&bin, tmp.path(), &url, 2600, "late");
-    let changed = early.pixels().zip(late.pixels()).filter(|(a, b)| a != b).count();
-    assert!(changed > 500, "the animation did not change ({changed} pixels differ)");
+    let changed = early
+        .pixels()
+        .zip(late.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        changed > 500,
+        "the animation did not change ({changed} pixels differ)"
+    );
 
     // Control: the animation's bytes replaced by a still PNG of the same size.
     let still = image::RgbImage::from_pixel(400, 300, image::Rgb([200, 200, 200]));

@@ -61,9 +61,7 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
     let (w, h): (u32, u32) = (w.parse().map_err(|_| bad())?, h.parse().map_err(|_| bad())?);
     if !(200..=4000).contains(&w) || !(150..=4000).contains(&h) {
-        return Err(format!(
-            "{w}x{h} is outside 200x150 to 4000x4000 pixels"
-        ));
+        return Err(format!("{w}x{h} is outside 200x150 to 4000x4000 pixels"));
     }
     Ok((w, h))
 }
@@ -114,11 +112,7 @@ pub fn run(args: &AnimateArgs) -> Result<ExitCode> {
             args.format,
         )?);
     }
-    report::write_generation(
-        out.path(),
-        &report::figure_artifacts(&files),
-        &[],
-    )?;
+    report::write_generation(out.path(), &report::figure_artifacts(&files), &[])?;
     out.commit()?;
     for f in &files {
         super::output::line(format_args!(

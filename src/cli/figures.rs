@@ -8,8 +8,8 @@ use anyhow::Result;
 use super::ExperimentArgs;
 use crate::figure::FigureOptions;
 use crate::figure::animation::AnimationOptions;
-use crate::render::animate::animate_results;
 use crate::fsutil::OutputDir;
+use crate::render::animate::animate_results;
 use crate::render::{Format, RendererChoice, render_results};
 use crate::report::{self, ArtifactKind};
 

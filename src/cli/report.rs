@@ -9,8 +9,8 @@ use anyhow::Result;
 use crate::experiment::output;
 use crate::figure::FigureOptions;
 use crate::figure::animation::AnimationOptions;
-use crate::render::animate::animate_results;
 use crate::fsutil::OutputDir;
+use crate::render::animate::animate_results;
 use crate::render::{Format, RendererChoice, render_results};
 use crate::report::{self, ArtifactKind, Manifest};
 

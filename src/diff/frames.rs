@@ -57,7 +57,10 @@ pub fn compare_animations(
     for (k, (e, a)) in pairs.enumerate() {
         let (e, a) = (e?, a?);
         let c = compare_images(&e, &a).map_err(|err| match err {
-            DiffError::SizeMismatch { expected: es, actual: as_ } => DiffError::FileSizeMismatch {
+            DiffError::SizeMismatch {
+                expected: es,
+                actual: as_,
+            } => DiffError::FileSizeMismatch {
                 expected_path: expected.to_path_buf(),
                 expected: es,
                 actual_path: actual.to_path_buf(),

@@ -168,7 +168,10 @@ pub fn plan<const D: usize, R: Recorder<D>>(
         } else {
             (&mut from_goal, &mut from_start)
         };
-        if matches!(a.extend(world, &q_rand, step, &mut checks, rec), Step::Trapped) {
+        if matches!(
+            a.extend(world, &q_rand, step, &mut checks, rec),
+            Step::Trapped
+        ) {
             continue;
         }
         let q_new = a.tree.nodes[a.last()];

@@ -179,7 +179,10 @@ impl Replayer {
         let dim = self.dim;
         let check_point = |p: &[f64]| {
             if p.len() != dim {
-                return Err(err(format!("a point of {} coordinates, not {dim}", p.len())));
+                return Err(err(format!(
+                    "a point of {} coordinates, not {dim}",
+                    p.len()
+                )));
             }
             if p.iter().any(|v| !v.is_finite()) {
                 return Err(err("a coordinate that is not a finite number".into()));
@@ -215,7 +218,9 @@ impl Replayer {
                 let (mut j, mut steps) = (parent, 0);
                 while j != 0 && steps <= n0 {
                     if j == node {
-                        return Err(err(format!("rewiring node {node} to {parent} makes a cycle")));
+                        return Err(err(format!(
+                            "rewiring node {node} to {parent} makes a cycle"
+                        )));
                     }
                     j = t.parents[j] as usize;
                     steps += 1;
@@ -365,17 +370,26 @@ mod tests {
             ],
         };
         let t = log.replay(&[vec![0.0, 0.0]]).unwrap();
-        assert_eq!(t[0].nodes, vec![vec![0.0, 0.0], vec![2.0, 0.0], vec![0.0, 1.0]]);
+        assert_eq!(
+            t[0].nodes,
+            vec![vec![0.0, 0.0], vec![2.0, 0.0], vec![0.0, 1.0]]
+        );
         assert_eq!(t[0].parents, vec![0, 2, 0]);
         let json = serde_json::to_string(&log).unwrap();
-        assert!(json.starts_with(r#"[{"s":[1.0,1.0]},{"a":[0,0,[1.0,0.0]]}"#), "{json}");
+        assert!(
+            json.starts_with(r#"[{"s":[1.0,1.0]},{"a":[0,0,[1.0,0.0]]}"#),
+            "{json}"
+        );
         assert_eq!(serde_json::from_str::<EventLog>(&json).unwrap(), log);
         // Control: pruning a parent whose child stays is refused, as is a cycle.
         let mut bad = log.clone();
         bad.events[5] = Event::Prune(vec![3]);
         assert!(bad.replay(&[vec![0.0, 0.0]]).is_err());
         bad.events[5] = Event::Rewire(3, 2);
-        assert!(bad.replay(&[vec![0.0, 0.0]]).is_err(), "3 → 2 → 3 is a cycle");
+        assert!(
+            bad.replay(&[vec![0.0, 0.0]]).is_err(),
+            "3 → 2 → 3 is a cycle"
+        );
     }
 
     #[test]
@@ -387,6 +401,10 @@ mod tests {
         let log = EventLog::synthesized(std::slice::from_ref(&t));
         let back = log.replay(&[vec![0.0]]).unwrap();
         assert_eq!(back[0].nodes.len(), 3);
-        assert_eq!(back[0].nodes[1], vec![2.0], "breadth-first: node 2 comes first");
+        assert_eq!(
+            back[0].nodes[1],
+            vec![2.0],
+            "breadth-first: node 2 comes first"
+        );
     }
 }

@@ -16,8 +16,8 @@ use super::compose::{
     FigureFile, Format, RenderedFigure, RendererInfo, Session, overlay_rgb, underlay_rgb,
 };
 use super::{RenderError, apng};
-use crate::figure::animation::{Animation, AnimationOptions, timeline};
 use crate::figure::Figure;
+use crate::figure::animation::{Animation, AnimationOptions, timeline};
 use crate::figure::model::View;
 use crate::figure::{FigureId, FigureKind};
 
@@ -49,7 +49,9 @@ impl std::str::FromStr for AnimFormat {
         match s {
             "apng" => Ok(AnimFormat::Apng),
             "gif" => Ok(AnimFormat::Gif),
-            _ => Err(format!("unknown animation format {s:?} (expected apng or gif)")),
+            _ => Err(format!(
+                "unknown animation format {s:?} (expected apng or gif)"
+            )),
         }
     }
 }
@@ -180,7 +182,10 @@ pub fn render_animation(
             }
         }
     }
-    anyhow::bail!("cannot render {}: the renderer failed twice", anim.still.name)
+    anyhow::bail!(
+        "cannot render {}: the renderer failed twice",
+        anim.still.name
+    )
 }
 
 /// The animation of one figure run as a file under `animations/`.
@@ -232,7 +237,14 @@ pub fn animate_results(
     jobs.into_par_iter()
         .map(|(scene, replay, reference)| {
             let mut session = Session::quiet(super::RendererChoice::Plotters)?;
-            animation_file(&mut session, scene, &replay, reference, opts, AnimFormat::Apng)
+            animation_file(
+                &mut session,
+                scene,
+                &replay,
+                reference,
+                opts,
+                AnimFormat::Apng,
+            )
         })
         .collect()
 }

@@ -28,10 +28,14 @@ pub fn changed_rect(a: &RgbImage, b: &RgbImage) -> Option<(u32, u32, u32, u32)> 
     for y in y0..=y1 {
         let s = y as usize * row;
         let (pa, pb) = (&ra[s..s + row], &rb[s..s + row]);
-        if let Some(x) = (0..w).find(|&x| pa[x as usize * 3..x as usize * 3 + 3] != pb[x as usize * 3..x as usize * 3 + 3]) {
+        if let Some(x) = (0..w).find(|&x| {
+            pa[x as usize * 3..x as usize * 3 + 3] != pb[x as usize * 3..x as usize * 3 + 3]
+        }) {
             x0 = x0.min(x);
         }
-        if let Some(x) = (0..w).rev().find(|&x| pa[x as usize * 3..x as usize * 3 + 3] != pb[x as usize * 3..x as usize * 3 + 3]) {
+        if let Some(x) = (0..w).rev().find(|&x| {
+            pa[x as usize * 3..x as usize * 3 + 3] != pb[x as usize * 3..x as usize * 3 + 3]
+        }) {
             x1 = x1.max(x);
         }
     }
@@ -101,7 +105,9 @@ pub fn encode_apng(
         written += 1;
     }
     if written != count {
-        return Err(RenderError::Encode(format!("{written} of {count} frames given")));
+        return Err(RenderError::Encode(format!(
+            "{written} of {count} frames given"
+        )));
     }
     w.finish().map_err(enc_err)?;
     Ok(out)

@@ -70,7 +70,9 @@ pub fn encode_gif(
         let (mut written, mut elapsed_ms, mut shown_cs) = (0usize, 0u64, 0u64);
         for (frame, delay_ms) in frames {
             if frame.dimensions() != (width, height) {
-                return Err(RenderError::Encode(format!("frame {written} has another size")));
+                return Err(RenderError::Encode(format!(
+                    "frame {written} has another size"
+                )));
             }
             elapsed_ms += delay_ms;
             let until_cs = (elapsed_ms + 5) / 10;
@@ -102,7 +104,9 @@ pub fn encode_gif(
             written += 1;
         }
         if written != count {
-            return Err(RenderError::Encode(format!("{written} of {count} frames given")));
+            return Err(RenderError::Encode(format!(
+                "{written} of {count} frames given"
+            )));
         }
     }
     Ok(out)
@@ -116,11 +120,21 @@ mod tests {
     fn palette_indices_are_nearest() {
         let p = palette();
         assert_eq!(p.len(), 768);
-        for c in [[255, 255, 255], [0, 0, 0], [214, 39, 40], [128, 128, 128], [31, 119, 180]] {
+        for c in [
+            [255, 255, 255],
+            [0, 0, 0],
+            [214, 39, 40],
+            [128, 128, 128],
+            [31, 119, 180],
+        ] {
             let i = index_of(c) as usize;
             let d = |k: usize| -> u32 {
                 (0..3)
-                    .map(|j| (i32::from(p[3 * k + j]) - i32::from(c[j])).unsigned_abs().pow(2))
+                    .map(|j| {
+                        (i32::from(p[3 * k + j]) - i32::from(c[j]))
+                            .unsigned_abs()
+                            .pow(2)
+                    })
                     .sum()
             };
             let best = (0..256).map(d).min().unwrap();

@@ -208,10 +208,16 @@ fn scenes(out: &mut String, d: &ReportData) {
         }
         // Each planner's animation right after its still figure.
         let mut ordered: Vec<&FigureFile> = Vec::new();
-        for f in figs.iter().filter(|f| !matches!(f.id.kind, FigureKind::Animation(_))) {
+        for f in figs
+            .iter()
+            .filter(|f| !matches!(f.id.kind, FigureKind::Animation(_)))
+        {
             ordered.push(f);
             if let FigureKind::Planner(p) = f.id.kind {
-                ordered.extend(figs.iter().filter(|a| a.id.kind == FigureKind::Animation(p)));
+                ordered.extend(
+                    figs.iter()
+                        .filter(|a| a.id.kind == FigureKind::Animation(p)),
+                );
             }
         }
         let figs = ordered;

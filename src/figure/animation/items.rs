@@ -105,9 +105,7 @@ impl Parts {
             smoothed,
             removed,
             drop,
-            informed: r.planner == PlannerKind::InformedRrtStar
-                && arm.is_none()
-                && scene.dim <= 3,
+            informed: r.planner == PlannerKind::InformedRrtStar && arm.is_none() && scene.dim <= 3,
             arm,
         }
     }
@@ -310,7 +308,11 @@ pub fn prefix(path: &[Vec<f64>], t: f64) -> Vec<Vec<f64>> {
     let d = |a: &[f64], b: &[f64]| crate::path::vec_distance(a, b);
     let total: f64 = path.windows(2).map(|w| d(&w[0], &w[1])).sum();
     if path.len() < 2 || t >= 1.0 || total.is_nan() || total <= 0.0 {
-        return if t > 0.0 { path.to_vec() } else { path.iter().take(1).cloned().collect() };
+        return if t > 0.0 {
+            path.to_vec()
+        } else {
+            path.iter().take(1).cloned().collect()
+        };
     }
     let want = total * t.max(0.0);
     let mut out = vec![path[0].clone()];
@@ -319,7 +321,12 @@ pub fn prefix(path: &[Vec<f64>], t: f64) -> Vec<Vec<f64>> {
         let l = d(&w[0], &w[1]);
         if run + l >= want {
             let f = if l > 0.0 { (want - run) / l } else { 0.0 };
-            out.push(w[0].iter().zip(&w[1]).map(|(a, b)| a + (b - a) * f).collect());
+            out.push(
+                w[0].iter()
+                    .zip(&w[1])
+                    .map(|(a, b)| a + (b - a) * f)
+                    .collect(),
+            );
             return out;
         }
         run += l;
@@ -341,7 +348,11 @@ pub fn ellipses(start: &[f64], goal: &[f64], c: f64) -> Vec<Vec<P3>> {
     // An axis across: perpendicular to e1 in the xy plane when possible.
     let mut e2 = [-e1[1], e1[0], 0.0];
     let n2 = (e2[0] * e2[0] + e2[1] * e2[1]).sqrt();
-    e2 = if n2 > 1e-9 { e2.map(|v| v / n2) } else { [1.0, 0.0, 0.0] };
+    e2 = if n2 > 1e-9 {
+        e2.map(|v| v / n2)
+    } else {
+        [1.0, 0.0, 0.0]
+    };
     let e3 = [
         e1[1] * e2[2] - e1[2] * e2[1],
         e1[2] * e2[0] - e1[0] * e2[2],
@@ -349,7 +360,11 @@ pub fn ellipses(start: &[f64], goal: &[f64], c: f64) -> Vec<Vec<P3>> {
     ];
     let centre = [0, 1, 2].map(|i| 0.5 * (s[i] + g[i]));
     let (a, b) = (0.5 * c, 0.5 * (c * c - c_min * c_min).max(0.0).sqrt());
-    let across: Vec<[f64; 3]> = if start.len() == 2 { vec![e2] } else { vec![e2, e3] };
+    let across: Vec<[f64; 3]> = if start.len() == 2 {
+        vec![e2]
+    } else {
+        vec![e2, e3]
+    };
     across
         .iter()
         .map(|e| {
@@ -372,7 +387,10 @@ mod tests {
     fn prefixes_follow_the_length() {
         let p = vec![vec![0.0, 0.0], vec![2.0, 0.0], vec![2.0, 2.0]];
         assert_eq!(prefix(&p, 0.25), vec![vec![0.0, 0.0], vec![1.0, 0.0]]);
-        assert_eq!(prefix(&p, 0.75), vec![vec![0.0, 0.0], vec![2.0, 0.0], vec![2.0, 1.0]]);
+        assert_eq!(
+            prefix(&p, 0.75),
+            vec![vec![0.0, 0.0], vec![2.0, 0.0], vec![2.0, 1.0]]
+        );
         assert_eq!(prefix(&p, 1.0), p);
         assert_eq!(prefix(&p, 0.0).len(), 1);
     }
@@ -388,6 +406,9 @@ mod tests {
                 assert!((f(&s) + f(&g) - c).abs() < 1e-9);
             }
         }
-        assert!(ellipses(&s, &g, 50.0).is_empty(), "shorter than the straight line");
+        assert!(
+            ellipses(&s, &g, 50.0).is_empty(),
+            "shorter than the straight line"
+        );
     }
 }

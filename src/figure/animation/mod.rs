@@ -75,7 +75,10 @@ impl AnimationOptions {
             return Err(format!("--fps must be in (0, 100], got {}", self.fps));
         }
         if !(self.duration_s > 0.0 && self.duration_s.is_finite()) {
-            return Err(format!("--duration must be a positive number of seconds, got {}", self.duration_s));
+            return Err(format!(
+                "--duration must be a positive number of seconds, got {}",
+                self.duration_s
+            ));
         }
         let n = self.frames();
         if !(MIN_FRAMES..=MAX_FRAMES).contains(&n) {

@@ -60,7 +60,12 @@ pub fn stages(frames: usize, log: &EventLog, solved: bool) -> Vec<Stage> {
     let inner = frames - 2;
     let share = |s: f64| (inner as f64 * s).floor() as usize;
     let (mut grow, path, prune, spline) = if solved {
-        (share(SHARES[0]), share(SHARES[1]), share(SHARES[2]), share(SHARES[3]))
+        (
+            share(SHARES[0]),
+            share(SHARES[1]),
+            share(SHARES[2]),
+            share(SHARES[3]),
+        )
     } else {
         (share(SHARES.iter().sum()), 0, 0, 0)
     };
@@ -122,7 +127,13 @@ mod tests {
             let l = log(iters);
             let s = stages(frames, &l, true);
             assert_eq!(s.len(), frames);
-            assert_eq!(s[0], Stage::Grow { events: 0, latest: 0 });
+            assert_eq!(
+                s[0],
+                Stage::Grow {
+                    events: 0,
+                    latest: 0
+                }
+            );
             assert_eq!(*s.last().unwrap(), Stage::Hold);
             let grown: Vec<usize> = s
                 .iter()
@@ -133,7 +144,11 @@ mod tests {
                 .collect();
             assert!(grown.windows(2).all(|w| w[0] <= w[1]));
             if frames > 5 {
-                assert_eq!(*grown.last().unwrap(), l.events.len(), "growth ends complete");
+                assert_eq!(
+                    *grown.last().unwrap(),
+                    l.events.len(),
+                    "growth ends complete"
+                );
             }
         }
         let d = delays_ms(300, 25.0);

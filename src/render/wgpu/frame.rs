@@ -95,12 +95,21 @@ impl WgpuRenderer {
         );
         // Raster layers keep their textures while they stay the same.
         let same = self.raster_cache.len() == batch.rasters.len()
-            && self.raster_cache.iter().zip(&batch.rasters).all(|(c, r)| c.0 == *r);
+            && self
+                .raster_cache
+                .iter()
+                .zip(&batch.rasters)
+                .all(|(c, r)| c.0 == *r);
         if !same {
             self.raster_cache = batch
                 .rasters
                 .iter()
-                .map(|r| (r.clone(), raster_bind_group(device, queue, &self.image_layout, r)))
+                .map(|r| {
+                    (
+                        r.clone(),
+                        raster_bind_group(device, queue, &self.image_layout, r),
+                    )
+                })
                 .collect();
         }
 
