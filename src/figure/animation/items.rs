@@ -307,7 +307,7 @@ impl Parts {
 pub fn prefix(path: &[Vec<f64>], t: f64) -> Vec<Vec<f64>> {
     let d = |a: &[f64], b: &[f64]| crate::path::vec_distance(a, b);
     let total: f64 = path.windows(2).map(|w| d(&w[0], &w[1])).sum();
-    if path.len() < 2 || t >= 1.0 || total.is_nan() || total <= 0.0 {
+    if path.len() < 2 || t >= 1.0 || t <= 0.0 || total.is_nan() || total <= 0.0 {
         return if t > 0.0 {
             path.to_vec()
         } else {
