@@ -14,7 +14,7 @@ use planfig::experiment::reference::exact;
 use planfig::experiment::replay;
 use planfig::figure::Figure;
 use planfig::figure::animation::{AnimationOptions, animation};
-use planfig::planner::PlannerKind;
+use planfig::planner::Builtin;
 use planfig::render::animate::render_frames;
 use planfig::render::wgpu::WgpuRenderer;
 use planfig::render::{GeometryRenderer, RendererChoice, Session};
@@ -26,7 +26,7 @@ const FRAMES_S: f64 = 2.0;
 fn frames() -> Vec<Figure> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper-3d-env1.toml");
     let scene = Scene::load(&path).expect("scene");
-    let r = replay(&scene, PlannerKind::RrtStar, 0, scene.experiment.seed);
+    let r = replay(&scene, Builtin::RrtStar.id(), 0, scene.experiment.seed);
     let opts = AnimationOptions {
         duration_s: FRAMES_S,
         ..AnimationOptions::default()
@@ -66,7 +66,7 @@ fn bench(c: &mut Criterion) {
     };
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper-3d-env1.toml");
     let scene = Scene::load(&path).expect("scene");
-    let r = replay(&scene, PlannerKind::RrtStar, 0, scene.experiment.seed);
+    let r = replay(&scene, Builtin::RrtStar.id(), 0, scene.experiment.seed);
     let opts = AnimationOptions {
         duration_s: FRAMES_S,
         ..AnimationOptions::default()

@@ -7,14 +7,14 @@ use std::path::Path;
 
 use planfig::experiment::verify::check_events;
 use planfig::experiment::{FigureData, FigureRun, replay, run_one};
-use planfig::planner::{Event, PlannerKind};
+use planfig::planner::{Builtin, Event, PlannerId};
 use planfig::scene::Scene;
 
 fn shipped() -> Vec<Scene> {
     planfig::scene::load_all(&[Path::new("scenes").to_path_buf()]).expect("shipped scenes")
 }
 
-fn figure_run(scene: &Scene, planner: PlannerKind) -> (FigureRun, planfig::experiment::Replay) {
+fn figure_run(scene: &Scene, planner: PlannerId) -> (FigureRun, planfig::experiment::Replay) {
     let r = replay(scene, planner, 0, scene.experiment.seed);
     let f = FigureRun::of(
         &r.record,
@@ -35,7 +35,7 @@ fn event_logs_replay_to_the_final_trees_for_every_planner() {
     let mut pruned = 0;
     let mut connect_goal_tree = 0;
     for scene in shipped() {
-        for planner in PlannerKind::ALL {
+        for planner in PlannerId::builtins() {
             let (f, r) = figure_run(&scene, planner);
             let log = r.events.as_ref().expect("figure runs record events");
             let what = format!("{} {planner}", scene.name);
@@ -73,7 +73,7 @@ fn event_logs_replay_to_the_final_trees_for_every_planner() {
                     "{what}: a solved run logs its solution"
                 );
             }
-            if planner == PlannerKind::Improved {
+            if planner.builtin() == Some(Builtin::Improved) {
                 assert!(
                     log.events.iter().any(|e| matches!(e, Event::Pull(..))),
                     "{what}"
@@ -184,7 +184,7 @@ fn frame_count_and_duration_for_tiny_and_huge_runs() {
         (scene_2d(false, 100), 1u64),
         (scene_2d(true, 100_000), 100_000),
     ] {
-        let r = replay(&scene, PlannerKind::Rrt, 0, 1);
+        let r = replay(&scene, Builtin::Rrt.id(), 0, 1);
         assert_eq!(r.record.iterations, iterations);
         let opts = small(10.0, 3.0);
         let anim = animation(&scene, &r, exact(&scene).as_ref(), &opts);
@@ -281,8 +281,8 @@ fn decode_apng(bytes: &[u8]) -> Vec<(image::RgbImage, u64)> {
 fn apng_round_trip_ends_on_the_still_figure() {
     let mut session = Session::quiet(RendererChoice::Plotters).expect("plotters");
     for (name, planner) in [
-        ("paper-2d.toml", PlannerKind::Improved),
-        ("paper-3d-env1.toml", PlannerKind::RrtConnect),
+        ("paper-2d.toml", Builtin::Improved.id()),
+        ("paper-3d-env1.toml", Builtin::RrtConnect.id()),
     ] {
         let scene = shipped_scene(name);
         let r = replay(&scene, planner, 0, scene.experiment.seed);
@@ -325,7 +325,7 @@ fn apng_round_trip_ends_on_the_still_figure() {
 use planfig::diff::{DEFAULT_TOLERANCE, check_golden_exact, compare_files, golden_dir};
 
 /// A short, small animation of a shipped scene's figure run (golden-sized: 240×180, 6 frames).
-fn golden_animation(session: &mut Session, scene: &str, planner: PlannerKind) -> Vec<u8> {
+fn golden_animation(session: &mut Session, scene: &str, planner: PlannerId) -> Vec<u8> {
     let scene = shipped_scene(scene);
     let r = replay(&scene, planner, 0, scene.experiment.seed);
     let opts = AnimationOptions {
@@ -350,12 +350,12 @@ fn golden_animations() {
     let cases = [
         (
             "paper-2d.toml",
-            PlannerKind::Improved,
+            Builtin::Improved.id(),
             "anim-paper-2d-improved",
         ),
         (
             "paper-3d-env1.toml",
-            PlannerKind::RrtConnect,
+            Builtin::RrtConnect.id(),
             "anim-paper-3d-env1-rrt-connect",
         ),
     ];
@@ -402,7 +402,7 @@ fn diff_compares_animations_frame_by_frame() {
     let tmp = tempfile::tempdir().unwrap();
     let mut session = Session::quiet(RendererChoice::Plotters).unwrap();
     let scene = shipped_scene("paper-2d.toml");
-    let r = replay(&scene, PlannerKind::Rrt, 0, scene.experiment.seed);
+    let r = replay(&scene, Builtin::Rrt.id(), 0, scene.experiment.seed);
     let write = |name: &str, fps: f64, session: &mut Session, tweak: bool| {
         let mut r = r.clone();
         if tweak {

@@ -5,7 +5,7 @@ mod common;
 
 use common::hand_built::{hand_built, record};
 use common::{ok, planfig, s, write_results};
-use planfig::planner::PlannerKind;
+use planfig::planner::PlannerId;
 use planfig::report::bounds::{LengthSource, violations};
 use planfig::report::format::percent;
 use planfig::report::tables::{PaperMetric, scene_tables};
@@ -34,7 +34,7 @@ fn improvements_are_computed_from_the_numbers() {
     assert!((c(t2, PaperMetric::Time).ours.unwrap() + 75.0).abs() < 1e-9);
     assert!((c(t2, PaperMetric::Length).ours.unwrap() + 10.0).abs() < 1e-9);
     // Failed runs count in time but not in path metrics.
-    let imp = t2.row(PlannerKind::Improved).unwrap();
+    let imp = t2.row(PlannerId::IMPROVED).unwrap();
     assert_eq!((imp.runs, imp.successes), (2, 1));
     assert_eq!(imp.ours.length_smoothed_mean, Some(99.0));
     assert_eq!(imp.ours.length_raw_mean, Some(119.0));
@@ -78,15 +78,15 @@ fn improvements_are_computed_from_the_numbers() {
 #[test]
 fn lengths_below_the_straight_line_are_flagged() {
     let v = violations(&hand_built());
-    let found: Vec<(&str, PlannerKind, LengthSource)> = v
+    let found: Vec<(&str, PlannerId, LengthSource)> = v
         .iter()
         .map(|x| (x.scene.as_str(), x.planner, x.source))
         .collect();
     assert_eq!(
         found,
         vec![
-            ("map-2d", PlannerKind::Improved, LengthSource::Paper),
-            ("no-paper", PlannerKind::Rrt, LengthSource::Smoothed),
+            ("map-2d", PlannerId::IMPROVED, LengthSource::Paper),
+            ("no-paper", PlannerId::RRT, LengthSource::Smoothed),
         ]
     );
     assert!((v[0].straight_line - 9125f64.sqrt()).abs() < 1e-12);
@@ -172,10 +172,10 @@ fn findings_speak_of_differences_only_when_significant() {
         let len = 100.0 + w;
         let (rrt, imp) = (1e-3 * (1.0 + 0.01 * w), 86e-3 * (1.0 + 0.01 * w));
         r.runs
-            .push(record("map-2d", PlannerKind::Rrt, i, rrt, Some((4, len))));
+            .push(record("map-2d", PlannerId::RRT, i, rrt, Some((4, len))));
         r.runs.push(record(
             "map-2d",
-            PlannerKind::Improved,
+            PlannerId::IMPROVED,
             i,
             imp,
             Some((4, len + 0.01)),
@@ -222,7 +222,7 @@ fn findings_speak_of_differences_only_when_significant() {
     for x in r2
         .runs
         .iter_mut()
-        .filter(|x| x.planner == PlannerKind::Improved)
+        .filter(|x| x.planner == PlannerId::IMPROVED)
     {
         x.time_s = x.time_s / 86.0 * 1.5;
     }

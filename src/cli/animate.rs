@@ -9,7 +9,7 @@ use crate::experiment::{self, RunOptions};
 use crate::figure::FigureOptions;
 use crate::figure::animation::AnimationOptions;
 use crate::fsutil::OutputDir;
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 use crate::render::RendererChoice;
 use crate::render::animate::{AnimFormat, animate_scene};
 use crate::report;
@@ -23,7 +23,7 @@ pub struct AnimateArgs {
     pub scenes: Vec<PathBuf>,
     /// Comma-separated planners (default: each scene's experiment.planners).
     #[arg(long, value_delimiter = ',', value_parser = super::parse_planner)]
-    pub planners: Option<Vec<PlannerKind>>,
+    pub planners: Option<Vec<PlannerId>>,
     /// Which run of each planner to replay.
     #[arg(long, default_value_t = 0)]
     pub run: u32,

@@ -11,7 +11,7 @@ use super::spaces::AnySpace;
 use super::{FigureData, FigureRun, RecordedTree, Replay, RunOptions, seed};
 use crate::geometry::{Point, Space};
 use crate::path::{PostProcessed, polyline_length, post_process};
-use crate::planner::{self, EventLog, PlannerKind, Recorder, Tree};
+use crate::planner::{self, EventLog, PlannerId, Recorder, Tree};
 use crate::scene::{Scene, to_point};
 
 fn to_vecs<const D: usize>(points: &[Point<D>]) -> Vec<Vec<f64>> {
@@ -45,7 +45,7 @@ pub struct Solved<const D: usize> {
 pub fn solve<const D: usize>(
     scene: &Scene,
     world: &impl Space<D>,
-    planner: PlannerKind,
+    planner: PlannerId,
     run: u32,
     seed: u64,
 ) -> Solved<D> {
@@ -56,7 +56,7 @@ pub fn solve<const D: usize>(
 pub fn solve_recorded<const D: usize>(
     scene: &Scene,
     world: &impl Space<D>,
-    planner: PlannerKind,
+    planner: PlannerId,
     run: u32,
     seed: u64,
     rec: &mut impl Recorder<D>,
@@ -64,8 +64,19 @@ pub fn solve_recorded<const D: usize>(
     let mut rng = seed::run_rng(seed, planner, run);
     let (start, goal) = (to_point::<D>(&scene.start), to_point::<D>(&scene.goal));
     let t0 = Instant::now();
-    let outcome =
-        planner::plan_recorded(planner, world, start, goal, &scene.planner, &mut rng, rec);
+    let outcome = match planner.builtin() {
+        Some(b) => planner::plan_recorded(b, world, start, goal, &scene.planner, &mut rng, rec),
+        // A declared planner is solved by its own process (experiment::external); without
+        // one there is no path.
+        None => planner::PlanOutcome::first_solution_only(
+            vec![planner::Tree::rooted(start)],
+            None,
+            planner::PlanStatus::MaxIterations,
+            0,
+            0,
+            &planner::Budget::start(&scene.planner, planner.stopping()),
+        ),
+    };
     let plan_time_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     // The stages draw from the run's stream after the planner (shortcut attempts).
@@ -90,7 +101,7 @@ pub fn solve_recorded<const D: usize>(
 pub fn run_in<const D: usize>(
     scene: &Scene,
     world: &impl Space<D>,
-    planner: PlannerKind,
+    planner: PlannerId,
     run: u32,
     seed: u64,
 ) -> (RunRecord, Vec<Tree<D>>) {
@@ -101,7 +112,7 @@ pub fn run_in<const D: usize>(
 pub fn run_in_recorded<const D: usize>(
     scene: &Scene,
     world: &impl Space<D>,
-    planner: PlannerKind,
+    planner: PlannerId,
     run: u32,
     seed: u64,
     rec: &mut impl Recorder<D>,
@@ -171,7 +182,7 @@ pub fn run_in_recorded<const D: usize>(
 fn run_kept<const D: usize>(
     scene: &Scene,
     world: &impl Space<D>,
-    planner: PlannerKind,
+    planner: PlannerId,
     run: u32,
     seed: u64,
     keep: bool,
@@ -191,7 +202,7 @@ fn run_kept<const D: usize>(
 /// [`run_kept`] on a scene of any supported dimension.
 fn run_scene(
     scene: &Scene,
-    planner: PlannerKind,
+    planner: PlannerId,
     run: u32,
     seed: u64,
     keep: bool,
@@ -200,13 +211,13 @@ fn run_scene(
 }
 
 /// Runs one seeded query on a scene of any supported dimension.
-pub fn run_one(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> RunRecord {
+pub fn run_one(scene: &Scene, planner: PlannerId, run: u32, seed: u64) -> RunRecord {
     run_scene(scene, planner, run, seed, false).0
 }
 
 /// Runs one seeded query and keeps its tree, for figures of a scene that has no recorded
 /// results (`planfig render`).
-pub fn replay(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> Replay {
+pub fn replay(scene: &Scene, planner: PlannerId, run: u32, seed: u64) -> Replay {
     let (record, data) = run_scene(scene, planner, run, seed, true);
     let data = data.unwrap_or_default();
     Replay {
@@ -220,7 +231,7 @@ pub fn replay(scene: &Scene, planner: PlannerKind, run: u32, seed: u64) -> Repla
 #[derive(Debug, Clone, Copy)]
 struct Job {
     scene: usize,
-    planner: PlannerKind,
+    planner: PlannerId,
     run: u32,
     seed: u64,
 }
@@ -229,7 +240,7 @@ struct Job {
 /// does not grow with the run count before the first run finishes.
 struct Jobs {
     /// Per scene × planner: scene index, planner, runs, seed, index of its first job.
-    groups: Vec<(usize, PlannerKind, u32, u64, u64)>,
+    groups: Vec<(usize, PlannerId, u32, u64, u64)>,
     total: u64,
 }
 
@@ -265,7 +276,7 @@ pub fn total_runs(scenes: &[Scene], opts: &RunOptions) -> u64 {
 }
 
 /// The experiment's (scene, planner) groups in job order, with their run counts.
-pub fn job_groups(scenes: &[Scene], opts: &RunOptions) -> Vec<(String, PlannerKind, u32)> {
+pub fn job_groups(scenes: &[Scene], opts: &RunOptions) -> Vec<(String, PlannerId, u32)> {
     Jobs::new(scenes, opts)
         .groups
         .iter()

@@ -14,7 +14,7 @@ use super::budget::Budget;
 use super::events::Recorder;
 use super::nearest::NearestIndex;
 use super::{
-    PlanOutcome, PlanStatus, PlannerKind, PlannerParams, Tree, goal_biased_sample, improved, rrt,
+    Builtin, PlanOutcome, PlanStatus, PlannerParams, Tree, goal_biased_sample, improved, rrt,
 };
 use crate::geometry::{Point, Space};
 
@@ -34,7 +34,7 @@ fn outcome<const D: usize>(
 /// telling `rec` what happens.
 #[allow(clippy::too_many_arguments)]
 pub fn plan<const D: usize, R: Recorder<D>>(
-    kind: PlannerKind,
+    kind: Builtin,
     world: &impl Space<D>,
     start: Point<D>,
     goal: Point<D>,
@@ -44,7 +44,7 @@ pub fn plan<const D: usize, R: Recorder<D>>(
     rec: &mut R,
 ) -> PlanOutcome<D> {
     let tol = params.goal_tolerance();
-    let goal_bias = params.goal_bias_for(kind);
+    let goal_bias = params.goal_bias_for(kind.id());
     let mut tree = Tree::rooted(start);
     let mut index = NearestIndex::<D>::default();
     let mut checks = 0u64;
@@ -104,7 +104,7 @@ pub fn plan<const D: usize, R: Recorder<D>>(
         let q_near = tree.nodes[near_i];
 
         let pulled = match kind {
-            PlannerKind::Improved => {
+            Builtin::Improved => {
                 if R::ON
                     && let Some(v) = improved::pull(&q_near, &goal, params)
                 {

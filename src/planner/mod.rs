@@ -27,7 +27,9 @@ use crate::geometry::{Point, Space};
 pub use budget::{Budget, TracePoint};
 pub use events::{Event, EventLog, Recorder};
 pub use params::{KSchedule, PlannerParams};
-pub use registry::{PlannerInfo, PlannerKind, REGISTRY, Stopping};
+pub use registry::{
+    BUILTINS, Builtin, Declared, PALETTE, PlannerId, PlannerInfo, Planners, Source, Stopping,
+};
 
 /// A search tree: node positions and, for every node but the root, its parent.
 #[derive(Debug, Clone, PartialEq)]
@@ -187,7 +189,7 @@ pub fn goal_biased_sample<const D: usize>(
 
 /// Plans from `start` to `goal` in `world` with the chosen planner.
 pub fn plan<const D: usize>(
-    kind: PlannerKind,
+    kind: Builtin,
     world: &impl Space<D>,
     start: Point<D>,
     goal: Point<D>,
@@ -200,7 +202,7 @@ pub fn plan<const D: usize>(
 /// [`plan`], telling `rec` every event of the query (see [`events`]); the outcome is the
 /// same as without a recorder.
 pub fn plan_recorded<const D: usize>(
-    kind: PlannerKind,
+    kind: Builtin,
     world: &impl Space<D>,
     start: Point<D>,
     goal: Point<D>,
@@ -208,14 +210,14 @@ pub fn plan_recorded<const D: usize>(
     rng: &mut impl Rng,
     rec: &mut impl Recorder<D>,
 ) -> PlanOutcome<D> {
-    let budget = Budget::start(params, kind.info().stopping);
+    let budget = Budget::start(params, kind.id().stopping());
     let b = &budget;
     match kind {
-        PlannerKind::Rrt | PlannerKind::Improved => {
+        Builtin::Rrt | Builtin::Improved => {
             grow::plan(kind, world, start, goal, params, b, rng, rec)
         }
-        PlannerKind::RrtConnect => connect::plan(world, start, goal, params, b, rng, rec),
-        PlannerKind::RrtStar => star::plan(false, world, start, goal, params, b, rng, rec),
-        PlannerKind::InformedRrtStar => star::plan(true, world, start, goal, params, b, rng, rec),
+        Builtin::RrtConnect => connect::plan(world, start, goal, params, b, rng, rec),
+        Builtin::RrtStar => star::plan(false, world, start, goal, params, b, rng, rec),
+        Builtin::InformedRrtStar => star::plan(true, world, start, goal, params, b, rng, rec),
     }
 }

@@ -27,9 +27,7 @@ use super::budget::{Budget, Trace};
 use super::events::Recorder;
 use super::informed::InformedSampler;
 use super::nearest::{KeyIndex, NearestIndex};
-use super::{
-    PlanOutcome, PlannerKind, PlannerParams, Tree, goal_biased_sample, rrt, uniform_sample,
-};
+use super::{PlanOutcome, PlannerId, PlannerParams, Tree, goal_biased_sample, rrt, uniform_sample};
 use crate::geometry::space::BlockHint;
 use crate::geometry::{Point, Space};
 
@@ -209,9 +207,9 @@ pub fn plan<const D: usize, R: Recorder<D>>(
     let tol = params.goal_tolerance();
     let step = params.step;
     let goal_bias = params.goal_bias_for(if informed {
-        PlannerKind::InformedRrtStar
+        PlannerId::INFORMED_RRT_STAR
     } else {
-        PlannerKind::RrtStar
+        PlannerId::RRT_STAR
     });
     let mut t = StarTree::new(start);
     let mut checks = 0u64;

@@ -253,7 +253,7 @@ pub fn animate_results(
 pub fn animate_scene(
     session: &mut Session,
     scene: &crate::scene::Scene,
-    planners: &[crate::planner::PlannerKind],
+    planners: &[crate::planner::PlannerId],
     run: u32,
     seed: u64,
     opts: &AnimationOptions,

@@ -12,7 +12,7 @@
 
 use crate::experiment::comparison::ComparisonRow;
 use crate::experiment::{Metric, Results, Summary};
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 
 use super::bounds::{BoundViolation, LengthSource};
 use super::format::fixed;
@@ -42,7 +42,7 @@ pub struct Alert {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FindingRow {
     /// The planner.
-    pub planner: PlannerKind,
+    pub planner: PlannerId,
     /// Running time (over all runs).
     pub time: Option<Verdict>,
     /// Smoothed path length (over successful runs).
@@ -61,7 +61,7 @@ pub struct SceneFindings {
     /// Dimension.
     pub dim: usize,
     /// The baseline planner.
-    pub baseline: PlannerKind,
+    pub baseline: PlannerId,
     /// The baseline's success.
     pub baseline_success: String,
     /// Every other planner against the baseline.
@@ -97,7 +97,7 @@ pub fn success_text(s: &Summary) -> String {
     )
 }
 
-fn summary_of<'a>(summaries: &'a [Summary], scene: &str, p: PlannerKind) -> Option<&'a Summary> {
+fn summary_of<'a>(summaries: &'a [Summary], scene: &str, p: PlannerId) -> Option<&'a Summary> {
     summaries
         .iter()
         .find(|s| s.scene == scene && s.planner == p)
@@ -128,7 +128,7 @@ fn scene_findings(
         };
         let base = summary_of(summaries, &scene.name, baseline);
         let units = scene.path_units();
-        let mut planners: Vec<PlannerKind> = rows.iter().map(|r| r.planner).collect();
+        let mut planners: Vec<PlannerId> = rows.iter().map(|r| r.planner).collect();
         planners.sort();
         planners.dedup();
         let table_rows = planners
@@ -198,7 +198,7 @@ fn scene_findings(
 /// Per (planner, baseline) pair over several scenes: on how many each metric was
 /// significantly lower, higher, or not different.
 fn overall(comparisons: &[ComparisonRow]) -> Vec<String> {
-    let mut pairs: Vec<(PlannerKind, PlannerKind)> = Vec::new();
+    let mut pairs: Vec<(PlannerId, PlannerId)> = Vec::new();
     for c in comparisons {
         if !pairs.contains(&(c.planner, c.baseline)) {
             pairs.push((c.planner, c.baseline));

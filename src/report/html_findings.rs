@@ -6,7 +6,7 @@ use std::fmt::Write;
 
 use crate::experiment::comparison::ComparisonRow;
 use crate::experiment::{Metric, Results};
-use crate::planner::PlannerKind;
+use crate::planner::PlannerId;
 
 use super::findings::{Findings, SceneFindings};
 use super::format::{escape, percent};
@@ -17,16 +17,17 @@ use super::verdict::{Verdict, p_text};
 /// the scenes hold exactly those two planners; else the scene's title, or the titles of
 /// up to three scenes and how many more.
 pub fn title(results: &Results) -> String {
-    let mut ran: Vec<PlannerKind> = results.runs.iter().map(|r| r.planner).collect();
+    let mut ran: Vec<PlannerId> = results.runs.iter().map(|r| r.planner).collect();
     ran.sort();
     ran.dedup();
-    if ran == [PlannerKind::Rrt, PlannerKind::Improved] {
+    if ran == [PlannerId::RRT, PlannerId::IMPROVED] {
         return "Standard vs improved RRT".into();
     }
     let titles: Vec<&str> = results.scenes.iter().map(|s| s.title.as_str()).collect();
     match titles.len() {
         0 => "planfig experiment".into(),
         1..=3 => titles.join(", "),
+        4 => format!("{} and 1 more scene", titles[..3].join(", ")),
         n => format!("{} and {} more scenes", titles[..3].join(", "), n - 3),
     }
 }

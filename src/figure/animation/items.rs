@@ -11,7 +11,7 @@ use crate::figure::build::{
 use crate::figure::model::{Figure, Item, MarkerShape, P3, Rgba, View};
 use crate::figure::reference::reference_line;
 use crate::planner::events::Replayer;
-use crate::planner::{Event, EventLog, PlannerKind, Stopping};
+use crate::planner::{Builtin, Event, EventLog, PlannerId, Stopping};
 use crate::robot::Arm;
 use crate::scene::Scene;
 
@@ -33,7 +33,7 @@ pub(super) struct Parts {
     endpoints: Vec<Item>,
     reference: Option<Item>,
     u: f64,
-    planner: PlannerKind,
+    planner: PlannerId,
     mark_nodes: bool,
     start: Vec<f64>,
     goal: Vec<f64>,
@@ -105,7 +105,9 @@ impl Parts {
             smoothed,
             removed,
             drop,
-            informed: r.planner == PlannerKind::InformedRrtStar && arm.is_none() && scene.dim <= 3,
+            informed: r.planner.builtin() == Some(Builtin::InformedRrtStar)
+                && arm.is_none()
+                && scene.dim <= 3,
             arm,
         }
     }
@@ -229,7 +231,7 @@ impl Parts {
 
     /// Anytime planners: the best path so far, and Informed RRT*'s ellipse of its length.
     fn best_path(&self, rep: &Replayer, items: &mut Vec<Item>) {
-        if self.planner.info().stopping != Stopping::Anytime {
+        if self.planner.stopping() != Stopping::Anytime {
             return;
         }
         let Some((node, cost)) = rep.best else { return };
