@@ -48,7 +48,7 @@ fn event_logs_replay_to_the_final_trees_for_every_planner() {
                 "{what}"
             );
             assert_eq!(
-                log.iterations() as u64,
+                Some(log.iterations() as u64),
                 r.record.iterations,
                 "{what}: one sample per iteration"
             );
@@ -185,7 +185,7 @@ fn frame_count_and_duration_for_tiny_and_huge_runs() {
         (scene_2d(true, 100_000), 100_000),
     ] {
         let r = replay(&scene, Builtin::Rrt.id(), 0, 1);
-        assert_eq!(r.record.iterations, iterations);
+        assert_eq!(r.record.iterations, Some(iterations));
         let opts = small(10.0, 3.0);
         let anim = animation(&scene, &r, exact(&scene).as_ref(), &opts);
         assert_eq!(anim.len(), 30);
