@@ -93,7 +93,7 @@ fn a_budget_from_the_first_solution_runs_on_until_a_solution_then_its_budget() {
             // exactly 5 iterations after it.
             let first = r.cost_trace[0];
             assert!(first.best_length().is_some(), "{kind} run {run}");
-            assert_eq!(r.iterations, first.iteration() + 5, "{kind} run {run}");
+            assert_eq!(r.iterations, Some(first.iteration() + 5), "{kind} run {run}");
         }
         // Control: five iterations from the start end every run before any solution.
         let sc = short_budget(5, "start");
@@ -101,7 +101,7 @@ fn a_budget_from_the_first_solution_runs_on_until_a_solution_then_its_budget() {
             let r = run_one(&sc, kind, run, 1);
             assert!(!r.success, "{kind} run {run}");
             assert_eq!(r.status, PlanStatus::MaxIterations);
-            assert_eq!(r.iterations, 5);
+            assert_eq!(r.iterations, Some(5));
         }
     }
 }
@@ -120,7 +120,7 @@ fn a_budget_from_the_first_solution_still_ends_at_max_iterations() {
     let r = run_one(&sc, PlannerId::RRT_STAR, 0, 1);
     assert!(!r.success);
     assert_eq!(r.status, PlanStatus::MaxIterations);
-    assert_eq!(r.iterations, 3);
+    assert_eq!(r.iterations, Some(3));
 }
 
 #[test]
