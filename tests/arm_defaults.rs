@@ -93,7 +93,11 @@ fn a_budget_from_the_first_solution_runs_on_until_a_solution_then_its_budget() {
             // exactly 5 iterations after it.
             let first = r.cost_trace[0];
             assert!(first.best_length().is_some(), "{kind} run {run}");
-            assert_eq!(r.iterations, Some(first.iteration() + 5), "{kind} run {run}");
+            assert_eq!(
+                r.iterations,
+                Some(first.iteration() + 5),
+                "{kind} run {run}"
+            );
         }
         // Control: five iterations from the start end every run before any solution.
         let sc = short_budget(5, "start");
