@@ -24,6 +24,7 @@ use rand::Rng;
 use smallvec::SmallVec;
 
 use super::budget::{Budget, Trace};
+use super::events::Recorder;
 use super::informed::InformedSampler;
 use super::nearest::{KeyIndex, NearestIndex};
 use super::{PlanOutcome, PlannerId, PlannerParams, Tree, goal_biased_sample, rrt, uniform_sample};
@@ -190,8 +191,10 @@ impl<const D: usize> StarTree<D> {
     }
 }
 
-/// Plans with RRT* (`informed = false`) or Informed RRT* until the budget ends.
-pub fn plan<const D: usize>(
+/// Plans with RRT* (`informed = false`) or Informed RRT* until the budget ends, telling
+/// `rec` what happens.
+#[allow(clippy::too_many_arguments)]
+pub fn plan<const D: usize, R: Recorder<D>>(
     informed: bool,
     world: &impl Space<D>,
     start: Point<D>,
@@ -199,6 +202,7 @@ pub fn plan<const D: usize>(
     params: &PlannerParams,
     budget: &Budget,
     rng: &mut impl Rng,
+    rec: &mut R,
 ) -> PlanOutcome<D> {
     // A budget counted from the first solution moves its end when that solution comes.
     let mut budget = *budget;
@@ -241,6 +245,7 @@ pub fn plan<const D: usize>(
     {
         t.at_goal[0] = true;
         best = Some((0, goal_cost(&t, 0)));
+        rec.solution(0, goal_cost(&t, 0));
         trace.improve(&budget, 0, goal_cost(&t, 0));
         budget.first_solution(0);
     }
@@ -270,6 +275,7 @@ pub fn plan<const D: usize>(
             }
             _ => goal_biased_sample(world, &goal, goal_bias, rng),
         };
+        rec.sample(&q_rand);
         let near_i = t.index.nearest(&t.nodes, &q_rand);
         let q_near = t.nodes[near_i];
         let Some(q_new) = rrt::extend(&q_near, &q_rand, step) else {
@@ -327,6 +333,7 @@ pub fn plan<const D: usize>(
             parent = c;
         }
         let new_i = t.push(q_new, parent.1, parent.0);
+        rec.added(0, parent.1, &q_new);
 
         // Rewire the neighbours the new node reaches more cheaply.
         touched.clear();
@@ -339,6 +346,7 @@ pub fn plan<const D: usize>(
                 checks += 1;
                 if world.segment_free_hinted(&q_new, &t.nodes[i], &mut hint) {
                     t.reparent(i, new_i, c, &mut touched);
+                    rec.rewired(i, new_i);
                 }
             }
         }
@@ -351,6 +359,7 @@ pub fn plan<const D: usize>(
             touched.push(new_i as u32);
         }
         if !touched.is_empty() {
+            let before = best;
             // The old best's cost can only have fallen (then it is in `touched`), so the
             // least of it and the touched nodes is the least over every goal node.
             for &i in &touched {
@@ -360,11 +369,14 @@ pub fn plan<const D: usize>(
                     best = Some((i, c));
                 }
             }
-            if let Some((_, bc)) = best {
+            if let Some((bi, bc)) = best {
                 if trace.best().is_none() {
                     budget.first_solution(it);
                 }
                 trace.improve(&budget, it, bc);
+                if R::ON && before != best {
+                    rec.solution(bi, bc);
+                }
             }
         }
 
@@ -381,6 +393,7 @@ pub fn plan<const D: usize>(
                 .map(|(x, &g)| g || (x - start).norm() + (x - goal).norm() <= c_best)
                 .collect();
             let map = t.retain(&mut keep);
+            rec.pruned(&map);
             best = best.map(|(i, c)| (map[i].expect("the best node is kept") as usize, c));
         }
     }
