@@ -84,7 +84,7 @@ fn a_closed_stdout_pipe_ends_quietly_with_the_commands_own_status() {
     // Control: with a reader there are lines to write.
     let o = run(&["check", "scenes"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 7);
+    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 8);
 
     let (status, err) = into_closed_pipe(&["check", "scenes"]);
     assert_eq!(status.code(), Some(0), "stderr: {err}");
