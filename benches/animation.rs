@@ -100,7 +100,7 @@ fn bench(c: &mut Criterion) {
     let fp = rate(&mut || whole(&mut cpu_session, &anim));
     println!(
         "animation frames ({n} frames, 800x600, RRT* on paper-3d-env1, {} nodes):",
-        r.record.tree_nodes
+        r.record.tree_nodes.unwrap_or(0)
     );
     println!(
         "  geometry: wgpu {gw:.1} frames/s, plotters {gp:.1} frames/s, ratio {:.2}",
