@@ -7,6 +7,7 @@
 //! list of inputs, and is what both `planfig check` and the commands that run ([`load_all`])
 //! use.
 
+pub mod external;
 mod files;
 pub mod generate;
 pub mod limits;
@@ -25,7 +26,10 @@ use serde::{Deserialize, Serialize};
 use crate::geometry::{Point, World};
 use crate::planner::{PlannerId, PlannerParams};
 
-pub use files::{MAX_SCENE_BYTES, check_all, collect_scene_paths, load_all};
+pub use external::{ExternalSet, ExternalSpec, Launch};
+pub use files::{
+    MAX_SCENE_BYTES, check_all, check_all_with, collect_scene_paths, load_all, load_all_with,
+};
 
 /// A scene file could not be read or is invalid.
 #[derive(Debug, thiserror::Error)]
@@ -71,7 +75,8 @@ pub struct ExperimentParams {
     pub runs: u32,
     /// Base seed; each run's stream is derived from (seed, planner, run). Default 1.
     pub seed: u64,
-    /// Planners to run, by name. Default: every registered planner.
+    /// Planners to run, by name. Default: every built-in planner and the scene's own
+    /// `[[external]]` ones; the planners of `--external` files are added to the list.
     pub planners: Vec<String>,
     /// Runs for particular planners instead of `runs` (e.g. `{ rrt-star = 20 }`), so that
     /// the paper's pair keeps the paper's protocol while costlier planners run fewer.
@@ -181,9 +186,15 @@ struct RawScene {
     map: Option<map::RawMap>,
     #[serde(default)]
     robot: Option<robot::RobotSpec>,
+    /// `[[external]]` tables (read before the rest, into `declared`).
+    #[serde(default, rename = "external")]
+    _external: Vec<external::RawExternal>,
     /// Whether `[planner] step` was given (an arm scene's default depends on its limits).
     #[serde(skip)]
     step_given: bool,
+    /// The external planners the scene can run: its own and the command's.
+    #[serde(skip)]
+    declared: external::SceneDeclarations,
 }
 
 /// The shape of an obstacle in a scene, with dimension-free coordinates.
@@ -268,6 +279,10 @@ pub struct Scene {
     /// obstacles), so it has no figures.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub imported: Option<ImportedScene>,
+    /// The external planners it can run: its own `[[external]]` tables and those of the
+    /// command's `--external` files (not stored in results files).
+    #[serde(skip)]
+    pub external: Vec<ExternalSpec>,
     /// The file it was read from.
     #[serde(skip)]
     pub source: PathBuf,
@@ -310,15 +325,22 @@ impl Scene {
 
     /// Reads a scene file into its scenes ([`Scene::parse_variants`]).
     pub fn load_variants(path: &Path) -> Result<Vec<Scene>, SceneError> {
+        Scene::load_variants_in(path, &mut ExternalSet::default())
+    }
+
+    /// [`Scene::load_variants`] within a command whose external planners are `set` (the
+    /// scene's own are added to it).
+    pub fn load_variants_in(path: &Path, set: &mut ExternalSet) -> Result<Vec<Scene>, SceneError> {
         let text = files::read_scene_text(path)?;
-        Scene::parse_variants(&text, path)
+        Scene::parse_variants_in(&text, path, set)
     }
 
     /// Parses and validates scene text; `path` is used in error messages. A scene with a
     /// `[sweep]` is several scenes: read it with [`Scene::parse_variants`] (or
     /// [`load_all`]).
     pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
-        let raw = Self::raw(text, path)?;
+        let mut set = ExternalSet::default();
+        let raw = Self::raw(text, path, &mut set)?;
         if !raw.sweep.is_empty() {
             return Err(SceneError::Invalid {
                 path: path.to_path_buf(),
@@ -328,20 +350,41 @@ impl Scene {
                     .into(),
             });
         }
-        validate::validate(raw, path)
+        set.scope(|| validate::validate(raw, path))
     }
 
     /// Parses and validates scene text into its scenes: the scene itself, or one variant per
     /// combination of its `[sweep]` lists.
     pub fn parse_variants(text: &str, path: &Path) -> Result<Vec<Scene>, SceneError> {
-        let raw = Self::raw(text, path)?;
-        if raw.sweep.is_empty() {
-            return Ok(vec![validate::validate(raw, path)?]);
-        }
-        sweep::expand(raw, path)
+        Scene::parse_variants_in(text, path, &mut ExternalSet::default())
     }
 
-    fn raw(text: &str, path: &Path) -> Result<RawScene, SceneError> {
+    /// [`Scene::parse_variants`] within a command whose external planners are `set` (the
+    /// scene's own `[[external]]` planners are added to it).
+    pub fn parse_variants_in(
+        text: &str,
+        path: &Path,
+        set: &mut ExternalSet,
+    ) -> Result<Vec<Scene>, SceneError> {
+        let raw = Self::raw(text, path, set)?;
+        set.scope(|| {
+            if raw.sweep.is_empty() {
+                return Ok(vec![validate::validate(raw, path)?]);
+            }
+            sweep::expand(raw, path)
+        })
+    }
+
+    /// The raw scene: its `[[external]]` tables first (registered in `set`), then the rest
+    /// with their planners in scope.
+    fn raw(text: &str, path: &Path, set: &mut ExternalSet) -> Result<RawScene, SceneError> {
+        let declared = set.declare_scene(text, path)?;
+        let mut raw = set.scope(|| Self::raw_in_scope(text, path))?;
+        raw.declared = declared;
+        Ok(raw)
+    }
+
+    fn raw_in_scope(text: &str, path: &Path) -> Result<RawScene, SceneError> {
         let parse_error = |e: toml::de::Error| SceneError::Parse {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().replace('\n', "\n  "),

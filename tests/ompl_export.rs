@@ -58,6 +58,8 @@ fn record(planner: PlannerId, run: u32, status: PlanStatus) -> RunRecord {
             ee_path_smoothed: None,
             ee_length_smoothed: None,
         }),
+        status_reason: None,
+        reported_plan_time_s: None,
         robot_dof: None,
         extra: Default::default(),
     }

@@ -29,8 +29,7 @@ pub struct FiguresArgs {
 /// folder before anything runs; runs, renders the figures from the recorded figure runs,
 /// builds the charts and the report, and puts the whole folder in place at once.
 pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
-    let scenes = crate::scene::load_all(&args.experiment.scenes)?;
-    let opts = args.experiment.options()?;
+    let (scenes, opts) = args.experiment.load()?;
     let mut session = super::open_session(args.renderer)?;
     let out = OutputDir::begin(&args.experiment.out)?;
     let executed = super::run::execute(scenes, &args.experiment, &opts, None, out.path())?;

@@ -21,8 +21,6 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::{CommandFactory, Parser, Subcommand};
 
-use crate::planner::PlannerId;
-
 /// planfig: plan robot paths with standard and improved RRT, measure them over seeded runs,
 /// and turn the results into figures and a report.
 #[derive(Debug, Parser)]
@@ -74,9 +72,14 @@ pub struct ExperimentArgs {
     /// Experiment seed (default: each scene's experiment.seed).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Comma-separated planners (default: each scene's experiment.planners).
-    #[arg(long, value_delimiter = ',', value_parser = parse_planner)]
-    pub planners: Option<Vec<PlannerId>>,
+    /// Comma-separated planners, built-in or external (default: each scene's
+    /// experiment.planners).
+    #[arg(long, value_delimiter = ',')]
+    pub planners: Option<Vec<String>>,
+    /// A file of [[external]] tables declaring external planners (paths in it are relative
+    /// to it); they join every scene's planners. May be given more than once.
+    #[arg(long, value_name = "FILE")]
+    pub external: Vec<PathBuf>,
     /// Worker threads (default: all cores; 1 for the quietest timings; at most 4 × the
     /// cores).
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
@@ -117,7 +120,7 @@ fn open_session(choice: crate::render::RendererChoice) -> Result<crate::render::
     })
 }
 
-fn parse_planner(s: &str) -> Result<PlannerId, String> {
+fn parse_planner(s: &str) -> Result<crate::planner::PlannerId, String> {
     s.parse()
 }
 
@@ -130,7 +133,7 @@ fn parse_renderer(s: &str) -> Result<crate::render::RendererChoice, String> {
 }
 
 /// `--planners` names each planner at most once (a repeated one would run every run twice).
-fn check_planners(planners: Option<&[PlannerId]>) -> Result<(), String> {
+fn check_planners<P: PartialEq + std::fmt::Display>(planners: Option<&[P]>) -> Result<(), String> {
     let planners = planners.unwrap_or_default();
     for (i, p) in planners.iter().enumerate() {
         if planners[..i].contains(p) {

@@ -12,6 +12,7 @@ use crate::experiment::{
     self, KeepPaths, MAX_RUNS, Metadata, Metric, Results, RunOptions, Summary,
 };
 use crate::fsutil::OutputDir;
+use crate::planner::PlannerId;
 use crate::report::{self, ArtifactKind};
 use crate::scene::limits::{MAX_ITERATIONS, MAX_TIME_S};
 use crate::scene::{self, Scene};
@@ -58,7 +59,23 @@ impl RunArgs {
 pub const THREADS_PER_CORE: usize = 4;
 
 impl ExperimentArgs {
-    /// The overrides these arguments make, validated.
+    /// Reads the `--external` files and the scenes, resolves the overrides, and starts
+    /// every external planner's command once: everything that can fail before a run (a
+    /// command that cannot start is an error naming it).
+    pub fn load(&self) -> Result<(Vec<Scene>, RunOptions)> {
+        let mut set = scene::ExternalSet::load_files(&self.external)?;
+        let scenes = scene::load_all_with(&self.scenes, &mut set)?;
+        let opts = set.scope(|| self.options())?;
+        let pairs = scenes.iter().flat_map(|s| {
+            let (planners, _) = experiment::plan_for(s, &opts);
+            planners.into_iter().map(move |(p, _)| (s, p))
+        });
+        experiment::external::check_start(pairs)?;
+        Ok((scenes, opts))
+    }
+
+    /// The overrides these arguments make, validated (planner names resolve among the
+    /// planners in scope).
     pub fn options(&self) -> Result<RunOptions> {
         for (flag, v) in [
             ("--max-time", self.max_time),
@@ -80,10 +97,22 @@ impl ExperimentArgs {
                 "--budget-iterations must be at most {MAX_ITERATIONS} (the tree is held in memory), got {n}"
             );
         }
+        let planners = match &self.planners {
+            None => None,
+            Some(names) => Some(
+                names
+                    .iter()
+                    .map(|n| {
+                        n.parse()
+                            .map_err(|e: String| anyhow::anyhow!("--planners: {e}"))
+                    })
+                    .collect::<Result<Vec<PlannerId>>>()?,
+            ),
+        };
         Ok(RunOptions {
             runs: self.runs,
             seed: self.seed,
-            planners: self.planners.clone(),
+            planners,
             max_time_s: self.max_time,
             budget_iterations: self.budget_iterations,
             budget_time_s: self.budget_time,
@@ -265,8 +294,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     // Validate everything and take the output folder before anything runs.
     let shard = args.shard()?;
     let args_x = &args.experiment;
-    let scenes = scene::load_all(&args_x.scenes)?;
-    let opts = args_x.options()?;
+    let (scenes, opts) = args_x.load()?;
     let out = OutputDir::begin(&args_x.out)?;
     let executed = execute(scenes, args_x, &opts, shard, out.path())?;
     let artifacts = executed.artifacts()?;

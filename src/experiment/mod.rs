@@ -2,6 +2,7 @@
 //! recorded trees that figures are drawn from.
 
 pub mod comparison;
+pub mod external;
 pub mod metadata;
 pub mod output;
 pub mod record;

@@ -20,8 +20,13 @@ pub struct RunRecord {
     pub seed: u64,
     /// A path was found (always equal to `path.is_some()`).
     pub success: bool,
-    /// Why the planner stopped: `solved`, `max_iterations` or `max_time`.
+    /// Why the planner stopped: `solved`, `max_iterations` or `max_time`; for an external
+    /// planner also one of its failure statuses (`invalid_path`, `timeout`, `crashed`, ...).
     pub status: PlanStatus,
+    /// Why the run failed, in one line, when planfig knows more than the status (an
+    /// external planner's refused path, crash or timeout).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub status_reason: Option<String>,
     /// Samples drawn (absent for an imported run whose log does not say).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub iterations: Option<u64>,
@@ -31,8 +36,12 @@ pub struct RunRecord {
     /// Segment collision tests (planning and pruning); absent when not known.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub collision_checks: Option<u64>,
-    /// Tree growth time, seconds.
+    /// Tree growth time, seconds; for an external planner, planfig's own wall clock from
+    /// sending the problem to reading the answer.
     pub plan_time_s: f64,
+    /// An external planner's own `plan_time_s`, when it sent one (never used in charts).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reported_plan_time_s: Option<f64>,
     /// Pruning and smoothing time, seconds.
     pub post_time_s: f64,
     /// `plan_time_s + post_time_s`.

@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use super::external::{self, Pool};
 use super::record::{PathMetrics, RunRecord};
 use super::shard::Shard;
 use super::spaces::AnySpace;
@@ -141,44 +142,64 @@ pub fn run_in_recorded<const D: usize>(
         first_solution_length: outcome.first_solution.map(|f| f.length),
         cost_trace: outcome.cost_trace.clone(),
         path: None,
+        status_reason: None,
+        reported_plan_time_s: None,
         robot_dof: scene.robot.as_ref().map(|r| r.dof()),
         extra: Default::default(),
     };
     if let (Some(raw), Some(post)) = (&outcome.path, post) {
-        let PostProcessed {
-            pruned,
-            shortcut,
-            smoothed,
-            ..
-        } = post;
         record.post_time_s = post_time_s;
         record.time_s = plan_time_s + post_time_s;
-        let clearance = world.min_clearance(&smoothed.points);
-        let ee = world.workspace_trace(&smoothed.points);
         record.success = true;
-        record.path = Some(PathMetrics {
-            path_nodes_raw: Some(raw.len()),
-            path_nodes_pruned: Some(pruned.len()),
-            length_raw: polyline_length(raw),
-            length_pruned: Some(polyline_length(&pruned)),
-            length_shortcut: shortcut.as_deref().map(polyline_length),
-            length_smoothed: smoothed.length,
-            smoothed_collision_free: Some(smoothed.collision_free),
-            smoothing_repairs: Some(smoothed.repairs),
-            smoothing_fallback: Some(smoothed.fallback),
-            min_clearance: clearance.is_finite().then_some(clearance),
-            path_raw: to_vecs(raw),
-            path_pruned: to_vecs(&pruned),
-            path_smoothed: to_vecs(&smoothed.points),
-            ee_length_smoothed: ee.as_deref().map(crate::path::vec_polyline_length),
-            ee_path_smoothed: ee,
-        });
+        record.path = Some(path_metrics(world, raw, post));
     }
     (record, outcome.trees)
 }
 
+/// The metrics of a solved run: its raw path and what the `post` stages made of it.
+pub(super) fn path_metrics<const D: usize>(
+    world: &impl Space<D>,
+    raw: &[Point<D>],
+    post: PostProcessed<D>,
+) -> PathMetrics {
+    let PostProcessed {
+        pruned,
+        shortcut,
+        smoothed,
+        ..
+    } = post;
+    let clearance = world.min_clearance(&smoothed.points);
+    let ee = world.workspace_trace(&smoothed.points);
+    PathMetrics {
+        path_nodes_raw: Some(raw.len()),
+        path_nodes_pruned: Some(pruned.len()),
+        length_raw: polyline_length(raw),
+        length_pruned: Some(polyline_length(&pruned)),
+        length_shortcut: shortcut.as_deref().map(polyline_length),
+        length_smoothed: smoothed.length,
+        smoothed_collision_free: Some(smoothed.collision_free),
+        smoothing_repairs: Some(smoothed.repairs),
+        smoothing_fallback: Some(smoothed.fallback),
+        min_clearance: clearance.is_finite().then_some(clearance),
+        path_raw: to_vecs(raw),
+        path_pruned: to_vecs(&pruned),
+        path_smoothed: to_vecs(&smoothed.points),
+        ee_length_smoothed: ee.as_deref().map(crate::path::vec_polyline_length),
+        ee_path_smoothed: ee,
+    }
+}
+
+/// Where a query runs: the experiment's external processes and the scene's index among
+/// its scenes.
+#[derive(Clone, Copy)]
+struct At<'a> {
+    pool: &'a Pool,
+    scene: usize,
+}
+
 /// One seeded query with its record, and when `keep` is set its recorded trees and event
-/// log (converting a tree nobody draws would cost a copy of every node).
+/// log (converting a tree nobody draws would cost a copy of every node). An external
+/// planner's query goes to its process in `at`.
 fn run_kept<const D: usize>(
     scene: &Scene,
     world: &impl Space<D>,
@@ -186,7 +207,18 @@ fn run_kept<const D: usize>(
     run: u32,
     seed: u64,
     keep: bool,
+    at: At<'_>,
 ) -> (RunRecord, Option<FigureData>) {
+    if planner.builtin().is_none() {
+        let q = external::Query {
+            index: at.scene,
+            scene,
+            planner,
+            run,
+            seed,
+        };
+        return external::run(at.pool, &q, world, keep);
+    }
     if !keep {
         return (run_in(scene, world, planner, run, seed).0, None);
     }
@@ -207,7 +239,16 @@ fn run_scene(
     seed: u64,
     keep: bool,
 ) -> (RunRecord, Option<FigureData>) {
-    crate::with_space!(&AnySpace::of(scene), s => run_kept(scene, s, planner, run, seed, keep))
+    let pool = Pool::new(std::slice::from_ref(scene));
+    let at = At {
+        pool: &pool,
+        scene: 0,
+    };
+    let done = crate::with_space!(&AnySpace::of(scene), s => {
+        run_kept(scene, s, planner, run, seed, keep, at)
+    });
+    pool.close();
+    done
 }
 
 /// Runs one seeded query on a scene of any supported dimension.
@@ -315,6 +356,8 @@ pub fn run_each(
     let jobs = Jobs::new(scenes, opts);
     // Spaces are built once per scene and shared by the workers.
     let worlds: Vec<AnySpace> = scenes.iter().map(AnySpace::of).collect();
+    // External planners' processes, one per scene × planner × worker thread.
+    let pool = Pool::new(scenes);
     let total = usize::try_from(jobs.total).expect("run count is capped at MAX_RUNS");
     // Shard I of N takes jobs I, I + N, I + 2N, … (all of them without a shard).
     let shard = shard.unwrap_or(Shard { index: 0, count: 1 });
@@ -328,17 +371,25 @@ pub fn run_each(
                 let j = jobs.get((first + k * step) as u64);
                 let scene = &scenes[j.scene];
                 let keep = j.run == super::FIGURE_RUN;
+                let at = At {
+                    pool: &pool,
+                    scene: j.scene,
+                };
                 let (record, tree) = crate::with_space!(&worlds[j.scene], w => {
-                    run_kept(scene, w, j.planner, j.run, j.seed, keep)
+                    run_kept(scene, w, j.planner, j.run, j.seed, keep, at)
                 });
                 progress();
                 (record, tree)
             })
             .collect();
         for (record, trees) in done {
-            sink(record, trees)?;
+            if let Err(e) = sink(record, trees) {
+                pool.close();
+                return Err(e);
+            }
         }
     }
+    pool.close();
     Ok(())
 }
 

@@ -54,6 +54,8 @@ pub const UNKNOWN_STATUS: u8 = 0;
 pub const APPROXIMATE_SOLUTION: u8 = 5;
 /// OMPL's `ompl::base::PlannerStatus::EXACT_SOLUTION`.
 pub const EXACT_SOLUTION: u8 = 6;
+/// OMPL's `ompl::base::PlannerStatus::CRASH` (an external planner's process that died).
+pub const CRASH: u8 = 7;
 
 /// The `status` enum line, as OMPL 2 writes it: `PlannerStatus::asString()` of every
 /// value below `TYPE_COUNT` (`ABORT` and `INFEASIBLE` print as `Unknown status`).

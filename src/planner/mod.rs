@@ -83,6 +83,48 @@ pub enum PlanStatus {
     /// An imported run that ended without a solution for another reason than a limit
     /// (OMPL's status, kept in the record's `extra`, says which).
     Failed,
+    /// An external planner answered without a path (`success: false`).
+    Unsolved,
+    /// An external planner's path was refused by planfig's checks (collision, bounds,
+    /// ends, dimension, non-finite coordinates, fewer than two points).
+    InvalidPath,
+    /// An external planner's process exited or crashed before answering.
+    Crashed,
+    /// An external planner closed its output without answering, after a clean exit.
+    NoAnswer,
+    /// An external planner answered a line that is not JSON.
+    NotJson,
+    /// An external planner answered JSON that is not a protocol-1 result.
+    BadAnswer,
+    /// An external planner answered a line over the protocol's 64 MiB limit.
+    Oversize,
+    /// An external planner did not answer within its time limit (its process group was
+    /// killed).
+    Timeout,
+    /// An external planner's process could not be started for this run.
+    StartFailed,
+}
+
+impl PlanStatus {
+    /// Its name in results files (`solved`, `invalid_path`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            PlanStatus::Solved => "solved",
+            PlanStatus::MaxIterations => "max_iterations",
+            PlanStatus::MaxTime => "max_time",
+            PlanStatus::Approximate => "approximate",
+            PlanStatus::Failed => "failed",
+            PlanStatus::Unsolved => "unsolved",
+            PlanStatus::InvalidPath => "invalid_path",
+            PlanStatus::Crashed => "crashed",
+            PlanStatus::NoAnswer => "no_answer",
+            PlanStatus::NotJson => "not_json",
+            PlanStatus::BadAnswer => "bad_answer",
+            PlanStatus::Oversize => "oversize",
+            PlanStatus::Timeout => "timeout",
+            PlanStatus::StartFailed => "start_failed",
+        }
+    }
 }
 
 /// The first solution of a query.

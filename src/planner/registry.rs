@@ -445,7 +445,7 @@ impl<'de> Deserialize<'de> for PlannerId {
 }
 
 mod set;
-pub use set::Planners;
+pub use set::{Planners, parse_color};
 
 #[cfg(test)]
 mod tests;

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use super::{Scene, SceneError};
+use super::{ExternalSet, Scene, SceneError};
 use crate::fsutil::InputError;
 
 /// Largest scene file accepted, in bytes (64 MiB).
@@ -104,18 +104,25 @@ pub fn collect_scene_paths(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, SceneErro
 /// name an earlier valid scene already uses is an error. `planfig check` reports every entry;
 /// [`load_all`] stops at the first error.
 pub fn check_all(inputs: &[PathBuf]) -> Vec<Result<Scene, SceneError>> {
+    check_all_with(inputs, &mut ExternalSet::default())
+}
+
+/// [`check_all`] within a command whose external planners are `set` (its `--external`
+/// files); the scenes' own `[[external]]` planners are added to it.
+pub fn check_all_with(inputs: &[PathBuf], set: &mut ExternalSet) -> Vec<Result<Scene, SceneError>> {
     let mut names: HashMap<String, PathBuf> = HashMap::new();
-    let scenes = collect(inputs).into_iter().flat_map(|item| {
-        match item.and_then(|path| Scene::load_variants(&path)) {
-            Ok(variants) => variants.into_iter().map(Ok).collect::<Vec<_>>(),
-            Err(e) => vec![Err(e)],
-        }
-    });
-    scenes
-        .map(|scene: Result<Scene, SceneError>| {
-            let scene = scene?;
+    let mut out = Vec::new();
+    for item in collect(inputs) {
+        let variants = match item.and_then(|path| Scene::load_variants_in(&path, set)) {
+            Ok(v) => v,
+            Err(e) => {
+                out.push(Err(e));
+                continue;
+            }
+        };
+        for scene in variants {
             if let Some(prev) = names.get(&scene.name) {
-                return Err(SceneError::Invalid {
+                out.push(Err(SceneError::Invalid {
                     path: scene.source.clone(),
                     item: "name".into(),
                     problem: format!(
@@ -123,15 +130,22 @@ pub fn check_all(inputs: &[PathBuf]) -> Vec<Result<Scene, SceneError>> {
                         scene.name,
                         prev.display()
                     ),
-                });
+                }));
+                continue;
             }
             names.insert(scene.name.clone(), scene.source.clone());
-            Ok(scene)
-        })
-        .collect()
+            out.push(Ok(scene));
+        }
+    }
+    out
 }
 
 /// Loads every scene with [`check_all`]'s rules, failing with the first error.
 pub fn load_all(inputs: &[PathBuf]) -> Result<Vec<Scene>, SceneError> {
     check_all(inputs).into_iter().collect()
+}
+
+/// Loads every scene with [`check_all_with`]'s rules, failing with the first error.
+pub fn load_all_with(inputs: &[PathBuf], set: &mut ExternalSet) -> Result<Vec<Scene>, SceneError> {
+    check_all_with(inputs, set).into_iter().collect()
 }

@@ -95,7 +95,13 @@ impl Scene {
             sweep: Default::default(),
             map: None,
             robot: self.robot.clone(),
+            _external: Vec::new(),
             step_given: true,
+            // The stored list is what ran: kept as it is.
+            declared: super::external::SceneDeclarations {
+                planners_given: true,
+                ..Default::default()
+            },
         };
         let scene = validate_with(raw, self.map.clone(), file)?;
         check_file_names(file, &self.name, &scene.experiment.planners)

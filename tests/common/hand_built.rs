@@ -80,6 +80,8 @@ pub fn record(
             ee_path_smoothed: None,
             ee_length_smoothed: None,
         }),
+        status_reason: None,
+        reported_plan_time_s: None,
         robot_dof: None,
         extra: Default::default(),
     }

@@ -297,6 +297,8 @@ mod tests {
                 ee_path_smoothed: None,
                 ee_length_smoothed: None,
             }),
+            status_reason: None,
+            reported_plan_time_s: None,
             robot_dof: None,
             extra: Default::default(),
         }

@@ -28,9 +28,17 @@ pub(super) fn boolean(b: bool) -> String {
 pub fn status_index(status: PlanStatus) -> u8 {
     match status {
         PlanStatus::Solved => super::EXACT_SOLUTION,
-        PlanStatus::MaxIterations | PlanStatus::MaxTime => super::TIMEOUT,
+        PlanStatus::MaxIterations | PlanStatus::MaxTime | PlanStatus::Timeout => super::TIMEOUT,
         PlanStatus::Approximate => super::APPROXIMATE_SOLUTION,
-        PlanStatus::Failed => super::UNKNOWN_STATUS,
+        PlanStatus::Crashed => super::CRASH,
+        PlanStatus::Failed
+        | PlanStatus::Unsolved
+        | PlanStatus::InvalidPath
+        | PlanStatus::NoAnswer
+        | PlanStatus::NotJson
+        | PlanStatus::BadAnswer
+        | PlanStatus::Oversize
+        | PlanStatus::StartFailed => super::UNKNOWN_STATUS,
     }
 }
 

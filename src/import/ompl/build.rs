@@ -151,6 +151,7 @@ impl Sink for Importer<'_> {
                 experiment: e.name.clone(),
                 straight_line,
             }),
+            external: Vec::new(),
             source: Default::default(),
         });
         self.source.push(SourceExperiment {

@@ -303,6 +303,8 @@ pub fn record(cx: &RunContext<'_>, run: &Run<'_>) -> Result<RunRecord, String> {
         },
         cost_trace: cost_trace(cx, run)?,
         path,
+        status_reason: None,
+        reported_plan_time_s: None,
         robot_dof: None,
         extra,
     })

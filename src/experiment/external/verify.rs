@@ -59,7 +59,11 @@ pub fn check_path<const D: usize>(
         if d > tol {
             return Err(format!(
                 "{} at the {what}: point {i} is {} from it (tolerance {})",
-                if i == 0 { "does not start" } else { "does not end" },
+                if i == 0 {
+                    "does not start"
+                } else {
+                    "does not end"
+                },
                 shortest(d),
                 shortest(tol)
             ));
@@ -124,12 +128,18 @@ fn trace(msg: &ResultMessage) -> Result<Vec<TracePoint>, String> {
     let mut out = Vec::with_capacity(t.len());
     for (i, (time, it, len)) in t.iter().enumerate() {
         if !(time.0.is_finite() && time.0 >= 0.0) {
-            return Err(format!("cost_trace[{i}]: time {} is not finite and ≥ 0", time.0));
+            return Err(format!(
+                "cost_trace[{i}]: time {} is not finite and ≥ 0",
+                time.0
+            ));
         }
         if let Some(l) = len
             && !(l.0.is_finite() && l.0 >= 0.0)
         {
-            return Err(format!("cost_trace[{i}]: length {} is not finite and ≥ 0", l.0));
+            return Err(format!(
+                "cost_trace[{i}]: length {} is not finite and ≥ 0",
+                l.0
+            ));
         }
         if let Some(prev) = out.last().map(|p: &TracePoint| p.time_s())
             && time.0 < prev
@@ -175,8 +185,8 @@ pub fn answer<const D: usize>(
         reason: None,
         plan_time_s: took,
         reported_plan_time_s: msg.plan_time_s,
-        iterations: msg.iterations.unwrap_or(0),
-        collision_checks: msg.collision_checks.unwrap_or(0),
+        iterations: msg.iterations,
+        collision_checks: msg.collision_checks,
         trees,
         cost_trace,
     };

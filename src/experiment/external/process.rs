@@ -1,24 +1,25 @@
 //! One external planner process: started in a process group of its own, fed problems on
-//! its standard input, its standard output read line by line (each line at most
-//! [`MAX_LINE_BYTES`]) by a reader thread, the last lines of its standard error kept for
-//! messages. Killing it kills its whole group, so a planner's own children go too.
+//! its standard input by a writer thread (so that a planner that stops reading cannot block
+//! planfig), its standard output read line by line (each line at most [`MAX_LINE_BYTES`])
+//! by a reader thread, the last lines of its standard error kept for messages. Killing it
+//! kills its whole group, so a planner's own children go too.
 
 use std::collections::VecDeque;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::os::unix::process::{CommandExt, ExitStatusExt};
-use std::process::{Child, ChildStdin, Command, ExitStatus, Stdio};
-use std::sync::mpsc::{Receiver, RecvTimeoutError, sync_channel};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, SyncSender, channel, sync_channel};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use super::protocol::MAX_LINE_BYTES;
-pub use crate::scene::Launch;
+use crate::scene::Launch;
 
 /// Lines of standard error kept for messages.
 pub const STDERR_LINES: usize = 5;
 
-/// Longest standard-error line kept, in bytes (longer ones are cut).
-const STDERR_LINE_BYTES: usize = 300;
+/// Longest standard-error line kept, in characters (longer ones are cut).
+const STDERR_LINE_CHARS: usize = 300;
 
 /// What reading one answer line gave.
 #[derive(Debug)]
@@ -39,12 +40,19 @@ pub struct Process {
     /// Set once the child is reaped: its pid (and so its group id) may then be reused, so
     /// the group is never signalled after.
     exited: Option<ExitStatus>,
-    stdin: Option<ChildStdin>,
+    /// Problem lines for the writer thread (with whether to report when the planner has
+    /// read the line); dropping it closes the planner's standard input once the lines sent
+    /// are written.
+    stdin: Option<Sender<(String, bool)>>,
+    /// When the planner took a line marked so off its standard input.
+    taken: Receiver<Instant>,
+    /// No problem was sent yet.
+    fresh: bool,
     lines: Receiver<Read1>,
     stderr: Arc<Mutex<VecDeque<String>>>,
 }
 
-fn read_lines(out: impl Read, tx: std::sync::mpsc::SyncSender<Read1>) {
+fn read_lines(out: impl Read, tx: SyncSender<Read1>) {
     let mut reader = BufReader::with_capacity(1 << 16, out);
     loop {
         let mut line = Vec::new();
@@ -94,11 +102,15 @@ fn keep_stderr(err: impl Read, tail: Arc<Mutex<VecDeque<String>>>) {
             Ok(_) => {}
         }
         let text = String::from_utf8_lossy(&line);
-        let text = text.trim_end();
-        if text.is_empty() {
+        let text: String = text
+            .trim_end()
+            .chars()
+            .map(|c| if c.is_control() { ' ' } else { c })
+            .collect();
+        if text.trim().is_empty() {
             continue;
         }
-        let mut cut: String = text.chars().take(STDERR_LINE_BYTES).collect();
+        let mut cut: String = text.chars().take(STDERR_LINE_CHARS).collect();
         if cut.len() < text.len() {
             cut.push('…');
         }
@@ -121,11 +133,12 @@ impl Process {
             .stderr(Stdio::piped())
             .process_group(0)
             .spawn()?;
-        let (stdin, stdout, stderr) = (child.stdin.take(), child.stdout.take(), child.stderr.take());
+        let (stdin, stdout, stderr) =
+            (child.stdin.take(), child.stdout.take(), child.stderr.take());
         let (tx, lines) = sync_channel(1);
         let tail = Arc::new(Mutex::new(VecDeque::new()));
-        // The reader threads end when the pipes close (they are not joined: a grandchild
-        // that escaped the group could hold a pipe open).
+        // The threads end when the pipes close (they are not joined: a grandchild that
+        // escaped the group could hold a pipe open).
         if let Some(out) = stdout {
             std::thread::spawn(move || read_lines(out, tx));
         }
@@ -133,21 +146,72 @@ impl Process {
             let t = Arc::clone(&tail);
             std::thread::spawn(move || keep_stderr(err, t));
         }
+        let (to_writer, from_planfig) = channel::<(String, bool)>();
+        let (took, taken) = channel();
+        if let Some(mut input) = stdin {
+            std::thread::spawn(move || {
+                for (line, report) in from_planfig {
+                    if input
+                        .write_all(line.as_bytes())
+                        .and_then(|()| input.flush())
+                        .is_err()
+                    {
+                        return;
+                    }
+                    if report {
+                        let _ = took.send(drained(&input));
+                    }
+                }
+            });
+        }
         Ok(Process {
             child,
             exited: None,
-            stdin,
+            stdin: Some(to_writer),
+            taken,
+            fresh: true,
             lines,
             stderr: tail,
         })
     }
 
-    /// Writes one problem line; `false` when the planner no longer reads.
-    pub fn send(&mut self, line: &str) -> bool {
-        match &mut self.stdin {
-            Some(s) => s.write_all(line.as_bytes()).and_then(|()| s.flush()).is_ok(),
+    /// Hands one problem line to the writer; `false` when the planner no longer reads.
+    /// Returns at once; the time the problem is taken from is [`Process::started`].
+    pub fn send(&mut self, line: String) -> bool {
+        let report = std::mem::take(&mut self.fresh);
+        match &self.stdin {
+            Some(s) => s.send((line, report)).is_ok(),
             None => false,
         }
+    }
+
+    /// When the planner could start on the line just sent at `sent`: then, for a process
+    /// already running; for a new one, when it has read the line off its standard input
+    /// (so that its start-up is not counted), waiting until `deadline`. `None` when it
+    /// did not read it by then (it may still be starting); a process that exits meanwhile
+    /// gives `sent` (its answer then says what happened).
+    pub fn started(&mut self, sent: Instant, first: bool, deadline: Instant) -> Option<Instant> {
+        if !first {
+            return Some(sent);
+        }
+        loop {
+            match self.taken.recv_timeout(Duration::from_millis(2)) {
+                Ok(t) => return Some(t),
+                Err(RecvTimeoutError::Disconnected) => return Some(sent),
+                Err(RecvTimeoutError::Timeout) => {}
+            }
+            if self.wait_exit(Duration::ZERO).is_some() {
+                return Some(sent);
+            }
+            if Instant::now() >= deadline {
+                return None;
+            }
+        }
+    }
+
+    /// Whether no problem was sent to the process yet.
+    pub fn is_fresh(&self) -> bool {
+        self.fresh
     }
 
     /// The next line of standard output, waiting until `deadline`; `None` at the deadline.
@@ -203,10 +267,15 @@ impl Process {
         self.exited = self.child.wait().ok();
     }
 
-    /// Closes standard input (the planner should then exit), waits up to `grace`, and
-    /// kills the group if it is still there.
-    pub fn close(mut self, grace: Duration) {
+    /// Closes standard input (the planner should then exit).
+    pub fn close_input(&mut self) {
         self.stdin = None;
+    }
+
+    /// Closes standard input, waits up to `grace` for the planner to exit, and kills the
+    /// group if it is still there.
+    pub fn close(mut self, grace: Duration) {
+        self.close_input();
         if self.wait_exit(grace).is_none() {
             self.kill();
         }
@@ -216,6 +285,25 @@ impl Process {
 impl Drop for Process {
     fn drop(&mut self) {
         self.kill();
+    }
+}
+
+/// When the pipe to the planner is empty, that is when the planner has read everything
+/// written to it (polled with `FIONREAD`; now, where that cannot be asked).
+fn drained(input: &std::process::ChildStdin) -> Instant {
+    use std::os::fd::AsRawFd;
+    let fd = input.as_raw_fd();
+    let give_up = Instant::now() + Duration::from_secs(600);
+    loop {
+        let mut queued: libc::c_int = 0;
+        // SAFETY: FIONREAD writes one int, the bytes waiting in the pipe, into `queued`;
+        // `fd` is the open write end of the planner's standard input, owned by `input`,
+        // which outlives the call.
+        let r = unsafe { libc::ioctl(fd, libc::FIONREAD, &mut queued) };
+        if r != 0 || queued == 0 || Instant::now() >= give_up {
+            return Instant::now();
+        }
+        std::thread::sleep(Duration::from_micros(100));
     }
 }
 

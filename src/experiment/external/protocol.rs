@@ -105,9 +105,7 @@ impl<'de> Deserialize<'de> for Coord {
                 NAN => Ok(Coord(f64::NAN)),
                 INF => Ok(Coord(f64::INFINITY)),
                 NEG_INF => Ok(Coord(f64::NEG_INFINITY)),
-                _ => Err(serde::de::Error::custom(format!(
-                    "{t:?} is not a number"
-                ))),
+                _ => Err(serde::de::Error::custom(format!("{t:?} is not a number"))),
             },
         }
     }

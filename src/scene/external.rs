@@ -1,6 +1,12 @@
 //! `[[external]]` tables: external planners declared in a scene file or in a file given
 //! with `--external` (which holds only such tables). Paths are relative to the declaring
 //! file, whose folder is also the planner's working directory.
+//!
+//! A scene's own tables are read first, and the rest of the scene is parsed with their
+//! planners in [scope](Planners::scope), so that `[experiment] planners`, `baseline`,
+//! `runs_by_planner` and `[paper]` name them like built-ins. The planners of `--external`
+//! files are offered to every scene of the command: they join each scene's
+//! `[experiment] planners`.
 
 use std::path::{Path, PathBuf};
 
@@ -8,7 +14,8 @@ use serde::Deserialize;
 
 use super::limits::MAX_NAME_CHARS;
 use super::{SceneError, valid_name};
-use crate::planner::{PlannerId, Planners, Stopping, registry::parse_color};
+use crate::planner::registry::parse_color;
+use crate::planner::{PlannerId, Planners, Stopping};
 
 /// Most `[[external]]` tables one file may declare.
 pub const MAX_EXTERNALS: usize = 64;
@@ -23,7 +30,7 @@ const MAX_WORD_BYTES: usize = 4096;
 /// An `[[external]]` table as written.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(super) struct RawExternal {
+pub struct RawExternal {
     name: String,
     command: Vec<String>,
     #[serde(default)]
@@ -89,10 +96,10 @@ fn invalid(path: &Path, item: String, problem: String) -> SceneError {
     }
 }
 
-/// Validates the `[[external]]` tables of `path` and registers their planners; `taken`
+/// Validates the `[[external]]` tables of `path` and registers their planners; `known`
 /// holds the planners already known to the command (their colours are skipped by the
 /// palette, their names may not be declared again differently).
-pub(super) fn declare(
+fn declare(
     path: &Path,
     raw: &[RawExternal],
     known: &Planners,
@@ -220,4 +227,140 @@ pub(super) fn declare(
         });
     }
     Ok(out)
+}
+
+/// What a scene file says before it is parsed in full: its `[[external]]` tables, and
+/// whether it lists `[experiment] planners` (without a list, its own external planners
+/// join the built-ins).
+#[derive(Deserialize)]
+struct Declarations {
+    #[serde(default)]
+    external: Vec<RawExternal>,
+    #[serde(default)]
+    experiment: Option<toml::Value>,
+}
+
+/// An `--external` file: only `[[external]]` tables.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExternalFile {
+    #[serde(default)]
+    external: Vec<RawExternal>,
+}
+
+/// A scene's own declarations (see [`ExternalSet::declare_scene`]).
+#[derive(Debug, Clone, Default)]
+pub(super) struct SceneDeclarations {
+    /// The scene's own external planners.
+    pub own: Vec<ExternalSpec>,
+    /// Those of the command's `--external` files.
+    pub offered: Vec<ExternalSpec>,
+    /// Whether the scene lists `[experiment] planners`.
+    pub planners_given: bool,
+}
+
+/// The external planners of one command: those of its `--external` files (offered to
+/// every scene) and every planner the scenes read so far declared (so that one name means
+/// one planner in the whole command).
+#[derive(Debug, Clone, Default)]
+pub struct ExternalSet {
+    offered: Vec<ExternalSpec>,
+    known: Planners,
+}
+
+fn parse_error(path: &Path, e: &toml::de::Error) -> SceneError {
+    SceneError::Parse {
+        path: path.to_path_buf(),
+        message: e.to_string().trim_end().replace('\n', "\n  "),
+    }
+}
+
+impl ExternalSet {
+    /// The planners of the `--external` files given (each a regular file of at most
+    /// [`super::MAX_SCENE_BYTES`] holding only `[[external]]` tables, at least one).
+    pub fn load_files(files: &[PathBuf]) -> Result<ExternalSet, SceneError> {
+        let mut set = ExternalSet::default();
+        for path in files {
+            let text = super::files::read_scene_text(path)?;
+            let file: ExternalFile = toml::from_str(&text).map_err(|e| parse_error(path, &e))?;
+            if file.external.is_empty() {
+                return Err(invalid(
+                    path,
+                    "external".into(),
+                    "declares no planners: an --external file holds [[external]] tables".into(),
+                ));
+            }
+            for spec in declare(path, &file.external, &set.known)? {
+                if let Some(prev) = set
+                    .offered
+                    .iter()
+                    .find(|s| s.planner.name() == spec.planner.name())
+                {
+                    return Err(invalid(
+                        path,
+                        "external.name".into(),
+                        format!(
+                            "{:?} is already declared by {}",
+                            spec.planner.name(),
+                            prev.declared_in.display()
+                        ),
+                    ));
+                }
+                set.known.insert(spec.planner);
+                set.offered.push(spec);
+            }
+        }
+        Ok(set)
+    }
+
+    /// The planners of the `--external` files.
+    pub fn offered(&self) -> &[ExternalSpec] {
+        &self.offered
+    }
+
+    /// Every planner declared so far.
+    pub fn known(&self) -> &Planners {
+        &self.known
+    }
+
+    /// Reads the `[[external]]` tables of the scene text of `path` and registers them.
+    pub(super) fn declare_scene(
+        &mut self,
+        text: &str,
+        path: &Path,
+    ) -> Result<SceneDeclarations, SceneError> {
+        let d: Declarations = toml::from_str(text).map_err(|e| parse_error(path, &e))?;
+        let own = declare(path, &d.external, &self.known)?;
+        if let Some(s) = own.iter().find(|s| {
+            self.offered
+                .iter()
+                .any(|o| o.planner.name() == s.planner.name())
+        }) {
+            return Err(invalid(
+                path,
+                "external.name".into(),
+                format!(
+                    "{:?} is also declared by --external; declare it in one place",
+                    s.planner.name()
+                ),
+            ));
+        }
+        for s in &own {
+            self.known.insert(s.planner);
+        }
+        Ok(SceneDeclarations {
+            own,
+            offered: self.offered.clone(),
+            planners_given: d
+                .experiment
+                .as_ref()
+                .and_then(toml::Value::as_table)
+                .is_some_and(|t| t.contains_key("planners")),
+        })
+    }
+
+    /// Runs `f` with every planner declared so far in scope.
+    pub fn scope<R>(&self, f: impl FnOnce() -> R) -> R {
+        self.known.scope(f)
+    }
 }
