@@ -262,20 +262,37 @@ fn run_values(line: &str, properties: &[Property]) -> Result<Vec<Option<Value>>,
             shorten(line)
         ));
     };
-    let fields: Vec<&str> = body.split(';').collect();
+    typed_values(
+        body.split(';'),
+        properties,
+        |n| {
+            format!(
+                "a run line with {n} values, but the block declares {} properties",
+                properties.len()
+            )
+        },
+        "",
+    )
+}
+
+/// Types each of `fields` by its property: the count must match (else `count_error` of the
+/// count found), and a value that does not parse names its property after `context`.
+fn typed_values<'a>(
+    fields: impl Iterator<Item = &'a str>,
+    properties: &[Property],
+    count_error: impl FnOnce(usize) -> String,
+    context: &str,
+) -> Result<Vec<Option<Value>>, String> {
+    let fields: Vec<&str> = fields.collect();
     if fields.len() != properties.len() {
-        return Err(format!(
-            "a run line with {} values, but the block declares {} properties",
-            fields.len(),
-            properties.len()
-        ));
+        return Err(count_error(fields.len()));
     }
     fields
         .iter()
         .zip(properties)
         .map(|(f, p)| {
             p.ty.value(f)
-                .map_err(|m| format!("property {}: {m}", p.name))
+                .map_err(|m| format!("{context}property {}: {m}", p.name))
         })
         .collect()
 }
@@ -304,23 +321,18 @@ fn progress_samples(
                     shorten(sample)
                 ));
             };
-            let fields: Vec<&str> = values.split(',').collect();
-            if fields.len() != properties.len() {
-                return Err(format!(
-                    "progress sample {k} has {} values, but the block declares {} progress \
-                     properties",
-                    fields.len(),
-                    properties.len()
-                ));
-            }
-            fields
-                .iter()
-                .zip(properties)
-                .map(|(f, p)| {
-                    p.ty.value(f)
-                        .map_err(|m| format!("progress sample {k}, property {}: {m}", p.name))
-                })
-                .collect()
+            typed_values(
+                values.split(','),
+                properties,
+                |n| {
+                    format!(
+                        "progress sample {k} has {n} values, but the block declares {} progress \
+                         properties",
+                        properties.len()
+                    )
+                },
+                &format!("progress sample {k}, "),
+            )
         })
         .collect()
 }
