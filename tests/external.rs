@@ -129,8 +129,11 @@ fn python_example_solves_the_paper_scenes_with_verified_paths() {
                     .as_f64()
                     .expect("the client's own time"),
             );
+            // planfig's clock covers the planner's; for a new process it starts when the
+            // planner has taken the problem off its pipe, which is polled, so on a loaded
+            // machine it may start a little late.
             assert!(
-                ours >= theirs,
+                ours + 0.02 >= theirs && ours != theirs,
                 "planfig's clock covers the planner's: {ours} < {theirs}"
             );
         }
@@ -354,4 +357,34 @@ fn bad_declarations_are_refused_naming_the_field() {
         );
         assert!(!out.exists());
     }
+}
+
+#[test]
+fn a_planner_that_writes_more_than_its_answer_is_restarted_not_misread() {
+    // `twice` answers the straight line (valid: no obstacle), then writes a stray line.
+    // Read as the next run's answer, that line would fail every second run with
+    // `bad_answer`; planfig sees it before sending the next problem and restarts the
+    // planner, so every run is solved.
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = tmp.path().join("twice.toml");
+    let text =
+        misbehaving_scene("twice", false, &["twice", "line"]).replace("runs = 2", "runs = 4");
+    std::fs::write(&scene, text).unwrap();
+    let out = tmp.path().join("out");
+    let run = planfig(&["run", s(&scene), "--threads", "1", "--out", s(&out)]);
+    ok(&run);
+    let res = results(&out);
+    let runs = runs_of(&res, "twice", "twice");
+    assert_eq!(runs.len(), 4);
+    let err = stderr(&run);
+    assert!(runs.iter().all(|r| r["success"] == true), "{runs:?}\n{err}");
+    assert!(
+        err.contains("it wrote more than its answer; restarted"),
+        "{err}"
+    );
+    // Negative control: the same stray line, sent as an answer, is refused.
+    assert!(matches!(
+        planfig::experiment::external::classify(br#"{"type": "result"}"#),
+        Err((planfig::planner::PlanStatus::BadAnswer, _))
+    ));
 }

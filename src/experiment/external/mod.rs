@@ -231,6 +231,15 @@ impl Pool {
             .lock()
             .unwrap_or_else(|e| e.into_inner())
             .remove(&key);
+        // A process that wrote more than its answer is out of step: start a fresh one.
+        let taken = taken.filter(|p| {
+            let unasked = p.wrote_unasked();
+            if unasked {
+                let what = format!("before run {run}: it wrote more than its answer; restarted");
+                self.warn_line(index, scene, planner, &what);
+            }
+            !unasked
+        });
         let mut proc = match taken {
             Some(p) => p,
             None => match Process::start(&spec.launch) {
@@ -266,17 +275,22 @@ impl Pool {
         status: PlanStatus,
         reason: &str,
     ) {
+        let what = format!("run {run}: {}: {reason}", status.name());
+        self.warn_line(index, scene, planner, &what);
+    }
+
+    /// One warning line about a planner on a scene (best effort: a closed standard error
+    /// must not stop the experiment), at most [`WARN_PER_GROUP`] per scene and planner.
+    fn warn_line(&self, index: usize, scene: &Scene, planner: PlannerId, what: &str) {
         let mut w = self.warned.lock().unwrap_or_else(|e| e.into_inner());
         let n = w.entry((index, planner)).or_default();
         *n += 1;
         if *n <= WARN_PER_GROUP {
             use std::io::Write;
-            // Best effort: a closed standard error must not stop the experiment.
             let _ = writeln!(
                 std::io::stderr().lock(),
-                "planfig: warning: scene {}, planner {planner}, run {run}: {}: {reason}{}",
+                "planfig: warning: scene {}, planner {planner}, {what}{}",
                 scene.name,
-                status.name(),
                 if *n == WARN_PER_GROUP {
                     " (further failures of this planner on this scene are in the results only)"
                 } else {

@@ -8,6 +8,7 @@ use std::collections::VecDeque;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, SyncSender, channel, sync_channel};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -49,10 +50,15 @@ pub struct Process {
     /// No problem was sent yet.
     fresh: bool,
     lines: Receiver<Read1>,
+    /// Set by the reader when bytes followed a line it read since the last problem.
+    more: Arc<AtomicBool>,
     stderr: Arc<Mutex<VecDeque<String>>>,
 }
 
-fn read_lines(out: impl Read, tx: SyncSender<Read1>) {
+/// Reads standard output line by line into `tx`. Before it hands a line over, it sets `more`
+/// when the planner had already written bytes after it (read with it into the buffer);
+/// [`Process::send`] clears it.
+fn read_lines(out: impl Read, tx: SyncSender<Read1>, more: Arc<AtomicBool>) {
     let mut reader = BufReader::with_capacity(1 << 16, out);
     loop {
         let mut line = Vec::new();
@@ -86,6 +92,9 @@ fn read_lines(out: impl Read, tx: SyncSender<Read1>) {
             Ok(_) => Read1::Line(line),
         };
         let end = matches!(msg, Read1::Eof | Read1::Error(_));
+        if !reader.buffer().is_empty() {
+            more.store(true, Ordering::SeqCst);
+        }
         if tx.send(msg).is_err() || end {
             return;
         }
@@ -136,11 +145,13 @@ impl Process {
         let (stdin, stdout, stderr) =
             (child.stdin.take(), child.stdout.take(), child.stderr.take());
         let (tx, lines) = sync_channel(1);
+        let more = Arc::new(AtomicBool::new(false));
         let tail = Arc::new(Mutex::new(VecDeque::new()));
         // The threads end when the pipes close (they are not joined: a grandchild that
         // escaped the group could hold a pipe open).
         if let Some(out) = stdout {
-            std::thread::spawn(move || read_lines(out, tx));
+            let m = Arc::clone(&more);
+            std::thread::spawn(move || read_lines(out, tx, m));
         }
         if let Some(err) = stderr {
             let t = Arc::clone(&tail);
@@ -171,6 +182,7 @@ impl Process {
             taken,
             fresh: true,
             lines,
+            more,
             stderr: tail,
         })
     }
@@ -179,6 +191,7 @@ impl Process {
     /// Returns at once; the time the problem is taken from is [`Process::started`].
     pub fn send(&mut self, line: String) -> bool {
         let report = std::mem::take(&mut self.fresh);
+        self.more.store(false, Ordering::SeqCst);
         match &self.stdin {
             Some(s) => s.send((line, report)).is_ok(),
             None => false,
@@ -207,6 +220,15 @@ impl Process {
                 return None;
             }
         }
+    }
+
+    /// Whether the planner wrote more than its answers, between problems (it is then out
+    /// of step with planfig: its next line would be taken as the next problem's answer).
+    /// Output written with an answer, or read since, is seen; output still on its way when
+    /// this is asked is not.
+    pub fn wrote_unasked(&self) -> bool {
+        self.more.load(Ordering::SeqCst)
+            || matches!(self.lines.try_recv(), Ok(Read1::Line(_) | Read1::Oversize))
     }
 
     /// Whether no problem was sent to the process yet.

@@ -115,8 +115,9 @@ const NAN: &str = "NaN";
 const INF: &str = "Infinity";
 const NEG_INF: &str = "-Infinity";
 
-/// `line` with every bare `NaN`, `Infinity` and `-Infinity` outside strings quoted, or
-/// `None` when it has none.
+/// `line` with every bare `NaN`, `Infinity` and `-Infinity` outside strings quoted, and
+/// every number beyond a double's range written as a quoted infinity, or `None` when it has
+/// none.
 fn quote_non_finite(line: &[u8]) -> Option<Vec<u8>> {
     let mut out = Vec::with_capacity(line.len() + 16);
     let (mut in_str, mut escaped, mut changed) = (false, false, false);
@@ -149,6 +150,29 @@ fn quote_non_finite(line: &[u8]) -> Option<Vec<u8>> {
                 out.push(b'"');
                 i += t.len();
                 changed = true;
+            }
+            // A number too large for a double (`1e400`) is an infinity, as a JSON reader
+            // that does not refuse it would read it.
+            (b'-' | b'0'..=b'9', None) => {
+                let n = line[i..]
+                    .iter()
+                    .take_while(|c| matches!(c, b'0'..=b'9' | b'-' | b'+' | b'.' | b'e' | b'E'))
+                    .count();
+                let text = &line[i..i + n];
+                let value = std::str::from_utf8(text)
+                    .ok()
+                    .and_then(|t| t.parse::<f64>().ok());
+                match value {
+                    Some(v) if v.is_infinite() => {
+                        let t = if v < 0.0 { NEG_INF } else { INF };
+                        out.push(b'"');
+                        out.extend_from_slice(t.as_bytes());
+                        out.push(b'"');
+                        changed = true;
+                    }
+                    _ => out.extend_from_slice(text),
+                }
+                i += n;
             }
             _ => {
                 out.push(b);
@@ -241,4 +265,43 @@ pub fn parse_result(line: &[u8]) -> Result<ResultMessage, LineError> {
         )));
     }
     Ok(msg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn path_of(line: &str) -> Vec<Vec<f64>> {
+        let m = parse_result(line.as_bytes()).expect("a result");
+        m.path
+            .expect("a path")
+            .into_iter()
+            .map(|p| p.into_iter().map(|c| c.0).collect())
+            .collect()
+    }
+
+    #[test]
+    fn numbers_beyond_a_double_are_infinities_not_errors() {
+        let p = path_of(r#"{"type":"result","success":true,"path":[[1e400,-1E+999],[0.5,2]]}"#);
+        assert_eq!(p[0], [f64::INFINITY, f64::NEG_INFINITY]);
+        assert_eq!(p[1], [0.5, 2.0]);
+        let p = path_of(r#"{"type":"result","success":true,"path":[[NaN,-Infinity],[1,2]]}"#);
+        assert!(p[0][0].is_nan() && p[0][1] == f64::NEG_INFINITY);
+    }
+
+    #[test]
+    fn finite_numbers_and_strings_are_left_alone() {
+        // Negative control: nothing to rewrite, and a string that reads like a number stays.
+        assert_eq!(quote_non_finite(br#"{"a":[1e300,-2.5e-400,7]}"#), None);
+        let line = br#"{"type":"1e400","success":true,"path":null,"x":1e400}"#;
+        let fixed = quote_non_finite(line).expect("the bare 1e400 is rewritten");
+        assert_eq!(
+            std::str::from_utf8(&fixed).unwrap(),
+            r#"{"type":"1e400","success":true,"path":null,"x":"Infinity"}"#
+        );
+        assert!(matches!(
+            parse_result(br#"{"type":"result","success":true,"path":[[1e4x]]}"#),
+            Err(LineError::NotJson(_))
+        ));
+    }
 }
