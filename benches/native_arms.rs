@@ -14,10 +14,13 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use planfig::experiment::solve;
 use planfig::export::native_arm::arm_text;
+use planfig::geometry::{Point, Space};
 use planfig::planner::PlannerId;
+use planfig::robot::ArmSpace;
 use planfig::scene::Scene;
 use planfig::scene::robot::ARM_STEP_FRACTION;
 
@@ -30,13 +33,48 @@ const DEFAULT_SCENES: [&str; 6] = [
     "benches/scenes/arm-planar-3link-slot.toml",
 ];
 
-/// Solved runs, median plan time (s) and median raw length of one planner's runs.
+/// Solved runs, median plan time (s) and median raw length of one planner's runs, and
+/// (planfig only) the motion checks per run and clearance evaluations per motion check.
 #[derive(Debug, Clone, Copy)]
 struct Side {
     solved: usize,
     runs: usize,
     time_s: f64,
     length: f64,
+    motions: f64,
+    evals: f64,
+}
+
+/// An arm space that counts its motion checks and their clearance evaluations (the same
+/// answers: it asks [`ArmSpace::certify_motion`]). Run after the timed runs, not during.
+struct Counting<'a, const N: usize> {
+    inner: &'a ArmSpace<N>,
+    motions: AtomicU64,
+    evals: AtomicU64,
+}
+
+impl<const N: usize> Space<N> for Counting<'_, N> {
+    fn lower(&self) -> Point<N> {
+        self.inner.lower()
+    }
+    fn upper(&self) -> Point<N> {
+        self.inner.upper()
+    }
+    fn point_free(&self, p: &Point<N>) -> bool {
+        self.inner.point_free(p)
+    }
+    fn segment_free(&self, a: &Point<N>, b: &Point<N>) -> bool {
+        let (free, evals) = self.inner.certify_motion(a, b);
+        self.motions.fetch_add(1, Ordering::Relaxed);
+        self.evals.fetch_add(evals as u64, Ordering::Relaxed);
+        free
+    }
+    fn workspace_trace(&self, points: &[Point<N>]) -> Option<Vec<Vec<f64>>> {
+        self.inner.workspace_trace(points)
+    }
+    fn min_clearance(&self, points: &[Point<N>]) -> f64 {
+        self.inner.min_clearance(points)
+    }
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -65,11 +103,25 @@ fn planfig_side<const N: usize>(sc: &Scene, kind: PlannerId, runs: u32) -> Side 
             None => lengths.push(f64::INFINITY),
         }
     }
+    let counting = Counting {
+        inner: &space,
+        motions: AtomicU64::new(0),
+        evals: AtomicU64::new(0),
+    };
+    // The plan only, as timed: no post-processing.
+    let mut plan_only = sc.clone();
+    plan_only.planner.post.clear();
+    for run in 0..runs {
+        solve(&plan_only, &counting, kind, run, sc.experiment.seed);
+    }
+    let motions = counting.motions.load(Ordering::Relaxed) as f64;
     Side {
         solved,
         runs: runs as usize,
         time_s: median(times),
         length: median(lengths),
+        motions: motions / f64::from(runs.max(1)),
+        evals: counting.evals.load(Ordering::Relaxed) as f64 / motions.max(1.0),
     }
 }
 
@@ -115,6 +167,8 @@ fn ompl_side(bin: &Path, text: &str, which: &str, runs: u32, resolution: f64) ->
         runs: num("runs") as usize,
         time_s: num("median_time_s"),
         length: num("median_length"),
+        motions: f64::NAN,
+        evals: f64::NAN,
     }
 }
 
@@ -169,9 +223,9 @@ fn main() {
     );
     println!(
         "| scene | step | planner | planfig solved | planfig ms | planfig length | OMPL solved \
-         | OMPL ms | OMPL length | ratio |"
+         | OMPL ms | OMPL length | ratio | planfig motions/run | evaluations/motion |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for path in &scenes {
         let base = Scene::load(path).unwrap_or_else(|e| panic!("{e}"));
         let diag = base
@@ -205,11 +259,11 @@ fn main() {
                 7 => arm_text(&sc, sc.arm_space::<7>().arm()),
                 n => panic!("{n} joints"),
             };
-            for (kind, which) in [(PlannerId::RRT_CONNECT, "connect"), (PlannerId::RRT, "rrt")] {
+            for &(kind, which) in &planners {
                 let ours = planfig_any(&sc, kind, runs);
                 let theirs = ompl_side(&bin, &text, which, runs, resolution);
                 println!(
-                    "| {} | {step:.3} | {kind} | {}/{} | {:.3} | {:.2} | {}/{} | {:.3} | {:.2} | {:.2} |",
+                    "| {} | {step:.3} | {kind} | {}/{} | {:.3} | {:.2} | {}/{} | {:.3} | {:.2} | {:.2} | {:.0} | {:.2} |",
                     sc.name,
                     ours.solved,
                     ours.runs,
@@ -219,7 +273,9 @@ fn main() {
                     theirs.runs,
                     theirs.time_s * 1e3,
                     theirs.length,
-                    ours.time_s / theirs.time_s
+                    ours.time_s / theirs.time_s,
+                    ours.motions,
+                    ours.evals
                 );
             }
         }

@@ -4,17 +4,20 @@
 //! touch. A straight joint-space motion is certified by conservative advancement
 //! (Schwarzer, Saha & Latombe 2005), never sampled:
 //!
-//! While joint `k` moves by `|Δq_k|`, no point of link `j ≥ k` (body `B_(j+1)`) moves
-//! farther than `|Δq_k| · r_kj`, where `r_kj` ([`Arm::reach`]) bounds the distance from joint
-//! `k`'s axis to link `j`'s capsules in every configuration (1 for a prismatic joint). Over a
-//! sub-motion `[s0, s1]` of `q_a → q_b`, link `j` therefore moves at most
-//! `B_j = (s1 − s0) · Σ_{k ≤ j} |Δq_k| · r_kj`. The
-//! sub-motion is free when, at its start, every capsule of link `j` is farther than `B_j`
-//! (plus a rounding margin) from every obstacle and from the bounds, and every non-adjacent
-//! pair of capsules is farther apart than `B_i + B_j`. [`ArmSpace::certify_motion`] takes, from
-//! each certified start, the longest sub-motion these inequalities allow (where bisection
-//! would converge, with fewer evaluations); a certified step shorter than [`FLOOR_RAD`], or
-//! more than [`MAX_CERTIFY_STEPS`] evaluations, make the motion invalid: conservative,
+//! Over a sub-motion of `q_a → q_b` around a configuration, each capsule piece moves at most
+//! `δ·v + δ²·a/2` for a fraction `δ` of the motion, by the smaller of two bounds
+//! (`certify`): the exact velocity of its end points at that configuration (the twists of
+//! the joints summed as vectors) with a bound on its rate of change, or the sum over the
+//! joints of `|Δq_k|` times the end points' distance to joint `k`'s axis (1 for a prismatic
+//! joint), with a bound on how fast those distances grow; the growth terms use `r_kj`
+//! ([`Arm::reach`]), which bounds the distance from joint `k`'s axis to link `j`'s capsules
+//! in every configuration. The sub-motion is free when every capsule is farther than its
+//! movement (plus a rounding margin) from every obstacle and from the bounds, and every
+//! non-adjacent pair is farther apart than the movement of one relative to the other.
+//! [`ArmSpace::certify_motion`] takes, from each certified start, the longest sub-motion these
+//! inequalities allow (where bisection would converge, with fewer evaluations); a certified
+//! step shorter than [`FLOOR_RAD`], or more than [`MAX_CERTIFY_STEPS`] evaluations, make the
+//! motion invalid: conservative,
 //! never optimistic.
 
 mod certify;

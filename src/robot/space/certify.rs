@@ -6,49 +6,105 @@ use std::collections::VecDeque;
 
 use super::{ArmSpace, FLOOR_RAD, Gap, MAX_CERTIFY_STEPS, MAX_PROBE_LEVELS, PROBE_SPACING_RAD};
 use crate::geometry::{Point, Space};
-use crate::robot::{MAX_CAPSULES, Pose, V3};
+use crate::robot::{MAX_CAPSULES, MAX_JOINTS, Piece, Pose, V3};
+
+/// The parts of a motion's movement bounds that do not depend on where along it they are
+/// evaluated: per first moving joint `f` and link `j` (body `B_(j+1)`), the growth terms of
+/// the motion of link `j` relative to body `B_f` (`f = 0`: the workspace) under joints
+/// `f ..= j` ([`ArmSpace::safe_fraction`]).
+struct Growth<const N: usize> {
+    /// `Σ_{f≤k≤j, revolute} |dq_k| G_kj`, `G_kj = Σ_{k<i≤j} |dq_i| r_ij`: how fast the sum of
+    /// the distances-to-axis bound can grow.
+    quad: [[f64; N]; N],
+    /// The acceleration bound of a point of link `j`: `Σ_{f≤k≤j, revolute} |dq_k| ((W_fk +
+    /// |dq_k|) r_kj + G_kj) + Σ_{f≤k≤j, prismatic} |dq_k| W_fk`, `W_fk = Σ_{f≤l<k, revolute}
+    /// |dq_l|`.
+    acc: [[f64; N]; N],
+}
+
+/// Prefix sums of the joints' twists at a configuration, for a motion `dq`: a point `x` of
+/// body `B_b` moves with velocity `Ω_b × x − C_b`, and relative to body `B_f` with
+/// `(Ω_b − Ω_f) × x − (C_b − C_f)`.
+struct Twists {
+    omega: [V3; MAX_JOINTS + 1],
+    twist: [V3; MAX_JOINTS + 1],
+}
+
+impl Twists {
+    /// The prefix sums from the joint frames (`o`: points on the axes, `z`: unit axes).
+    fn new<const N: usize>(o: &[V3], z: &[V3], dq: &Point<N>, revolute: &[bool; N]) -> Self {
+        let mut t = Twists {
+            omega: [V3::zeros(); MAX_JOINTS + 1],
+            twist: [V3::zeros(); MAX_JOINTS + 1],
+        };
+        for k in 0..N {
+            let w = z[k] * dq[k];
+            if revolute[k] {
+                t.omega[k + 1] = t.omega[k] + w;
+                t.twist[k + 1] = t.twist[k] + w.cross(&o[k]);
+            } else {
+                t.omega[k + 1] = t.omega[k];
+                t.twist[k + 1] = t.twist[k] - w;
+            }
+        }
+        t
+    }
+
+    /// The largest speed of a point of piece `p` relative to body `lo` (an end point's:
+    /// the velocity is affine along the segment).
+    fn speed(&self, lo: usize, p: &Piece) -> f64 {
+        let (w, c) = (
+            self.omega[p.body] - self.omega[lo],
+            self.twist[p.body] - self.twist[lo],
+        );
+        let (va, vb) = (w.cross(&p.a) - c, w.cross(&p.b) - c);
+        va.norm_squared().max(vb.norm_squared()).sqrt()
+    }
+}
 
 impl<const N: usize> ArmSpace<N> {
-    /// The largest fraction `δ` of the motion `dq` that is certified free from `q`. A point
-    /// `x` of link `j` moves with speed at most `Σ_{k≤j} |dq_k| ρ_k`, where `ρ_k` is its
-    /// distance to joint `k`'s axis for a revolute joint and 1 for a prismatic one; a
-    /// revolute `ρ_k` grows at most at `G_k = Σ_{k<i≤j} |dq_i| r_ij` (only the joints after
-    /// `k` move `x` relative to that axis), a prismatic one stays 1. So over `[0, δ]` a
-    /// capsule piece moves at most `δ·P + δ²·Q/2`, with `P = Σ_k |dq_k| (ρ_k + radius)` (the
-    /// larger of its end points' distances: distance to a line is convex along a segment;
-    /// `|dq_k|` alone for a prismatic joint) and `Q = Σ_{k revolute} |dq_k| G_k`
-    /// (`quad[j]`). A piece of the base body `B_0` does not move. `δ` is the largest with that below every obstacle
-    /// and bound distance minus the margin. For a non-adjacent pair of links `i < j`, the
-    /// joints up to `i` carry both rigidly, so only the sums over `i < k ≤ j` (`rel_quad`)
-    /// bound how far link `j` moves relative to link `i`. `None` when `q` itself is invalid.
+    /// The largest fraction `δ` of the motion `dq` that is certified free from `q` (`None`
+    /// when `q` itself is invalid). Two bounds on how far a capsule piece moves over `[0, δ]`
+    /// are taken, and for each distance the one that allows the larger `δ`. The radius does
+    /// not move a distance: a capsule's distance is its segment's less the radius, and the
+    /// segment's distance changes at most as far as its points move.
+    ///
+    /// *Exact velocity.* A point `x` of body `B_b` moves with velocity
+    /// `v(x) = Σ_{k<b} dq_k u_k(x)`, `u_k = z_k × (x − o_k)` for a revolute joint and `z_k`
+    /// for a prismatic one, that is `Ω_b × x − C_b` with prefix sums `Ω_b`, `C_b` over the
+    /// joints; it is affine in `x`, so over a segment its norm is largest at an end point.
+    /// Its rate of change is at most `A` ([`Growth::acc`]): in the frame of `B_k`, whose
+    /// angular velocity is at most `W_k = Σ_{l<k, revolute} |dq_l|`, `u_k` changes by
+    /// `ω_k × u_k` and by `z_k ×` the point's velocity relative to `B_(k+1)` plus joint
+    /// `k`'s own turn (at most `(W_k + |dq_k|) r_kj + G_kj`; `ω_k × z_k` for a prismatic
+    /// joint). So a piece moves at most `δ·|v|max + δ²·A/2`.
+    ///
+    /// *Distances to the axes.* The point's speed is also at most `Σ_{k<b} |dq_k| ρ_k`,
+    /// `ρ_k` its distance to joint `k`'s axis for a revolute joint and 1 for a prismatic
+    /// one (largest at an end point: distance to a line is convex along a segment), and a
+    /// revolute `ρ_k` grows at most at `G_k = Σ_{k<i≤j} |dq_i| r_ij`: a piece moves at most
+    /// `δ·P + δ²·Q/2` ([`Growth::quad`]). Only evaluated for a distance that the first
+    /// bound does not let through `need`.
+    ///
+    /// A piece of the base body `B_0` does not move. For a non-adjacent pair of links
+    /// `i < j`, the joints up to `i` carry both rigidly: the bounds of the motion of link
+    /// `j` relative to link `i` take only the joints between them (in `B_(i+1)`'s frame,
+    /// where piece `i` is still).
     fn safe_fraction(
         &self,
         q: &Point<N>,
         need: f64,
         dq: &Point<N>,
-        quad: &[f64; N],
-        rel_quad: &[[f64; N]; N],
+        growth: &Growth<N>,
     ) -> Option<f64> {
         let mut pose = Pose::default();
         self.arm.pose_into(q.as_slice(), &mut pose);
-        let (o, z, pieces) = (&pose.origins, &pose.axes, &pose.pieces);
+        let (o, z, pieces) = (pose.origins.as_slice(), pose.axes.as_slice(), &pose.pieces);
         let m = self.margin;
-        // Per piece, joint k's share of its linear movement rate, from the distances to the
-        // axes now: |dq_k| (ρ_k + radius).
-        let mut terms = [[0.0; N]; MAX_CAPSULES];
+        let twists = Twists::new(o, z, dq, &self.revolute);
         let mut lin = [0.0; MAX_CAPSULES];
-        for ((t, l), p) in terms.iter_mut().zip(&mut lin).zip(pieces) {
-            *t = std::array::from_fn(|k| {
-                if k >= p.body {
-                    return 0.0;
-                }
-                if !self.revolute[k] {
-                    return dq[k].abs();
-                }
-                let rho = |x: &V3| (x - o[k]).cross(&z[k]).norm();
-                dq[k].abs() * (rho(&p.a).max(rho(&p.b)) + p.radius)
-            });
-            *l = t.iter().sum();
+        for (l, p) in lin.iter_mut().zip(pieces) {
+            *l = twists.speed(0, p);
         }
         // The largest δ with δ·p + δ²·q/2 <= d − m.
         let solve = |d: f64, p: f64, q: f64| -> f64 {
@@ -64,21 +120,20 @@ impl<const N: usize> ArmSpace<N> {
                 f64::INFINITY
             }
         };
-        // Each gap's linear and quadratic movement rates.
-        let rates = |gap: Gap| match gap {
-            Gap::Piece(i) => match pieces[i].body {
-                0 => (0.0, 0.0),
-                b => (lin[i], quad[b - 1]),
-            },
-            Gap::Pair(i, j) => {
-                // Joints before body bi move both pieces rigidly together: only the joints
-                // between them move the higher piece relative to the lower one.
-                let (bi, bj) = (pieces[i].body, pieces[j].body);
-                let q = match bi {
-                    0 => quad[bj - 1],
-                    _ => rel_quad[bi - 1][bj - 1],
-                };
-                (terms[j][bi..bj].iter().sum(), q)
+        // Each gap's moving piece, the body it moves relative to, and the link index of the
+        // growth tables (`None`: it does not move).
+        let moving = |gap: Gap| -> Option<(&Piece, usize)> {
+            match gap {
+                Gap::Piece(i) => (pieces[i].body > 0).then(|| (&pieces[i], 0)),
+                Gap::Pair(i, j) => Some((&pieces[j], pieces[i].body)),
+            }
+        };
+        // The first bound's linear and quadratic movement rates of a gap.
+        let rates = |gap: Gap| -> (f64, f64) {
+            match (gap, moving(gap)) {
+                (_, None) => (0.0, 0.0),
+                (Gap::Piece(i), Some((p, _))) => (lin[i], growth.acc[0][p.body - 1]),
+                (Gap::Pair(..), Some((p, lo))) => (twists.speed(lo, p), growth.acc[lo][p.body - 1]),
             }
         };
         // A gap wider than this lets the rest of the motion (`need`) through: its exact value
@@ -90,7 +145,15 @@ impl<const N: usize> ArmSpace<N> {
         let mut frac = f64::INFINITY;
         let invalid = self.gaps(pieces, enough, |gap, d| {
             let (p, q) = rates(gap);
-            frac = frac.min(solve(d, p, q));
+            let mut f = solve(d, p, q);
+            if f < need
+                && let Some((piece, lo)) = moving(gap)
+            {
+                let p = self.axis_speed(o, z, dq, lo, piece);
+                let (p, q) = (p, growth.quad[lo][piece.body - 1]);
+                f = f.max(solve(d, p, q));
+            }
+            frac = frac.min(f);
         });
         if invalid.is_some() {
             return None;
@@ -98,28 +161,53 @@ impl<const N: usize> ArmSpace<N> {
         Some(frac)
     }
 
-    /// Per link `j`, the growth term of the movement bound, `Σ_{k≤j} |dq_k| G_k`, and the
-    /// same relative to link `i`, `Σ_{i<k≤j} |dq_k| G_k` (see [`Self::safe_fraction`]).
-    fn growth(&self, dq: &Point<N>) -> ([f64; N], [[f64; N]; N]) {
-        let g = |k: usize, j: usize| -> f64 {
-            (k + 1..=j).map(|i| dq[i].abs() * self.reach[i][j]).sum()
-        };
-        // Only revolute joints turn the later links (a prismatic one adds no growth).
-        let quad = std::array::from_fn(|j| {
-            (0..=j)
-                .filter(|&k| self.revolute[k])
-                .map(|k| dq[k].abs() * g(k, j))
-                .sum()
-        });
-        let rel_quad = std::array::from_fn(|i| {
-            std::array::from_fn(|j| {
-                (i + 1..=j)
-                    .filter(|&k| self.revolute[k])
-                    .map(|k| dq[k].abs() * g(k, j))
-                    .sum()
+    /// The second bound's speed of piece `p` relative to body `lo`: `Σ_{lo≤k<b} |dq_k| ρ_k`
+    /// (joint frames `o`, `z`).
+    fn axis_speed(&self, o: &[V3], z: &[V3], dq: &Point<N>, lo: usize, p: &Piece) -> f64 {
+        (lo..p.body)
+            .map(|k| {
+                if !self.revolute[k] {
+                    return dq[k].abs();
+                }
+                let rho2 = |x: &V3| (x - o[k]).cross(&z[k]).norm_squared();
+                dq[k].abs() * rho2(&p.a).max(rho2(&p.b)).sqrt()
             })
-        });
-        (quad, rel_quad)
+            .sum()
+    }
+
+    /// The growth terms of the motion `dq` ([`Growth`]).
+    fn growth(&self, dq: &Point<N>) -> Growth<N> {
+        let a: [f64; N] = std::array::from_fn(|k| dq[k].abs());
+        // g[k][j] = Σ_{k<i≤j} |dq_i| r_ij.
+        let mut g = [[0.0; N]; N];
+        for j in 0..N {
+            let mut sum = 0.0;
+            for k in (0..j).rev() {
+                sum += a[k + 1] * self.reach[k + 1][j];
+                g[k][j] = sum;
+            }
+        }
+        let mut out = Growth {
+            quad: [[0.0; N]; N],
+            acc: [[0.0; N]; N],
+        };
+        for f in 0..N {
+            for j in f..N {
+                let (mut quad, mut acc, mut turn) = (0.0, 0.0, 0.0);
+                for k in f..=j {
+                    if self.revolute[k] {
+                        quad += a[k] * g[k][j];
+                        acc += a[k] * ((turn + a[k]) * self.reach[k][j] + g[k][j]);
+                        turn += a[k];
+                    } else {
+                        acc += a[k] * turn;
+                    }
+                }
+                out.quad[f][j] = quad;
+                out.acc[f][j] = acc;
+            }
+        }
+        out
     }
 
     /// Whether the straight motion `a → b` is valid, certified by conservative advancement
@@ -150,9 +238,9 @@ impl<const N: usize> ArmSpace<N> {
         }
         let dq = b - a;
         let len = dq.norm();
-        let (quad, rel_quad) = self.growth(&dq);
+        let growth = self.growth(&dq);
         let eval = |s: f64, need: f64| {
-            self.safe_fraction(&(a + dq * s), need, &dq, &quad, &rel_quad)
+            self.safe_fraction(&(a + dq * s), need, &dq, &growth)
                 .map(|d| d * scale)
         };
         let mut steps = 1;
@@ -211,3 +299,6 @@ impl<const N: usize> ArmSpace<N> {
         (true, steps)
     }
 }
+
+#[cfg(test)]
+mod tests;
