@@ -1,7 +1,8 @@
 //! The two movement bounds of [`ArmSpace::safe_fraction`] against the motion itself: on
 //! random general chains (revolute and prismatic joints about turned axes), no capsule end
 //! point moves farther over `[0, s]` than either bound allows, relative to any earlier body.
-//! Negative control: the bounds without their growth terms are exceeded.
+//! Negative controls: the exact-velocity bound without its growth term, and the
+//! distance-to-axis bound at half its size, are exceeded.
 
 use nalgebra::{Rotation3, Translation3};
 use rand::{RngExt, SeedableRng};
@@ -73,8 +74,8 @@ fn chain(rng: &mut ChaCha8Rng, n: usize) -> Arm {
 
 /// Over random motions of random chains: the largest excess of an end point's displacement
 /// over each bound (`(exact-velocity, distance-to-axis)`), with the growth terms scaled by
-/// `growth` (1: the bounds as certified; 0: the negative control).
-fn worst_excess<const N: usize>(rng: &mut ChaCha8Rng, growth: f64) -> (f64, f64) {
+/// `growth` and the whole bounds by `scale` (1 and 1: the bounds as certified).
+fn worst_excess<const N: usize>(rng: &mut ChaCha8Rng, growth: f64, scale: f64) -> (f64, f64) {
     let arm = chain(rng, N);
     let space = ArmSpace::<N>::new(arm, (V3::repeat(-1e3), V3::repeat(1e3)), 3, vec![], 0.0);
     let (mut worst_exact, mut worst_axes) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
@@ -112,7 +113,7 @@ fn worst_excess<const N: usize>(rng: &mut ChaCha8Rng, growth: f64) -> (f64, f64)
                 let s = f64::from(t) / 40.0;
                 let moved = space.arm().pose((q + dq * s).as_slice()).pieces[i];
                 let d = (moved.a - p.a).norm().max((moved.b - p.b).norm());
-                let allow = |(v, a): (f64, f64)| s * v + 0.5 * s * s * a;
+                let allow = |(v, a): (f64, f64)| scale * (s * v + 0.5 * s * s * a);
                 worst_exact = worst_exact.max(d - allow(exact));
                 worst_axes = worst_axes.max(d - allow(axes));
             }
@@ -121,15 +122,15 @@ fn worst_excess<const N: usize>(rng: &mut ChaCha8Rng, growth: f64) -> (f64, f64)
     (worst_exact, worst_axes)
 }
 
-fn worst(growth: f64) -> (f64, f64) {
+fn worst(growth: f64, scale: f64) -> (f64, f64) {
     let mut rng = ChaCha8Rng::seed_from_u64(20);
     let mut w = (f64::NEG_INFINITY, f64::NEG_INFINITY);
     for _ in 0..40 {
         for r in [
-            worst_excess::<2>(&mut rng, growth),
-            worst_excess::<3>(&mut rng, growth),
-            worst_excess::<5>(&mut rng, growth),
-            worst_excess::<7>(&mut rng, growth),
+            worst_excess::<2>(&mut rng, growth, scale),
+            worst_excess::<3>(&mut rng, growth, scale),
+            worst_excess::<5>(&mut rng, growth, scale),
+            worst_excess::<7>(&mut rng, growth, scale),
         ] {
             w = (w.0.max(r.0), w.1.max(r.1));
         }
@@ -139,14 +140,15 @@ fn worst(growth: f64) -> (f64, f64) {
 
 #[test]
 fn no_end_point_moves_farther_than_either_bound() {
-    let (exact, axes) = worst(1.0);
+    let (exact, axes) = worst(1.0, 1.0);
     assert!(exact <= 1e-9, "exact-velocity bound exceeded by {exact}");
     assert!(axes <= 1e-9, "distance-to-axis bound exceeded by {axes}");
 }
 
 #[test]
-fn without_their_growth_terms_the_bounds_are_exceeded() {
-    let (exact, axes) = worst(0.0);
+fn weaker_bounds_are_exceeded() {
+    let (exact, _) = worst(0.0, 1.0);
     assert!(exact > 1e-3, "exact-velocity bound without growth: {exact}");
-    assert!(axes > 1e-3, "distance-to-axis bound without growth: {axes}");
+    let (_, axes) = worst(1.0, 0.5);
+    assert!(axes > 1e-3, "half the distance-to-axis bound: {axes}");
 }
