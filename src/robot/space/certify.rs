@@ -176,6 +176,8 @@ impl<const N: usize> ArmSpace<N> {
     }
 
     /// The growth terms of the motion `dq` ([`Growth`]).
+    // Index loops: the tables are indexed by joint and link at once.
+    #[allow(clippy::needless_range_loop)]
     fn growth(&self, dq: &Point<N>) -> Growth<N> {
         let a: [f64; N] = std::array::from_fn(|k| dq[k].abs());
         // g[k][j] = Σ_{k<i≤j} |dq_i| r_ij.
