@@ -328,13 +328,6 @@ impl Scene {
         Scene::load_variants_in(path, &mut ExternalSet::default())
     }
 
-    /// [`Scene::load_variants`] within a command whose external planners are `set` (the
-    /// scene's own are added to it).
-    pub fn load_variants_in(path: &Path, set: &mut ExternalSet) -> Result<Vec<Scene>, SceneError> {
-        let text = files::read_scene_text(path)?;
-        Scene::parse_variants_in(&text, path, set)
-    }
-
     /// Parses and validates scene text; `path` is used in error messages. A scene with a
     /// `[sweep]` is several scenes: read it with [`Scene::parse_variants`] (or
     /// [`load_all`]).
@@ -357,31 +350,6 @@ impl Scene {
     /// combination of its `[sweep]` lists.
     pub fn parse_variants(text: &str, path: &Path) -> Result<Vec<Scene>, SceneError> {
         Scene::parse_variants_in(text, path, &mut ExternalSet::default())
-    }
-
-    /// [`Scene::parse_variants`] within a command whose external planners are `set` (the
-    /// scene's own `[[external]]` planners are added to it).
-    pub fn parse_variants_in(
-        text: &str,
-        path: &Path,
-        set: &mut ExternalSet,
-    ) -> Result<Vec<Scene>, SceneError> {
-        let raw = Self::raw(text, path, set)?;
-        set.scope(|| {
-            if raw.sweep.is_empty() {
-                return Ok(vec![validate::validate(raw, path)?]);
-            }
-            sweep::expand(raw, path)
-        })
-    }
-
-    /// The raw scene: its `[[external]]` tables first (registered in `set`), then the rest
-    /// with their planners in scope.
-    fn raw(text: &str, path: &Path, set: &mut ExternalSet) -> Result<RawScene, SceneError> {
-        let declared = set.declare_scene(text, path)?;
-        let mut raw = set.scope(|| Self::raw_in_scope(text, path))?;
-        raw.declared = declared;
-        Ok(raw)
     }
 
     fn raw_in_scope(text: &str, path: &Path) -> Result<RawScene, SceneError> {

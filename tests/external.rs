@@ -139,6 +139,22 @@ fn python_example_solves_the_paper_scenes_with_verified_paths() {
     }
     let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     assert!(summary.contains("py-rrt"), "{summary}");
+    // The report says which clock its charts use for it.
+    let report = tmp.path().join("report");
+    let results_json = out.join("results.json");
+    ok(&planfig(&[
+        "report",
+        "--results",
+        s(&results_json),
+        "--out",
+        s(&report),
+    ]));
+    let html = std::fs::read_to_string(report.join("report.html")).unwrap();
+    assert!(html.contains("Python RRT"));
+    assert!(
+        html.contains("planfig's own wall clock"),
+        "the report names its clock"
+    );
     // Exported to OMPL's format like any planner.
     let ompl = tmp.path().join("ompl");
     ok(&planfig(&[

@@ -297,7 +297,26 @@ fn tables(out: &mut String, d: &ReportData) {
     super::html_findings::claims(out, d.tables, d.comparisons);
     out.push_str("<h3>What the columns mean</h3>");
     definitions(out);
+    external_timing(out, d);
     out.push_str("</section>");
+}
+
+/// Which clock the charts use for external planners, when the results hold any.
+fn external_timing(out: &mut String, d: &ReportData) {
+    let external = d.results.runs.iter().any(|r| {
+        r.planner.builtin().is_none()
+            && d.results
+                .scene(&r.scene)
+                .is_some_and(|s| s.imported.is_none())
+    });
+    if external {
+        out.push_str(
+            "<p class=\"meta\">External planners: their <code>plan_time_s</code>, in every chart, \
+             table and summary, is planfig's own wall clock from writing the problem to reading \
+             the answer (protocol included); the time a planner reports itself is kept as \
+             <code>reported_plan_time_s</code> in the results and not used here.</p>",
+        );
+    }
 }
 
 fn method(out: &mut String, d: &ReportData) {

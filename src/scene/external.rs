@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use super::limits::MAX_NAME_CHARS;
-use super::{SceneError, valid_name};
+use super::{RawScene, Scene, SceneError, valid_name};
 use crate::planner::registry::parse_color;
 use crate::planner::{PlannerId, Planners, Stopping};
 
@@ -363,4 +363,58 @@ impl ExternalSet {
     pub fn scope<R>(&self, f: impl FnOnce() -> R) -> R {
         self.known.scope(f)
     }
+}
+
+impl Scene {
+    /// [`Scene::load_variants`] within a command whose external planners are `set` (the
+    /// scene's own are added to it).
+    pub fn load_variants_in(path: &Path, set: &mut ExternalSet) -> Result<Vec<Scene>, SceneError> {
+        let text = super::files::read_scene_text(path)?;
+        Scene::parse_variants_in(&text, path, set)
+    }
+
+    /// [`Scene::parse_variants`] within a command whose external planners are `set` (the
+    /// scene's own `[[external]]` planners are added to it).
+    pub fn parse_variants_in(
+        text: &str,
+        path: &Path,
+        set: &mut ExternalSet,
+    ) -> Result<Vec<Scene>, SceneError> {
+        let raw = Self::raw(text, path, set)?;
+        set.scope(|| {
+            if raw.sweep.is_empty() {
+                return Ok(vec![super::validate::validate(raw, path)?]);
+            }
+            super::sweep::expand(raw, path)
+        })
+    }
+
+    /// The raw scene: its `[[external]]` tables first (registered in `set`), then the rest
+    /// with their planners in scope.
+    pub(super) fn raw(
+        text: &str,
+        path: &Path,
+        set: &mut ExternalSet,
+    ) -> Result<RawScene, SceneError> {
+        let declared = set.declare_scene(text, path)?;
+        let mut raw = set.scope(|| Self::raw_in_scope(text, path))?;
+        raw.declared = declared;
+        Ok(raw)
+    }
+}
+
+/// The external planners the scene can run, with `[experiment] planners` completed: without
+/// a list, the built-ins and the scene's own; the command's (`--external`) always join it.
+pub(super) fn select(raw: &mut RawScene) -> Vec<ExternalSpec> {
+    let d = std::mem::take(&mut raw.declared);
+    let planners = &mut raw.experiment.planners;
+    if !d.planners_given {
+        planners.extend(d.own.iter().map(|s| s.planner.name().to_string()));
+    }
+    for s in &d.offered {
+        if !planners.iter().any(|p| p == s.planner.name()) {
+            planners.push(s.planner.name().to_string());
+        }
+    }
+    d.own.into_iter().chain(d.offered).collect()
 }

@@ -245,22 +245,6 @@ fn validate_planner(cx: &Ctx, raw: &RawScene, diag: f64) -> Result<(), SceneErro
     Ok(())
 }
 
-/// The external planners the scene can run, with `[experiment] planners` completed: without
-/// a list, the built-ins and the scene's own; the command's (`--external`) always join it.
-fn select_external(raw: &mut RawScene) -> Vec<super::ExternalSpec> {
-    let d = std::mem::take(&mut raw.declared);
-    let planners = &mut raw.experiment.planners;
-    if !d.planners_given {
-        planners.extend(d.own.iter().map(|s| s.planner.name().to_string()));
-    }
-    for s in &d.offered {
-        if !planners.iter().any(|p| p == s.planner.name()) {
-            planners.push(s.planner.name().to_string());
-        }
-    }
-    d.own.into_iter().chain(d.offered).collect()
-}
-
 fn validate_experiment(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError> {
     let e = &raw.experiment;
     if e.runs == 0 {
@@ -451,7 +435,7 @@ pub(super) fn validate_with(
         obstacles.push(validate_obstacle(&cx, n, o, dim)?);
     }
     validate_planner(&cx, &raw, diag)?;
-    let external = select_external(&mut raw);
+    let external = super::external::select(&mut raw);
     validate_experiment(&cx, &raw)?;
     validate_paper_and_figure(&cx, &raw)?;
     let scene = Scene {
