@@ -98,7 +98,8 @@ fn copy_rect(from: &RgbImage, to: &mut RgbImage, (x0, y0, x1, y1): (u32, u32, u3
 /// A frame is composed as the still is (underlay, geometry, overlay) with the chrome drawn
 /// as seldom as possible: the underlay once per camera position; in 2D the legend (which
 /// lies outside the plot area, where no geometry is drawn) copied from the still's chrome
-/// and only the plot frame drawn per frame.
+/// and only the plot frame drawn per frame. A frame equal to the one before is not drawn
+/// again.
 pub fn render_frames(
     session: &mut Session,
     anim: &Animation,
@@ -111,7 +112,16 @@ pub fn render_frames(
     let legend = legend_rect(&anim.still);
     let mut under: Option<(View, RgbImage)> = None;
     let mut used: Option<RendererInfo> = None;
+    // The last frame drawn: a frame equal to it (the held still, an iteration repeated over
+    // several frames) is the same picture and is not drawn again.
+    let mut last: Option<(Figure, RgbImage)> = None;
     for (fig, _) in anim.frames() {
+        if let Some((prev, img)) = &last
+            && *prev == fig
+        {
+            sink(img.clone())?;
+            continue;
+        }
         if under.as_ref().is_none_or(|(v, _)| *v != fig.view) {
             under = Some((fig.view.clone(), underlay_rgb(&fig)?));
         }
@@ -131,6 +141,7 @@ pub fn render_frames(
             ));
         }
         used = Some(info);
+        last = Some((fig, img.clone()));
         sink(img)?;
     }
     Ok(used.unwrap_or_else(RendererInfo::plotters))

@@ -14,6 +14,7 @@ use super::capsule::capsule_prims;
 use super::flat::{item_prims, marker_prims, prims_2d, xy};
 use super::occlusion::{Hull, Occluder, hidden, separating_plane};
 use super::prim::Prim;
+use super::screen::{Culled, rect_of};
 use super::solids::{cuboid_faces, solid_prims, sphere_prims};
 use crate::figure::Figure;
 use crate::figure::model::{Item, P3, Rgba, View};
@@ -22,25 +23,49 @@ use crate::figure::model::{Item, P3, Rgba, View};
 /// opaque capsules (arm links, as thin as a few pieces) one whose midpoint and both edges,
 /// half the line's width to either side, they hide, so that a trace running along a link's
 /// silhouette shows where its edge does (as in wgpu, which tests every pixel's depth).
+/// Each chunk of a line's pieces is tested only against the hiders whose screen rectangle
+/// meets its own ([`Culled`]; the same answers, far fewer tests).
 struct Hiders<'a> {
-    obstacles: &'a [Occluder],
-    capsules: &'a [Occluder],
+    obstacles: Culled<'a>,
+    capsules: Culled<'a>,
+}
+
+/// The hiders that may hide a segment's pieces.
+#[derive(Default)]
+struct Near {
+    obstacles: Vec<Occluder>,
+    capsules: Vec<Occluder>,
 }
 
 impl Hiders<'_> {
-    fn hide(&self, v: &View, eye: DVec3, p0: DVec3, p1: DVec3, half_width_px: f64) -> bool {
+    /// Into `near`, the hiders whose screen rectangle meets that of the segment `a`–`b`.
+    fn near(&self, v: &View, a: DVec3, b: DVec3, near: &mut Near) {
+        let r = rect_of(v, [a, b]);
+        self.obstacles.near(r, &mut near.obstacles);
+        self.capsules.near(r, &mut near.capsules);
+    }
+
+    fn hide(
+        &self,
+        v: &View,
+        eye: DVec3,
+        near: &Near,
+        (p0, p1): (DVec3, DVec3),
+        half_width_px: f64,
+    ) -> bool {
         let mid = (p0 + p1) * 0.5;
-        if hidden(eye, mid, self.obstacles) {
+        if hidden(eye, mid, &near.obstacles) {
             return true;
         }
-        if self.capsules.is_empty() || !hidden(eye, mid, self.capsules) {
+        if near.capsules.is_empty() || !hidden(eye, mid, &near.capsules) {
             return false;
         }
         let Some(side) = (mid - eye).cross(p1 - p0).try_normalize() else {
             return true;
         };
         let off = side * (half_width_px / v.pixels_per_unit(mid.to_array()).max(1e-12));
-        hidden(eye, mid + off, self.capsules) && hidden(eye, mid - off, self.capsules)
+        let capsules = self.capsules.all();
+        hidden(eye, mid + off, capsules) && hidden(eye, mid - off, capsules)
     }
 }
 
@@ -54,10 +79,13 @@ fn visible_runs(
     (piece, half_width_px): (f64, f64),
 ) -> Vec<(f64, Vec<P3>)> {
     const MAX_RUN: usize = 12;
+    /// Pieces that share one selection of nearby hiders.
+    const CHUNK: usize = 8;
     let mut out = Vec::new();
     let mut run: Vec<P3> = Vec::new();
     let mut depth_sum = 0.0;
     let mut pieces = 0usize;
+    let mut near = Near::default();
     let flush = |run: &mut Vec<P3>,
                  depth_sum: &mut f64,
                  pieces: &mut usize,
@@ -72,11 +100,15 @@ fn visible_runs(
     for w in pts.windows(2) {
         let (a, b) = (DVec3::from(w[0]), DVec3::from(w[1]));
         let n = (((b - a).length() / piece).ceil() as usize).clamp(1, 10_000);
+        let at = |k: usize| a + (b - a) * (k as f64 / n as f64);
         for k in 0..n {
-            let p0 = a + (b - a) * (k as f64 / n as f64);
-            let p1 = a + (b - a) * ((k + 1) as f64 / n as f64);
+            // The hiders near each chunk of pieces (a thin link hides only a few of them).
+            if k % CHUNK == 0 {
+                hiders.near(v, at(k), at((k + CHUNK).min(n)), &mut near);
+            }
+            let (p0, p1) = (at(k), at(k + 1));
             let mid = (p0 + p1) * 0.5;
-            if hiders.hide(v, eye, p0, p1, half_width_px) {
+            if hiders.hide(v, eye, &near, (p0, p1), half_width_px) {
                 flush(&mut run, &mut depth_sum, &mut pieces, &mut out);
                 continue;
             }
@@ -180,8 +212,8 @@ pub fn prims_3d(fig: &Figure) -> Vec<Prim> {
         .cloned()
         .partition(|o| matches!(o, Occluder::Capsule(..)));
     let hiders = Hiders {
-        obstacles: &obstacles,
-        capsules: &capsules,
+        obstacles: Culled::new(v, &obstacles),
+        capsules: Culled::new(v, &capsules),
     };
     // Pieces of a hundredth of the diagonal, or of a quarter of the thinnest opaque capsule
     // (an arm's links are thin: the end-effector trace runs along their silhouettes).

@@ -17,6 +17,7 @@ mod facets;
 pub mod flat;
 mod occlusion;
 pub mod prim;
+mod screen;
 mod solids;
 pub mod supersample;
 

@@ -83,6 +83,20 @@ impl Occluder {
         }
     }
 
+    /// Points whose convex hull holds the shape: its bounding box's corners, or a
+    /// polyhedron's vertices.
+    pub(super) fn corners(&self) -> Vec<DVec3> {
+        let (lo, hi) = match *self {
+            Occluder::Box(lo, hi) => (lo, hi),
+            Occluder::Ball(c, r) => (c - r, c + r),
+            Occluder::Capsule(a, b, r) => (a.min(b) - r, a.max(b) + r),
+            Occluder::Convex(ref h) => return h.vertices.clone(),
+        };
+        (0..8)
+            .map(|i| DVec3::select(glam::BVec3::new(i & 1 != 0, i & 2 != 0, i & 4 != 0), hi, lo))
+            .collect()
+    }
+
     /// The largest `n·x` over the shape.
     fn max_along(&self, n: DVec3) -> f64 {
         -self.min_along(-n)
@@ -160,9 +174,8 @@ pub(super) fn hidden(eye: DVec3, p: DVec3, occ: &[Occluder]) -> bool {
         }
         Occluder::Capsule(a, b, r) => {
             // The sight line meets the capsule before `p`, the eye being outside it.
-            let outside = eye.distance(closest_points(eye, eye, a, b).1) > r;
             let (s, c) = closest_points(eye, eye + d * t_end, a, b);
-            outside && s.distance(c) < r
+            s.distance(c) < r && eye.distance(closest_points(eye, eye, a, b).1) > r
         }
     })
 }
