@@ -202,7 +202,8 @@ impl Process {
     /// already running; for a new one, when it has read the line off its standard input
     /// (so that its start-up is not counted), waiting until `deadline`. `None` when it
     /// did not read it by then (it may still be starting); a process that exits meanwhile
-    /// gives `sent` (its answer then says what happened).
+    /// gives the time it was seen gone (its answer then says what happened: timed from
+    /// there, so that a slow start-up cannot turn its exit into a timeout).
     pub fn started(&mut self, sent: Instant, first: bool, deadline: Instant) -> Option<Instant> {
         if !first {
             return Some(sent);
@@ -210,11 +211,11 @@ impl Process {
         loop {
             match self.taken.recv_timeout(Duration::from_millis(2)) {
                 Ok(t) => return Some(t),
-                Err(RecvTimeoutError::Disconnected) => return Some(sent),
+                Err(RecvTimeoutError::Disconnected) => return Some(Instant::now()),
                 Err(RecvTimeoutError::Timeout) => {}
             }
             if self.wait_exit(Duration::ZERO).is_some() {
-                return Some(sent);
+                return Some(Instant::now());
             }
             if Instant::now() >= deadline {
                 return None;
