@@ -25,5 +25,6 @@ pub mod render;
 pub mod report;
 pub mod robot;
 pub mod scene;
+pub mod size;
 pub mod stats;
 pub mod total_order;

@@ -124,6 +124,17 @@ pub struct FigureParams {
     pub elevation: f64,
     /// Camera distance as a multiple of the bounds' diagonal. Default 1.6.
     pub distance: f64,
+    /// Size of this scene's figures and charts (`ieee-column`, `90x60mm`, `800x600px`, ...;
+    /// see [`crate::size`]); `--size` overrides it. Default: the screen size.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub size: Option<String>,
+}
+
+impl FigureParams {
+    /// The size this scene asks for, if it names a valid one (validation refuses others).
+    pub fn size_spec(&self) -> Option<crate::size::SizeSpec> {
+        self.size.as_deref().and_then(|s| s.parse().ok())
+    }
 }
 
 impl Default for FigureParams {
@@ -132,6 +143,7 @@ impl Default for FigureParams {
             azimuth: -60.0,
             elevation: 25.0,
             distance: 1.6,
+            size: None,
         }
     }
 }

@@ -46,6 +46,7 @@ fn rrt_connect_figure(scene: &Scene) -> Figure {
         width: 800,
         height: 600,
         scale: 1.0,
+        font_px: None,
     };
     scene_figures(scene, &[rep], None, &opts)
         .into_iter()

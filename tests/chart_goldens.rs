@@ -153,10 +153,12 @@ fn check(kind: ChartKind) {
         _ => results(),
     };
     let scene = &results.scenes[0];
-    let drawn = chart(&results, scene, kind)
+    let drawn = chart(&results, scene, kind, &Default::default())
         .expect("chart draws")
         .expect("the scene has runs");
-    let again = chart(&results, scene, kind).unwrap().unwrap();
+    let again = chart(&results, scene, kind, &Default::default())
+        .unwrap()
+        .unwrap();
     assert!(drawn.png == again.png, "two renders of a chart differ");
     assert_eq!(drawn.svg, again.svg, "two SVG renders of a chart differ");
     let name = format!("chart-{}", drawn.stem());
@@ -200,7 +202,7 @@ fn joints_charts_only_for_arms_of_three_or_more_joints() {
     // The point-robot scene has none (control: the arm scene has one, above).
     let r = results();
     assert!(
-        chart(&r, &r.scenes[0], ChartKind::Joints)
+        chart(&r, &r.scenes[0], ChartKind::Joints, &Default::default())
             .unwrap()
             .is_none()
     );
@@ -210,15 +212,25 @@ fn joints_charts_only_for_arms_of_three_or_more_joints() {
 fn anytime_charts_only_for_scenes_with_an_anytime_planner() {
     let r = results();
     assert!(
-        chart(&r, &r.scenes[0], ChartKind::Convergence)
-            .unwrap()
-            .is_none()
+        chart(
+            &r,
+            &r.scenes[0],
+            ChartKind::Convergence,
+            &Default::default()
+        )
+        .unwrap()
+        .is_none()
     );
     let a = anytime_results();
     assert!(
-        chart(&a, &a.scenes[0], ChartKind::Convergence)
-            .unwrap()
-            .is_some()
+        chart(
+            &a,
+            &a.scenes[0],
+            ChartKind::Convergence,
+            &Default::default()
+        )
+        .unwrap()
+        .is_some()
     );
 }
 
@@ -227,7 +239,7 @@ fn anytime_charts_only_for_scenes_with_an_anytime_planner() {
 #[test]
 fn solved_chart_for_every_scene() {
     let r = results();
-    let c = chart(&r, &r.scenes[0], ChartKind::Solved)
+    let c = chart(&r, &r.scenes[0], ChartKind::Solved, &Default::default())
         .unwrap()
         .expect("drawn without an anytime planner");
     assert_eq!(c.stem(), "paper-2d-solved");

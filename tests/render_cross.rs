@@ -50,6 +50,7 @@ fn figures(scene: &str) -> Vec<Figure> {
         width: 800,
         height: 600,
         scale: 1.0,
+        font_px: None,
     };
     scene_figures(&scene, &replays, exact(&scene).as_ref(), &opts)
 }

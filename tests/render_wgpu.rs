@@ -40,6 +40,7 @@ fn figures(scene_file: &str) -> (Scene, Vec<Figure>) {
         width: 800,
         height: 600,
         scale: 1.0,
+        font_px: None,
     };
     let figs = scene_figures(&scene, &replays, exact(&scene).as_ref(), &opts);
     (scene, figs)

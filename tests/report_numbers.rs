@@ -116,7 +116,7 @@ fn report_of_hand_built_results_shows_flags_and_failures() {
 #[test]
 fn charts_count_failed_runs_and_pick_log_scale() {
     let r = hand_built();
-    let all = charts::all_charts(&r).unwrap();
+    let all = charts::all_charts(&r, &Default::default()).unwrap();
     // time, length, box and solved for each of the three scenes.
     assert_eq!(all.len(), 3 * 4);
     assert!(

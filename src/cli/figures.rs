@@ -6,9 +6,9 @@ use std::process::ExitCode;
 use anyhow::Result;
 
 use super::ExperimentArgs;
-use crate::figure::FigureOptions;
+use super::print::{FormatArgs, SizeArgs};
 use crate::fsutil::OutputDir;
-use crate::render::{Format, RendererChoice, render_results};
+use crate::render::{RendererChoice, render_results};
 use crate::report::{self, ArtifactKind};
 
 /// Arguments of `planfig figures`.
@@ -21,6 +21,12 @@ pub struct FiguresArgs {
     /// PLANFIG_NO_GPU=1 makes auto act as if no adapter existed.
     #[arg(long, default_value = "auto", value_parser = super::parse_renderer)]
     pub renderer: RendererChoice,
+    /// --size and --dpi.
+    #[command(flatten)]
+    pub size: SizeArgs,
+    /// --formats.
+    #[command(flatten)]
+    pub formats: FormatArgs,
 }
 
 /// `planfig figures`: validates every scene, opens the renderer and takes the output
@@ -29,6 +35,9 @@ pub struct FiguresArgs {
 pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
     let scenes = crate::scene::load_all(&args.experiment.scenes)?;
     let opts = args.experiment.options()?;
+    args.size.check(&scenes)?;
+    report::tex_tables::check_names(&scenes)?;
+    let sizes = args.size.choice();
     let mut session = super::open_session(args.renderer)?;
     let out = OutputDir::begin(&args.experiment.out)?;
     let executed = super::run::execute(scenes, &args.experiment, &opts, None, out.path())?;
@@ -36,14 +45,14 @@ pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
     let summaries = executed.summaries();
     // The report charts every run: a streamed run's records are read back for it.
     let results = executed.into_complete(out.path())?;
-    let figures = render_results(
-        &mut session,
-        &results,
-        &FigureOptions::default(),
-        Format::Png,
-    )?;
+    let figures = render_results(&mut session, &results, &sizes, &args.formats.figures())?;
     artifacts.extend(report::figure_artifacts(&figures));
-    artifacts.extend(report::report_artifacts(&results, &figures)?);
+    artifacts.extend(report::report_artifacts(
+        &results,
+        &figures,
+        &sizes,
+        &args.formats.charts(),
+    )?);
     let manifest = report::write_generation(out.path(), &artifacts, &ArtifactKind::ALL)?;
     out.commit()?;
     super::run::announce(&summaries, &results.scenes);

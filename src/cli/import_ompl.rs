@@ -53,7 +53,12 @@ pub fn run(args: &ImportOmplArgs) -> Result<ExitCode> {
     if let Some(f) = &results.runs_file {
         results.runs = stream::read_runs(&out.path().join(&f.path), f, &results.planners)?;
     }
-    artifacts.extend(report::report_artifacts(&results, &[])?);
+    artifacts.extend(report::report_artifacts(
+        &results,
+        &[],
+        &Default::default(),
+        &crate::cli::print::FormatArgs::default().charts(),
+    )?);
     report::write_generation(out.path(), &artifacts, &ArtifactKind::ALL)?;
     out.commit()?;
     super::run::announce(&streamed.summaries, &results.scenes);

@@ -10,6 +10,7 @@ mod generate;
 mod import_ompl;
 mod merge;
 pub mod output;
+pub mod print;
 mod render;
 pub mod report;
 mod run;

@@ -7,10 +7,10 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 
+use super::print::{FormatArgs, SizeArgs};
 use crate::experiment::output;
-use crate::figure::FigureOptions;
 use crate::fsutil::OutputDir;
-use crate::render::{Format, RendererChoice, render_results};
+use crate::render::{RendererChoice, render_results};
 use crate::report::{self, ArtifactKind, Manifest};
 
 /// Arguments of `planfig report`.
@@ -25,6 +25,12 @@ pub struct ReportArgs {
     /// Geometry renderer for the figures: auto, wgpu or plotters.
     #[arg(long, default_value = "auto", value_parser = super::parse_renderer)]
     pub renderer: RendererChoice,
+    /// --size and --dpi.
+    #[command(flatten)]
+    pub size: SizeArgs,
+    /// --formats.
+    #[command(flatten)]
+    pub formats: FormatArgs,
 }
 
 impl ReportArgs {
@@ -58,17 +64,19 @@ pub fn announce(dir: &Path, manifest: &Manifest, renderer: &str) {
 /// `planfig report`.
 pub fn report(args: &ReportArgs) -> Result<ExitCode> {
     let results = output::read_results(&args.results)?;
+    args.size.check(&results.scenes)?;
+    let sizes = args.size.choice();
     let mut session = super::open_session(args.renderer)?;
     let dir = args.out_dir();
     let out = OutputDir::begin(&dir)?;
-    let figures = render_results(
-        &mut session,
-        &results,
-        &FigureOptions::default(),
-        Format::Png,
-    )?;
+    let figures = render_results(&mut session, &results, &sizes, &args.formats.figures())?;
     let mut artifacts = report::figure_artifacts(&figures);
-    artifacts.extend(report::report_artifacts(&results, &figures)?);
+    artifacts.extend(report::report_artifacts(
+        &results,
+        &figures,
+        &sizes,
+        &args.formats.charts(),
+    )?);
     artifacts.extend(report::comparison_artifacts(&results)?);
     let manifest = report::write_generation(
         out.path(),
@@ -77,6 +85,7 @@ pub fn report(args: &ReportArgs) -> Result<ExitCode> {
             ArtifactKind::Figure,
             ArtifactKind::Chart,
             ArtifactKind::Report,
+            ArtifactKind::Table,
         ],
     )?;
     out.commit()?;

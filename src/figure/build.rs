@@ -17,17 +17,40 @@ pub struct FigureOptions {
     pub height: u32,
     /// Multiplier for pixel size, text and line widths (2 for print resolution).
     pub scale: f64,
+    /// At a print size, the text size in pixels (8 pt at the dpi); text, lines, markers
+    /// and margins scale with it instead of with the pixel size.
+    pub font_px: Option<f64>,
 }
+
+pub use crate::size::SCREEN_FIGURE as SCREEN_SIZE;
 
 impl Default for FigureOptions {
     fn default() -> Self {
         FigureOptions {
-            width: 1600,
-            height: 1200,
+            width: SCREEN_SIZE.0,
+            height: SCREEN_SIZE.1,
             scale: 1.0,
+            font_px: None,
         }
     }
 }
+
+impl FigureOptions {
+    /// The options of a figure at `size`: its pixels and, at a print size, the 8 pt text.
+    pub fn for_size(size: &crate::size::OutputSize) -> FigureOptions {
+        let (width, height) = size.pixels(SCREEN_SIZE);
+        FigureOptions {
+            width,
+            height,
+            scale: 1.0,
+            font_px: size.font_px(),
+        }
+    }
+}
+
+/// Base size of a figure's tick labels, in pixels at scale 1: at a print size the scale
+/// is the print font size over this.
+pub const BASE_TEXT_PX: f64 = 22.0;
 
 /// Obstacle red, as in the paper.
 pub const OBSTACLE: Rgba = Rgba::hex(0xd62728);
@@ -61,6 +84,8 @@ pub(super) struct Layout {
     pub(super) u: f64,
     pub(super) area: PixelRect,
     legend_area: PixelRect,
+    /// The print font size in pixels, if any.
+    font_px: Option<f64>,
 }
 
 impl Layout {
@@ -86,6 +111,7 @@ impl Layout {
             legend,
             axis_labels: axis_labels(scene.dim, &scene.units),
             legend_area: self.legend_area,
+            font_px: self.font_px,
         }
     }
 }
@@ -116,15 +142,43 @@ pub(super) fn layout(scene: &Scene, opts: &FigureOptions) -> Layout {
         (opts.width as f64 * s).round(),
         (opts.height as f64 * s).round(),
     );
-    // Text sizes follow the smaller side so small figures stay legible.
-    let u = s * (opts.width.min(opts.height * 4 / 3) as f64 / 1600.0).clamp(0.4, 4.0);
-    let (left, right, top, bottom) = (130.0 * u, 30.0 * u, 140.0 * u, 120.0 * u);
-    let legend_w = 360.0 * u;
+    // Text sizes follow the smaller side so small figures stay legible; at a print size
+    // they follow the print font instead.
+    let u = match opts.font_px {
+        Some(px) => px * s / BASE_TEXT_PX,
+        None => s * (opts.width.min(opts.height * 4 / 3) as f64 / 1600.0).clamp(0.4, 4.0),
+    };
+    // At a print size the margins are what the text needs (a page has no room to spare);
+    // the legend takes at most 45 % of the width.
+    let print = opts.font_px.is_some();
+    let (left, right, top, bottom) = if print {
+        // A 3D figure's z title sits further out, left of the projected ticks.
+        let left = if scene.dim == 2 { 100.0 } else { 130.0 };
+        (left * u, 20.0 * u, 116.0 * u, 90.0 * u)
+    } else {
+        (130.0 * u, 30.0 * u, 140.0 * u, 120.0 * u)
+    };
+    // In 3D the projected y title reaches right of the plot area.
+    let gap = match (print, scene.dim) {
+        (true, 2) => 20.0 * u,
+        (true, _) => 70.0 * u,
+        (false, _) => 30.0 * u,
+    };
+    // A portrait figure has no room beside the plot: the legend goes under it, three rows
+    // high, in as many columns as its entries need.
+    let narrow = w < h;
+    let (legend_w, legend_h) = if narrow {
+        (0.0, 2.0 * 16.0 * u + 3.0 * 40.0 * u)
+    } else if print {
+        ((360.0 * u).min(0.45 * w), 0.0)
+    } else {
+        (360.0 * u, 0.0)
+    };
     let avail = PixelRect {
         x0: left,
         y0: top,
-        x1: (w - right - legend_w - 30.0 * u).max(left + 10.0),
-        y1: (h - bottom).max(top + 10.0),
+        x1: (w - right - legend_w - if narrow { 0.0 } else { gap }).max(left + 10.0),
+        y1: (h - bottom - legend_h).max(top + 10.0),
     };
     let area = if scene.dim == 2 {
         // Equal scale on both axes: a map must not be distorted.
@@ -145,11 +199,21 @@ pub(super) fn layout(scene: &Scene, opts: &FigureOptions) -> Layout {
     } else {
         avail
     };
-    let legend = PixelRect {
-        x0: w - right - legend_w,
-        y0: top,
-        x1: w - right,
-        y1: h - bottom,
+    let legend = if narrow {
+        // Under the x-axis labels, across the figure.
+        PixelRect {
+            x0: 30.0 * u,
+            y0: h - legend_h - 16.0 * u,
+            x1: w - right,
+            y1: h - 16.0 * u,
+        }
+    } else {
+        PixelRect {
+            x0: w - right - legend_w,
+            y0: top,
+            x1: w - right,
+            y1: h - bottom,
+        }
     };
     Layout {
         width: w as u32,
@@ -157,6 +221,7 @@ pub(super) fn layout(scene: &Scene, opts: &FigureOptions) -> Layout {
         u,
         area,
         legend_area: legend,
+        font_px: opts.font_px.map(|px| px * s),
     }
 }
 

@@ -369,6 +369,10 @@ pub struct Figure {
     pub axis_labels: [String; 3],
     /// Where the legend box goes.
     pub legend_area: PixelRect,
+    /// At a print size, the text size in pixels (8 pt at the figure's dpi): every label,
+    /// tick and legend entry is drawn at it, the title a quarter larger. `None` on screens,
+    /// where text sizes follow [`Figure::scale`].
+    pub font_px: Option<f64>,
 }
 
 impl Figure {
@@ -387,6 +391,7 @@ impl Figure {
             items,
             legend: vec![],
             axis_labels: Default::default(),
+            font_px: None,
         }
     }
 

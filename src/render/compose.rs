@@ -9,14 +9,17 @@ use ::plotters::prelude::{BitMapBackend, DrawingBackend, SVGBackend};
 use anyhow::Context;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ImageEncoder, RgbImage, RgbaImage};
+use rayon::prelude::*;
 
 use super::chrome::{self, TextMode};
 use super::cpu::{Canvas, draw_err, draw_geometry, draw_geometry_rgb};
-use super::{GeometryRenderer, NO_GPU_ENV, RenderError, gpu_disabled_by_env, wgpu};
+use super::formats::{Format, Formats, SizeChoice};
+use super::{GeometryRenderer, NO_GPU_ENV, RenderError, gpu_disabled_by_env, pdf, wgpu};
 use crate::experiment;
 use crate::figure::{BuiltFigure, Figure, FigureId, FigureOptions, scene_figure_set};
 use crate::planner::PlannerId;
 use crate::scene::Scene;
+use crate::size::OutputSize;
 
 /// Which geometry renderer to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -39,36 +42,6 @@ impl std::str::FromStr for RendererChoice {
             _ => Err(format!(
                 "unknown renderer {s:?} (expected auto, wgpu or plotters)"
             )),
-        }
-    }
-}
-
-/// Output image format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Format {
-    /// PNG (RGB8).
-    Png,
-    /// SVG (always drawn by plotters).
-    Svg,
-}
-
-impl Format {
-    /// File extension without the dot.
-    pub fn extension(self) -> &'static str {
-        match self {
-            Format::Png => "png",
-            Format::Svg => "svg",
-        }
-    }
-}
-
-impl std::str::FromStr for Format {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "png" => Ok(Format::Png),
-            "svg" => Ok(Format::Svg),
-            _ => Err(format!("unknown format {s:?} (expected png or svg)")),
         }
     }
 }
@@ -326,12 +299,23 @@ impl Session {
 
     /// Renders one figure. SVG always uses plotters. If the GPU renderer fails, a warning
     /// goes to stderr and this and every later figure use plotters.
+    /// A PDF gets a page of the pixels at 96 dpi ([`render_set`] gives it its size's page).
     pub fn render(&mut self, fig: &Figure, format: Format) -> Result<RenderedFigure, RenderError> {
-        if format == Format::Svg {
-            return Ok(RenderedFigure {
-                bytes: plotters_svg(fig)?.into_bytes(),
-                renderer: RendererInfo::plotters(),
-            });
+        match format {
+            Format::Svg => {
+                return Ok(RenderedFigure {
+                    bytes: plotters_svg(fig)?.into_bytes(),
+                    renderer: RendererInfo::plotters(),
+                });
+            }
+            Format::Pdf => {
+                let page = OutputSize::default().page_pt((fig.width, fig.height));
+                return Ok(RenderedFigure {
+                    bytes: pdf::svg_to_pdf(&plotters_svg(fig)?, page)?,
+                    renderer: RendererInfo::plotters(),
+                });
+            }
+            Format::Png => {}
         }
         if let Some(gpu) = self.gpu.as_mut() {
             let renderer = RendererInfo {
@@ -373,35 +357,72 @@ pub struct FigureFile {
     pub rendered: RenderedFigure,
 }
 
-/// Renders built figures in memory.
+/// Renders built figures in memory, in every format of `formats`, PDF pages at `size`.
+/// The SVG is drawn once per figure and converted to PDF on all cores.
 pub fn render_set(
     session: &mut Session,
     figures: Vec<BuiltFigure>,
-    format: Format,
+    formats: &Formats,
+    size: &OutputSize,
 ) -> anyhow::Result<Vec<FigureFile>> {
-    figures
-        .into_iter()
-        .map(|BuiltFigure { id, figure }| {
-            let rendered = session
-                .render(&figure, format)
-                .with_context(|| format!("cannot render figure {}", figure.name))?;
-            Ok(FigureFile {
+    let mut out = Vec::new();
+    let mut pdfs = Vec::new();
+    for BuiltFigure { id, figure } in figures {
+        let named = |e: RenderError| {
+            anyhow::Error::new(e).context(format!("cannot render figure {}", figure.name))
+        };
+        let svg = if formats.contains(Format::Svg) || formats.contains(Format::Pdf) {
+            Some(plotters_svg(&figure).map_err(named)?)
+        } else {
+            None
+        };
+        for format in formats.iter() {
+            let bytes = match (format, &svg) {
+                (Format::Png, _) => None,
+                (Format::Svg, Some(svg)) => Some(svg.clone().into_bytes()),
+                (Format::Pdf, Some(svg)) => {
+                    let page = size.page_pt((figure.width, figure.height));
+                    pdfs.push((out.len(), svg.clone(), page, figure.name.clone()));
+                    Some(Vec::new())
+                }
+                (_, None) => None,
+            };
+            let rendered = match bytes {
+                Some(bytes) => RenderedFigure {
+                    bytes,
+                    renderer: RendererInfo::plotters(),
+                },
+                None => session.render(&figure, format).map_err(named)?,
+            };
+            out.push(FigureFile {
                 rel_path: format!("figures/{}.{}", id.stem(), format.extension()),
-                id,
+                id: id.clone(),
                 format,
                 rendered,
-            })
+            });
+        }
+    }
+    let converted: Vec<(usize, Vec<u8>)> = pdfs
+        .into_par_iter()
+        .map(|(i, svg, page, name)| {
+            pdf::svg_to_pdf(&svg, page)
+                .map(|b| (i, b))
+                .with_context(|| format!("cannot render figure {name} as PDF"))
         })
-        .collect()
+        .collect::<anyhow::Result<_>>()?;
+    for (i, bytes) in converted {
+        out[i].rendered.bytes = bytes;
+    }
+    Ok(out)
 }
 
 /// Renders the figures of every scene of a result set from its recorded figure runs
-/// (nothing is planned again).
+/// (nothing is planned again), each scene at its size from `sizes`.
 pub fn render_results(
     session: &mut Session,
     results: &experiment::Results,
-    opts: &FigureOptions,
-    format: Format,
+    sizes: &SizeChoice,
+    formats: &Formats,
 ) -> anyhow::Result<Vec<FigureFile>> {
     let mut out = Vec::new();
     for scene in &results.scenes {
@@ -409,10 +430,13 @@ pub fn render_results(
         if replays.is_empty() {
             continue;
         }
+        let size = sizes.for_scene(scene);
+        let opts = FigureOptions::for_size(&size);
         out.extend(render_set(
             session,
-            scene_figure_set(scene, &replays, results.reference_of(&scene.name), opts),
-            format,
+            scene_figure_set(scene, &replays, results.reference_of(&scene.name), &opts),
+            formats,
+            &size,
         )?);
     }
     Ok(out)
@@ -428,7 +452,8 @@ pub fn render_scene(
     run: u32,
     seed: u64,
     opts: &FigureOptions,
-    format: Format,
+    formats: &Formats,
+    size: &OutputSize,
 ) -> anyhow::Result<Vec<FigureFile>> {
     let replays: Vec<_> = planners
         .iter()
@@ -439,7 +464,8 @@ pub fn render_scene(
     render_set(
         session,
         scene_figure_set(scene, &replays, reference.as_ref(), opts),
-        format,
+        formats,
+        size,
     )
 }
 

@@ -10,14 +10,17 @@ pub mod chrome;
 pub mod compose;
 pub mod cpu;
 pub mod font;
+pub mod formats;
+pub mod pdf;
 pub mod ticks;
 pub mod wgpu;
 
 pub use compose::{
-    FigureFile, Format, RenderedFigure, RendererChoice, RendererInfo, RendererKind, Session,
-    compose_png, composite, encode_png, plotters_png, plotters_rgb, plotters_svg, render_results,
-    render_scene, render_set,
+    FigureFile, RenderedFigure, RendererChoice, RendererInfo, RendererKind, Session, compose_png,
+    composite, encode_png, plotters_png, plotters_rgb, plotters_svg, render_results, render_scene,
+    render_set,
 };
+pub use formats::{Format, Formats, SizeChoice};
 
 use crate::figure::Figure;
 

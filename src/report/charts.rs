@@ -17,7 +17,9 @@ use super::plot::{
 use crate::experiment::{Metric, Results, RunRecord, Stats};
 use crate::figure::build::planner_color;
 use crate::planner::PlannerId;
+use crate::render::SizeChoice;
 use crate::scene::Scene;
+use crate::size::OutputSize;
 
 /// Pixel size of the per-run line charts.
 pub const LINE_SIZE: (u32, u32) = (1000, 560);
@@ -89,6 +91,8 @@ pub struct Chart {
     pub png: Vec<u8>,
     /// SVG text.
     pub svg: String,
+    /// The page of its PDF, in points.
+    pub page_pt: (f64, f64),
 }
 
 impl Chart {
@@ -358,23 +362,28 @@ fn box_chart(scene: &Scene, groups: &[PlannerRuns]) -> BoxSpec {
 }
 
 /// Draws one chart of one scene; `None` when the scene has no runs.
-pub fn chart(results: &Results, scene: &Scene, kind: ChartKind) -> Result<Option<Chart>> {
+pub fn chart(
+    results: &Results,
+    scene: &Scene,
+    kind: ChartKind,
+    size: &OutputSize,
+) -> Result<Option<Chart>> {
     let groups = planner_runs(results, &scene.name);
     if groups.is_empty() {
         return Ok(None);
     }
-    let (caption, (png, svg)) = match kind {
+    let (caption, drawn) = match kind {
         ChartKind::Time => {
             let s = time_chart(scene, &groups);
-            (s.caption.clone(), render(&s, LINE_SIZE)?)
+            (s.caption.clone(), render(&s, LINE_SIZE, size)?)
         }
         ChartKind::Length => {
             let s = length_chart(scene, &groups);
-            (s.caption.clone(), render(&s, LINE_SIZE)?)
+            (s.caption.clone(), render(&s, LINE_SIZE, size)?)
         }
         ChartKind::Box => {
             let s = box_chart(scene, &groups);
-            (s.caption.clone(), render(&s, BOX_SIZE)?)
+            (s.caption.clone(), render(&s, BOX_SIZE, size)?)
         }
         ChartKind::Convergence => {
             if !convergence::has_anytime(results, &scene.name) {
@@ -383,13 +392,13 @@ pub fn chart(results: &Results, scene: &Scene, kind: ChartKind) -> Result<Option
             let Some(s) = convergence::convergence(results, scene) else {
                 return Ok(None);
             };
-            (s.caption.clone(), render(&s, LINE_SIZE)?)
+            (s.caption.clone(), render(&s, LINE_SIZE, size)?)
         }
         ChartKind::Solved => {
             let Some(s) = convergence::solved(results, scene) else {
                 return Ok(None);
             };
-            (s.caption.clone(), render(&s, LINE_SIZE)?)
+            (s.caption.clone(), render(&s, LINE_SIZE, size)?)
         }
         ChartKind::Sweep => return Ok(None),
         ChartKind::Joints => {
@@ -397,21 +406,22 @@ pub fn chart(results: &Results, scene: &Scene, kind: ChartKind) -> Result<Option
                 return Ok(None);
             };
             let n = s.limits.len() as u32;
-            (s.caption.clone(), render(&s, (1000, 120 + 150 * n))?)
+            (s.caption.clone(), render(&s, (1000, 120 + 150 * n), size)?)
         }
     };
     Ok(Some(Chart {
         scene: scene.name.clone(),
         kind,
         caption,
-        png,
-        svg,
+        png: drawn.png,
+        svg: drawn.svg,
+        page_pt: drawn.page_pt,
     }))
 }
 
 /// Every chart of every scene, in scene then [`ChartKind::ALL`] order (drawn in parallel),
 /// then the sweep chart of every swept scene.
-pub fn all_charts(results: &Results) -> Result<Vec<Chart>> {
+pub fn all_charts(results: &Results, sizes: &SizeChoice) -> Result<Vec<Chart>> {
     let jobs: Vec<(&Scene, ChartKind)> = results
         .scenes
         .iter()
@@ -419,11 +429,11 @@ pub fn all_charts(results: &Results) -> Result<Vec<Chart>> {
         .collect();
     let drawn: Vec<Option<Chart>> = jobs
         .par_iter()
-        .map(|(s, k)| chart(results, s, *k))
+        .map(|(s, k)| chart(results, s, *k, &sizes.for_scene(s)))
         .collect::<Result<_>>()?;
     let mut out: Vec<Chart> = drawn.into_iter().flatten().collect();
     for g in super::sweep::sweep_groups(results) {
-        out.push(super::sweep::sweep_chart(results, &g)?);
+        out.push(super::sweep::sweep_chart(results, &g, sizes)?);
     }
     Ok(out)
 }

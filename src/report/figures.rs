@@ -4,10 +4,7 @@ use crate::render::Format;
 
 /// The MIME type of a figure format, for a data URI.
 pub fn mime(f: Format) -> &'static str {
-    match f {
-        Format::Png => "image/png",
-        Format::Svg => "image/svg+xml",
-    }
+    f.mime()
 }
 
 /// Width and height from a PNG's IHDR chunk (`None` for anything that is not a PNG).

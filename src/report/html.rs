@@ -208,7 +208,12 @@ fn scenes(out: &mut String, d: &ReportData) {
         }
         // One image per figure: PNG when both formats were drawn.
         let mut figs: Vec<&FigureFile> = Vec::new();
-        for f in d.figures.iter().filter(|f| f.id.scene == sc.name) {
+        // A PDF cannot be an <img>: the page shows the PNG (or SVG) of each figure.
+        for f in d
+            .figures
+            .iter()
+            .filter(|f| f.id.scene == sc.name && f.format != Format::Pdf)
+        {
             match figs.iter_mut().find(|g| g.id == f.id) {
                 Some(g) if f.format == Format::Png => *g = f,
                 Some(_) => {}

@@ -24,17 +24,20 @@ pub enum ArtifactKind {
     Figure,
     /// `report.html`.
     Report,
+    /// A LaTeX or Markdown table under `tables/`.
+    Table,
 }
 
 impl ArtifactKind {
     /// Every kind.
-    pub const ALL: [ArtifactKind; 6] = [
+    pub const ALL: [ArtifactKind; 7] = [
         ArtifactKind::Results,
         ArtifactKind::Csv,
         ArtifactKind::Summary,
         ArtifactKind::Chart,
         ArtifactKind::Figure,
         ArtifactKind::Report,
+        ArtifactKind::Table,
     ];
 }
 

@@ -16,17 +16,21 @@ pub mod html;
 pub mod html_findings;
 pub mod html_tables;
 pub mod joints;
+pub mod latex;
 pub mod manifest;
 pub mod output;
 pub mod plot;
 pub mod sweep;
 pub mod tables;
+pub mod tex_tables;
 pub mod verdict;
 
 use anyhow::{Result, bail};
 
 use crate::experiment::Results;
-use crate::render::{FigureFile, RendererInfo};
+use rayon::prelude::*;
+
+use crate::render::{FigureFile, Format, Formats, RendererInfo, SizeChoice};
 use crate::scene::sweep::valid_scene_name;
 pub use manifest::{ArtifactInfo, ArtifactKind, Manifest};
 pub use output::{
@@ -86,6 +90,8 @@ pub struct Built {
     pub html: String,
     /// Charts.
     pub charts: Vec<charts::Chart>,
+    /// The LaTeX and Markdown tables.
+    pub tables: Vec<tex_tables::TableFile>,
 }
 
 /// The renderer of the figures: the one that drew the first of them.
@@ -94,15 +100,16 @@ pub fn renderer_of(figures: &[FigureFile]) -> Option<RendererInfo> {
 }
 
 /// Computes the charts and the page for `results`, embedding `figures`. Writes nothing.
-pub fn build(results: &Results, figures: &[FigureFile]) -> Result<Built> {
+pub fn build(results: &Results, figures: &[FigureFile], sizes: &SizeChoice) -> Result<Built> {
     validate(results)?;
-    let charts = charts::all_charts(results)?;
+    let charts = charts::all_charts(results, sizes)?;
     let render = renderer_of(figures);
     let summaries = results.summaries();
     let tables = tables::tables(results);
     let violations = bounds::violations(results);
     let comparisons = results.comparisons();
     let findings = findings::findings(results, &summaries, &comparisons, &violations);
+    let table_files = tex_tables::table_files(results, &summaries, &comparisons)?;
     let html = html::render(&html::ReportData {
         results,
         summaries: &summaries,
@@ -114,28 +121,64 @@ pub fn build(results: &Results, figures: &[FigureFile]) -> Result<Built> {
         figures,
         render: render.as_ref(),
     });
-    Ok(Built { html, charts })
+    Ok(Built {
+        html,
+        charts,
+        tables: table_files,
+    })
 }
 
-/// The report's files: every chart (PNG and SVG) and `report.html`.
-pub fn report_artifacts(results: &Results, figures: &[FigureFile]) -> Result<Vec<Artifact>> {
-    let built = build(results, figures)?;
+/// The report's files: every chart in each of `formats` (PDFs converted on all cores), the
+/// tables (`tables/*.tex`, `tables/*.md`) and `report.html`, charts at their scenes' `sizes`.
+pub fn report_artifacts(
+    results: &Results,
+    figures: &[FigureFile],
+    sizes: &SizeChoice,
+    formats: &Formats,
+) -> Result<Vec<Artifact>> {
+    let built = build(results, figures, sizes)?;
+    let pdfs: Vec<Option<Vec<u8>>> = built
+        .charts
+        .par_iter()
+        .map(|c| {
+            if !formats.contains(Format::Pdf) {
+                return Ok(None);
+            }
+            crate::render::pdf::svg_to_pdf(&c.svg, c.page_pt)
+                .map(Some)
+                .map_err(|e| anyhow::anyhow!("chart {}: cannot write its PDF: {e}", c.stem()))
+        })
+        .collect::<Result<_>>()?;
     let mut out = Vec::new();
-    for c in built.charts {
+    for (c, pdf) in built.charts.into_iter().zip(pdfs) {
         let stem = c.stem();
-        out.push(Artifact::new(
-            ArtifactInfo::new(&format!("charts/{stem}.png"), ArtifactKind::Chart, &c.png)
-                .with_scene(&c.scene)
-                .with_renderer(RendererInfo::plotters()),
-            c.png,
-        ));
-        let svg = c.svg.into_bytes();
-        out.push(Artifact::new(
-            ArtifactInfo::new(&format!("charts/{stem}.svg"), ArtifactKind::Chart, &svg)
-                .with_scene(&c.scene)
-                .with_renderer(RendererInfo::plotters()),
-            svg,
-        ));
+        let mut files = Vec::new();
+        if formats.contains(Format::Png) {
+            files.push((Format::Png, c.png));
+        }
+        if formats.contains(Format::Svg) {
+            files.push((Format::Svg, c.svg.into_bytes()));
+        }
+        if let Some(pdf) = pdf {
+            files.push((Format::Pdf, pdf));
+        }
+        for (format, bytes) in files {
+            let path = format!("charts/{stem}.{}", format.extension());
+            out.push(Artifact::new(
+                ArtifactInfo::new(&path, ArtifactKind::Chart, &bytes)
+                    .with_scene(&c.scene)
+                    .with_renderer(RendererInfo::plotters()),
+                bytes,
+            ));
+        }
+    }
+    for t in built.tables {
+        let bytes = t.text.into_bytes();
+        let mut info = ArtifactInfo::new(&t.rel_path, ArtifactKind::Table, &bytes);
+        if let Some(scene) = &t.scene {
+            info = info.with_scene(scene);
+        }
+        out.push(Artifact::new(info, bytes));
     }
     let html = built.html.into_bytes();
     out.push(Artifact::new(
@@ -179,6 +222,7 @@ mod tests {
                 caption: String::new(),
                 png: Vec::new(),
                 svg: String::new(),
+                page_pt: (1.0, 1.0),
             };
             for ext in ["png", "svg", "pdf"] {
                 let name = format!("{}.{ext}", chart.stem());

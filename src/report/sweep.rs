@@ -125,13 +125,22 @@ fn panel(results: &Results, g: &SweepGroup, key: &str, time: bool) -> CurveSpec 
 
 /// The sweep chart of a swept scene: time panels on the first row, length panels on the
 /// second, one column per swept parameter.
-pub fn sweep_chart(results: &Results, g: &SweepGroup) -> anyhow::Result<Chart> {
+/// It is drawn at the size of its first variant (`sizes`).
+pub fn sweep_chart(
+    results: &Results,
+    g: &SweepGroup,
+    sizes: &crate::render::SizeChoice,
+) -> anyhow::Result<Chart> {
     let mut panels: Vec<CurveSpec> = g.keys.iter().map(|k| panel(results, g, k, true)).collect();
     panels.extend(g.keys.iter().map(|k| panel(results, g, k, false)));
     let cols = g.keys.len().max(1);
     let grid = PanelGrid { panels, cols };
     let size = (PANEL.0 * cols as u32, PANEL.1 * 2);
-    let (png, svg) = render(&grid, size)?;
+    let out_size = match g.variants.first() {
+        Some(v) => sizes.for_scene(v),
+        None => crate::size::OutputSize::default(),
+    };
+    let drawn = render(&grid, size, &out_size)?;
     Ok(Chart {
         scene: g.base.clone(),
         kind: ChartKind::Sweep,
@@ -141,8 +150,9 @@ pub fn sweep_chart(results: &Results, g: &SweepGroup) -> anyhow::Result<Chart> {
             g.keys.join(", "),
             g.variants.len()
         ),
-        png,
-        svg,
+        png: drawn.png,
+        svg: drawn.svg,
+        page_pt: drawn.page_pt,
     })
 }
 

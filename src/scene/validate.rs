@@ -319,6 +319,14 @@ fn validate_paper_and_figure(cx: &Ctx, raw: &RawScene) -> Result<(), SceneError>
             format!("must be between -90 and 90, got {}", shortest(f.elevation)),
         ));
     }
+    if let Some(size) = &f.size {
+        let spec: crate::size::SizeSpec = size
+            .parse()
+            .map_err(|e: crate::size::SizeError| cx.err("figure.size", e.0))?;
+        crate::size::OutputSize::new(spec, None)
+            .check(crate::size::SCREEN_FIGURE, crate::size::MAX_PIXELS)
+            .map_err(|e| cx.err("figure.size", e.0))?;
+    }
     cx.positive("figure.distance", f.distance)?;
     if f.distance <= MIN_FIGURE_DISTANCE || f.distance > MAX_FIGURE_DISTANCE {
         return Err(cx.err(

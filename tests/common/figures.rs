@@ -27,6 +27,7 @@ pub fn scene_file_figures(path: &Path, w: u32, h: u32) -> Vec<Figure> {
         width: w,
         height: h,
         scale: 1.0,
+        font_px: None,
     };
     scene_figures(&scene, &replays, exact(&scene).as_ref(), &opts)
 }

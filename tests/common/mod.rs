@@ -6,6 +6,7 @@ use std::process::{Command, Output};
 
 pub mod figures;
 pub mod hand_built;
+pub mod poppler;
 
 use planfig::experiment::Results;
 

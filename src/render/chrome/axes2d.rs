@@ -20,7 +20,7 @@ pub(super) fn axes_2d<DB: DrawingBackend>(
 ) -> Result<(), RenderError> {
     let u = fig.scale;
     let v = &fig.view;
-    let size = text_px(22.0, u, 12.0);
+    let size = text_px(22.0, fig, 12.0);
     let tick_len = 8.0 * u;
     // As many ticks as fit: labels need room on a short axis of an elongated map.
     let xt = ticks::spanning(xr.0, xr.1, ticks::count_for_length(a.width(), 90.0 * u, 6));
@@ -63,7 +63,7 @@ pub(super) fn axes_2d<DB: DrawingBackend>(
             Align::Right,
         )?;
     }
-    let lsize = text_px(24.0, u, 13.0);
+    let lsize = text_px(24.0, fig, 13.0);
     let cx = 0.5 * (a.x0 + a.x1);
     t.draw(
         db,

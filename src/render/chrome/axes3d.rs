@@ -110,8 +110,8 @@ pub(super) fn axes_3d<DB: DrawingBackend>(
         0.5 * (b.0[1] + b.1[1]),
         0.5 * (b.0[2] + b.1[2]),
     ]);
-    let size = text_px(20.0, u, 12.0);
-    let lsize = text_px(24.0, u, 13.0);
+    let size = text_px(20.0, fig, 12.0);
+    let lsize = text_px(24.0, fig, 13.0);
     let mut placed: Vec<[f64; 4]> = Vec::new();
     for axis in 0..3 {
         let (e0, e1) = axis_edge(v, &b, axis);

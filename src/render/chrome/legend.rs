@@ -20,16 +20,25 @@ pub(super) fn legend<DB: DrawingBackend>(
     }
     let u = fig.scale;
     let la = fig.legend_area;
-    let pad = 16.0 * u;
-    let row = 40.0 * u;
-    let swatch_w = 44.0 * u;
-    let max_text = la.width() - 3.0 * pad - swatch_w;
-    let mut size: f64 = text_px(21.0, u, 12.0);
+    // A print figure's legend is tighter: its room is a fraction of a column.
+    let print = fig.font_px.is_some();
+    let pad = if print { 10.0 * u } else { 16.0 * u };
+    let row = if print { 32.0 * u } else { 40.0 * u };
+    let swatch_w = if print { 32.0 * u } else { 44.0 * u };
+    // As many rows as the box holds, and as many columns as the entries then need (one
+    // beside the plot; several in the strip under a narrow figure's plot).
+    let n = fig.legend.len();
+    let rows_fit = (((la.height() - 2.0 * pad) / row).floor() as usize).max(1);
+    let cols = n.div_ceil(rows_fit).max(1);
+    let col_w = (la.width() - pad) / cols as f64 + if cols == 1 { pad } else { 0.0 };
+    let max_text = col_w - 3.0 * pad - swatch_w;
+    let mut size: f64 = text_px(21.0, fig, 12.0);
     for e in &fig.legend {
-        size = size.min(t.fit(db, &e.label, text_px(21.0, u, 12.0), false, max_text)?);
+        size = size.min(t.fit(db, &e.label, text_px(21.0, fig, 12.0), false, max_text)?);
     }
-    let row = row.max(size * 1.8);
-    let h = (2.0 * pad + row * fig.legend.len() as f64).min(la.height());
+    let row = row.max(size * if print { 1.45 } else { 1.8 });
+    let rows = n.div_ceil(cols);
+    let h = (2.0 * pad + row * rows as f64).min(la.height());
     let (x0, y0) = (la.x0, la.y0);
     let bx = |x: f64, y: f64| (x.round() as i32, y.round() as i32);
     db.draw_rect(
@@ -48,11 +57,12 @@ pub(super) fn legend<DB: DrawingBackend>(
     .map_err(draw_err)?;
     let cv = Canvas::identity(la);
     for (i, e) in fig.legend.iter().enumerate() {
-        let cy = y0 + pad + row * (i as f64 + 0.5);
+        let (r, c) = (i / cols, i % cols);
+        let cy = y0 + pad + row * (r as f64 + 0.5);
         if cy > la.y1 {
             break;
         }
-        let sx = x0 + pad;
+        let sx = x0 + pad + col_w * c as f64;
         let sc = sx + swatch_w / 2.0;
         match e.swatch {
             Swatch::Line(c, w) => {

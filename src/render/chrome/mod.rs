@@ -51,7 +51,7 @@ fn title<DB: DrawingBackend>(db: &mut DB, fig: &Figure, t: &Text) -> Result<(), 
     let u = fig.scale;
     let w = f64::from(fig.width);
     let max_w = w - 60.0 * u;
-    let size = t.fit(db, &fig.title, text_px(36.0, u, 18.0), true, max_w)?;
+    let size = t.fit(db, &fig.title, text_px(36.0, fig, 18.0), true, max_w)?;
     t.draw(
         db,
         &fig.title,
@@ -61,7 +61,7 @@ fn title<DB: DrawingBackend>(db: &mut DB, fig: &Figure, t: &Text) -> Result<(), 
         INK,
         Align::Center,
     )?;
-    let size = t.fit(db, &fig.subtitle, text_px(22.0, u, 12.0), false, max_w)?;
+    let size = t.fit(db, &fig.subtitle, text_px(22.0, fig, 12.0), false, max_w)?;
     t.draw(
         db,
         &fig.subtitle,

@@ -6,6 +6,7 @@ use ::plotters::style::text_anchor::{HPos, Pos, VPos};
 use ::plotters::style::{Color, FontDesc, FontFamily, FontStyle, FontTransform, TextStyle};
 
 use super::INK;
+use crate::figure::Figure;
 use crate::figure::model::Rgba;
 use crate::render::cpu::{color, draw_err};
 use crate::render::{RenderError, font};
@@ -152,7 +153,16 @@ impl Text {
     }
 }
 
-/// A text size: `base` px at scale 1, never below `floor` px so small figures stay legible.
-pub(super) fn text_px(base: f64, u: f64, floor: f64) -> f64 {
-    (base * u).max(floor)
+/// A text size: `base` px at scale 1, never below `floor` px so small figures stay legible;
+/// at a print size the print font ([`Figure::font_px`]), a quarter larger for the title
+/// (`base` of [`TITLE_BASE`] px or more).
+pub(super) fn text_px(base: f64, fig: &Figure, floor: f64) -> f64 {
+    match fig.font_px {
+        Some(px) if base >= TITLE_BASE => 1.25 * px,
+        Some(px) => px,
+        None => (base * fig.scale).max(floor),
+    }
 }
+
+/// Screen sizes from this many pixels up are titles.
+const TITLE_BASE: f64 = 30.0;

@@ -25,6 +25,7 @@ pub use self::joints::{JointPath, JointsSpec};
 pub use self::line::{LineSeries, LineSpec, Marker, RefLine};
 pub use self::panels::PanelGrid;
 use crate::render::{encode_png, font};
+use crate::size::{OutputSize, PT_PER_IN, SizeSpec};
 
 /// A linear coordinate (in position space) whose ticks are exactly the given positions.
 #[derive(Debug, Clone)]
@@ -181,8 +182,74 @@ pub trait Draw {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>;
 }
 
-/// Draws `spec` into a PNG (fast compression) and an SVG of `size` pixels.
-pub fn render<T: Draw>(spec: &T, size: (u32, u32)) -> Result<(Vec<u8>, String)> {
+/// A drawn chart: its PNG, its SVG and the page of its PDF, in points.
+#[derive(Debug, Clone)]
+pub struct Drawn {
+    /// PNG bytes.
+    pub png: Vec<u8>,
+    /// SVG text.
+    pub svg: String,
+    /// The PDF page, in points (width, height).
+    pub page_pt: (f64, f64),
+}
+
+/// Chart pixels per point at a print size: the charts' 16 px labels are then 8 pt.
+pub const PRINT_PX_PER_PT: f64 = 2.0;
+
+/// Charts taller than this (height over width at their screen size: the joint and sweep
+/// charts with many panels) keep the width asked at `--size` and grow in height.
+const TALL: f64 = 0.75;
+
+/// Draws `spec` at `size`, a chart of `screen` pixels on screens: into a PNG (fast
+/// compression) and an SVG of `screen` pixels by default, of the pixels asked at a pixel
+/// size; at a print size into an SVG of [`PRINT_PX_PER_PT`] pixels per point of the page
+/// (so the text is 8 pt) and a PNG of page × dpi pixels rasterised from it.
+pub fn render<T: Draw>(spec: &T, screen: (u32, u32), size: &OutputSize) -> Result<Drawn> {
+    let aspect = f64::from(screen.1) / f64::from(screen.0);
+    let fit = |w: f64, h: f64| {
+        if aspect > TALL {
+            (w, h.max(w * aspect))
+        } else {
+            (w, h)
+        }
+    };
+    match size.spec {
+        SizeSpec::Default => Ok(Drawn {
+            png: render_png(spec, screen)?,
+            svg: render_svg(spec, screen)?,
+            page_pt: size.page_pt(screen),
+        }),
+        SizeSpec::Pixels { width, height } => {
+            let (w, h) = fit(f64::from(width), f64::from(height));
+            let px = (w.round() as u32, h.round() as u32);
+            Ok(Drawn {
+                png: render_png(spec, px)?,
+                svg: render_svg(spec, px)?,
+                page_pt: size.page_pt(px),
+            })
+        }
+        SizeSpec::Print {
+            width_in,
+            height_in,
+        } => {
+            let (w, h) = fit(width_in, height_in);
+            let page_pt = (w * PT_PER_IN, h * PT_PER_IN);
+            let logical = (
+                (page_pt.0 * PRINT_PX_PER_PT).round() as u32,
+                (page_pt.1 * PRINT_PX_PER_PT).round() as u32,
+            );
+            let svg = render_svg(spec, logical)?;
+            let dpi = f64::from(size.dpi);
+            let px = ((w * dpi).round() as u32, (h * dpi).round() as u32);
+            let png = crate::render::pdf::svg_to_png(&svg, px)
+                .map_err(|e| anyhow!("rasterising a chart failed: {e}"))?;
+            Ok(Drawn { png, svg, page_pt })
+        }
+    }
+}
+
+/// Draws `spec` into a PNG of `size` pixels (fast compression).
+fn render_png<T: Draw>(spec: &T, size: (u32, u32)) -> Result<Vec<u8>> {
     font::register();
     let (w, h) = size;
     let mut rgb = vec![255u8; w as usize * h as usize * 3];
@@ -191,7 +258,12 @@ pub fn render<T: Draw>(spec: &T, size: (u32, u32)) -> Result<(Vec<u8>, String)> 
         spec.draw(&root)?;
         root.present().map_err(err)?;
     }
-    let png = encode_png(w, h, &rgb).map_err(|e| anyhow!("encoding a chart PNG failed: {e}"))?;
+    encode_png(w, h, &rgb).map_err(|e| anyhow!("encoding a chart PNG failed: {e}"))
+}
+
+/// Draws `spec` into an SVG of `size` pixels.
+fn render_svg<T: Draw>(spec: &T, size: (u32, u32)) -> Result<String> {
+    font::register();
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
@@ -199,5 +271,5 @@ pub fn render<T: Draw>(spec: &T, size: (u32, u32)) -> Result<(Vec<u8>, String)> 
         spec.draw(&root)?;
         root.present().map_err(err)?;
     }
-    Ok((png, svg))
+    Ok(svg)
 }
