@@ -105,9 +105,11 @@ impl FromStr for SizeSpec {
             });
         }
         let bad = |why: &str| SizeError(format!("size {s:?}: {why}; {}", expected()));
-        let split = s
-            .find(|c: char| c.is_ascii_alphabetic() && c != 'x' && c != 'e')
-            .ok_or_else(|| bad("no unit"))?;
+        // The unit is the trailing run of letters; what comes before it is WxH.
+        let split = s.trim_end_matches(|c: char| c.is_ascii_alphabetic()).len();
+        if split == 0 || split == s.len() {
+            return Err(bad("no unit"));
+        }
         let (dims, unit) = s.split_at(split);
         let (w, h) = dims.split_once('x').ok_or_else(|| bad("no WxH"))?;
         if unit == "px" {
@@ -139,9 +141,7 @@ impl FromStr for SizeSpec {
         let (width_in, height_in) = (len(w)?, len(h)?);
         for v in [width_in, height_in] {
             if !(MIN_PRINT_IN..=MAX_PRINT_IN).contains(&v) {
-                return Err(SizeError(format!(
-                    "size {s:?}: each side must be between 2 cm and 1 m"
-                )));
+                return Err(bad("each side must be between 2 cm and 1 m"));
             }
         }
         Ok(SizeSpec::Print {

@@ -4,6 +4,9 @@
 //! written. The PDF checks use poppler-utils and skip without it (see common::poppler).
 
 mod common;
+// The LaTeX tables (section 3) share this binary: CI's link time is tight.
+#[path = "print/latex.rs"]
+mod latex;
 
 use std::path::Path;
 

@@ -9,7 +9,9 @@ use anyhow::Result;
 
 use super::print::{FormatArgs, SizeArgs};
 use crate::experiment::output;
+use crate::figure::animation::AnimationOptions;
 use crate::fsutil::OutputDir;
+use crate::render::animate::animate_results;
 use crate::render::{RendererChoice, render_results};
 use crate::report::{self, ArtifactKind, Manifest};
 
@@ -69,7 +71,8 @@ pub fn report(args: &ReportArgs) -> Result<ExitCode> {
     let mut session = super::open_session(args.renderer)?;
     let dir = args.out_dir();
     let out = OutputDir::begin(&dir)?;
-    let figures = render_results(&mut session, &results, &sizes, &args.formats.figures())?;
+    let mut figures = render_results(&mut session, &results, &sizes, &args.formats.figures())?;
+    figures.extend(animate_results(&results, &AnimationOptions::report())?);
     let mut artifacts = report::figure_artifacts(&figures);
     artifacts.extend(report::report_artifacts(
         &results,
@@ -86,6 +89,7 @@ pub fn report(args: &ReportArgs) -> Result<ExitCode> {
             ArtifactKind::Chart,
             ArtifactKind::Report,
             ArtifactKind::Table,
+            ArtifactKind::Animation,
         ],
     )?;
     out.commit()?;

@@ -28,7 +28,8 @@ const START_POSE: Rgba = Rgba::hex(0x333333);
 /// The goal pose's colour.
 const GOAL_POSE: Rgba = Rgba::hex(0x2ca02c);
 
-fn arm_of(scene: &Scene) -> Arm {
+/// The arm of an arm scene.
+pub(crate) fn arm_of(scene: &Scene) -> Arm {
     scene.robot.as_ref().expect("an arm scene").arm()
 }
 
@@ -46,14 +47,14 @@ fn arm_polyline(arm: &Arm, q: &[f64]) -> Vec<P3> {
 /// How the poses of an arm are drawn: the pixel width of 2D links (and of the legend's
 /// swatches), and whether the scene is 3D (links as capsules of their radii).
 #[derive(Debug, Clone, Copy)]
-struct PoseStyle {
+pub(crate) struct PoseStyle {
     width_px: f32,
     capsules: bool,
 }
 
 /// The items of one pose: in 3D one capsule per capsule piece, in 2D the links as wide lines
 /// and the joints as discs of the same width.
-fn pose_items(arm: &Arm, q: &[f64], color: Rgba, style: PoseStyle) -> Vec<Item> {
+pub(crate) fn pose_items(arm: &Arm, q: &[f64], color: Rgba, style: PoseStyle) -> Vec<Item> {
     if style.capsules {
         return arm
             .pieces(q)
@@ -91,7 +92,7 @@ pub const MIN_CAPSULE_PX: f64 = 3.0;
 /// The pose style of a figure: link width in pixels, the capsule's diameter at the base's
 /// scale (at least 2 px; the largest capsule's); capsules in 3D unless narrower than
 /// [`MIN_CAPSULE_PX`].
-fn pose_style(fig_area: PixelRect, scene: &Scene, arm: &Arm) -> PoseStyle {
+pub(crate) fn pose_style(fig_area: PixelRect, scene: &Scene, arm: &Arm) -> PoseStyle {
     let px_per_unit = fig_area.width() / (scene.bounds_max[0] - scene.bounds_min[0]);
     let diameter_px = 2.0 * arm.max_radius() * px_per_unit;
     PoseStyle {
@@ -209,8 +210,7 @@ fn add_poses(
     legend: &mut Vec<LegendEntry>,
 ) {
     let w = style.width_px;
-    items.extend(pose_items(arm, &scene.start, START_POSE, style));
-    items.extend(pose_items(arm, &scene.goal, GOAL_POSE, style));
+    items.extend(start_goal_items(scene, arm, style));
     legend.push(LegendEntry {
         label: "Start pose".into(),
         swatch: Swatch::Line(START_POSE, w.min(12.0)),
@@ -219,6 +219,13 @@ fn add_poses(
         label: "Goal pose".into(),
         swatch: Swatch::Line(GOAL_POSE, w.min(12.0)),
     });
+}
+
+/// The start and goal poses' items.
+pub(crate) fn start_goal_items(scene: &Scene, arm: &Arm, style: PoseStyle) -> Vec<Item> {
+    let mut items = pose_items(arm, &scene.start, START_POSE, style);
+    items.extend(pose_items(arm, &scene.goal, GOAL_POSE, style));
+    items
 }
 
 /// Every planner's end-effector trace, with the start and goal poses.
@@ -296,8 +303,8 @@ pub fn cspace_raster(scene: &Scene) -> Raster {
 pub fn cspace_figure(scene: &Scene, replay: &Replay, opts: &FigureOptions) -> Figure {
     let robot = scene.robot.as_ref().expect("an arm scene");
     let mut joint = scene.clone();
-    joint.bounds_min = robot.joint.iter().map(|j| j.min).collect();
-    joint.bounds_max = robot.joint.iter().map(|j| j.max).collect();
+    joint.bounds_min = robot.limits().iter().map(|l| l.0).collect();
+    joint.bounds_max = robot.limits().iter().map(|l| l.1).collect();
     joint.obstacles.clear();
     joint.map = None;
     joint.robot = None;

@@ -10,6 +10,7 @@
 
 pub mod budget;
 pub mod connect;
+pub mod events;
 pub mod grow;
 pub mod improved;
 pub mod informed;
@@ -24,7 +25,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point, Space};
 pub use budget::{Budget, TracePoint};
-pub use params::{KSchedule, PlannerParams};
+pub use events::{Event, EventLog, Recorder};
+pub use params::{BudgetFrom, KSchedule, PlannerParams};
 pub use registry::{
     BUILTINS, Builtin, Declared, PALETTE, PlannerId, PlannerInfo, Planners, Source, Stopping,
 };
@@ -200,13 +202,28 @@ pub fn plan<const D: usize>(
     params: &PlannerParams,
     rng: &mut impl Rng,
 ) -> PlanOutcome<D> {
+    plan_recorded(kind, world, start, goal, params, rng, &mut ())
+}
+
+/// [`plan`], telling `rec` every event of the query (see [`events`]); the outcome is the
+/// same as without a recorder.
+pub fn plan_recorded<const D: usize>(
+    kind: Builtin,
+    world: &impl Space<D>,
+    start: Point<D>,
+    goal: Point<D>,
+    params: &PlannerParams,
+    rng: &mut impl Rng,
+    rec: &mut impl Recorder<D>,
+) -> PlanOutcome<D> {
     let budget = Budget::start(params, kind.id().stopping());
+    let b = &budget;
     match kind {
         Builtin::Rrt | Builtin::Improved => {
-            grow::plan(kind, world, start, goal, params, &budget, rng)
+            grow::plan(kind, world, start, goal, params, b, rng, rec)
         }
-        Builtin::RrtConnect => connect::plan(world, start, goal, params, &budget, rng),
-        Builtin::RrtStar => star::plan(false, world, start, goal, params, &budget, rng),
-        Builtin::InformedRrtStar => star::plan(true, world, start, goal, params, &budget, rng),
+        Builtin::RrtConnect => connect::plan(world, start, goal, params, b, rng, rec),
+        Builtin::RrtStar => star::plan(false, world, start, goal, params, b, rng, rec),
+        Builtin::InformedRrtStar => star::plan(true, world, start, goal, params, b, rng, rec),
     }
 }

@@ -119,10 +119,10 @@ mod tests {
         assert_eq!(a, b, "deterministic");
         assert!(a.starts_with(b"%PDF-"));
         let text = String::from_utf8_lossy(&a);
-        assert!(text.contains("/MediaBox [0 0 252 126]"), "page size");
+        assert!(text.contains("/MediaBox[0 0 252 126]"), "page size");
         assert!(!text.contains("/CreationDate"));
         let c = svg_to_pdf(SVG, (300.0, 126.0)).unwrap();
-        assert!(String::from_utf8_lossy(&c).contains("/MediaBox [0 0 300 126]"));
+        assert!(String::from_utf8_lossy(&c).contains("/MediaBox[0 0 300 126]"));
     }
 
     #[test]

@@ -26,11 +26,13 @@ pub enum ArtifactKind {
     Report,
     /// A LaTeX or Markdown table under `tables/`.
     Table,
+    /// An animation under `animations/`.
+    Animation,
 }
 
 impl ArtifactKind {
     /// Every kind.
-    pub const ALL: [ArtifactKind; 7] = [
+    pub const ALL: [ArtifactKind; 8] = [
         ArtifactKind::Results,
         ArtifactKind::Csv,
         ArtifactKind::Summary,
@@ -38,6 +40,7 @@ impl ArtifactKind {
         ArtifactKind::Figure,
         ArtifactKind::Report,
         ArtifactKind::Table,
+        ArtifactKind::Animation,
     ];
 }
 

@@ -26,10 +26,17 @@ pub(super) fn legend<DB: DrawingBackend>(
     let row = if print { 32.0 * u } else { 40.0 * u };
     let swatch_w = if print { 32.0 * u } else { 44.0 * u };
     // As many rows as the box holds, and as many columns as the entries then need (one
-    // beside the plot; several in the strip under a narrow figure's plot).
+    // beside the plot; several in the strip under a narrow figure's plot). A screen
+    // figure's legend beside the plot keeps one column: the entries that do not fit are
+    // left out rather than crowded into a box too narrow for two.
     let n = fig.legend.len();
     let rows_fit = (((la.height() - 2.0 * pad) / row).floor() as usize).max(1);
-    let cols = n.div_ceil(rows_fit).max(1);
+    let strip = la.y0 >= fig.view.area().y1;
+    let cols = if print || strip {
+        n.div_ceil(rows_fit).max(1)
+    } else {
+        1
+    };
     let col_w = (la.width() - pad) / cols as f64 + if cols == 1 { pad } else { 0.0 };
     let max_text = col_w - 3.0 * pad - swatch_w;
     let mut size: f64 = text_px(21.0, fig, 12.0);

@@ -1,15 +1,13 @@
-//! The LaTeX tables compile (issue 19, section 3): `planfig figures` on a scene whose title
+//! The LaTeX tables compile (issue 19, section 3; part of the `print` test binary): `planfig figures` on a scene whose title
 //! holds every LaTeX special writes tables/<scene>.tex and tables/summary.tex that pdflatex
 //! sets, with the title's characters printed as typed; the same file with the title left
 //! unescaped does not compile (the control). Skipped without pdflatex unless
 //! `PLANFIG_REQUIRE_LATEX=1` (set by .ci/run).
 
-mod common;
-
 use std::path::Path;
 use std::process::Command;
 
-use common::{ok, planfig, s, tiny_scene};
+use crate::common::{ok, planfig, s, tiny_scene};
 
 const TITLE: &str = r"50% of A&B: $x_1$ #2 {set} ~tilde ^hat \back — café";
 
