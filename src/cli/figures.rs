@@ -35,8 +35,7 @@ pub struct FiguresArgs {
 /// folder before anything runs; runs, renders the figures from the recorded figure runs,
 /// builds the charts and the report, and puts the whole folder in place at once.
 pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
-    let scenes = crate::scene::load_all(&args.experiment.scenes)?;
-    let opts = args.experiment.options()?;
+    let (scenes, opts) = args.experiment.load()?;
     args.size.check(&scenes)?;
     report::tex_tables::check_names(&scenes)?;
     let sizes = args.size.choice();
