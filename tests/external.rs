@@ -188,6 +188,11 @@ const MISBEHAVING: [(&str, &str, &str); 8] = [
 /// `[[external]]` tables run misbehave.py in each of `modes` (the last makes one run, by
 /// `runs_by_planner`; the first is the baseline).
 fn misbehaving_scene(name: &str, obstacle: bool, modes: &[&str]) -> String {
+    misbehaving_scene_limited(name, obstacle, modes, 0.5)
+}
+
+/// [`misbehaving_scene`] with `max_time_s` = `limit`.
+fn misbehaving_scene_limited(name: &str, obstacle: bool, modes: &[&str], limit: f64) -> String {
     let script = root().join("tests/fixtures/external/misbehave.py");
     let mut text = format!(
         r#"
@@ -198,7 +203,7 @@ start = [10.0, 15.0]
 goal = [80.0, 80.0]
 
 [planner]
-max_time_s = 0.5
+max_time_s = {limit:?}
 
 [experiment]
 runs = 2
@@ -232,11 +237,33 @@ fn misbehaving_planners_get_their_own_status_and_the_experiment_goes_on() {
     let modes: Vec<&str> = MISBEHAVING.iter().map(|m| m.0).collect();
     let scene = tmp.path().join("misbehave.toml");
     std::fs::write(&scene, misbehaving_scene("misbehave", true, &modes)).unwrap();
+    // A 65 MiB line takes a while to write: its own scene, with a generous limit.
+    let big = tmp.path().join("big.toml");
+    std::fs::write(
+        &big,
+        misbehaving_scene_limited("big", true, &["oversize"], 30.0),
+    )
+    .unwrap();
     let out = tmp.path().join("out");
-    let run = planfig(&["run", s(&scene), "--threads", "4", "--out", s(&out)]);
+    let run = planfig(&[
+        "run",
+        s(&scene),
+        s(&big),
+        "--threads",
+        "4",
+        "--out",
+        s(&out),
+    ]);
     ok(&run);
     let err = stderr(&run);
     let res = results(&out);
+    for r in runs_of(&res, "big", "oversize") {
+        assert_eq!(r["status"], "oversize", "{r}");
+        assert!(
+            r["status_reason"].as_str().unwrap().contains("over 64 MiB"),
+            "{r}"
+        );
+    }
     for (mode, status, reason) in MISBEHAVING {
         let runs = runs_of(&res, "misbehave", mode);
         // `hang` makes one run (runs_by_planner), the others two: a crashed or killed
@@ -369,5 +396,47 @@ fn bad_declarations_are_refused_naming_the_field() {
             "{table}: {err}"
         );
         assert!(!out.exists());
+    }
+}
+
+#[test]
+fn an_arm_path_goes_through_the_certified_motion_checker() {
+    // The straight joint-space line of the shipped planar arm sweeps a link through an
+    // obstacle: refused by the arm's certified checker, while RRT-Connect solves the scene.
+    let tmp = tempfile::tempdir().unwrap();
+    let script = root().join("tests/fixtures/external/misbehave.py");
+    let mut text = std::fs::read_to_string(root().join("scenes/arm-planar-2link.toml")).unwrap();
+    text.push_str(&format!(
+        "\n[[external]]\nname = \"line\"\ncommand = [\"python3\", {:?}, \"line\"]\nstopping = \"first-solution\"\n",
+        s(&script)
+    ));
+    let scene = tmp.path().join("arm.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = tmp.path().join("out");
+    let run = planfig(&[
+        "run",
+        s(&scene),
+        "--planners",
+        "line,rrt-connect",
+        "--runs",
+        "2",
+        "--out",
+        s(&out),
+    ]);
+    ok(&run);
+    let res = results(&out);
+    let name = res["scenes"][0]["name"].as_str().unwrap().to_string();
+    for r in runs_of(&res, &name, "line") {
+        assert_eq!(r["status"], "invalid_path", "{r}");
+        assert!(
+            r["status_reason"]
+                .as_str()
+                .unwrap()
+                .contains("in collision"),
+            "{r}"
+        );
+    }
+    for r in runs_of(&res, &name, "rrt-connect") {
+        assert_eq!(r["status"], "solved", "{r}");
     }
 }

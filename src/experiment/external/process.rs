@@ -151,6 +151,7 @@ impl Process {
         if let Some(mut input) = stdin {
             std::thread::spawn(move || {
                 for (line, report) in from_planfig {
+                    let before = Instant::now();
                     if input
                         .write_all(line.as_bytes())
                         .and_then(|()| input.flush())
@@ -159,7 +160,7 @@ impl Process {
                         return;
                     }
                     if report {
-                        let _ = took.send(drained(&input));
+                        let _ = took.send(drained(&input, before));
                     }
                 }
             });
@@ -288,21 +289,25 @@ impl Drop for Process {
     }
 }
 
-/// When the pipe to the planner is empty, that is when the planner has read everything
-/// written to it (polled with `FIONREAD`; now, where that cannot be asked).
-fn drained(input: &std::process::ChildStdin) -> Instant {
+/// When the planner took what was written to its pipe (at `before`, just before the write):
+/// the last moment the pipe was seen still holding bytes, polled with `FIONREAD` (so never
+/// later than the read); `before` when it was empty at once, or where that cannot be asked.
+fn drained(input: &std::process::ChildStdin, before: Instant) -> Instant {
     use std::os::fd::AsRawFd;
     let fd = input.as_raw_fd();
     let give_up = Instant::now() + Duration::from_secs(600);
+    let mut last = before;
     loop {
+        let now = Instant::now();
         let mut queued: libc::c_int = 0;
         // SAFETY: FIONREAD writes one int, the bytes waiting in the pipe, into `queued`;
         // `fd` is the open write end of the planner's standard input, owned by `input`,
         // which outlives the call.
         let r = unsafe { libc::ioctl(fd, libc::FIONREAD, &mut queued) };
-        if r != 0 || queued == 0 || Instant::now() >= give_up {
-            return Instant::now();
+        if r != 0 || queued == 0 || now >= give_up {
+            return last;
         }
+        last = now;
         std::thread::sleep(Duration::from_micros(100));
     }
 }

@@ -242,3 +242,49 @@ pub fn parse_result(line: &[u8]) -> Result<ResultMessage, LineError> {
     }
     Ok(msg)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bare_non_finite_tokens_are_numbers_but_not_inside_strings() {
+        let m = parse_result(
+            br#"{"type":"result","success":true,"path":[[NaN,-Infinity],[1,Infinity]]}"#,
+        )
+        .expect("a result");
+        let p = m.path.expect("a path");
+        assert!(p[0][0].0.is_nan());
+        assert_eq!(p[0][1].0, f64::NEG_INFINITY);
+        assert_eq!(p[1][1].0, f64::INFINITY);
+        // A string holding the token stays a string (and is refused as a coordinate).
+        assert!(matches!(
+            parse_result(br#"{"type":"result","success":true,"path":[["NaN x"]]}"#),
+            Err(LineError::BadAnswer(_))
+        ));
+        assert_eq!(quote_non_finite(br#"{"a":"NaN \" NaN"}"#), None);
+    }
+
+    #[test]
+    fn what_is_not_a_result_is_classified() {
+        assert!(matches!(parse_result(b"hello"), Err(LineError::NotJson(_))));
+        assert!(matches!(
+            parse_result(b"[1, 2]"),
+            Err(LineError::BadAnswer(_))
+        ));
+        for bad in [
+            r#"{"type":"problem","success":true,"path":null}"#,
+            r#"{"type":"result","success":true,"path":null,"paths":[]}"#,
+            r#"{"type":"result","path":null}"#,
+            r#"{"type":"result","success":false,"path":null,"plan_time_s":-1}"#,
+            r#"{"type":"result","success":false,"path":null,"tree":{"nodes":[],"parents":[]},"trees":[]}"#,
+        ] {
+            assert!(
+                matches!(parse_result(bad.as_bytes()), Err(LineError::BadAnswer(_))),
+                "{bad}"
+            );
+        }
+        // Control: the smallest result is accepted.
+        assert!(parse_result(br#"{"type":"result","success":false,"path":null}"#).is_ok());
+    }
+}
