@@ -74,6 +74,7 @@ impl AnimateArgs {
                 width: self.size.0,
                 height: self.size.1,
                 scale: 1.0,
+                font_px: None,
             },
             fps: self.fps,
             duration_s: self.duration,

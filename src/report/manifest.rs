@@ -24,19 +24,22 @@ pub enum ArtifactKind {
     Figure,
     /// `report.html`.
     Report,
+    /// A LaTeX or Markdown table under `tables/`.
+    Table,
     /// An animation under `animations/`.
     Animation,
 }
 
 impl ArtifactKind {
     /// Every kind.
-    pub const ALL: [ArtifactKind; 7] = [
+    pub const ALL: [ArtifactKind; 8] = [
         ArtifactKind::Results,
         ArtifactKind::Csv,
         ArtifactKind::Summary,
         ArtifactKind::Chart,
         ArtifactKind::Figure,
         ArtifactKind::Report,
+        ArtifactKind::Table,
         ArtifactKind::Animation,
     ];
 }

@@ -41,6 +41,7 @@ impl Default for AnimationOptions {
                 width: 800,
                 height: 600,
                 scale: 1.0,
+                font_px: None,
             },
             fps: 25.0,
             duration_s: 12.0,
@@ -57,6 +58,7 @@ impl AnimationOptions {
                 width: 400,
                 height: 300,
                 scale: 1.0,
+                font_px: None,
             },
             fps: 8.0,
             duration_s: 3.0,
@@ -242,6 +244,7 @@ impl Animation {
             legend: s.legend.clone(),
             axis_labels: s.axis_labels.clone(),
             legend_area: s.legend_area,
+            font_px: s.font_px,
         }
     }
 
