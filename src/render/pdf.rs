@@ -38,8 +38,58 @@ fn fonts() -> Arc<usvg::fontdb::Database> {
     .clone()
 }
 
-/// Parses an SVG document with the embedded fonts.
+/// Parses an SVG document with the embedded fonts, its shapes' opacity flattened
+/// ([`flatten_opacity`]).
 fn parse(svg: &str) -> Result<usvg::Tree, RenderError> {
+    parse_exact(&flatten_opacity(svg))
+}
+
+/// The shapes whose `opacity` [`flatten_opacity`] moves onto their paint.
+const SHAPES: [&str; 8] = [
+    "polygon", "polyline", "line", "circle", "ellipse", "rect", "path", "text",
+];
+
+/// plotters writes every element's alpha as `opacity`, which usvg makes a group and krilla
+/// a transparency-group XObject: an arm figure's translucent ghost poses became 100,000 of
+/// them (38 MB, most of the conversion time). Each plotters shape paints only its fill or
+/// only its stroke, so the same alpha as `fill-opacity` and `stroke-opacity` draws the
+/// same pixels without a group; `opacity="1"` is dropped. Other elements keep theirs.
+fn flatten_opacity(svg: &str) -> std::borrow::Cow<'_, str> {
+    const ATTR: &str = " opacity=\"";
+    if !svg.contains(ATTR) {
+        return svg.into();
+    }
+    let mut out = String::with_capacity(svg.len() + svg.len() / 8);
+    let mut rest = svg;
+    while let Some(i) = rest.find(ATTR) {
+        out.push_str(&rest[..i]);
+        let after = &rest[i + ATTR.len()..];
+        let Some(end) = after.find('"') else {
+            out.push_str(&rest[i..]);
+            return out.into();
+        };
+        let value = &after[..end];
+        // Attribute values hold no '<' (plotters escapes text), so the last one opened
+        // this element.
+        let tag = out.rfind('<').map_or("", |k| &out[k + 1..]);
+        let name = tag.split(|c: char| c.is_ascii_whitespace()).next();
+        if name.is_some_and(|n| SHAPES.contains(&n)) {
+            if value != "1" {
+                out.push_str(&format!(
+                    " fill-opacity=\"{value}\" stroke-opacity=\"{value}\""
+                ));
+            }
+        } else {
+            out.push_str(&rest[i..i + ATTR.len() + end + 1]);
+        }
+        rest = &after[end + 1..];
+    }
+    out.push_str(rest);
+    out.into()
+}
+
+/// Parses an SVG document as written, with the embedded fonts.
+fn parse_exact(svg: &str) -> Result<usvg::Tree, RenderError> {
     let opts = usvg::Options {
         font_family: FAMILY.to_string(),
         fontdb: fonts(),
@@ -52,7 +102,10 @@ fn parse(svg: &str) -> Result<usvg::Tree, RenderError> {
 /// Converts an SVG document into a one-page PDF of `page_pt` points (width, height), the
 /// drawing scaled to fill the page.
 pub fn svg_to_pdf(svg: &str, page_pt: (f64, f64)) -> Result<Vec<u8>, RenderError> {
-    let tree = parse(svg)?;
+    tree_to_pdf(&parse(svg)?, page_pt)
+}
+
+fn tree_to_pdf(tree: &usvg::Tree, page_pt: (f64, f64)) -> Result<Vec<u8>, RenderError> {
     let (w, h) = (page_pt.0 as f32, page_pt.1 as f32);
     let size = Size::from_wh(w, h)
         .ok_or_else(|| RenderError::Encode(format!("empty PDF page {w}x{h} pt")))?;
@@ -67,7 +120,7 @@ pub fn svg_to_pdf(svg: &str, page_pt: (f64, f64)) -> Result<Vec<u8>, RenderError
         let mut surface = page.surface();
         surface
             .draw_svg(
-                &tree,
+                tree,
                 size,
                 SvgSettings {
                     embed_text: true,
@@ -85,7 +138,10 @@ pub fn svg_to_pdf(svg: &str, page_pt: (f64, f64)) -> Result<Vec<u8>, RenderError
 /// Rasterises an SVG document to an RGB PNG of `px` pixels (the drawing scaled to fill it)
 /// on white.
 pub fn svg_to_png(svg: &str, px: (u32, u32)) -> Result<Vec<u8>, RenderError> {
-    let tree = parse(svg)?;
+    tree_to_png(&parse(svg)?, px)
+}
+
+fn tree_to_png(tree: &usvg::Tree, px: (u32, u32)) -> Result<Vec<u8>, RenderError> {
     let mut pixmap = tiny_skia::Pixmap::new(px.0, px.1)
         .ok_or_else(|| RenderError::Encode(format!("empty image {}x{}", px.0, px.1)))?;
     pixmap.fill(tiny_skia::Color::WHITE);
@@ -93,7 +149,7 @@ pub fn svg_to_png(svg: &str, px: (u32, u32)) -> Result<Vec<u8>, RenderError> {
         px.0 as f32 / tree.size().width(),
         px.1 as f32 / tree.size().height(),
     );
-    resvg::render(&tree, ts, &mut pixmap.as_mut());
+    resvg::render(tree, ts, &mut pixmap.as_mut());
     // Opaque on white: premultiplied RGBA is the RGB itself.
     let rgb: Vec<u8> = pixmap
         .data()
@@ -132,6 +188,79 @@ mod tests {
         assert_eq!((img.width(), img.height()), (1050, 525));
         // The text is drawn: some pixel is dark.
         assert!(img.to_rgb8().pixels().any(|p| p.0[0] < 100));
+    }
+
+    /// Translucent shapes as plotters writes them: each with its alpha as `opacity`.
+    fn translucent(n: usize) -> String {
+        let mut svg = String::from(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="200" height="100" viewBox="0 0 200 100">"#,
+        );
+        for i in 0..n {
+            let x = i % 180;
+            svg.push_str(&format!(
+                r##"<polygon opacity="0.4" fill="#262626" points="{x},10 {},60 {x},90 "/><polyline fill="none" opacity="0.5" stroke="#D62728" stroke-width="2" points="{x},5 {},95 "/><circle cx="{x}" cy="50" r="4" opacity="1" fill="#1F77B4"/>"##,
+                x + 15,
+                x + 9
+            ));
+        }
+        svg.push_str("</svg>");
+        svg
+    }
+
+    #[test]
+    fn opacity_moves_onto_the_paint_and_draws_the_same() {
+        let raw = translucent(1);
+        let flat = flatten_opacity(&raw);
+        assert!(!flat.contains(" opacity="), "{flat}");
+        assert!(flat.contains(r#"<polygon fill-opacity="0.4" stroke-opacity="0.4" fill="#));
+        assert!(
+            flat.contains(r#"<circle cx="0" cy="50" r="4" fill="#),
+            "{flat}"
+        );
+        // Not a shape: kept as written.
+        let g = r#"<svg><g opacity="0.5"><rect opacity="0.5"/></g></svg>"#;
+        assert_eq!(
+            flatten_opacity(g),
+            r#"<svg><g opacity="0.5"><rect fill-opacity="0.5" stroke-opacity="0.5"/></g></svg>"#
+        );
+        // The same pixels.
+        let raw = translucent(40);
+        let a = tree_to_png(&parse_exact(&raw).unwrap(), (400, 200)).unwrap();
+        let b = svg_to_png(&raw, (400, 200)).unwrap();
+        let worst = |a: &[u8], b: &[u8]| {
+            let a = image::load_from_memory(a).unwrap().to_rgb8();
+            let b = image::load_from_memory(b).unwrap().to_rgb8();
+            a.pixels()
+                .zip(b.pixels())
+                .flat_map(|(p, q)| (0..3).map(move |c| p.0[c].abs_diff(q.0[c])))
+                .max()
+                .unwrap()
+        };
+        // A group is drawn opaque and then faded; the flat shape is drawn faded: the
+        // antialiased edges round differently by a few levels of 255.
+        assert!(
+            worst(&a, &b) <= 4,
+            "largest channel difference {}",
+            worst(&a, &b)
+        );
+        // Control: dropping the alpha instead is plainly visible.
+        let opaque = raw
+            .replace(r#"opacity="0.4""#, "")
+            .replace(r#"opacity="0.5""#, "");
+        let c = svg_to_png(&opaque, (400, 200)).unwrap();
+        assert!(worst(&a, &c) > 60, "{}", worst(&a, &c));
+    }
+
+    #[test]
+    fn translucent_shapes_make_no_groups() {
+        let svg = translucent(500);
+        let pdf = svg_to_pdf(&svg, (200.0, 100.0)).unwrap();
+        let xobjects = |b: &[u8]| String::from_utf8_lossy(b).matches("/XObject").count();
+        assert_eq!(xobjects(&pdf), 0);
+        // Control: the SVG as written gives a group per translucent shape.
+        let raw = tree_to_pdf(&parse_exact(&svg).unwrap(), (200.0, 100.0)).unwrap();
+        assert!(xobjects(&raw) >= 1000, "{}", xobjects(&raw));
+        assert!(pdf.len() * 4 < raw.len(), "{} vs {}", pdf.len(), raw.len());
     }
 
     #[test]
