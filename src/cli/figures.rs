@@ -7,10 +7,8 @@ use anyhow::Result;
 
 use super::ExperimentArgs;
 use super::print::{FormatArgs, SizeArgs};
-use crate::figure::animation::AnimationOptions;
 use crate::fsutil::OutputDir;
-use crate::render::animate::animate_results;
-use crate::render::{RendererChoice, render_results};
+use crate::render::RendererChoice;
 use crate::report::{self, ArtifactKind};
 
 /// Arguments of `planfig figures`.
@@ -46,14 +44,11 @@ pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
     let summaries = executed.summaries();
     // The report charts every run: a streamed run's records are read back for it.
     let results = executed.into_complete(out.path())?;
-    let mut figures = render_results(&mut session, &results, &sizes, &args.formats.figures())?;
-    figures.extend(animate_results(&results, &AnimationOptions::report())?);
-    artifacts.extend(report::figure_artifacts(&figures));
-    artifacts.extend(report::report_artifacts(
+    artifacts.extend(super::report::figures_and_report(
+        &mut session,
         &results,
-        &figures,
         &sizes,
-        &args.formats.charts(),
+        &args.formats,
     )?);
     let manifest = report::write_generation(out.path(), &artifacts, &ArtifactKind::ALL)?;
     out.commit()?;

@@ -8,12 +8,13 @@ use std::process::ExitCode;
 use anyhow::Result;
 
 use super::print::{FormatArgs, SizeArgs};
+use crate::experiment::Results;
 use crate::experiment::output;
 use crate::figure::animation::AnimationOptions;
 use crate::fsutil::OutputDir;
 use crate::render::animate::animate_results;
-use crate::render::{RendererChoice, render_results};
-use crate::report::{self, ArtifactKind, Manifest};
+use crate::render::{RendererChoice, Session, SizeChoice, render_results};
+use crate::report::{self, Artifact, ArtifactKind, Manifest};
 
 /// Arguments of `planfig report`.
 #[derive(Debug, clap::Args)]
@@ -63,6 +64,26 @@ pub fn announce(dir: &Path, manifest: &Manifest, renderer: &str) {
     );
 }
 
+/// Renders the figures and animations of `results` and builds the charts, tables and the
+/// report page around them: the artifacts `figures` and `report` both write.
+pub(super) fn figures_and_report(
+    session: &mut Session,
+    results: &Results,
+    sizes: &SizeChoice,
+    formats: &FormatArgs,
+) -> Result<Vec<Artifact>> {
+    let mut figures = render_results(session, results, sizes, &formats.figures())?;
+    figures.extend(animate_results(results, &AnimationOptions::report())?);
+    let mut artifacts = report::figure_artifacts(&figures);
+    artifacts.extend(report::report_artifacts(
+        results,
+        &figures,
+        sizes,
+        &formats.charts(),
+    )?);
+    Ok(artifacts)
+}
+
 /// `planfig report`.
 pub fn report(args: &ReportArgs) -> Result<ExitCode> {
     let results = output::read_results(&args.results)?;
@@ -71,15 +92,7 @@ pub fn report(args: &ReportArgs) -> Result<ExitCode> {
     let mut session = super::open_session(args.renderer)?;
     let dir = args.out_dir();
     let out = OutputDir::begin(&dir)?;
-    let mut figures = render_results(&mut session, &results, &sizes, &args.formats.figures())?;
-    figures.extend(animate_results(&results, &AnimationOptions::report())?);
-    let mut artifacts = report::figure_artifacts(&figures);
-    artifacts.extend(report::report_artifacts(
-        &results,
-        &figures,
-        &sizes,
-        &args.formats.charts(),
-    )?);
+    let mut artifacts = figures_and_report(&mut session, &results, &sizes, &args.formats)?;
     artifacts.extend(report::comparison_artifacts(&results)?);
     let manifest = report::write_generation(
         out.path(),
