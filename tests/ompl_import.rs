@@ -151,10 +151,39 @@ fn assert_matches(logs: &[PathBuf], db: &Path) {
         assert_eq!(l.planner, s.planner);
         assert_eq!(l.runs, s.runs, "{} {}", l.experiment, l.planner);
         assert_eq!(l.successes, s.successes, "{} {}", l.experiment, l.planner);
-        assert_eq!(l.times, s.times, "{} {}", l.experiment, l.planner);
-        assert_eq!(median(&l.times), median(&s.times));
+        assert!(
+            within_an_ulp(&l.times, &s.times),
+            "{} {}: {:?} vs {:?}",
+            l.experiment,
+            l.planner,
+            l.times,
+            s.times
+        );
+        assert!(within_an_ulp(&[median(&l.times)], &[median(&s.times)]));
         assert_eq!(l.progress_samples, s.progress_samples);
     }
+}
+
+/// The same numbers, each up to one unit in the last place. OMPL's script hands SQLite the
+/// log's text ("0.111061") for a REAL column, and SQLite's own text-to-real conversion is not
+/// always correctly rounded (3.40 stores 0.11106099999999999, one ulp off), while planfig parses
+/// the log's text correctly rounded. Any real difference (a changed time) is far above one ulp.
+fn within_an_ulp(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(x, y)| {
+            x == y || (x.signum() == y.signum() && x.to_bits().abs_diff(y.to_bits()) <= 1)
+        })
+}
+
+#[test]
+fn one_ulp_is_forgiven_and_two_are_not() {
+    let x = 0.111061_f64;
+    let up = f64::from_bits(x.to_bits() + 1);
+    let two = f64::from_bits(x.to_bits() + 2);
+    assert!(within_an_ulp(&[x], &[up]));
+    assert!(!within_an_ulp(&[x], &[two]));
+    assert!(!within_an_ulp(&[x], &[x, x]));
+    assert_eq!(0.11106099999999999_f64.to_bits().abs_diff(x.to_bits()), 1);
 }
 
 pub fn fixture_logs(dir: &Path) -> Vec<PathBuf> {
