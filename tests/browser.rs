@@ -2,11 +2,17 @@
 //! above zero), the page must fetch nothing and must not overflow a phone-sized viewport,
 //! and a screenshot is taken (kept under `target/browser-shots/` for a human to look at).
 //!
+//! A second test drives Chromium over DevTools (`browser/cdp.rs`) to screenshot the report's
+//! animation at two real times and see it change.
+//!
 //! Skipped (with a message) when Chromium is not on PATH, unless `PLANFIG_REQUIRE_BROWSER=1`.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
+
+#[path = "browser/cdp.rs"]
+mod cdp;
 
 /// Appended to a test-only copy of the report (the report itself has no JavaScript):
 /// after load, writes every image's natural size, every fetched non-data resource, and the
@@ -266,28 +272,54 @@ fn report_renders_in_chromium() {
     );
 }
 
-/// A screenshot of `page` (a file URL with an optional fragment) after `ms` milliseconds of
-/// virtual time.
-fn shot_at(bin: &Path, tmp: &Path, url: &str, ms: u32, name: &str) -> image::RgbImage {
-    let shot = tmp.join(format!("{name}.png"));
-    chromium(
-        bin,
-        &tmp.join(format!("profile-{name}")),
-        &[
-            format!("--screenshot={}", shot.display()),
-            "--window-size=1280,1100".into(),
-            format!("--virtual-time-budget={ms}"),
-        ],
-        url,
-    );
-    image::open(&shot).expect("screenshot decodes").to_rgb8()
+/// The animation's rectangle on the page (document coordinates), scrolled into view.
+const ANIMATION_RECT: &str = "(function () {
+  var im = [].slice.call(document.images).filter(function (i) { return /: animation$/.test(i.alt); })[0];
+  im.scrollIntoView();
+  var r = im.getBoundingClientRect();
+  return [r.left + scrollX, r.top + scrollY, r.width, r.height];
+})()";
+
+/// Opens `url` in a fresh Chromium and screenshots its animation's rectangle every 200 ms
+/// of real time, for `window` or until a screenshot differs from the first in more than
+/// `enough` pixels. Returns the most pixels any screenshot differed from the first in and
+/// the real time between the first screenshot and that one.
+fn watch(
+    bin: &Path,
+    profile: &Path,
+    url: &str,
+    window: Duration,
+    enough: usize,
+) -> (usize, Duration) {
+    let mut browser = cdp::Browser::start(bin, profile, "1280,1100");
+    browser.open(url);
+    let rect: Vec<f64> = serde_json::from_value(browser.eval(ANIMATION_RECT)).unwrap();
+    let rect: [f64; 4] = rect.try_into().unwrap();
+    assert!(rect[2] > 100.0 && rect[3] > 75.0, "animation box {rect:?}");
+    let first = browser.screenshot(rect);
+    let start = Instant::now();
+    let mut most = (0, Duration::ZERO);
+    while start.elapsed() < window && most.0 <= enough {
+        std::thread::sleep(Duration::from_millis(200));
+        let shot = browser.screenshot(rect);
+        let at = start.elapsed();
+        assert_eq!(shot.dimensions(), first.dimensions());
+        let changed = first
+            .pixels()
+            .zip(shot.pixels())
+            .filter(|(a, b)| a != b)
+            .count();
+        if changed > most.0 {
+            most = (changed, at);
+        }
+    }
+    most
 }
 
-/// The report's animations play: two screenshots of the first scene's figures, taken at
-/// different times, differ. Control: the same report with every animation replaced by its
-/// still figure gives two equal screenshots.
+/// The report's animations play: screenshots of the animation's box, taken over DevTools
+/// at different real times, differ in a large part of it. Control: the same report with
+/// the animation replaced by a still PNG of its own first frame never changes.
 #[test]
-#[ignore = "after the stats merge the report's image order changed and the two screenshots differ in only ~257 pixels (threshold 500); to be fixed next stop"]
 fn report_animations_play_in_chromium() {
     let Some(bin) = find_chromium() else {
         if std::env::var("PLANFIG_REQUIRE_BROWSER").as_deref() == Ok("1") {
@@ -314,45 +346,57 @@ fn report_animations_play_in_chromium() {
     let report = dir.join("report.html");
     let html = std::fs::read_to_string(&report).unwrap();
     assert_eq!(html.matches(": animation\"").count(), 1);
-    let url = format!("file://{}#scene-paper-2d", report.display());
-    let early = shot_at(&bin, tmp.path(), &url, 300, "early");
-    let late = shot_at(&bin, tmp.path(), &url, 2600, "late");
-    let changed = early
-        .pixels()
-        .zip(late.pixels())
-        .filter(|(a, b)| a != b)
-        .count();
-    assert!(
-        changed > 500,
-        "the animation did not change ({changed} pixels differ)"
-    );
 
-    // Control: the animation's bytes replaced by a still PNG of the same size.
-    let still = image::RgbImage::from_pixel(400, 300, image::Rgb([200, 200, 200]));
+    // The box is drawn at about 350 × 260 px; between its first frame and the final figure
+    // about 2,000 pixels differ (the tree, raw path and B-spline are thin lines), so
+    // wherever in the loop the first screenshot falls, some later one differs from it in at
+    // least about 1,000 (triangle inequality); 500 leaves a margin.
+    let enough = 500;
+    let url = format!("file://{}", report.display());
+    let (changed, after) = watch(
+        &bin,
+        &tmp.path().join("profile-play"),
+        &url,
+        Duration::from_secs(30),
+        enough,
+    );
+    println!("animation: {changed} pixels changed after {after:?}");
+    assert!(
+        changed > enough,
+        "the animation did not change within 30 s ({changed} pixels differ)"
+    );
+    assert!(after > Duration::ZERO);
+
+    // Control: the animation's bytes replaced by a still PNG of its first frame.
+    let anim = std::fs::read(dir.join("animations/paper-2d-improved.png")).unwrap();
+    let decoder = image::codecs::png::PngDecoder::new(std::io::Cursor::new(&anim)).unwrap();
+    let frames = image::AnimationDecoder::into_frames(decoder.apng().unwrap());
+    let first = frames.take(1).next().unwrap().unwrap().into_buffer();
     let mut png = Vec::new();
-    still
+    first
         .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
         .unwrap();
     use base64::Engine;
     let b64 = |b: &[u8]| base64::engine::general_purpose::STANDARD.encode(b);
-    let start = html.find("data:image/png;base64,").unwrap();
-    // The animation is the second image of the scene (after the planner's still figure).
-    let anim_at = html[start + 1..]
-        .find("data:image/png;base64,")
-        .map(|i| start + 1 + i)
-        .unwrap();
-    let anim_end = anim_at + html[anim_at..].find('"').unwrap();
-    let frozen = format!(
-        "{}data:image/png;base64,{}{}",
-        &html[..anim_at],
-        b64(&png),
-        &html[anim_end..]
+    let anim_b64 = format!("data:image/png;base64,{}\"", b64(&anim));
+    assert_eq!(
+        html.matches(&anim_b64).count(),
+        1,
+        "the report embeds the file"
     );
+    let frozen = html.replace(&anim_b64, &format!("data:image/png;base64,{}\"", b64(&png)));
     let page = tmp.path().join("frozen.html");
     std::fs::write(&page, frozen).unwrap();
-    let url = format!("file://{}#scene-paper-2d", page.display());
-    let a = shot_at(&bin, tmp.path(), &url, 300, "frozen-early");
-    let b = shot_at(&bin, tmp.path(), &url, 2600, "frozen-late");
-    let same = a.pixels().zip(b.pixels()).filter(|(x, y)| x != y).count();
-    assert_eq!(same, 0, "control: a still page changed between screenshots");
+    let window = (after + Duration::from_secs(1)).max(Duration::from_secs(4));
+    let (still, _) = watch(
+        &bin,
+        &tmp.path().join("profile-still"),
+        &format!("file://{}", page.display()),
+        window,
+        0,
+    );
+    assert_eq!(
+        still, 0,
+        "control: a still image changed between screenshots"
+    );
 }
