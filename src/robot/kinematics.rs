@@ -72,6 +72,17 @@ impl Arm {
     /// The joint frames, capsule pieces and tool frame at `q`, into `pose` (its buffers
     /// reused).
     pub fn pose_into(&self, q: &[f64], pose: &mut Pose) {
+        let (r, p) = self.frames_into(q, pose);
+        let t = &self.tool;
+        pose.tool = Iso::from_parts(
+            (p + r * t.translation.vector).into(),
+            nalgebra::Rotation3::from_matrix_unchecked(r * t.rotation.matrix()),
+        );
+    }
+
+    /// [`Arm::pose_into`] without the tool frame (left as it was): the joint frames and
+    /// capsule pieces, what the collision checks need. Returns the last body's frame.
+    pub(crate) fn frames_into(&self, q: &[f64], pose: &mut Pose) -> (Matrix3<f64>, V3) {
         pose.origins.clear();
         pose.axes.clear();
         pose.pieces.clear();
@@ -96,11 +107,7 @@ impl Arm {
                 &mut pose.pieces,
             );
         }
-        let t = &self.tool;
-        pose.tool = Iso::from_parts(
-            (p + r * t.translation.vector).into(),
-            nalgebra::Rotation3::from_matrix_unchecked(r * t.rotation.matrix()),
-        );
+        (r, p)
     }
 
     /// The pose at `q` ([`Arm::pose_into`]).
@@ -178,12 +185,14 @@ impl Arm {
 
 /// The capsules of body `body`, whose frame is `(r, p)`, into `out`.
 fn place(capsules: &[Capsule], body: usize, r: &Matrix3<f64>, p: &V3, out: &mut Pieces) {
-    out.extend(capsules.iter().map(|c| Piece {
-        a: r * c.a + p,
-        b: r * c.b + p,
-        radius: c.radius,
-        body,
-    }));
+    for c in capsules {
+        out.push(Piece {
+            a: r * c.a + p,
+            b: r * c.b + p,
+            radius: c.radius,
+            body,
+        });
+    }
 }
 
 #[cfg(test)]

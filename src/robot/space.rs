@@ -98,6 +98,8 @@ pub struct ArmSpace<const N: usize> {
     self_pairs: Vec<(usize, usize)>,
     /// Rounding margin of every certified comparison, in workspace units.
     margin: f64,
+    /// How many distances a configuration has ([`ArmSpace::gaps`]' numbering).
+    gap_count: usize,
 }
 
 impl<const N: usize> ArmSpace<N> {
@@ -125,7 +127,8 @@ impl<const N: usize> ArmSpace<N> {
         let revolute = std::array::from_fn(|k| arm.joints[k].kind == JointKind::Revolute);
         let self_pairs = arm.self_pairs();
         let scale = bounds.0.amax().max(bounds.1.amax()) + r[0][N - 1];
-        let inflated = obstacles.iter().map(|o| o.inflated(clearance)).collect();
+        let inflated: Vec<_> = obstacles.iter().map(|o| o.inflated(clearance)).collect();
+        let gap_count = arm.capsules().count() * (1 + inflated.len()) + self_pairs.len();
         ArmSpace {
             arm,
             lower,
@@ -138,6 +141,7 @@ impl<const N: usize> ArmSpace<N> {
             revolute,
             self_pairs,
             margin: 1e-9 * (1.0 + scale),
+            gap_count,
         }
     }
 
@@ -154,8 +158,8 @@ impl<const N: usize> ArmSpace<N> {
         // Any positive distance will do: a gap whose lower bound clears the rounding margin
         // needs no exact distance.
         let mut pose = Pose::default();
-        self.arm.pose_into(q.as_slice(), &mut pose);
-        self.gaps(&pose.pieces, |_| self.margin, |_, _| {})
+        self.arm.frames_into(q.as_slice(), &mut pose);
+        self.gaps(&pose.pieces, |_| true, |_| self.margin, |_, _, _| {})
     }
 
     /// The capsule pieces at `q`.
@@ -168,11 +172,14 @@ impl<const N: usize> ArmSpace<N> {
         self.arm.end_effector(q.as_slice())
     }
 
-    /// Visits every distance of a configuration's capsule `pieces`: each piece's slack to
-    /// the bounds (per checked axis and end point) and distance to each inflated obstacle,
-    /// then the distance of each self-collision pair (radii subtracted).
-    /// Stops at the first that makes the configuration invalid (a negative slack, a distance
-    /// of zero or less) and says why.
+    /// Visits every distance of a configuration's capsule `pieces` that `live` takes (by its
+    /// number: piece `i`'s bounds are `i`, its distance to inflated obstacle `k` is
+    /// `P + i·K + k` for `P` pieces and `K` obstacles, self-collision pair `n` is
+    /// `P·(1 + K) + n`; [`ArmSpace::gap_count`] in all): each piece's slack to the bounds
+    /// (per checked axis and end point) and distance to each inflated obstacle, then the
+    /// distance of each self-collision pair (radii subtracted). Stops at the first that
+    /// makes the configuration invalid (a negative slack, a distance of zero or less) and
+    /// says why.
     ///
     /// A distance that is certainly larger than `enough(gap)` does not matter to the caller
     /// and is skipped: its cheap lower bound (the distance from the piece's midpoint less its
@@ -181,9 +188,11 @@ impl<const N: usize> ArmSpace<N> {
     fn gaps(
         &self,
         pieces: &Pieces,
+        live: impl Fn(usize) -> bool,
         enough: impl Fn(Gap) -> f64,
-        mut visit: impl FnMut(Gap, f64),
+        mut visit: impl FnMut(Gap, usize, f64),
     ) -> Option<Collision> {
+        let (np, no) = (pieces.len(), self.inflated.len());
         // A fixed array rather than a collected vector: at most MAX_CAPSULES pieces.
         let mut mids = [(V3::zeros(), 0.0); MAX_CAPSULES];
         for (m, p) in mids.iter_mut().zip(pieces) {
@@ -191,21 +200,36 @@ impl<const N: usize> ArmSpace<N> {
         }
         for (i, p) in pieces.iter().enumerate() {
             let r = p.radius;
-            for axis in 0..self.axes {
-                for x in [p.a, p.b] {
-                    let slack =
-                        (x[axis] - self.bounds.0[axis]).min(self.bounds.1[axis] - x[axis]) - r;
-                    if slack < 0.0 || slack.is_nan() {
-                        return Some(Collision::Bounds { link: p.body });
+            if live(i) {
+                for axis in 0..self.axes {
+                    for x in [p.a, p.b] {
+                        let slack =
+                            (x[axis] - self.bounds.0[axis]).min(self.bounds.1[axis] - x[axis]) - r;
+                        if slack < 0.0 || slack.is_nan() {
+                            return Some(Collision::Bounds { link: p.body });
+                        }
+                        visit(Gap::Piece(i), i, slack);
                     }
-                    visit(Gap::Piece(i), slack);
                 }
             }
             let (mid, half) = mids[i];
-            let skip = enough(Gap::Piece(i)) + half + r;
+            let mut skip = None;
             for (k, o) in self.inflated.iter().enumerate() {
+                let id = np + i * no + k;
+                if !live(id) {
+                    continue;
+                }
+                let skip = *skip.get_or_insert_with(|| enough(Gap::Piece(i)) + half + r);
                 if o.distance(&mid) > skip {
                     continue;
+                }
+                // A box's distance to the segment's bounding box, never above the exact one.
+                if let Obstacle::Box { min, max } = o {
+                    let (lo, hi) = (p.a.inf(&p.b), p.a.sup(&p.b));
+                    let gap = (min - hi).sup(&(lo - max)).sup(&V3::zeros());
+                    if gap.norm() > skip - half {
+                        continue;
+                    }
                 }
                 let d = o.segment_distance(&p.a, &p.b) - r;
                 if d <= 0.0 || d.is_nan() {
@@ -214,10 +238,14 @@ impl<const N: usize> ArmSpace<N> {
                         obstacle: k,
                     });
                 }
-                visit(Gap::Piece(i), d);
+                visit(Gap::Piece(i), id, d);
             }
         }
-        for &(i, j) in &self.self_pairs {
+        for (n, &(i, j)) in self.self_pairs.iter().enumerate() {
+            let id = np * (1 + no) + n;
+            if !live(id) {
+                continue;
+            }
             let (p, o) = (&pieces[i], &pieces[j]);
             let ((ci, hi), (cj, hj)) = (mids[i], mids[j]);
             let r = p.radius + o.radius;
@@ -231,7 +259,7 @@ impl<const N: usize> ArmSpace<N> {
                     other: o.body,
                 });
             }
-            visit(Gap::Pair(i, j), d);
+            visit(Gap::Pair(i, j), id, d);
         }
         None
     }

@@ -2,7 +2,10 @@
 //! module above, the largest certified interval around a configuration, and the covering
 //! of the motion by such intervals.
 
+use std::cell::Cell;
 use std::collections::VecDeque;
+
+use smallvec::{SmallVec, smallvec};
 
 use super::{ArmSpace, FLOOR_RAD, Gap, MAX_CERTIFY_STEPS, MAX_PROBE_LEVELS, PROBE_SPACING_RAD};
 use crate::geometry::{Point, Space};
@@ -90,22 +93,34 @@ impl<const N: usize> ArmSpace<N> {
     /// `i < j`, the joints up to `i` carry both rigidly: the bounds of the motion of link
     /// `j` relative to link `i` take only the joints between them (in `B_(i+1)`'s frame,
     /// where piece `i` is still).
+    ///
+    /// Only the distances that `live` takes are looked at ([`ArmSpace::gaps`]' numbering);
+    /// `seen` is told the fraction each visited distance allows (all fractions multiplied by
+    /// `scale`, see [`Self::certify_motion_scaled`]).
+    #[allow(clippy::too_many_arguments)]
     fn safe_fraction(
         &self,
         q: &Point<N>,
         need: f64,
         dq: &Point<N>,
         growth: &Growth<N>,
+        live: impl Fn(usize) -> bool,
+        mut seen: impl FnMut(usize, f64),
+        scale: f64,
     ) -> Option<f64> {
         let mut pose = Pose::default();
-        self.arm.pose_into(q.as_slice(), &mut pose);
+        self.arm.frames_into(q.as_slice(), &mut pose);
         let (o, z, pieces) = (pose.origins.as_slice(), pose.axes.as_slice(), &pose.pieces);
         let m = self.margin;
         let twists = Twists::new(o, z, dq, &self.revolute);
-        let mut lin = [0.0; MAX_CAPSULES];
-        for (l, p) in lin.iter_mut().zip(pieces) {
-            *l = twists.speed(0, p);
-        }
+        // Each piece's speed, computed when one of its distances is first looked at.
+        let lin: [Cell<f64>; MAX_CAPSULES] = std::array::from_fn(|_| Cell::new(f64::NAN));
+        let lin = |i: usize| {
+            if lin[i].get().is_nan() {
+                lin[i].set(twists.speed(0, &pieces[i]));
+            }
+            lin[i].get()
+        };
         // The largest δ with δ·p + δ²·q/2 <= d − m.
         let solve = |d: f64, p: f64, q: f64| -> f64 {
             let room = d - m;
@@ -132,7 +147,7 @@ impl<const N: usize> ArmSpace<N> {
         let rates = |gap: Gap| -> (f64, f64) {
             match (gap, moving(gap)) {
                 (_, None) => (0.0, 0.0),
-                (Gap::Piece(i), Some((p, _))) => (lin[i], growth.acc[0][p.body - 1]),
+                (Gap::Piece(i), Some((p, _))) => (lin(i), growth.acc[0][p.body - 1]),
                 (Gap::Pair(..), Some((p, lo))) => (twists.speed(lo, p), growth.acc[lo][p.body - 1]),
             }
         };
@@ -143,7 +158,7 @@ impl<const N: usize> ArmSpace<N> {
             need * p + 0.5 * need * need * q + m
         };
         let mut frac = f64::INFINITY;
-        let invalid = self.gaps(pieces, enough, |gap, d| {
+        let invalid = self.gaps(pieces, live, enough, |gap, id, d| {
             let (p, q) = rates(gap);
             let mut f = solve(d, p, q);
             if f < need
@@ -153,12 +168,13 @@ impl<const N: usize> ArmSpace<N> {
                 let (p, q) = (p, growth.quad[lo][piece.body - 1]);
                 f = f.max(solve(d, p, q));
             }
+            seen(id, f * scale);
             frac = frac.min(f);
         });
         if invalid.is_some() {
             return None;
         }
-        Some(frac)
+        Some(frac * scale)
     }
 
     /// The second bound's speed of piece `p` relative to body `lo`: `Σ_{lo≤k<b} |dq_k| ρ_k`
@@ -226,6 +242,13 @@ impl<const N: usize> ArmSpace<N> {
     /// motion is invalid when an evaluated configuration is invalid (a definite answer),
     /// when a certified half-width is shorter than [`FLOOR_RAD`], or after
     /// [`MAX_CERTIFY_STEPS`] evaluations.
+    ///
+    /// Each distance (a piece's bounds, a piece and an obstacle, a self-collision pair) is
+    /// certified on its own as well: one that the evaluation at `b` lets through the whole
+    /// motion (a fraction of 1 or more), or that the evaluations at `b` and `a` together
+    /// cover (fractions adding up to 1 or more), stays clear over all of it, so the probes
+    /// and the later evaluations skip it (obstacles far from the motion's swept pieces are
+    /// culled after one evaluation).
     pub fn certify_motion(&self, a: &Point<N>, b: &Point<N>) -> (bool, usize) {
         self.certify_motion_scaled(a, b, 1.0)
     }
@@ -241,41 +264,66 @@ impl<const N: usize> ArmSpace<N> {
         let dq = b - a;
         let len = dq.norm();
         let growth = self.growth(&dq);
-        let eval = |s: f64, need: f64| {
-            self.safe_fraction(&(a + dq * s), need, &dq, &growth)
-                .map(|d| d * scale)
-        };
+        let at = |s: f64| a + dq * s;
+        // Per distance, the fraction the evaluation at `b` allows (infinite: skipped there,
+        // so at least 1).
+        let mut from_b_each: SmallVec<[f64; 128]> = smallvec![f64::INFINITY; self.gap_count];
         let mut steps = 1;
-        let Some(from_b) = eval(1.0, 1.0) else {
+        let Some(from_b) = self.safe_fraction(
+            &at(1.0),
+            1.0,
+            &dq,
+            &growth,
+            |_| true,
+            |id, f| from_b_each[id] = from_b_each[id].min(f),
+            scale,
+        ) else {
             return (false, steps);
         };
         if from_b >= 1.0 {
             return (true, steps);
         }
         // A long motion is most often blocked (RRT*'s neighbours, shortcuts): look for a
-        // colliding configuration at dyadic points first. A colliding configuration is a
-        // definite answer.
+        // colliding configuration at dyadic points first, among the distances that may
+        // close. A colliding configuration is a definite answer.
         let probes = (len / PROBE_SPACING_RAD).ceil() as usize;
         if probes >= 2 {
             let levels = probes
                 .next_power_of_two()
                 .trailing_zeros()
                 .min(MAX_PROBE_LEVELS);
+            let mut pose = Pose::default();
             for level in 1..=levels {
                 let n = 1u32 << level;
                 for i in (1..n).step_by(2) {
                     steps += 1;
-                    let t = f64::from(i) / f64::from(n);
-                    if self.collision(&(a + dq * t)).is_some() {
+                    self.arm
+                        .frames_into(at(f64::from(i) / f64::from(n)).as_slice(), &mut pose);
+                    let live = |id: usize| from_b_each[id] < 1.0;
+                    if self
+                        .gaps(&pose.pieces, live, |_| self.margin, |_, _, _| {})
+                        .is_some()
+                    {
                         return (false, steps);
                     }
                 }
             }
         }
         steps += 1;
-        let Some(from_a) = eval(0.0, 1.0 - from_b) else {
+        let mut from_a_each: SmallVec<[f64; 128]> = smallvec![f64::INFINITY; self.gap_count];
+        let Some(from_a) = self.safe_fraction(
+            a,
+            1.0 - from_b,
+            &dq,
+            &growth,
+            |id| from_b_each[id] < 1.0,
+            |id, f| from_a_each[id] = from_a_each[id].min(f),
+            scale,
+        ) else {
             return (false, steps);
         };
+        // The distances that neither end's evaluation covers over the whole motion.
+        let live = |id: usize| from_a_each[id] + from_b_each[id] < 1.0;
         let mut gaps: VecDeque<(f64, f64)> = VecDeque::new();
         if from_a + from_b < 1.0 {
             gaps.push_back((from_a, 1.0 - from_b));
@@ -286,7 +334,9 @@ impl<const N: usize> ArmSpace<N> {
                 return (false, steps);
             }
             let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
-            let Some(delta) = eval(mid, half) else {
+            let Some(delta) =
+                self.safe_fraction(&at(mid), half, &dq, &growth, live, |_, _| {}, scale)
+            else {
                 return (false, steps);
             };
             if delta >= half {
