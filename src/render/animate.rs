@@ -12,8 +12,9 @@ use std::sync::mpsc::sync_channel;
 use anyhow::Context;
 use image::RgbImage;
 
+use super::Format;
 use super::compose::{
-    FigureFile, Format, RenderedFigure, RendererInfo, Session, overlay_rgb, underlay_rgb,
+    FigureFile, RenderedFigure, RendererInfo, Session, overlay_rgb, underlay_rgb,
 };
 use super::{RenderError, apng};
 use crate::figure::Figure;
