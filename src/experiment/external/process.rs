@@ -8,6 +8,7 @@ use std::collections::VecDeque;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, SyncSender, channel, sync_channel};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -49,10 +50,15 @@ pub struct Process {
     /// No problem was sent yet.
     fresh: bool,
     lines: Receiver<Read1>,
+    /// Set by the reader when bytes followed a line it read since the last problem.
+    more: Arc<AtomicBool>,
     stderr: Arc<Mutex<VecDeque<String>>>,
 }
 
-fn read_lines(out: impl Read, tx: SyncSender<Read1>) {
+/// Reads standard output line by line into `tx`. Before it hands a line over, it sets `more`
+/// when the planner had already written bytes after it (read with it into the buffer);
+/// [`Process::send`] clears it.
+fn read_lines(out: impl Read, tx: SyncSender<Read1>, more: Arc<AtomicBool>) {
     let mut reader = BufReader::with_capacity(1 << 16, out);
     loop {
         let mut line = Vec::new();
@@ -86,6 +92,9 @@ fn read_lines(out: impl Read, tx: SyncSender<Read1>) {
             Ok(_) => Read1::Line(line),
         };
         let end = matches!(msg, Read1::Eof | Read1::Error(_));
+        if !reader.buffer().is_empty() {
+            more.store(true, Ordering::SeqCst);
+        }
         if tx.send(msg).is_err() || end {
             return;
         }
@@ -136,11 +145,13 @@ impl Process {
         let (stdin, stdout, stderr) =
             (child.stdin.take(), child.stdout.take(), child.stderr.take());
         let (tx, lines) = sync_channel(1);
+        let more = Arc::new(AtomicBool::new(false));
         let tail = Arc::new(Mutex::new(VecDeque::new()));
         // The threads end when the pipes close (they are not joined: a grandchild that
         // escaped the group could hold a pipe open).
         if let Some(out) = stdout {
-            std::thread::spawn(move || read_lines(out, tx));
+            let m = Arc::clone(&more);
+            std::thread::spawn(move || read_lines(out, tx, m));
         }
         if let Some(err) = stderr {
             let t = Arc::clone(&tail);
@@ -172,6 +183,7 @@ impl Process {
             taken,
             fresh: true,
             lines,
+            more,
             stderr: tail,
         })
     }
@@ -180,6 +192,7 @@ impl Process {
     /// Returns at once; the time the problem is taken from is [`Process::started`].
     pub fn send(&mut self, line: String) -> bool {
         let report = std::mem::take(&mut self.fresh);
+        self.more.store(false, Ordering::SeqCst);
         match &self.stdin {
             Some(s) => s.send((line, report)).is_ok(),
             None => false,
@@ -190,7 +203,8 @@ impl Process {
     /// already running; for a new one, when it has read the line off its standard input
     /// (so that its start-up is not counted), waiting until `deadline`. `None` when it
     /// did not read it by then (it may still be starting); a process that exits meanwhile
-    /// gives `sent` (its answer then says what happened).
+    /// gives the time it was seen gone (its answer then says what happened: timed from
+    /// there, so that a slow start-up cannot turn its exit into a timeout).
     pub fn started(&mut self, sent: Instant, first: bool, deadline: Instant) -> Option<Instant> {
         if !first {
             return Some(sent);
@@ -198,16 +212,25 @@ impl Process {
         loop {
             match self.taken.recv_timeout(Duration::from_millis(2)) {
                 Ok(t) => return Some(t),
-                Err(RecvTimeoutError::Disconnected) => return Some(sent),
+                Err(RecvTimeoutError::Disconnected) => return Some(Instant::now()),
                 Err(RecvTimeoutError::Timeout) => {}
             }
             if self.wait_exit(Duration::ZERO).is_some() {
-                return Some(sent);
+                return Some(Instant::now());
             }
             if Instant::now() >= deadline {
                 return None;
             }
         }
+    }
+
+    /// Whether the planner wrote more than its answers, between problems (it is then out
+    /// of step with planfig: its next line would be taken as the next problem's answer).
+    /// Output written with an answer, or read since, is seen; output still on its way when
+    /// this is asked is not.
+    pub fn wrote_unasked(&self) -> bool {
+        self.more.load(Ordering::SeqCst)
+            || matches!(self.lines.try_recv(), Ok(Read1::Line(_) | Read1::Oversize))
     }
 
     /// Whether no problem was sent to the process yet.
@@ -295,7 +318,8 @@ impl Drop for Process {
 fn drained(input: &std::process::ChildStdin, before: Instant) -> Instant {
     use std::os::fd::AsRawFd;
     let fd = input.as_raw_fd();
-    let give_up = Instant::now() + Duration::from_secs(600);
+    // Past the start-up limit nobody waits for the answer any more.
+    let give_up = Instant::now() + 2 * super::START_LIMIT;
     let mut last = before;
     loop {
         let now = Instant::now();
@@ -305,6 +329,18 @@ fn drained(input: &std::process::ChildStdin, before: Instant) -> Instant {
         // which outlives the call.
         let r = unsafe { libc::ioctl(fd, libc::FIONREAD, &mut queued) };
         if r != 0 || queued == 0 || now >= give_up {
+            return last;
+        }
+        // A pipe whose reader is gone (the planner exited) reports an error: stop.
+        let mut p = libc::pollfd {
+            fd,
+            events: libc::POLLOUT,
+            revents: 0,
+        };
+        // SAFETY: poll(2) reads and writes the one `pollfd` given, for the open `fd`, and
+        // returns at once (timeout 0).
+        let polled = unsafe { libc::poll(&mut p, 1, 0) };
+        if polled < 0 || p.revents & (libc::POLLERR | libc::POLLHUP) != 0 {
             return last;
         }
         last = now;
