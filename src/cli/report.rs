@@ -12,8 +12,8 @@ use crate::experiment::Results;
 use crate::experiment::output;
 use crate::figure::animation::AnimationOptions;
 use crate::fsutil::OutputDir;
-use crate::render::animate::animate_results;
-use crate::render::{RendererChoice, Session, SizeChoice, render_results};
+use crate::render::animate::figures_and_animations;
+use crate::render::{RendererChoice, Session, SizeChoice};
 use crate::report::{self, Artifact, ArtifactKind, Manifest};
 
 /// Arguments of `planfig report`.
@@ -72,8 +72,13 @@ pub(super) fn figures_and_report(
     sizes: &SizeChoice,
     formats: &FormatArgs,
 ) -> Result<Vec<Artifact>> {
-    let mut figures = render_results(session, results, sizes, &formats.figures())?;
-    figures.extend(animate_results(results, &AnimationOptions::report())?);
+    let figures = figures_and_animations(
+        session,
+        results,
+        sizes,
+        &formats.figures(),
+        &AnimationOptions::report(),
+    )?;
     let mut artifacts = report::figure_artifacts(&figures);
     artifacts.extend(report::report_artifacts(
         results,

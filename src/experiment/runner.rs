@@ -364,9 +364,11 @@ pub fn run_each(
     let (first, step) = (shard.index as usize, shard.count as usize);
     let mine = total.saturating_sub(first).div_ceil(step);
     for batch in (0..mine).step_by(BATCH) {
+        // One job per rayon task: a run of an arm's anytime planner can take a thousand times
+        // as long as its neighbours, and a chunk of jobs is not split once it has started.
         let done: Vec<(RunRecord, Option<FigureData>)> = (batch..(batch + BATCH).min(mine))
             .into_par_iter()
-            .with_min_len(8)
+            .with_max_len(1)
             .map(|k| {
                 let j = jobs.get((first + k * step) as u64);
                 let scene = &scenes[j.scene];

@@ -261,6 +261,29 @@ pub fn animate_results(
         .collect()
 }
 
+/// The still figures of every recorded figure run, drawn by `session` at `sizes` in
+/// `formats`, and their animations ([`animate_results`]), drawn at the same time: the stills
+/// on this thread (the GPU's) while the animations take the rayon pool. The files come in the
+/// order drawing them one after the other gives (`planfig figures` and `planfig report`).
+pub fn figures_and_animations(
+    session: &mut Session,
+    results: &crate::experiment::Results,
+    sizes: &super::formats::SizeChoice,
+    formats: &super::formats::Formats,
+    animation: &AnimationOptions,
+) -> anyhow::Result<Vec<FigureFile>> {
+    std::thread::scope(|s| {
+        let animations = s.spawn(|| animate_results(results, animation));
+        let stills = super::compose::render_results(session, results, sizes, formats);
+        let animations = animations
+            .join()
+            .unwrap_or_else(|p| std::panic::resume_unwind(p));
+        let mut figures = stills?;
+        figures.extend(animations?);
+        Ok(figures)
+    })
+}
+
 /// Replays run `run` of each planner (with `seed`) and animates it (`planfig animate`).
 pub fn animate_scene(
     session: &mut Session,
