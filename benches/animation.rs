@@ -1,39 +1,27 @@
 //! Side by side on one machine: the frames of one 3D animation (RRT* on the paper's 3D
-//! environment 1, 800 × 600, orbiting camera) rendered by wgpu and by plotters, in one
-//! benchmark. Two measurements each: the geometry alone (what the renderers differ in) and
-//! whole frames (chrome underlay per camera position, geometry, overlay), as
-//! `planfig animate` draws them. Prints both frame rates and their ratio at the end.
+//! environment 1 at `planfig animate`'s defaults: 800 × 600, 25 fps, 12 s, 300 frames,
+//! orbiting camera) rendered by wgpu and by plotters, in one run. Two measurements each:
+//! the geometry alone (what the renderers differ in; every frame drawn, none skipped) and
+//! whole frames (chrome underlay per camera position, geometry, overlay, repeated frames
+//! reused) as `planfig animate` draws them. wgpu draws each frame over the one before where
+//! only lines and markers changed (`src/render/wgpu/incremental.rs`). The renderers
+//! alternate, twice each; the faster run of each counts. Prints both frame rates and
+//! their ratio.
 //!
 //! `cargo bench --bench animation`
 
 use std::path::Path;
 use std::time::Instant;
 
-use criterion::{Criterion, criterion_group, criterion_main};
 use planfig::experiment::reference::exact;
 use planfig::experiment::replay;
 use planfig::figure::Figure;
-use planfig::figure::animation::{AnimationOptions, animation};
+use planfig::figure::animation::{Animation, AnimationOptions, animation};
 use planfig::planner::Builtin;
 use planfig::render::animate::render_frames;
 use planfig::render::wgpu::WgpuRenderer;
 use planfig::render::{GeometryRenderer, RendererChoice, Session};
 use planfig::scene::Scene;
-
-/// Frames of the benchmarked animation (2 s at 25 fps).
-const FRAMES_S: f64 = 2.0;
-
-fn frames() -> Vec<Figure> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper-3d-env1.toml");
-    let scene = Scene::load(&path).expect("scene");
-    let r = replay(&scene, Builtin::RrtStar.id(), 0, scene.experiment.seed);
-    let opts = AnimationOptions {
-        duration_s: FRAMES_S,
-        ..AnimationOptions::default()
-    };
-    let anim = animation(&scene, &r, exact(&scene).as_ref(), &opts);
-    anim.frames().map(|(f, _)| f).collect()
-}
 
 fn plotters_geometry(frames: &[Figure]) {
     for f in frames {
@@ -49,57 +37,53 @@ fn wgpu_geometry(r: &mut WgpuRenderer, frames: &[Figure]) {
     }
 }
 
-fn whole(session: &mut Session, scene_frames: &planfig::figure::animation::Animation) {
-    render_frames(session, scene_frames, &mut |img| {
+fn whole(session: &mut Session, anim: &Animation) {
+    render_frames(session, anim, &mut |img| {
         std::hint::black_box(img);
         Ok(())
     })
     .expect("renders");
 }
 
-fn bench(c: &mut Criterion) {
-    let figs = frames();
+/// Frames per second of the faster of two runs of `f` (`n` frames each).
+fn rate(n: usize, f: &mut dyn FnMut()) -> f64 {
+    (0..2)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            n as f64 / t.elapsed().as_secs_f64()
+        })
+        .fold(0.0, f64::max)
+}
+
+fn main() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper-3d-env1.toml");
+    let scene = Scene::load(&path).expect("scene");
+    let r = replay(&scene, Builtin::RrtStar.id(), 0, scene.experiment.seed);
+    let anim = animation(
+        &scene,
+        &r,
+        exact(&scene).as_ref(),
+        &AnimationOptions::default(),
+    );
+    let figs: Vec<Figure> = anim.frames().map(|(f, _)| f).collect();
     let n = figs.len();
     let Ok(mut gpu) = WgpuRenderer::new() else {
         println!("SKIP: no wgpu adapter; the side-by-side needs both renderers");
         return;
     };
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper-3d-env1.toml");
-    let scene = Scene::load(&path).expect("scene");
-    let r = replay(&scene, Builtin::RrtStar.id(), 0, scene.experiment.seed);
-    let opts = AnimationOptions {
-        duration_s: FRAMES_S,
-        ..AnimationOptions::default()
-    };
-    let anim = animation(&scene, &r, exact(&scene).as_ref(), &opts);
-    let mut g = c.benchmark_group(format!("animation_3d_{n}_frames"));
-    g.sample_size(10);
-    g.bench_function("geometry/wgpu", |b| {
-        b.iter(|| wgpu_geometry(&mut gpu, &figs))
-    });
-    g.bench_function("geometry/plotters", |b| b.iter(|| plotters_geometry(&figs)));
+    let adapter = gpu.adapter_name();
     let mut wgpu_session = Session::quiet(RendererChoice::Wgpu).expect("wgpu session");
     let mut cpu_session = Session::quiet(RendererChoice::Plotters).expect("plotters session");
-    g.bench_function("frames/wgpu", |b| {
-        b.iter(|| whole(&mut wgpu_session, &anim))
-    });
-    g.bench_function("frames/plotters", |b| {
-        b.iter(|| whole(&mut cpu_session, &anim))
-    });
-    g.finish();
-
-    // The closing note: frame rates measured once more, side by side.
-    let rate = |f: &mut dyn FnMut()| {
-        let t = Instant::now();
-        f();
-        n as f64 / t.elapsed().as_secs_f64()
-    };
-    let gw = rate(&mut || wgpu_geometry(&mut gpu, &figs));
-    let gp = rate(&mut || plotters_geometry(&figs));
-    let fw = rate(&mut || whole(&mut wgpu_session, &anim));
-    let fp = rate(&mut || whole(&mut cpu_session, &anim));
+    let before = gpu.incremental_frames();
+    let gw = rate(n, &mut || wgpu_geometry(&mut gpu, &figs));
+    let over = (gpu.incremental_frames() - before) / 2;
+    let gp = rate(n, &mut || plotters_geometry(&figs));
+    let fw = rate(n, &mut || whole(&mut wgpu_session, &anim));
+    let fp = rate(n, &mut || whole(&mut cpu_session, &anim));
     println!(
-        "animation frames ({n} frames, 800x600, RRT* on paper-3d-env1, {} nodes):",
+        "animation frames ({n} frames, 800x600, RRT* on paper-3d-env1, {} nodes; wgpu on {adapter}, \
+         {over} of {n} frames drawn over the one before):",
         r.record.tree_nodes.unwrap_or(0)
     );
     println!(
@@ -111,6 +95,3 @@ fn bench(c: &mut Criterion) {
         fw / fp
     );
 }
-
-criterion_group!(benches, bench);
-criterion_main!(benches);

@@ -26,7 +26,19 @@ pub struct Browser {
 }
 
 impl Drop for Browser {
+    /// Asks Chromium to close (so that its helper processes exit with it), then kills it
+    /// if it has not within 10 s.
     fn drop(&mut self) {
+        self.next_id += 1;
+        let close = json!({ "id": self.next_id, "method": "Browser.close" });
+        let _ = self.send(&close.to_string());
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(10) {
+            if matches!(self.child.try_wait(), Ok(Some(_))) {
+                return;
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
         self.child.kill().ok();
         self.child.wait().ok();
     }
@@ -122,7 +134,7 @@ impl Browser {
         );
     }
 
-    fn send(&mut self, text: &str) {
+    fn send(&mut self, text: &str) -> std::io::Result<()> {
         let data = text.as_bytes();
         // FIN + text opcode; the payload length with the mask bit; a zero mask (a client
         // must mask; XOR with zero leaves the payload as it is).
@@ -140,7 +152,7 @@ impl Browser {
         }
         frame.extend_from_slice(&[0; 4]);
         frame.extend_from_slice(data);
-        self.ws.write_all(&frame).expect("send to DevTools");
+        self.ws.write_all(&frame)
     }
 
     fn read_exact(&mut self, n: usize) -> Vec<u8> {
@@ -182,7 +194,7 @@ impl Browser {
         if !self.session.is_empty() {
             command["sessionId"] = json!(self.session);
         }
-        self.send(&command.to_string());
+        self.send(&command.to_string()).expect("send to DevTools");
         loop {
             let mut reply = self.receive();
             if reply["id"] == id {

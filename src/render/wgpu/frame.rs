@@ -6,6 +6,7 @@ use glam::{Mat4, Vec2, Vec4};
 
 use super::WgpuRenderer;
 use super::batch::{Batch, DrawKind};
+use super::incremental::{Drawn, dirty_rect};
 use crate::figure::model::{AMBIENT, Figure, View, light_dir};
 use crate::figure::raster::Raster;
 
@@ -48,8 +49,9 @@ impl WgpuRenderer {
     /// Records and submits the draw of `fig`, including the copy into the readback buffer.
     pub(super) fn encode(&mut self, fig: &Figure) {
         let batch = Batch::build(fig, self.device.limits().max_texture_dimension_2d);
+        let globals = Globals::new(fig);
         self.queue
-            .write_buffer(&self.globals, 0, bytemuck::bytes_of(&Globals::new(fig)));
+            .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
         let (device, queue) = (&self.device, &self.queue);
         self.lines.upload(
             device,
@@ -114,8 +116,25 @@ impl WgpuRenderer {
         }
 
         let (width, height) = (fig.width, fig.height);
-        self.targets(width, height);
+        let multisample = fig.is_3d() || self.msaa_2d;
+        let drawn = Drawn {
+            globals,
+            multisample: multisample && self.samples > 1,
+            depth: fig.is_3d(),
+            scissor: scissor(fig),
+            batch,
+        };
+        let (incremental, margin) = (self.incremental, self.dirty_margin);
+        let t = self.targets(width, height);
+        // Only the rectangle that changed since the frame the targets hold, or everything.
+        let dirty = t
+            .drawn
+            .as_ref()
+            .filter(|_| incremental)
+            .and_then(|old| dirty_rect(old, &drawn, margin));
+        self.incremental_frames += u64::from(dirty.is_some());
         let t = self.targets.as_ref().expect("targets exist");
+        let batch = &drawn.batch;
         let raster_groups: Vec<&wgpu::BindGroup> = self.raster_cache.iter().map(|c| &c.1).collect();
         let mut encoder = self
             .device
@@ -123,7 +142,6 @@ impl WgpuRenderer {
                 label: Some("planfig"),
             });
         {
-            let multisample = fig.is_3d() || self.msaa_2d;
             let (view, resolve_target) = match (&t.msaa, multisample) {
                 (Some(msaa), true) => (msaa, Some(&t.resolve_view)),
                 _ => (&t.resolve_view, None),
@@ -134,13 +152,13 @@ impl WgpuRenderer {
                     view,
                     depth_slice: None,
                     resolve_target,
+                    // Kept (the multisampled target too): the next frame may draw over it.
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                        store: if resolve_target.is_some() {
-                            wgpu::StoreOp::Discard
-                        } else {
-                            wgpu::StoreOp::Store
+                        load: match dirty {
+                            Some(_) => wgpu::LoadOp::Load,
+                            None => wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
                         },
+                        store: wgpu::StoreOp::Store,
                     },
                 })],
                 // 2D draws in painter's order: no depth buffer to clear.
@@ -148,8 +166,11 @@ impl WgpuRenderer {
                     wgpu::RenderPassDepthStencilAttachment {
                         view: &t.depth,
                         depth_ops: Some(wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(1.0),
-                            store: wgpu::StoreOp::Discard,
+                            load: match dirty {
+                                Some(_) => wgpu::LoadOp::Load,
+                                None => wgpu::LoadOp::Clear(1.0),
+                            },
+                            store: wgpu::StoreOp::Store,
                         }),
                         stencil_ops: None,
                     },
@@ -158,15 +179,21 @@ impl WgpuRenderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            if let Some([x, y, w, h]) = scissor(fig) {
+            if let Some([x, y, w, h]) = dirty.or(drawn.scissor) {
                 pass.set_scissor_rect(x, y, w, h);
-                pass.set_bind_group(0, &self.bind_group, &[]);
                 let d3 = usize::from(fig.is_3d());
                 let p = if resolve_target.is_some() {
                     &self.pipelines
                 } else {
                     &self.pipelines_single
                 };
+                if dirty.is_some() {
+                    // The render pass loaded the last frame: clear the rectangle as its
+                    // clear would, then draw the whole frame into it.
+                    pass.set_pipeline(&p.clear[d3]);
+                    pass.draw(0..3, 0..1);
+                }
+                pass.set_bind_group(0, &self.bind_group, &[]);
                 for draw in &batch.draws {
                     let range = draw.instances.clone();
                     let (pipeline, buffer) = match draw.kind {
@@ -250,6 +277,9 @@ impl WgpuRenderer {
             },
         );
         self.queue.submit([encoder.finish()]);
+        if let Some(t) = self.targets.as_mut() {
+            t.drawn = Some(drawn);
+        }
     }
 }
 

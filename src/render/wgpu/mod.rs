@@ -25,6 +25,7 @@ mod batch;
 mod capsule;
 mod device;
 mod frame;
+mod incremental;
 mod instances;
 mod mesh;
 mod pipelines;
@@ -75,6 +76,13 @@ pub struct WgpuRenderer {
     /// (an animation uploads its map once).
     raster_cache: Vec<(crate::figure::raster::Raster, wgpu::BindGroup)>,
     targets: Option<Targets>,
+    /// Whether a frame is drawn over the last one where only lines and markers changed
+    /// (`incremental.rs`).
+    incremental: bool,
+    /// Pixels around each changed quad that are drawn again ([`incremental::MARGIN`]).
+    dirty_margin: f32,
+    /// Frames drawn over the one before.
+    incremental_frames: u64,
     /// Errors reported outside any error scope (e.g. by the device itself).
     uncaptured: Arc<Mutex<Vec<String>>>,
     /// Set when the device is lost.
@@ -94,6 +102,26 @@ impl WgpuRenderer {
     /// expensive part of a frame on software adapters (lavapipe).
     pub fn set_msaa_2d(&mut self, on: bool) {
         self.msaa_2d = on;
+    }
+
+    /// Whether a figure that differs from the last one drawn only in some lines and markers
+    /// (an animation's next frame) is drawn by redrawing just the rectangle they cover (on
+    /// by default; the pixels are the same either way).
+    pub fn set_incremental(&mut self, on: bool) {
+        self.incremental = on;
+    }
+
+    /// Frames drawn over the one before (only their changed rectangle) since the renderer
+    /// was made.
+    pub fn incremental_frames(&self) -> u64 {
+        self.incremental_frames
+    }
+
+    /// For the tests' negative control only: the pixels drawn again around each changed
+    /// line or marker quad (2 by default). A negative margin leaves their edges stale.
+    #[doc(hidden)]
+    pub fn set_dirty_margin(&mut self, px: f32) {
+        self.dirty_margin = px;
     }
 
     /// Bytes written into the instance buffers since the renderer was made: only what

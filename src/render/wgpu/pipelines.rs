@@ -39,6 +39,8 @@ enum Depth {
 pub struct Pipelines {
     /// Lines: `[2D (no depth attachment), 3D]`.
     pub lines: [RenderPipeline; 2],
+    /// Clearing the scissor rectangle: `[2D (no depth attachment), 3D]`.
+    pub clear: [RenderPipeline; 2],
     /// Markers: `[2D (no depth attachment), 3D]`.
     pub markers: [RenderPipeline; 2],
     /// 2D discs and rectangles (no depth attachment).
@@ -328,6 +330,7 @@ impl Pipelines {
         };
 
         Pipelines {
+            clear: super::incremental::clear_pipelines(device, samples),
             image: make_in(&image_pipeline_layout, &image, Depth::None, "planfig image"),
             lines: [
                 make(&lines, Depth::None, "planfig lines 2d"),

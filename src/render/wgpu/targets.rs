@@ -90,6 +90,8 @@ pub(super) struct Targets {
     pub(super) readback: wgpu::Buffer,
     /// Bytes per row in `readback` (a multiple of 256).
     pub(super) padded_bytes_per_row: u32,
+    /// The frame the targets hold (the next one may be drawn over it).
+    pub(super) drawn: Option<super::incremental::Drawn>,
 }
 
 impl Targets {
@@ -140,6 +142,7 @@ impl Targets {
             depth,
             readback,
             padded_bytes_per_row,
+            drawn: None,
         }
     }
 }
