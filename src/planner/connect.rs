@@ -8,7 +8,7 @@ use rand::Rng;
 
 use super::budget::Budget;
 use super::events::Recorder;
-use super::nearest::NearestIndex;
+use super::nearest::{NearestIndex, dist2};
 use super::{PlanOutcome, PlanStatus, PlannerParams, Tree, rrt, uniform_sample};
 use crate::geometry::{Point, Space};
 
@@ -52,6 +52,19 @@ impl<const D: usize> Growing<D> {
         rec: &mut impl Recorder<D>,
     ) -> Step {
         let near_i = self.index.nearest(&self.tree.nodes, q);
+        self.extend_from(world, near_i, q, step, checks, rec)
+    }
+
+    /// EXTEND toward `q` from node `near_i`, the nearest to `q`, by at most `step`.
+    fn extend_from(
+        &mut self,
+        world: &impl Space<D>,
+        near_i: usize,
+        q: &Point<D>,
+        step: f64,
+        checks: &mut u64,
+        rec: &mut impl Recorder<D>,
+    ) -> Step {
         let q_near = self.tree.nodes[near_i];
         // `None`: the target is already a node; nothing is added.
         let Some(q_new) = rrt::extend(&q_near, q, step) else {
@@ -75,6 +88,10 @@ impl<const D: usize> Growing<D> {
     /// CONNECT: EXTEND toward `q` until it is reached or blocked, or until the budget's
     /// deadline passes or `budget.iterations` steps were taken (a tiny step over a long way
     /// would otherwise run past `max_time_s` and fill memory within one iteration).
+    ///
+    /// One nearest-node search: a node added toward `q` whose (computed) squared distance to
+    /// `q` is below the nearest node's is the nearest node next (every other node was at
+    /// least as far as that one), exactly what the search would return.
     fn connect(
         &mut self,
         world: &impl Space<D>,
@@ -84,12 +101,19 @@ impl<const D: usize> Growing<D> {
         checks: &mut u64,
         rec: &mut impl Recorder<D>,
     ) -> Step {
-        if self.tree.nodes[self.index.nearest(&self.tree.nodes, q)] == *q {
+        let mut near_i = self.index.nearest(&self.tree.nodes, q);
+        if self.tree.nodes[near_i] == *q {
             return Step::Reached;
         }
         for k in 1..=budget.iterations {
-            match self.extend(world, q, step, checks, rec) {
+            match self.extend_from(world, near_i, q, step, checks, rec) {
                 Step::Advanced => {
+                    let (nodes, last) = (&self.tree.nodes, self.last());
+                    near_i = if dist2(&nodes[last], q) < dist2(&nodes[near_i], q) {
+                        last
+                    } else {
+                        self.index.nearest(nodes, q)
+                    };
                     if k.is_multiple_of(super::budget::CLOCK_EVERY) && budget.past_deadline() {
                         return Step::Advanced;
                     }

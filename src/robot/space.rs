@@ -181,10 +181,11 @@ impl<const N: usize> ArmSpace<N> {
     /// makes the configuration invalid (a negative slack, a distance of zero or less) and
     /// says why.
     ///
-    /// A distance that is certainly larger than `enough(gap)` does not matter to the caller
-    /// and is skipped: its cheap lower bound (the distance from the piece's midpoint less its
-    /// half-length; 1-Lipschitz, so never above the exact distance) already exceeds it.
-    /// `enough` must include the rounding margin.
+    /// A distance larger than `enough(gap)` does not matter to the caller and is not
+    /// visited; most are skipped before their exact value is computed, as their cheap lower
+    /// bound (the distance from the piece's midpoint less its half-length; 1-Lipschitz, so
+    /// never above the exact distance) already exceeds it. A piece's bounds are visited once,
+    /// with its smallest slack. `enough` must include the rounding margin.
     fn gaps(
         &self,
         pieces: &Pieces,
@@ -200,7 +201,11 @@ impl<const N: usize> ArmSpace<N> {
         }
         for (i, p) in pieces.iter().enumerate() {
             let r = p.radius;
+            // What matters of piece `i`'s distances, computed when first needed.
+            let mut skip = None;
+            let mut enough_i = || *skip.get_or_insert_with(|| enough(Gap::Piece(i)));
             if live(i) {
+                let mut least = f64::INFINITY;
                 for axis in 0..self.axes {
                     for x in [p.a, p.b] {
                         let slack =
@@ -208,26 +213,28 @@ impl<const N: usize> ArmSpace<N> {
                         if slack < 0.0 || slack.is_nan() {
                             return Some(Collision::Bounds { link: p.body });
                         }
-                        visit(Gap::Piece(i), i, slack);
+                        least = least.min(slack);
                     }
+                }
+                if least <= enough_i() {
+                    visit(Gap::Piece(i), i, least);
                 }
             }
             let (mid, half) = mids[i];
-            let mut skip = None;
             for (k, o) in self.inflated.iter().enumerate() {
                 let id = np + i * no + k;
                 if !live(id) {
                     continue;
                 }
-                let skip = *skip.get_or_insert_with(|| enough(Gap::Piece(i)) + half + r);
-                if o.distance(&mid) > skip {
+                let e = enough_i();
+                if o.distance(&mid) > e + half + r {
                     continue;
                 }
                 // A box's distance to the segment's bounding box, never above the exact one.
                 if let Obstacle::Box { min, max } = o {
                     let (lo, hi) = (p.a.inf(&p.b), p.a.sup(&p.b));
                     let gap = (min - hi).sup(&(lo - max)).sup(&V3::zeros());
-                    if gap.norm() > skip - half {
+                    if gap.norm() > e + r {
                         continue;
                     }
                 }
@@ -238,7 +245,9 @@ impl<const N: usize> ArmSpace<N> {
                         obstacle: k,
                     });
                 }
-                visit(Gap::Piece(i), id, d);
+                if d <= e {
+                    visit(Gap::Piece(i), id, d);
+                }
             }
         }
         for (n, &(i, j)) in self.self_pairs.iter().enumerate() {
@@ -249,7 +258,8 @@ impl<const N: usize> ArmSpace<N> {
             let (p, o) = (&pieces[i], &pieces[j]);
             let ((ci, hi), (cj, hj)) = (mids[i], mids[j]);
             let r = p.radius + o.radius;
-            if (ci - cj).norm() > enough(Gap::Pair(i, j)) + hi + hj + r {
+            let e = enough(Gap::Pair(i, j));
+            if (ci - cj).norm() > e + hi + hj + r {
                 continue;
             }
             let d = segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - r;
@@ -259,7 +269,9 @@ impl<const N: usize> ArmSpace<N> {
                     other: o.body,
                 });
             }
-            visit(Gap::Pair(i, j), id, d);
+            if d <= e {
+                visit(Gap::Pair(i, j), id, d);
+            }
         }
         None
     }

@@ -121,6 +121,14 @@ impl<const N: usize> ArmSpace<N> {
             }
             lin[i].get()
         };
+        // And its second bound's speed, the same way (a piece near several obstacles).
+        let axial: [Cell<f64>; MAX_CAPSULES] = std::array::from_fn(|_| Cell::new(f64::NAN));
+        let axial = |i: usize| {
+            if axial[i].get().is_nan() {
+                axial[i].set(self.axis_speed(o, z, dq, 0, &pieces[i]));
+            }
+            axial[i].get()
+        };
         // The largest δ with δ·p + δ²·q/2 <= d − m.
         let solve = |d: f64, p: f64, q: f64| -> f64 {
             let room = d - m;
@@ -164,9 +172,11 @@ impl<const N: usize> ArmSpace<N> {
             if f < need
                 && let Some((piece, lo)) = moving(gap)
             {
-                let p = self.axis_speed(o, z, dq, lo, piece);
-                let (p, q) = (p, growth.quad[lo][piece.body - 1]);
-                f = f.max(solve(d, p, q));
+                let p = match gap {
+                    Gap::Piece(i) => axial(i),
+                    Gap::Pair(..) => self.axis_speed(o, z, dq, lo, piece),
+                };
+                f = f.max(solve(d, p, growth.quad[lo][piece.body - 1]));
             }
             seen(id, f * scale);
             frac = frac.min(f);
