@@ -372,8 +372,24 @@ fn capsules_reach_svg_as_shaded_polygons() {
         .descendants()
         .filter(|n| n.has_tag_name("polygon"))
         .collect();
-    // About 40 % of the 48 × 25 facets of each (the rest face away); many shades.
-    assert!(polygons.len() > 800, "{} polygons", polygons.len());
+    // About 40 % of the n × (n/2 + 1) facets of each (the rest face away), n for its size on
+    // screen; many shades.
+    let fig = figure(vec![]);
+    let r_px = fig
+        .view
+        .pixels_per_unit(a.to_array())
+        .max(fig.view.pixels_per_unit(b.to_array()));
+    let n = planfig::render::cpu::capsule::segments_for(r_px);
+    let each = n * (n / 2 + 1);
+    assert!(
+        n >= 16,
+        "a capsule {r_px:.0} px wide gets {n} facets around"
+    );
+    assert!(
+        polygons.len() > 2 * each * 2 / 5,
+        "{} polygons of 2 × {each}",
+        polygons.len()
+    );
     let fills: std::collections::BTreeSet<&str> = polygons
         .iter()
         .filter_map(|n| n.attribute("fill"))
@@ -391,7 +407,10 @@ fn capsules_reach_svg_as_shaded_polygons() {
                 .is_some_and(|o| o.starts_with("0.39"))
         })
         .count();
-    assert!(translucent > 400, "{translucent} translucent facets");
+    assert!(
+        translucent > each * 2 / 5,
+        "{translucent} translucent facets of {each}"
+    );
 }
 
 #[test]

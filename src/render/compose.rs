@@ -158,6 +158,15 @@ pub fn composite(under: &mut RgbImage, over: &RgbaImage) -> Result<(), RenderErr
         )));
     }
     for (u, o) in under.pixels_mut().zip(over.pixels()) {
+        // The two common cases, exactly as the formula gives them: nothing drawn, or opaque.
+        match o.0 {
+            [0, 0, 0, 0] => continue,
+            [r, g, b, 255] => {
+                u.0 = [r, g, b];
+                continue;
+            }
+            _ => {}
+        }
         let inv = 255 - u32::from(o[3]);
         for c in 0..3 {
             let v = u32::from(o[c]) + (u32::from(u[c]) * inv + 127) / 255;
@@ -510,38 +519,4 @@ pub fn render_scene(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn premultiplied_over() {
-        let mut under = RgbImage::from_pixel(2, 1, image::Rgb([200, 100, 0]));
-        let mut over = RgbaImage::new(2, 1);
-        // Half-transparent white, premultiplied: (128, 128, 128, 128).
-        over.put_pixel(0, 0, image::Rgba([128, 128, 128, 128]));
-        composite(&mut under, &over).unwrap();
-        assert_eq!(under.get_pixel(0, 0).0, [128 + 100, 128 + 50, 128]);
-        assert_eq!(
-            under.get_pixel(1, 0).0,
-            [200, 100, 0],
-            "transparent leaves the chrome"
-        );
-        let wrong = RgbaImage::new(3, 1);
-        assert!(matches!(
-            composite(&mut under, &wrong),
-            Err(RenderError::Gpu(_))
-        ));
-    }
-
-    #[test]
-    fn choices_parse() {
-        assert_eq!("auto".parse::<RendererChoice>(), Ok(RendererChoice::Auto));
-        assert_eq!("svg".parse::<Format>(), Ok(Format::Svg));
-        assert!(
-            "vulkan"
-                .parse::<RendererChoice>()
-                .unwrap_err()
-                .contains("auto, wgpu or plotters")
-        );
-    }
-}
+mod tests;

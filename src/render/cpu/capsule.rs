@@ -1,6 +1,6 @@
 //! Capsules for the CPU renderer: the front-facing facets of a tessellated capsule (a
-//! cylinder of [`SEGMENTS`] quads between two hemispheres of [`CAP_RINGS`] rings each),
-//! shaded like sphere facets, and the segment geometry the painter's algorithm needs
+//! cylinder of up to [`SEGMENTS`] quads between two hemispheres of a quarter as many rings
+//! each, as few as [`segments_for`] its size on screen allows), shaded like sphere facets, and the segment geometry the painter's algorithm needs
 //! (closest points, the distance from a segment to a box).
 
 use glam::DVec3;
@@ -9,10 +9,26 @@ use super::flat::xy;
 use super::prim::{Prim, scale_rgb};
 use crate::figure::model::{self, P3, Rgba, View};
 
-/// Facets around the capsule's axis (as many as a sphere's longitudes).
+/// The most facets around a capsule's axis or a sphere's pole.
 pub const SEGMENTS: usize = 48;
-/// Rings of facets per hemispherical cap (a quarter turn in steps of 360° / [`SEGMENTS`]).
-pub const CAP_RINGS: usize = SEGMENTS / 4;
+/// The fewest facets around a capsule's axis or a sphere's pole.
+pub const MIN_SEGMENTS: usize = 8;
+/// Largest distance in pixels between a tessellated outline and the true circle. The SVG
+/// and PDF outputs place their points on whole pixels, so a quarter of one is not seen.
+pub const MAX_FACET_ERROR_PX: f64 = 0.25;
+
+/// Facets around a circle of `radius_px` pixels on screen: the fewest, a multiple of 4 from
+/// [`MIN_SEGMENTS`] to [`SEGMENTS`], whose polygon is within [`MAX_FACET_ERROR_PX`] of the
+/// circle (the sagitta `r·(1 − cos(π/n))`). A capsule's caps get a quarter as many rings,
+/// so its facets stay as wide along a meridian as around the axis.
+pub fn segments_for(radius_px: f64) -> usize {
+    (MIN_SEGMENTS..=SEGMENTS)
+        .step_by(4)
+        .find(|&n| {
+            radius_px * (1.0 - (std::f64::consts::PI / n as f64).cos()) <= MAX_FACET_ERROR_PX
+        })
+        .unwrap_or(SEGMENTS)
+}
 
 /// Parameters `(s, t)` of the closest points `p1 + s·(q1 − p1)` and `p2 + t·(q2 − p2)` of
 /// two closed segments (Ericson, Real-Time Collision Detection, 5.1.9), degenerate segments
@@ -88,33 +104,37 @@ pub(super) fn capsule_prims(v: &View, a: P3, b: P3, radius: f64, base: Rgba) -> 
         View::Ortho2 { .. } => None,
     };
     let r = radius.max(0.0);
-    // Rings from the pole at `b` (ring 0) to the pole at `a` (ring 2·CAP_RINGS + 1); the
-    // cylinder lies between rings CAP_RINGS and CAP_RINGS + 1.
-    let rings = 2 * CAP_RINGS + 1;
+    // The nearer end shows the capsule at its largest.
+    let r_px = r * v.pixels_per_unit(a).max(v.pixels_per_unit(b));
+    let segments = segments_for(r_px);
+    let cap_rings = segments / 4;
+    // Rings from the pole at `b` (ring 0) to the pole at `a` (ring 2·cap_rings + 1); the
+    // cylinder lies between rings cap_rings and cap_rings + 1.
+    let rings = 2 * cap_rings + 1;
     let vertex = |ring: usize, seg: usize| {
-        let (center, theta) = if ring <= CAP_RINGS {
-            (b3, ring as f64 / CAP_RINGS as f64)
+        let (center, theta) = if ring <= cap_rings {
+            (b3, ring as f64 / cap_rings as f64)
         } else {
-            (a3, 1.0 + (ring - CAP_RINGS - 1) as f64 / CAP_RINGS as f64)
+            (a3, 1.0 + (ring - cap_rings - 1) as f64 / cap_rings as f64)
         };
         let (sin, cos) = if ring == rings {
             (0.0, -1.0) // exactly the pole at `a`
         } else {
             (theta * std::f64::consts::FRAC_PI_2).sin_cos()
         };
-        let phi = std::f64::consts::TAU * (seg % SEGMENTS) as f64 / SEGMENTS as f64;
+        let phi = std::f64::consts::TAU * (seg % segments) as f64 / segments as f64;
         let dir = w * cos + (u * phi.cos() + s * phi.sin()) * sin;
         center + dir * r
     };
     let world: Vec<DVec3> = (0..=rings)
-        .flat_map(|ring| (0..SEGMENTS).map(move |seg| (ring, seg)))
+        .flat_map(|ring| (0..segments).map(move |seg| (ring, seg)))
         .map(|(ring, seg)| vertex(ring, seg))
         .collect();
     let screen: Vec<[f64; 2]> = world.iter().map(|p| xy(v.project(p.to_array()))).collect();
-    let at = |ring: usize, seg: usize| ring * SEGMENTS + seg % SEGMENTS;
-    let mut polys = Vec::with_capacity(SEGMENTS * rings / 2 + 1);
+    let at = |ring: usize, seg: usize| ring * segments + seg % segments;
+    let mut polys = Vec::with_capacity(segments * rings / 2 + 1);
     for ring in 0..rings {
-        for seg in 0..SEGMENTS {
+        for seg in 0..segments {
             let idx = [
                 at(ring, seg),
                 at(ring, seg + 1),
@@ -207,8 +227,13 @@ mod tests {
         ) else {
             unreachable!()
         };
-        // About half of the 48 × 25 facets face the eye; each is a triangle or a quad.
-        let all = SEGMENTS * (2 * CAP_RINGS + 1);
+        // About half of the n × (n/2 + 1) facets face the eye; each is a triangle or a quad.
+        let r_px = v
+            .pixels_per_unit([-2.0, 0.0, 0.0])
+            .max(v.pixels_per_unit([2.0, 0.0, 0.0]));
+        let n = segments_for(r_px);
+        assert!(n < SEGMENTS, "a small capsule gets fewer facets ({n})");
+        let all = n * (2 * (n / 4) + 1);
         assert!(
             polys.len() > all * 2 / 5 && polys.len() < all * 3 / 5,
             "{}",
@@ -223,6 +248,38 @@ mod tests {
         else {
             unreachable!()
         };
-        assert!(polys.len() > SEGMENTS * CAP_RINGS * 2 / 5);
+        assert!(polys.len() > n * (n / 4) * 2 / 5);
+    }
+
+    #[test]
+    fn facets_follow_the_size_on_screen() {
+        let sagitta = |r: f64, n: usize| r * (1.0 - (std::f64::consts::PI / n as f64).cos());
+        let mut last = MIN_SEGMENTS;
+        for r in [0.0, 0.5, 1.0, 3.0, 10.0, 30.0, 60.0, 100.0, 185.0] {
+            let n = segments_for(r);
+            assert!(
+                n.is_multiple_of(4) && (MIN_SEGMENTS..=SEGMENTS).contains(&n),
+                "{r}: {n}"
+            );
+            assert!(n >= last, "never fewer facets for a larger circle");
+            last = n;
+            // The fewest within the error: one step coarser would exceed it.
+            assert!(
+                sagitta(r, n) <= MAX_FACET_ERROR_PX || n == SEGMENTS,
+                "{r}: {n}"
+            );
+            assert!(
+                n == MIN_SEGMENTS || sagitta(r, n - 4) > MAX_FACET_ERROR_PX,
+                "{r}: {n}"
+            );
+        }
+        assert_eq!(segments_for(1.0), MIN_SEGMENTS);
+        assert_eq!(
+            segments_for(1e6),
+            SEGMENTS,
+            "the cap holds for huge circles"
+        );
+        // Control: a 30 px circle with 8 facets would be off by more than 2 px.
+        assert!(sagitta(30.0, MIN_SEGMENTS) > 2.0);
     }
 }

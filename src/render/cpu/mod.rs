@@ -10,7 +10,7 @@
 //! anti-aliased edges and sub-pixel placement; pixels that no primitive touches come back
 //! bit-exact.
 
-mod capsule;
+pub mod capsule;
 pub mod clip;
 pub mod depth;
 mod facets;

@@ -95,8 +95,9 @@ pub(super) fn solid_prims(v: &View, solid: &Solid, base: Rgba) -> Vec<Prim> {
 /// [`model::shade`] of its normal (the facets of a convex body never overlap, so they need
 /// no sorting among themselves).
 pub(super) fn sphere_prims(v: &View, center: P3, radius: f64, base: Rgba) -> Vec<Prim> {
-    const LON: usize = 48;
-    const LAT: usize = 24;
+    // As many longitudes as the sphere's size on screen needs, and half as many latitudes.
+    let lon = super::capsule::segments_for(radius.max(0.0) * v.pixels_per_unit(center));
+    let lat = lon / 2;
     let c3 = DVec3::from(center);
     let eye = match v {
         View::Perspective { eye, .. } => Some(DVec3::from(*eye)),
@@ -104,14 +105,14 @@ pub(super) fn sphere_prims(v: &View, center: P3, radius: f64, base: Rgba) -> Vec
     };
     let dir = |i: usize, j: usize| {
         let (th, ph) = (
-            std::f64::consts::PI * j as f64 / LAT as f64,
-            std::f64::consts::TAU * i as f64 / LON as f64,
+            std::f64::consts::PI * j as f64 / lat as f64,
+            std::f64::consts::TAU * i as f64 / lon as f64,
         );
         DVec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos())
     };
-    let mut out = Vec::with_capacity(LON * LAT / 2);
-    for j in 0..LAT {
-        for i in 0..LON {
+    let mut out = Vec::with_capacity(lon * lat / 2);
+    for j in 0..lat {
+        for i in 0..lon {
             let corners = [dir(i, j), dir(i + 1, j), dir(i + 1, j + 1), dir(i, j + 1)];
             let n = (corners[0] + corners[1] + corners[2] + corners[3]).normalize();
             let facing = match eye {

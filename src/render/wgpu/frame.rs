@@ -312,9 +312,14 @@ pub(super) fn clear_outside_plot_area(fig: &Figure, image: &mut image::RgbaImage
         image.pixels_mut().for_each(|p| *p = image::Rgba([0; 4]));
         return;
     };
-    for (px, py, p) in image.enumerate_pixels_mut() {
-        if px < x || px >= x + w || py < y || py >= y + h {
-            *p = image::Rgba([0; 4]);
+    let width = image.width() as usize;
+    let (x0, x1) = (x as usize * 4, (x + w) as usize * 4);
+    for (py, row) in image.chunks_exact_mut(width * 4).enumerate() {
+        if py < y as usize || py >= (y + h) as usize {
+            row.fill(0);
+        } else {
+            row[..x0].fill(0);
+            row[x1..].fill(0);
         }
     }
 }
