@@ -216,8 +216,23 @@ impl KHeap {
 pub fn linear_nearest<const D: usize>(nodes: &[Point<D>], q: &Point<D>) -> usize {
     let mut best = 0;
     let mut best_d = f64::INFINITY;
+    // `dist2` in the same operations, given up halfway when its partial sum already reaches
+    // the best: adding non-negative terms never rounds a sum down, so the whole is no
+    // smaller and would not have been taken.
+    let half = if D >= 4 { D / 2 } else { 0 };
     for (i, p) in nodes.iter().enumerate() {
-        let d = dist2(p, q);
+        let mut d = 0.0;
+        for a in 0..half {
+            let t = p[a] - q[a];
+            d += t * t;
+        }
+        if d >= best_d {
+            continue;
+        }
+        for a in half..D {
+            let t = p[a] - q[a];
+            d += t * t;
+        }
         if d < best_d {
             best_d = d;
             best = i;
@@ -258,7 +273,33 @@ impl Best {
 
 #[cfg(test)]
 mod tests {
-    use super::KeyIndex;
+    use super::{KeyIndex, dist2, linear_nearest};
+    use crate::geometry::Point;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn the_scan_that_gives_up_halfway_is_the_plain_smallest_distance() {
+        // 6D points on a coarse grid: many ties and duplicates, and far nodes given up on.
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut differs = 0;
+        for _ in 0..500 {
+            let mut grid = || Point::<6>::from_fn(|_, _| f64::from(rng.random_range(0..4u8)));
+            let nodes: Vec<Point<6>> = (0..60).map(|_| grid()).collect();
+            let q = grid().add_scalar(0.5);
+            let smallest = |key: &dyn Fn(&Point<6>) -> f64| {
+                (0..nodes.len())
+                    .min_by(|&i, &j| key(&nodes[i]).total_cmp(&key(&nodes[j])).then(i.cmp(&j)))
+                    .unwrap()
+            };
+            let plain = smallest(&|p| dist2(p, &q));
+            assert_eq!(linear_nearest(&nodes, &q), plain);
+            // Control: the half-way sum alone is not the distance; it picks other nodes.
+            let head = smallest(&|p| (0..3).map(|a| (p[a] - q[a]).powi(2)).sum());
+            differs += usize::from(head != plain);
+        }
+        assert!(differs > 100, "{differs}");
+    }
 
     #[test]
     fn packed_pairs_keep_the_order_and_unpack_to_the_same_bits() {

@@ -185,10 +185,12 @@ impl Arm {
 
 /// The capsules of body `body`, whose frame is `(r, p)`, into `out`.
 fn place(capsules: &[Capsule], body: usize, r: &Matrix3<f64>, p: &V3, out: &mut Pieces) {
+    // A point at the body's origin (where most links start) is the frame's origin.
+    let at = |x: &V3| if *x == V3::zeros() { *p } else { r * x + p };
     for c in capsules {
         out.push(Piece {
-            a: r * c.a + p,
-            b: r * c.b + p,
+            a: at(&c.a),
+            b: at(&c.b),
             radius: c.radius,
             body,
         });

@@ -23,7 +23,7 @@
 mod certify;
 
 use super::capsule::segment_segment_distance;
-use super::{Arm, JointKind, MAX_CAPSULES, Pieces, Pose, V3};
+use super::{Arm, JointKind, MAX_CAPSULES, Piece, Pieces, Pose, V3};
 use crate::geometry::{Obstacle, Point, Space};
 
 /// Sub-motions shorter than this (joint-space length, radians) are not bisected further.
@@ -188,7 +188,7 @@ impl<const N: usize> ArmSpace<N> {
     /// with its smallest slack. `enough` must include the rounding margin.
     fn gaps(
         &self,
-        pieces: &Pieces,
+        pieces: &[Piece],
         live: impl Fn(usize) -> bool,
         enough: impl Fn(Gap) -> f64,
         mut visit: impl FnMut(Gap, usize, f64),

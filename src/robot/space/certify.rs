@@ -110,7 +110,11 @@ impl<const N: usize> ArmSpace<N> {
     ) -> Option<f64> {
         let mut pose = Pose::default();
         self.arm.frames_into(q.as_slice(), &mut pose);
-        let (o, z, pieces) = (pose.origins.as_slice(), pose.axes.as_slice(), &pose.pieces);
+        let (o, z, pieces) = (
+            pose.origins.as_slice(),
+            pose.axes.as_slice(),
+            pose.pieces.as_slice(),
+        );
         let m = self.margin;
         let twists = Twists::new(o, z, dq, &self.revolute);
         // Each piece's speed, computed when one of its distances is first looked at.
