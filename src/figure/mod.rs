@@ -5,6 +5,7 @@ pub mod animation;
 pub mod arm;
 pub mod build;
 pub mod id;
+mod layout;
 pub mod model;
 mod obstacles;
 pub mod raster;
