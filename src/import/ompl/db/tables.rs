@@ -234,15 +234,7 @@ pub(super) fn read_planner(
                 table: "progress",
                 id: runid,
             };
-            let vals = planner
-                .progress
-                .iter()
-                .enumerate()
-                .map(|(k, p)| {
-                    let v = row.get_ref(k + 1).map_err(db.sql(at.clone()))?;
-                    value(v, p).map_err(|m| db.error(at.clone(), m))
-                })
-                .collect::<Result<Vec<_>, _>>()?;
+            let vals = row_values(db, row, &planner.progress, &at)?;
             Ok(Some((runid, vals)))
         };
     if has_progress {
@@ -256,14 +248,7 @@ pub(super) fn read_planner(
             table: "runs",
             id: run_id,
         };
-        let values = props
-            .iter()
-            .enumerate()
-            .map(|(k, p)| {
-                let v = row.get_ref(k + 1).map_err(db.sql(at.clone()))?;
-                value(v, p).map_err(|m| db.error(at.clone(), m))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let values = row_values(db, row, props, &at)?;
         samples.clear();
         while let Some((rid, vals)) = pending.take() {
             if rid != run_id {
@@ -282,4 +267,21 @@ pub(super) fn read_planner(
         index += 1;
     }
     Ok(())
+}
+
+/// The values of columns 1.. of `row` (column 0 is its id), as the properties `props`.
+fn row_values(
+    db: &Db<'_>,
+    row: &rusqlite::Row<'_>,
+    props: &[Property],
+    at: &Location,
+) -> Result<Vec<Option<Value>>, ImportError> {
+    props
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            let v = row.get_ref(k + 1).map_err(db.sql(at.clone()))?;
+            value(v, p).map_err(|m| db.error(at.clone(), m))
+        })
+        .collect()
 }
