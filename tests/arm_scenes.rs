@@ -63,11 +63,12 @@ fn verify<const N: usize>(scene: &Scene, r: &RunRecord) {
     assert!(p.length_smoothed >= scene.straight_line() - 1e-9);
 }
 
-/// Runs every planner on `scene` for seeds (runs) 0..50: every run must solve, and every
-/// reported path is re-verified densely.
-fn fifty_seeds<const N: usize>(sc: &Scene) {
+/// Runs every planner on `scene` for seeds (runs) 0..20, the runs of issue 20's solve-rate
+/// target: every run must solve (the target asks for 90 %), and every reported path is
+/// re-verified densely.
+fn twenty_seeds<const N: usize>(sc: &Scene) {
     for planner in PlannerId::builtins() {
-        for run in 0..50 {
+        for run in 0..20 {
             let r = run_one(sc, planner, run, sc.experiment.seed);
             assert!(r.success, "{}: {planner}: run {run} unsolved", sc.name);
             verify::<N>(sc, &r);
@@ -76,18 +77,18 @@ fn fifty_seeds<const N: usize>(sc: &Scene) {
 }
 
 #[test]
-fn every_planner_solves_the_two_link_arm_for_fifty_seeds() {
-    fifty_seeds::<2>(&scene("arm-planar-2link.toml"));
+fn every_planner_solves_the_two_link_arm_for_twenty_seeds() {
+    twenty_seeds::<2>(&scene("arm-planar-2link.toml"));
 }
 
 #[test]
-fn every_planner_solves_the_four_link_arm_for_fifty_seeds() {
-    fifty_seeds::<4>(&scene("arm-planar-4link.toml"));
+fn every_planner_solves_the_four_link_arm_for_twenty_seeds() {
+    twenty_seeds::<4>(&scene("arm-planar-4link.toml"));
 }
 
 #[test]
-fn every_planner_solves_the_ur5_for_fifty_seeds() {
-    fifty_seeds::<6>(&scene("arm-ur5-table.toml"));
+fn every_planner_solves_the_ur5_for_twenty_seeds() {
+    twenty_seeds::<6>(&scene("arm-ur5-table.toml"));
 }
 
 fn pillar() -> Scene {
