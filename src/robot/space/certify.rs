@@ -110,7 +110,11 @@ impl<const N: usize> ArmSpace<N> {
     ) -> Option<f64> {
         let mut pose = Pose::default();
         self.arm.frames_into(q.as_slice(), &mut pose);
-        let (o, z, pieces) = (pose.origins.as_slice(), pose.axes.as_slice(), &pose.pieces);
+        let (o, z, pieces) = (
+            pose.origins.as_slice(),
+            pose.axes.as_slice(),
+            pose.pieces.as_slice(),
+        );
         let m = self.margin;
         let twists = Twists::new(o, z, dq, &self.revolute);
         // Each piece's speed, computed when one of its distances is first looked at.
@@ -120,6 +124,14 @@ impl<const N: usize> ArmSpace<N> {
                 lin[i].set(twists.speed(0, &pieces[i]));
             }
             lin[i].get()
+        };
+        // And its second bound's speed, the same way (a piece near several obstacles).
+        let axial: [Cell<f64>; MAX_CAPSULES] = std::array::from_fn(|_| Cell::new(f64::NAN));
+        let axial = |i: usize| {
+            if axial[i].get().is_nan() {
+                axial[i].set(self.axis_speed(o, z, dq, 0, &pieces[i]));
+            }
+            axial[i].get()
         };
         // The largest δ with δ·p + δ²·q/2 <= d − m.
         let solve = |d: f64, p: f64, q: f64| -> f64 {
@@ -164,9 +176,11 @@ impl<const N: usize> ArmSpace<N> {
             if f < need
                 && let Some((piece, lo)) = moving(gap)
             {
-                let p = self.axis_speed(o, z, dq, lo, piece);
-                let (p, q) = (p, growth.quad[lo][piece.body - 1]);
-                f = f.max(solve(d, p, q));
+                let p = match gap {
+                    Gap::Piece(i) => axial(i),
+                    Gap::Pair(..) => self.axis_speed(o, z, dq, lo, piece),
+                };
+                f = f.max(solve(d, p, growth.quad[lo][piece.body - 1]));
             }
             seen(id, f * scale);
             frac = frac.min(f);
