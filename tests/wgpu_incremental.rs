@@ -58,6 +58,7 @@ fn incremental_frames_equal_full_redraws() {
         ("paper-2d.toml", Builtin::Improved),
         ("paper-3d-env1.toml", Builtin::RrtStar),
         ("paper-3d-env2.toml", Builtin::InformedRrtStar),
+        ("paper-3d-env3.toml", Builtin::RrtStar),
         ("paper-2d.toml", Builtin::RrtConnect),
     ] {
         let figs = frames(scene, planner);

@@ -71,7 +71,7 @@ pub fn encode_apng(
     let mut enc = png::Encoder::new(&mut out, width, height);
     enc.set_color(png::ColorType::Rgba);
     enc.set_depth(png::BitDepth::Eight);
-    enc.set_compression(png::Compression::Fast);
+    enc.set_compression(png::Compression::Balanced);
     enc.set_filter(png::Filter::Adaptive);
     let n = u32::try_from(count).map_err(enc_err)?;
     enc.set_animated(n, 0).map_err(enc_err)?;

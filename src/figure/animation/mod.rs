@@ -92,10 +92,12 @@ impl AnimationOptions {
     }
 }
 
-/// Degrees the 3D camera turns before the still figure is held, ending at its azimuth.
-pub const ORBIT_DEG: f64 = 30.0;
+/// Degrees the 3D camera turns before the still figure is held, ending at its azimuth
+/// (15: each step below costs about 200 KB in a dense 800 × 600 animation, and ten of them
+/// took the densest shipped scenes past the 4 MB limit).
+pub const ORBIT_DEG: f64 = 15.0;
 /// The camera turns in steps of this many degrees: every step redraws the whole frame, so
-/// the steps bound an animation's size (10 of them).
+/// the steps bound an animation's size (5 of them).
 pub const ORBIT_STEP_DEG: f64 = 3.0;
 
 /// What is known about one frame besides its picture.

@@ -148,15 +148,15 @@ pub(super) fn dirty_rect(old: &Drawn, new: &Drawn, margin: f32) -> Option<[u32; 
         }
     }
     // Clamp to the plot area; an unchanged frame still draws one pixel. The rectangle
-    // starts at the plot area's left edge: lavapipe's multisampled rasteriser leaks partial
-    // coverage one column past a scissor's left edge (see `frame::clear_outside_plot_area`),
-    // which would blend that column a second time; left of the plot area it is cleared.
+    // starts at the plot area's top left corner: lavapipe's multisampled rasteriser leaks
+    // partial coverage one column past a scissor's left edge and one row past its top edge
+    // (see `frame::clear_outside_plot_area`), which would draw those pixels a second time;
+    // outside the plot area they are cleared. (`bounds.lo` would be the tight corner.)
     let clamp = |v: f32, lo: u32, hi: u32| (v.max(lo as f32).min(hi as f32)) as u32;
-    let x0 = sx;
+    let (x0, y0) = (sx, sy);
     let x1 = clamp(bounds.hi[0].ceil(), sx, sx + sw);
-    let y0 = clamp(bounds.lo[1].floor(), sy, sy + sh);
     let y1 = clamp(bounds.hi[1].ceil(), sy, sy + sh);
-    if x1 > x0 && y1 > y0 {
+    if bounds.lo[0] < bounds.hi[0] && x1 > x0 && y1 > y0 {
         Some([x0, y0, x1 - x0, y1 - y0])
     } else {
         Some([sx, sy, 1, 1])
