@@ -117,3 +117,51 @@ fn wgpu_without_adapter_fails_before_writing() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--renderer wgpu needs a GPU adapter"));
     assert!(!out.exists(), "nothing may be written");
 }
+
+/// `--no-animations` writes the stills, charts and report without `animations/`, and a
+/// folder that had animations loses them (the generation is the command's). Control: the
+/// same command without the flag writes one animation per planner.
+#[test]
+fn no_animations_writes_no_animations_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "figures",
+            "scenes/paper-2d.toml",
+            "--runs",
+            "1",
+            "--planners",
+            "rrt,improved",
+            "--renderer",
+            "plotters",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let o = planfig(&args, true);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let kinds: Vec<String> = manifest(&out)["artifacts"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|a| a["kind"].as_str().unwrap().to_string())
+            .collect();
+        kinds
+    };
+    let with = run(&[]);
+    assert_eq!(with.iter().filter(|k| *k == "animation").count(), 2);
+    assert!(out.join("animations/paper-2d-rrt.png").is_file());
+    let without = run(&["--no-animations"]);
+    assert!(!without.iter().any(|k| k == "animation"), "{without:?}");
+    assert!(
+        !out.join("animations").exists(),
+        "the old animations are gone"
+    );
+    assert!(out.join("figures/paper-2d-rrt.png").is_file());
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        !html.contains(": animation\""),
+        "the report embeds no animation"
+    );
+}

@@ -57,6 +57,10 @@ pub struct FormatArgs {
     /// figures passes all three). Default: figures as PNG, charts as PNG and SVG.
     #[arg(long, value_name = "LIST", value_parser = parse_formats)]
     pub formats: Option<Formats>,
+    /// Write no animations/: the still figures, charts, tables and report only (the
+    /// report then shows the still figures alone).
+    #[arg(long)]
+    pub no_animations: bool,
 }
 
 fn parse_formats(s: &str) -> Result<Formats, String> {

@@ -72,12 +72,13 @@ pub(super) fn figures_and_report(
     sizes: &SizeChoice,
     formats: &FormatArgs,
 ) -> Result<Vec<Artifact>> {
+    let animations = (!formats.no_animations).then(AnimationOptions::report);
     let figures = figures_and_animations(
         session,
         results,
         sizes,
         &formats.figures(),
-        &AnimationOptions::report(),
+        animations.as_ref(),
     )?;
     let mut artifacts = report::figure_artifacts(&figures);
     artifacts.extend(report::report_artifacts(

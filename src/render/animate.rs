@@ -262,16 +262,20 @@ pub fn animate_results(
 }
 
 /// The still figures of every recorded figure run, drawn by `session` at `sizes` in
-/// `formats`, and their animations ([`animate_results`]), drawn at the same time: the stills
-/// on this thread (the GPU's) while the animations take the rayon pool. The files come in the
-/// order drawing them one after the other gives (`planfig figures` and `planfig report`).
+/// `formats`, and (with `animation`) their animations ([`animate_results`]), drawn at the same
+/// time: the stills on this thread (the GPU's) while the animations take the rayon pool. The
+/// files come in the order drawing them one after the other gives (`planfig figures` and
+/// `planfig report`).
 pub fn figures_and_animations(
     session: &mut Session,
     results: &crate::experiment::Results,
     sizes: &super::formats::SizeChoice,
     formats: &super::formats::Formats,
-    animation: &AnimationOptions,
+    animation: Option<&AnimationOptions>,
 ) -> anyhow::Result<Vec<FigureFile>> {
+    let Some(animation) = animation else {
+        return super::compose::render_results(session, results, sizes, formats);
+    };
     std::thread::scope(|s| {
         let animations = s.spawn(|| animate_results(results, animation));
         let stills = super::compose::render_results(session, results, sizes, formats);

@@ -112,6 +112,7 @@ pub fn write_generation(
     let previous = Manifest::read(&manifest_path);
     let written = |p: &str| artifacts.iter().any(|a| a.info.path == p);
     let mut kept = Vec::new();
+    let mut emptied = std::collections::BTreeSet::new();
     if let Some(prev) = previous {
         for a in prev.artifacts {
             if written(&a.path) || !safe_relative(&a.path) {
@@ -120,7 +121,9 @@ pub fn write_generation(
             let path = dir.join(&a.path);
             if supersede.contains(&a.kind) {
                 match std::fs::remove_file(&path) {
-                    Ok(()) => {}
+                    Ok(()) => {
+                        emptied.extend(path.parent().filter(|p| *p != dir).map(Path::to_path_buf));
+                    }
                     Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
                     Err(e) => {
                         return Err(e).with_context(|| format!("cannot remove {}", path.display()));
@@ -133,6 +136,11 @@ pub fn write_generation(
                 kept.push(a);
             }
         }
+    }
+    // A folder the superseded files left empty (`animations/` after `--no-animations`) goes
+    // too; one that holds anything else (a user's file, this generation's) stays.
+    for folder in emptied.iter().rev() {
+        let _ = std::fs::remove_dir(folder);
     }
     for a in artifacts.iter().filter(|a| !a.on_disk) {
         write_atomic(&dir.join(&a.info.path), &a.bytes)?;
