@@ -57,16 +57,7 @@ fn planfig(args: &[&str]) {
 /// Runs Chromium headless with the isolation flags, killing it after 90 s.
 fn chromium(bin: &Path, profile: &Path, extra: &[String], url: &str) -> String {
     let mut child = Command::new(bin)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--host-resolver-rules=MAP * ~NOTFOUND",
-        ])
+        .args(cdp::ISOLATED)
         .arg(format!("--user-data-dir={}", profile.display()))
         .args(extra)
         .arg(url)

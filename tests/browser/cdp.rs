@@ -9,6 +9,19 @@ use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
+
+/// Headless Chromium, isolated: no sandbox (CI runs as root), no GPU, no first-run pages, no
+/// network (every host name fails to resolve) and no background services.
+pub const ISOLATED: [&str; 8] = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--host-resolver-rules=MAP * ~NOTFOUND",
+];
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
@@ -49,17 +62,8 @@ impl Browser {
     /// `window` ("W,H") viewport and attaches to its page.
     pub fn start(bin: &Path, profile: &Path, window: &str) -> Browser {
         let mut child = Command::new(bin)
-            .args([
-                "--headless",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--no-first-run",
-                "--disable-background-networking",
-                "--disable-component-update",
-                "--disable-sync",
-                "--host-resolver-rules=MAP * ~NOTFOUND",
-                "--remote-debugging-port=0",
-            ])
+            .args(ISOLATED)
+            .arg("--remote-debugging-port=0")
             .arg(format!("--user-data-dir={}", profile.display()))
             .arg(format!("--window-size={window}"))
             .arg("about:blank")
