@@ -1,6 +1,7 @@
 //! Running seeded queries: plan, prune, smooth, measure; one query or a whole experiment on
 //! the current rayon pool.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -364,27 +365,40 @@ pub fn run_each(
     let (first, step) = (shard.index as usize, shard.count as usize);
     let mine = total.saturating_sub(first).div_ceil(step);
     for batch in (0..mine).step_by(BATCH) {
-        // One job per rayon task: a run of an arm's anytime planner can take a thousand times
-        // as long as its neighbours, and a chunk of jobs is not split once it has started.
-        let done: Vec<(RunRecord, Option<FigureData>)> = (batch..(batch + BATCH).min(mine))
+        // The workers take the batch's jobs one at a time, in job order, from one counter (a
+        // first-in first-out queue): a run of an arm's anytime planner can take a thousand
+        // times as long as its neighbours, and rayon's halving would leave every job of a
+        // scene's first planners on one thread. The records are put back in job order.
+        let end = (batch + BATCH).min(mine);
+        let next = AtomicUsize::new(batch);
+        let workers = rayon::current_num_threads().clamp(1, end - batch);
+        let mut done: Vec<(usize, RunRecord, Option<FigureData>)> = (0..workers)
             .into_par_iter()
             .with_max_len(1)
-            .map(|k| {
-                let j = jobs.get((first + k * step) as u64);
-                let scene = &scenes[j.scene];
-                let keep = j.run == super::FIGURE_RUN;
-                let at = At {
-                    pool: &pool,
-                    scene: j.scene,
-                };
-                let (record, tree) = crate::with_space!(&worlds[j.scene], w => {
-                    run_kept(scene, w, j.planner, j.run, j.seed, keep, at)
-                });
-                progress();
-                (record, tree)
+            .flat_map_iter(|_| {
+                let mut taken = Vec::new();
+                loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    if k >= end {
+                        break taken;
+                    }
+                    let j = jobs.get((first + k * step) as u64);
+                    let scene = &scenes[j.scene];
+                    let keep = j.run == super::FIGURE_RUN;
+                    let at = At {
+                        pool: &pool,
+                        scene: j.scene,
+                    };
+                    let (record, tree) = crate::with_space!(&worlds[j.scene], w => {
+                        run_kept(scene, w, j.planner, j.run, j.seed, keep, at)
+                    });
+                    progress();
+                    taken.push((k, record, tree));
+                }
             })
             .collect();
-        for (record, trees) in done {
+        done.sort_unstable_by_key(|(k, ..)| *k);
+        for (_, record, trees) in done {
             if let Err(e) = sink(record, trees) {
                 pool.close();
                 return Err(e);
