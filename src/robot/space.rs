@@ -21,6 +21,7 @@
 //! never optimistic.
 
 mod certify;
+mod chain;
 
 use super::capsule::segment_segment_distance;
 use super::{Arm, JointKind, MAX_CAPSULES, Piece, Pieces, Pose, V3};
@@ -100,6 +101,8 @@ pub struct ArmSpace<const N: usize> {
     margin: f64,
     /// How many distances a configuration has ([`ArmSpace::gaps`]' numbering).
     gap_count: usize,
+    /// The checks' forward kinematics.
+    chain: chain::Chain,
 }
 
 impl<const N: usize> ArmSpace<N> {
@@ -130,6 +133,7 @@ impl<const N: usize> ArmSpace<N> {
         let inflated: Vec<_> = obstacles.iter().map(|o| o.inflated(clearance)).collect();
         let gap_count = arm.capsules().count() * (1 + inflated.len()) + self_pairs.len();
         ArmSpace {
+            chain: chain::Chain::new(&arm),
             arm,
             lower,
             upper,
@@ -158,7 +162,7 @@ impl<const N: usize> ArmSpace<N> {
         // Any positive distance will do: a gap whose lower bound clears the rounding margin
         // needs no exact distance.
         let mut pose = Pose::default();
-        self.arm.frames_into(q.as_slice(), &mut pose);
+        self.chain.frames_into(q.as_slice(), &mut pose);
         self.gaps(&pose.pieces, |_| true, |_| self.margin, |_, _, _| {})
     }
 

@@ -109,7 +109,7 @@ impl<const N: usize> ArmSpace<N> {
         scale: f64,
     ) -> Option<f64> {
         let mut pose = Pose::default();
-        self.arm.frames_into(q.as_slice(), &mut pose);
+        self.chain.frames_into(q.as_slice(), &mut pose);
         let (o, z, pieces) = (
             pose.origins.as_slice(),
             pose.axes.as_slice(),
@@ -311,7 +311,7 @@ impl<const N: usize> ArmSpace<N> {
                 let n = 1u32 << level;
                 for i in (1..n).step_by(2) {
                     steps += 1;
-                    self.arm
+                    self.chain
                         .frames_into(at(f64::from(i) / f64::from(n)).as_slice(), &mut pose);
                     let live = |id: usize| from_b_each[id] < 1.0;
                     if self

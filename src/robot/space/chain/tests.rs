@@ -1,0 +1,128 @@
+use super::*;
+use crate::robot::dh::tests::ur5;
+use crate::robot::{Body, Iso, Joint};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// The largest difference between two poses' frames and pieces.
+fn apart(a: &Pose, b: &Pose) -> f64 {
+    let v = |x: &[V3], y: &[V3]| {
+        assert_eq!(x.len(), y.len());
+        x.iter()
+            .zip(y)
+            .map(|(p, q)| (p - q).amax())
+            .fold(0.0, f64::max)
+    };
+    assert_eq!(a.pieces.len(), b.pieces.len());
+    let ends = |p: &Pose| p.pieces.iter().flat_map(|c| [c.a, c.b]).collect::<Vec<_>>();
+    v(&a.origins, &b.origins)
+        .max(v(&a.axes, &b.axes))
+        .max(v(&ends(a), &ends(b)))
+}
+
+/// An arm with what a DH table never has: a rotated base, a general axis, a prismatic
+/// joint, axes along x and −y, and capsules off the body origins.
+fn odd() -> Arm {
+    let cap = |a: V3, b: V3| Capsule { a, b, radius: 0.1 };
+    let joint = |kind, origin, axis: V3| Joint {
+        name: "j".into(),
+        kind,
+        origin,
+        axis: axis.normalize(),
+        min: -3.0,
+        max: 3.0,
+    };
+    let turned = |x: f64, y: f64, z: f64| {
+        Iso::from_parts(
+            nalgebra::Translation3::new(x, y, z),
+            nalgebra::Rotation3::from_euler_angles(0.3, -0.2, 1.1),
+        )
+    };
+    Arm {
+        base: turned(1.0, -2.0, 0.5),
+        joints: vec![
+            joint(
+                JointKind::Revolute,
+                Iso::translation(0.0, 0.0, 1.0),
+                V3::x(),
+            ),
+            joint(
+                JointKind::Revolute,
+                turned(0.2, 0.0, 0.7),
+                V3::new(1.0, 2.0, -2.0),
+            ),
+            joint(
+                JointKind::Prismatic,
+                Iso::translation(0.5, 0.1, 0.0),
+                V3::y(),
+            ),
+            joint(JointKind::Revolute, turned(0.0, 0.3, 0.0), -V3::y()),
+        ],
+        bodies: (0..5)
+            .map(|k| Body {
+                name: k.to_string(),
+                capsules: vec![
+                    cap(V3::zeros(), V3::new(0.0, 0.0, 0.4)),
+                    cap(V3::new(0.1, -0.2, 0.3), V3::new(0.5, 0.0, 0.0)),
+                ],
+            })
+            .collect(),
+        tool: Iso::identity(),
+        disabled: vec![],
+    }
+}
+
+#[test]
+fn the_chain_is_the_arm_s_forward_kinematics_to_the_bit_with_the_same_sine() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for arm in [ur5(), odd()] {
+        let chain = Chain::new(&arm);
+        let (mut want, mut got, mut fast) = (Pose::default(), Pose::default(), Pose::default());
+        for _ in 0..300 {
+            let q: Vec<f64> = (0..arm.dof())
+                .map(|_| rng.random_range(-3.0..3.0))
+                .collect();
+            arm.frames_into(&q, &mut want);
+            chain.frames_with(&q, &mut got, f64::sin_cos);
+            assert_eq!(apart(&want, &got), 0.0, "{q:?}");
+            // With the quick sine: within rounding of the library's.
+            chain.frames_into(&q, &mut fast);
+            assert!(apart(&want, &fast) < 1e-12, "{}", apart(&want, &fast));
+        }
+        // Control: another arm's chain is told apart.
+        let mut other = arm.clone();
+        other.joints[1].origin.translation.vector.x += 1e-9;
+        let q = vec![0.5; arm.dof()];
+        arm.frames_into(&q, &mut want);
+        Chain::new(&other).frames_with(&q, &mut got, f64::sin_cos);
+        assert!(apart(&want, &got) > 0.0);
+    }
+}
+
+#[test]
+fn quick_sine_and_cosine_are_within_an_ulp_or_two_of_the_library_s() {
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let quarter = std::f64::consts::FRAC_PI_4;
+    let mut xs: Vec<f64> = (0..200_000)
+        .map(|_| rng.random_range(-20.0..20.0))
+        .collect();
+    // Quadrant edges, where the reduction's rounding shows, and the fallback's range.
+    for k in -40..=40 {
+        let e = f64::from(k) * quarter;
+        xs.extend([e, e.next_up(), e.next_down()]);
+    }
+    xs.extend([0.0, -0.0, 1e-300, 823_549.0, 1e7, -1e7, 1e300]);
+    let mut worst: f64 = 0.0;
+    for &x in &xs {
+        let ((s, c), (ws, wc)) = (sin_cos(x), x.sin_cos());
+        worst = worst.max((s - ws).abs()).max((c - wc).abs());
+    }
+    assert!(worst <= 2.0 * f64::EPSILON, "{worst:e}");
+    for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let (s, c) = sin_cos(x);
+        assert!(s.is_nan() && c.is_nan());
+    }
+    // Control: the kernels without the reduction are off beyond π/4.
+    assert!((kernel_sin(3.0, 0.0) - 3f64.sin()).abs() > 1e-7);
+    assert!((kernel_cos(3.0, 0.0) - 3f64.cos()).abs() > 1e-7);
+}
