@@ -26,6 +26,7 @@ mod chain;
 use super::capsule::segment_segment_distance;
 use super::{Arm, JointKind, MAX_CAPSULES, Piece, Pieces, Pose, V3};
 use crate::geometry::{Obstacle, Point, Space};
+use smallvec::SmallVec;
 
 /// Sub-motions shorter than this (joint-space length, radians) are not bisected further.
 pub const FLOOR_RAD: f64 = 1e-6;
@@ -103,6 +104,8 @@ pub struct ArmSpace<const N: usize> {
     gap_count: usize,
     /// The checks' forward kinematics.
     chain: chain::Chain,
+    /// This space's number (shared by its clones) for the kept motion end's pose.
+    id: u64,
 }
 
 impl<const N: usize> ArmSpace<N> {
@@ -134,6 +137,7 @@ impl<const N: usize> ArmSpace<N> {
         let gap_count = arm.capsules().count() * (1 + inflated.len()) + self_pairs.len();
         ArmSpace {
             chain: chain::Chain::new(&arm),
+            id: certify::next_id(),
             arm,
             lower,
             upper,
@@ -198,11 +202,14 @@ impl<const N: usize> ArmSpace<N> {
         mut visit: impl FnMut(Gap, usize, f64),
     ) -> Option<Collision> {
         let (np, no) = (pieces.len(), self.inflated.len());
-        // A fixed array rather than a collected vector: at most MAX_CAPSULES pieces.
-        let mut mids = [(V3::zeros(), 0.0); MAX_CAPSULES];
-        for (m, p) in mids.iter_mut().zip(pieces) {
-            *m = ((p.a + p.b) * 0.5, 0.5 * (p.b - p.a).norm());
-        }
+        // Inline (at most MAX_CAPSULES pieces), only as many as there are pieces written.
+        // (Filled in place: a collected one would be copied out, 1 KB.)
+        let mut mids: SmallVec<[(V3, f64); MAX_CAPSULES]> = SmallVec::new();
+        mids.extend(
+            pieces
+                .iter()
+                .map(|p| ((p.a + p.b) * 0.5, 0.5 * (p.b - p.a).norm())),
+        );
         for (i, p) in pieces.iter().enumerate() {
             let r = p.radius;
             // What matters of piece `i`'s distances, computed when first needed.

@@ -5,7 +5,7 @@
 use std::cell::Cell;
 use std::collections::VecDeque;
 
-use smallvec::{SmallVec, smallvec};
+use smallvec::SmallVec;
 
 use super::{ArmSpace, FLOOR_RAD, Gap, MAX_CERTIFY_STEPS, MAX_PROBE_LEVELS, PROBE_SPACING_RAD};
 use crate::geometry::{Point, Space};
@@ -66,8 +66,8 @@ impl Twists {
 }
 
 impl<const N: usize> ArmSpace<N> {
-    /// The largest fraction `δ` of the motion `dq` that is certified free from `q` (`None`
-    /// when `q` itself is invalid). Two bounds on how far a capsule piece moves over `[0, δ]`
+    /// The largest fraction `δ` of the motion `dq` that is certified free from the
+    /// configuration whose frames and pieces are `pose` (`None` when it is invalid). Two bounds on how far a capsule piece moves over `[0, δ]`
     /// are taken, and for each distance the one that allows the larger `δ`. The radius does
     /// not move a distance: a capsule's distance is its segment's less the radius, and the
     /// segment's distance changes at most as far as its points move.
@@ -100,7 +100,7 @@ impl<const N: usize> ArmSpace<N> {
     #[allow(clippy::too_many_arguments)]
     fn safe_fraction(
         &self,
-        q: &Point<N>,
+        pose: &Pose,
         need: f64,
         dq: &Point<N>,
         growth: &Growth<N>,
@@ -108,8 +108,6 @@ impl<const N: usize> ArmSpace<N> {
         mut seen: impl FnMut(usize, f64),
         scale: f64,
     ) -> Option<f64> {
-        let mut pose = Pose::default();
-        self.chain.frames_into(q.as_slice(), &mut pose);
         let (o, z, pieces) = (
             pose.origins.as_slice(),
             pose.axes.as_slice(),
@@ -118,7 +116,10 @@ impl<const N: usize> ArmSpace<N> {
         let m = self.margin;
         let twists = Twists::new(o, z, dq, &self.revolute);
         // Each piece's speed, computed when one of its distances is first looked at.
-        let lin: [Cell<f64>; MAX_CAPSULES] = std::array::from_fn(|_| Cell::new(f64::NAN));
+        // (Filled in place, as the next one: a returned one would be copied out.)
+        let np = pieces.len();
+        let mut lin: SmallVec<[Cell<f64>; MAX_CAPSULES]> = SmallVec::new();
+        lin.extend((0..np).map(|_| Cell::new(f64::NAN)));
         let lin = |i: usize| {
             if lin[i].get().is_nan() {
                 lin[i].set(twists.speed(0, &pieces[i]));
@@ -126,7 +127,8 @@ impl<const N: usize> ArmSpace<N> {
             lin[i].get()
         };
         // And its second bound's speed, the same way (a piece near several obstacles).
-        let axial: [Cell<f64>; MAX_CAPSULES] = std::array::from_fn(|_| Cell::new(f64::NAN));
+        let mut axial: SmallVec<[Cell<f64>; MAX_CAPSULES]> = SmallVec::new();
+        axial.extend((0..np).map(|_| Cell::new(f64::NAN)));
         let axial = |i: usize| {
             if axial[i].get().is_nan() {
                 axial[i].set(self.axis_speed(o, z, dq, 0, &pieces[i]));
@@ -275,16 +277,35 @@ impl<const N: usize> ArmSpace<N> {
         if !(self.in_bounds(a) && self.in_bounds(b)) {
             return (false, 0);
         }
+        ends::with(self.id, |last| self.certify_from(a, b, scale, last))
+    }
+
+    /// [`Self::certify_motion_scaled`] with the end poses kept in `last`: `b`'s pose is put
+    /// there, and `a`'s taken from there when `a` was the last motion's end.
+    fn certify_from(
+        &self,
+        a: &Point<N>,
+        b: &Point<N>,
+        scale: f64,
+        last: &mut ends::LastEnd,
+    ) -> (bool, usize) {
         let dq = b - a;
         let len = dq.norm();
         let growth = self.growth(&dq);
         let at = |s: f64| a + dq * s;
         // Per distance, the fraction the evaluation at `b` allows (infinite: skipped there,
         // so at least 1).
-        let mut from_b_each: SmallVec<[f64; 128]> = smallvec![f64::INFINITY; self.gap_count];
+        // (Filled in place: `smallvec!` would build it and copy it out, 1 KB.)
+        let mut from_b_each: SmallVec<[f64; 128]> = SmallVec::new();
+        from_b_each.resize(self.gap_count, f64::INFINITY);
         let mut steps = 1;
+        // The end's pose, kept for the next motion if that starts here (a tree node is the
+        // start of every extension from it; RRT-Connect's CONNECT goes on from each new
+        // node).
+        let pose_b = last.fresh();
+        self.chain.frames_into(at(1.0).as_slice(), pose_b);
         let Some(from_b) = self.safe_fraction(
-            &at(1.0),
+            pose_b,
             1.0,
             &dq,
             &growth,
@@ -294,6 +315,7 @@ impl<const N: usize> ArmSpace<N> {
         ) else {
             return (false, steps);
         };
+        let pose_a = last.keep(&at(1.0), a);
         if from_b >= 1.0 {
             return (true, steps);
         }
@@ -306,13 +328,13 @@ impl<const N: usize> ArmSpace<N> {
                 .next_power_of_two()
                 .trailing_zeros()
                 .min(MAX_PROBE_LEVELS);
-            let mut pose = Pose::default();
+            let pose = &mut *last.scratch;
             for level in 1..=levels {
                 let n = 1u32 << level;
                 for i in (1..n).step_by(2) {
                     steps += 1;
                     self.chain
-                        .frames_into(at(f64::from(i) / f64::from(n)).as_slice(), &mut pose);
+                        .frames_into(at(f64::from(i) / f64::from(n)).as_slice(), pose);
                     let live = |id: usize| from_b_each[id] < 1.0;
                     if self
                         .gaps(&pose.pieces, live, |_| self.margin, |_, _, _| {})
@@ -324,9 +346,17 @@ impl<const N: usize> ArmSpace<N> {
             }
         }
         steps += 1;
-        let mut from_a_each: SmallVec<[f64; 128]> = smallvec![f64::INFINITY; self.gap_count];
+        let mut from_a_each: SmallVec<[f64; 128]> = SmallVec::new();
+        from_a_each.resize(self.gap_count, f64::INFINITY);
+        let pose_a = match pose_a {
+            Some(i) => &*last.poses[i],
+            None => {
+                self.chain.frames_into(a.as_slice(), &mut last.scratch);
+                &*last.scratch
+            }
+        };
         let Some(from_a) = self.safe_fraction(
-            a,
+            pose_a,
             1.0 - from_b,
             &dq,
             &growth,
@@ -348,8 +378,9 @@ impl<const N: usize> ArmSpace<N> {
                 return (false, steps);
             }
             let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
-            let Some(delta) =
-                self.safe_fraction(&at(mid), half, &dq, &growth, live, |_, _| {}, scale)
+            let pose = &mut *last.scratch;
+            self.chain.frames_into(at(mid).as_slice(), pose);
+            let Some(delta) = self.safe_fraction(pose, half, &dq, &growth, live, |_, _| {}, scale)
             else {
                 return (false, steps);
             };
@@ -366,5 +397,7 @@ impl<const N: usize> ArmSpace<N> {
     }
 }
 
+mod ends;
+pub(super) use ends::next_id;
 #[cfg(test)]
 mod tests;

@@ -33,7 +33,7 @@ enum Motion {
     /// Turns about a unit axis that is not a coordinate axis (Rodrigues).
     TurnAbout(V3),
     /// Slides along its unit axis.
-    Slide(V3),
+    Slide,
 }
 
 /// One joint and the body it moves.
@@ -72,7 +72,7 @@ impl Chain {
                 let coordinate =
                     (0..3).find(|&k| u[k].abs() == 1.0 && (0..3).all(|l| l == k || u[l] == 0.0));
                 let motion = match (j.kind, coordinate) {
-                    (JointKind::Prismatic, _) => Motion::Slide(u),
+                    (JointKind::Prismatic, _) => Motion::Slide,
                     (JointKind::Revolute, Some(k)) => Motion::Turn {
                         axis: k,
                         sign: u[k],
@@ -114,7 +114,12 @@ impl Chain {
         for (k, (link, qk)) in self.links.iter().zip(q).enumerate() {
             p += rotate(&r, &link.offset);
             if let Some(rot) = &link.rotation {
-                r *= rot;
+                // Column by column, as nalgebra's product, less the exact zeros.
+                r = Matrix3::from_columns(&[
+                    rotate(&r, &rot.column(0).into_owned()),
+                    rotate(&r, &rot.column(1).into_owned()),
+                    rotate(&r, &rot.column(2).into_owned()),
+                ]);
             }
             let axis = match link.motion {
                 Motion::Turn { axis, sign } => r.column(axis) * sign,
@@ -137,7 +142,7 @@ impl Chain {
                         + u * u.transpose() * (1.0 - c);
                     r *= rot;
                 }
-                Motion::Slide(_) => p += axis * *qk,
+                Motion::Slide => p += axis * *qk,
             }
             place(&link.capsules, k + 1, &r, &p, pose);
         }
@@ -167,13 +172,15 @@ fn place(capsules: &[Capsule], body: usize, r: &Matrix3<f64>, p: &V3, pose: &mut
 /// `(sin x, cos x)`, within about an ulp of the correctly rounded values: Cody–Waite
 /// reduction by π/2 and musl's (fdlibm's) kernels on `[−π/4, π/4]`; the library's
 /// `sin_cos` beyond `|x| ≥ 2^19·π/2` (far beyond any joint limit) and for NaN or infinity.
+// fdlibm's constants as published.
+#[allow(clippy::excessive_precision)]
 #[inline]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    const INV_PIO2: f64 = 6.366_197_723_675_813_824_33e-1;
+    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
     const PIO2_1: f64 = 1.570_796_326_734_125_614_17; // the first 33 bits of π/2
     const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11; // π/2 − PIO2_1
     const TO_INT: f64 = 1.5 / f64::EPSILON;
-    if !(x.abs() < 823_550.0) {
+    if x.is_nan() || x.abs() >= 823_550.0 {
         return x.sin_cos();
     }
     // n = round(x / (π/2)); n·PIO2_1 is exact (n has at most 20 bits).
@@ -192,6 +199,7 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
 }
 
 /// musl's `__sin(x, y, 1)`: `sin(x + y)` for `|x| ≤ π/4`, `|y|` below half an ulp of `x`.
+#[allow(clippy::excessive_precision)]
 #[inline]
 fn kernel_sin(x: f64, y: f64) -> f64 {
     const S1: f64 = -1.666_666_666_666_663_243_48e-1;
@@ -208,6 +216,7 @@ fn kernel_sin(x: f64, y: f64) -> f64 {
 }
 
 /// musl's `__cos(x, y)`: `cos(x + y)` for `|x| ≤ π/4`, `|y|` below half an ulp of `x`.
+#[allow(clippy::excessive_precision)]
 #[inline]
 fn kernel_cos(x: f64, y: f64) -> f64 {
     const C1: f64 = 4.166_666_666_666_660_190_37e-2;
