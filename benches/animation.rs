@@ -1,12 +1,15 @@
 //! Side by side on one machine: the frames of one 3D animation (RRT* on the paper's 3D
 //! environment 1 at `planfig animate`'s defaults: 800 × 600, 25 fps, 12 s, 300 frames,
-//! orbiting camera) rendered by wgpu and by plotters, in one run. Two measurements each:
+//! orbiting camera) rendered by wgpu and by plotters, in one run. Counted: producing each
+//! frame's RGB(A) pixels from its figure (wgpu: batching, upload, the GPU's work, readback),
+//! not planning, building the frames' figures or encoding. Two measurements each:
 //! the geometry alone (what the renderers differ in; every frame drawn, none skipped) and
 //! whole frames (chrome underlay per camera position, geometry, overlay, repeated frames
-//! reused) as `planfig animate` draws them. wgpu draws each frame over the one before where
-//! only lines and markers changed (`src/render/wgpu/incremental.rs`). The renderers
+//! reused) as `planfig animate` draws them. wgpu draws the solids once per camera position
+//! (`src/render/wgpu/layered.rs`) and each frame over the one before where only lines and
+//! markers changed (`src/render/wgpu/incremental.rs`). The renderers
 //! alternate, twice each; the faster run of each counts. Prints both frame rates and
-//! their ratio.
+//! their ratio, then a per-phase breakdown.
 //!
 //! `cargo bench --bench animation`
 
@@ -56,6 +59,75 @@ fn rate(n: usize, f: &mut dyn FnMut()) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Prints where a whole frame's time goes, per frame drawn (repeated frames skipped), phase
+/// by phase as `render_frames` composes it with wgpu, plus plotters' geometry of the same
+/// frame; and the wgpu renderer's own split ([`planfig::render::wgpu::WgpuStats`]).
+/// `PLANFIG_BENCH_BREAKDOWN=1` prints only this (`=wgpu`: without plotters);
+/// `PLANFIG_BENCH_MSAA3D=0`, `PLANFIG_BENCH_INCREMENTAL=0` and `PLANFIG_BENCH_LAYERED=0`
+/// turn those parts of the wgpu renderer off for it.
+fn breakdown(gpu: &mut WgpuRenderer, anim: &Animation) {
+    use planfig::render::compose::{composite, overlay_rgb, underlay_rgb};
+    let mut t = [0.0f64; 6];
+    let mut under: Option<(planfig::figure::model::View, image::RgbImage)> = None;
+    let mut last: Option<Figure> = None;
+    let mut drawn = 0;
+    let plotters = std::env::var("PLANFIG_BENCH_BREAKDOWN").as_deref() != Ok("wgpu");
+    gpu.set_msaa_3d(std::env::var("PLANFIG_BENCH_MSAA3D").as_deref() != Ok("0"));
+    gpu.set_incremental(std::env::var("PLANFIG_BENCH_INCREMENTAL").as_deref() != Ok("0"));
+    gpu.set_layered(std::env::var("PLANFIG_BENCH_LAYERED").as_deref() != Ok("0"));
+    let s0 = gpu.stats();
+    for (fig, _) in anim.frames() {
+        if last.as_ref() == Some(&fig) {
+            continue;
+        }
+        drawn += 1;
+        let c = Instant::now();
+        if under.as_ref().is_none_or(|(v, _)| *v != fig.view) {
+            under = Some((fig.view.clone(), underlay_rgb(&fig).unwrap()));
+        }
+        t[0] += c.elapsed().as_secs_f64();
+        let c = Instant::now();
+        let mut img = under.as_ref().unwrap().1.clone();
+        t[1] += c.elapsed().as_secs_f64();
+        let c = Instant::now();
+        let g = gpu.render_geometry(&fig).unwrap();
+        t[2] += c.elapsed().as_secs_f64();
+        let c = Instant::now();
+        composite(&mut img, &g).unwrap();
+        t[3] += c.elapsed().as_secs_f64();
+        let c = Instant::now();
+        overlay_rgb(&fig, &mut img).unwrap();
+        t[4] += c.elapsed().as_secs_f64();
+        if plotters {
+            let c = Instant::now();
+            let mut buf = vec![255u8; fig.width as usize * fig.height as usize * 3];
+            planfig::render::cpu::draw_geometry_rgb(&mut buf, &fig).unwrap();
+            t[5] += c.elapsed().as_secs_f64();
+        }
+        last = Some(fig);
+    }
+    let ms = |x: f64| 1e3 * x / drawn as f64;
+    println!(
+        "  breakdown per drawn frame ({drawn} drawn): underlay {:.2} ms, clone {:.2}, wgpu geometry {:.2}, composite {:.2}, overlay {:.2}; plotters geometry {:.2}",
+        ms(t[0]),
+        ms(t[1]),
+        ms(t[2]),
+        ms(t[3]),
+        ms(t[4]),
+        ms(t[5])
+    );
+    let s = gpu.stats();
+    let n = (s.frames - s0.frames) as f64;
+    println!(
+        "  wgpu per frame: encode {:.2} ms, wait {:.2} ms, copy {:.2} ms, {:.0} kpixels drawn, {:.0} triangles",
+        1e3 * (s.encode_s - s0.encode_s) / n,
+        1e3 * (s.wait_s - s0.wait_s) / n,
+        1e3 * (s.copy_s - s0.copy_s) / n,
+        (s.drawn_pixels - s0.drawn_pixels) as f64 / n / 1e3,
+        (s.triangles - s0.triangles) as f64 / n
+    );
+}
+
 fn main() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper-3d-env1.toml");
     let scene = Scene::load(&path).expect("scene");
@@ -73,6 +145,10 @@ fn main() {
         return;
     };
     let adapter = gpu.adapter_name();
+    if std::env::var_os("PLANFIG_BENCH_BREAKDOWN").is_some() {
+        breakdown(&mut gpu, &anim);
+        return;
+    }
     let mut wgpu_session = Session::quiet(RendererChoice::Wgpu).expect("wgpu session");
     let mut cpu_session = Session::quiet(RendererChoice::Plotters).expect("plotters session");
     let before = gpu.incremental_frames();
@@ -94,4 +170,5 @@ fn main() {
         "  whole frames: wgpu {fw:.1} frames/s, plotters {fp:.1} frames/s, ratio {:.2}",
         fw / fp
     );
+    breakdown(&mut gpu, &anim);
 }

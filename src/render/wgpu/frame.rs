@@ -116,16 +116,30 @@ impl WgpuRenderer {
         }
 
         let (width, height) = (fig.width, fig.height);
-        let multisample = fig.is_3d() || self.msaa_2d;
+        let multisample = if fig.is_3d() {
+            self.msaa_3d
+        } else {
+            self.msaa_2d
+        };
+        let split = if fig.is_3d() && self.layered {
+            super::layered::split(&batch)
+        } else {
+            None
+        };
         let drawn = Drawn {
             globals,
             multisample: multisample && self.samples > 1,
             depth: fig.is_3d(),
             scissor: scissor(fig),
+            layered: split.is_some(),
             batch,
         };
         let (incremental, margin) = (self.incremental, self.dirty_margin);
         let t = self.targets(width, height);
+        if let Some(split) = split {
+            self.encode_layered(drawn, split);
+            return;
+        }
         // Only the rectangle that changed since the frame the targets hold, or everything.
         let dirty = t
             .drawn
@@ -135,7 +149,10 @@ impl WgpuRenderer {
         self.incremental_frames += u64::from(dirty.is_some());
         let t = self.targets.as_ref().expect("targets exist");
         let batch = &drawn.batch;
-        let raster_groups: Vec<&wgpu::BindGroup> = self.raster_cache.iter().map(|c| &c.1).collect();
+        if let Some([_, _, w, h]) = dirty.or(drawn.scissor) {
+            self.stats.drawn_pixels += u64::from(w) * u64::from(h);
+        }
+        self.stats.triangles += self.triangles(batch);
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -164,7 +181,11 @@ impl WgpuRenderer {
                 // 2D draws in painter's order: no depth buffer to clear.
                 depth_stencil_attachment: fig.is_3d().then_some(
                     wgpu::RenderPassDepthStencilAttachment {
-                        view: &t.depth,
+                        view: if resolve_target.is_some() {
+                            &t.depth
+                        } else {
+                            &t.depth_single
+                        },
                         depth_ops: Some(wgpu::Operations {
                             load: match dirty {
                                 Some(_) => wgpu::LoadOp::Load,
@@ -193,93 +214,103 @@ impl WgpuRenderer {
                     pass.set_pipeline(&p.clear[d3]);
                     pass.draw(0..3, 0..1);
                 }
-                pass.set_bind_group(0, &self.bind_group, &[]);
-                for draw in &batch.draws {
-                    let range = draw.instances.clone();
-                    let (pipeline, buffer) = match draw.kind {
-                        DrawKind::Lines => (&p.lines[d3], &self.lines),
-                        DrawKind::Markers => (&p.markers[d3], &self.markers),
-                        DrawKind::Shapes => (&p.shapes, &self.shapes),
-                        DrawKind::Spheres(_) | DrawKind::Cuboids | DrawKind::Solid { .. } => {
-                            (&p.mesh, &self.meshes)
-                        }
-                        DrawKind::Capsules { opaque, .. } => {
-                            let k = if d3 == 0 {
-                                0
-                            } else if opaque {
-                                1
-                            } else {
-                                2
-                            };
-                            (&p.capsules[k], &self.capsules)
-                        }
-                        DrawKind::Image(_) => (&p.image, &self.images),
-                    };
-                    let Some(buffer) = &buffer.buffer else {
-                        continue;
-                    };
-                    pass.set_pipeline(pipeline);
-                    match draw.kind {
-                        DrawKind::Solid { first, count } => {
-                            let Some(vertices) = &self.solid_vertices.buffer else {
-                                continue;
-                            };
-                            pass.set_vertex_buffer(0, vertices.slice(..));
-                            pass.set_vertex_buffer(1, buffer.slice(..));
-                            pass.draw(first..first + count, range);
-                        }
-                        DrawKind::Spheres(_) | DrawKind::Cuboids | DrawKind::Capsules { .. } => {
-                            pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
-                            pass.set_vertex_buffer(1, buffer.slice(..));
-                            pass.set_index_buffer(
-                                self.mesh_indices.slice(..),
-                                wgpu::IndexFormat::Uint32,
-                            );
-                            let indices = match draw.kind {
-                                DrawKind::Spheres(lod) => self.sphere_indices[lod].clone(),
-                                DrawKind::Capsules { lod, .. } => self.capsule_indices[lod].clone(),
-                                _ => self.cube_indices.clone(),
-                            };
-                            pass.draw_indexed(indices, 0, range);
-                        }
-                        DrawKind::Image(k) => {
-                            pass.set_bind_group(1, raster_groups[k], &[]);
-                            pass.set_vertex_buffer(0, buffer.slice(..));
-                            pass.draw(0..6, range);
-                        }
-                        _ => {
-                            pass.set_vertex_buffer(0, buffer.slice(..));
-                            pass.draw(0..6, range);
-                        }
-                    }
-                }
+                self.record(&mut pass, p, d3, &batch.draws);
             }
         }
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &t.resolve,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &t.readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(t.padded_bytes_per_row),
-                    rows_per_image: Some(height),
-                },
-            },
-            wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-        );
+        t.copy_out(&mut encoder);
         self.queue.submit([encoder.finish()]);
         if let Some(t) = self.targets.as_mut() {
             t.drawn = Some(drawn);
         }
+    }
+}
+
+impl WgpuRenderer {
+    /// Records `draws` into `pass` with the pipelines `p` (`d3`: 1 for a 3D figure).
+    pub(super) fn record(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        p: &super::pipelines::Pipelines,
+        d3: usize,
+        draws: &[super::batch::Draw],
+    ) {
+        let raster_groups: Vec<&wgpu::BindGroup> = self.raster_cache.iter().map(|c| &c.1).collect();
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        for draw in draws {
+            let range = draw.instances.clone();
+            let (pipeline, buffer) = match draw.kind {
+                DrawKind::Lines => (&p.lines[d3], &self.lines),
+                DrawKind::Markers => (&p.markers[d3], &self.markers),
+                DrawKind::Shapes => (&p.shapes, &self.shapes),
+                DrawKind::Spheres(_) | DrawKind::Cuboids | DrawKind::Solid { .. } => {
+                    (&p.mesh, &self.meshes)
+                }
+                DrawKind::Capsules { opaque, .. } => {
+                    let k = if d3 == 0 {
+                        0
+                    } else if opaque {
+                        1
+                    } else {
+                        2
+                    };
+                    (&p.capsules[k], &self.capsules)
+                }
+                DrawKind::Image(_) => (&p.image, &self.images),
+            };
+            let Some(buffer) = &buffer.buffer else {
+                continue;
+            };
+            pass.set_pipeline(pipeline);
+            match draw.kind {
+                DrawKind::Solid { first, count } => {
+                    let Some(vertices) = &self.solid_vertices.buffer else {
+                        continue;
+                    };
+                    pass.set_vertex_buffer(0, vertices.slice(..));
+                    pass.set_vertex_buffer(1, buffer.slice(..));
+                    pass.draw(first..first + count, range);
+                }
+                DrawKind::Spheres(_) | DrawKind::Cuboids | DrawKind::Capsules { .. } => {
+                    pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
+                    pass.set_vertex_buffer(1, buffer.slice(..));
+                    pass.set_index_buffer(self.mesh_indices.slice(..), wgpu::IndexFormat::Uint32);
+                    let indices = match draw.kind {
+                        DrawKind::Spheres(lod) => self.sphere_indices[lod].clone(),
+                        DrawKind::Capsules { lod, .. } => self.capsule_indices[lod].clone(),
+                        _ => self.cube_indices.clone(),
+                    };
+                    pass.draw_indexed(indices, 0, range);
+                }
+                DrawKind::Image(k) => {
+                    pass.set_bind_group(1, raster_groups[k], &[]);
+                    pass.set_vertex_buffer(0, buffer.slice(..));
+                    pass.draw(0..6, range);
+                }
+                _ => {
+                    pass.set_vertex_buffer(0, buffer.slice(..));
+                    pass.draw(0..6, range);
+                }
+            }
+        }
+    }
+
+    /// Triangles the draws of `batch` submit.
+    pub(super) fn triangles(&self, batch: &Batch) -> u64 {
+        let len = |r: &std::ops::Range<u32>| u64::from(r.end - r.start);
+        batch
+            .draws
+            .iter()
+            .map(|d| {
+                let per = match d.kind {
+                    DrawKind::Spheres(lod) => len(&self.sphere_indices[lod]) / 3,
+                    DrawKind::Capsules { lod, .. } => len(&self.capsule_indices[lod]) / 3,
+                    DrawKind::Cuboids => len(&self.cube_indices) / 3,
+                    DrawKind::Solid { count, .. } => u64::from(count) / 3,
+                    _ => 2,
+                };
+                per * len(&d.instances)
+            })
+            .sum()
     }
 }
 

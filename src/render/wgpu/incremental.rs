@@ -28,6 +28,9 @@ pub(super) struct Drawn {
     pub depth: bool,
     /// Its plot-area scissor.
     pub scissor: Option<[u32; 4]>,
+    /// Whether it was drawn in two layers (`layered.rs`): single-sampled lines and
+    /// markers over the solids, drawn apart.
+    pub layered: bool,
     /// Its instances and draws.
     pub batch: Batch,
 }
@@ -102,6 +105,7 @@ pub(super) fn dirty_rect(old: &Drawn, new: &Drawn, margin: f32) -> Option<[u32; 
         || old.multisample != new.multisample
         || old.depth != new.depth
         || old.scissor != new.scissor
+        || old.layered != new.layered
         || old.batch.draws.len() != new.batch.draws.len()
     {
         return None;
@@ -153,7 +157,15 @@ pub(super) fn dirty_rect(old: &Drawn, new: &Drawn, margin: f32) -> Option<[u32; 
     // (see `frame::clear_outside_plot_area`), which would draw those pixels a second time;
     // outside the plot area they are cleared. (`bounds.lo` would be the tight corner.)
     let clamp = |v: f32, lo: u32, hi: u32| (v.max(lo as f32).min(hi as f32)) as u32;
-    let (x0, y0) = (sx, sy);
+    // Drawn in layers, the lines are single-sampled and the rectangle can be tight.
+    let (x0, y0) = if new.layered {
+        (
+            clamp(bounds.lo[0].floor(), sx, sx + sw),
+            clamp(bounds.lo[1].floor(), sy, sy + sh),
+        )
+    } else {
+        (sx, sy)
+    };
     let x1 = clamp(bounds.hi[0].ceil(), sx, sx + sw);
     let y1 = clamp(bounds.hi[1].ceil(), sy, sy + sh);
     if bounds.lo[0] < bounds.hi[0] && x1 > x0 && y1 > y0 {

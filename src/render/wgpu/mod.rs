@@ -11,6 +11,10 @@
 //! [`WgpuRenderer::set_msaa_2d`]`(false)` trades no visible quality for speed on software
 //! adapters).
 //!
+//! A 3D figure whose lines and markers all come after its solids is drawn in two layers
+//! (`layered.rs`): the solids multisampled once per camera position and kept, the lines and
+//! markers single-sampled over them every frame.
+//!
 //! Primitives: lines are screen-space capsules (one instance per segment, round caps so
 //! polyline joints have no gaps), markers and 2D obstacles are signed-distance quads with
 //! anti-aliased edges and strokes, spheres are tessellated meshes and cuboids 12 triangles,
@@ -27,6 +31,7 @@ mod device;
 mod frame;
 mod incremental;
 mod instances;
+mod layered;
 mod mesh;
 mod pipelines;
 mod targets;
@@ -39,6 +44,24 @@ use super::{GeometryRenderer, RenderError};
 use crate::figure::model::Figure;
 
 pub use self::batch::outline_width_px;
+
+/// Where the wgpu renderer's time went, summed over the frames drawn since it was made
+/// (for benches: what a frame costs on a software adapter).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WgpuStats {
+    /// Frames drawn.
+    pub frames: u64,
+    /// Seconds building the batch, uploading and recording the commands (CPU).
+    pub encode_s: f64,
+    /// Seconds waiting for the device to finish the frames (the GPU, or lavapipe's threads).
+    pub wait_s: f64,
+    /// Seconds copying the mapped readback buffer into images.
+    pub copy_s: f64,
+    /// Pixels inside the scissor rectangles drawn (the dirty rectangle or the plot area).
+    pub drawn_pixels: u64,
+    /// Triangles submitted (before the scissor culls them).
+    pub triangles: u64,
+}
 
 /// The wgpu geometry renderer (see the module docs).
 pub struct WgpuRenderer {
@@ -83,6 +106,12 @@ pub struct WgpuRenderer {
     dirty_margin: f32,
     /// Frames drawn over the one before.
     incremental_frames: u64,
+    /// Whether 3D figures are multisampled (on by default).
+    msaa_3d: bool,
+    /// Whether 3D figures are drawn in two layers (`layered.rs`; on by default).
+    layered: bool,
+    /// Where the time of the frames drawn so far went.
+    stats: WgpuStats,
     /// Errors reported outside any error scope (e.g. by the device itself).
     uncaptured: Arc<Mutex<Vec<String>>>,
     /// Set when the device is lost.
@@ -109,6 +138,26 @@ impl WgpuRenderer {
     /// by default; the pixels are the same either way).
     pub fn set_incremental(&mut self, on: bool) {
         self.incremental = on;
+    }
+
+    /// Where the time went so far ([`WgpuStats`]).
+    pub fn stats(&self) -> WgpuStats {
+        self.stats
+    }
+
+    /// For benches only: whether 3D figures are multisampled (on by default; off, solids'
+    /// edges are aliased).
+    #[doc(hidden)]
+    pub fn set_msaa_3d(&mut self, on: bool) {
+        self.msaa_3d = on;
+    }
+
+    /// Whether a 3D figure whose lines and markers come after all its solids is drawn in two
+    /// layers (on by default): the solids multisampled and kept while they and the camera
+    /// stay the same, the lines and markers (anti-aliased analytically) single-sampled over
+    /// them. Off, every draw of a frame is multisampled.
+    pub fn set_layered(&mut self, on: bool) {
+        self.layered = on;
     }
 
     /// Frames drawn over the one before (only their changed rectangle) since the renderer
@@ -158,7 +207,10 @@ impl GeometryRenderer for WgpuRenderer {
         }
         let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let memory = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let clock = std::time::Instant::now();
         self.encode(fig);
+        self.stats.encode_s += clock.elapsed().as_secs_f64();
+        self.stats.frames += 1;
         let image = self.read_back();
         let errors: Vec<String> = [
             pollster::block_on(memory.pop()),

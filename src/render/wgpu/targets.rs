@@ -86,10 +86,18 @@ pub(super) struct Targets {
     pub(super) resolve_view: wgpu::TextureView,
     /// The depth buffer (3D figures).
     pub(super) depth: wgpu::TextureView,
+    /// A single-sampled depth buffer (3D figures drawn without MSAA).
+    pub(super) depth_single: wgpu::TextureView,
     /// The buffer `resolve` is copied into for mapping.
     pub(super) readback: wgpu::Buffer,
     /// Bytes per row in `readback` (a multiple of 256).
     pub(super) padded_bytes_per_row: u32,
+    /// The solids of a 3D frame drawn in layers (`layered.rs`), resolved.
+    pub(super) base: wgpu::Texture,
+    /// A view of `base`.
+    pub(super) base_view: wgpu::TextureView,
+    /// What `base` (and `depth_single`) hold.
+    pub(super) base_key: Option<super::layered::BaseKey>,
     /// The frame the targets hold (the next one may be drawn over it).
     pub(super) drawn: Option<super::incremental::Drawn>,
 }
@@ -114,17 +122,16 @@ impl Targets {
             })
         };
         let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        let resolve = texture(
-            "planfig resolve",
-            1,
-            COLOR_FORMAT,
-            attach | wgpu::TextureUsages::COPY_SRC,
-        );
+        let copy = wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST;
+        let resolve = texture("planfig resolve", 1, COLOR_FORMAT, attach | copy);
+        let base = texture("planfig base", 1, COLOR_FORMAT, attach | copy);
         let msaa = (samples > 1).then(|| {
             texture("planfig msaa", samples, COLOR_FORMAT, attach).create_view(&Default::default())
         });
         let depth = texture("planfig depth", samples, DEPTH_FORMAT, attach)
             .create_view(&Default::default());
+        let depth_single =
+            texture("planfig depth", 1, DEPTH_FORMAT, attach).create_view(&Default::default());
         let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let padded_bytes_per_row = (width * 4).div_ceil(align) * align;
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
@@ -138,12 +145,43 @@ impl Targets {
             height,
             msaa,
             resolve_view: resolve.create_view(&Default::default()),
+            base_view: base.create_view(&Default::default()),
+            base,
+            base_key: None,
             resolve,
             depth,
+            depth_single,
             readback,
             padded_bytes_per_row,
             drawn: None,
         }
+    }
+}
+
+impl Targets {
+    /// Records the copy of the single-sampled target into the readback buffer.
+    pub(super) fn copy_out(&self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &self.resolve,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_bytes_per_row),
+                    rows_per_image: Some(self.height),
+                },
+            },
+            wgpu::Extent3d {
+                width: self.width,
+                height: self.height,
+                depth_or_array_layers: 1,
+            },
+        );
     }
 }
 
@@ -161,7 +199,8 @@ impl WgpuRenderer {
     }
 
     /// Maps the readback buffer and copies it (without row padding) into an image.
-    pub(super) fn read_back(&self) -> Result<image::RgbaImage, RenderError> {
+    pub(super) fn read_back(&mut self) -> Result<image::RgbaImage, RenderError> {
+        let clock = std::time::Instant::now();
         let t = self
             .targets
             .as_ref()
@@ -177,6 +216,8 @@ impl WgpuRenderer {
                 timeout: Some(GPU_TIMEOUT),
             })
             .map_err(|e| RenderError::Gpu(format!("waiting for the GPU: {e}")))?;
+        self.stats.wait_s += clock.elapsed().as_secs_f64();
+        let clock = std::time::Instant::now();
         match rx.recv_timeout(Duration::from_secs(1)) {
             Ok(Ok(())) => {}
             Ok(Err(e)) => {
@@ -206,6 +247,7 @@ impl WgpuRenderer {
             }
         }
         t.readback.unmap();
+        self.stats.copy_s += clock.elapsed().as_secs_f64();
         image::RgbaImage::from_raw(t.width, t.height, pixels)
             .ok_or_else(|| RenderError::Gpu("readback size mismatch".into()))
     }
