@@ -66,6 +66,9 @@ pub fn announce(dir: &Path, manifest: &Manifest, renderer: &str) {
 
 /// Renders the figures and animations of `results` and builds the charts, tables and the
 /// report page around them: the artifacts `figures` and `report` both write.
+///
+/// The charts need no figures: they are drawn (on the rayon pool) while the session draws
+/// the figures. A figure's error is reported before a chart's.
 pub(super) fn figures_and_report(
     session: &mut Session,
     results: &Results,
@@ -73,19 +76,28 @@ pub(super) fn figures_and_report(
     formats: &FormatArgs,
 ) -> Result<Vec<Artifact>> {
     let animations = (!formats.no_animations).then(AnimationOptions::report);
-    let figures = figures_and_animations(
-        session,
-        results,
-        sizes,
-        &formats.figures(),
-        animations.as_ref(),
-    )?;
+    let chart_formats = formats.charts();
+    let (figures, charts) = std::thread::scope(|s| {
+        let charts = s.spawn(|| report::chart_files(results, sizes, &chart_formats));
+        let figures = figures_and_animations(
+            session,
+            results,
+            sizes,
+            &formats.figures(),
+            animations.as_ref(),
+        );
+        let charts = charts
+            .join()
+            .unwrap_or_else(|p| std::panic::resume_unwind(p));
+        (figures, charts)
+    });
+    let figures = figures?;
     let mut artifacts = report::figure_artifacts(&figures);
-    artifacts.extend(report::report_artifacts(
+    artifacts.extend(report::report_artifacts_with(
         results,
         &figures,
-        sizes,
-        &formats.charts(),
+        charts?,
+        &chart_formats,
     )?);
     Ok(artifacts)
 }

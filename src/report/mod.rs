@@ -99,10 +99,41 @@ pub fn renderer_of(figures: &[FigureFile]) -> Option<RendererInfo> {
     figures.first().map(|f| f.rendered.renderer.clone())
 }
 
-/// Computes the charts and the page for `results`, embedding `figures`. Writes nothing.
-pub fn build(results: &Results, figures: &[FigureFile], sizes: &SizeChoice) -> Result<Built> {
+/// The charts of a result set, drawn (and converted to PDF when asked) but not yet written:
+/// what [`report_artifacts_with`] embeds in the page and writes under `charts/`.
+pub struct ChartFiles {
+    charts: Vec<charts::Chart>,
+    /// Each chart's PDF, when PDF is among the formats.
+    pdfs: Vec<Option<Vec<u8>>>,
+}
+
+/// Draws every chart of `results` at its scene's size from `sizes` and converts each to
+/// PDF when `formats` holds PDF, on all cores. It needs no figures, so it can run while a
+/// renderer draws them.
+pub fn chart_files(results: &Results, sizes: &SizeChoice, formats: &Formats) -> Result<ChartFiles> {
     validate(results)?;
     let charts = charts::all_charts(results, sizes)?;
+    let pdfs = charts
+        .par_iter()
+        .map(|c| {
+            if !formats.contains(Format::Pdf) {
+                return Ok(None);
+            }
+            crate::render::pdf::svg_to_pdf(&c.svg, c.page_pt)
+                .map(Some)
+                .map_err(|e| anyhow::anyhow!("chart {}: cannot write its PDF: {e}", c.stem()))
+        })
+        .collect::<Result<_>>()?;
+    Ok(ChartFiles { charts, pdfs })
+}
+
+/// Computes the page for `results`, embedding `figures` and `charts`. Writes nothing.
+pub fn build(
+    results: &Results,
+    figures: &[FigureFile],
+    charts: Vec<charts::Chart>,
+) -> Result<Built> {
+    validate(results)?;
     let render = renderer_of(figures);
     let summaries = results.summaries();
     let tables = tables::tables(results);
@@ -136,19 +167,20 @@ pub fn report_artifacts(
     sizes: &SizeChoice,
     formats: &Formats,
 ) -> Result<Vec<Artifact>> {
-    let built = build(results, figures, sizes)?;
-    let pdfs: Vec<Option<Vec<u8>>> = built
-        .charts
-        .par_iter()
-        .map(|c| {
-            if !formats.contains(Format::Pdf) {
-                return Ok(None);
-            }
-            crate::render::pdf::svg_to_pdf(&c.svg, c.page_pt)
-                .map(Some)
-                .map_err(|e| anyhow::anyhow!("chart {}: cannot write its PDF: {e}", c.stem()))
-        })
-        .collect::<Result<_>>()?;
+    let charts = chart_files(results, sizes, formats)?;
+    report_artifacts_with(results, figures, charts, formats)
+}
+
+/// [`report_artifacts`] with the charts already drawn by [`chart_files`] (in the same
+/// `formats`).
+pub fn report_artifacts_with(
+    results: &Results,
+    figures: &[FigureFile],
+    charts: ChartFiles,
+    formats: &Formats,
+) -> Result<Vec<Artifact>> {
+    let ChartFiles { charts, pdfs } = charts;
+    let built = build(results, figures, charts)?;
     let mut out = Vec::new();
     for (c, pdf) in built.charts.into_iter().zip(pdfs) {
         let stem = c.stem();
