@@ -9,12 +9,10 @@ use ::plotters::prelude::{BitMapBackend, DrawingBackend, SVGBackend};
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ImageEncoder, RgbImage, RgbaImage};
 
+use super::RenderError;
 use super::chrome::{self, TextMode};
 use super::cpu::{Canvas, draw_err, draw_geometry, draw_geometry_rgb};
-use super::formats::Format;
-use super::{GeometryRenderer, NO_GPU_ENV, RenderError, gpu_disabled_by_env, pdf, wgpu};
 use crate::figure::Figure;
-use crate::size::OutputSize;
 
 /// Which geometry renderer to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -224,163 +222,6 @@ pub fn plotters_svg(fig: &Figure) -> Result<String, RenderError> {
     Ok(s)
 }
 
-/// Rendering state for one process: the GPU renderer if one is in use, and why.
-pub struct Session {
-    gpu: Option<Box<dyn GeometryRenderer>>,
-    description: String,
-}
-
-impl std::fmt::Debug for Session {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Session")
-            .field("description", &self.description)
-            .finish()
-    }
-}
-
-fn open_wgpu() -> Result<Box<dyn GeometryRenderer>, RenderError> {
-    if let Some(v) = gpu_disabled_by_env() {
-        return Err(RenderError::NoAdapter(format!("{NO_GPU_ENV}={v} is set")));
-    }
-    Ok(Box::new(wgpu::WgpuRenderer::new()?))
-}
-
-impl Session {
-    /// Picks the renderer and prints on stderr which one is used and why. `Auto` falls back
-    /// to plotters when no wgpu adapter opens; `Wgpu` without an adapter is an error.
-    pub fn new(choice: RendererChoice) -> Result<Session, RenderError> {
-        let s = Session::quiet(choice)?;
-        eprintln!("planfig: renderer: {}", s.description);
-        Ok(s)
-    }
-
-    /// Like [`Session::new`] without printing.
-    pub fn quiet(choice: RendererChoice) -> Result<Session, RenderError> {
-        let (gpu, description) = match choice {
-            RendererChoice::Plotters => (
-                None,
-                "plotters (requested with --renderer plotters)".to_string(),
-            ),
-            RendererChoice::Wgpu => {
-                let g = open_wgpu()?;
-                let d = format!(
-                    "wgpu on {} (requested with --renderer wgpu)",
-                    g.adapter_name()
-                );
-                (Some(g), d)
-            }
-            RendererChoice::Auto => match open_wgpu() {
-                Ok(g) => {
-                    let d = format!("wgpu on {} (auto: adapter found)", g.adapter_name());
-                    (Some(g), d)
-                }
-                Err(e) => (None, format!("plotters (auto: wgpu unavailable: {e})")),
-            },
-        };
-        Ok(Session { gpu, description })
-    }
-
-    /// A session that sends geometry to the given renderer (tests, custom renderers).
-    pub fn with_renderer(
-        renderer: Box<dyn GeometryRenderer>,
-        description: impl Into<String>,
-    ) -> Session {
-        Session {
-            gpu: Some(renderer),
-            description: description.into(),
-        }
-    }
-
-    /// Which renderer is in use and why (what [`Session::new`] printed).
-    pub fn description(&self) -> &str {
-        &self.description
-    }
-
-    /// Whether geometry currently goes to the GPU.
-    pub fn uses_gpu(&self) -> bool {
-        self.gpu.is_some()
-    }
-
-    /// Renders one figure. SVG always uses plotters. If the GPU renderer fails, a warning
-    /// goes to stderr and this and every later figure use plotters.
-    /// A PDF gets a page of the pixels at 96 dpi ([`render_set`] gives it its size's page).
-    pub fn render(&mut self, fig: &Figure, format: Format) -> Result<RenderedFigure, RenderError> {
-        match format {
-            Format::Svg => {
-                return Ok(RenderedFigure {
-                    bytes: plotters_svg(fig)?.into_bytes(),
-                    renderer: RendererInfo::plotters(),
-                });
-            }
-            Format::Pdf => {
-                let page = OutputSize::default().page_pt((fig.width, fig.height));
-                return Ok(RenderedFigure {
-                    bytes: pdf::svg_to_pdf(&plotters_svg(fig)?, page)?,
-                    renderer: RendererInfo::plotters(),
-                });
-            }
-            Format::Png => {}
-        }
-        if let Some(gpu) = self.gpu.as_mut() {
-            let renderer = RendererInfo {
-                renderer: RendererKind::Wgpu,
-                adapter: Some(gpu.adapter_name()),
-            };
-            match gpu.render_geometry(fig).and_then(|g| compose_png(fig, &g)) {
-                Ok(bytes) => {
-                    return Ok(RenderedFigure { bytes, renderer });
-                }
-                Err(e @ (RenderError::Gpu(_) | RenderError::NoAdapter(_))) => {
-                    eprintln!(
-                        "planfig: warning: wgpu failed on {} ({e}); using plotters for it and all remaining figures",
-                        fig.name
-                    );
-                    self.gpu = None;
-                    self.description = format!("plotters (wgpu failed mid-run: {e})");
-                }
-                Err(e) => return Err(e),
-            }
-        }
-        Ok(RenderedFigure {
-            bytes: plotters_png(fig)?,
-            renderer: RendererInfo::plotters(),
-        })
-    }
-}
-
-impl Session {
-    /// Draws `fig`'s geometry over `under`, its chrome underlay (no overlay), with the
-    /// session's renderer; a GPU failure falls back to plotters as [`Session::render`] does.
-    pub fn geometry_over(
-        &mut self,
-        fig: &Figure,
-        under: &mut RgbImage,
-    ) -> Result<RendererInfo, RenderError> {
-        if let Some(gpu) = self.gpu.as_mut() {
-            match gpu.render_geometry(fig) {
-                Ok(g) => {
-                    composite(under, &g)?;
-                    return Ok(RendererInfo {
-                        renderer: RendererKind::Wgpu,
-                        adapter: Some(gpu.adapter_name()),
-                    });
-                }
-                Err(e @ (RenderError::Gpu(_) | RenderError::NoAdapter(_))) => {
-                    eprintln!(
-                        "planfig: warning: wgpu failed on {} ({e}); using plotters from now on",
-                        fig.name
-                    );
-                    self.gpu = None;
-                    self.description = format!("plotters (wgpu failed mid-run: {e})");
-                }
-                Err(e) => return Err(e),
-            }
-        }
-        draw_geometry_rgb(under, fig)?;
-        Ok(RendererInfo::plotters())
-    }
-}
-
 /// Draws the chrome overlay (plot frame, legend) of `fig` onto `img`.
 pub fn overlay_rgb(fig: &Figure, img: &mut RgbImage) -> Result<(), RenderError> {
     draw_on_buffer(img, fig, |db| {
@@ -389,7 +230,9 @@ pub fn overlay_rgb(fig: &Figure, img: &mut RgbImage) -> Result<(), RenderError> 
 }
 
 mod files;
+mod session;
 pub use files::{FigureFile, render_results, render_scene, render_set};
+pub use session::{GeometryLayer, Session};
 
 #[cfg(test)]
 mod tests;

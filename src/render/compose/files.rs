@@ -4,7 +4,7 @@
 use anyhow::Context;
 use std::sync::Mutex;
 
-use super::{RenderedFigure, RendererInfo, Session, plotters_svg};
+use super::{GeometryLayer, RenderedFigure, RendererInfo, Session, plotters_svg};
 use crate::experiment;
 use crate::figure::{BuiltFigure, Figure, FigureId, FigureOptions, scene_figure_set};
 use crate::planner::PlannerId;
@@ -27,8 +27,8 @@ pub struct FigureFile {
 }
 
 /// Renders built figures in memory, in every format of `formats`, PDF pages at `size`.
-/// The session draws the PNGs here while the SVG and PDF of each figure are drawn on all
-/// cores (see [`render_sets`]).
+/// The session draws the PNGs' geometry here; the rest runs on all cores (see
+/// [`render_sets`]).
 pub fn render_set(
     session: &mut Session,
     figures: Vec<BuiltFigure>,
@@ -38,83 +38,101 @@ pub fn render_set(
     render_sets(session, std::iter::once((figures, *size)), formats)
 }
 
-/// The vector files of one figure: its SVG and PDF bytes, in `formats` order.
-type VectorFiles = anyhow::Result<Vec<(Format, Vec<u8>)>>;
+/// The files of one figure drawn on the pool: its PNG, SVG and PDF, in `formats` order.
+type PoolFiles = anyhow::Result<Vec<(Format, RenderedFigure)>>;
 
 /// Renders sets of built figures, each with its size, in every format of `formats`.
 ///
-/// The session (one GPU device, or the CPU renderer) draws every PNG on this thread, in
-/// order. As soon as a figure's PNG is drawn, its SVG, and the PDF converted from that
-/// SVG, are drawn on the rayon pool, so they overlap the session's next figures instead of
-/// waiting for all of them. The files come back in figure order, then in `formats` order;
-/// of several failures, the first in that order is reported (a PNG's stops the drawing).
+/// The session (one GPU device, or the CPU renderer) draws the geometry layer of every
+/// PNG on this thread, in order ([`Session::geometry`]); everything else runs on the rayon
+/// pool as soon as that is done: the PNG's chrome, compositing and encoding (or, with
+/// plotters, the whole PNG), the SVG, and the PDF converted from that SVG. So the pool
+/// works while the session draws the next figures. The files come back in figure order,
+/// then in `formats` order; of several failures, the first in that order is reported.
 fn render_sets(
     session: &mut Session,
     sets: impl Iterator<Item = (Vec<BuiltFigure>, OutputSize)>,
     formats: &Formats,
 ) -> anyhow::Result<Vec<FigureFile>> {
-    let vector_wanted = formats.contains(Format::Svg) || formats.contains(Format::Pdf);
-    let vectors: Mutex<Vec<(usize, VectorFiles)>> = Mutex::new(Vec::new());
-    let mut out: Vec<FigureFile> = Vec::new();
+    let done: Mutex<Vec<(usize, BuiltFigure, PoolFiles)>> = Mutex::new(Vec::new());
+    let mut count = 0;
     // `in_place_scope` runs this body on the calling thread (which holds the session);
-    // the spawned conversions run on the pool, and the scope ends when all have.
+    // the spawned jobs run on the pool, and the scope ends when all have.
     let drawn = rayon::in_place_scope(|scope| -> anyhow::Result<()> {
         for (figures, size) in sets {
-            for BuiltFigure { id, figure } in figures {
-                let first = out.len();
-                for format in formats.iter() {
-                    let rendered = if format == Format::Png {
+            for built in figures {
+                let geometry = if formats.contains(Format::Png) {
+                    Some(
                         session
-                            .render(&figure, format)
-                            .map_err(|e| figure_error(e, &figure.name))?
-                    } else {
-                        // Filled in from the pool's result below.
-                        RenderedFigure {
-                            bytes: Vec::new(),
-                            renderer: RendererInfo::plotters(),
-                        }
-                    };
-                    out.push(FigureFile {
-                        rel_path: format!("figures/{}.{}", id.stem(), format.extension()),
-                        id: id.clone(),
-                        format,
-                        rendered,
-                    });
-                }
-                if vector_wanted {
-                    let page = size.page_pt((figure.width, figure.height));
-                    let (vectors, formats) = (&vectors, formats.clone());
-                    scope.spawn(move |_| {
-                        let files = vector_files(&figure, &formats, page);
-                        vectors
-                            .lock()
-                            .unwrap_or_else(|p| p.into_inner())
-                            .push((first, files));
-                    });
-                }
+                            .geometry(&built.figure)
+                            .map_err(|e| figure_error(e, &built.figure.name))?,
+                    )
+                } else {
+                    None
+                };
+                let (done, formats, index) = (&done, formats.clone(), count);
+                count += 1;
+                scope.spawn(move |_| {
+                    let page = size.page_pt((built.figure.width, built.figure.height));
+                    let files = pool_files(&built.figure, geometry, &formats, page);
+                    done.lock()
+                        .unwrap_or_else(|p| p.into_inner())
+                        .push((index, built, files));
+                });
             }
         }
         Ok(())
     });
-    drawn?;
-    let mut vectors = vectors.into_inner().unwrap_or_else(|p| p.into_inner());
-    vectors.sort_by_key(|(first, _)| *first);
-    for (first, files) in vectors {
-        for (format, bytes) in files? {
-            let slot = out[first..]
-                .iter_mut()
-                .take(formats.iter().count())
-                .find(|f| f.format == format)
-                .expect("a slot was made for every format of the figure");
-            slot.rendered.bytes = bytes;
+    let mut done = done.into_inner().unwrap_or_else(|p| p.into_inner());
+    done.sort_by_key(|(index, _, _)| *index);
+    let mut out = Vec::new();
+    for (_, BuiltFigure { id, .. }, files) in done {
+        for (format, rendered) in files? {
+            out.push(FigureFile {
+                rel_path: format!("figures/{}.{}", id.stem(), format.extension()),
+                id: id.clone(),
+                format,
+                rendered,
+            });
         }
     }
+    // The session stopped at a figure after every one in `done`.
+    drawn?;
     Ok(out)
+}
+
+/// A figure's files in `formats` order: the PNG finished from its geometry layer, the SVG
+/// drawn by plotters and the PDF of `page` points converted from that SVG.
+fn pool_files(
+    figure: &Figure,
+    geometry: Option<GeometryLayer>,
+    formats: &Formats,
+    page: (f64, f64),
+) -> PoolFiles {
+    let mut files = Vec::new();
+    if let Some(geometry) = geometry {
+        let png = geometry
+            .into_png(figure)
+            .map_err(|e| figure_error(e, &figure.name))?;
+        files.push((Format::Png, png));
+    }
+    if !(formats.contains(Format::Svg) || formats.contains(Format::Pdf)) {
+        return Ok(files);
+    }
+    for (format, bytes) in vector_files(figure, formats, page)? {
+        let renderer = RendererInfo::plotters();
+        files.push((format, RenderedFigure { bytes, renderer }));
+    }
+    Ok(files)
 }
 
 /// A figure's SVG (drawn by plotters) and the PDF of `page` points converted from it, in
 /// `formats` order, for the formats among them that `formats` holds.
-fn vector_files(figure: &Figure, formats: &Formats, page: (f64, f64)) -> VectorFiles {
+fn vector_files(
+    figure: &Figure,
+    formats: &Formats,
+    page: (f64, f64),
+) -> anyhow::Result<Vec<(Format, Vec<u8>)>> {
     let svg = plotters_svg(figure).map_err(|e| figure_error(e, &figure.name))?;
     let mut files = Vec::new();
     for format in formats.iter() {
@@ -137,7 +155,7 @@ fn figure_error(e: RenderError, name: &str) -> anyhow::Error {
 
 /// Renders the figures of every scene of a result set from its recorded figure runs
 /// (nothing is planned again), each scene at its size from `sizes`. The session draws
-/// one scene's PNGs while the pool converts the previous ones to SVG and PDF.
+/// one scene's geometry while the pool finishes the previous figures' files.
 pub fn render_results(
     session: &mut Session,
     results: &experiment::Results,

@@ -1,6 +1,7 @@
 //! Unit tests of the compositing and the renderer choices.
 
 use super::*;
+use crate::render::Format;
 
 #[test]
 fn premultiplied_over() {
