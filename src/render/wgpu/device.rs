@@ -37,6 +37,9 @@ impl WgpuRenderer {
             return Err(RenderError::NoAdapter(format!("disabled by {NO_GPU_ENV}")));
         }
         let adapter = open_adapter()?;
+        // A software rasteriser (lavapipe, SwiftShader) spends most of a 2D frame on
+        // multisampling that the 2D primitives' own anti-aliasing makes invisible.
+        let software = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         let multisampled = |format| {
             adapter
                 .get_texture_format_features(format)
@@ -128,7 +131,7 @@ impl WgpuRenderer {
             msaa_3d: true,
             layered: true,
             stats: Default::default(),
-            msaa_2d: true,
+            msaa_2d: !software,
             pipelines,
             pipelines_single,
             globals,

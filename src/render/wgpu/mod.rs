@@ -7,9 +7,11 @@
 //! plot area by a scissor rectangle, and read back into an [`image::RgbaImage`]. 3D figures
 //! use 4× MSAA with a resolve target and a `Depth32Float` buffer (tested by everything,
 //! written by the solids); 2D figures draw in painter's order without a depth buffer, also
-//! at 4× MSAA by default (every 2D primitive also anti-aliases analytically, so
-//! [`WgpuRenderer::set_msaa_2d`]`(false)` trades no visible quality for speed on software
-//! adapters).
+//! at 4× MSAA on a hardware adapter. Every 2D primitive also anti-aliases analytically, so
+//! on a software adapter (lavapipe: `DeviceType::Cpu`) they are drawn single-sampled by
+//! default, which trades no visible quality (within 2 levels per channel, tested on every
+//! shipped 2D scene) for about half of a 2D figure's time; [`WgpuRenderer::set_msaa_2d`]
+//! chooses either.
 //!
 //! A 3D figure whose lines and markers all come after its solids is drawn in two layers
 //! (`layered.rs`): the solids multisampled once per camera position and kept, the lines and
@@ -125,7 +127,8 @@ impl WgpuRenderer {
         self.samples
     }
 
-    /// Whether 2D figures are drawn with MSAA as well (on by default). Every 2D primitive
+    /// Whether 2D figures are drawn with MSAA as well (by default on a hardware adapter, off
+    /// on a software one). Every 2D primitive
     /// (lines, markers, discs, rectangles) also computes its own anti-aliased coverage, so
     /// turning it off changes pixels only by rounding, and multisampling is the most
     /// expensive part of a frame on software adapters (lavapipe).
