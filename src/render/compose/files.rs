@@ -2,11 +2,11 @@
 //! each requested format and size, as bytes with their identity (nothing is written here).
 
 use anyhow::Context;
-use rayon::prelude::*;
+use std::sync::Mutex;
 
-use super::{RenderedFigure, RendererInfo, Session, plotters_svg};
+use super::{GeometryLayer, RenderedFigure, RendererInfo, Session, plotters_svg};
 use crate::experiment;
-use crate::figure::{BuiltFigure, FigureId, FigureOptions, scene_figure_set};
+use crate::figure::{BuiltFigure, Figure, FigureId, FigureOptions, scene_figure_set};
 use crate::planner::PlannerId;
 use crate::render::formats::{Format, Formats, SizeChoice};
 use crate::render::{RenderError, pdf};
@@ -27,42 +27,67 @@ pub struct FigureFile {
 }
 
 /// Renders built figures in memory, in every format of `formats`, PDF pages at `size`.
-/// The SVG is drawn once per figure and converted to PDF on all cores.
+/// The session draws the PNGs' geometry here; the rest runs on all cores (see
+/// [`render_sets`]).
 pub fn render_set(
     session: &mut Session,
     figures: Vec<BuiltFigure>,
     formats: &Formats,
     size: &OutputSize,
 ) -> anyhow::Result<Vec<FigureFile>> {
+    render_sets(session, std::iter::once((figures, *size)), formats)
+}
+
+/// The files of one figure drawn on the pool: its PNG, SVG and PDF, in `formats` order.
+type PoolFiles = anyhow::Result<Vec<(Format, RenderedFigure)>>;
+
+/// Renders sets of built figures, each with its size, in every format of `formats`.
+///
+/// The session (one GPU device, or the CPU renderer) draws the geometry layer of every
+/// PNG on this thread, in order ([`Session::geometry`]); everything else runs on the rayon
+/// pool as soon as that is done: the PNG's chrome, compositing and encoding (or, with
+/// plotters, the whole PNG), the SVG, and the PDF converted from that SVG. So the pool
+/// works while the session draws the next figures. The files come back in figure order,
+/// then in `formats` order; of several failures, the first in that order is reported.
+fn render_sets(
+    session: &mut Session,
+    sets: impl Iterator<Item = (Vec<BuiltFigure>, OutputSize)>,
+    formats: &Formats,
+) -> anyhow::Result<Vec<FigureFile>> {
+    let done: Mutex<Vec<(usize, BuiltFigure, PoolFiles)>> = Mutex::new(Vec::new());
+    let mut count = 0;
+    // `in_place_scope` runs this body on the calling thread (which holds the session);
+    // the spawned jobs run on the pool, and the scope ends when all have.
+    let drawn = rayon::in_place_scope(|scope| -> anyhow::Result<()> {
+        for (figures, size) in sets {
+            for built in figures {
+                let geometry = if formats.contains(Format::Png) {
+                    Some(
+                        session
+                            .geometry(&built.figure)
+                            .map_err(|e| figure_error(e, &built.figure.name))?,
+                    )
+                } else {
+                    None
+                };
+                let (done, formats, index) = (&done, formats.clone(), count);
+                count += 1;
+                scope.spawn(move |_| {
+                    let page = size.page_pt((built.figure.width, built.figure.height));
+                    let files = pool_files(&built.figure, geometry, &formats, page);
+                    done.lock()
+                        .unwrap_or_else(|p| p.into_inner())
+                        .push((index, built, files));
+                });
+            }
+        }
+        Ok(())
+    });
+    let mut done = done.into_inner().unwrap_or_else(|p| p.into_inner());
+    done.sort_by_key(|(index, _, _)| *index);
     let mut out = Vec::new();
-    let mut pdfs = Vec::new();
-    for BuiltFigure { id, figure } in figures {
-        let named = |e: RenderError| {
-            anyhow::Error::new(e).context(format!("cannot render figure {}", figure.name))
-        };
-        let svg = if formats.contains(Format::Svg) || formats.contains(Format::Pdf) {
-            Some(plotters_svg(&figure).map_err(named)?)
-        } else {
-            None
-        };
-        for format in formats.iter() {
-            let bytes = match (format, &svg) {
-                (Format::Png, _) => None,
-                (Format::Svg, Some(svg)) => Some(svg.clone().into_bytes()),
-                (Format::Pdf, Some(svg)) => {
-                    let page = size.page_pt((figure.width, figure.height));
-                    pdfs.push((out.len(), svg.clone(), page, figure.name.clone()));
-                    Some(Vec::new())
-                }
-                (_, None) => None,
-            };
-            let rendered = match bytes {
-                Some(bytes) => RenderedFigure {
-                    bytes,
-                    renderer: RendererInfo::plotters(),
-                },
-                None => session.render(&figure, format).map_err(named)?,
-            };
+    for (_, BuiltFigure { id, .. }, files) in done {
+        for (format, rendered) in files? {
             out.push(FigureFile {
                 rel_path: format!("figures/{}.{}", id.stem(), format.extension()),
                 id: id.clone(),
@@ -71,44 +96,83 @@ pub fn render_set(
             });
         }
     }
-    let converted: Vec<(usize, Vec<u8>)> = pdfs
-        .into_par_iter()
-        .map(|(i, svg, page, name)| {
-            pdf::svg_to_pdf(&svg, page)
-                .map(|b| (i, b))
-                .with_context(|| format!("cannot render figure {name} as PDF"))
-        })
-        .collect::<anyhow::Result<_>>()?;
-    for (i, bytes) in converted {
-        out[i].rendered.bytes = bytes;
-    }
+    // The session stopped at a figure after every one in `done`.
+    drawn?;
     Ok(out)
 }
 
+/// A figure's files in `formats` order: the PNG finished from its geometry layer, the SVG
+/// drawn by plotters and the PDF of `page` points converted from that SVG.
+fn pool_files(
+    figure: &Figure,
+    geometry: Option<GeometryLayer>,
+    formats: &Formats,
+    page: (f64, f64),
+) -> PoolFiles {
+    let mut files = Vec::new();
+    if let Some(geometry) = geometry {
+        let png = geometry
+            .into_png(figure)
+            .map_err(|e| figure_error(e, &figure.name))?;
+        files.push((Format::Png, png));
+    }
+    if !(formats.contains(Format::Svg) || formats.contains(Format::Pdf)) {
+        return Ok(files);
+    }
+    for (format, bytes) in vector_files(figure, formats, page)? {
+        let renderer = RendererInfo::plotters();
+        files.push((format, RenderedFigure { bytes, renderer }));
+    }
+    Ok(files)
+}
+
+/// A figure's SVG (drawn by plotters) and the PDF of `page` points converted from it, in
+/// `formats` order, for the formats among them that `formats` holds.
+fn vector_files(
+    figure: &Figure,
+    formats: &Formats,
+    page: (f64, f64),
+) -> anyhow::Result<Vec<(Format, Vec<u8>)>> {
+    let svg = plotters_svg(figure).map_err(|e| figure_error(e, &figure.name))?;
+    let mut files = Vec::new();
+    for format in formats.iter() {
+        match format {
+            Format::Png => {}
+            Format::Svg => files.push((format, svg.clone().into_bytes())),
+            Format::Pdf => files.push((
+                format,
+                pdf::svg_to_pdf(&svg, page)
+                    .with_context(|| format!("cannot render figure {} as PDF", figure.name))?,
+            )),
+        }
+    }
+    Ok(files)
+}
+
+fn figure_error(e: RenderError, name: &str) -> anyhow::Error {
+    anyhow::Error::new(e).context(format!("cannot render figure {name}"))
+}
+
 /// Renders the figures of every scene of a result set from its recorded figure runs
-/// (nothing is planned again), each scene at its size from `sizes`.
+/// (nothing is planned again), each scene at its size from `sizes`. The session draws
+/// one scene's geometry while the pool finishes the previous figures' files.
 pub fn render_results(
     session: &mut Session,
     results: &experiment::Results,
     sizes: &SizeChoice,
     formats: &Formats,
 ) -> anyhow::Result<Vec<FigureFile>> {
-    let mut out = Vec::new();
-    for scene in &results.scenes {
+    let sets = results.scenes.iter().filter_map(|scene| {
         let replays = results.replays(&scene.name);
         if replays.is_empty() {
-            continue;
+            return None;
         }
         let size = sizes.for_scene(scene);
         let opts = FigureOptions::for_size(&size);
-        out.extend(render_set(
-            session,
-            scene_figure_set(scene, &replays, results.reference_of(&scene.name), &opts),
-            formats,
-            &size,
-        )?);
-    }
-    Ok(out)
+        let figures = scene_figure_set(scene, &replays, results.reference_of(&scene.name), &opts);
+        Some((figures, size))
+    });
+    render_sets(session, sets, formats)
 }
 
 /// Replays run `run` of each planner (with `seed`) and renders the scene's figures

@@ -7,9 +7,15 @@
 //! plot area by a scissor rectangle, and read back into an [`image::RgbaImage`]. 3D figures
 //! use 4× MSAA with a resolve target and a `Depth32Float` buffer (tested by everything,
 //! written by the solids); 2D figures draw in painter's order without a depth buffer, also
-//! at 4× MSAA by default (every 2D primitive also anti-aliases analytically, so
-//! [`WgpuRenderer::set_msaa_2d`]`(false)` trades no visible quality for speed on software
-//! adapters).
+//! at 4× MSAA on a hardware adapter. Every 2D primitive also anti-aliases analytically, so
+//! on a software adapter (lavapipe: `DeviceType::Cpu`) they are drawn single-sampled by
+//! default, which trades no visible quality (within 2 levels per channel, tested on every
+//! shipped 2D scene) for about half of a 2D figure's time; [`WgpuRenderer::set_msaa_2d`]
+//! chooses either.
+//!
+//! A 3D figure whose lines and markers all come after its solids is drawn in two layers
+//! (`layered.rs`): the solids multisampled once per camera position and kept, the lines and
+//! markers single-sampled over them every frame.
 //!
 //! Primitives: lines are screen-space capsules (one instance per segment, round caps so
 //! polyline joints have no gaps), markers and 2D obstacles are signed-distance quads with
@@ -27,6 +33,7 @@ mod device;
 mod frame;
 mod incremental;
 mod instances;
+mod layered;
 mod mesh;
 mod pipelines;
 mod targets;
@@ -39,6 +46,24 @@ use super::{GeometryRenderer, RenderError};
 use crate::figure::model::Figure;
 
 pub use self::batch::outline_width_px;
+
+/// Where the wgpu renderer's time went, summed over the frames drawn since it was made
+/// (for benches: what a frame costs on a software adapter).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WgpuStats {
+    /// Frames drawn.
+    pub frames: u64,
+    /// Seconds building the batch, uploading and recording the commands (CPU).
+    pub encode_s: f64,
+    /// Seconds waiting for the device to finish the frames (the GPU, or lavapipe's threads).
+    pub wait_s: f64,
+    /// Seconds copying the mapped readback buffer into images.
+    pub copy_s: f64,
+    /// Pixels inside the scissor rectangles drawn (the dirty rectangle or the plot area).
+    pub drawn_pixels: u64,
+    /// Triangles submitted (before the scissor culls them).
+    pub triangles: u64,
+}
 
 /// The wgpu geometry renderer (see the module docs).
 pub struct WgpuRenderer {
@@ -83,6 +108,12 @@ pub struct WgpuRenderer {
     dirty_margin: f32,
     /// Frames drawn over the one before.
     incremental_frames: u64,
+    /// Whether 3D figures are multisampled (on by default).
+    msaa_3d: bool,
+    /// Whether 3D figures are drawn in two layers (`layered.rs`; on by default).
+    layered: bool,
+    /// Where the time of the frames drawn so far went.
+    stats: WgpuStats,
     /// Errors reported outside any error scope (e.g. by the device itself).
     uncaptured: Arc<Mutex<Vec<String>>>,
     /// Set when the device is lost.
@@ -96,7 +127,8 @@ impl WgpuRenderer {
         self.samples
     }
 
-    /// Whether 2D figures are drawn with MSAA as well (on by default). Every 2D primitive
+    /// Whether 2D figures are drawn with MSAA as well (by default on a hardware adapter, off
+    /// on a software one). Every 2D primitive
     /// (lines, markers, discs, rectangles) also computes its own anti-aliased coverage, so
     /// turning it off changes pixels only by rounding, and multisampling is the most
     /// expensive part of a frame on software adapters (lavapipe).
@@ -109,6 +141,26 @@ impl WgpuRenderer {
     /// by default; the pixels are the same either way).
     pub fn set_incremental(&mut self, on: bool) {
         self.incremental = on;
+    }
+
+    /// Where the time went so far ([`WgpuStats`]).
+    pub fn stats(&self) -> WgpuStats {
+        self.stats
+    }
+
+    /// For benches only: whether 3D figures are multisampled (on by default; off, solids'
+    /// edges are aliased).
+    #[doc(hidden)]
+    pub fn set_msaa_3d(&mut self, on: bool) {
+        self.msaa_3d = on;
+    }
+
+    /// Whether a 3D figure whose lines and markers come after all its solids is drawn in two
+    /// layers (on by default): the solids multisampled and kept while they and the camera
+    /// stay the same, the lines and markers (anti-aliased analytically) single-sampled over
+    /// them. Off, every draw of a frame is multisampled.
+    pub fn set_layered(&mut self, on: bool) {
+        self.layered = on;
     }
 
     /// Frames drawn over the one before (only their changed rectangle) since the renderer
@@ -158,7 +210,10 @@ impl GeometryRenderer for WgpuRenderer {
         }
         let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let memory = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let clock = std::time::Instant::now();
         self.encode(fig);
+        self.stats.encode_s += clock.elapsed().as_secs_f64();
+        self.stats.frames += 1;
         let image = self.read_back();
         let errors: Vec<String> = [
             pollster::block_on(memory.pop()),
