@@ -114,12 +114,7 @@ impl Chain {
         for (k, (link, qk)) in self.links.iter().zip(q).enumerate() {
             p += rotate(&r, &link.offset);
             if let Some(rot) = &link.rotation {
-                // Column by column, as nalgebra's product, less the exact zeros.
-                r = Matrix3::from_columns(&[
-                    rotate(&r, &rot.column(0).into_owned()),
-                    rotate(&r, &rot.column(1).into_owned()),
-                    rotate(&r, &rot.column(2).into_owned()),
-                ]);
+                r *= rot;
             }
             let axis = match link.motion {
                 Motion::Turn { axis, sign } => r.column(axis) * sign,
@@ -174,7 +169,7 @@ fn place(capsules: &[Capsule], body: usize, r: &Matrix3<f64>, p: &V3, pose: &mut
 /// `sin_cos` beyond `|x| ≥ 2^19·π/2` (far beyond any joint limit) and for NaN or infinity.
 // fdlibm's constants as published.
 #[allow(clippy::excessive_precision)]
-#[inline]
+#[inline(always)]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
     const PIO2_1: f64 = 1.570_796_326_734_125_614_17; // the first 33 bits of π/2
