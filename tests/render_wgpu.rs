@@ -411,7 +411,7 @@ fn worst_channel_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> i32 {
 
 /// Software adapters draw 2D figures single-sampled by default, on the strength of this:
 /// every figure of every shipped 2D scene (points, planar arms in the workspace and in
-/// C-space) is within 2 levels per channel of its 4× MSAA image.
+/// C-space, occupancy-grid maps) is within 2 levels per channel of its 4× MSAA image.
 #[test]
 fn msaa_in_2d_changes_nothing_visible() {
     let Some(mut r) = renderer() else { return };
@@ -419,6 +419,8 @@ fn msaa_in_2d_changes_nothing_visible() {
         "paper-2d.toml",
         "arm-planar-2link.toml",
         "arm-planar-4link.toml",
+        "maps/map-movingai-room.toml",
+        "maps/map-ros-lab.toml",
     ] {
         let (_, figs) = figures(scene);
         for fig in &figs {

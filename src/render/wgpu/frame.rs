@@ -116,10 +116,12 @@ impl WgpuRenderer {
         }
 
         let (width, height) = (fig.width, fig.height);
+        // A raster layer's texels have hard edges that only MSAA smooths, so a 2D figure
+        // with one is multisampled even where 2D figures otherwise are not.
         let multisample = if fig.is_3d() {
             self.msaa_3d
         } else {
-            self.msaa_2d
+            self.msaa_2d || !batch.rasters.is_empty()
         };
         let split = if fig.is_3d() && self.layered {
             super::layered::split(&batch)

@@ -11,7 +11,8 @@
 //! on a software adapter (lavapipe: `DeviceType::Cpu`) they are drawn single-sampled by
 //! default, which trades no visible quality (within 2 levels per channel, tested on every
 //! shipped 2D scene) for about half of a 2D figure's time; [`WgpuRenderer::set_msaa_2d`]
-//! chooses either.
+//! chooses either. A 2D figure with a raster layer (an occupancy grid, whose texel edges
+//! only MSAA smooths) is always multisampled.
 //!
 //! A 3D figure whose lines and markers all come after its solids is drawn in two layers
 //! (`layered.rs`): the solids multisampled once per camera position and kept, the lines and
