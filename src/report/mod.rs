@@ -222,8 +222,9 @@ pub fn report_artifacts_with(
 
 /// The figure files as artifacts.
 pub fn figure_artifacts(figures: &[FigureFile]) -> Vec<Artifact> {
+    // Hashing every figure's bytes (`sha256` in the manifest) is done on all cores.
     figures
-        .iter()
+        .par_iter()
         .map(|f| {
             let kind = match f.id.kind {
                 crate::figure::FigureKind::Animation(_) => ArtifactKind::Animation,

@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use rayon::prelude::*;
 
 use super::manifest::{ArtifactInfo, ArtifactKind, Manifest};
 use crate::experiment::Results;
@@ -142,9 +143,14 @@ pub fn write_generation(
     for folder in emptied.iter().rev() {
         let _ = std::fs::remove_dir(folder);
     }
-    for a in artifacts.iter().filter(|a| !a.on_disk) {
-        write_atomic(&dir.join(&a.info.path), &a.bytes)?;
-    }
+    // The files are independent, so they are written on all cores; of several failures the
+    // first in artifact order is reported.
+    let written: Vec<Result<()>> = artifacts
+        .par_iter()
+        .filter(|a| !a.on_disk)
+        .map(|a| write_atomic(&dir.join(&a.info.path), &a.bytes))
+        .collect();
+    written.into_iter().collect::<Result<()>>()?;
     let mut entries: Vec<ArtifactInfo> = artifacts.iter().map(|a| a.info.clone()).collect();
     entries.extend(kept);
     let manifest = Manifest::new(entries);
