@@ -4,6 +4,9 @@
 //! `PLANFIG_BLESS=1` rewrites the golden images in `tests/golden/wgpu-*.png`.
 
 mod common;
+/// The MSAA choices: what single-sampled 2D changes, with its control.
+#[path = "render_wgpu/msaa.rs"]
+mod msaa;
 
 use std::path::PathBuf;
 
@@ -393,66 +396,6 @@ fn bad_sizes_are_errors_and_the_renderer_survives_them() {
     // Still usable afterwards.
     let img = r.render_geometry(&depth_figure(true)).expect("renders");
     assert_eq!(img.dimensions(), (320, 240));
-}
-
-/// Largest difference of any channel of any pixel between two images of one size.
-fn worst_channel_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> i32 {
-    a.pixels()
-        .zip(b.pixels())
-        .map(|(a, b)| {
-            (0..4)
-                .map(|c| (a[c] as i32 - b[c] as i32).abs())
-                .max()
-                .unwrap_or(0)
-        })
-        .max()
-        .unwrap_or(0)
-}
-
-/// Software adapters draw 2D figures single-sampled by default, on the strength of this:
-/// every figure of every shipped 2D scene (points, planar arms in the workspace and in
-/// C-space, occupancy-grid maps) is within 2 levels per channel of its 4× MSAA image.
-#[test]
-fn msaa_in_2d_changes_nothing_visible() {
-    let Some(mut r) = renderer() else { return };
-    for scene in [
-        "paper-2d.toml",
-        "arm-planar-2link.toml",
-        "arm-planar-4link.toml",
-        "maps/map-movingai-room.toml",
-        "maps/map-ros-lab.toml",
-    ] {
-        let (_, figs) = figures(scene);
-        for fig in &figs {
-            r.set_msaa_2d(false);
-            let single = r.render_geometry(fig).expect("renders");
-            r.set_msaa_2d(true);
-            let msaa = r.render_geometry(fig).expect("renders");
-            let worst = worst_channel_difference(&single, &msaa);
-            assert!(
-                worst <= 2,
-                "{scene} {}: MSAA changes a pixel by {worst}",
-                fig.name
-            );
-        }
-    }
-}
-
-/// Control: the same check fails where multisampling does matter, a 3D figure's solids
-/// (meshes, whose edges only MSAA anti-aliases), drawn with and without it.
-#[test]
-fn msaa_difference_control_fails_in_3d() {
-    let Some(mut r) = renderer() else { return };
-    let (_, figs) = figures("paper-3d-env1.toml");
-    r.set_msaa_3d(false);
-    let single = r.render_geometry(&figs[0]).expect("renders");
-    r.set_msaa_3d(true);
-    let msaa = r.render_geometry(&figs[0]).expect("renders");
-    let worst = worst_channel_difference(&single, &msaa);
-    assert!(
-        worst > 2,
-        "3D MSAA changed no pixel by more than 2 ({worst})"
-    );
 }
 
 #[test]
