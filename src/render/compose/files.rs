@@ -109,42 +109,32 @@ fn pool_files(
     formats: &Formats,
     page: (f64, f64),
 ) -> PoolFiles {
-    let mut files = Vec::new();
-    if let Some(geometry) = geometry {
-        let png = geometry
-            .into_png(figure)
-            .map_err(|e| figure_error(e, &figure.name))?;
-        files.push((Format::Png, png));
-    }
-    if !(formats.contains(Format::Svg) || formats.contains(Format::Pdf)) {
-        return Ok(files);
-    }
-    for (format, bytes) in vector_files(figure, formats, page)? {
-        let renderer = RendererInfo::plotters();
-        files.push((format, RenderedFigure { bytes, renderer }));
-    }
-    Ok(files)
-}
-
-/// A figure's SVG (drawn by plotters) and the PDF of `page` points converted from it, in
-/// `formats` order, for the formats among them that `formats` holds.
-fn vector_files(
-    figure: &Figure,
-    formats: &Formats,
-    page: (f64, f64),
-) -> anyhow::Result<Vec<(Format, Vec<u8>)>> {
-    let svg = plotters_svg(figure).map_err(|e| figure_error(e, &figure.name))?;
+    let named = |e: RenderError| figure_error(e, &figure.name);
+    let mut png = geometry
+        .map(|g| g.into_png(figure))
+        .transpose()
+        .map_err(named)?;
+    let svg = if formats.contains(Format::Svg) || formats.contains(Format::Pdf) {
+        Some(plotters_svg(figure).map_err(named)?)
+    } else {
+        None
+    };
+    let vector = |bytes| RenderedFigure {
+        bytes,
+        renderer: RendererInfo::plotters(),
+    };
     let mut files = Vec::new();
     for format in formats.iter() {
-        match format {
-            Format::Png => {}
-            Format::Svg => files.push((format, svg.clone().into_bytes())),
-            Format::Pdf => files.push((
-                format,
-                pdf::svg_to_pdf(&svg, page)
+        let rendered = match (format, &svg) {
+            (Format::Png, _) => png.take().expect("the geometry is drawn for a PNG"),
+            (Format::Svg, Some(svg)) => vector(svg.clone().into_bytes()),
+            (Format::Pdf, Some(svg)) => vector(
+                pdf::svg_to_pdf(svg, page)
                     .with_context(|| format!("cannot render figure {} as PDF", figure.name))?,
-            )),
-        }
+            ),
+            (Format::Svg | Format::Pdf, None) => unreachable!("drawn when asked for"),
+        };
+        files.push((format, rendered));
     }
     Ok(files)
 }

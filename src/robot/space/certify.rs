@@ -67,8 +67,9 @@ impl Twists {
 
 impl<const N: usize> ArmSpace<N> {
     /// The largest fraction `δ` of the motion `dq` that is certified free from the
-    /// configuration whose frames and pieces are `pose` (`None` when it is invalid). Two bounds on how far a capsule piece moves over `[0, δ]`
-    /// are taken, and for each distance the one that allows the larger `δ`. The radius does
+    /// configuration whose frames and pieces are `pose` (`None` when it is invalid). Two
+    /// bounds on how far a capsule piece moves over `[0, δ]` are taken, and for each
+    /// distance the one that allows the larger `δ`. The radius does
     /// not move a distance: a capsule's distance is its segment's less the radius, and the
     /// segment's distance changes at most as far as its points move.
     ///
@@ -302,8 +303,9 @@ impl<const N: usize> ArmSpace<N> {
         // The end's pose, kept for the next motion if that starts here (a tree node is the
         // start of every extension from it; RRT-Connect's CONNECT goes on from each new
         // node).
+        let end = at(1.0);
         let pose_b = last.fresh();
-        self.chain.frames_into(at(1.0).as_slice(), pose_b);
+        self.chain.frames_into(end.as_slice(), pose_b);
         let Some(from_b) = self.safe_fraction(
             pose_b,
             1.0,
@@ -315,7 +317,7 @@ impl<const N: usize> ArmSpace<N> {
         ) else {
             return (false, steps);
         };
-        let pose_a = last.keep(&at(1.0), a);
+        let pose_a = last.keep(&end, a);
         if from_b >= 1.0 {
             return (true, steps);
         }
