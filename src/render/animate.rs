@@ -100,7 +100,9 @@ fn copy_rect(from: &RgbImage, to: &mut RgbImage, (x0, y0, x1, y1): (u32, u32, u3
 /// as seldom as possible: the underlay once per camera position; in 2D the legend (which
 /// lies outside the plot area, where no geometry is drawn) copied from the still's chrome
 /// and only the plot frame drawn per frame. A frame equal to the one before is not drawn
-/// again.
+/// again. Frames come as small figures plus tree states ([`Animation::tree_frames`]): wgpu
+/// keeps each tree's edges in a buffer and writes only the changed ones, plotters draws the
+/// materialized figure.
 pub fn render_frames(
     session: &mut Session,
     anim: &Animation,
@@ -113,24 +115,27 @@ pub fn render_frames(
     let legend = legend_rect(&anim.still);
     let mut under: Option<(View, RgbImage)> = None;
     let mut used: Option<RendererInfo> = None;
-    // The last frame drawn: a frame equal to it (the held still, an iteration repeated over
-    // several frames) is the same picture and is not drawn again.
-    let mut last: Option<(Figure, RgbImage)> = None;
-    for (fig, _) in anim.frames() {
-        if let Some((prev, img)) = &last
-            && *prev == fig
+    // The last frame drawn (its small figure and tree count): a frame equal to it (the held
+    // still, an iteration repeated over several frames) is the same picture and is not
+    // drawn again.
+    let mut last: Option<(Figure, usize, RgbImage)> = None;
+    let mut frames = anim.tree_frames();
+    while let Some(frame) = frames.next_frame() {
+        if let Some((prev, trees, img)) = &last
+            && frame.same_as(prev, *trees)
         {
             sink(img.clone())?;
             continue;
         }
+        let fig = &frame.figure;
         if under.as_ref().is_none_or(|(v, _)| *v != fig.view) {
-            under = Some((fig.view.clone(), underlay_rgb(&fig)?));
+            under = Some((fig.view.clone(), underlay_rgb(fig)?));
         }
         let mut img = under.as_ref().map(|(_, u)| u.clone()).expect("set above");
-        let info = session.geometry_over(&fig, &mut img)?;
+        let info = session.frame_over(&frame, &mut img)?;
         if fig.is_3d() {
             // The axes' labels move with the camera and may reach the legend's columns.
-            overlay_rgb(&fig, &mut img)?;
+            overlay_rgb(fig, &mut img)?;
         } else {
             // The plot frame (the overlay without its legend), then the legend's pixels.
             overlay_rgb(&chrome, &mut img)?;
@@ -142,7 +147,7 @@ pub fn render_frames(
             ));
         }
         used = Some(info);
-        last = Some((fig, img.clone()));
+        last = Some((frame.figure, frame.trees.trees.len(), img.clone()));
         sink(img)?;
     }
     Ok(used.unwrap_or_else(RendererInfo::plotters))

@@ -26,6 +26,7 @@ pub use compose::{
 pub use formats::{Format, Formats, SizeChoice};
 
 use crate::figure::Figure;
+use crate::figure::animation::Frame;
 
 /// Environment variable that disables the GPU renderer: set to anything but empty or `0`,
 /// `--renderer auto` behaves as if no adapter existed and `--renderer wgpu` fails (see
@@ -65,6 +66,12 @@ pub trait GeometryRenderer {
     fn adapter_name(&self) -> String;
     /// Renders the geometry into a premultiplied RGBA8 image of `fig.width × fig.height`.
     fn render_geometry(&mut self, fig: &Figure) -> Result<image::RgbaImage, RenderError>;
+    /// Renders an animation frame's geometry as [`GeometryRenderer::render_geometry`] renders
+    /// the whole frame ([`Frame::to_figure`]); a renderer that keeps the trees between frames
+    /// draws them from what it kept and the frame's changes.
+    fn render_frame(&mut self, frame: &Frame<'_>) -> Result<image::RgbaImage, RenderError> {
+        self.render_geometry(&frame.to_figure())
+    }
 }
 
 #[cfg(test)]

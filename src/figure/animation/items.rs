@@ -1,5 +1,5 @@
 //! The display list of one animation frame, in the still figure's draw order: obstacles,
-//! trees, the latest iteration's sample, extension and pull, the best path and the informed
+//! trees (their items come from `frame.rs`), the latest iteration's sample, extension and pull, the best path and the informed
 //! ellipse, the raw path, the B-spline, the pruned nodes, the reference, start and goal.
 
 use super::timeline::Stage;
@@ -113,7 +113,7 @@ impl Parts {
     }
 
     /// A state as a figure point: itself for a point robot, the end effector for an arm.
-    fn at(&self, q: &[f64]) -> P3 {
+    pub(super) fn at(&self, q: &[f64]) -> P3 {
         match &self.arm {
             Some((a, _)) => {
                 let e = a.end_effector(q);
@@ -141,16 +141,17 @@ impl Parts {
         }
     }
 
-    /// The items of a frame of `stage` with the trees of `rep`.
+    /// The items of a frame of `stage` with the trees of `rep`, but the trees' own, and
+    /// the index before which those go (after the obstacles).
     pub(super) fn items(
         &self,
         stage: Stage,
         rep: &Replayer,
         log: &EventLog,
         _view: &View,
-    ) -> Vec<Item> {
+    ) -> (Vec<Item>, usize) {
         let mut items = self.obstacles.clone();
-        self.trees(rep, &mut items);
+        let at = items.len();
         let arm = self.arm.is_some();
         // The still's path styles: raw 2.4, B-spline 6 (arms: the end-effector trace, 3),
         // pruned nodes 13 px at scale 1.
@@ -207,26 +208,20 @@ impl Parts {
             items.push(r.clone());
         }
         items.extend(self.endpoints.iter().cloned());
-        items
+        (items, at)
     }
 
-    /// The trees, as the still draws them (arms: their end-effector images).
-    fn trees(&self, rep: &Replayer, items: &mut Vec<Item>) {
+    /// Tree `k`'s style as the still draws it (arms: their end-effector images): colour,
+    /// edge width and node marker size (small trees only), in pixels.
+    pub(super) fn tree_style(&self, k: usize) -> (Rgba, f32, Option<f32>) {
         let base = tree_color(self.planner);
-        for (k, t) in rep.trees.iter().enumerate() {
-            let color = if k == 0 { base } else { base.darker(0.55) };
-            let pts: Vec<P3> = t.nodes.iter().map(|q| self.at(q)).collect();
-            items.push(Item::Segments {
-                segments: (1..pts.len())
-                    .map(|i| (pts[t.parents[i] as usize], pts[i]))
-                    .collect(),
-                color,
-                width_px: (1.6 * self.u) as f32,
-            });
-            if self.mark_nodes {
-                items.push(self.markers(pts, color, 5.0, false));
-            }
-        }
+        let color = if k == 0 { base } else { base.darker(0.55) };
+        let nodes = (5.0 * self.u) as f32;
+        (
+            color,
+            (1.6 * self.u) as f32,
+            self.mark_nodes.then_some(nodes),
+        )
     }
 
     /// Anytime planners: the best path so far, and Informed RRT*'s ellipse of its length.

@@ -9,17 +9,19 @@
 //! drawing itself (arms: the arm moving along it); the still figure, held. 3D views orbit
 //! toward the still's camera. Title, subtitle and legend are the still figure's throughout.
 
+mod frame;
 mod items;
 pub mod timeline;
 
+pub use self::frame::{Frame, FrameTree, Frames, TreeChange, TreeFrame};
 use self::items::Parts;
 pub use self::timeline::{MAX_FRAMES, MIN_FRAMES, Stage};
 use super::build::FigureOptions;
 use super::id::{FigureId, FigureKind};
 use super::model::{Figure, View, perspective_view};
 use crate::experiment::{Reference, Replay};
-use crate::planner::events::{ReplayTree, Replayer};
-use crate::planner::{Event, EventLog};
+use crate::planner::EventLog;
+use crate::planner::events::ReplayTree;
 use crate::scene::Scene;
 
 /// How an animation is timed and sized.
@@ -185,45 +187,11 @@ impl Animation {
         &self.stages
     }
 
-    /// Every frame in order, with what it shows.
+    /// Every frame in order as one figure, with what it shows ([`Animation::tree_frames`]
+    /// with the trees' items put in).
     pub fn frames(&self) -> impl Iterator<Item = (Figure, FrameInfo)> + '_ {
-        let mut replayer = Replayer::new(&self.roots);
-        let hold_at = self
-            .stages
-            .iter()
-            .position(|s| *s == Stage::Hold)
-            .unwrap_or(self.stages.len());
-        self.stages.iter().enumerate().map(move |(k, &stage)| {
-            let mut pruned = false;
-            let target = match stage {
-                Stage::Grow { events, .. } => events,
-                _ => self.log.events.len(),
-            };
-            while replayer.applied() < target {
-                let e = &self.log.events[replayer.applied()];
-                pruned |= matches!(e, Event::Prune(_));
-                // A log that does not replay stops growing where it breaks (saved results
-                // are verified before they get here).
-                if replayer.apply(e).is_err() {
-                    break;
-                }
-            }
-            let nodes = replayer.trees.iter().map(|t| t.nodes.len()).sum();
-            let info = FrameInfo {
-                stage,
-                nodes,
-                pruned,
-            };
-            if stage == Stage::Hold {
-                return (self.still.clone(), info);
-            }
-            let mut fig = self.template();
-            if let Some(v) = self.orbit_view(k, hold_at) {
-                fig.view = v;
-            }
-            fig.items = self.parts.items(stage, &replayer, &self.log, &fig.view);
-            (fig, info)
-        })
+        let mut frames = self.tree_frames();
+        std::iter::from_fn(move || frames.next_frame().map(|f| (f.to_figure(), f.info)))
     }
 
     /// The still figure's chrome: the still without its items.

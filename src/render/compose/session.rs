@@ -10,6 +10,7 @@ use super::{
     plotters_png, plotters_svg,
 };
 use crate::figure::Figure;
+use crate::figure::animation::Frame;
 use crate::render::cpu::draw_geometry_rgb;
 use crate::render::formats::Format;
 use crate::size::OutputSize;
@@ -121,7 +122,21 @@ impl Session {
         let Some(gpu) = self.gpu.as_mut() else {
             return Ok(GeometryLayer::Plotters);
         };
-        match gpu.render_geometry(fig) {
+        let drawn = gpu.render_geometry(fig);
+        self.layer(drawn, &fig.name)
+    }
+
+    /// The geometry layer of what the GPU drew (or failed to draw) for figure `name`; a
+    /// GPU failure turns the GPU off for the rest of the session.
+    fn layer(
+        &mut self,
+        drawn: Result<RgbaImage, RenderError>,
+        name: &str,
+    ) -> Result<GeometryLayer, RenderError> {
+        let Some(gpu) = self.gpu.as_ref() else {
+            return Ok(GeometryLayer::Plotters);
+        };
+        match drawn {
             Ok(image) => Ok(GeometryLayer::Gpu {
                 image,
                 renderer: RendererInfo {
@@ -131,8 +146,7 @@ impl Session {
             }),
             Err(e @ (RenderError::Gpu(_) | RenderError::NoAdapter(_))) => {
                 eprintln!(
-                    "planfig: warning: wgpu failed on {} ({e}); using plotters for it and all remaining figures",
-                    fig.name
+                    "planfig: warning: wgpu failed on {name} ({e}); using plotters for it and all remaining figures"
                 );
                 self.gpu = None;
                 self.description = format!("plotters (wgpu failed mid-run: {e})");
@@ -149,15 +163,43 @@ impl Session {
         fig: &Figure,
         under: &mut RgbImage,
     ) -> Result<RendererInfo, RenderError> {
-        match self.geometry(fig)? {
-            GeometryLayer::Gpu { image, renderer } => {
-                composite(under, &image)?;
-                Ok(renderer)
+        let layer = self.geometry(fig)?;
+        over(layer, under, || std::borrow::Cow::Borrowed(fig))
+    }
+
+    /// Draws an animation frame's geometry over `under` as [`Session::geometry_over`] draws
+    /// its whole figure ([`Frame::to_figure`]): the GPU from the trees it keeps and the
+    /// frame's changes, plotters from the materialized figure.
+    pub fn frame_over(
+        &mut self,
+        frame: &Frame<'_>,
+        under: &mut RgbImage,
+    ) -> Result<RendererInfo, RenderError> {
+        let layer = match self.gpu.as_mut() {
+            Some(gpu) => {
+                let drawn = gpu.render_frame(frame);
+                self.layer(drawn, &frame.figure.name)?
             }
-            GeometryLayer::Plotters => {
-                draw_geometry_rgb(under, fig)?;
-                Ok(RendererInfo::plotters())
-            }
+            None => GeometryLayer::Plotters,
+        };
+        over(layer, under, || std::borrow::Cow::Owned(frame.to_figure()))
+    }
+}
+
+/// Composites a GPU layer over `under`, or draws the figure with plotters.
+fn over<'f>(
+    layer: GeometryLayer,
+    under: &mut RgbImage,
+    fig: impl FnOnce() -> std::borrow::Cow<'f, Figure>,
+) -> Result<RendererInfo, RenderError> {
+    match layer {
+        GeometryLayer::Gpu { image, renderer } => {
+            composite(under, &image)?;
+            Ok(renderer)
+        }
+        GeometryLayer::Plotters => {
+            draw_geometry_rgb(under, &fig())?;
+            Ok(RendererInfo::plotters())
         }
     }
 }

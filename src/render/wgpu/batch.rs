@@ -1,6 +1,7 @@
 //! CPU side of the wgpu renderer: turns a figure's display list into per-pipeline instance
 //! arrays and an ordered list of draws (one per item, in `fig.items` order; in 3D the solids
-//! come first, see [`super::capsule::order_3d`]).
+//! come first, see [`super::capsule::order_3d`]). An animation frame's trees are not in its
+//! batch: their draws take instances from the persistent tree buffers (`trees.rs`).
 
 use glam::{Vec2, Vec3, Vec4};
 
@@ -8,6 +9,7 @@ use super::instances::{
     CapsuleInstance, ImageInstance, LineInstance, MarkerInstance, MeshInstance, ShapeInstance,
 };
 use super::mesh::MeshVertex;
+use crate::figure::animation::TreeFrame;
 use crate::figure::model::{Figure, Item, MarkerShape, P3, Rgba};
 use crate::figure::raster::Raster;
 
@@ -43,6 +45,9 @@ pub enum DrawKind {
     },
     /// One [`ImageInstance`] with the texture of `rasters[i]`.
     Image(usize),
+    /// [`LineInstance`]s of an animation frame's tree `k` from its persistent edge buffer
+    /// (`trees.rs`), not from the batch's `lines`.
+    Tree(usize),
 }
 
 /// A contiguous range of instances of one kind.
@@ -94,10 +99,22 @@ fn premul(c: Rgba, k: f32) -> Vec4 {
     Vec4::new(r * a, g * a, b * a, a)
 }
 
-/// Lines thinner than one pixel are drawn one pixel wide with proportionally less alpha.
-fn line_style(color: Rgba, width_px: f32) -> (f32, Vec4) {
+/// Lines thinner than one pixel are drawn one pixel wide with proportionally less alpha:
+/// the half width and premultiplied colour of their instances.
+pub(super) fn line_style(color: Rgba, width_px: f32) -> (f32, Vec4) {
     let w = width_px.max(0.0);
     (0.5 * w.max(1.0), premul(color, w.min(1.0)))
+}
+
+/// One line instance from `p0` to `p1` of a [`line_style`].
+pub(super) fn line_instance(p0: P3, p1: P3, half_width: f32, color: Vec4) -> LineInstance {
+    LineInstance {
+        p0: f3(p0),
+        half_width,
+        p1: f3(p1),
+        _pad: 0.0,
+        color,
+    }
 }
 
 /// A 2D obstacle's instance of `kind` at `a` (x and y), its `b` still zero and unturned.
@@ -118,194 +135,214 @@ impl Batch {
     /// (the device's texture limit) are drawn as rectangles, one per row run.
     pub fn build(fig: &Figure, max_texture: u32) -> Batch {
         let mut b = Batch::default();
-        let outline_half = 0.5 * outline_width_px(fig.scale);
         for item in &fig.items {
-            match item {
-                Item::Segments {
-                    segments,
-                    color,
-                    width_px,
-                } => {
-                    let (half_width, color) = line_style(*color, *width_px);
-                    let start = b.lines.len();
-                    b.lines
-                        .extend(segments.iter().map(|&(p0, p1)| LineInstance {
-                            p0: f3(p0),
-                            half_width,
-                            p1: f3(p1),
-                            _pad: 0.0,
-                            color,
-                        }));
-                    b.push(DrawKind::Lines, start, b.lines.len());
-                }
-                Item::Polyline {
-                    points,
-                    color,
-                    width_px,
-                } => {
-                    let (half_width, color) = line_style(*color, *width_px);
-                    let start = b.lines.len();
-                    let line = |p0: P3, p1: P3| LineInstance {
-                        p0: f3(p0),
-                        half_width,
-                        p1: f3(p1),
-                        _pad: 0.0,
-                        color,
-                    };
-                    if let [p] = points.as_slice() {
-                        // A single vertex: a round dot.
-                        b.lines.push(line(*p, *p));
-                    }
-                    b.lines.extend(points.windows(2).map(|w| line(w[0], w[1])));
-                    b.push(DrawKind::Lines, start, b.lines.len());
-                }
-                Item::Markers {
-                    points,
-                    color,
-                    size_px,
-                    shape,
-                    outline,
-                } => {
-                    let start = b.markers.len();
-                    let fill = premul(*color, 1.0);
-                    let (outline, half) = match outline {
-                        Some(c) => (premul(*c, 1.0), outline_half),
-                        None => (Vec4::ZERO, 0.0),
-                    };
-                    let shape = match shape {
-                        MarkerShape::Circle => 0,
-                        MarkerShape::Square => 1,
-                    };
-                    b.markers.extend(points.iter().map(|&p| MarkerInstance {
-                        pos: f3(p),
-                        radius: 0.5 * size_px.max(0.0),
-                        fill,
-                        outline,
-                        shape,
-                        outline_half: half,
-                        _pad: [0.0; 2],
-                    }));
-                    b.push(DrawKind::Markers, start, b.markers.len());
-                }
-                Item::Disc {
-                    center,
-                    radius,
-                    fill,
-                    stroke,
-                } => b.push_shape(ShapeInstance {
-                    b: Vec2::new(radius.max(0.0) as f32, 0.0),
-                    ..obstacle_shape(0, center, *fill, *stroke, outline_half)
-                }),
-                Item::Rect {
-                    min,
-                    max,
-                    fill,
-                    stroke,
-                } => b.push_shape(ShapeInstance {
-                    b: Vec2::new(max[0] as f32, max[1] as f32),
-                    ..obstacle_shape(1, min, *fill, *stroke, outline_half)
-                }),
-                Item::OrientedRect {
-                    center,
-                    half,
-                    angle,
-                    fill,
-                    stroke,
-                } => {
-                    let (sin, cos) = angle.sin_cos();
-                    b.push_shape(ShapeInstance {
-                        b: Vec2::new(half[0].max(0.0) as f32, half[1].max(0.0) as f32),
-                        turn: [cos as f32, sin as f32],
-                        ..obstacle_shape(2, center, *fill, *stroke, outline_half)
-                    });
-                }
-                Item::Image(raster)
-                    if raster.width <= max_texture && raster.height <= max_texture =>
-                {
-                    let start = b.images.len();
-                    b.images.push(ImageInstance {
-                        lo: Vec2::new(raster.min[0] as f32, raster.min[1] as f32),
-                        hi: Vec2::new(raster.max[0] as f32, raster.max[1] as f32),
-                    });
-                    b.push(DrawKind::Image(b.rasters.len()), start, b.images.len());
-                    b.rasters.push(raster.clone());
-                }
-                Item::Image(raster) => {
-                    let start = b.shapes.len();
-                    b.shapes
-                        .extend(raster.runs().into_iter().map(|(i0, i1, j, c)| {
-                            let (lo, hi) = raster.span_rect(i0, i1, j);
-                            ShapeInstance {
-                                a: Vec2::new(lo[0] as f32, lo[1] as f32),
-                                b: Vec2::new(hi[0] as f32, hi[1] as f32),
-                                fill: premul(c, 1.0),
-                                stroke: Vec4::ZERO,
-                                kind: 1,
-                                stroke_half: 0.0,
-                                turn: [1.0, 0.0],
-                            }
-                        }));
-                    b.push(DrawKind::Shapes, start, b.shapes.len());
-                }
-                Item::Sphere {
-                    center,
-                    radius,
-                    color,
-                } => {
-                    let start = b.meshes.len();
-                    let r = radius.max(0.0) as f32;
-                    b.meshes.push(MeshInstance {
-                        color: Vec4::from(color.to_f32()),
-                        offset: f3(*center),
-                        scale: Vec3::splat(r),
-                        _pad: [0.0; 2],
-                    });
-                    let lod = super::mesh::sphere_lod(radius * fig.view.pixels_per_unit(*center));
-                    b.push(DrawKind::Spheres(lod), start, b.meshes.len());
-                }
-                Item::Cuboid { min, max, color } => {
-                    let start = b.meshes.len();
-                    b.meshes.push(MeshInstance {
-                        color: Vec4::from(color.to_f32()),
-                        offset: f3(*min),
-                        scale: f3([max[0] - min[0], max[1] - min[1], max[2] - min[2]]),
-                        _pad: [0.0; 2],
-                    });
-                    b.push(DrawKind::Cuboids, start, b.meshes.len());
-                }
-                Item::Solid { solid, color } => {
-                    let first = b.solid_vertices.len() as u32;
-                    b.solid_vertices.extend(super::mesh::solid_triangles(solid));
-                    let count = b.solid_vertices.len() as u32 - first;
-                    let start = b.meshes.len();
-                    b.meshes.push(MeshInstance {
-                        color: Vec4::from(color.to_f32()),
-                        offset: Vec3::ZERO,
-                        scale: Vec3::ONE,
-                        _pad: [0.0; 2],
-                    });
-                    b.push(DrawKind::Solid { first, count }, start, b.meshes.len());
-                }
-                Item::Capsule {
-                    a,
-                    b: end,
-                    radius,
-                    color,
-                } => {
-                    let start = b.capsules.len();
-                    b.capsules
-                        .push(super::capsule::capsule_instance(*a, *end, *radius, *color));
-                    let mid = [0, 1, 2].map(|k| 0.5 * (a[k] + end[k]));
-                    let lod = super::mesh::sphere_lod(radius * fig.view.pixels_per_unit(mid));
-                    let opaque = color.3 == 255;
-                    b.push(DrawKind::Capsules { lod, opaque }, start, b.capsules.len());
-                }
+            b.push_item(fig, item, max_texture);
+        }
+        b.finish(fig)
+    }
+
+    /// Builds the batch of an animation frame: `fig`'s items with the trees' draws (from
+    /// their persistent buffers, `trees.rs`) and node markers at the trees' place.
+    pub fn build_frame(fig: &Figure, trees: &TreeFrame<'_>, max_texture: u32) -> Batch {
+        let mut b = Batch::default();
+        let at = trees.at.min(fig.items.len());
+        for item in &fig.items[..at] {
+            b.push_item(fig, item, max_texture);
+        }
+        for (k, t) in trees.trees.iter().enumerate() {
+            b.push(DrawKind::Tree(k), 0, t.edges());
+            if let Some(m) = t.node_markers() {
+                b.push_item(fig, &m, max_texture);
             }
         }
-        if fig.is_3d() {
-            super::capsule::order_3d(fig, &mut b);
+        for item in &fig.items[at..] {
+            b.push_item(fig, item, max_texture);
         }
-        b
+        b.finish(fig)
+    }
+
+    /// A 3D batch's draws put in their 3D order.
+    fn finish(mut self, fig: &Figure) -> Batch {
+        if fig.is_3d() {
+            super::capsule::order_3d(fig, &mut self);
+        }
+        self
+    }
+
+    /// Appends one item's instances and draw.
+    fn push_item(&mut self, fig: &Figure, item: &Item, max_texture: u32) {
+        let b = self;
+        let outline_half = 0.5 * outline_width_px(fig.scale);
+        match item {
+            Item::Segments {
+                segments,
+                color,
+                width_px,
+            } => {
+                let (half_width, color) = line_style(*color, *width_px);
+                let start = b.lines.len();
+                b.lines.extend(
+                    segments
+                        .iter()
+                        .map(|&(p0, p1)| line_instance(p0, p1, half_width, color)),
+                );
+                b.push(DrawKind::Lines, start, b.lines.len());
+            }
+            Item::Polyline {
+                points,
+                color,
+                width_px,
+            } => {
+                let (half_width, color) = line_style(*color, *width_px);
+                let start = b.lines.len();
+                let line = |p0: P3, p1: P3| line_instance(p0, p1, half_width, color);
+                if let [p] = points.as_slice() {
+                    // A single vertex: a round dot.
+                    b.lines.push(line(*p, *p));
+                }
+                b.lines.extend(points.windows(2).map(|w| line(w[0], w[1])));
+                b.push(DrawKind::Lines, start, b.lines.len());
+            }
+            Item::Markers {
+                points,
+                color,
+                size_px,
+                shape,
+                outline,
+            } => {
+                let start = b.markers.len();
+                let fill = premul(*color, 1.0);
+                let (outline, half) = match outline {
+                    Some(c) => (premul(*c, 1.0), outline_half),
+                    None => (Vec4::ZERO, 0.0),
+                };
+                let shape = match shape {
+                    MarkerShape::Circle => 0,
+                    MarkerShape::Square => 1,
+                };
+                b.markers.extend(points.iter().map(|&p| MarkerInstance {
+                    pos: f3(p),
+                    radius: 0.5 * size_px.max(0.0),
+                    fill,
+                    outline,
+                    shape,
+                    outline_half: half,
+                    _pad: [0.0; 2],
+                }));
+                b.push(DrawKind::Markers, start, b.markers.len());
+            }
+            Item::Disc {
+                center,
+                radius,
+                fill,
+                stroke,
+            } => b.push_shape(ShapeInstance {
+                b: Vec2::new(radius.max(0.0) as f32, 0.0),
+                ..obstacle_shape(0, center, *fill, *stroke, outline_half)
+            }),
+            Item::Rect {
+                min,
+                max,
+                fill,
+                stroke,
+            } => b.push_shape(ShapeInstance {
+                b: Vec2::new(max[0] as f32, max[1] as f32),
+                ..obstacle_shape(1, min, *fill, *stroke, outline_half)
+            }),
+            Item::OrientedRect {
+                center,
+                half,
+                angle,
+                fill,
+                stroke,
+            } => {
+                let (sin, cos) = angle.sin_cos();
+                b.push_shape(ShapeInstance {
+                    b: Vec2::new(half[0].max(0.0) as f32, half[1].max(0.0) as f32),
+                    turn: [cos as f32, sin as f32],
+                    ..obstacle_shape(2, center, *fill, *stroke, outline_half)
+                });
+            }
+            Item::Image(raster) if raster.width <= max_texture && raster.height <= max_texture => {
+                let start = b.images.len();
+                b.images.push(ImageInstance {
+                    lo: Vec2::new(raster.min[0] as f32, raster.min[1] as f32),
+                    hi: Vec2::new(raster.max[0] as f32, raster.max[1] as f32),
+                });
+                b.push(DrawKind::Image(b.rasters.len()), start, b.images.len());
+                b.rasters.push(raster.clone());
+            }
+            Item::Image(raster) => {
+                let start = b.shapes.len();
+                b.shapes
+                    .extend(raster.runs().into_iter().map(|(i0, i1, j, c)| {
+                        let (lo, hi) = raster.span_rect(i0, i1, j);
+                        ShapeInstance {
+                            a: Vec2::new(lo[0] as f32, lo[1] as f32),
+                            b: Vec2::new(hi[0] as f32, hi[1] as f32),
+                            fill: premul(c, 1.0),
+                            stroke: Vec4::ZERO,
+                            kind: 1,
+                            stroke_half: 0.0,
+                            turn: [1.0, 0.0],
+                        }
+                    }));
+                b.push(DrawKind::Shapes, start, b.shapes.len());
+            }
+            Item::Sphere {
+                center,
+                radius,
+                color,
+            } => {
+                let start = b.meshes.len();
+                let r = radius.max(0.0) as f32;
+                b.meshes.push(MeshInstance {
+                    color: Vec4::from(color.to_f32()),
+                    offset: f3(*center),
+                    scale: Vec3::splat(r),
+                    _pad: [0.0; 2],
+                });
+                let lod = super::mesh::sphere_lod(radius * fig.view.pixels_per_unit(*center));
+                b.push(DrawKind::Spheres(lod), start, b.meshes.len());
+            }
+            Item::Cuboid { min, max, color } => {
+                let start = b.meshes.len();
+                b.meshes.push(MeshInstance {
+                    color: Vec4::from(color.to_f32()),
+                    offset: f3(*min),
+                    scale: f3([max[0] - min[0], max[1] - min[1], max[2] - min[2]]),
+                    _pad: [0.0; 2],
+                });
+                b.push(DrawKind::Cuboids, start, b.meshes.len());
+            }
+            Item::Solid { solid, color } => {
+                let first = b.solid_vertices.len() as u32;
+                b.solid_vertices.extend(super::mesh::solid_triangles(solid));
+                let count = b.solid_vertices.len() as u32 - first;
+                let start = b.meshes.len();
+                b.meshes.push(MeshInstance {
+                    color: Vec4::from(color.to_f32()),
+                    offset: Vec3::ZERO,
+                    scale: Vec3::ONE,
+                    _pad: [0.0; 2],
+                });
+                b.push(DrawKind::Solid { first, count }, start, b.meshes.len());
+            }
+            Item::Capsule {
+                a,
+                b: end,
+                radius,
+                color,
+            } => {
+                let start = b.capsules.len();
+                b.capsules
+                    .push(super::capsule::capsule_instance(*a, *end, *radius, *color));
+                let mid = [0, 1, 2].map(|k| 0.5 * (a[k] + end[k]));
+                let lod = super::mesh::sphere_lod(radius * fig.view.pixels_per_unit(mid));
+                let opaque = color.3 == 255;
+                b.push(DrawKind::Capsules { lod, opaque }, start, b.capsules.len());
+            }
+        }
     }
 
     /// Appends one 2D obstacle shape and its draw.
@@ -326,177 +363,4 @@ impl Batch {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::figure::model::{PixelRect, View};
-
-    fn fig(items: Vec<Item>) -> Figure {
-        let area = PixelRect {
-            x0: 0.0,
-            y0: 0.0,
-            x1: 100.0,
-            y1: 100.0,
-        };
-        Figure {
-            scale: 2.0,
-            ..Figure::bare(
-                "t",
-                100,
-                100,
-                View::Ortho2 {
-                    x: (0.0, 1.0),
-                    y: (0.0, 1.0),
-                    area,
-                },
-                items,
-            )
-        }
-    }
-
-    #[test]
-    fn rasters_become_textures_or_rectangles_beyond_the_texture_limit() {
-        let on = Rgba::hex(0xd62728).alpha(220);
-        // 3 × 2 texels, runs: row 0 [0, 2), row 1 [1, 3).
-        let raster = Raster::from_fn([0.0, 0.0], [3.0, 2.0], 3, 2, |i, j| {
-            if (j == 0 && i < 2) || (j == 1 && i > 0) {
-                on
-            } else {
-                Rgba(0, 0, 0, 0)
-            }
-        });
-        let f = fig(vec![Item::Image(raster.clone())]);
-        let b = Batch::build(&f, 8192);
-        assert_eq!(b.draws.len(), 1);
-        assert_eq!(b.draws[0].kind, DrawKind::Image(0));
-        assert_eq!(b.rasters, vec![raster]);
-        assert_eq!(b.images[0].hi, Vec2::new(3.0, 2.0));
-        // Control: over the limit, the same cells as rectangles, one per run.
-        let b = Batch::build(&f, 2);
-        assert_eq!(b.draws[0].kind, DrawKind::Shapes);
-        assert_eq!(b.shapes.len(), 2);
-        assert!(b.rasters.is_empty());
-        assert_eq!(
-            (b.shapes[0].a, b.shapes[0].b),
-            (Vec2::new(0.0, 1.0), Vec2::new(2.0, 2.0))
-        );
-    }
-
-    #[test]
-    fn draws_follow_item_order_and_skip_empty_items() {
-        let red = Rgba::hex(0xff0000);
-        let f = fig(vec![
-            Item::Disc {
-                center: [0.5, 0.5, 0.0],
-                radius: 0.1,
-                fill: red,
-                stroke: red,
-            },
-            Item::Segments {
-                segments: vec![],
-                color: red,
-                width_px: 1.0,
-            },
-            Item::Polyline {
-                points: vec![[0.0; 3], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]],
-                color: red,
-                width_px: 4.0,
-            },
-            Item::Markers {
-                points: vec![[0.0; 3]; 3],
-                color: red,
-                size_px: 10.0,
-                shape: MarkerShape::Square,
-                outline: None,
-            },
-        ]);
-        let b = Batch::build(&f, 8192);
-        let kinds: Vec<DrawKind> = b.draws.iter().map(|d| d.kind).collect();
-        assert_eq!(
-            kinds,
-            [DrawKind::Shapes, DrawKind::Lines, DrawKind::Markers]
-        );
-        assert_eq!(
-            b.draws[1].instances,
-            0..2,
-            "a 3-point polyline has 2 segments"
-        );
-        assert_eq!(b.draws[2].instances, 0..3);
-        assert_eq!(b.markers[0].shape, 1);
-        assert_eq!(b.markers[0].radius, 5.0);
-        assert_eq!(b.lines[0].half_width, 2.0);
-        assert_eq!(b.shapes[0].stroke_half, 0.5 * outline_width_px(2.0));
-    }
-
-    #[test]
-    fn colours_are_premultiplied_and_thin_lines_fade() {
-        let c = Rgba(255, 0, 0, 51);
-        let f = fig(vec![Item::Segments {
-            segments: vec![([0.0; 3], [1.0; 3])],
-            color: c,
-            width_px: 0.5,
-        }]);
-        let l = Batch::build(&f, 8192).lines[0];
-        assert_eq!(l.half_width, 0.5, "drawn one pixel wide");
-        let a = 0.2 * 0.5;
-        assert!((l.color[3] - a).abs() < 1e-6);
-        assert!((l.color[0] - a).abs() < 1e-6);
-        assert_eq!(l.color[1], 0.0);
-    }
-
-    #[test]
-    fn turned_rectangles_and_solids_get_their_instances() {
-        use crate::figure::solid::{CYLINDER_SIDES, Solid, SolidShape};
-        let red = Rgba::hex(0xff0000);
-        let f = fig(vec![Item::OrientedRect {
-            center: [0.5, 0.5, 0.0],
-            half: [0.2, 0.1],
-            angle: std::f64::consts::FRAC_PI_2,
-            fill: red,
-            stroke: red,
-        }]);
-        let b = Batch::build(&f, 8192);
-        let s = b.shapes[0];
-        assert_eq!(
-            (s.kind, s.a, s.b),
-            (2, Vec2::new(0.5, 0.5), Vec2::new(0.2, 0.1))
-        );
-        assert!(s.turn[0].abs() < 1e-7 && (s.turn[1] - 1.0).abs() < 1e-7);
-        let solid = |shape| Item::Solid {
-            solid: Solid {
-                center: [0.0; 3],
-                axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-                shape,
-            },
-            color: red,
-        };
-        let f = fig(vec![
-            solid(SolidShape::Box { half: [1.0; 3] }),
-            solid(SolidShape::Cylinder {
-                radius: 1.0,
-                half_length: 2.0,
-            }),
-        ]);
-        let b = Batch::build(&f, 8192);
-        // Box: 6 faces of 2 triangles; cylinder: a quad per side and two fans of n − 2.
-        let cyl = 3 * (2 * CYLINDER_SIDES + 2 * (CYLINDER_SIDES - 2)) as u32;
-        let kinds: Vec<DrawKind> = b.draws.iter().map(|d| d.kind).collect();
-        assert_eq!(
-            kinds,
-            [
-                DrawKind::Solid {
-                    first: 0,
-                    count: 36
-                },
-                DrawKind::Solid {
-                    first: 36,
-                    count: cyl
-                }
-            ]
-        );
-        assert_eq!(b.solid_vertices.len() as u32, 36 + cyl);
-        assert_eq!(
-            (b.meshes[1].offset, b.meshes[1].scale),
-            (Vec3::ZERO, Vec3::ONE)
-        );
-    }
-}
+mod tests;

@@ -150,6 +150,8 @@ impl WgpuRenderer {
             solid_vertices: GrowBuffer::default(),
             image_layout,
             raster_cache: Vec::new(),
+            trees: Vec::new(),
+            tree_bounds: true,
             targets: None,
             uncaptured,
             lost,

@@ -5,8 +5,9 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec2, Vec4};
 
 use super::WgpuRenderer;
-use super::batch::{Batch, DrawKind};
+use super::batch::Batch;
 use super::incremental::{Drawn, dirty_rect};
+use crate::figure::animation::TreeFrame;
 use crate::figure::model::{AMBIENT, Figure, View, light_dir};
 use crate::figure::raster::Raster;
 
@@ -46,9 +47,19 @@ impl Globals {
 }
 
 impl WgpuRenderer {
-    /// Records and submits the draw of `fig`, including the copy into the readback buffer.
-    pub(super) fn encode(&mut self, fig: &Figure) {
-        let batch = Batch::build(fig, self.device.limits().max_texture_dimension_2d);
+    /// Records and submits the draw of `fig`, including the copy into the readback buffer;
+    /// with `trees`, an animation frame's: `fig` without its trees, which are drawn from the
+    /// persistent tree buffers (`trees.rs`) after writing the edges that changed.
+    pub(super) fn encode(&mut self, fig: &Figure, trees: Option<&TreeFrame<'_>>) {
+        let max_texture = self.device.limits().max_texture_dimension_2d;
+        let (batch, trees) = match trees {
+            Some(t) => (
+                Batch::build_frame(fig, t, max_texture),
+                Some(self.update_trees(t)),
+            ),
+            None => (Batch::build(fig, max_texture), None),
+        };
+        self.stats.batch_lines += batch.lines.len() as u64;
         let globals = Globals::new(fig);
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
@@ -135,6 +146,7 @@ impl WgpuRenderer {
             scissor: scissor(fig),
             layered: split.is_some(),
             batch,
+            trees,
         };
         let (incremental, margin) = (self.incremental, self.dirty_margin);
         let t = self.targets(width, height);
@@ -224,95 +236,6 @@ impl WgpuRenderer {
         if let Some(t) = self.targets.as_mut() {
             t.drawn = Some(drawn);
         }
-    }
-}
-
-impl WgpuRenderer {
-    /// Records `draws` into `pass` with the pipelines `p` (`d3`: 1 for a 3D figure).
-    pub(super) fn record(
-        &self,
-        pass: &mut wgpu::RenderPass<'_>,
-        p: &super::pipelines::Pipelines,
-        d3: usize,
-        draws: &[super::batch::Draw],
-    ) {
-        let raster_groups: Vec<&wgpu::BindGroup> = self.raster_cache.iter().map(|c| &c.1).collect();
-        pass.set_bind_group(0, &self.bind_group, &[]);
-        for draw in draws {
-            let range = draw.instances.clone();
-            let (pipeline, buffer) = match draw.kind {
-                DrawKind::Lines => (&p.lines[d3], &self.lines),
-                DrawKind::Markers => (&p.markers[d3], &self.markers),
-                DrawKind::Shapes => (&p.shapes, &self.shapes),
-                DrawKind::Spheres(_) | DrawKind::Cuboids | DrawKind::Solid { .. } => {
-                    (&p.mesh, &self.meshes)
-                }
-                DrawKind::Capsules { opaque, .. } => {
-                    let k = if d3 == 0 {
-                        0
-                    } else if opaque {
-                        1
-                    } else {
-                        2
-                    };
-                    (&p.capsules[k], &self.capsules)
-                }
-                DrawKind::Image(_) => (&p.image, &self.images),
-            };
-            let Some(buffer) = &buffer.buffer else {
-                continue;
-            };
-            pass.set_pipeline(pipeline);
-            match draw.kind {
-                DrawKind::Solid { first, count } => {
-                    let Some(vertices) = &self.solid_vertices.buffer else {
-                        continue;
-                    };
-                    pass.set_vertex_buffer(0, vertices.slice(..));
-                    pass.set_vertex_buffer(1, buffer.slice(..));
-                    pass.draw(first..first + count, range);
-                }
-                DrawKind::Spheres(_) | DrawKind::Cuboids | DrawKind::Capsules { .. } => {
-                    pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
-                    pass.set_vertex_buffer(1, buffer.slice(..));
-                    pass.set_index_buffer(self.mesh_indices.slice(..), wgpu::IndexFormat::Uint32);
-                    let indices = match draw.kind {
-                        DrawKind::Spheres(lod) => self.sphere_indices[lod].clone(),
-                        DrawKind::Capsules { lod, .. } => self.capsule_indices[lod].clone(),
-                        _ => self.cube_indices.clone(),
-                    };
-                    pass.draw_indexed(indices, 0, range);
-                }
-                DrawKind::Image(k) => {
-                    pass.set_bind_group(1, raster_groups[k], &[]);
-                    pass.set_vertex_buffer(0, buffer.slice(..));
-                    pass.draw(0..6, range);
-                }
-                _ => {
-                    pass.set_vertex_buffer(0, buffer.slice(..));
-                    pass.draw(0..6, range);
-                }
-            }
-        }
-    }
-
-    /// Triangles the draws of `batch` submit.
-    pub(super) fn triangles(&self, batch: &Batch) -> u64 {
-        let len = |r: &std::ops::Range<u32>| u64::from(r.end - r.start);
-        batch
-            .draws
-            .iter()
-            .map(|d| {
-                let per = match d.kind {
-                    DrawKind::Spheres(lod) => len(&self.sphere_indices[lod]) / 3,
-                    DrawKind::Capsules { lod, .. } => len(&self.capsule_indices[lod]) / 3,
-                    DrawKind::Cuboids => len(&self.cube_indices) / 3,
-                    DrawKind::Solid { count, .. } => u64::from(count) / 3,
-                    _ => 2,
-                };
-                per * len(&d.instances)
-            })
-            .sum()
     }
 }
 

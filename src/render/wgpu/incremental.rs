@@ -4,8 +4,12 @@
 //! colour and depth targets keep the rest. Each pixel inside the rectangle gets what a full
 //! redraw gives it (the same draws in the same order); a pixel outside it is touched by the
 //! same instances, at the same places in the same draws, in both frames, so it keeps its
-//! value. Anything else that changed (the camera, the size, a solid, a raster) redraws the
-//! whole frame.
+//! value. An animation frame's trees are drawn from persistent buffers (`trees.rs`): their
+//! instances are the same in both frames but in the slots the frame rewrote, whose old and
+//! new edges the rectangle covers (slots past the old frame's edge count are new; a tree
+//! written whole, or buffers that held another frame than the one drawn, redraw the
+//! whole frame). Anything else that changed (the camera, the size, a solid, a raster)
+//! redraws the whole frame.
 
 use glam::{Mat4, Vec3, Vec4};
 
@@ -13,6 +17,7 @@ use super::batch::{Batch, DrawKind};
 use super::frame::Globals;
 use super::instances::{LineInstance, MarkerInstance};
 use super::pipelines::{COLOR_FORMAT, DEPTH_FORMAT};
+use super::trees::TreeDraw;
 
 /// Pixels added around every changed instance's quad (rounding, multisample positions).
 pub(super) const MARGIN: f32 = 2.0;
@@ -33,6 +38,9 @@ pub(super) struct Drawn {
     pub layered: bool,
     /// Its instances and draws.
     pub batch: Batch,
+    /// An animation frame's trees (drawn from the persistent tree buffers, `trees.rs`):
+    /// which frame they are and the edges that changed since the frame held before.
+    pub trees: Option<TreeDraw>,
 }
 
 /// A pixel rectangle `[x0, x1) × [y0, y1)` being grown.
@@ -121,6 +129,13 @@ pub(super) fn dirty_rect(old: &Drawn, new: &Drawn, margin: f32) -> Option<[u32; 
     {
         return None;
     }
+    // Trees drawn from their buffers: the buffers changed from the trees `old` shows to
+    // those of `new` in the slots listed, and nowhere else.
+    if let Some(t) = &new.trees
+        && (t.base.is_none() || old.trees.as_ref().map(|o| o.key) != t.base)
+    {
+        return None;
+    }
     let g = &new.globals;
     let mut bounds = Bounds {
         lo: [f32::INFINITY; 2],
@@ -145,6 +160,13 @@ pub(super) fn dirty_rect(old: &Drawn, new: &Drawn, margin: f32) -> Option<[u32; 
                 &mut bounds,
                 &mut |bo, m| bo.marker(g, m),
             ),
+            DrawKind::Tree(k) => new.trees.as_ref().is_some_and(|t| {
+                t.changed.get(k).is_some_and(|pairs| {
+                    pairs.iter().all(|(o, n)| {
+                        o.as_ref().is_none_or(|o| bounds.line(g, o)) && bounds.line(g, n)
+                    })
+                })
+            }),
             _ => da.instances == db.instances,
         };
         if !ok {

@@ -20,7 +20,10 @@ use super::targets::Targets;
 
 /// Whether a draw is a line or marker draw (the layer drawn every frame).
 fn overlay(kind: DrawKind) -> bool {
-    matches!(kind, DrawKind::Lines | DrawKind::Markers)
+    matches!(
+        kind,
+        DrawKind::Lines | DrawKind::Markers | DrawKind::Tree(_)
+    )
 }
 
 /// The index of the first line or marker draw of a 3D batch when every draw before it is a

@@ -37,13 +37,16 @@ mod instances;
 mod layered;
 mod mesh;
 mod pipelines;
+mod record;
 mod targets;
+mod trees;
 
 use std::sync::{Arc, Mutex};
 
 use self::pipelines::Pipelines;
 use self::targets::{GrowBuffer, Targets};
 use super::{GeometryRenderer, RenderError};
+use crate::figure::animation::{Frame, TreeFrame};
 use crate::figure::model::Figure;
 
 pub use self::batch::outline_width_px;
@@ -64,6 +67,12 @@ pub struct WgpuStats {
     pub drawn_pixels: u64,
     /// Triangles submitted (before the scissor culls them).
     pub triangles: u64,
+    /// Line instances built into the frames' batches (an animation frame's trees are not
+    /// among them: they stay in their own buffers).
+    pub batch_lines: u64,
+    /// Tree edges written into the animation's persistent tree buffers (`trees.rs`): per
+    /// frame, the edges that changed since the frame before.
+    pub tree_edges_written: u64,
 }
 
 /// The wgpu geometry renderer (see the module docs).
@@ -113,6 +122,11 @@ pub struct WgpuRenderer {
     msaa_3d: bool,
     /// Whether 3D figures are drawn in two layers (`layered.rs`; on by default).
     layered: bool,
+    /// An animation's trees, one edge buffer each (`trees.rs`).
+    trees: Vec<trees::TreeBuffer>,
+    /// Whether the changed tree edges count toward the redrawn rectangle (off only in the
+    /// tests' control).
+    tree_bounds: bool,
     /// Where the time of the frames drawn so far went.
     stats: WgpuStats,
     /// Errors reported outside any error scope (e.g. by the device itself).
@@ -177,6 +191,13 @@ impl WgpuRenderer {
         self.dirty_margin = px;
     }
 
+    /// For the tests' negative control only: off, the tree edges a frame rewrote are left
+    /// out of the rectangle drawn again (on by default).
+    #[doc(hidden)]
+    pub fn set_tree_bounds(&mut self, on: bool) {
+        self.tree_bounds = on;
+    }
+
     /// Bytes written into the instance buffers since the renderer was made: only what
     /// changed from one frame to the next is written.
     pub fn uploaded_bytes(&self) -> u64 {
@@ -191,7 +212,8 @@ impl WgpuRenderer {
         ]
         .iter()
         .map(|b| b.written)
-        .sum()
+        .sum::<u64>()
+            + self.stats.tree_edges_written * size_of::<instances::LineInstance>() as u64
     }
 }
 
@@ -201,6 +223,25 @@ impl GeometryRenderer for WgpuRenderer {
     }
 
     fn render_geometry(&mut self, fig: &Figure) -> Result<image::RgbaImage, RenderError> {
+        self.render(fig, None)
+    }
+
+    fn render_frame(&mut self, frame: &Frame<'_>) -> Result<image::RgbaImage, RenderError> {
+        if frame.trees.trees.is_empty() {
+            return self.render(&frame.figure, None);
+        }
+        self.render(&frame.figure, Some(&frame.trees))
+    }
+}
+
+impl WgpuRenderer {
+    /// Draws `fig` (with an animation frame's `trees`, see [`GeometryRenderer::render_frame`])
+    /// and reads it back.
+    fn render(
+        &mut self,
+        fig: &Figure,
+        trees: Option<&TreeFrame<'_>>,
+    ) -> Result<image::RgbaImage, RenderError> {
         self.check_device()?;
         let max = self.device.limits().max_texture_dimension_2d;
         if fig.width == 0 || fig.height == 0 || fig.width > max || fig.height > max {
@@ -212,7 +253,7 @@ impl GeometryRenderer for WgpuRenderer {
         let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let memory = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let clock = std::time::Instant::now();
-        self.encode(fig);
+        self.encode(fig, trees);
         self.stats.encode_s += clock.elapsed().as_secs_f64();
         self.stats.frames += 1;
         let image = self.read_back();
@@ -227,6 +268,7 @@ impl GeometryRenderer for WgpuRenderer {
         if !errors.is_empty() {
             // A failed frame may have left a half-built target behind: rebuild next time.
             self.targets = None;
+            self.trees.clear();
             return Err(RenderError::Gpu(errors.join("; ")));
         }
         self.check_device()?;
