@@ -4,6 +4,8 @@
 //! `PLANFIG_BLESS=1` rewrites the golden images in `tests/golden/wgpu-*.png`.
 
 mod common;
+#[path = "render_wgpu/layers.rs"]
+mod layers;
 /// The MSAA choices: what single-sampled 2D changes, with its control.
 #[path = "render_wgpu/msaa.rs"]
 mod msaa;

@@ -117,6 +117,7 @@ impl WgpuRenderer {
             contents: bytemuck::cast_slice(&meshes.indices),
             usage: wgpu::BufferUsages::INDEX,
         });
+        let depth_resolve = (samples > 1).then(|| super::depth_resolve::DepthResolve::new(&device));
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(RenderError::NoAdapter(format!("device setup failed: {e}")));
         }
@@ -134,6 +135,7 @@ impl WgpuRenderer {
             msaa_2d: !software,
             pipelines,
             pipelines_single,
+            depth_resolve,
             globals,
             bind_group,
             mesh_vertices,

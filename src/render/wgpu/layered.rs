@@ -2,7 +2,7 @@
 //! capsules) first and its lines and markers after them (`capsule::order_3d`); the lines
 //! and markers only test the depth buffer. So the solids are drawn once per camera
 //! position (and whenever they change), multisampled and resolved into the `base` texture,
-//! and once more single-sampled for a one-sample depth buffer; every frame then copies
+//! their depth resolved to one sample (`depth_resolve.rs`); every frame then copies
 //! `base` into the target and draws its lines and markers over it, single-sampled (they
 //! anti-alias their edges analytically), hidden behind the solids by that depth buffer.
 //! An animation's next frame copies and draws only the tight rectangle its changed lines
@@ -173,21 +173,14 @@ impl WgpuRenderer {
             });
         if rebuild {
             let msaa = t.msaa.as_ref().filter(|_| drawn.multisample);
-            // The solids multisampled and resolved into `base`, then single-sampled for the
-            // one-sample depth buffer (into the target, which `base` overwrites below).
-            let layers: Vec<(&wgpu::TextureView, Option<&wgpu::TextureView>, bool)> = match msaa {
-                Some(m) => vec![
-                    (m, Some(&t.base_view), true),
-                    (&t.resolve_view, None, false),
-                ],
-                None => vec![(&t.base_view, None, false)],
+            // The solids multisampled and resolved into `base`, then the one-sample depth
+            // buffer resolved from theirs (`depth_resolve.rs`) when lines or markers follow;
+            // without multisampling, the solids drawn into `base` and `depth_single` at once.
+            let (view, resolve, depth_view, pipelines) = match msaa {
+                Some(m) => (m, Some(&t.base_view), &t.depth, &self.pipelines),
+                None => (&t.base_view, None, &t.depth_single, &self.pipelines_single),
             };
-            for (view, resolve, multisampled) in layers {
-                let depth_view = if multisampled {
-                    &t.depth
-                } else {
-                    &t.depth_single
-                };
+            {
                 let mut pass = pass(
                     &mut encoder,
                     color(view, resolve, true),
@@ -195,13 +188,14 @@ impl WgpuRenderer {
                 );
                 if let Some([x, y, w, h]) = drawn.scissor {
                     pass.set_scissor_rect(x, y, w, h);
-                    let p = if multisampled {
-                        &self.pipelines
-                    } else {
-                        &self.pipelines_single
-                    };
-                    self.record(&mut pass, p, 1, &draws[..split]);
+                    self.record(&mut pass, pipelines, 1, &draws[..split]);
                 }
+            }
+            if msaa.is_some()
+                && split < draws.len()
+                && let (Some(group), Some(r)) = (&t.depth_group, &self.depth_resolve)
+            {
+                r.record(&mut encoder, group, &t.depth_single);
             }
         }
         match (dirty, rect) {

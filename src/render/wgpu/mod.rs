@@ -15,8 +15,9 @@
 //! only MSAA smooths) is always multisampled.
 //!
 //! A 3D figure whose lines and markers all come after its solids is drawn in two layers
-//! (`layered.rs`): the solids multisampled once per camera position and kept, the lines and
-//! markers single-sampled over them every frame.
+//! (`layered.rs`): the solids multisampled once per camera position and kept, their depth
+//! resolved to one sample (`depth_resolve.rs`), the lines and markers single-sampled over
+//! them every frame.
 //!
 //! Primitives: lines are screen-space capsules (one instance per segment, round caps so
 //! polyline joints have no gaps), markers and 2D obstacles are signed-distance quads with
@@ -30,6 +31,7 @@
 
 mod batch;
 mod capsule;
+mod depth_resolve;
 mod device;
 mod frame;
 mod incremental;
@@ -79,6 +81,9 @@ pub struct WgpuRenderer {
     pipelines: Pipelines,
     /// Single-sampled pipelines (2D by default).
     pipelines_single: Pipelines,
+    /// The multisampled depth buffer resolved to one sample (`depth_resolve.rs`; none
+    /// when the adapter cannot multisample).
+    depth_resolve: Option<depth_resolve::DepthResolve>,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     mesh_vertices: wgpu::Buffer,

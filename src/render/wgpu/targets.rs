@@ -4,6 +4,7 @@
 use std::time::Duration;
 
 use super::WgpuRenderer;
+use super::depth_resolve::DepthResolve;
 use super::pipelines::{COLOR_FORMAT, DEPTH_FORMAT};
 use crate::render::RenderError;
 
@@ -86,6 +87,9 @@ pub(super) struct Targets {
     pub(super) resolve_view: wgpu::TextureView,
     /// The depth buffer (3D figures).
     pub(super) depth: wgpu::TextureView,
+    /// The bind group of `depth` for resolving it into `depth_single` (multisampled
+    /// targets only).
+    pub(super) depth_group: Option<wgpu::BindGroup>,
     /// A single-sampled depth buffer (3D figures drawn without MSAA).
     pub(super) depth_single: wgpu::TextureView,
     /// The buffer `resolve` is copied into for mapping.
@@ -103,7 +107,13 @@ pub(super) struct Targets {
 }
 
 impl Targets {
-    fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> Targets {
+    fn new(
+        device: &wgpu::Device,
+        width: u32,
+        height: u32,
+        samples: u32,
+        resolve_depth: Option<&DepthResolve>,
+    ) -> Targets {
         let size = wgpu::Extent3d {
             width,
             height,
@@ -128,8 +138,12 @@ impl Targets {
         let msaa = (samples > 1).then(|| {
             texture("planfig msaa", samples, COLOR_FORMAT, attach).create_view(&Default::default())
         });
-        let depth = texture("planfig depth", samples, DEPTH_FORMAT, attach)
+        let bind = wgpu::TextureUsages::TEXTURE_BINDING;
+        let depth = texture("planfig depth", samples, DEPTH_FORMAT, attach | bind)
             .create_view(&Default::default());
+        let depth_group = resolve_depth
+            .filter(|_| samples > 1)
+            .map(|r| r.bind(device, &depth));
         let depth_single =
             texture("planfig depth", 1, DEPTH_FORMAT, attach).create_view(&Default::default());
         let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
@@ -150,6 +164,7 @@ impl Targets {
             base_key: None,
             resolve,
             depth,
+            depth_group,
             depth_single,
             readback,
             padded_bytes_per_row,
@@ -193,7 +208,13 @@ impl WgpuRenderer {
             .as_ref()
             .is_none_or(|t| (t.width, t.height) != (width, height))
         {
-            self.targets = Some(Targets::new(&self.device, width, height, self.samples));
+            self.targets = Some(Targets::new(
+                &self.device,
+                width,
+                height,
+                self.samples,
+                self.depth_resolve.as_ref(),
+            ));
         }
         self.targets.as_ref().expect("targets were just created")
     }
