@@ -316,3 +316,73 @@ impl Frames<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::figure::animation::{AnimationOptions, animation};
+    use crate::planner::Builtin;
+
+    /// A renderer that keeps the trees: applying each frame's changed slots to the edges kept
+    /// from the frame before gives the frame's edges. Control: keeping only the appended
+    /// slots (RRT*'s rewires ignored) does not.
+    #[test]
+    fn changed_slots_carry_the_edges_from_frame_to_frame() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper-2d.toml");
+        let scene = crate::scene::Scene::load(&path).expect("scene");
+        let mut appended_only_differs = 0;
+        for planner in [
+            Builtin::RrtStar,
+            Builtin::InformedRrtStar,
+            Builtin::RrtConnect,
+        ] {
+            let r = crate::experiment::replay(&scene, planner.id(), 0, scene.experiment.seed);
+            let anim = animation(&scene, &r, None, &AnimationOptions::report());
+            let mut kept: Vec<Vec<(P3, P3)>> = Vec::new();
+            let mut appended: Vec<Vec<(P3, P3)>> = Vec::new();
+            let mut frames = anim.tree_frames();
+            let mut with_trees = 0;
+            while let Some(f) = frames.next_frame() {
+                let t = &f.trees;
+                if t.trees.is_empty() {
+                    continue;
+                }
+                with_trees += 1;
+                kept.resize(t.trees.len(), Vec::new());
+                appended.resize(t.trees.len(), Vec::new());
+                for (k, tree) in t.trees.iter().enumerate() {
+                    let all: Vec<(P3, P3)> = (0..tree.edges()).map(|j| tree.edge(j)).collect();
+                    match &t.changes[k] {
+                        TreeChange::All => {
+                            kept[k] = all.clone();
+                            appended[k] = all.clone();
+                        }
+                        TreeChange::Slots(slots) => {
+                            for &j in slots {
+                                let j = j as usize;
+                                let e = tree.edge(j);
+                                if j < kept[k].len() {
+                                    kept[k][j] = e;
+                                } else {
+                                    assert_eq!(j, kept[k].len(), "slots are appended in order");
+                                    kept[k].push(e);
+                                    appended[k].push(e);
+                                }
+                            }
+                        }
+                    }
+                    assert_eq!(kept[k], all, "{planner:?}: frame {}", t.seq);
+                    appended_only_differs += usize::from(appended[k] != all);
+                }
+            }
+            assert!(
+                with_trees > 10,
+                "{planner:?}: {with_trees} frames with trees"
+            );
+        }
+        assert!(
+            appended_only_differs > 0,
+            "control: ignoring the rewired slots went unnoticed"
+        );
+    }
+}

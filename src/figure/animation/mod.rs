@@ -9,6 +9,7 @@
 //! drawing itself (arms: the arm moving along it); the still figure, held. 3D views orbit
 //! toward the still's camera. Title, subtitle and legend are the still figure's throughout.
 
+mod curves;
 mod frame;
 mod items;
 pub mod timeline;
