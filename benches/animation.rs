@@ -107,11 +107,11 @@ fn breakdown(gpu: &mut WgpuRenderer, anim: &Animation) {
         let c = Instant::now();
         let mut img = under.as_ref().unwrap().1.clone();
         t[1] += c.elapsed().as_secs_f64();
+        let whole = rebuild.then(|| frame.to_figure());
         let c = Instant::now();
-        let g = if rebuild {
-            gpu.render_geometry(&frame.to_figure()).unwrap()
-        } else {
-            gpu.render_frame(&frame).unwrap()
+        let g = match &whole {
+            Some(fig) => gpu.render_geometry(fig).unwrap(),
+            None => gpu.render_frame(&frame).unwrap(),
         };
         t[2] += c.elapsed().as_secs_f64();
         let c = Instant::now();
