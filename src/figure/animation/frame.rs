@@ -153,8 +153,11 @@ pub struct Frames<'a> {
     stream: u64,
     /// The last frame whose trees changed.
     changed_at: u64,
-    /// Whether the last frame was given the trees (the held still is not).
+    /// Whether the last frame was given the trees (the held still is not, unless split).
     gave_trees: bool,
+    /// The still split into its trees' items and the rest ([`Frames::split_still`]), once
+    /// the first held frame asked for it.
+    held: Option<Option<(Figure, usize)>>,
 }
 
 impl Animation {
@@ -200,6 +203,7 @@ impl Animation {
             stream: STREAMS.fetch_add(1, Ordering::Relaxed),
             changed_at: 0,
             gave_trees: false,
+            held: None,
         }
     }
 }
@@ -243,7 +247,25 @@ impl Frames<'_> {
             pruned,
         };
         let since = self.changed_at;
-        if stage == Stage::Hold {
+        let split = if stage == Stage::Hold {
+            // The still, split into its trees and the rest when its items hold exactly the
+            // frames' trees (then it is drawn like any other frame).
+            if self.held.is_none() {
+                self.held = Some(self.split_still());
+            }
+            self.held.clone().flatten()
+        } else {
+            let mut figure = anim.template();
+            if let Some(v) = anim.orbit_view(k, self.hold_at) {
+                figure.view = v;
+            }
+            let (items, at) = anim
+                .parts
+                .items(stage, &self.replayer, &anim.log, &figure.view);
+            figure.items = items;
+            Some((figure, at))
+        };
+        let Some((figure, at)) = split else {
             // The still's own items hold its trees; the changes wait for a frame with trees.
             self.gave_trees = false;
             return Some(Frame {
@@ -258,19 +280,11 @@ impl Frames<'_> {
                 },
                 info,
             });
-        }
+        };
         self.gave_trees = true;
         if self.changes.iter().any(|c| !c.is_empty()) {
             self.changed_at = k as u64;
         }
-        let mut figure = anim.template();
-        if let Some(v) = anim.orbit_view(k, self.hold_at) {
-            figure.view = v;
-        }
-        let (items, at) = anim
-            .parts
-            .items(stage, &self.replayer, &anim.log, &figure.view);
-        figure.items = items;
         Some(Frame {
             figure,
             trees: TreeFrame {
@@ -283,6 +297,22 @@ impl Frames<'_> {
             },
             info,
         })
+    }
+
+    /// The still without its trees' items and where they were, when it holds them exactly
+    /// as the frames draw the final trees.
+    fn split_still(&self) -> Option<(Figure, usize)> {
+        let mut trees = Vec::new();
+        for t in &self.trees {
+            t.push_items(&mut trees);
+        }
+        let still = &self.anim.still;
+        let m = trees.len();
+        let p = (0..=still.items.len().checked_sub(m)?)
+            .find(|&p| still.items[p..p + m] == trees[..])?;
+        let mut figure = still.clone();
+        figure.items.drain(p..p + m);
+        Some((figure, p))
     }
 
     /// Brings the frame trees up to the replayer after it applied `e`.
@@ -344,8 +374,10 @@ mod tests {
             let mut with_trees = 0;
             while let Some(f) = frames.next_frame() {
                 let t = &f.trees;
-                if t.trees.is_empty() {
-                    continue;
+                if f.info.stage == Stage::Hold {
+                    // The held still, split into its trees and the rest: the same figure.
+                    assert!(!t.trees.is_empty(), "{planner:?}: the still was not split");
+                    assert_eq!(f.to_figure(), anim.still);
                 }
                 with_trees += 1;
                 kept.resize(t.trees.len(), Vec::new());
