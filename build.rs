@@ -28,11 +28,21 @@ fn main() {
             let suffix = if dirty { "-dirty" } else { "" };
             println!("cargo:rustc-env=PLANFIG_GIT_COMMIT={commit}{suffix}");
         }
-        if let Some(git_dir) = git(dir, &["rev-parse", "--absolute-git-dir"]) {
-            println!("cargo:rerun-if-changed={git_dir}/HEAD");
-            println!("cargo:rerun-if-changed={git_dir}/index");
-            if let Some(r) = git(dir, &["symbolic-ref", "-q", "HEAD"]) {
-                println!("cargo:rerun-if-changed={git_dir}/{r}");
+        // `--git-path`: in a linked worktree HEAD and the index are the worktree's own, but
+        // branch refs (and packed-refs) live in the common git directory.
+        let watch = |name: &str| {
+            if let Some(p) = git(dir, &["rev-parse", "--git-path", name]) {
+                println!("cargo:rerun-if-changed={}", dir.join(p).display());
+            }
+        };
+        watch("HEAD");
+        watch("index");
+        if let Some(r) = git(dir, &["symbolic-ref", "-q", "HEAD"]) {
+            let loose = git(dir, &["rev-parse", "--git-path", &r]);
+            if loose.is_some_and(|p| dir.join(p).exists()) {
+                watch(&r);
+            } else {
+                watch("packed-refs");
             }
         }
     }

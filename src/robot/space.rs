@@ -22,6 +22,7 @@
 
 mod certify;
 mod chain;
+mod quick;
 
 use super::capsule::segment_segment_distance;
 use super::{Arm, JointKind, MAX_CAPSULES, Piece, Pieces, Pose, V3};
@@ -199,7 +200,23 @@ impl<const N: usize> ArmSpace<N> {
         pieces: &[Piece],
         live: impl Fn(usize) -> bool,
         enough: impl Fn(Gap) -> f64,
+        visit: impl FnMut(Gap, usize, f64),
+    ) -> Option<Collision> {
+        self.gaps_known(pieces, live, enough, visit, &mut [])
+    }
+
+    /// [`ArmSpace::gaps`] with the exact distances at these pieces kept in `known` (by
+    /// number; NaN: not computed yet) when that holds [`ArmSpace::gap_count`] entries: a
+    /// distance computed earlier ([`ArmSpace::collides_quick`]) is taken from there, one
+    /// computed now is put there. The same comparisons of the same values decide what is
+    /// visited, so the visits are the same.
+    fn gaps_known(
+        &self,
+        pieces: &[Piece],
+        live: impl Fn(usize) -> bool,
+        enough: impl Fn(Gap) -> f64,
         mut visit: impl FnMut(Gap, usize, f64),
+        known: &mut [f64],
     ) -> Option<Collision> {
         let (np, no) = (pieces.len(), self.inflated.len());
         // Inline (at most MAX_CAPSULES pieces), only as many as there are pieces written.
@@ -249,7 +266,7 @@ impl<const N: usize> ArmSpace<N> {
                         continue;
                     }
                 }
-                let d = o.segment_distance(&p.a, &p.b) - r;
+                let d = exact(known, id, || o.segment_distance(&p.a, &p.b) - r);
                 if d <= 0.0 || d.is_nan() {
                     return Some(Collision::Obstacle {
                         link: p.body,
@@ -273,7 +290,9 @@ impl<const N: usize> ArmSpace<N> {
             if (ci - cj).norm() > e + hi + hj + r {
                 continue;
             }
-            let d = segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - r;
+            let d = exact(known, id, || {
+                segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - r
+            });
             if d <= 0.0 || d.is_nan() {
                 return Some(Collision::SelfCollision {
                     link: p.body,
@@ -297,6 +316,20 @@ impl<const N: usize> ArmSpace<N> {
             }
         }
         best
+    }
+}
+
+/// Distance number `id`: from `known` when it holds it (not NaN), else `d()`, kept there
+/// when `known` has room for it.
+#[inline(always)]
+fn exact(known: &mut [f64], id: usize, d: impl FnOnce() -> f64) -> f64 {
+    match known.get_mut(id) {
+        Some(k) if !k.is_nan() => *k,
+        Some(k) => {
+            *k = d();
+            *k
+        }
+        None => d(),
     }
 }
 

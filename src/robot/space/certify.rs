@@ -9,61 +9,8 @@ use smallvec::SmallVec;
 
 use super::{ArmSpace, FLOOR_RAD, Gap, MAX_CERTIFY_STEPS, MAX_PROBE_LEVELS, PROBE_SPACING_RAD};
 use crate::geometry::{Point, Space};
-use crate::robot::{MAX_CAPSULES, MAX_JOINTS, Piece, Pose, V3};
-
-/// The parts of a motion's movement bounds that do not depend on where along it they are
-/// evaluated: per first moving joint `f` and link `j` (body `B_(j+1)`), the growth terms of
-/// the motion of link `j` relative to body `B_f` (`f = 0`: the workspace) under joints
-/// `f ..= j` ([`ArmSpace::safe_fraction`]).
-struct Growth<const N: usize> {
-    /// `Σ_{f≤k≤j, revolute} |dq_k| G_kj`, `G_kj = Σ_{k<i≤j} |dq_i| r_ij`: how fast the sum of
-    /// the distances-to-axis bound can grow.
-    quad: [[f64; N]; N],
-    /// The acceleration bound of a point of link `j`: `Σ_{f≤k≤j, revolute} |dq_k| ((W_fk +
-    /// |dq_k|) r_kj + G_kj) + Σ_{f≤k≤j, prismatic} |dq_k| W_fk`, `W_fk = Σ_{f≤l<k, revolute}
-    /// |dq_l|`.
-    acc: [[f64; N]; N],
-}
-
-/// Prefix sums of the joints' twists at a configuration, for a motion `dq`: a point `x` of
-/// body `B_b` moves with velocity `Ω_b × x − C_b`, and relative to body `B_f` with
-/// `(Ω_b − Ω_f) × x − (C_b − C_f)`.
-struct Twists {
-    omega: [V3; MAX_JOINTS + 1],
-    twist: [V3; MAX_JOINTS + 1],
-}
-
-impl Twists {
-    /// The prefix sums from the joint frames (`o`: points on the axes, `z`: unit axes).
-    fn new<const N: usize>(o: &[V3], z: &[V3], dq: &Point<N>, revolute: &[bool; N]) -> Self {
-        let mut t = Twists {
-            omega: [V3::zeros(); MAX_JOINTS + 1],
-            twist: [V3::zeros(); MAX_JOINTS + 1],
-        };
-        for k in 0..N {
-            let w = z[k] * dq[k];
-            if revolute[k] {
-                t.omega[k + 1] = t.omega[k] + w;
-                t.twist[k + 1] = t.twist[k] + w.cross(&o[k]);
-            } else {
-                t.omega[k + 1] = t.omega[k];
-                t.twist[k + 1] = t.twist[k] - w;
-            }
-        }
-        t
-    }
-
-    /// The largest speed of a point of piece `p` relative to body `lo` (an end point's:
-    /// the velocity is affine along the segment).
-    fn speed(&self, lo: usize, p: &Piece) -> f64 {
-        let (w, c) = (
-            self.omega[p.body] - self.omega[lo],
-            self.twist[p.body] - self.twist[lo],
-        );
-        let (va, vb) = (w.cross(&p.a) - c, w.cross(&p.b) - c);
-        va.norm_squared().max(vb.norm_squared()).sqrt()
-    }
-}
+use crate::robot::{MAX_CAPSULES, Piece, Pose};
+use bounds::{Growth, Twists};
 
 impl<const N: usize> ArmSpace<N> {
     /// The largest fraction `δ` of the motion `dq` that is certified free from the
@@ -97,7 +44,8 @@ impl<const N: usize> ArmSpace<N> {
     ///
     /// Only the distances that `live` takes are looked at ([`ArmSpace::gaps`]' numbering);
     /// `seen` is told the fraction each visited distance allows (all fractions multiplied by
-    /// `scale`, see [`Self::certify_motion_scaled`]).
+    /// `scale`, see [`Self::certify_motion_scaled`]); exact distances already computed at
+    /// this configuration may be in `known` ([`ArmSpace::gaps_known`]).
     #[allow(clippy::too_many_arguments)]
     fn safe_fraction(
         &self,
@@ -108,6 +56,7 @@ impl<const N: usize> ArmSpace<N> {
         live: impl Fn(usize) -> bool,
         mut seen: impl FnMut(usize, f64),
         scale: f64,
+        known: &mut [f64],
     ) -> Option<f64> {
         let (o, z, pieces) = (
             pose.origins.as_slice(),
@@ -173,76 +122,31 @@ impl<const N: usize> ArmSpace<N> {
             need * p + 0.5 * need * need * q + m
         };
         let mut frac = f64::INFINITY;
-        let invalid = self.gaps(pieces, live, enough, |gap, id, d| {
-            let (p, q) = rates(gap);
-            let mut f = solve(d, p, q);
-            if f < need
-                && let Some((piece, lo)) = moving(gap)
-            {
-                let p = match gap {
-                    Gap::Piece(i) => axial(i),
-                    Gap::Pair(..) => self.axis_speed(o, z, dq, lo, piece),
-                };
-                f = f.max(solve(d, p, growth.quad[lo][piece.body - 1]));
-            }
-            seen(id, f * scale);
-            frac = frac.min(f);
-        });
+        let invalid = self.gaps_known(
+            pieces,
+            live,
+            enough,
+            |gap, id, d| {
+                let (p, q) = rates(gap);
+                let mut f = solve(d, p, q);
+                if f < need
+                    && let Some((piece, lo)) = moving(gap)
+                {
+                    let p = match gap {
+                        Gap::Piece(i) => axial(i),
+                        Gap::Pair(..) => self.axis_speed(o, z, dq, lo, piece),
+                    };
+                    f = f.max(solve(d, p, growth.quad[lo][piece.body - 1]));
+                }
+                seen(id, f * scale);
+                frac = frac.min(f);
+            },
+            known,
+        );
         if invalid.is_some() {
             return None;
         }
         Some(frac * scale)
-    }
-
-    /// The second bound's speed of piece `p` relative to body `lo`: `Σ_{lo≤k<b} |dq_k| ρ_k`
-    /// (joint frames `o`, `z`).
-    fn axis_speed(&self, o: &[V3], z: &[V3], dq: &Point<N>, lo: usize, p: &Piece) -> f64 {
-        (lo..p.body)
-            .map(|k| {
-                if !self.revolute[k] {
-                    return dq[k].abs();
-                }
-                let rho2 = |x: &V3| (x - o[k]).cross(&z[k]).norm_squared();
-                dq[k].abs() * rho2(&p.a).max(rho2(&p.b)).sqrt()
-            })
-            .sum()
-    }
-
-    /// The growth terms of the motion `dq` ([`Growth`]).
-    // Index loops: the tables are indexed by joint and link at once.
-    #[allow(clippy::needless_range_loop)]
-    fn growth(&self, dq: &Point<N>) -> Growth<N> {
-        let a: [f64; N] = std::array::from_fn(|k| dq[k].abs());
-        // g[k][j] = Σ_{k<i≤j} |dq_i| r_ij.
-        let mut g = [[0.0; N]; N];
-        for j in 0..N {
-            let mut sum = 0.0;
-            for k in (0..j).rev() {
-                sum += a[k + 1] * self.reach[k + 1][j];
-                g[k][j] = sum;
-            }
-        }
-        let mut out = Growth {
-            quad: [[0.0; N]; N],
-            acc: [[0.0; N]; N],
-        };
-        for f in 0..N {
-            for j in f..N {
-                let (mut quad, mut acc, mut turn) = (0.0, 0.0, 0.0);
-                for k in f..=j {
-                    if self.revolute[k] {
-                        quad += a[k] * g[k][j];
-                        acc += a[k] * ((turn + a[k]) * self.reach[k][j] + g[k][j]);
-                        turn += a[k];
-                    } else {
-                        acc += a[k] * turn;
-                    }
-                }
-                out.quad[f][j] = quad;
-                out.acc[f][j] = acc;
-            }
-        }
-        out
     }
 
     /// Whether the straight motion `a → b` is valid, certified by conservative advancement
@@ -292,13 +196,7 @@ impl<const N: usize> ArmSpace<N> {
     ) -> (bool, usize) {
         let dq = b - a;
         let len = dq.norm();
-        let growth = self.growth(&dq);
         let at = |s: f64| a + dq * s;
-        // Per distance, the fraction the evaluation at `b` allows (infinite: skipped there,
-        // so at least 1).
-        // (Filled in place: `smallvec!` would build it and copy it out, 1 KB.)
-        let mut from_b_each: SmallVec<[f64; 128]> = SmallVec::new();
-        from_b_each.resize(self.gap_count, f64::INFINITY);
         let mut steps = 1;
         // The end's pose, kept for the next motion if that starts here (a tree node is the
         // start of every extension from it; RRT-Connect's CONNECT goes on from each new
@@ -306,6 +204,28 @@ impl<const N: usize> ArmSpace<N> {
         let end = at(1.0);
         let pose_b = last.fresh();
         self.chain.frames_into(end.as_slice(), pose_b);
+        // Where ends often collide, a colliding end is looked for first, before any bound is
+        // computed; the exact distances this needs are kept for the certification at `b`,
+        // which visits a superset. The answers are the same either way.
+        let look_first = last.look_first();
+        let (mut known, mut known_heap) = ([f64::NAN; INLINE_GAPS], Vec::new());
+        let n = if look_first { self.gap_count } else { 0 };
+        let known = per_gap(&mut known, &mut known_heap, n, f64::NAN);
+        if look_first && self.collides_quick(&last.fresh().pieces, known) {
+            last.end_was(true);
+            return (false, steps);
+        }
+        let pose_b = &*last.fresh();
+        // Per distance, the fraction the evaluation at `b` allows (infinite: skipped there,
+        // so at least 1).
+        let (mut from_b_each, mut from_b_heap) = ([f64::INFINITY; INLINE_GAPS], Vec::new());
+        let from_b_each = per_gap(
+            &mut from_b_each,
+            &mut from_b_heap,
+            self.gap_count,
+            f64::INFINITY,
+        );
+        let growth = self.growth(&dq);
         let Some(from_b) = self.safe_fraction(
             pose_b,
             1.0,
@@ -314,9 +234,12 @@ impl<const N: usize> ArmSpace<N> {
             |_| true,
             |id, f| from_b_each[id] = from_b_each[id].min(f),
             scale,
+            known,
         ) else {
+            last.end_was(true);
             return (false, steps);
         };
+        last.end_was(false);
         let pose_a = last.keep(&end, a);
         if from_b >= 1.0 {
             return (true, steps);
@@ -348,8 +271,13 @@ impl<const N: usize> ArmSpace<N> {
             }
         }
         steps += 1;
-        let mut from_a_each: SmallVec<[f64; 128]> = SmallVec::new();
-        from_a_each.resize(self.gap_count, f64::INFINITY);
+        let (mut from_a_each, mut from_a_heap) = ([f64::INFINITY; INLINE_GAPS], Vec::new());
+        let from_a_each = per_gap(
+            &mut from_a_each,
+            &mut from_a_heap,
+            self.gap_count,
+            f64::INFINITY,
+        );
         let pose_a = match pose_a {
             Some(i) => &*last.poses[i],
             None => {
@@ -365,6 +293,7 @@ impl<const N: usize> ArmSpace<N> {
             |id| from_b_each[id] < 1.0,
             |id, f| from_a_each[id] = from_a_each[id].min(f),
             scale,
+            &mut [],
         ) else {
             return (false, steps);
         };
@@ -382,7 +311,8 @@ impl<const N: usize> ArmSpace<N> {
             let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
             let pose = &mut *last.scratch;
             self.chain.frames_into(at(mid).as_slice(), pose);
-            let Some(delta) = self.safe_fraction(pose, half, &dq, &growth, live, |_, _| {}, scale)
+            let Some(delta) =
+                self.safe_fraction(pose, half, &dq, &growth, live, |_, _| {}, scale, &mut [])
             else {
                 return (false, steps);
             };
@@ -399,6 +329,27 @@ impl<const N: usize> ArmSpace<N> {
     }
 }
 
+/// Distances per configuration kept in arrays on the stack ([`per_gap`]).
+const INLINE_GAPS: usize = 128;
+
+/// `n` values per distance, all `fill`: the first `n` of `inline` (filled where it was
+/// declared, not copied) or, for more, `heap`.
+#[inline(always)]
+fn per_gap<'a>(
+    inline: &'a mut [f64; INLINE_GAPS],
+    heap: &'a mut Vec<f64>,
+    n: usize,
+    fill: f64,
+) -> &'a mut [f64] {
+    if n <= INLINE_GAPS {
+        &mut inline[..n]
+    } else {
+        heap.resize(n, fill);
+        heap
+    }
+}
+
+mod bounds;
 mod ends;
 pub(super) use ends::next_id;
 #[cfg(test)]

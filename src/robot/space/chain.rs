@@ -28,8 +28,14 @@ fn rotate(r: &Matrix3<f64>, x: &V3) -> V3 {
 /// How a joint turns or slides the body after it.
 #[derive(Debug, Clone, Copy)]
 enum Motion {
-    /// Turns about its frame's coordinate axis `axis` (0, 1, 2), in the direction `sign`.
-    Turn { axis: usize, sign: f64 },
+    /// Turns about its frame's coordinate axis `axis` (0, 1, 2), in the direction `sign`;
+    /// `(i, j)` are the two other axes, in cyclic order.
+    Turn {
+        axis: usize,
+        sign: f64,
+        i: usize,
+        j: usize,
+    },
     /// Turns about a unit axis that is not a coordinate axis (Rodrigues).
     TurnAbout(V3),
     /// Slides along its unit axis.
@@ -76,6 +82,8 @@ impl Chain {
                     (JointKind::Revolute, Some(k)) => Motion::Turn {
                         axis: k,
                         sign: u[k],
+                        i: (k + 1) % 3,
+                        j: (k + 2) % 3,
                     },
                     (JointKind::Revolute, None) => Motion::TurnAbout(u),
                 };
@@ -117,15 +125,14 @@ impl Chain {
                 r *= rot;
             }
             let axis = match link.motion {
-                Motion::Turn { axis, sign } => r.column(axis) * sign,
+                Motion::Turn { axis, sign, .. } => r.column(axis) * sign,
                 _ => rotate(&r, &link.axis),
             };
             pose.origins.push(p);
             pose.axes.push(axis);
             match link.motion {
-                Motion::Turn { axis, sign } => {
+                Motion::Turn { sign, i, j, .. } => {
                     let (s, c) = sc(*qk * sign);
-                    let (i, j) = ((axis + 1) % 3, (axis + 2) % 3);
                     let (x, y) = (r.column(i).into_owned(), r.column(j).into_owned());
                     r.set_column(i, &(x * c + y * s));
                     r.set_column(j, &(y * c - x * s));

@@ -40,9 +40,31 @@ pub(in crate::robot::space) struct LastEnd {
     hits: u64,
     pub(super) poses: [Box<Pose>; 2],
     pub(super) scratch: Box<Pose>,
+    /// How often the recent motions' ends collided (a moving average, weight
+    /// [`END_RATE_WEIGHT`]): it decides whether the next end is first looked at for a
+    /// collision alone ([`LastEnd::look_first`]).
+    end_collides: f64,
 }
 
+/// The weight of the newest motion in [`LastEnd`]'s average of colliding ends.
+const END_RATE_WEIGHT: f64 = 1.0 / 16.0;
+/// The share of colliding ends above which an end is first looked at for a collision alone:
+/// that look costs a free end about a fifth of what it spares a colliding one (the movement
+/// bounds' tables and rates), measured by instructions per plan on the arm bench scenes.
+const LOOK_FIRST_RATE: f64 = 0.2;
+
 impl LastEnd {
+    /// Whether the next motion's end is first looked at for a collision alone.
+    pub(super) fn look_first(&self) -> bool {
+        self.end_collides >= LOOK_FIRST_RATE
+    }
+
+    /// Tells the average whether this motion's end collided.
+    pub(super) fn end_was(&mut self, colliding: bool) {
+        let x = if colliding { 1.0 } else { 0.0 };
+        self.end_collides += END_RATE_WEIGHT * (x - self.end_collides);
+    }
+
     /// The slot that does not hold the kept end, for this motion's end.
     pub(super) fn fresh(&mut self) -> &mut Pose {
         &mut self.poses[1 - self.kept]
@@ -69,6 +91,7 @@ thread_local! {
         hits: 0,
         poses: [Box::default(), Box::default()],
         scratch: Box::default(),
+        end_collides: 0.0,
     });
 }
 

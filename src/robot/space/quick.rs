@@ -1,0 +1,84 @@
+//! A quick look for a collision at a motion's end before it is certified
+//! ([`ArmSpace::collides_quick`]): most ends that a planner proposes among obstacles collide,
+//! and finding that first spares the movement bounds. It decides nothing on its own: what it
+//! does not find, the certification's own complete check finds.
+
+use super::{ArmSpace, exact};
+use crate::geometry::Obstacle;
+use crate::robot::capsule::segment_segment_distance;
+use crate::robot::{MAX_CAPSULES, Piece, V3};
+use smallvec::SmallVec;
+
+impl<const N: usize> ArmSpace<N> {
+    /// Whether `pieces` surely collide: a piece outside the bounds, or an exact distance
+    /// ([`ArmSpace::gaps`]' numbering and values, radii subtracted) of zero or less (or
+    /// NaN). Exact distances are taken only where a piece's bounding ball (and for a box,
+    /// its bounding box) comes within the rounding margin of an obstacle or of the other
+    /// piece's ball (compared squared, which may round either way: a collision it misses is
+    /// still found later), and kept in `known` for [`ArmSpace::gaps_known`].
+    pub(super) fn collides_quick(&self, pieces: &[Piece], known: &mut [f64]) -> bool {
+        let (np, no, m) = (pieces.len(), self.inflated.len(), self.margin);
+        let mut mids: SmallVec<[(V3, f64); MAX_CAPSULES]> = SmallVec::new();
+        mids.extend(
+            pieces
+                .iter()
+                .map(|p| ((p.a + p.b) * 0.5, 0.5 * (p.b - p.a).norm())),
+        );
+        for (i, p) in pieces.iter().enumerate() {
+            let r = p.radius;
+            for axis in 0..self.axes {
+                for x in [p.a, p.b] {
+                    let slack =
+                        (x[axis] - self.bounds.0[axis]).min(self.bounds.1[axis] - x[axis]) - r;
+                    if slack < 0.0 || slack.is_nan() {
+                        return true;
+                    }
+                }
+            }
+            let (mid, half) = mids[i];
+            let reach = m + half + r;
+            for (k, o) in self.inflated.iter().enumerate() {
+                let near = match o {
+                    // And the segment's bounding box within the margin of the box.
+                    Obstacle::Box { min, max } => {
+                        let (lo, hi) = (p.a.inf(&p.b), p.a.sup(&p.b));
+                        let zero = V3::zeros();
+                        let ball = (min - mid).sup(&(mid - max)).sup(&zero);
+                        let bounds = (min - hi).sup(&(lo - max)).sup(&zero);
+                        ball.norm_squared() <= reach * reach
+                            && bounds.norm_squared() <= (m + r) * (m + r)
+                    }
+                    Obstacle::Ball { center, radius } => {
+                        (mid - center).norm_squared() <= (reach + radius) * (reach + radius)
+                    }
+                    _ => o.distance(&mid) <= reach,
+                };
+                if !near {
+                    continue;
+                }
+                let id = np + i * no + k;
+                let d = exact(known, id, || o.segment_distance(&p.a, &p.b) - r);
+                if d <= 0.0 || d.is_nan() {
+                    return true;
+                }
+            }
+        }
+        for (n, &(i, j)) in self.self_pairs.iter().enumerate() {
+            let (p, o) = (&pieces[i], &pieces[j]);
+            let ((ci, hi), (cj, hj)) = (mids[i], mids[j]);
+            let r = p.radius + o.radius;
+            let reach = m + hi + hj + r;
+            if (ci - cj).norm_squared() > reach * reach {
+                continue;
+            }
+            let id = np * (1 + no) + n;
+            let d = exact(known, id, || {
+                segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - r
+            });
+            if d <= 0.0 || d.is_nan() {
+                return true;
+            }
+        }
+        false
+    }
+}
