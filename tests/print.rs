@@ -5,6 +5,8 @@
 
 mod common;
 // The LaTeX tables (section 3) share this binary: CI's link time is tight.
+#[path = "print/direct.rs"]
+mod direct;
 #[path = "print/latex.rs"]
 mod latex;
 

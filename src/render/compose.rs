@@ -222,6 +222,24 @@ pub fn plotters_svg(fig: &Figure) -> Result<String, RenderError> {
     Ok(s)
 }
 
+/// The figure as a one-page vector PDF of `page_pt` points, drawn by the same plotters code
+/// as [`plotters_svg`] straight onto the page ([`super::pdf::draw_pdf`]).
+pub fn plotters_pdf(fig: &Figure, page_pt: (f64, f64)) -> Result<Vec<u8>, RenderError> {
+    size_of(fig)?;
+    super::pdf::draw_pdf((fig.width, fig.height), page_pt, |db| {
+        chrome::draw_underlay(db, fig, TextMode::Svg)?;
+        let cv = Canvas {
+            ox: 0.0,
+            oy: 0.0,
+            ss: 1.0,
+            clip: fig.view.area(),
+            raster: false,
+        };
+        draw_geometry(db, fig, &cv)?;
+        chrome::draw_overlay(db, fig, TextMode::Svg)
+    })
+}
+
 /// Draws the chrome overlay (plot frame, legend) of `fig` onto `img`.
 pub fn overlay_rgb(fig: &Figure, img: &mut RgbImage) -> Result<(), RenderError> {
     draw_on_buffer(img, fig, |db| {

@@ -20,8 +20,8 @@ pub mod wgpu;
 
 pub use compose::{
     FigureFile, RenderedFigure, RendererChoice, RendererInfo, RendererKind, Session, compose_png,
-    composite, encode_png, plotters_png, plotters_rgb, plotters_svg, render_results, render_scene,
-    render_set,
+    composite, encode_png, plotters_pdf, plotters_png, plotters_rgb, plotters_svg, render_results,
+    render_scene, render_set,
 };
 pub use formats::{Format, Formats, SizeChoice};
 

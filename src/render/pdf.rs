@@ -1,6 +1,7 @@
-//! Vector PDF from the SVG that plotters writes, and PNG from it at print resolutions.
+//! Vector PDF: figures drawn straight onto a krilla page ([`draw_pdf`], [`PdfBackend`]),
+//! charts from the SVG that plotters writes; and PNG from an SVG at print resolutions.
 //!
-//! The SVG is parsed once by `usvg` against a font database that holds only the embedded
+//! A chart's SVG is parsed once by `usvg` against a font database that holds only the embedded
 //! DejaVu Sans ([`super::font`]), so the PDF's text is the PNG's font on every machine, and
 //! drawn onto a page of exactly the size asked by `krilla` (with `krilla-svg`), which
 //! embeds the glyphs used as a TrueType subset in a CID font (Type 0 / CIDFontType2, never
@@ -11,7 +12,10 @@
 
 use std::sync::{Arc, OnceLock};
 
-use krilla::geom::Size;
+mod direct;
+
+pub use direct::PdfBackend;
+use krilla::geom::{Size, Transform};
 use krilla::page::PageSettings;
 use krilla::{Document, SerializeSettings};
 use krilla_svg::{SurfaceExt, SvgSettings};
@@ -106,6 +110,52 @@ pub fn svg_to_pdf(svg: &str, page_pt: (f64, f64)) -> Result<Vec<u8>, RenderError
 }
 
 fn tree_to_pdf(tree: &usvg::Tree, page_pt: (f64, f64)) -> Result<Vec<u8>, RenderError> {
+    one_page(page_pt, |surface, size| {
+        surface
+            .draw_svg(
+                tree,
+                size,
+                SvgSettings {
+                    embed_text: true,
+                    ..SvgSettings::default()
+                },
+            )
+            .ok_or_else(|| RenderError::Encode("cannot draw the SVG into the PDF".into()))
+    })
+}
+
+/// A one-page PDF of `page_pt` points whose page `draw` draws on a plotters backend of `px`
+/// pixels, scaled to fill the page: the same PDF the SVG that `SVGBackend` writes for the
+/// same drawing converts to, without writing and parsing that SVG ([`direct`]).
+pub fn draw_pdf(
+    px: (u32, u32),
+    page_pt: (f64, f64),
+    draw: impl FnOnce(&mut PdfBackend<'_, '_>) -> Result<(), RenderError>,
+) -> Result<Vec<u8>, RenderError> {
+    if px.0 == 0 || px.1 == 0 {
+        return Err(RenderError::Encode(format!(
+            "empty drawing {}x{} px",
+            px.0, px.1
+        )));
+    }
+    one_page(page_pt, |surface, size| {
+        surface.push_transform(&Transform::from_scale(
+            size.width() / px.0 as f32,
+            size.height() / px.1 as f32,
+        ));
+        let drawn = draw(&mut PdfBackend::new(surface, px));
+        surface.pop();
+        drawn
+    })
+}
+
+/// A one-page PDF of `page_pt` points drawn by `draw` on its surface. krilla writes no
+/// creation date and derives the document id from the content: the same drawing gives the
+/// same bytes.
+fn one_page(
+    page_pt: (f64, f64),
+    draw: impl FnOnce(&mut krilla::surface::Surface<'_>, Size) -> Result<(), RenderError>,
+) -> Result<Vec<u8>, RenderError> {
     let (w, h) = (page_pt.0 as f32, page_pt.1 as f32);
     let size = Size::from_wh(w, h)
         .ok_or_else(|| RenderError::Encode(format!("empty PDF page {w}x{h} pt")))?;
@@ -118,16 +168,7 @@ fn tree_to_pdf(tree: &usvg::Tree, page_pt: (f64, f64)) -> Result<Vec<u8>, Render
     {
         let mut page = doc.start_page_with(PageSettings::new(size));
         let mut surface = page.surface();
-        surface
-            .draw_svg(
-                tree,
-                size,
-                SvgSettings {
-                    embed_text: true,
-                    ..SvgSettings::default()
-                },
-            )
-            .ok_or_else(|| RenderError::Encode("cannot draw the SVG into the PDF".into()))?;
+        draw(&mut surface, size)?;
         surface.finish();
         page.finish();
     }

@@ -4,12 +4,12 @@
 use anyhow::Context;
 use std::sync::Mutex;
 
-use super::{GeometryLayer, RenderedFigure, RendererInfo, Session, plotters_svg};
+use super::{GeometryLayer, RenderedFigure, RendererInfo, Session, plotters_pdf, plotters_svg};
 use crate::experiment;
 use crate::figure::{BuiltFigure, Figure, FigureId, FigureOptions, scene_figure_set};
 use crate::planner::PlannerId;
+use crate::render::RenderError;
 use crate::render::formats::{Format, Formats, SizeChoice};
-use crate::render::{RenderError, pdf};
 use crate::scene::Scene;
 use crate::size::OutputSize;
 
@@ -114,7 +114,7 @@ fn pool_files(
         .map(|g| g.into_png(figure))
         .transpose()
         .map_err(named)?;
-    let svg = if formats.contains(Format::Svg) || formats.contains(Format::Pdf) {
+    let svg = if formats.contains(Format::Svg) {
         Some(plotters_svg(figure).map_err(named)?)
     } else {
         None
@@ -128,11 +128,11 @@ fn pool_files(
         let rendered = match (format, &svg) {
             (Format::Png, _) => png.take().expect("the geometry is drawn for a PNG"),
             (Format::Svg, Some(svg)) => vector(svg.clone().into_bytes()),
-            (Format::Pdf, Some(svg)) => vector(
-                pdf::svg_to_pdf(svg, page)
+            (Format::Svg, None) => unreachable!("drawn when asked for"),
+            (Format::Pdf, _) => vector(
+                plotters_pdf(figure, page)
                     .with_context(|| format!("cannot render figure {} as PDF", figure.name))?,
             ),
-            (Format::Svg | Format::Pdf, None) => unreachable!("drawn when asked for"),
         };
         files.push((format, rendered));
     }

@@ -4,10 +4,10 @@
 
 use image::{RgbImage, RgbaImage};
 
-use super::super::{GeometryRenderer, NO_GPU_ENV, RenderError, gpu_disabled_by_env, pdf, wgpu};
+use super::super::{GeometryRenderer, NO_GPU_ENV, RenderError, gpu_disabled_by_env, wgpu};
 use super::{
     RenderedFigure, RendererChoice, RendererInfo, RendererKind, compose_png, composite,
-    plotters_png, plotters_svg,
+    plotters_pdf, plotters_png, plotters_svg,
 };
 use crate::figure::Figure;
 use crate::figure::animation::Frame;
@@ -106,7 +106,7 @@ impl Session {
             Format::Pdf => {
                 let page = OutputSize::default().page_pt((fig.width, fig.height));
                 Ok(RenderedFigure {
-                    bytes: pdf::svg_to_pdf(&plotters_svg(fig)?, page)?,
+                    bytes: plotters_pdf(fig, page)?,
                     renderer: RendererInfo::plotters(),
                 })
             }
