@@ -37,13 +37,27 @@ fn plotters_geometry(frames: &[Figure]) {
 
 /// Seconds `r` takes to draw every frame's geometry as `planfig animate` hands them over:
 /// small figures plus tree states, the trees from their persistent buffers (building the
-/// frames not counted).
+/// frames not counted). `PLANFIG_BENCH_GEOMETRY=rebuild` hands it each whole frame instead
+/// (the trees rebuilt into the batch), `=collected` all whole frames built beforehand.
 fn wgpu_geometry(r: &mut WgpuRenderer, anim: &Animation) -> f64 {
+    let mode = std::env::var("PLANFIG_BENCH_GEOMETRY").unwrap_or_default();
+    if mode == "collected" {
+        let figs: Vec<Figure> = anim.frames().map(|(f, _)| f).collect();
+        let t = Instant::now();
+        for f in &figs {
+            std::hint::black_box(r.render_geometry(f).expect("wgpu draws"));
+        }
+        return t.elapsed().as_secs_f64();
+    }
     let mut frames = anim.tree_frames();
     let mut s = 0.0;
     while let Some(f) = frames.next_frame() {
+        let whole = (mode == "rebuild").then(|| f.to_figure());
         let t = Instant::now();
-        std::hint::black_box(r.render_frame(&f).expect("wgpu draws"));
+        std::hint::black_box(match &whole {
+            Some(fig) => r.render_geometry(fig).expect("wgpu draws"),
+            None => r.render_frame(&f).expect("wgpu draws"),
+        });
         s += t.elapsed().as_secs_f64();
     }
     s
