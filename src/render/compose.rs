@@ -207,16 +207,7 @@ pub fn plotters_svg(fig: &Figure) -> Result<String, RenderError> {
     let mut s = String::new();
     {
         let mut db = SVGBackend::with_string(&mut s, (fig.width, fig.height));
-        chrome::draw_underlay(&mut db, fig, TextMode::Svg)?;
-        let cv = Canvas {
-            ox: 0.0,
-            oy: 0.0,
-            ss: 1.0,
-            clip: fig.view.area(),
-            raster: false,
-        };
-        draw_geometry(&mut db, fig, &cv)?;
-        chrome::draw_overlay(&mut db, fig, TextMode::Svg)?;
+        draw_vector(&mut db, fig)?;
         db.present().map_err(draw_err)?;
     }
     Ok(s)
@@ -226,18 +217,22 @@ pub fn plotters_svg(fig: &Figure) -> Result<String, RenderError> {
 /// as [`plotters_svg`] straight onto the page ([`super::pdf::draw_pdf`]).
 pub fn plotters_pdf(fig: &Figure, page_pt: (f64, f64)) -> Result<Vec<u8>, RenderError> {
     size_of(fig)?;
-    super::pdf::draw_pdf((fig.width, fig.height), page_pt, |db| {
-        chrome::draw_underlay(db, fig, TextMode::Svg)?;
-        let cv = Canvas {
-            ox: 0.0,
-            oy: 0.0,
-            ss: 1.0,
-            clip: fig.view.area(),
-            raster: false,
-        };
-        draw_geometry(db, fig, &cv)?;
-        chrome::draw_overlay(db, fig, TextMode::Svg)
-    })
+    super::pdf::draw_pdf((fig.width, fig.height), page_pt, |db| draw_vector(db, fig))
+}
+
+/// The whole figure (chrome underlay, geometry as vector shapes, overlay) onto a vector
+/// backend (SVG or PDF) whose pixels are the figure's.
+fn draw_vector<DB: DrawingBackend>(db: &mut DB, fig: &Figure) -> Result<(), RenderError> {
+    chrome::draw_underlay(db, fig, TextMode::Svg)?;
+    let cv = Canvas {
+        ox: 0.0,
+        oy: 0.0,
+        ss: 1.0,
+        clip: fig.view.area(),
+        raster: false,
+    };
+    draw_geometry(db, fig, &cv)?;
+    chrome::draw_overlay(db, fig, TextMode::Svg)
 }
 
 /// Draws the chrome overlay (plot frame, legend) of `fig` onto `img`.
