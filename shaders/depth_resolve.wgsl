@@ -23,8 +23,5 @@ fn fs_resolve(@builtin(position) p: vec4<f32>) -> @builtin(frag_depth) f32 {
         second = min(second, max(lo, d));
         lo = min(lo, d);
     }
-    if (n < 2) {
-        return lo;
-    }
     return second;
 }

@@ -14,7 +14,7 @@ pub(super) struct DepthResolve {
 }
 
 impl DepthResolve {
-    /// The pipeline for depth textures of `samples` samples (more than 1).
+    /// The pipeline (for multisampled depth textures only).
     pub(super) fn new(device: &wgpu::Device) -> DepthResolve {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("planfig depth resolve"),

@@ -90,7 +90,8 @@ pub(super) struct Targets {
     /// The bind group of `depth` for resolving it into `depth_single` (multisampled
     /// targets only).
     pub(super) depth_group: Option<wgpu::BindGroup>,
-    /// A single-sampled depth buffer (3D figures drawn without MSAA).
+    /// A single-sampled depth buffer: 3D figures drawn without MSAA, and a layered frame's
+    /// lines and markers (resolved from `depth`, `depth_resolve.rs`).
     pub(super) depth_single: wgpu::TextureView,
     /// The buffer `resolve` is copied into for mapping.
     pub(super) readback: wgpu::Buffer,

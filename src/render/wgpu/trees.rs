@@ -99,7 +99,8 @@ impl WgpuRenderer {
                 if j >= n {
                     continue;
                 }
-                let new = edges(t, style, j..j + 1)[0];
+                let (p0, p1) = t.edge(j);
+                let new = line_instance(p0, p1, style.0, style.1);
                 let old = b.shadow.get(j).copied();
                 if j < b.shadow.len() {
                     b.shadow[j] = new;
