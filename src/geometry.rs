@@ -22,7 +22,6 @@ pub mod space;
 mod world;
 
 use nalgebra::SVector;
-use smallvec::SmallVec;
 
 pub use cylinder::Cylinder;
 pub use oriented::{Frame, OrientedBox};
@@ -272,18 +271,35 @@ fn segment_box_distance_sq<const D: usize>(
     max: &Point<D>,
 ) -> f64 {
     let d = b - a;
-    let mut ts: SmallVec<[f64; 16]> = smallvec::smallvec![0.0, 1.0];
+    // The parameters in order, each put in its place as it is found (on the stack for up
+    // to 7 axes).
+    let (mut inline, mut heap) = ([0.0; 16], Vec::new());
+    let ts: &mut [f64] = if 2 * D + 2 <= inline.len() {
+        &mut inline[..2 * D + 2]
+    } else {
+        heap.resize(2 * D + 2, 0.0);
+        &mut heap
+    };
+    ts[1] = 1.0;
+    let mut n = 2;
     for i in 0..D {
         if d[i] != 0.0 {
             for bound in [min[i], max[i]] {
                 let t = (bound - a[i]) / d[i];
                 if t > 0.0 && t < 1.0 {
-                    ts.push(t);
+                    // Above the first (0), below the last (1).
+                    let mut j = n - 1;
+                    while ts[j - 1] > t {
+                        j -= 1;
+                    }
+                    ts.copy_within(j..n, j + 1);
+                    ts[j] = t;
+                    n += 1;
                 }
             }
         }
     }
-    ts.sort_unstable_by(f64::total_cmp);
+    let ts = &ts[..n];
     let mut best = f64::INFINITY;
     for w in ts.windows(2) {
         let (t0, t1) = (w[0], w[1]);

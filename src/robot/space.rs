@@ -105,8 +105,6 @@ pub struct ArmSpace<const N: usize> {
     gap_count: usize,
     /// The checks' forward kinematics.
     chain: chain::Chain,
-    /// This space's number (shared by its clones) for the kept motion end's pose.
-    id: u64,
 }
 
 impl<const N: usize> ArmSpace<N> {
@@ -138,7 +136,6 @@ impl<const N: usize> ArmSpace<N> {
         let gap_count = arm.capsules().count() * (1 + inflated.len()) + self_pairs.len();
         ArmSpace {
             chain: chain::Chain::new(&arm),
-            id: certify::next_id(),
             arm,
             lower,
             upper,

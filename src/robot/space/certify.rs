@@ -155,21 +155,24 @@ impl<const N: usize> ArmSpace<N> {
     /// An evaluation at `s` ([`Self::safe_fraction`]) certifies the whole interval
     /// `[s − δ, s + δ]`: the movement bound depends on `|Δq|` only, so it holds in both
     /// directions. The end `b` is evaluated first (a colliding end is a definite and common
-    /// answer), then, for a long motion, dyadic probes look for a colliding configuration
-    /// (much cheaper than certifying toward it), then the start `a`. What is left uncovered
+    /// answer), then, for a long motion and where recent long motions were often blocked,
+    /// dyadic probes look for a colliding configuration (much cheaper than certifying
+    /// toward it; on a free motion they are wasted). What `b` leaves uncovered, `[0, 1 − δ_b]`,
     /// is a list of gaps, taken first in, first out (so that a collision ahead is met
     /// early): each is evaluated at its midpoint, where one evaluation covers twice what a
     /// step from the gap's edge covers, and split into the parts that stay uncovered. The
     /// motion is invalid when an evaluated configuration is invalid (a definite answer),
     /// when a certified half-width is shorter than [`FLOOR_RAD`], or after
-    /// [`MAX_CERTIFY_STEPS`] evaluations.
+    /// [`MAX_CERTIFY_STEPS`] evaluations besides the probes. The probes find only
+    /// collisions that the certification would also end on, so they change the number of
+    /// evaluations, never the answer.
     ///
     /// Each distance (a piece's bounds, a piece and an obstacle, a self-collision pair) is
     /// certified on its own as well: one that the evaluation at `b` lets through the whole
-    /// motion (a fraction of 1 or more), or that the evaluations at `b` and `a` together
-    /// cover (fractions adding up to 1 or more), stays clear over all of it, so the probes
-    /// and the later evaluations skip it (obstacles far from the motion's swept pieces are
-    /// culled after one evaluation).
+    /// motion (a fraction of 1 or more), or that the evaluations at `b` and at the first
+    /// gap's midpoint together cover, stays clear over all of it, so the probes and the
+    /// later evaluations skip it (obstacles far from the motion's swept pieces are culled
+    /// after one evaluation).
     pub fn certify_motion(&self, a: &Point<N>, b: &Point<N>) -> (bool, usize) {
         self.certify_motion_scaled(a, b, 1.0)
     }
@@ -182,11 +185,11 @@ impl<const N: usize> ArmSpace<N> {
         if !(self.in_bounds(a) && self.in_bounds(b)) {
             return (false, 0);
         }
-        ends::with(self.id, |last| self.certify_from(a, b, scale, last))
+        ends::with(|last| self.certify_from(a, b, scale, last))
     }
 
-    /// [`Self::certify_motion_scaled`] with the end poses kept in `last`: `b`'s pose is put
-    /// there, and `a`'s taken from there when `a` was the last motion's end.
+    /// [`Self::certify_motion_scaled`] with this thread's pose buffers and averages
+    /// (`last`).
     fn certify_from(
         &self,
         a: &Point<N>,
@@ -198,12 +201,7 @@ impl<const N: usize> ArmSpace<N> {
         let len = dq.norm();
         let at = |s: f64| a + dq * s;
         let mut steps = 1;
-        // The end's pose, kept for the next motion if that starts here (a tree node is the
-        // start of every extension from it; RRT-Connect's CONNECT goes on from each new
-        // node).
-        let end = at(1.0);
-        let pose_b = last.fresh();
-        self.chain.frames_into(end.as_slice(), pose_b);
+        self.chain.frames_into(b.as_slice(), &mut last.end);
         // Where ends often collide, a colliding end is looked for first, before any bound is
         // computed; the exact distances this needs are kept for the certification at `b`,
         // which visits a superset. The answers are the same either way.
@@ -211,11 +209,11 @@ impl<const N: usize> ArmSpace<N> {
         let (mut known, mut known_heap) = ([f64::NAN; INLINE_GAPS], Vec::new());
         let n = if look_first { self.gap_count } else { 0 };
         let known = per_gap(&mut known, &mut known_heap, n, f64::NAN);
-        if look_first && self.collides_quick(&last.fresh().pieces, known) {
+        if look_first && self.collides_quick(&last.end.pieces, known) {
             last.end_was(true);
             return (false, steps);
         }
-        let pose_b = &*last.fresh();
+        let pose_b = &*last.end;
         // Per distance, the fraction the evaluation at `b` allows (infinite: skipped there,
         // so at least 1).
         let (mut from_b_each, mut from_b_heap) = ([f64::INFINITY; INLINE_GAPS], Vec::new());
@@ -240,15 +238,16 @@ impl<const N: usize> ArmSpace<N> {
             return (false, steps);
         };
         last.end_was(false);
-        let pose_a = last.keep(&end, a);
         if from_b >= 1.0 {
             return (true, steps);
         }
-        // A long motion is most often blocked (RRT*'s neighbours, shortcuts): look for a
-        // colliding configuration at dyadic points first, among the distances that may
-        // close. A colliding configuration is a definite answer.
+        // A long motion is often blocked (RRT*'s neighbours, shortcuts): where recent ones
+        // were, look for a colliding configuration at dyadic points first, among the
+        // distances that may close. A colliding configuration is a definite answer.
         let probes = (len / PROBE_SPACING_RAD).ceil() as usize;
-        if probes >= 2 {
+        let long = probes >= 2;
+        let mut probed = 0;
+        if long && last.probe() {
             let levels = probes
                 .next_power_of_two()
                 .trailing_zeros()
@@ -257,7 +256,7 @@ impl<const N: usize> ArmSpace<N> {
             for level in 1..=levels {
                 let n = 1u32 << level;
                 for i in (1..n).step_by(2) {
-                    steps += 1;
+                    (steps, probed) = (steps + 1, probed + 1);
                     self.chain
                         .frames_into(at(f64::from(i) / f64::from(n)).as_slice(), pose);
                     let live = |id: usize| from_b_each[id] < 1.0;
@@ -265,67 +264,78 @@ impl<const N: usize> ArmSpace<N> {
                         .gaps(&pose.pieces, live, |_| self.margin, |_, _, _| {})
                         .is_some()
                     {
+                        last.probed_was(true);
                         return (false, steps);
                     }
                 }
             }
         }
-        steps += 1;
-        let (mut from_a_each, mut from_a_heap) = ([f64::INFINITY; INLINE_GAPS], Vec::new());
-        let from_a_each = per_gap(
-            &mut from_a_each,
-            &mut from_a_heap,
-            self.gap_count,
-            f64::INFINITY,
-        );
-        let pose_a = match pose_a {
-            Some(i) => &*last.poses[i],
-            None => {
-                self.chain.frames_into(a.as_slice(), &mut last.scratch);
-                &*last.scratch
-            }
-        };
-        let Some(from_a) = self.safe_fraction(
-            pose_a,
-            1.0 - from_b,
-            &dq,
-            &growth,
-            |id| from_b_each[id] < 1.0,
-            |id, f| from_a_each[id] = from_a_each[id].min(f),
-            scale,
-            &mut [],
-        ) else {
-            return (false, steps);
-        };
-        // The distances that neither end's evaluation covers over the whole motion.
-        let live = |id: usize| from_a_each[id] + from_b_each[id] < 1.0;
-        let mut gaps: VecDeque<(f64, f64)> = VecDeque::new();
-        if from_a + from_b < 1.0 {
-            gaps.push_back((from_a, 1.0 - from_b));
-        }
-        while let Some((lo, hi)) = gaps.pop_front() {
+        let free = 'cover: {
             steps += 1;
-            if steps > MAX_CERTIFY_STEPS {
-                return (false, steps);
-            }
-            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
-            let pose = &mut *last.scratch;
-            self.chain.frames_into(at(mid).as_slice(), pose);
-            let Some(delta) =
-                self.safe_fraction(pose, half, &dq, &growth, live, |_, _| {}, scale, &mut [])
-            else {
-                return (false, steps);
+            let (mut from_m_each, mut from_m_heap) = ([f64::INFINITY; INLINE_GAPS], Vec::new());
+            let from_m_each = per_gap(
+                &mut from_m_each,
+                &mut from_m_heap,
+                self.gap_count,
+                f64::INFINITY,
+            );
+            // The first evaluation after `b`'s: at the middle `m` of what it leaves, where
+            // one evaluation needs to cover half as far as from `a` (measured: fewer
+            // instructions per plan than at `a`, even where `a`'s pose was known).
+            let rest = 1.0 - from_b;
+            let m = 0.5 * rest;
+            self.chain.frames_into(at(m).as_slice(), &mut last.scratch);
+            let Some(from_m) = self.safe_fraction(
+                &last.scratch,
+                m,
+                &dq,
+                &growth,
+                |id| from_b_each[id] < 1.0,
+                |id, f| from_m_each[id] = from_m_each[id].min(f),
+                scale,
+                &mut [],
+            ) else {
+                break 'cover false;
             };
-            if delta >= half {
-                continue;
+            // The distances that the two evaluations do not cover over the whole motion
+            // (`[m − f, m + f]` and `[1 − f_b, 1]` leave some of `[0, 1]`).
+            let live =
+                |id: usize| !(from_m_each[id] >= m && m + from_m_each[id] >= 1.0 - from_b_each[id]);
+            let mut gaps: VecDeque<(f64, f64)> = VecDeque::new();
+            if from_m < m {
+                gaps.push_back((0.0, m - from_m));
             }
-            if delta * len < FLOOR_RAD {
-                return (false, steps);
+            if m + from_m < rest {
+                gaps.push_back((m + from_m, rest));
             }
-            gaps.push_back((lo, mid - delta));
-            gaps.push_back((mid + delta, hi));
+            while let Some((lo, hi)) = gaps.pop_front() {
+                steps += 1;
+                if steps - probed > MAX_CERTIFY_STEPS {
+                    break 'cover false;
+                }
+                let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+                let pose = &mut *last.scratch;
+                self.chain.frames_into(at(mid).as_slice(), pose);
+                let Some(delta) =
+                    self.safe_fraction(pose, half, &dq, &growth, live, |_, _| {}, scale, &mut [])
+                else {
+                    break 'cover false;
+                };
+                if delta >= half {
+                    continue;
+                }
+                if delta * len < FLOOR_RAD {
+                    break 'cover false;
+                }
+                gaps.push_back((lo, mid - delta));
+                gaps.push_back((mid + delta, hi));
+            }
+            true
+        };
+        if long {
+            last.probed_was(!free);
         }
-        (true, steps)
+        (free, steps)
     }
 }
 
@@ -351,6 +361,5 @@ fn per_gap<'a>(
 
 mod bounds;
 mod ends;
-pub(super) use ends::next_id;
 #[cfg(test)]
 mod tests;

@@ -1,57 +1,44 @@
-//! The pose of the last certified motion's end, kept per thread: the next motion very often
-//! starts there (RRT-Connect's CONNECT goes on from the node it just added, and every
-//! extension starts at a tree node that was once a motion's end), and its forward
-//! kinematics need not be computed again. The same configuration of the same space gives
-//! the same pose to the bit, so answers do not change.
+//! What the motion checks keep per thread: the pose buffers (a motion's end, and a scratch
+//! pose for the probes and the later evaluations), and two moving averages of recent
+//! outcomes that decide the order of the work (a colliding end looked for first, dyadic
+//! probes). Neither average changes an answer, only how many evaluations it takes, so the
+//! answers do not depend on which motions a thread checked before.
 
 use std::cell::RefCell;
-use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::geometry::Point;
-use crate::robot::{MAX_JOINTS, Pose};
+use crate::robot::Pose;
 
-/// A number for each new arm space (its clones share it: they have the same chain).
-pub(in crate::robot::space) fn next_id() -> u64 {
-    static NEXT: AtomicU64 = AtomicU64::new(0);
-    NEXT.fetch_add(1, Ordering::Relaxed)
-}
-
-/// A configuration's bits, the key of a kept pose.
-type Key = [u64; MAX_JOINTS];
-
-fn key<const N: usize>(q: &Point<N>) -> Key {
-    let mut k = [0; MAX_JOINTS];
-    for (k, x) in k.iter_mut().zip(q.iter()) {
-        *k = x.to_bits();
-    }
-    k
-}
-
-/// Two pose slots, one holding the last motion's end (if `valid`), and a scratch pose for
-/// the probes and midpoints.
+/// The pose buffers and the moving averages.
 pub(in crate::robot::space) struct LastEnd {
-    /// The space the kept end belongs to.
-    space: u64,
-    /// The kept end's configuration, in `poses[kept]`.
-    key: Key,
-    kept: usize,
-    valid: bool,
-    /// How many starts were found kept (for the tests).
-    hits: u64,
-    pub(super) poses: [Box<Pose>; 2],
+    /// The motion's end.
+    pub(super) end: Box<Pose>,
+    /// The probes' and the later evaluations' pose.
     pub(super) scratch: Box<Pose>,
     /// How often the recent motions' ends collided (a moving average, weight
-    /// [`END_RATE_WEIGHT`]): it decides whether the next end is first looked at for a
+    /// [`RATE_WEIGHT`]): it decides whether the next end is first looked at for a
     /// collision alone ([`LastEnd::look_first`]).
     end_collides: f64,
+    /// How often the recent motions that reached the probes ([`ArmSpace::certify_motion`]:
+    /// long, and not certified from their end alone) were blocked (a moving average, weight
+    /// [`RATE_WEIGHT`]): it decides whether the next such motion is probed
+    /// ([`LastEnd::probe`]). The answer is the same either way, so it does not depend on
+    /// whether the probes were made.
+    ///
+    /// [`ArmSpace::certify_motion`]: crate::robot::ArmSpace::certify_motion
+    probed_blocked: f64,
 }
 
-/// The weight of the newest motion in [`LastEnd`]'s average of colliding ends.
-const END_RATE_WEIGHT: f64 = 1.0 / 16.0;
+/// The weight of the newest motion in [`LastEnd`]'s averages.
+const RATE_WEIGHT: f64 = 1.0 / 16.0;
 /// The share of colliding ends above which an end is first looked at for a collision alone:
 /// that look costs a free end about a fifth of what it spares a colliding one (the movement
 /// bounds' tables and rates), measured by instructions per plan on the arm bench scenes.
 const LOOK_FIRST_RATE: f64 = 0.2;
+/// The share of blocked motions among those that reached the probes above which a motion
+/// is probed: on a free motion the probes are wasted evaluations, on a blocked one they
+/// spare the certification toward its collision (measured by instructions per plan on the
+/// arm bench scenes: 0.15 and 0.5 did no better).
+const PROBE_RATE: f64 = 0.3;
 
 impl LastEnd {
     /// Whether the next motion's end is first looked at for a collision alone.
@@ -61,55 +48,42 @@ impl LastEnd {
 
     /// Tells the average whether this motion's end collided.
     pub(super) fn end_was(&mut self, colliding: bool) {
-        let x = if colliding { 1.0 } else { 0.0 };
-        self.end_collides += END_RATE_WEIGHT * (x - self.end_collides);
+        average(&mut self.end_collides, colliding);
     }
 
-    /// The slot that does not hold the kept end, for this motion's end.
-    pub(super) fn fresh(&mut self) -> &mut Pose {
-        &mut self.poses[1 - self.kept]
+    /// Whether the next long motion that its end does not certify is probed.
+    pub(super) fn probe(&self) -> bool {
+        self.probed_blocked >= PROBE_RATE
     }
 
-    /// Once the end `b`'s pose is in [`LastEnd::fresh`]'s slot: keeps it as the last end,
-    /// and says where `a`'s pose is when `a` was the end kept before (`None`: compute it).
-    pub(super) fn keep<const N: usize>(&mut self, b: &Point<N>, a: &Point<N>) -> Option<usize> {
-        let a_at = (self.valid && self.key == key(a)).then_some(self.kept);
-        self.hits += u64::from(a_at.is_some());
-        self.kept = 1 - self.kept;
-        self.key = key(b);
-        self.valid = true;
-        a_at
+    /// Tells the probes' average whether a motion that reached them was blocked.
+    pub(super) fn probed_was(&mut self, blocked: bool) {
+        average(&mut self.probed_blocked, blocked);
     }
+}
+
+/// Moves the average `rate` toward 1 (`yes`) or 0.
+fn average(rate: &mut f64, yes: bool) {
+    let x = if yes { 1.0 } else { 0.0 };
+    *rate += RATE_WEIGHT * (x - *rate);
 }
 
 thread_local! {
     static LAST_END: RefCell<LastEnd> = RefCell::new(LastEnd {
-        space: u64::MAX,
-        key: [0; MAX_JOINTS],
-        kept: 0,
-        valid: false,
-        hits: 0,
-        poses: [Box::default(), Box::default()],
+        end: Box::default(),
         scratch: Box::default(),
         end_collides: 0.0,
+        probed_blocked: 1.0,
     });
 }
 
-/// Runs `f` with this thread's kept end for space `space` (forgotten when it was another
-/// space's).
-pub(in crate::robot::space) fn with<T>(space: u64, f: impl FnOnce(&mut LastEnd) -> T) -> T {
-    LAST_END.with_borrow_mut(|last| {
-        if last.space != space {
-            last.space = space;
-            last.valid = false;
-        }
-        f(last)
-    })
+/// Runs `f` with this thread's buffers and averages.
+pub(in crate::robot::space) fn with<T>(f: impl FnOnce(&mut LastEnd) -> T) -> T {
+    LAST_END.with_borrow_mut(f)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use crate::geometry::{Obstacle, Point};
     use crate::robot::dh::tests::ur5;
     use crate::robot::{ArmSpace, V3};
@@ -130,50 +104,48 @@ mod tests {
         ArmSpace::new(ur5(), bounds, 3, obstacles, 0.0)
     }
 
-    /// Chains of 0.3 rad steps, each from the last one's end, as CONNECT makes them.
+    /// Chains of 0.6 rad steps, each from the last one's end, as CONNECT makes them, with
+    /// runs of random long motions (most blocked) between them.
     fn motions() -> Vec<(Point<6>, Point<6>)> {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         let mut out = Vec::new();
+        let random = |rng: &mut ChaCha8Rng| Point::<6>::from_fn(|_, _| rng.random_range(-2.0..2.0));
         for _ in 0..40 {
-            let mut q = Point::<6>::from_fn(|_, _| rng.random_range(-2.0..2.0));
+            let mut q = random(&mut rng);
             let dir = Point::<6>::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
             for _ in 0..5 {
-                let next = q + dir * 0.3;
+                let next = q + dir * 0.6;
                 out.push((q, next));
                 q = next;
+            }
+            for _ in 0..8 {
+                out.push((random(&mut rng), random(&mut rng)));
             }
         }
         out
     }
 
-    /// Each motion's answer on a thread of its own, where nothing is kept.
+    /// Each motion's answer on a thread of its own, with the averages as they start.
     fn cold(space: &ArmSpace<6>, a: &Point<6>, b: &Point<6>) -> (bool, usize) {
         std::thread::scope(|s| s.spawn(|| space.certify_motion(a, b)).join().unwrap())
     }
 
     #[test]
-    fn a_kept_end_gives_the_answers_of_a_fresh_computation() {
+    fn the_averages_change_the_work_but_not_the_answers() {
         let space = space();
         let motions = motions();
-        let hits0 = LAST_END.with_borrow(|l| l.hits);
-        let mut free = 0;
+        let (mut free, mut other_work) = (0, 0);
         for (a, b) in &motions {
             let warm = space.certify_motion(a, b);
-            assert_eq!(warm, cold(&space, a, b), "{a:?} {b:?}");
+            let cold = cold(&space, a, b);
+            assert_eq!(warm.0, cold.0, "{a:?} {b:?}");
             free += usize::from(warm.0);
+            other_work += usize::from(warm.1 != cold.1);
         }
-        // The kept ends were used, and the cases hold free and blocked motions.
-        let hits = LAST_END.with_borrow(|l| l.hits) - hits0;
-        assert!(hits >= 40, "{hits}");
-        assert!(free > 20 && free < motions.len(), "{free}");
-        // Control: a start's pose kept under another configuration's key changes answers.
-        let mut differ = 0;
-        for (a, b) in &motions {
-            // Keep `b`'s pose as if it were `a`'s.
-            space.certify_motion(a, b);
-            LAST_END.with_borrow_mut(|l| l.key = key(a));
-            differ += usize::from(space.certify_motion(a, b) != cold(&space, a, b));
-        }
-        assert!(differ > 0, "{differ}");
+        // The cases hold free and blocked motions.
+        assert!(free > 20 && free < motions.len() - 20, "{free}");
+        // Control: the averages did change the work on some motions (so the comparison
+        // above saw both orders of it).
+        assert!(other_work >= 5, "{other_work}");
     }
 }
