@@ -4,6 +4,11 @@
 //! hidden and one in front of it shows. Negative control: the same line behind a
 //! translucent sphere-sized capsule (which writes no depth) shows, so the probe can see a
 //! line that the depth buffer does not hide.
+//!
+//! The solids' depth is resolved only where a frame's lines and markers can reach; a later
+//! frame over the same kept solids whose lines reach further resolves it again, so it gets
+//! the pixels of a fresh renderer. Negative control: with that check off, its line behind
+//! the ball shows through.
 
 use planfig::figure::model::{Figure, Item, PixelRect, Rgba, View, perspective_view};
 use planfig::render::GeometryRenderer;
@@ -90,5 +95,45 @@ fn layered_lines_are_hidden_by_the_solids_depth() {
     assert!(
         !line_shows(&mut r, 3.0, false),
         "one pass: hidden behind the ball"
+    );
+}
+
+/// Frame `fig` drawn after a frame of the same ball whose only line is a short one near
+/// a corner of the box (so its solids are kept and their depth was resolved near there).
+fn after_corner_line(
+    r: &mut planfig::render::wgpu::WgpuRenderer,
+    fig: &Figure,
+) -> image::RgbaImage {
+    let mut corner = fig.clone();
+    corner.items[1] = Item::Polyline {
+        points: vec![[0.0, 0.0, 0.0], [0.5, 0.0, 0.0]],
+        color: LINE,
+        width_px: 2.0,
+    };
+    r.render_geometry(&corner).expect("renders");
+    r.render_geometry(fig).expect("renders")
+}
+
+#[test]
+fn kept_solids_resolve_their_depth_again_where_lines_reach_further() {
+    let Some(mut fresh) = renderer() else { return };
+    let (fig, c) = figure(3.0, false);
+    let want = fresh.render_geometry(&fig).expect("renders");
+    let Some(mut r) = renderer() else { return };
+    let got = after_corner_line(&mut r, &fig);
+    assert!(got == want, "the pixels of a fresh renderer");
+    let (x, y) = px(&fig, c);
+    assert!(
+        got.get_pixel(x, y)[0] < 150,
+        "the line behind the ball is hidden"
+    );
+    // Negative control: trusting the corner's depth, the line shows through the ball.
+    let Some(mut r) = renderer() else { return };
+    r.set_depth_rect_check(false);
+    let stale = after_corner_line(&mut r, &fig);
+    let p = stale.get_pixel(x, y);
+    assert!(
+        p[0] > 150 && p[1] < 90 && p[2] < 90,
+        "without the check the line shows: {p:?}"
     );
 }

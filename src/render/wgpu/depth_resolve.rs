@@ -1,5 +1,6 @@
 //! The one-sample depth buffer of a layered 3D frame (`layered.rs`) made from the
-//! multisampled one by a full-screen pass (`shaders/depth_resolve.wgsl`): each pixel gets
+//! multisampled one by a full-screen pass scissored to where the lines and markers are
+//! (`shaders/depth_resolve.wgsl`): each pixel gets
 //! the second nearest of its samples' depths, so a pixel counts as covered by a solid when
 //! at least half of its samples are. It replaces drawing every solid a second time,
 //! single-sampled, only for its depth: an arm figure's hundreds of capsules cost that pass
@@ -82,12 +83,14 @@ impl DepthResolve {
         })
     }
 
-    /// Records the pass that writes `single` (every pixel) from the texture of `group`.
+    /// Records the pass that writes `single` inside the rectangle `[x, y, w, h]` from the
+    /// texture of `group` (and clears the rest to 1).
     pub(super) fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         group: &wgpu::BindGroup,
         single: &wgpu::TextureView,
+        [x, y, w, h]: [u32; 4],
     ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("planfig depth resolve"),
@@ -104,6 +107,7 @@ impl DepthResolve {
             occlusion_query_set: None,
             multiview_mask: None,
         });
+        pass.set_scissor_rect(x, y, w, h);
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, group, &[]);
         pass.draw(0..3, 0..1);

@@ -154,6 +154,7 @@ impl WgpuRenderer {
             raster_cache: Vec::new(),
             trees: Vec::new(),
             tree_bounds: true,
+            depth_rect_check: true,
             targets: None,
             uncaptured,
             lost,

@@ -234,6 +234,10 @@ impl WgpuRenderer {
         t.copy_out(&mut encoder);
         self.queue.submit([encoder.finish()]);
         if let Some(t) = self.targets.as_mut() {
+            // A 3D frame drawn in one pass wrote the depth buffers a layered frame keeps.
+            if drawn.depth {
+                t.base_key = None;
+            }
             t.drawn = Some(drawn);
         }
     }

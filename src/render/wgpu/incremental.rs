@@ -197,6 +197,45 @@ pub(super) fn dirty_rect(old: &Drawn, new: &Drawn, margin: f32) -> Option<[u32; 
     }
 }
 
+/// The part of the plot-area `scissor` (`[x, y, w, h]`) that the quads of `lines` and
+/// `markers` can touch (at least one pixel), each quad grown by [`MARGIN`]; `None` when
+/// one cannot be bounded (a point behind the camera or not finite). A line's quad is
+/// turned along the line, so its corners lie up to √2 × its extent from an end point.
+pub(super) fn quads_rect<'a>(
+    g: &Globals,
+    lines: impl IntoIterator<Item = &'a LineInstance>,
+    markers: impl IntoIterator<Item = &'a MarkerInstance>,
+    [sx, sy, sw, sh]: [u32; 4],
+) -> Option<[u32; 4]> {
+    let mut bounds = Bounds {
+        lo: [f32::INFINITY; 2],
+        hi: [f32::NEG_INFINITY; 2],
+        margin: MARGIN,
+    };
+    let v = g.viewport.to_array();
+    for l in lines {
+        let ext = (l.half_width + 1.0) * std::f32::consts::SQRT_2;
+        if !(bounds.add(&g.clip, v, l.p0, ext) && bounds.add(&g.clip, v, l.p1, ext)) {
+            return None;
+        }
+    }
+    if !markers.into_iter().all(|m| bounds.marker(g, m)) {
+        return None;
+    }
+    let clamp = |v: f32, lo: u32, hi: u32| (v.max(lo as f32).min(hi as f32)) as u32;
+    let (x0, y0) = (
+        clamp(bounds.lo[0].floor(), sx, sx + sw),
+        clamp(bounds.lo[1].floor(), sy, sy + sh),
+    );
+    let x1 = clamp(bounds.hi[0].ceil(), sx, sx + sw);
+    let y1 = clamp(bounds.hi[1].ceil(), sy, sy + sh);
+    Some(if x1 > x0 && y1 > y0 {
+        [x0, y0, x1 - x0, y1 - y0]
+    } else {
+        [sx, sy, 1, 1]
+    })
+}
+
 /// The pipelines that clear the scissor rectangle (colour transparent, depth 1, as the
 /// render pass's clear does): `[without a depth buffer, with one]`, for `samples`-fold
 /// MSAA.

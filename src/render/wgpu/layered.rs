@@ -2,9 +2,11 @@
 //! capsules) first and its lines and markers after them (`capsule::order_3d`); the lines
 //! and markers only test the depth buffer. So the solids are drawn once per camera
 //! position (and whenever they change), multisampled and resolved into the `base` texture,
-//! their depth resolved to one sample (`depth_resolve.rs`); every frame then copies
-//! `base` into the target and draws its lines and markers over it, single-sampled (they
-//! anti-alias their edges analytically), hidden behind the solids by that depth buffer.
+//! their depth resolved to one sample (`depth_resolve.rs`) only inside the rectangle the
+//! lines and markers can touch (the whole plot area once a later frame needs more); every
+//! frame then copies `base` into the target and draws its lines and markers over it,
+//! single-sampled (they anti-alias their edges analytically), hidden behind the solids by
+//! that depth buffer.
 //! An animation's next frame copies and draws only the tight rectangle its changed lines
 //! and markers cover (`incremental.rs`): a single-sampled pass leaks nothing past its
 //! scissor. Multisampling, its clears and its resolve are what cost most on a software
@@ -13,7 +15,7 @@
 use super::WgpuRenderer;
 use super::batch::{Batch, Draw, DrawKind};
 use super::frame::Globals;
-use super::incremental::{Drawn, dirty_rect};
+use super::incremental::{Drawn, dirty_rect, quads_rect};
 use super::instances::{CapsuleInstance, MeshInstance};
 use super::mesh::MeshVertex;
 use super::targets::Targets;
@@ -148,6 +150,36 @@ fn copy_rect(
     encoder.copy_texture_to_texture(at(from), at(to), size);
 }
 
+/// Whether rectangle `inner` lies inside `outer` (both `[x, y, w, h]`).
+fn contains(outer: [u32; 4], inner: [u32; 4]) -> bool {
+    let [ox, oy, ow, oh] = outer;
+    let [x, y, w, h] = inner;
+    x >= ox && y >= oy && x + w <= ox + ow && y + h <= oy + oh
+}
+
+/// The part of the plot-area `scissor` that the lines and markers of `drawn` (its draws
+/// from `split` on) can touch: their quads' bounds, or the whole scissor when they cannot
+/// be bounded (an animation's trees, a point behind the camera).
+fn overlay_rect(drawn: &Drawn, split: usize, scissor: [u32; 4]) -> [u32; 4] {
+    let b = &drawn.batch;
+    let draws = &b.draws[split..];
+    if draws
+        .iter()
+        .any(|d| !matches!(d.kind, DrawKind::Lines | DrawKind::Markers))
+    {
+        return scissor;
+    }
+    let of = |kind: DrawKind| {
+        draws
+            .iter()
+            .filter(move |d| d.kind == kind)
+            .map(|d| d.instances.start as usize..d.instances.end as usize)
+    };
+    let lines = of(DrawKind::Lines).flat_map(|r| &b.lines[r]);
+    let markers = of(DrawKind::Markers).flat_map(|r| &b.markers[r]);
+    quads_rect(&drawn.globals, lines, markers, scissor).unwrap_or(scissor)
+}
+
 impl WgpuRenderer {
     /// Records and submits a 3D frame in two layers (the module docs): `drawn.batch.draws`
     /// before `split` are the solids, from it on the lines and markers.
@@ -174,10 +206,16 @@ impl WgpuRenderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("planfig layered"),
             });
+        let msaa = t.msaa.as_ref().filter(|_| drawn.multisample);
+        // Where the lines and markers test `depth_single` (`None`: nowhere), and where it
+        // holds the solids' depth already.
+        let need = drawn
+            .scissor
+            .filter(|_| split < draws.len())
+            .map(|s| overlay_rect(&drawn, split, s));
+        let mut resolved = if rebuild { None } else { t.base_depth };
         if rebuild {
-            let msaa = t.msaa.as_ref().filter(|_| drawn.multisample);
-            // The solids multisampled and resolved into `base`, then the one-sample depth
-            // buffer resolved from theirs (`depth_resolve.rs`) when lines or markers follow;
+            // The solids multisampled and resolved into `base` (their depth resolved below);
             // without multisampling, the solids drawn into `base` and `depth_single` at once.
             let (view, resolve, depth_view, pipelines) = match msaa {
                 Some(m) => (m, Some(&t.base_view), &t.depth, &self.pipelines),
@@ -194,17 +232,30 @@ impl WgpuRenderer {
                     self.record(&mut pass, pipelines, 1, &draws[..split]);
                 }
             }
-            if msaa.is_some()
-                && split < draws.len()
-                && let (Some(group), Some(r)) = (&t.depth_group, &self.depth_resolve)
-            {
-                r.record(&mut encoder, group, &t.depth_single);
+            if msaa.is_none() {
+                resolved = drawn.scissor;
             }
         }
-        match (dirty, rect) {
-            (Some(r), _) => copy_rect(&mut encoder, &t.base, &t.resolve, r),
-            _ => copy_rect(&mut encoder, &t.base, &t.resolve, [0, 0, t.width, t.height]),
+        // The one-sample depth buffer resolved from the multisampled one (`depth_resolve.rs`)
+        // where the lines and markers need it: for the frame that drew the solids, their
+        // quads' rectangle; when a later frame over the same solids needs more, the whole
+        // plot area (`depth` still holds the solids: every other 3D frame rebuilds them).
+        if let Some(r) = need
+            && msaa.is_some()
+            && !resolved.is_some_and(|h| contains(h, r) || !self.depth_rect_check)
+            && let (Some(group), Some(dr)) = (&t.depth_group, &self.depth_resolve)
+        {
+            let r = if rebuild {
+                r
+            } else {
+                drawn.scissor.unwrap_or(r)
+            };
+            dr.record(&mut encoder, group, &t.depth_single, r);
+            resolved = Some(r);
         }
+        // Outside the plot area the image is cleared after reading it back.
+        let full = [0, 0, t.width, t.height];
+        copy_rect(&mut encoder, &t.base, &t.resolve, rect.unwrap_or(full));
         if let Some([x, y, w, h]) = rect
             && split < draws.len()
         {
@@ -221,6 +272,7 @@ impl WgpuRenderer {
         if let Some(t) = self.targets.as_mut() {
             t.drawn = Some(drawn);
             t.base_key = Some(key);
+            t.base_depth = resolved;
         }
     }
 }

@@ -132,6 +132,9 @@ pub struct WgpuRenderer {
     /// Whether the changed tree edges count toward the redrawn rectangle (off only in the
     /// tests' control).
     tree_bounds: bool,
+    /// Whether a layered frame over kept solids resolves their depth again where its lines
+    /// and markers reach past the part resolved before (off only in the tests' control).
+    depth_rect_check: bool,
     /// Where the time of the frames drawn so far went.
     stats: WgpuStats,
     /// Errors reported outside any error scope (e.g. by the device itself).
@@ -201,6 +204,14 @@ impl WgpuRenderer {
     #[doc(hidden)]
     pub fn set_tree_bounds(&mut self, on: bool) {
         self.tree_bounds = on;
+    }
+
+    /// For the tests' negative control only: off, a frame drawn over kept solids trusts
+    /// the part of their depth resolved for an earlier frame, even where its own lines and
+    /// markers reach past it (on by default).
+    #[doc(hidden)]
+    pub fn set_depth_rect_check(&mut self, on: bool) {
+        self.depth_rect_check = on;
     }
 
     /// Bytes written into the instance buffers since the renderer was made: only what

@@ -103,6 +103,9 @@ pub(super) struct Targets {
     pub(super) base_view: wgpu::TextureView,
     /// What `base` (and `depth_single`) hold.
     pub(super) base_key: Option<super::layered::BaseKey>,
+    /// The rectangle `[x, y, w, h]` of `depth_single` that holds the depth of the solids
+    /// in `base` (`None`: none of it).
+    pub(super) base_depth: Option<[u32; 4]>,
     /// The frame the targets hold (the next one may be drawn over it).
     pub(super) drawn: Option<super::incremental::Drawn>,
 }
@@ -163,6 +166,7 @@ impl Targets {
             base_view: base.create_view(&Default::default()),
             base,
             base_key: None,
+            base_depth: None,
             resolve,
             depth,
             depth_group,
