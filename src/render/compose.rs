@@ -11,7 +11,7 @@ use image::{ImageEncoder, RgbImage, RgbaImage};
 
 use super::RenderError;
 use super::chrome::{self, TextMode};
-use super::cpu::{Canvas, draw_err, draw_geometry, draw_geometry_rgb};
+use super::cpu::{self, Canvas, Prim, draw_err, draw_geometry_rgb};
 use crate::figure::Figure;
 
 /// Which geometry renderer to use.
@@ -204,10 +204,17 @@ pub fn plotters_png(fig: &Figure) -> Result<Vec<u8>, RenderError> {
 /// The figure as an SVG document (plotters).
 pub fn plotters_svg(fig: &Figure) -> Result<String, RenderError> {
     size_of(fig)?;
+    vector_svg(fig, &cpu::primitives(fig))
+}
+
+/// [`plotters_svg`] with the figure's geometry primitives made already
+/// ([`cpu::primitives`]).
+pub(crate) fn vector_svg(fig: &Figure, prims: &[Prim]) -> Result<String, RenderError> {
+    size_of(fig)?;
     let mut s = String::new();
     {
         let mut db = SVGBackend::with_string(&mut s, (fig.width, fig.height));
-        draw_vector(&mut db, fig)?;
+        draw_vector(&mut db, fig, prims)?;
         db.present().map_err(draw_err)?;
     }
     Ok(s)
@@ -217,12 +224,29 @@ pub fn plotters_svg(fig: &Figure) -> Result<String, RenderError> {
 /// as [`plotters_svg`] straight onto the page ([`super::pdf::draw_pdf`]).
 pub fn plotters_pdf(fig: &Figure, page_pt: (f64, f64)) -> Result<Vec<u8>, RenderError> {
     size_of(fig)?;
-    super::pdf::draw_pdf((fig.width, fig.height), page_pt, |db| draw_vector(db, fig))
+    vector_pdf(fig, page_pt, &cpu::primitives(fig))
 }
 
-/// The whole figure (chrome underlay, geometry as vector shapes, overlay) onto a vector
-/// backend (SVG or PDF) whose pixels are the figure's.
-fn draw_vector<DB: DrawingBackend>(db: &mut DB, fig: &Figure) -> Result<(), RenderError> {
+/// [`plotters_pdf`] with the figure's geometry primitives made already
+/// ([`cpu::primitives`]).
+pub(crate) fn vector_pdf(
+    fig: &Figure,
+    page_pt: (f64, f64),
+    prims: &[Prim],
+) -> Result<Vec<u8>, RenderError> {
+    size_of(fig)?;
+    super::pdf::draw_pdf((fig.width, fig.height), page_pt, |db| {
+        draw_vector(db, fig, prims)
+    })
+}
+
+/// The whole figure (chrome underlay, geometry `prims` as vector shapes, overlay) onto a
+/// vector backend (SVG or PDF) whose pixels are the figure's.
+fn draw_vector<DB: DrawingBackend>(
+    db: &mut DB,
+    fig: &Figure,
+    prims: &[Prim],
+) -> Result<(), RenderError> {
     chrome::draw_underlay(db, fig, TextMode::Svg)?;
     let cv = Canvas {
         ox: 0.0,
@@ -231,7 +255,7 @@ fn draw_vector<DB: DrawingBackend>(db: &mut DB, fig: &Figure) -> Result<(), Rend
         clip: fig.view.area(),
         raster: false,
     };
-    draw_geometry(db, fig, &cv)?;
+    cpu::draw_prims(db, prims, &cv)?;
     chrome::draw_overlay(db, fig, TextMode::Svg)
 }
 

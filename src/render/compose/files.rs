@@ -4,7 +4,7 @@
 use anyhow::Context;
 use std::sync::Mutex;
 
-use super::{GeometryLayer, RenderedFigure, RendererInfo, Session, plotters_pdf, plotters_svg};
+use super::{GeometryLayer, RenderedFigure, RendererInfo, Session, vector_pdf, vector_svg};
 use crate::experiment;
 use crate::figure::{BuiltFigure, Figure, FigureId, FigureOptions, scene_figure_set};
 use crate::planner::PlannerId;
@@ -102,7 +102,7 @@ fn render_sets(
 }
 
 /// A figure's files in `formats` order: the PNG finished from its geometry layer, the SVG
-/// drawn by plotters and the PDF of `page` points converted from that SVG.
+/// drawn by plotters and the PDF of `page` points drawn from the same primitives.
 fn pool_files(
     figure: &Figure,
     geometry: Option<GeometryLayer>,
@@ -114,8 +114,12 @@ fn pool_files(
         .map(|g| g.into_png(figure))
         .transpose()
         .map_err(named)?;
+    // The geometry's primitives (depth-sorted in 3D) are made once for the SVG and the PDF.
+    let prims = (formats.contains(Format::Svg) || formats.contains(Format::Pdf))
+        .then(|| crate::render::cpu::primitives(figure))
+        .unwrap_or_default();
     let svg = if formats.contains(Format::Svg) {
-        Some(plotters_svg(figure).map_err(named)?)
+        Some(vector_svg(figure, &prims).map_err(named)?)
     } else {
         None
     };
@@ -130,7 +134,7 @@ fn pool_files(
             (Format::Svg, Some(svg)) => vector(svg.clone().into_bytes()),
             (Format::Svg, None) => unreachable!("drawn when asked for"),
             (Format::Pdf, _) => vector(
-                plotters_pdf(figure, page)
+                vector_pdf(figure, page, &prims)
                     .with_context(|| format!("cannot render figure {} as PDF", figure.name))?,
             ),
         };

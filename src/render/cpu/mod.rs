@@ -47,8 +47,18 @@ pub fn draw_geometry<DB: DrawingBackend>(
     fig: &Figure,
     cv: &Canvas,
 ) -> Result<(), RenderError> {
-    for p in primitives(fig) {
-        draw_prim(db, cv, &p)?;
+    draw_prims(db, &primitives(fig), cv)
+}
+
+/// Draws primitives made by [`primitives`] as [`draw_geometry`] draws them (so that one
+/// figure's primitives can be drawn on several backends).
+pub fn draw_prims<DB: DrawingBackend>(
+    db: &mut DB,
+    prims: &[Prim],
+    cv: &Canvas,
+) -> Result<(), RenderError> {
+    for p in prims {
+        draw_prim(db, cv, p)?;
     }
     Ok(())
 }
