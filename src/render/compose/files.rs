@@ -115,9 +115,11 @@ fn pool_files(
         .transpose()
         .map_err(named)?;
     // The geometry's primitives (depth-sorted in 3D) are made once for the SVG and the PDF.
-    let prims = (formats.contains(Format::Svg) || formats.contains(Format::Pdf))
-        .then(|| crate::render::cpu::primitives(figure))
-        .unwrap_or_default();
+    let prims = if formats.contains(Format::Svg) || formats.contains(Format::Pdf) {
+        crate::render::cpu::primitives(figure)
+    } else {
+        Vec::new()
+    };
     let svg = if formats.contains(Format::Svg) {
         Some(vector_svg(figure, &prims).map_err(named)?)
     } else {
