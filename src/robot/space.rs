@@ -252,16 +252,27 @@ impl<const N: usize> ArmSpace<N> {
                     continue;
                 }
                 let e = enough_i();
-                if o.distance(&mid) > e + half + r {
-                    continue;
-                }
-                // A box's distance to the segment's bounding box, never above the exact one.
-                if let Obstacle::Box { min, max } = o {
-                    let (lo, hi) = (p.a.inf(&p.b), p.a.sup(&p.b));
-                    let gap = (min - hi).sup(&(lo - max)).sup(&V3::zeros());
-                    if gap.norm() > e + r {
-                        continue;
+                // The midpoint's distance less the half-length, and a box's distance to the
+                // segment's bounding box: never above the exact distance (compared squared
+                // for boxes and balls).
+                let reach = e + half + r;
+                let far = match o {
+                    Obstacle::Box { min, max } => {
+                        let zero = V3::zeros();
+                        let ball = (min - mid).sup(&(mid - max)).sup(&zero);
+                        ball.norm_squared() > reach * reach || {
+                            let (lo, hi) = (p.a.inf(&p.b), p.a.sup(&p.b));
+                            let gap = (min - hi).sup(&(lo - max)).sup(&zero);
+                            gap.norm_squared() > (e + r) * (e + r)
+                        }
                     }
+                    Obstacle::Ball { center, radius } => {
+                        (mid - center).norm_squared() > (reach + radius) * (reach + radius)
+                    }
+                    _ => o.distance(&mid) > reach,
+                };
+                if far {
+                    continue;
                 }
                 let d = exact(known, id, || o.segment_distance(&p.a, &p.b) - r);
                 if d <= 0.0 || d.is_nan() {
@@ -284,7 +295,8 @@ impl<const N: usize> ArmSpace<N> {
             let ((ci, hi), (cj, hj)) = (mids[i], mids[j]);
             let r = p.radius + o.radius;
             let e = enough(Gap::Pair(i, j));
-            if (ci - cj).norm() > e + hi + hj + r {
+            let reach = e + hi + hj + r;
+            if (ci - cj).norm_squared() > reach * reach {
                 continue;
             }
             let d = exact(known, id, || {

@@ -185,17 +185,24 @@ impl<const N: usize> ArmSpace<N> {
         if !(self.in_bounds(a) && self.in_bounds(b)) {
             return (false, 0);
         }
-        ends::with(|last| self.certify_from(a, b, scale, last))
+        ends::with(|last| {
+            // Taken out for the motion (its slices are borrowed beside `last`'s poses).
+            let mut per_gap = std::mem::take(&mut last.per_gap);
+            let answer = self.certify_from(a, b, scale, last, &mut per_gap);
+            last.per_gap = per_gap;
+            answer
+        })
     }
 
     /// [`Self::certify_motion_scaled`] with this thread's pose buffers and averages
-    /// (`last`).
+    /// (`last`) and per-distance buffers.
     fn certify_from(
         &self,
         a: &Point<N>,
         b: &Point<N>,
         scale: f64,
         last: &mut ends::LastEnd,
+        per_gap: &mut ends::PerGap,
     ) -> (bool, usize) {
         let dq = b - a;
         let len = dq.norm();
@@ -206,9 +213,8 @@ impl<const N: usize> ArmSpace<N> {
         // computed; the exact distances this needs are kept for the certification at `b`,
         // which visits a superset. The answers are the same either way.
         let look_first = last.look_first();
-        let (mut known, mut known_heap) = ([f64::NAN; INLINE_GAPS], Vec::new());
         let n = if look_first { self.gap_count } else { 0 };
-        let known = per_gap(&mut known, &mut known_heap, n, f64::NAN);
+        let known = filled(&mut per_gap.known, n, f64::NAN);
         if look_first && self.collides_quick(&last.end.pieces, known) {
             last.end_was(true);
             return (false, steps);
@@ -216,13 +222,7 @@ impl<const N: usize> ArmSpace<N> {
         let pose_b = &*last.end;
         // Per distance, the fraction the evaluation at `b` allows (infinite: skipped there,
         // so at least 1).
-        let (mut from_b_each, mut from_b_heap) = ([f64::INFINITY; INLINE_GAPS], Vec::new());
-        let from_b_each = per_gap(
-            &mut from_b_each,
-            &mut from_b_heap,
-            self.gap_count,
-            f64::INFINITY,
-        );
+        let from_b_each = filled(&mut per_gap.from_b, self.gap_count, f64::INFINITY);
         let growth = self.growth(&dq);
         let Some(from_b) = self.safe_fraction(
             pose_b,
@@ -272,13 +272,7 @@ impl<const N: usize> ArmSpace<N> {
         }
         let free = 'cover: {
             steps += 1;
-            let (mut from_m_each, mut from_m_heap) = ([f64::INFINITY; INLINE_GAPS], Vec::new());
-            let from_m_each = per_gap(
-                &mut from_m_each,
-                &mut from_m_heap,
-                self.gap_count,
-                f64::INFINITY,
-            );
+            let from_m_each = filled(&mut per_gap.from_m, self.gap_count, f64::INFINITY);
             // The first evaluation after `b`'s: at the middle `m` of what it leaves, where
             // one evaluation needs to cover half as far as from `a` (measured: fewer
             // instructions per plan than at `a`, even where `a`'s pose was known).
@@ -339,24 +333,12 @@ impl<const N: usize> ArmSpace<N> {
     }
 }
 
-/// Distances per configuration kept in arrays on the stack ([`per_gap`]).
-const INLINE_GAPS: usize = 128;
-
-/// `n` values per distance, all `fill`: the first `n` of `inline` (filled where it was
-/// declared, not copied) or, for more, `heap`.
+/// `buffer` as `n` values, all `fill` (only those `n` written).
 #[inline(always)]
-fn per_gap<'a>(
-    inline: &'a mut [f64; INLINE_GAPS],
-    heap: &'a mut Vec<f64>,
-    n: usize,
-    fill: f64,
-) -> &'a mut [f64] {
-    if n <= INLINE_GAPS {
-        &mut inline[..n]
-    } else {
-        heap.resize(n, fill);
-        heap
-    }
+fn filled(buffer: &mut Vec<f64>, n: usize, fill: f64) -> &mut [f64] {
+    buffer.clear();
+    buffer.resize(n, fill);
+    buffer
 }
 
 mod bounds;

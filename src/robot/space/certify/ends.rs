@@ -8,12 +8,28 @@ use std::cell::RefCell;
 
 use crate::robot::Pose;
 
-/// The pose buffers and the moving averages.
+/// Per-distance values of one motion ([`ArmSpace::gaps`]' numbering), kept between
+/// motions so that only as many as a space has distances are written each time.
+///
+/// [`ArmSpace::gaps`]: crate::robot::ArmSpace
+#[derive(Default)]
+pub(in crate::robot::space) struct PerGap {
+    /// The exact distances at the end, where its quick look computed them.
+    pub(super) known: Vec<f64>,
+    /// The fraction each distance allows at the end.
+    pub(super) from_b: Vec<f64>,
+    /// And at the first gap's midpoint.
+    pub(super) from_m: Vec<f64>,
+}
+
+/// The pose buffers, the per-distance buffers and the moving averages.
 pub(in crate::robot::space) struct LastEnd {
     /// The motion's end.
     pub(super) end: Box<Pose>,
     /// The probes' and the later evaluations' pose.
     pub(super) scratch: Box<Pose>,
+    /// The per-distance buffers.
+    pub(super) per_gap: PerGap,
     /// How often the recent motions' ends collided (a moving average, weight
     /// [`RATE_WEIGHT`]): it decides whether the next end is first looked at for a
     /// collision alone ([`LastEnd::look_first`]).
@@ -72,6 +88,7 @@ thread_local! {
     static LAST_END: RefCell<LastEnd> = RefCell::new(LastEnd {
         end: Box::default(),
         scratch: Box::default(),
+        per_gap: PerGap::default(),
         end_collides: 0.0,
         probed_blocked: 1.0,
     });
