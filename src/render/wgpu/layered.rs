@@ -186,7 +186,17 @@ impl WgpuRenderer {
     pub(super) fn encode_layered(&mut self, drawn: Drawn, split: usize) {
         let key = BaseKey::of(&drawn, split);
         let (incremental, margin) = (self.incremental, self.dirty_margin);
+        // Multisampled solids go into targets that end at the plot area's far edges.
+        let multisample = drawn.multisample && self.samples > 1;
+        let crop = drawn
+            .scissor
+            .filter(|_| multisample)
+            .map(|[x, y, w, h]| (x + w, y + h));
+        if let Some(size) = crop {
+            self.layer_targets(size);
+        }
         let t: &Targets = self.targets.as_ref().expect("targets exist");
+        let layer = t.layer.as_ref().filter(|_| crop.is_some());
         let rebuild = t.base_key.as_ref() != Some(&key);
         let dirty = t
             .drawn
@@ -206,7 +216,6 @@ impl WgpuRenderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("planfig layered"),
             });
-        let msaa = t.msaa.as_ref().filter(|_| drawn.multisample);
         // Where the lines and markers test `depth_single` (`None`: nowhere), and where it
         // holds the solids' depth already.
         let need = drawn
@@ -215,10 +224,11 @@ impl WgpuRenderer {
             .map(|s| overlay_rect(&drawn, split, s));
         let mut resolved = if rebuild { None } else { t.base_depth };
         if rebuild {
-            // The solids multisampled and resolved into `base` (their depth resolved below);
-            // without multisampling, the solids drawn into `base` and `depth_single` at once.
-            let (view, resolve, depth_view, pipelines) = match msaa {
-                Some(m) => (m, Some(&t.base_view), &t.depth, &self.pipelines),
+            // The solids multisampled and resolved into the layer's `base` (their depth
+            // resolved below); without multisampling, or with nothing to draw, drawn into
+            // `base` and `depth_single` at once.
+            let (view, resolve, depth_view, pipelines) = match layer {
+                Some(l) => (&l.msaa, Some(&l.base_view), &l.depth, &self.pipelines),
                 None => (&t.base_view, None, &t.depth_single, &self.pipelines_single),
             };
             {
@@ -228,11 +238,13 @@ impl WgpuRenderer {
                     depth(depth_view, true),
                 );
                 if let Some([x, y, w, h]) = drawn.scissor {
+                    // The image's viewport on a target that may be smaller.
+                    pass.set_viewport(0.0, 0.0, t.width as f32, t.height as f32, 0.0, 1.0);
                     pass.set_scissor_rect(x, y, w, h);
                     self.record(&mut pass, pipelines, 1, &draws[..split]);
                 }
             }
-            if msaa.is_none() {
+            if layer.is_none() {
                 resolved = drawn.scissor;
             }
         }
@@ -241,9 +253,9 @@ impl WgpuRenderer {
         // quads' rectangle; when a later frame over the same solids needs more, the whole
         // plot area (`depth` still holds the solids: every other 3D frame rebuilds them).
         if let Some(r) = need
-            && msaa.is_some()
+            && let Some(l) = layer
             && !resolved.is_some_and(|h| contains(h, r) || !self.depth_rect_check)
-            && let (Some(group), Some(dr)) = (&t.depth_group, &self.depth_resolve)
+            && let (Some(group), Some(dr)) = (&l.depth_group, &self.depth_resolve)
         {
             let r = if rebuild {
                 r
@@ -255,7 +267,8 @@ impl WgpuRenderer {
         }
         // Outside the plot area the image is cleared after reading it back.
         let full = [0, 0, t.width, t.height];
-        copy_rect(&mut encoder, &t.base, &t.resolve, rect.unwrap_or(full));
+        let base = layer.map_or(&t.base, |l| &l.base);
+        copy_rect(&mut encoder, base, &t.resolve, rect.unwrap_or(full));
         if let Some([x, y, w, h]) = rect
             && split < draws.len()
         {

@@ -85,39 +85,100 @@ pub(super) struct Targets {
     pub(super) resolve: wgpu::Texture,
     /// A view of `resolve`.
     pub(super) resolve_view: wgpu::TextureView,
-    /// The depth buffer (3D figures).
+    /// The depth buffer (3D figures drawn in one pass).
     pub(super) depth: wgpu::TextureView,
-    /// The bind group of `depth` for resolving it into `depth_single` (multisampled
-    /// targets only).
-    pub(super) depth_group: Option<wgpu::BindGroup>,
     /// A single-sampled depth buffer: 3D figures drawn without MSAA, and a layered frame's
-    /// lines and markers (resolved from `depth`, `depth_resolve.rs`).
+    /// lines and markers (resolved from the [`LayerTargets`]' `depth`, `depth_resolve.rs`).
     pub(super) depth_single: wgpu::TextureView,
     /// The buffer `resolve` is copied into for mapping.
     pub(super) readback: wgpu::Buffer,
     /// Bytes per row in `readback` (a multiple of 256).
     pub(super) padded_bytes_per_row: u32,
-    /// The solids of a 3D frame drawn in layers (`layered.rs`), resolved.
+    /// The solids of a 3D frame drawn in layers (`layered.rs`) without multisampling.
     pub(super) base: wgpu::Texture,
     /// A view of `base`.
     pub(super) base_view: wgpu::TextureView,
-    /// What `base` (and `depth_single`) hold.
+    /// What `base` or the [`LayerTargets`]' `base` (and `depth_single`) hold.
     pub(super) base_key: Option<super::layered::BaseKey>,
     /// The rectangle `[x, y, w, h]` of `depth_single` that holds the depth of the solids
     /// in `base` (`None`: none of it).
     pub(super) base_depth: Option<[u32; 4]>,
     /// The frame the targets hold (the next one may be drawn over it).
     pub(super) drawn: Option<super::incremental::Drawn>,
+    /// The multisampled targets of a layered frame's solids (made for the first one).
+    pub(super) layer: Option<LayerTargets>,
+}
+
+/// The multisampled targets of a layered 3D frame's solids (`layered.rs`), only as large as
+/// the image up to the plot area's right and bottom edges: the solids are scissored to
+/// the plot area, and multisampling (its clears, its resolve) costs by the target's area.
+/// The viewport stays the image's, so every sample lies where a full-size target has it.
+pub(super) struct LayerTargets {
+    /// Width and height in pixels.
+    pub(super) size: (u32, u32),
+    /// The multisampled colour target.
+    pub(super) msaa: wgpu::TextureView,
+    /// The multisampled depth buffer.
+    pub(super) depth: wgpu::TextureView,
+    /// The bind group of `depth` for resolving it into the targets' `depth_single`.
+    pub(super) depth_group: Option<wgpu::BindGroup>,
+    /// The solids resolved (copied into the targets' `resolve` for every frame).
+    pub(super) base: wgpu::Texture,
+    /// A view of `base`.
+    pub(super) base_view: wgpu::TextureView,
+}
+
+impl LayerTargets {
+    fn new(
+        device: &wgpu::Device,
+        (width, height): (u32, u32),
+        samples: u32,
+        resolve_depth: Option<&DepthResolve>,
+    ) -> LayerTargets {
+        let texture = |label, samples, format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let base = texture(
+            "planfig layer base",
+            1,
+            COLOR_FORMAT,
+            attach | wgpu::TextureUsages::COPY_SRC,
+        );
+        let msaa = texture("planfig layer msaa", samples, COLOR_FORMAT, attach);
+        let depth = texture(
+            "planfig layer depth",
+            samples,
+            DEPTH_FORMAT,
+            attach | wgpu::TextureUsages::TEXTURE_BINDING,
+        )
+        .create_view(&Default::default());
+        LayerTargets {
+            size: (width, height),
+            msaa: msaa.create_view(&Default::default()),
+            depth_group: resolve_depth.map(|r| r.bind(device, &depth)),
+            depth,
+            base_view: base.create_view(&Default::default()),
+            base,
+        }
+    }
 }
 
 impl Targets {
-    fn new(
-        device: &wgpu::Device,
-        width: u32,
-        height: u32,
-        samples: u32,
-        resolve_depth: Option<&DepthResolve>,
-    ) -> Targets {
+    fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> Targets {
         let size = wgpu::Extent3d {
             width,
             height,
@@ -142,12 +203,8 @@ impl Targets {
         let msaa = (samples > 1).then(|| {
             texture("planfig msaa", samples, COLOR_FORMAT, attach).create_view(&Default::default())
         });
-        let bind = wgpu::TextureUsages::TEXTURE_BINDING;
-        let depth = texture("planfig depth", samples, DEPTH_FORMAT, attach | bind)
+        let depth = texture("planfig depth", samples, DEPTH_FORMAT, attach)
             .create_view(&Default::default());
-        let depth_group = resolve_depth
-            .filter(|_| samples > 1)
-            .map(|r| r.bind(device, &depth));
         let depth_single =
             texture("planfig depth", 1, DEPTH_FORMAT, attach).create_view(&Default::default());
         let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
@@ -169,11 +226,11 @@ impl Targets {
             base_depth: None,
             resolve,
             depth,
-            depth_group,
             depth_single,
             readback,
             padded_bytes_per_row,
             drawn: None,
+            layer: None,
         }
     }
 }
@@ -213,15 +270,25 @@ impl WgpuRenderer {
             .as_ref()
             .is_none_or(|t| (t.width, t.height) != (width, height))
         {
-            self.targets = Some(Targets::new(
-                &self.device,
-                width,
-                height,
-                self.samples,
-                self.depth_resolve.as_ref(),
-            ));
+            self.targets = Some(Targets::new(&self.device, width, height, self.samples));
         }
         self.targets.as_ref().expect("targets were just created")
+    }
+
+    /// Makes the targets' [`LayerTargets`] `size` (multisampled; the targets exist).
+    pub(super) fn layer_targets(&mut self, size: (u32, u32)) {
+        let (device, samples) = (&self.device, self.samples);
+        if let Some(t) = self.targets.as_mut()
+            && t.layer.as_ref().is_none_or(|l| l.size != size)
+        {
+            t.layer = Some(LayerTargets::new(
+                device,
+                size,
+                samples,
+                self.depth_resolve.as_ref(),
+            ));
+            t.base_key = None;
+        }
     }
 
     /// Maps the readback buffer and copies it (without row padding) into an image.
