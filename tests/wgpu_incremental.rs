@@ -13,6 +13,7 @@ use planfig::experiment::replay;
 use planfig::figure::Figure;
 use planfig::figure::FigureOptions;
 use planfig::figure::animation::{Animation, AnimationOptions, Stage, animation};
+use planfig::figure::model::{Item, Rgba};
 use planfig::planner::{Builtin, Event, EventLog};
 use planfig::render::GeometryRenderer;
 use planfig::render::wgpu::WgpuRenderer;
@@ -104,6 +105,47 @@ fn incremental_frames_equal_full_redraws() {
     let figs = frames("paper-2d.toml", Builtin::Improved);
     let (a, _) = draw(&mut inc, &figs);
     let (b, _) = draw(&mut full, &figs);
+    assert!(
+        a.iter().zip(&b).any(|(x, y)| x != y),
+        "control: a too small rectangle went unnoticed"
+    );
+}
+
+/// A wide diagonal line that moves between frames (round caps, whose quad corners reach
+/// √2 × its extent from an end point but draw nothing there): every frame drawn over the
+/// one before equals the full redraw.
+#[test]
+fn a_wide_diagonal_line_moving_leaves_no_stale_pixels() {
+    let Some(mut inc) = common::wgpu_or_skip() else {
+        return;
+    };
+    let mut full = WgpuRenderer::new().expect("a second renderer");
+    full.set_incremental(false);
+    let base = frames("paper-2d.toml", Builtin::Improved).remove(0);
+    let moved: Vec<Figure> = (0..6)
+        .map(|k| {
+            let mut f = base.clone();
+            let o = 3.0 * k as f64;
+            f.items.push(Item::Segments {
+                segments: vec![([20.0 + o, 20.0, 0.0], [60.0 + o, 60.0 - o, 0.0])],
+                color: Rgba::hex(0x204080),
+                width_px: 24.0,
+            });
+            f
+        })
+        .collect();
+    let (a, drawn_over) = draw(&mut inc, &moved);
+    let (b, _) = draw(&mut full, &moved);
+    assert!(
+        drawn_over >= 4,
+        "only {drawn_over} frames drawn over the last"
+    );
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        assert!(x == y, "frame {k} differs from a full redraw");
+    }
+    // Control: 3 px too little around each quad leaves stale pixels of this line.
+    inc.set_dirty_margin(-3.0);
+    let (a, _) = draw(&mut inc, &moved);
     assert!(
         a.iter().zip(&b).any(|(x, y)| x != y),
         "control: a too small rectangle went unnoticed"

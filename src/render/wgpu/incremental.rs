@@ -68,6 +68,10 @@ impl Bounds {
         true
     }
 
+    /// Adds what a line draws (`lines.wgsl`). Its quad's corners lie up to √2 ×
+    /// (`half_width` + 1) from an end point, but the fragment shader keeps only the pixels
+    /// whose centre is within `half_width` + 0.5 of the segment (round caps): the ends'
+    /// boxes grown by `half_width` + 1 hold them all.
     fn line(&mut self, g: &Globals, l: &LineInstance) -> bool {
         let v = g.viewport.to_array();
         let ext = l.half_width + 1.0;
@@ -199,8 +203,7 @@ pub(super) fn dirty_rect(old: &Drawn, new: &Drawn, margin: f32) -> Option<[u32; 
 
 /// The part of the plot-area `scissor` (`[x, y, w, h]`) that the quads of `lines` and
 /// `markers` can touch (at least one pixel), each quad grown by [`MARGIN`]; `None` when
-/// one cannot be bounded (a point behind the camera or not finite). A line's quad is
-/// turned along the line, so its corners lie up to √2 × its extent from an end point.
+/// one cannot be bounded (a point behind the camera or not finite).
 pub(super) fn quads_rect<'a>(
     g: &Globals,
     lines: impl IntoIterator<Item = &'a LineInstance>,
@@ -212,12 +215,8 @@ pub(super) fn quads_rect<'a>(
         hi: [f32::NEG_INFINITY; 2],
         margin: MARGIN,
     };
-    let v = g.viewport.to_array();
-    for l in lines {
-        let ext = (l.half_width + 1.0) * std::f32::consts::SQRT_2;
-        if !(bounds.add(&g.clip, v, l.p0, ext) && bounds.add(&g.clip, v, l.p1, ext)) {
-            return None;
-        }
+    if !lines.into_iter().all(|l| bounds.line(g, l)) {
+        return None;
     }
     if !markers.into_iter().all(|m| bounds.marker(g, m)) {
         return None;
