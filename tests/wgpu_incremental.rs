@@ -62,13 +62,20 @@ fn draw(r: &mut WgpuRenderer, frames: &[Figure]) -> (Vec<image::RgbaImage>, u64)
     (images, r.incremental_frames() - before)
 }
 
-#[test]
-fn incremental_frames_equal_full_redraws() {
-    let Some(mut inc) = common::wgpu_or_skip() else {
-        return;
-    };
+/// A renderer that draws frames over the one before and one that redraws them whole
+/// (`None` without an adapter).
+fn incremental_and_full() -> Option<(WgpuRenderer, WgpuRenderer)> {
+    let inc = common::wgpu_or_skip()?;
     let mut full = WgpuRenderer::new().expect("a second renderer");
     full.set_incremental(false);
+    Some((inc, full))
+}
+
+#[test]
+fn incremental_frames_equal_full_redraws() {
+    let Some((mut inc, mut full)) = incremental_and_full() else {
+        return;
+    };
     for (scene, planner) in [
         ("paper-2d.toml", Builtin::Improved),
         ("paper-3d-env1.toml", Builtin::RrtStar),
@@ -116,11 +123,9 @@ fn incremental_frames_equal_full_redraws() {
 /// one before equals the full redraw.
 #[test]
 fn a_wide_diagonal_line_moving_leaves_no_stale_pixels() {
-    let Some(mut inc) = common::wgpu_or_skip() else {
+    let Some((mut inc, mut full)) = incremental_and_full() else {
         return;
     };
-    let mut full = WgpuRenderer::new().expect("a second renderer");
-    full.set_incremental(false);
     let base = frames("paper-2d.toml", Builtin::Improved).remove(0);
     let moved: Vec<Figure> = (0..6)
         .map(|k| {

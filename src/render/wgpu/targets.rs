@@ -136,20 +136,7 @@ impl LayerTargets {
         resolve_depth: Option<&DepthResolve>,
     ) -> LayerTargets {
         let texture = |label, samples, format, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: wgpu::Extent3d {
-                    width,
-                    height,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
+            texture_2d(device, label, (width, height), samples, format, usage)
         };
         let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
         let base = texture(
@@ -179,22 +166,8 @@ impl LayerTargets {
 
 impl Targets {
     fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> Targets {
-        let size = wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        };
         let texture = |label, samples, format, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
+            texture_2d(device, label, (width, height), samples, format, usage)
         };
         let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
         let copy = wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST;
@@ -344,4 +317,29 @@ impl WgpuRenderer {
         image::RgbaImage::from_raw(t.width, t.height, pixels)
             .ok_or_else(|| RenderError::Gpu("readback size mismatch".into()))
     }
+}
+
+/// A 2D texture of `size` pixels, one mip level.
+fn texture_2d(
+    device: &wgpu::Device,
+    label: &str,
+    (width, height): (u32, u32),
+    samples: u32,
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: samples,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats: &[],
+    })
 }
