@@ -230,17 +230,9 @@ impl<const N: usize> ArmSpace<N> {
             let mut skip = None;
             let mut enough_i = || *skip.get_or_insert_with(|| enough(Gap::Piece(i)));
             if live(i) {
-                let mut least = f64::INFINITY;
-                for axis in 0..self.axes {
-                    for x in [p.a, p.b] {
-                        let slack =
-                            (x[axis] - self.bounds.0[axis]).min(self.bounds.1[axis] - x[axis]) - r;
-                        if slack < 0.0 || slack.is_nan() {
-                            return Some(Collision::Bounds { link: p.body });
-                        }
-                        least = least.min(slack);
-                    }
-                }
+                let Some(least) = self.bounds_slack(p) else {
+                    return Some(Collision::Bounds { link: p.body });
+                };
                 if least <= enough_i() {
                     visit(Gap::Piece(i), i, least);
                 }
@@ -313,6 +305,25 @@ impl<const N: usize> ArmSpace<N> {
             }
         }
         None
+    }
+
+    /// The least slack of piece `p` to the workspace bounds (per checked axis and end
+    /// point, radius subtracted); `None` when one is negative or NaN (the piece leaves the
+    /// bounds).
+    #[inline(always)]
+    fn bounds_slack(&self, p: &Piece) -> Option<f64> {
+        let mut least = f64::INFINITY;
+        for axis in 0..self.axes {
+            for x in [p.a, p.b] {
+                let slack =
+                    (x[axis] - self.bounds.0[axis]).min(self.bounds.1[axis] - x[axis]) - p.radius;
+                if slack < 0.0 || slack.is_nan() {
+                    return None;
+                }
+                least = least.min(slack);
+            }
+        }
+        Some(least)
     }
 
     /// Workspace clearance at `q`: the smallest distance from a capsule to an obstacle as

@@ -22,11 +22,17 @@ pub fn have(tool: &str) -> bool {
 }
 
 fn run(tool: &str, args: &[&str], pdf: &Path) -> String {
+    // pdftotext writes beside the PDF unless told to use stdout.
+    let tail: &[&str] = if tool == "pdftotext" { &["-"] } else { &[] };
+    run_to(tool, args, pdf, tail)
+}
+
+/// `tool ARGS PDF TAIL`'s standard output; panics (with its standard error) when it fails.
+fn run_to(tool: &str, args: &[&str], pdf: &Path, tail: &[&str]) -> String {
     let out = Command::new(tool)
         .args(args)
         .arg(pdf)
-        // pdftotext writes beside the PDF unless told to use stdout.
-        .args(if tool == "pdftotext" { &["-"][..] } else { &[] })
+        .args(tail)
         .output()
         .unwrap_or_else(|e| panic!("{tool}: {e}"));
     assert!(
@@ -155,4 +161,19 @@ pub fn word_heights(pdf: &Path) -> Vec<(String, f64)> {
         out.push((word, attr("yMax") - attr("yMin")));
     }
     out
+}
+
+/// Page 1 of `pdf` rasterised by `pdftoppm` at `dpi`, written as `PREFIX.png` and read back.
+pub fn rasterise(pdf: &Path, dpi: u32, prefix: &Path) -> image::RgbImage {
+    let dpi = dpi.to_string();
+    let prefix_arg = prefix.to_str().expect("a UTF-8 path");
+    run_to(
+        "pdftoppm",
+        &["-r", &dpi, "-png", "-singlefile"],
+        pdf,
+        &[prefix_arg],
+    );
+    image::open(prefix.with_extension("png"))
+        .unwrap_or_else(|e| panic!("{}: {e}", prefix.display()))
+        .to_rgb8()
 }

@@ -12,26 +12,13 @@ use planfig::figure::{FigureOptions, scene_figures};
 use planfig::render::pdf::svg_to_pdf;
 use planfig::render::{plotters_pdf, plotters_svg};
 
-use super::common::poppler::have;
+use super::common::poppler::{have, rasterise};
 
 /// The PDF rasterised at 96 dpi (the figure's own pixels for a pixel-sized page).
 fn raster(dir: &Path, name: &str, pdf: &[u8]) -> image::RgbImage {
     let p = dir.join(format!("{name}.pdf"));
     std::fs::write(&p, pdf).unwrap();
-    let out = std::process::Command::new("pdftoppm")
-        .args(["-r", "96", "-png", "-singlefile"])
-        .arg(&p)
-        .arg(dir.join(name))
-        .output()
-        .expect("pdftoppm runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    image::open(dir.join(format!("{name}.png")))
-        .unwrap()
-        .to_rgb8()
+    rasterise(&p, 96, &dir.join(name))
 }
 
 /// `Err` when more than 0.1 % of the pixels differ, or any by more than 64 levels.

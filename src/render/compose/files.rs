@@ -120,7 +120,7 @@ fn pool_files(
     } else {
         Vec::new()
     };
-    let svg = if formats.contains(Format::Svg) {
+    let mut svg = if formats.contains(Format::Svg) {
         Some(vector_svg(figure, &prims).map_err(named)?)
     } else {
         None
@@ -131,11 +131,11 @@ fn pool_files(
     };
     let mut files = Vec::new();
     for format in formats.iter() {
-        let rendered = match (format, &svg) {
-            (Format::Png, _) => png.take().expect("the geometry is drawn for a PNG"),
-            (Format::Svg, Some(svg)) => vector(svg.clone().into_bytes()),
-            (Format::Svg, None) => unreachable!("drawn when asked for"),
-            (Format::Pdf, _) => vector(
+        // (`formats` holds each format once.)
+        let rendered = match format {
+            Format::Png => png.take().expect("the geometry is drawn for a PNG"),
+            Format::Svg => vector(svg.take().expect("drawn when asked for").into_bytes()),
+            Format::Pdf => vector(
                 vector_pdf(figure, page, &prims)
                     .with_context(|| format!("cannot render figure {} as PDF", figure.name))?,
             ),

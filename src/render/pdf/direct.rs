@@ -93,6 +93,15 @@ impl<'s, 'a> PdfBackend<'s, 'a> {
         }));
         self.surface.draw_path(&path);
     }
+
+    /// `path` filled, or stroked `width` wide (plotters' `fill` flag of a shape).
+    fn fill_or_stroke(&mut self, path: Option<Path>, c: BackendColor, fill: bool, width: f32) {
+        if fill {
+            self.fill(path, c);
+        } else {
+            self.stroke(path, c, width);
+        }
+    }
 }
 
 fn paint(c: BackendColor) -> krilla::paint::Paint {
@@ -246,13 +255,8 @@ impl DrawingBackend for PdfBackend<'_, '_> {
     ) -> Result<(), DrawingErrorKind<Infallible>> {
         let c = style.color();
         if c.alpha > 0.0 {
-            let r = rect(upper_left, bottom_right);
-            if fill {
-                self.fill(r, c);
-            } else {
-                // plotters writes no stroke-width for a rectangle: SVG's 1.
-                self.stroke(r, c, 1.0);
-            }
+            // plotters writes no stroke-width for a rectangle: SVG's 1.
+            self.fill_or_stroke(rect(upper_left, bottom_right), c, fill, 1.0);
         }
         Ok(())
     }
@@ -290,12 +294,7 @@ impl DrawingBackend for PdfBackend<'_, '_> {
     ) -> Result<(), DrawingErrorKind<Infallible>> {
         let c = style.color();
         if c.alpha > 0.0 {
-            let path = circle(center, radius);
-            if fill {
-                self.fill(path, c);
-            } else {
-                self.stroke(path, c, style.stroke_width() as f32);
-            }
+            self.fill_or_stroke(circle(center, radius), c, fill, style.stroke_width() as f32);
         }
         Ok(())
     }

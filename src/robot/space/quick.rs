@@ -26,14 +26,8 @@ impl<const N: usize> ArmSpace<N> {
         );
         for (i, p) in pieces.iter().enumerate() {
             let r = p.radius;
-            for axis in 0..self.axes {
-                for x in [p.a, p.b] {
-                    let slack =
-                        (x[axis] - self.bounds.0[axis]).min(self.bounds.1[axis] - x[axis]) - r;
-                    if slack < 0.0 || slack.is_nan() {
-                        return true;
-                    }
-                }
+            if self.bounds_slack(p).is_none() {
+                return true;
             }
             let (mid, half) = mids[i];
             let reach = m + half + r;
