@@ -36,7 +36,7 @@ pub enum DrawKind {
         count: u32,
     },
     /// [`CapsuleInstance`]s with the unit capsule mesh of this level of detail (index into
-    /// [`super::mesh::SPHERE_LODS`]), opaque (depth written) or translucent.
+    /// [`super::mesh::CAPSULE_LODS`]), opaque (depth written) or translucent.
     Capsules {
         /// Level of detail.
         lod: usize,
@@ -337,8 +337,12 @@ impl Batch {
                 let start = b.capsules.len();
                 b.capsules
                     .push(super::capsule::capsule_instance(*a, *end, *radius, *color));
-                let mid = [0, 1, 2].map(|k| 0.5 * (a[k] + end[k]));
-                let lod = super::mesh::sphere_lod(radius * fig.view.pixels_per_unit(mid));
+                // Its nearer end is the larger on screen.
+                let px_per_unit = fig
+                    .view
+                    .pixels_per_unit(*a)
+                    .max(fig.view.pixels_per_unit(*end));
+                let lod = super::mesh::capsule_lod(radius * px_per_unit);
                 let opaque = color.3 == 255;
                 b.push(DrawKind::Capsules { lod, opaque }, start, b.capsules.len());
             }

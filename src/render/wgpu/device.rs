@@ -103,7 +103,7 @@ impl WgpuRenderer {
             .iter()
             .map(|&segments| meshes.append(&mesh::unit_sphere(segments)))
             .collect();
-        let capsule_indices = mesh::SPHERE_LODS
+        let capsule_indices = mesh::CAPSULE_LODS
             .iter()
             .map(|&segments| meshes.append(&capsule::unit_capsule(segments)))
             .collect();

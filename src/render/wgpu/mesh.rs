@@ -15,14 +15,39 @@ pub const SPHERE_LODS: [u32; 5] = [16, 32, 64, 128, 256];
 /// Largest allowed distance in pixels between a tessellated silhouette and the circle.
 pub const MAX_SILHOUETTE_ERROR_PX: f64 = 0.2;
 
+/// Capsule levels of detail: segments around the axis (each cap has a quarter as many
+/// rings). Finer steps than [`SPHERE_LODS`]: a capsule's triangles grow with the square of
+/// its segments, and the arms' figures hold hundreds of capsules, so each gets the fewest
+/// segments (a multiple of 4 in steps of at most a quarter) that keep its silhouette
+/// within [`MAX_SILHOUETTE_ERROR_PX`], not the next power of two.
+pub const CAPSULE_LODS: [u32; 27] = [
+    8, 12, 16, 20, 24, 28, 32, 36, 40, 44, 48, 52, 56, 60, 64, 72, 80, 88, 96, 104, 112, 120, 128,
+    160, 192, 224, 256,
+];
+
+/// The distance in pixels between a circle of `radius_px` pixels and its inscribed polygon
+/// of `segments` sides (the sagitta `r·(1 − cos(π/n))`).
+fn sagitta_px(radius_px: f64, segments: u32) -> f64 {
+    radius_px * (1.0 - (std::f64::consts::PI / f64::from(segments)).cos())
+}
+
+/// Index into `lods` of the coarsest mesh whose silhouette stays within
+/// [`MAX_SILHOUETTE_ERROR_PX`] at a projected radius in pixels (the finest when none does).
+fn coarsest(lods: &[u32], radius_px: f64) -> usize {
+    lods.iter()
+        .position(|&seg| sagitta_px(radius_px, seg) <= MAX_SILHOUETTE_ERROR_PX)
+        .unwrap_or(lods.len() - 1)
+}
+
 /// Index into [`SPHERE_LODS`] of the coarsest sphere mesh for a projected radius in pixels.
 pub fn sphere_lod(radius_px: f64) -> usize {
-    SPHERE_LODS
-        .iter()
-        .position(|&seg| {
-            radius_px * (1.0 - (std::f64::consts::PI / seg as f64).cos()) <= MAX_SILHOUETTE_ERROR_PX
-        })
-        .unwrap_or(SPHERE_LODS.len() - 1)
+    coarsest(&SPHERE_LODS, radius_px)
+}
+
+/// Index into [`CAPSULE_LODS`] of the coarsest capsule mesh for a projected radius in
+/// pixels (the larger of its two ends').
+pub fn capsule_lod(radius_px: f64) -> usize {
+    coarsest(&CAPSULE_LODS, radius_px)
 }
 
 /// A mesh vertex: position and unit normal.
@@ -166,6 +191,34 @@ mod tests {
         assert_eq!(sphere_lod(1e9), SPHERE_LODS.len() - 1);
         let seg = SPHERE_LODS[sphere_lod(150.0)] as f64;
         assert!(150.0 * (1.0 - (std::f64::consts::PI / seg).cos()) <= MAX_SILHOUETTE_ERROR_PX);
+    }
+
+    #[test]
+    fn capsule_detail_is_the_fewest_segments_within_the_error() {
+        for i in 0..4000 {
+            let r = f64::from(i) * 0.05;
+            let lod = capsule_lod(r);
+            let seg = CAPSULE_LODS[lod];
+            assert!(
+                sagitta_px(r, seg) <= MAX_SILHOUETTE_ERROR_PX,
+                "r {r}: {seg}"
+            );
+            // The next coarser level would not do (the control: the error bound binds).
+            if lod > 0 {
+                assert!(sagitta_px(r, CAPSULE_LODS[lod - 1]) > MAX_SILHOUETTE_ERROR_PX);
+            }
+            // Never more segments than the sphere levels would give.
+            assert!(seg <= SPHERE_LODS[sphere_lod(r)], "r {r}");
+        }
+        assert_eq!(capsule_lod(1e9), CAPSULE_LODS.len() - 1);
+        assert!(
+            CAPSULE_LODS
+                .windows(2)
+                .all(|w| w[0] % 4 == 0 && w[1] % 4 == 0 && w[1] > w[0] && w[1] * 4 <= w[0] * 5 + 8),
+            "multiples of 4, each step at most a quarter (or 4)"
+        );
+        // A 42-pixel radius (a Panda link) needs 36 segments, not 64.
+        assert_eq!(CAPSULE_LODS[capsule_lod(42.0)], 36);
     }
 
     #[test]
