@@ -22,12 +22,11 @@
 
 mod certify;
 mod chain;
+mod gaps;
 mod quick;
 
-use super::capsule::segment_segment_distance;
-use super::{Arm, JointKind, MAX_CAPSULES, Piece, Pieces, Pose, V3};
+use super::{Arm, JointKind, MAX_CAPSULES, Piece, Pieces, V3};
 use crate::geometry::{Obstacle, Point, Space};
-use smallvec::SmallVec;
 
 /// Sub-motions shorter than this (joint-space length, radians) are not bisected further.
 pub const FLOOR_RAD: f64 = 1e-6;
@@ -71,15 +70,6 @@ pub enum Collision {
     },
 }
 
-/// One of the distances that validity and certification are made of.
-#[derive(Debug, Clone, Copy)]
-enum Gap {
-    /// From capsule piece `i` to a bound or an obstacle.
-    Piece(usize),
-    /// Between the pieces `i` and `j` (`i < j`) of a checked pair ([`Arm::self_pairs`]).
-    Pair(usize, usize),
-}
-
 /// The joint space of an arm among obstacles (see the module docs); `N` joints.
 #[derive(Debug, Clone)]
 pub struct ArmSpace<const N: usize> {
@@ -101,7 +91,7 @@ pub struct ArmSpace<const N: usize> {
     self_pairs: Vec<(usize, usize)>,
     /// Rounding margin of every certified comparison, in workspace units.
     margin: f64,
-    /// How many distances a configuration has ([`ArmSpace::gaps`]' numbering).
+    /// How many distances a configuration has ([`ArmSpace::gaps_known`]' numbering).
     gap_count: usize,
     /// The checks' forward kinematics.
     chain: chain::Chain,
@@ -163,9 +153,9 @@ impl<const N: usize> ArmSpace<N> {
         }
         // Any positive distance will do: a gap whose lower bound clears the rounding margin
         // needs no exact distance.
-        let mut pose = Pose::default();
+        let mut pose = chain::Frames::default();
         self.chain.frames_into(q.as_slice(), &mut pose);
-        self.gaps(&pose.pieces, |_| true, |_| self.margin, |_, _, _| {})
+        self.gaps_known(&pose, |_| true, &mut gaps::Valid(self.margin), &mut [])
     }
 
     /// The capsule pieces at `q`.
@@ -176,135 +166,6 @@ impl<const N: usize> ArmSpace<N> {
     /// The end effector at `q`.
     pub fn end_effector(&self, q: &Point<N>) -> V3 {
         self.arm.end_effector(q.as_slice())
-    }
-
-    /// Visits every distance of a configuration's capsule `pieces` that `live` takes (by its
-    /// number: piece `i`'s bounds are `i`, its distance to inflated obstacle `k` is
-    /// `P + i·K + k` for `P` pieces and `K` obstacles, self-collision pair `n` is
-    /// `P·(1 + K) + n`; [`ArmSpace::gap_count`] in all): each piece's slack to the bounds
-    /// (per checked axis and end point) and distance to each inflated obstacle, then the
-    /// distance of each self-collision pair (radii subtracted). Stops at the first that
-    /// makes the configuration invalid (a negative slack, a distance of zero or less) and
-    /// says why.
-    ///
-    /// A distance larger than `enough(gap)` does not matter to the caller and is not
-    /// visited; most are skipped before their exact value is computed, as their cheap lower
-    /// bound (the distance from the piece's midpoint less its half-length; 1-Lipschitz, so
-    /// never above the exact distance) already exceeds it. A piece's bounds are visited once,
-    /// with its smallest slack. `enough` must include the rounding margin.
-    fn gaps(
-        &self,
-        pieces: &[Piece],
-        live: impl Fn(usize) -> bool,
-        enough: impl Fn(Gap) -> f64,
-        visit: impl FnMut(Gap, usize, f64),
-    ) -> Option<Collision> {
-        self.gaps_known(pieces, live, enough, visit, &mut [])
-    }
-
-    /// [`ArmSpace::gaps`] with the exact distances at these pieces kept in `known` (by
-    /// number; NaN: not computed yet) when that holds [`ArmSpace::gap_count`] entries: a
-    /// distance computed earlier ([`ArmSpace::collides_quick`]) is taken from there, one
-    /// computed now is put there. The same comparisons of the same values decide what is
-    /// visited, so the visits are the same.
-    fn gaps_known(
-        &self,
-        pieces: &[Piece],
-        live: impl Fn(usize) -> bool,
-        enough: impl Fn(Gap) -> f64,
-        mut visit: impl FnMut(Gap, usize, f64),
-        known: &mut [f64],
-    ) -> Option<Collision> {
-        let (np, no) = (pieces.len(), self.inflated.len());
-        // Inline (at most MAX_CAPSULES pieces), only as many as there are pieces written.
-        // (Filled in place: a collected one would be copied out, 1 KB.)
-        let mut mids: SmallVec<[(V3, f64); MAX_CAPSULES]> = SmallVec::new();
-        mids.extend(
-            pieces
-                .iter()
-                .map(|p| ((p.a + p.b) * 0.5, 0.5 * (p.b - p.a).norm())),
-        );
-        for (i, p) in pieces.iter().enumerate() {
-            let r = p.radius;
-            // What matters of piece `i`'s distances, computed when first needed.
-            let mut skip = None;
-            let mut enough_i = || *skip.get_or_insert_with(|| enough(Gap::Piece(i)));
-            if live(i) {
-                let Some(least) = self.bounds_slack(p) else {
-                    return Some(Collision::Bounds { link: p.body });
-                };
-                if least <= enough_i() {
-                    visit(Gap::Piece(i), i, least);
-                }
-            }
-            let (mid, half) = mids[i];
-            for (k, o) in self.inflated.iter().enumerate() {
-                let id = np + i * no + k;
-                if !live(id) {
-                    continue;
-                }
-                let e = enough_i();
-                // The midpoint's distance less the half-length, and a box's distance to the
-                // segment's bounding box: never above the exact distance (compared squared
-                // for boxes and balls).
-                let reach = e + half + r;
-                let far = match o {
-                    Obstacle::Box { min, max } => {
-                        let zero = V3::zeros();
-                        let ball = (min - mid).sup(&(mid - max)).sup(&zero);
-                        ball.norm_squared() > reach * reach || {
-                            let (lo, hi) = (p.a.inf(&p.b), p.a.sup(&p.b));
-                            let gap = (min - hi).sup(&(lo - max)).sup(&zero);
-                            gap.norm_squared() > (e + r) * (e + r)
-                        }
-                    }
-                    Obstacle::Ball { center, radius } => {
-                        (mid - center).norm_squared() > (reach + radius) * (reach + radius)
-                    }
-                    _ => o.distance(&mid) > reach,
-                };
-                if far {
-                    continue;
-                }
-                let d = exact(known, id, || o.segment_distance(&p.a, &p.b) - r);
-                if d <= 0.0 || d.is_nan() {
-                    return Some(Collision::Obstacle {
-                        link: p.body,
-                        obstacle: k,
-                    });
-                }
-                if d <= e {
-                    visit(Gap::Piece(i), id, d);
-                }
-            }
-        }
-        for (n, &(i, j)) in self.self_pairs.iter().enumerate() {
-            let id = np * (1 + no) + n;
-            if !live(id) {
-                continue;
-            }
-            let (p, o) = (&pieces[i], &pieces[j]);
-            let ((ci, hi), (cj, hj)) = (mids[i], mids[j]);
-            let r = p.radius + o.radius;
-            let e = enough(Gap::Pair(i, j));
-            let reach = e + hi + hj + r;
-            if (ci - cj).norm_squared() > reach * reach {
-                continue;
-            }
-            let d = exact(known, id, || {
-                segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - r
-            });
-            if d <= 0.0 || d.is_nan() {
-                return Some(Collision::SelfCollision {
-                    link: p.body,
-                    other: o.body,
-                });
-            }
-            if d <= e {
-                visit(Gap::Pair(i, j), id, d);
-            }
-        }
-        None
     }
 
     /// The least slack of piece `p` to the workspace bounds (per checked axis and end
@@ -336,20 +197,6 @@ impl<const N: usize> ArmSpace<N> {
             }
         }
         best
-    }
-}
-
-/// Distance number `id`: from `known` when it holds it (not NaN), else `d()`, kept there
-/// when `known` has room for it.
-#[inline(always)]
-fn exact(known: &mut [f64], id: usize, d: impl FnOnce() -> f64) -> f64 {
-    match known.get_mut(id) {
-        Some(k) if !k.is_nan() => *k,
-        Some(k) => {
-            *k = d();
-            *k
-        }
-        None => d(),
     }
 }
 

@@ -2,15 +2,13 @@
 //! module above, the largest certified interval around a configuration, and the covering
 //! of the motion by such intervals.
 
-use std::cell::Cell;
 use std::collections::VecDeque;
 
-use smallvec::SmallVec;
-
-use super::{ArmSpace, FLOOR_RAD, Gap, MAX_CERTIFY_STEPS, MAX_PROBE_LEVELS, PROBE_SPACING_RAD};
+use super::chain::Frames;
+use super::gaps::Valid;
+use super::{ArmSpace, FLOOR_RAD, MAX_CERTIFY_STEPS, MAX_PROBE_LEVELS, PROBE_SPACING_RAD};
 use crate::geometry::{Point, Space};
-use crate::robot::{MAX_CAPSULES, Piece, Pose};
-use bounds::{Growth, Twists};
+use bounds::{Fraction, Growth};
 
 impl<const N: usize> ArmSpace<N> {
     /// The largest fraction `δ` of the motion `dq` that is certified free from the
@@ -42,111 +40,27 @@ impl<const N: usize> ArmSpace<N> {
     /// `j` relative to link `i` take only the joints between them (in `B_(i+1)`'s frame,
     /// where piece `i` is still).
     ///
-    /// Only the distances that `live` takes are looked at ([`ArmSpace::gaps`]' numbering);
+    /// Only the distances that `live` takes are looked at ([`ArmSpace::gaps_known`]' numbering);
     /// `seen` is told the fraction each visited distance allows (all fractions multiplied by
     /// `scale`, see [`Self::certify_motion_scaled`]); exact distances already computed at
     /// this configuration may be in `known` ([`ArmSpace::gaps_known`]).
     #[allow(clippy::too_many_arguments)]
     fn safe_fraction(
         &self,
-        pose: &Pose,
+        pose: &Frames,
         need: f64,
         dq: &Point<N>,
         growth: &Growth<N>,
         live: impl Fn(usize) -> bool,
-        mut seen: impl FnMut(usize, f64),
+        seen: impl FnMut(usize, f64),
         scale: f64,
         known: &mut [f64],
     ) -> Option<f64> {
-        let (o, z, pieces) = (
-            pose.origins.as_slice(),
-            pose.axes.as_slice(),
-            pose.pieces.as_slice(),
-        );
-        let m = self.margin;
-        let twists = Twists::new(o, z, dq, &self.revolute);
-        // Each piece's speed, computed when one of its distances is first looked at.
-        // (Filled in place, as the next one: a returned one would be copied out.)
-        let np = pieces.len();
-        let mut lin: SmallVec<[Cell<f64>; MAX_CAPSULES]> = SmallVec::new();
-        lin.extend((0..np).map(|_| Cell::new(f64::NAN)));
-        let lin = |i: usize| {
-            if lin[i].get().is_nan() {
-                lin[i].set(twists.speed(0, &pieces[i]));
-            }
-            lin[i].get()
-        };
-        // And its second bound's speed, the same way (a piece near several obstacles).
-        let mut axial: SmallVec<[Cell<f64>; MAX_CAPSULES]> = SmallVec::new();
-        axial.extend((0..np).map(|_| Cell::new(f64::NAN)));
-        let axial = |i: usize| {
-            if axial[i].get().is_nan() {
-                axial[i].set(self.axis_speed(o, z, dq, 0, &pieces[i]));
-            }
-            axial[i].get()
-        };
-        // The largest δ with δ·p + δ²·q/2 <= d − m.
-        let solve = |d: f64, p: f64, q: f64| -> f64 {
-            let room = d - m;
-            if room <= 0.0 {
-                return 0.0;
-            }
-            if q > 0.0 {
-                2.0 * room / (p + (p * p + 2.0 * q * room).sqrt())
-            } else if p > 0.0 {
-                room / p
-            } else {
-                f64::INFINITY
-            }
-        };
-        // Each gap's moving piece, the body it moves relative to, and the link index of the
-        // growth tables (`None`: it does not move).
-        let moving = |gap: Gap| -> Option<(&Piece, usize)> {
-            match gap {
-                Gap::Piece(i) => (pieces[i].body > 0).then(|| (&pieces[i], 0)),
-                Gap::Pair(i, j) => Some((&pieces[j], pieces[i].body)),
-            }
-        };
-        // The first bound's linear and quadratic movement rates of a gap.
-        let rates = |gap: Gap| -> (f64, f64) {
-            match (gap, moving(gap)) {
-                (_, None) => (0.0, 0.0),
-                (Gap::Piece(i), Some((p, _))) => (lin(i), growth.acc[0][p.body - 1]),
-                (Gap::Pair(..), Some((p, lo))) => (twists.speed(lo, p), growth.acc[lo][p.body - 1]),
-            }
-        };
-        // A gap wider than this lets the rest of the motion (`need`) through: its exact value
-        // cannot lower the step below `need`, so it may be skipped.
-        let enough = |gap: Gap| {
-            let (p, q) = rates(gap);
-            need * p + 0.5 * need * need * q + m
-        };
-        let mut frac = f64::INFINITY;
-        let invalid = self.gaps_known(
-            pieces,
-            live,
-            enough,
-            |gap, id, d| {
-                let (p, q) = rates(gap);
-                let mut f = solve(d, p, q);
-                if f < need
-                    && let Some((piece, lo)) = moving(gap)
-                {
-                    let p = match gap {
-                        Gap::Piece(i) => axial(i),
-                        Gap::Pair(..) => self.axis_speed(o, z, dq, lo, piece),
-                    };
-                    f = f.max(solve(d, p, growth.quad[lo][piece.body - 1]));
-                }
-                seen(id, f * scale);
-                frac = frac.min(f);
-            },
-            known,
-        );
-        if invalid.is_some() {
+        let mut look = Fraction::new(self, pose, (dq, growth), need, scale, seen);
+        if self.gaps_known(pose, live, &mut look, known).is_some() {
             return None;
         }
-        Some(frac * scale)
+        Some(look.frac * scale)
     }
 
     /// Whether the straight motion `a → b` is valid, certified by conservative advancement
@@ -154,25 +68,25 @@ impl<const N: usize> ArmSpace<N> {
     ///
     /// An evaluation at `s` ([`Self::safe_fraction`]) certifies the whole interval
     /// `[s − δ, s + δ]`: the movement bound depends on `|Δq|` only, so it holds in both
-    /// directions. The end `b` is evaluated first (a colliding end is a definite and common
-    /// answer), then, for a long motion and where recent long motions were often blocked,
-    /// dyadic probes look for a colliding configuration (much cheaper than certifying
-    /// toward it; on a free motion they are wasted). What `b` leaves uncovered, `[0, 1 − δ_b]`,
-    /// is a list of gaps, taken first in, first out (so that a collision ahead is met
-    /// early): each is evaluated at its midpoint, where one evaluation covers twice what a
-    /// step from the gap's edge covers, and split into the parts that stay uncovered. The
-    /// motion is invalid when an evaluated configuration is invalid (a definite answer),
-    /// when a certified half-width is shorter than [`FLOOR_RAD`], or after
-    /// [`MAX_CERTIFY_STEPS`] evaluations besides the probes. The probes find only
-    /// collisions that the certification would also end on, so they change the number of
-    /// evaluations, never the answer.
+    /// directions. The end `b` is looked at first (a colliding end is a definite and common
+    /// answer); then, for a long motion and where recent long motions were often blocked,
+    /// dyadic probes look for a colliding configuration before any bound is computed (much
+    /// cheaper than certifying toward it; on a free motion they are wasted); then `b` is
+    /// evaluated. What `b` leaves uncovered, `[0, 1 − δ_b]`, is a list of gaps, taken first
+    /// in, first out (so that a collision ahead is met early): each is evaluated at its
+    /// midpoint, where one evaluation covers twice what a step from the gap's edge covers,
+    /// and split into the parts that stay uncovered. The motion is invalid when an evaluated
+    /// configuration is invalid (a definite answer), when a certified half-width is shorter
+    /// than [`FLOOR_RAD`], or after [`MAX_CERTIFY_STEPS`] evaluations besides the probes.
+    /// The probes find only collisions that the certification would also end on, so they
+    /// change the number of evaluations, never the answer.
     ///
     /// Each distance (a piece's bounds, a piece and an obstacle, a self-collision pair) is
     /// certified on its own as well: one that the evaluation at `b` lets through the whole
     /// motion (a fraction of 1 or more), or that the evaluations at `b` and at the first
-    /// gap's midpoint together cover, stays clear over all of it, so the probes and the
-    /// later evaluations skip it (obstacles far from the motion's swept pieces are culled
-    /// after one evaluation).
+    /// gap's midpoint together cover, stays clear over all of it, so the later evaluations
+    /// skip it (obstacles far from the motion's swept pieces are culled after one
+    /// evaluation).
     pub fn certify_motion(&self, a: &Point<N>, b: &Point<N>) -> (bool, usize) {
         self.certify_motion_scaled(a, b, 1.0)
     }
@@ -209,15 +123,47 @@ impl<const N: usize> ArmSpace<N> {
         let at = |s: f64| a + dq * s;
         let mut steps = 1;
         self.chain.frames_into(b.as_slice(), &mut last.end);
-        // Where ends often collide, a colliding end is looked for first, before any bound is
-        // computed; the exact distances this needs are kept for the certification at `b`,
-        // which visits a superset. The answers are the same either way.
-        let look_first = last.look_first();
+        // A long motion is often blocked (RRT*'s neighbours, shortcuts, RRT-Connect among
+        // obstacles): where recent ones were, dyadic probes look for a colliding
+        // configuration before any bound is computed (below).
+        let probes = (len / PROBE_SPACING_RAD).ceil() as usize;
+        let long = probes >= 2;
+        let probing = long && last.probe();
+        // Where ends often collide, or before the probes (cheaper than one of them), a
+        // colliding end is looked for first; the exact distances this needs are kept for the
+        // certification at `b`, which visits a superset. The answers are the same either way.
+        let look_first = probing || last.look_first();
         let n = if look_first { self.gap_count } else { 0 };
         let known = filled(&mut per_gap.known, n, f64::NAN);
-        if look_first && self.collides_quick(&last.end.pieces, known) {
+        if look_first && self.collides_quick(&last.end, known) {
             last.end_was(true);
             return (false, steps);
+        }
+        // The probes: a colliding configuration is a definite answer.
+        let mut probed = 0;
+        if probing {
+            let levels = probes
+                .next_power_of_two()
+                .trailing_zeros()
+                .min(MAX_PROBE_LEVELS);
+            let pose = &mut *last.scratch;
+            for level in 1..=levels {
+                let n = 1u32 << level;
+                for i in (1..n).step_by(2) {
+                    (steps, probed) = (steps + 1, probed + 1);
+                    self.chain
+                        .frames_into(at(f64::from(i) / f64::from(n)).as_slice(), pose);
+                    if self
+                        .gaps_known(pose, |_| true, &mut Valid(self.margin), &mut [])
+                        .is_some()
+                    {
+                        // (The end's quick look found it free.)
+                        last.end_was(false);
+                        last.probed_was(true);
+                        return (false, steps);
+                    }
+                }
+            }
         }
         let pose_b = &*last.end;
         // Per distance, the fraction the evaluation at `b` allows (infinite: skipped there,
@@ -235,40 +181,17 @@ impl<const N: usize> ArmSpace<N> {
             known,
         ) else {
             last.end_was(true);
+            if long {
+                last.probed_was(true);
+            }
             return (false, steps);
         };
         last.end_was(false);
         if from_b >= 1.0 {
-            return (true, steps);
-        }
-        // A long motion is often blocked (RRT*'s neighbours, shortcuts): where recent ones
-        // were, look for a colliding configuration at dyadic points first, among the
-        // distances that may close. A colliding configuration is a definite answer.
-        let probes = (len / PROBE_SPACING_RAD).ceil() as usize;
-        let long = probes >= 2;
-        let mut probed = 0;
-        if long && last.probe() {
-            let levels = probes
-                .next_power_of_two()
-                .trailing_zeros()
-                .min(MAX_PROBE_LEVELS);
-            let pose = &mut *last.scratch;
-            for level in 1..=levels {
-                let n = 1u32 << level;
-                for i in (1..n).step_by(2) {
-                    (steps, probed) = (steps + 1, probed + 1);
-                    self.chain
-                        .frames_into(at(f64::from(i) / f64::from(n)).as_slice(), pose);
-                    let live = |id: usize| from_b_each[id] < 1.0;
-                    if self
-                        .gaps(&pose.pieces, live, |_| self.margin, |_, _, _| {})
-                        .is_some()
-                    {
-                        last.probed_was(true);
-                        return (false, steps);
-                    }
-                }
+            if long {
+                last.probed_was(false);
             }
+            return (true, steps);
         }
         let free = 'cover: {
             steps += 1;

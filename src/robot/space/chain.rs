@@ -1,12 +1,75 @@
 //! The collision checks' forward kinematics: [`Arm::frames_into`] in the same floating-point
 //! operations less those with an exact zero or one (a DH link's offsets lie along one or two
 //! axes, its twist leaves an axis alone, most capsules start at their body's origin), and
-//! with sine and cosine by [`sin_cos`] (at most an ulp or two from the library's; the
-//! certified comparisons' rounding margin is orders of magnitude wider).
+//! with sine and cosine by [`sine::sin_cos`] (at most an ulp or two from the library's; the
+//! certified comparisons' rounding margin is orders of magnitude wider). A chain whose joints
+//! all turn about parallel axes (a planar arm: no base or joint-origin rotation, every axis
+//! the joint frame's z) keeps its rotation as one cosine and sine, in the same operations
+//! on the entries that are not exact zeros or ones (the same values, up to the sign of a
+//! zero).
 
 use nalgebra::Matrix3;
 
-use crate::robot::{Arm, Capsule, JointKind, Piece, Pose, V3};
+use crate::robot::{Arm, Capsule, JointKind, MAX_CAPSULES, MAX_JOINTS, Piece, V3};
+use sine::{Quick, SinCos};
+
+/// A configuration's joint frames and capsule pieces as [`Chain::frames_into`] writes them
+/// (fixed arrays: no growth checks).
+#[derive(Debug, Clone)]
+pub(super) struct Frames {
+    origins: [V3; MAX_JOINTS],
+    axes: [V3; MAX_JOINTS],
+    pieces: [Piece; MAX_CAPSULES],
+    /// Each piece's midpoint and half-length.
+    mids: [(V3, f64); MAX_CAPSULES],
+    joints: usize,
+    count: usize,
+}
+
+impl Default for Frames {
+    fn default() -> Self {
+        let zero = Piece {
+            a: V3::zeros(),
+            b: V3::zeros(),
+            radius: 0.0,
+            body: 0,
+        };
+        Frames {
+            origins: [V3::zeros(); MAX_JOINTS],
+            axes: [V3::zeros(); MAX_JOINTS],
+            pieces: [zero; MAX_CAPSULES],
+            mids: [(V3::zeros(), 0.0); MAX_CAPSULES],
+            joints: 0,
+            count: 0,
+        }
+    }
+}
+
+impl Frames {
+    /// A point on each joint's axis (its frame's origin), in the workspace.
+    #[inline]
+    pub(super) fn origins(&self) -> &[V3] {
+        &self.origins[..self.joints]
+    }
+
+    /// Each joint's unit axis in the workspace.
+    #[inline]
+    pub(super) fn axes(&self) -> &[V3] {
+        &self.axes[..self.joints]
+    }
+
+    /// The capsule pieces, body by body.
+    #[inline]
+    pub(super) fn pieces(&self) -> &[Piece] {
+        &self.pieces[..self.count]
+    }
+
+    /// Each piece's midpoint and half-length.
+    #[inline]
+    pub(super) fn mids(&self) -> &[(V3, f64)] {
+        &self.mids[..self.count]
+    }
+}
 
 /// `r · x` with the terms of `x`'s exact zeros left out, the rest added in nalgebra's order
 /// (column 0, 1, 2): the same value as the full product (a skipped term is a signed zero).
@@ -63,12 +126,15 @@ pub(super) struct Chain {
     base_offset: V3,
     base_capsules: Vec<Capsule>,
     links: Vec<Link>,
+    /// Whether every joint turns about its frame's z axis with no base or joint-origin
+    /// rotation (module docs).
+    planar: bool,
 }
 
 impl Chain {
     /// The chain of `arm`.
     pub(super) fn new(arm: &Arm) -> Self {
-        let links = arm
+        let links: Vec<Link> = arm
             .joints
             .iter()
             .zip(&arm.bodies[1..])
@@ -96,29 +162,59 @@ impl Chain {
                 }
             })
             .collect();
+        let base_rotation = *arm.base.rotation.matrix();
+        let planar = base_rotation == Matrix3::identity()
+            && links
+                .iter()
+                .all(|l| l.rotation.is_none() && matches!(l.motion, Motion::Turn { axis: 2, .. }));
         Chain {
-            base_rotation: *arm.base.rotation.matrix(),
+            base_rotation,
             base_offset: arm.base.translation.vector,
             base_capsules: arm.bodies[0].capsules.clone(),
             links,
+            planar,
         }
     }
 
-    /// The joint frames and capsule pieces at `q` into `pose` (its tool frame left alone),
-    /// as [`Arm::frames_into`].
-    pub(super) fn frames_into(&self, q: &[f64], pose: &mut Pose) {
-        self.frames_with(q, pose, sin_cos);
+    /// The joint frames and capsule pieces at `q` into `out`, as [`Arm::frames_into`].
+    pub(super) fn frames_into(&self, q: &[f64], out: &mut Frames) {
+        if self.planar {
+            self.planar_with::<Quick>(q, out);
+        } else {
+            self.frames_with::<Quick>(q, out);
+        }
     }
 
-    /// [`Chain::frames_into`] with sine and cosine by `sc`.
-    #[inline]
-    fn frames_with(&self, q: &[f64], pose: &mut Pose, sc: impl Fn(f64) -> (f64, f64)) {
-        pose.origins.clear();
-        pose.axes.clear();
-        pose.pieces.clear();
+    /// [`Chain::frames_into`] of a planar chain, with sine and cosine by `S`: the rotation
+    /// `[[c, −s, 0], [s, c, 0], [0, 0, 1]]` as `(c, s)`.
+    #[inline(always)]
+    fn planar_with<S: SinCos>(&self, q: &[f64], out: &mut Frames) {
+        let (mut c, mut s) = (1.0, 0.0);
+        let mut p = self.base_offset;
+        let mut count = place_planar(&self.base_capsules, 0, c, s, &p, out, 0);
+        for (k, (link, qk)) in self.links.iter().zip(q).enumerate() {
+            p += rotate_planar(c, s, &link.offset);
+            // (Every motion of a planar chain is a turn.)
+            let sign = match link.motion {
+                Motion::Turn { sign, .. } => sign,
+                _ => 1.0,
+            };
+            out.origins[k] = p;
+            out.axes[k] = V3::new(0.0, 0.0, sign);
+            let (sn, cs) = S::sin_cos(*qk * sign);
+            (c, s) = (c * cs - s * sn, s * cs + c * sn);
+            count = place_planar(&link.capsules, k + 1, c, s, &p, out, count);
+        }
+        out.joints = self.links.len().min(q.len());
+        out.count = count;
+    }
+
+    /// [`Chain::frames_into`] of any chain, with sine and cosine by `S`.
+    #[inline(always)]
+    fn frames_with<S: SinCos>(&self, q: &[f64], out: &mut Frames) {
         let mut r = self.base_rotation;
         let mut p = self.base_offset;
-        place(&self.base_capsules, 0, &r, &p, pose);
+        let mut count = place(&self.base_capsules, 0, &r, &p, out, 0);
         for (k, (link, qk)) in self.links.iter().zip(q).enumerate() {
             p += rotate(&r, &link.offset);
             if let Some(rot) = &link.rotation {
@@ -128,17 +224,17 @@ impl Chain {
                 Motion::Turn { axis, sign, .. } => r.column(axis) * sign,
                 _ => rotate(&r, &link.axis),
             };
-            pose.origins.push(p);
-            pose.axes.push(axis);
+            out.origins[k] = p;
+            out.axes[k] = axis;
             match link.motion {
                 Motion::Turn { sign, i, j, .. } => {
-                    let (s, c) = sc(*qk * sign);
+                    let (s, c) = S::sin_cos(*qk * sign);
                     let (x, y) = (r.column(i).into_owned(), r.column(j).into_owned());
                     r.set_column(i, &(x * c + y * s));
                     r.set_column(j, &(y * c - x * s));
                 }
                 Motion::TurnAbout(u) => {
-                    let (s, c) = sc(*qk);
+                    let (s, c) = S::sin_cos(*qk);
                     let rot = Matrix3::identity() * c
                         + u.cross_matrix() * s
                         + u * u.transpose() * (1.0 - c);
@@ -146,14 +242,24 @@ impl Chain {
                 }
                 Motion::Slide => p += axis * *qk,
             }
-            place(&link.capsules, k + 1, &r, &p, pose);
+            count = place(&link.capsules, k + 1, &r, &p, out, count);
         }
+        out.joints = self.links.len().min(q.len());
+        out.count = count;
     }
 }
 
-/// The capsules of body `body`, whose frame is `(r, p)`, into `pose`.
-#[inline]
-fn place(capsules: &[Capsule], body: usize, r: &Matrix3<f64>, p: &V3, pose: &mut Pose) {
+/// The capsules of body `body`, whose frame is `(r, p)`, into `out` from piece `count` on;
+/// returns the count after them.
+#[inline(always)]
+fn place(
+    capsules: &[Capsule],
+    body: usize,
+    r: &Matrix3<f64>,
+    p: &V3,
+    out: &mut Frames,
+    count: usize,
+) -> usize {
     let at = |x: &V3| {
         if *x == V3::zeros() {
             *p
@@ -161,79 +267,69 @@ fn place(capsules: &[Capsule], body: usize, r: &Matrix3<f64>, p: &V3, pose: &mut
             rotate(r, x) + p
         }
     };
-    for c in capsules {
-        pose.pieces.push(Piece {
-            a: at(&c.a),
-            b: at(&c.b),
+    put(capsules, body, at, out, count)
+}
+
+/// [`place`] in a planar chain's frame `(c, s, p)`.
+#[inline(always)]
+fn place_planar(
+    capsules: &[Capsule],
+    body: usize,
+    c: f64,
+    s: f64,
+    p: &V3,
+    out: &mut Frames,
+    count: usize,
+) -> usize {
+    let at = |x: &V3| {
+        if *x == V3::zeros() {
+            *p
+        } else {
+            rotate_planar(c, s, x) + p
+        }
+    };
+    put(capsules, body, at, out, count)
+}
+
+/// The capsules of body `body`, their end points placed by `at`, into `out` from piece
+/// `count` on (with their midpoints and half-lengths); returns the count after them.
+#[inline(always)]
+fn put(
+    capsules: &[Capsule],
+    body: usize,
+    at: impl Fn(&V3) -> V3,
+    out: &mut Frames,
+    count: usize,
+) -> usize {
+    let slots = out.pieces[count..].iter_mut().zip(&mut out.mids[count..]);
+    for ((slot, mid), c) in slots.zip(capsules) {
+        let (a, b) = (at(&c.a), at(&c.b));
+        *slot = Piece {
+            a,
+            b,
             radius: c.radius,
             body,
-        });
+        };
+        *mid = ((a + b) * 0.5, 0.5 * (b - a).norm());
     }
+    count + capsules.len()
 }
 
-/// `(sin x, cos x)`, within about an ulp of the correctly rounded values: Cody–Waite
-/// reduction by π/2 and musl's (fdlibm's) kernels on `[−π/4, π/4]`; the library's
-/// `sin_cos` beyond `|x| ≥ 2^19·π/2` (far beyond any joint limit) and for NaN or infinity.
-// fdlibm's constants as published.
-#[allow(clippy::excessive_precision)]
+/// [`rotate`] by `[[c, −s, 0], [s, c, 0], [0, 0, 1]]`: the same operations on the entries
+/// that are not exact zeros or ones, so the same values up to the sign of a zero (column
+/// by column: `x₀·(c, s)`, then `+ x₁·(−s, c)`, then `+ x₂` on z).
 #[inline(always)]
-pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
-    const PIO2_1: f64 = 1.570_796_326_734_125_614_17; // the first 33 bits of π/2
-    const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11; // π/2 − PIO2_1
-    const TO_INT: f64 = 1.5 / f64::EPSILON;
-    if x.is_nan() || x.abs() >= 823_550.0 {
-        return x.sin_cos();
-    }
-    // n = round(x / (π/2)); n·PIO2_1 is exact (n has at most 20 bits).
-    let n = (x * INV_PIO2 + TO_INT) - TO_INT;
-    let r = x - n * PIO2_1;
-    let w = n * PIO2_1T;
-    let y0 = r - w;
-    let y1 = (r - y0) - w;
-    let (s, c) = (kernel_sin(y0, y1), kernel_cos(y0, y1));
-    match (n as i64) & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+fn rotate_planar(c: f64, s: f64, x: &V3) -> V3 {
+    let (x0, x1) = (x[0], x[1]);
+    let (u, v) = match (x0 != 0.0, x1 != 0.0) {
+        (true, true) => (c * x0 - s * x1, s * x0 + c * x1),
+        (true, false) => (c * x0, s * x0),
+        (false, true) => (-s * x1, c * x1),
+        (false, false) => (0.0, 0.0),
+    };
+    V3::new(u, v, x[2])
 }
 
-/// musl's `__sin(x, y, 1)`: `sin(x + y)` for `|x| ≤ π/4`, `|y|` below half an ulp of `x`.
-#[allow(clippy::excessive_precision)]
-#[inline]
-fn kernel_sin(x: f64, y: f64) -> f64 {
-    const S1: f64 = -1.666_666_666_666_663_243_48e-1;
-    const S2: f64 = 8.333_333_333_322_489_461_24e-3;
-    const S3: f64 = -1.984_126_982_985_794_931_34e-4;
-    const S4: f64 = 2.755_731_370_707_006_767_89e-6;
-    const S5: f64 = -2.505_076_025_340_686_341_95e-8;
-    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
-    let z = x * x;
-    let w = z * z;
-    let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-    let v = z * x;
-    x - ((z * (0.5 * y - v * r) - y) - v * S1)
-}
-
-/// musl's `__cos(x, y)`: `cos(x + y)` for `|x| ≤ π/4`, `|y|` below half an ulp of `x`.
-#[allow(clippy::excessive_precision)]
-#[inline]
-fn kernel_cos(x: f64, y: f64) -> f64 {
-    const C1: f64 = 4.166_666_666_666_660_190_37e-2;
-    const C2: f64 = -1.388_888_888_887_410_957_49e-3;
-    const C3: f64 = 2.480_158_728_947_672_941_78e-5;
-    const C4: f64 = -2.755_731_435_139_066_330_35e-7;
-    const C5: f64 = 2.087_572_321_298_174_827_90e-9;
-    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
-    let z = x * x;
-    let w = z * z;
-    let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
-    let hz = 0.5 * z;
-    let w = 1.0 - hz;
-    w + (((1.0 - w) - hz) + (z * r - x * y))
-}
-
+mod sine;
 #[cfg(test)]
 mod tests;

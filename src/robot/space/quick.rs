@@ -3,27 +3,23 @@
 //! and finding that first spares the movement bounds. It decides nothing on its own: what it
 //! does not find, the certification's own complete check finds.
 
-use super::{ArmSpace, exact};
+use super::ArmSpace;
+use super::chain::Frames;
+use super::gaps::exact;
 use crate::geometry::Obstacle;
+use crate::robot::V3;
 use crate::robot::capsule::segment_segment_distance;
-use crate::robot::{MAX_CAPSULES, Piece, V3};
-use smallvec::SmallVec;
 
 impl<const N: usize> ArmSpace<N> {
-    /// Whether `pieces` surely collide: a piece outside the bounds, or an exact distance
-    /// ([`ArmSpace::gaps`]' numbering and values, radii subtracted) of zero or less (or
+    /// Whether the pieces of `pose` surely collide: a piece outside the bounds, or an exact distance
+    /// ([`ArmSpace::gaps_known`]' numbering and values, radii subtracted) of zero or less (or
     /// NaN). Exact distances are taken only where a piece's bounding ball (and for a box,
     /// its bounding box) comes within the rounding margin of an obstacle or of the other
     /// piece's ball (compared squared, which may round either way: a collision it misses is
     /// still found later), and kept in `known` for [`ArmSpace::gaps_known`].
-    pub(super) fn collides_quick(&self, pieces: &[Piece], known: &mut [f64]) -> bool {
+    pub(super) fn collides_quick(&self, pose: &Frames, known: &mut [f64]) -> bool {
+        let (pieces, mids) = (pose.pieces(), pose.mids());
         let (np, no, m) = (pieces.len(), self.inflated.len(), self.margin);
-        let mut mids: SmallVec<[(V3, f64); MAX_CAPSULES]> = SmallVec::new();
-        mids.extend(
-            pieces
-                .iter()
-                .map(|p| ((p.a + p.b) * 0.5, 0.5 * (p.b - p.a).norm())),
-        );
         for (i, p) in pieces.iter().enumerate() {
             let r = p.radius;
             if self.bounds_slack(p).is_none() {

@@ -3,6 +3,8 @@
 
 use crate::geometry::Point;
 use crate::robot::space::ArmSpace;
+use crate::robot::space::chain::Frames;
+use crate::robot::space::gaps::Look;
 use crate::robot::{MAX_JOINTS, Piece, V3};
 
 /// The parts of a motion's movement bounds that do not depend on where along it they are
@@ -123,5 +125,142 @@ impl<const N: usize> ArmSpace<N> {
             }
         }
         out
+    }
+}
+
+/// The largest `δ` with `δ·p + δ²·q/2 <= d − m`.
+#[inline(always)]
+fn solve(d: f64, p: f64, q: f64, m: f64) -> f64 {
+    let room = d - m;
+    if room <= 0.0 {
+        return 0.0;
+    }
+    if q > 0.0 {
+        2.0 * room / (p + (p * p + 2.0 * q * room).sqrt())
+    } else if p > 0.0 {
+        room / p
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The movement rates of one piece's distances (or of one pair's) in
+/// [`ArmSpace::safe_fraction`].
+pub(super) struct Rates {
+    /// The first bound's linear and quadratic rates.
+    p: f64,
+    q: f64,
+    /// The moving piece and the body it moves relative to (`None`: it does not move).
+    moving: Option<(usize, usize)>,
+    /// The second bound's linear rate (NaN: not computed yet).
+    axial: f64,
+}
+
+/// [`ArmSpace::safe_fraction`] as a [`Look`] at a configuration's distances: each visited
+/// distance's fraction is told to `seen` (times `scale`) and the smallest kept in `frac`.
+pub(super) struct Fraction<'a, const N: usize, S> {
+    space: &'a ArmSpace<N>,
+    pieces: &'a [Piece],
+    o: &'a [V3],
+    z: &'a [V3],
+    dq: &'a Point<N>,
+    growth: &'a Growth<N>,
+    twists: Twists,
+    need: f64,
+    scale: f64,
+    seen: S,
+    /// The smallest fraction visited so far.
+    pub(super) frac: f64,
+}
+
+impl<'a, const N: usize, S: FnMut(usize, f64)> Fraction<'a, N, S> {
+    /// The look from `pose` along `dq` for a fraction `need`.
+    #[inline(always)]
+    pub(super) fn new(
+        space: &'a ArmSpace<N>,
+        pose: &'a Frames,
+        (dq, growth): (&'a Point<N>, &'a Growth<N>),
+        need: f64,
+        scale: f64,
+        seen: S,
+    ) -> Self {
+        let (o, z) = (pose.origins(), pose.axes());
+        Fraction {
+            space,
+            pieces: pose.pieces(),
+            o,
+            z,
+            dq,
+            growth,
+            twists: Twists::new(o, z, dq, &space.revolute),
+            need,
+            scale,
+            seen,
+            frac: f64::INFINITY,
+        }
+    }
+
+    /// The widest distance that still matters to rates `r`: a wider one lets the rest of
+    /// the motion (`need`) through, so its exact value cannot lower the step below `need`.
+    #[inline(always)]
+    fn enough(&self, r: &Rates) -> f64 {
+        let need = self.need;
+        need * r.p + 0.5 * need * need * r.q + self.space.margin
+    }
+}
+
+impl<const N: usize, S: FnMut(usize, f64)> Look for Fraction<'_, N, S> {
+    type Part = Rates;
+
+    #[inline(always)]
+    fn piece(&mut self, i: usize) -> (Rates, f64) {
+        let p = &self.pieces[i];
+        let r = if p.body > 0 {
+            Rates {
+                p: self.twists.speed(0, p),
+                q: self.growth.acc[0][p.body - 1],
+                moving: Some((i, 0)),
+                axial: f64::NAN,
+            }
+        } else {
+            Rates {
+                p: 0.0,
+                q: 0.0,
+                moving: None,
+                axial: f64::NAN,
+            }
+        };
+        let e = self.enough(&r);
+        (r, e)
+    }
+
+    #[inline(always)]
+    fn pair(&mut self, i: usize, j: usize) -> (Rates, f64) {
+        let (lo, p) = (self.pieces[i].body, &self.pieces[j]);
+        let r = Rates {
+            p: self.twists.speed(lo, p),
+            q: self.growth.acc[lo][p.body - 1],
+            moving: Some((j, lo)),
+            axial: f64::NAN,
+        };
+        let e = self.enough(&r);
+        (r, e)
+    }
+
+    #[inline(always)]
+    fn visit(&mut self, r: &mut Rates, id: usize, d: f64) {
+        let m = self.space.margin;
+        let mut f = solve(d, r.p, r.q, m);
+        if f < self.need
+            && let Some((j, lo)) = r.moving
+        {
+            let piece = &self.pieces[j];
+            if r.axial.is_nan() {
+                r.axial = self.space.axis_speed(self.o, self.z, self.dq, lo, piece);
+            }
+            f = f.max(solve(d, r.axial, self.growth.quad[lo][piece.body - 1], m));
+        }
+        (self.seen)(id, f * self.scale);
+        self.frac = self.frac.min(f);
     }
 }

@@ -6,12 +6,12 @@
 
 use std::cell::RefCell;
 
-use crate::robot::Pose;
+use crate::robot::space::chain::Frames;
 
-/// Per-distance values of one motion ([`ArmSpace::gaps`]' numbering), kept between
+/// Per-distance values of one motion ([`ArmSpace::gaps_known`]' numbering), kept between
 /// motions so that only as many as a space has distances are written each time.
 ///
-/// [`ArmSpace::gaps`]: crate::robot::ArmSpace
+/// [`ArmSpace::gaps_known`]: crate::robot::ArmSpace
 #[derive(Default)]
 pub(in crate::robot::space) struct PerGap {
     /// The exact distances at the end, where its quick look computed them.
@@ -25,9 +25,9 @@ pub(in crate::robot::space) struct PerGap {
 /// The pose buffers, the per-distance buffers and the moving averages.
 pub(in crate::robot::space) struct LastEnd {
     /// The motion's end.
-    pub(super) end: Box<Pose>,
+    pub(super) end: Box<Frames>,
     /// The probes' and the later evaluations' pose.
-    pub(super) scratch: Box<Pose>,
+    pub(super) scratch: Box<Frames>,
     /// The per-distance buffers.
     pub(super) per_gap: PerGap,
     /// How often the recent motions' ends collided (a moving average, weight
@@ -35,7 +35,7 @@ pub(in crate::robot::space) struct LastEnd {
     /// collision alone ([`LastEnd::look_first`]).
     end_collides: f64,
     /// How often the recent motions that reached the probes ([`ArmSpace::certify_motion`]:
-    /// long, and not certified from their end alone) were blocked (a moving average, weight
+    /// long, and their end not found colliding) were blocked (a moving average, weight
     /// [`RATE_WEIGHT`]): it decides whether the next such motion is probed
     /// ([`LastEnd::probe`]). The answer is the same either way, so it does not depend on
     /// whether the probes were made.
@@ -52,8 +52,9 @@ const RATE_WEIGHT: f64 = 1.0 / 16.0;
 const LOOK_FIRST_RATE: f64 = 0.2;
 /// The share of blocked motions among those that reached the probes above which a motion
 /// is probed: on a free motion the probes are wasted evaluations, on a blocked one they
-/// spare the certification toward its collision (measured by instructions per plan on the
-/// arm bench scenes: 0.15 and 0.5 did no better).
+/// spare the evaluation at its end and the certification toward its collision (measured by
+/// instructions per plan on the arm bench scenes, with the probes after that evaluation:
+/// 0.15 and 0.5 did no better).
 const PROBE_RATE: f64 = 0.3;
 
 impl LastEnd {

@@ -1,11 +1,22 @@
+use super::sine::{kernel_cos, kernel_sin, sin_cos};
 use super::*;
 use crate::robot::dh::tests::ur5;
-use crate::robot::{Body, Iso, Joint};
+use crate::robot::{Body, DhJoint, Iso, Joint, Pose};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// The largest difference between two poses' frames and pieces.
-fn apart(a: &Pose, b: &Pose) -> f64 {
+/// The library's sine and cosine.
+struct Library;
+
+impl SinCos for Library {
+    fn sin_cos(x: f64) -> (f64, f64) {
+        x.sin_cos()
+    }
+}
+
+/// The largest difference between a pose's frames and pieces and the chain's (and whether
+/// the pieces belong to the same bodies).
+fn apart(a: &Pose, b: &Frames) -> f64 {
     let v = |x: &[V3], y: &[V3]| {
         assert_eq!(x.len(), y.len());
         x.iter()
@@ -13,11 +24,33 @@ fn apart(a: &Pose, b: &Pose) -> f64 {
             .map(|(p, q)| (p - q).amax())
             .fold(0.0, f64::max)
     };
-    assert_eq!(a.pieces.len(), b.pieces.len());
-    let ends = |p: &Pose| p.pieces.iter().flat_map(|c| [c.a, c.b]).collect::<Vec<_>>();
-    v(&a.origins, &b.origins)
-        .max(v(&a.axes, &b.axes))
-        .max(v(&ends(a), &ends(b)))
+    assert_eq!(a.pieces.len(), b.pieces().len());
+    let bodies = |p: &[Piece]| p.iter().map(|c| (c.body, c.radius)).collect::<Vec<_>>();
+    assert_eq!(bodies(&a.pieces), bodies(b.pieces()));
+    let ends = |p: &[Piece]| p.iter().flat_map(|c| [c.a, c.b]).collect::<Vec<_>>();
+    v(&a.origins, b.origins())
+        .max(v(&a.axes, b.axes()))
+        .max(v(&ends(&a.pieces), &ends(b.pieces())))
+}
+
+/// A planar DH arm (all axes parallel) with a base off the origin, one joint offset along
+/// z and a link of length 0.
+fn planar() -> Arm {
+    let joint = |a: f64, d: f64| DhJoint {
+        a,
+        alpha: 0.0,
+        d,
+        offset: 0.0,
+        min: -3.0,
+        max: 3.0,
+    };
+    let joints = [
+        joint(60.0, 0.0),
+        joint(0.0, 5.0),
+        joint(50.0, 0.0),
+        joint(40.0, 0.0),
+    ];
+    Arm::dh(V3::new(3.0, -7.0, 1.5), 5.0, &joints)
 }
 
 /// An arm with what a DH table never has: a rotated base, a general axis, a prismatic
@@ -75,16 +108,24 @@ fn odd() -> Arm {
 #[test]
 fn the_chain_is_the_arm_s_forward_kinematics_to_the_bit_with_the_same_sine() {
     let mut rng = ChaCha8Rng::seed_from_u64(3);
-    for arm in [ur5(), odd()] {
+    for (arm, planar) in [(ur5(), false), (odd(), false), (planar(), true)] {
         let chain = Chain::new(&arm);
-        let (mut want, mut got, mut fast) = (Pose::default(), Pose::default(), Pose::default());
+        assert_eq!(chain.planar, planar);
+        let mut want = Pose::default();
+        let (mut got, mut fast, mut flat) =
+            (Frames::default(), Frames::default(), Frames::default());
         for _ in 0..300 {
             let q: Vec<f64> = (0..arm.dof())
                 .map(|_| rng.random_range(-3.0..3.0))
                 .collect();
             arm.frames_into(&q, &mut want);
-            chain.frames_with(&q, &mut got, f64::sin_cos);
+            chain.frames_with::<Library>(&q, &mut got);
             assert_eq!(apart(&want, &got), 0.0, "{q:?}");
+            if planar {
+                // The planar chain's cosine and sine: the same values.
+                chain.planar_with::<Library>(&q, &mut flat);
+                assert_eq!(apart(&want, &flat), 0.0, "{q:?}");
+            }
             // With the quick sine: within rounding of the library's.
             chain.frames_into(&q, &mut fast);
             assert!(apart(&want, &fast) < 1e-12, "{}", apart(&want, &fast));
@@ -94,9 +135,17 @@ fn the_chain_is_the_arm_s_forward_kinematics_to_the_bit_with_the_same_sine() {
         other.joints[1].origin.translation.vector.x += 1e-9;
         let q = vec![0.5; arm.dof()];
         arm.frames_into(&q, &mut want);
-        Chain::new(&other).frames_with(&q, &mut got, f64::sin_cos);
+        Chain::new(&other).frames_with::<Library>(&q, &mut got);
         assert!(apart(&want, &got) > 0.0);
+        if planar {
+            Chain::new(&other).planar_with::<Library>(&q, &mut flat);
+            assert!(apart(&want, &flat) > 0.0);
+        }
     }
+    // Control: an arm whose joints are not all parallel is not planar.
+    let mut tilted = planar();
+    tilted.joints[2].origin.rotation = nalgebra::Rotation3::from_euler_angles(0.1, 0.0, 0.0);
+    assert!(!Chain::new(&tilted).planar);
 }
 
 #[test]

@@ -1,0 +1,171 @@
+//! The distances that validity and certification are made of, visited one by one
+//! ([`ArmSpace::gaps_known`]) for a caller that says which of them matter ([`Look`]).
+
+use super::chain::Frames;
+use super::{ArmSpace, Collision};
+use crate::geometry::Obstacle;
+use crate::robot::V3;
+use crate::robot::capsule::segment_segment_distance;
+
+/// What a caller of [`ArmSpace::gaps_known`] wants of a configuration's distances.
+pub(super) trait Look {
+    /// What the visits of one piece's distances (or of one pair's) share.
+    type Part;
+    /// Piece `i`'s part and the widest of its distances that matters (wider ones are not
+    /// visited; it must include the rounding margin); asked once, when one of the piece's
+    /// distances is first looked at.
+    fn piece(&mut self, i: usize) -> (Self::Part, f64);
+    /// The same for the self-collision pair of pieces `i < j`.
+    fn pair(&mut self, i: usize, j: usize) -> (Self::Part, f64);
+    /// Distance number `id` of that part, `d`, no wider than its widest.
+    fn visit(&mut self, part: &mut Self::Part, id: usize, d: f64);
+}
+
+/// Only whether the configuration is valid: every distance above the rounding margin will
+/// do, none is visited.
+pub(super) struct Valid(pub(super) f64);
+
+impl Look for Valid {
+    type Part = ();
+
+    #[inline(always)]
+    fn piece(&mut self, _: usize) -> ((), f64) {
+        ((), self.0)
+    }
+
+    #[inline(always)]
+    fn pair(&mut self, _: usize, _: usize) -> ((), f64) {
+        ((), self.0)
+    }
+
+    #[inline(always)]
+    fn visit(&mut self, _: &mut (), _: usize, _: f64) {}
+}
+
+impl<const N: usize> ArmSpace<N> {
+    /// Visits every distance of the configuration `pose` that `live` takes (by its number:
+    /// piece `i`'s bounds are `i`, its distance to inflated obstacle `k` is `P + i·K + k` for
+    /// `P` pieces and `K` obstacles, self-collision pair `n` is `P·(1 + K) + n`;
+    /// [`ArmSpace::gap_count`] in all): each piece's slack to the bounds (per checked axis
+    /// and end point) and distance to each inflated obstacle, then the distance of each
+    /// self-collision pair (radii subtracted). Stops at the first that makes the
+    /// configuration invalid (a negative slack, a distance of zero or less) and says why.
+    ///
+    /// A distance wider than what `look` says matters is not visited; most are skipped
+    /// before their exact value is computed, as their cheap lower bound (the distance from
+    /// the piece's midpoint less its half-length; 1-Lipschitz, so never above the exact
+    /// distance) already exceeds it. A piece's bounds are visited once, with its smallest
+    /// slack.
+    ///
+    /// The exact distances at this pose are kept in `known` (by number; NaN: not computed
+    /// yet) when that holds [`ArmSpace::gap_count`] entries: a distance computed earlier
+    /// ([`ArmSpace::collides_quick`]) is taken from there, one computed now is put there. The
+    /// same comparisons of the same values decide what is visited, so the visits are the
+    /// same.
+    #[inline(always)]
+    pub(super) fn gaps_known<L: Look>(
+        &self,
+        pose: &Frames,
+        live: impl Fn(usize) -> bool,
+        look: &mut L,
+        known: &mut [f64],
+    ) -> Option<Collision> {
+        let (pieces, mids) = (pose.pieces(), pose.mids());
+        let (np, no) = (pieces.len(), self.inflated.len());
+        for (i, (p, &(mid, half))) in pieces.iter().zip(mids).enumerate() {
+            let r = p.radius;
+            // What matters of piece `i`'s distances, asked when first needed.
+            let mut part: Option<(L::Part, f64)> = None;
+            if live(i) {
+                let Some(least) = self.bounds_slack(p) else {
+                    return Some(Collision::Bounds { link: p.body });
+                };
+                let (part, e) = part.get_or_insert_with(|| look.piece(i));
+                if least <= *e {
+                    look.visit(part, i, least);
+                }
+            }
+            for (k, o) in self.inflated.iter().enumerate() {
+                let id = np + i * no + k;
+                if !live(id) {
+                    continue;
+                }
+                let (part, e) = part.get_or_insert_with(|| look.piece(i));
+                let e = *e;
+                // The midpoint's distance less the half-length, and a box's distance to the
+                // segment's bounding box: never above the exact distance (compared squared
+                // for boxes and balls).
+                let reach = e + half + r;
+                let far = match o {
+                    Obstacle::Box { min, max } => {
+                        let zero = V3::zeros();
+                        let ball = (min - mid).sup(&(mid - max)).sup(&zero);
+                        ball.norm_squared() > reach * reach || {
+                            let (lo, hi) = (p.a.inf(&p.b), p.a.sup(&p.b));
+                            let gap = (min - hi).sup(&(lo - max)).sup(&zero);
+                            gap.norm_squared() > (e + r) * (e + r)
+                        }
+                    }
+                    Obstacle::Ball { center, radius } => {
+                        (mid - center).norm_squared() > (reach + radius) * (reach + radius)
+                    }
+                    _ => o.distance(&mid) > reach,
+                };
+                if far {
+                    continue;
+                }
+                let d = exact(known, id, || o.segment_distance(&p.a, &p.b) - r);
+                if d <= 0.0 || d.is_nan() {
+                    return Some(Collision::Obstacle {
+                        link: p.body,
+                        obstacle: k,
+                    });
+                }
+                if d <= e {
+                    look.visit(part, id, d);
+                }
+            }
+        }
+        for (n, &(i, j)) in self.self_pairs.iter().enumerate() {
+            let id = np * (1 + no) + n;
+            if !live(id) {
+                continue;
+            }
+            let (p, o) = (&pieces[i], &pieces[j]);
+            let ((ci, hi), (cj, hj)) = (mids[i], mids[j]);
+            let r = p.radius + o.radius;
+            let (mut part, e) = look.pair(i, j);
+            let reach = e + hi + hj + r;
+            if (ci - cj).norm_squared() > reach * reach {
+                continue;
+            }
+            let d = exact(known, id, || {
+                segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - r
+            });
+            if d <= 0.0 || d.is_nan() {
+                return Some(Collision::SelfCollision {
+                    link: p.body,
+                    other: o.body,
+                });
+            }
+            if d <= e {
+                look.visit(&mut part, id, d);
+            }
+        }
+        None
+    }
+}
+
+/// Distance number `id`: from `known` when it holds it (not NaN), else `d()`, kept there
+/// when `known` has room for it.
+#[inline(always)]
+pub(super) fn exact(known: &mut [f64], id: usize, d: impl FnOnce() -> f64) -> f64 {
+    match known.get_mut(id) {
+        Some(k) if !k.is_nan() => *k,
+        Some(k) => {
+            *k = d();
+            *k
+        }
+        None => d(),
+    }
+}
