@@ -134,6 +134,25 @@ fn a_urdf_of_every_joint_and_shape_loads_and_plans() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
+    // The report lists the approximated links with their volumes: the upper arm's cylinder
+    // (r 0.03, 0.3 long: 0.848 L) in an enclosing capsule, at most the 0.961 L of the one of
+    // the same radius over the same length.
+    let results = out.join("results.json");
+    let report = planfig(&["report", "--results", s(&results), "--formats", "svg"]);
+    assert!(
+        report.status.success(),
+        "{}",
+        String::from_utf8_lossy(&report.stderr)
+    );
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains("3 collision shape(s)"),
+        "no robot model table"
+    );
+    let row = "<tr><td><code>upper</code></td><td>collision[0] cylinder</td><td>0.85</td><td>";
+    let at = html.find(row).expect("no upper-arm row") + row.len();
+    let capsule: f64 = html[at..].split('<').next().unwrap().parse().unwrap();
+    assert!((0.848..=0.962).contains(&capsule), "capsule {capsule} L");
 }
 
 #[test]

@@ -205,6 +205,9 @@ fn scenes(out: &mut String, d: &ReportData) {
                 sc.straight_line(),
                 escape(sc.path_units())
             );
+            if let Some(model) = sc.robot.as_ref().and_then(|r| r.model.as_ref()) {
+                super::html_robot::approximations(out, model);
+            }
         }
         // One image per figure: PNG when both formats were drawn.
         let mut figs: Vec<&FigureFile> = Vec::new();

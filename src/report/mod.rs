@@ -14,6 +14,7 @@ pub mod findings;
 pub mod format;
 pub mod html;
 pub mod html_findings;
+pub mod html_robot;
 pub mod html_tables;
 pub mod joints;
 pub mod latex;
