@@ -8,7 +8,8 @@ use nalgebra::{Rotation3, Translation3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::{ArmSpace, Twists};
+use super::ArmSpace;
+use super::bounds::Twists;
 use crate::geometry::Point;
 use crate::robot::{Arm, Body, Capsule, Iso, Joint, JointKind, V3};
 
