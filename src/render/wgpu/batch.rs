@@ -23,7 +23,7 @@ pub enum DrawKind {
     /// [`ShapeInstance`]s.
     Shapes,
     /// [`MeshInstance`]s with the unit sphere mesh of this level of detail
-    /// (index into [`super::mesh::SPHERE_LODS`]).
+    /// (index into [`super::mesh::MESH_LODS`]).
     Spheres(usize),
     /// [`MeshInstance`]s with the unit cube mesh.
     Cuboids,
@@ -36,7 +36,7 @@ pub enum DrawKind {
         count: u32,
     },
     /// [`CapsuleInstance`]s with the unit capsule mesh of this level of detail (index into
-    /// [`super::mesh::CAPSULE_LODS`]), opaque (depth written) or translucent.
+    /// [`super::mesh::MESH_LODS`]), opaque (depth written) or translucent.
     Capsules {
         /// Level of detail.
         lod: usize,
@@ -302,7 +302,7 @@ impl Batch {
                     scale: Vec3::splat(r),
                     _pad: [0.0; 2],
                 });
-                let lod = super::mesh::sphere_lod(radius * fig.view.pixels_per_unit(*center));
+                let lod = super::mesh::mesh_lod(radius * fig.view.pixels_per_unit(*center));
                 b.push(DrawKind::Spheres(lod), start, b.meshes.len());
             }
             Item::Cuboid { min, max, color } => {
@@ -342,7 +342,7 @@ impl Batch {
                     .view
                     .pixels_per_unit(*a)
                     .max(fig.view.pixels_per_unit(*end));
-                let lod = super::mesh::capsule_lod(radius * px_per_unit);
+                let lod = super::mesh::mesh_lod(radius * px_per_unit);
                 let opaque = color.3 == 255;
                 b.push(DrawKind::Capsules { lod, opaque }, start, b.capsules.len());
             }

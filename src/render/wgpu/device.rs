@@ -99,11 +99,11 @@ impl WgpuRenderer {
         });
         let mut meshes = mesh::Mesh::default();
         let cube_indices = meshes.append(&mesh::unit_cube());
-        let sphere_indices = mesh::SPHERE_LODS
+        let sphere_indices = mesh::MESH_LODS
             .iter()
             .map(|&segments| meshes.append(&mesh::unit_sphere(segments)))
             .collect();
-        let capsule_indices = mesh::CAPSULE_LODS
+        let capsule_indices = mesh::MESH_LODS
             .iter()
             .map(|&segments| meshes.append(&capsule::unit_capsule(segments)))
             .collect();

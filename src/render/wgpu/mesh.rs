@@ -9,18 +9,16 @@ use glam::Vec3;
 
 use crate::figure::solid::Solid;
 
-/// Sphere levels of detail: segments around the z axis (rings pole to pole are half).
-pub const SPHERE_LODS: [u32; 5] = [16, 32, 64, 128, 256];
-
 /// Largest allowed distance in pixels between a tessellated silhouette and the circle.
 pub const MAX_SILHOUETTE_ERROR_PX: f64 = 0.2;
 
-/// Capsule levels of detail: segments around the axis (each cap has a quarter as many
-/// rings). Finer steps than [`SPHERE_LODS`]: a capsule's triangles grow with the square of
-/// its segments, and the arms' figures hold hundreds of capsules, so each gets the fewest
-/// segments (a multiple of 4 in steps of at most a quarter) that keep its silhouette
-/// within [`MAX_SILHOUETTE_ERROR_PX`], not the next power of two.
-pub const CAPSULE_LODS: [u32; 27] = [
+/// Levels of detail of the sphere and capsule meshes: segments around the axis (a sphere
+/// has half as many rings pole to pole, each capsule cap a quarter as many). Triangles grow
+/// with the square of the segments, and a figure may hold hundreds of capsules (an arm's
+/// poses), so each mesh gets the fewest segments (a multiple of 4 in steps of at most a
+/// quarter) that keep its silhouette within [`MAX_SILHOUETTE_ERROR_PX`], not the next power
+/// of two.
+pub const MESH_LODS: [u32; 27] = [
     8, 12, 16, 20, 24, 28, 32, 36, 40, 44, 48, 52, 56, 60, 64, 72, 80, 88, 96, 104, 112, 120, 128,
     160, 192, 224, 256,
 ];
@@ -39,15 +37,10 @@ fn coarsest(lods: &[u32], radius_px: f64) -> usize {
         .unwrap_or(lods.len() - 1)
 }
 
-/// Index into [`SPHERE_LODS`] of the coarsest sphere mesh for a projected radius in pixels.
-pub fn sphere_lod(radius_px: f64) -> usize {
-    coarsest(&SPHERE_LODS, radius_px)
-}
-
-/// Index into [`CAPSULE_LODS`] of the coarsest capsule mesh for a projected radius in
-/// pixels (the larger of its two ends').
-pub fn capsule_lod(radius_px: f64) -> usize {
-    coarsest(&CAPSULE_LODS, radius_px)
+/// Index into [`MESH_LODS`] of the coarsest sphere or capsule mesh for a projected radius
+/// in pixels (a capsule's: the larger of its two ends').
+pub fn mesh_lod(radius_px: f64) -> usize {
+    coarsest(&MESH_LODS, radius_px)
 }
 
 /// A mesh vertex: position and unit normal.
@@ -186,39 +179,46 @@ mod tests {
 
     #[test]
     fn sphere_detail_grows_with_size() {
-        assert_eq!(sphere_lod(1.0), 0);
-        assert!(sphere_lod(100.0) > sphere_lod(10.0));
-        assert_eq!(sphere_lod(1e9), SPHERE_LODS.len() - 1);
-        let seg = SPHERE_LODS[sphere_lod(150.0)] as f64;
+        assert_eq!(mesh_lod(1.0), 0);
+        assert!(mesh_lod(100.0) > mesh_lod(10.0));
+        assert_eq!(mesh_lod(1e9), MESH_LODS.len() - 1);
+        let seg = MESH_LODS[mesh_lod(150.0)] as f64;
         assert!(150.0 * (1.0 - (std::f64::consts::PI / seg).cos()) <= MAX_SILHOUETTE_ERROR_PX);
     }
 
     #[test]
-    fn capsule_detail_is_the_fewest_segments_within_the_error() {
+    fn mesh_detail_is_the_fewest_segments_within_the_error() {
+        // The power-of-two levels used before.
+        let old = |r: f64| {
+            [16, 32, 64, 128, 256]
+                .into_iter()
+                .find(|&seg| sagitta_px(r, seg) <= MAX_SILHOUETTE_ERROR_PX)
+                .unwrap_or(256)
+        };
         for i in 0..4000 {
             let r = f64::from(i) * 0.05;
-            let lod = capsule_lod(r);
-            let seg = CAPSULE_LODS[lod];
+            let lod = mesh_lod(r);
+            let seg = MESH_LODS[lod];
             assert!(
                 sagitta_px(r, seg) <= MAX_SILHOUETTE_ERROR_PX,
                 "r {r}: {seg}"
             );
             // The next coarser level would not do (the control: the error bound binds).
             if lod > 0 {
-                assert!(sagitta_px(r, CAPSULE_LODS[lod - 1]) > MAX_SILHOUETTE_ERROR_PX);
+                assert!(sagitta_px(r, MESH_LODS[lod - 1]) > MAX_SILHOUETTE_ERROR_PX);
             }
-            // Never more segments than the sphere levels would give.
-            assert!(seg <= SPHERE_LODS[sphere_lod(r)], "r {r}");
+            // Never more segments than the power-of-two levels gave.
+            assert!(seg <= old(r), "r {r}");
         }
-        assert_eq!(capsule_lod(1e9), CAPSULE_LODS.len() - 1);
+        assert_eq!(mesh_lod(1e9), MESH_LODS.len() - 1);
         assert!(
-            CAPSULE_LODS
+            MESH_LODS
                 .windows(2)
                 .all(|w| w[0] % 4 == 0 && w[1] % 4 == 0 && w[1] > w[0] && w[1] * 4 <= w[0] * 5 + 8),
             "multiples of 4, each step at most a quarter (or 4)"
         );
         // A 42-pixel radius (a Panda link) needs 36 segments, not 64.
-        assert_eq!(CAPSULE_LODS[capsule_lod(42.0)], 36);
+        assert_eq!(MESH_LODS[mesh_lod(42.0)], 36);
     }
 
     #[test]
