@@ -68,3 +68,77 @@ fn msaa_difference_control_fails_in_3d() {
         "3D MSAA changed no pixel by more than 2 ({worst})"
     );
 }
+
+/// A raster that covers the whole plot area (as a C-space figure's grid does at the shipped
+/// 1600×1200) is drawn single-sampled, and exactly as with MSAA (the image shader takes each
+/// pixel's texel at its centre). A raster whose quad's edges lie inside the plot area is
+/// still multisampled; the control draws that one without the check, and its edges alias by
+/// far more than 2 levels.
+#[test]
+fn rasters_are_multisampled_only_where_their_edges_show() {
+    use planfig::figure::model::{Item, Rgba};
+    use planfig::figure::raster::Raster;
+    let Some(mut r) = renderer() else { return };
+    if r.sample_count() < 2 {
+        println!("SKIP: the adapter cannot multisample");
+        return;
+    }
+    r.set_msaa_2d(false);
+    let (_, figs) = figures("arm-planar-2link.toml");
+    let cspace = figs
+        .iter()
+        .find(|f| f.items.iter().any(|i| matches!(i, Item::Image(_))))
+        .expect("a C-space figure");
+    // The C-space figure with an opaque checkered raster over its grid's extent grown by
+    // `grow` of it at the left, bottom, right and top (negative: shrunk).
+    let with_raster = |grow: [f64; 4]| {
+        let mut fig = cspace.clone();
+        for item in &mut fig.items {
+            if let Item::Image(g) = item {
+                let (dx, dy) = (g.max[0] - g.min[0], g.max[1] - g.min[1]);
+                *g = Raster::from_fn(
+                    [g.min[0] - grow[0] * dx, g.min[1] - grow[1] * dy],
+                    [g.max[0] + grow[2] * dx, g.max[1] + grow[3] * dy],
+                    8,
+                    8,
+                    |i, j| Rgba::hex(if (i + j) % 2 == 0 { 0x3060c0 } else { 0xc06030 }),
+                );
+            }
+        }
+        fig
+    };
+    let multisampled = |r: &WgpuRenderer| r.stats().multisampled_frames;
+    let msaa_of = |r: &mut WgpuRenderer, fig: &Figure| {
+        r.set_msaa_2d(true);
+        let img = r.render_geometry(fig).expect("renders");
+        r.set_msaa_2d(false);
+        img
+    };
+
+    let covering = with_raster([0.05; 4]);
+    let before = multisampled(&r);
+    let single = r.render_geometry(&covering).expect("renders");
+    assert_eq!(
+        multisampled(&r),
+        before,
+        "a covering raster is drawn single-sampled"
+    );
+    let msaa = msaa_of(&mut r, &covering);
+    assert_eq!(worst_channel_difference(&single, &msaa), 0);
+
+    // A fraction of a pixel inside the plot area on every side.
+    let inner = with_raster([-0.1037, -0.0913, -0.1171, -0.0829]);
+    let before = multisampled(&r);
+    let drawn = r.render_geometry(&inner).expect("renders");
+    assert_eq!(multisampled(&r), before + 1, "its edges show: multisampled");
+    let msaa = msaa_of(&mut r, &inner);
+    assert_eq!(worst_channel_difference(&drawn, &msaa), 0);
+    r.set_raster_edge_check(false);
+    let aliased = r.render_geometry(&inner).expect("renders");
+    r.set_raster_edge_check(true);
+    let worst = worst_channel_difference(&aliased, &msaa);
+    assert!(
+        worst > 2,
+        "single-sampled edges changed no pixel by more than 2 ({worst})"
+    );
+}

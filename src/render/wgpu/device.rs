@@ -155,6 +155,7 @@ impl WgpuRenderer {
             trees: Vec::new(),
             tree_bounds: true,
             depth_rect_check: true,
+            raster_edge_check: true,
             targets: None,
             uncaptured,
             lost,

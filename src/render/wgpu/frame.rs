@@ -127,13 +127,15 @@ impl WgpuRenderer {
         }
 
         let (width, height) = (fig.width, fig.height);
-        // A raster layer's texels have hard edges that only MSAA smooths, so a 2D figure
-        // with one is multisampled even where 2D figures otherwise are not.
+        // A raster layer's quad has hard edges that only MSAA smooths, so a 2D figure with
+        // one whose edge lies in the plot area is multisampled even where 2D figures
+        // otherwise are not.
         let multisample = if fig.is_3d() {
             self.msaa_3d
         } else {
-            self.msaa_2d || !batch.rasters.is_empty()
+            self.msaa_2d || (self.raster_edge_check && raster_edge_in_plot_area(fig, &batch))
         };
+        self.stats.multisampled_frames += u64::from(multisample && self.samples > 1);
         let split = if fig.is_3d() && self.layered {
             super::layered::split(&batch)
         } else {
@@ -291,6 +293,40 @@ fn raster_bind_group(
             binding: 0,
             resource: wgpu::BindingResource::TextureView(&view),
         }],
+    })
+}
+
+/// How far (in pixels) a raster's quad may fall short of the plot area's edge and still
+/// cover every sample of the pixels along it: the 4× MSAA pattern's samples lie at least
+/// 1/8 pixel inside a pixel, and the quad's corners come from `f32` arithmetic.
+const COVER_SLACK_PX: f64 = 0.1;
+
+/// Whether an edge of one of `batch`'s raster quads lies inside `fig`'s plot area (its
+/// scissor rectangle). Only there does multisampling change a raster's pixels: the image
+/// shader gives a pixel the texel its centre falls in, so every covered sample of a pixel
+/// gets the same colour, and a quad that covers the whole plot area covers every sample
+/// in it. (The lines, markers and shapes drawn over it anti-alias analytically.)
+pub(super) fn raster_edge_in_plot_area(fig: &Figure, batch: &Batch) -> bool {
+    let Some([x, y, w, h]) = scissor(fig) else {
+        return false;
+    };
+    let (x0, y0) = (f64::from(x), f64::from(y));
+    let (x1, y1) = (x0 + f64::from(w), y0 + f64::from(h));
+    batch.images.iter().any(|q| {
+        let a = fig
+            .view
+            .project([f64::from(q.lo.x), f64::from(q.lo.y), 0.0]);
+        let b = fig
+            .view
+            .project([f64::from(q.hi.x), f64::from(q.hi.y), 0.0]);
+        let (qx0, qx1) = (a[0].min(b[0]), a[0].max(b[0]));
+        let (qy0, qy1) = (a[1].min(b[1]), a[1].max(b[1]));
+        let covers = qx0 <= x0 + COVER_SLACK_PX
+            && qx1 >= x1 - COVER_SLACK_PX
+            && qy0 <= y0 + COVER_SLACK_PX
+            && qy1 >= y1 - COVER_SLACK_PX;
+        let outside = qx1 <= x0 || qx0 >= x1 || qy1 <= y0 || qy0 >= y1;
+        !covers && !outside
     })
 }
 

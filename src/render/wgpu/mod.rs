@@ -11,8 +11,10 @@
 //! on a software adapter (lavapipe: `DeviceType::Cpu`) they are drawn single-sampled by
 //! default, which trades no visible quality (within 2 levels per channel, tested on every
 //! shipped 2D scene) for about half of a 2D figure's time; [`WgpuRenderer::set_msaa_2d`]
-//! chooses either. A 2D figure with a raster layer (an occupancy grid, whose texel edges
-//! only MSAA smooths) is always multisampled.
+//! chooses either. A 2D figure with a raster layer (an occupancy grid) is multisampled when
+//! an edge of the raster's quad, which only MSAA smooths, lies in the plot area: the image
+//! shader picks a pixel's texel at its centre, so inside the quad MSAA changes nothing (a
+//! C-space figure's grid covers its whole plot area and is drawn single-sampled).
 //!
 //! A 3D figure whose lines and markers all come after its solids is drawn in two layers
 //! (`layered.rs`): the solids multisampled once per camera position and kept, their depth
@@ -75,6 +77,9 @@ pub struct WgpuStats {
     /// Tree edges written into the animation's persistent tree buffers (`trees.rs`): per
     /// frame, the edges that changed since the frame before.
     pub tree_edges_written: u64,
+    /// Frames drawn multisampled (3D, 2D with MSAA on, or 2D with a raster layer whose
+    /// edge lies in the plot area).
+    pub multisampled_frames: u64,
 }
 
 /// The wgpu geometry renderer (see the module docs).
@@ -135,6 +140,9 @@ pub struct WgpuRenderer {
     /// Whether a layered frame over kept solids resolves their depth again where its lines
     /// and markers reach past the part resolved before (off only in the tests' control).
     depth_rect_check: bool,
+    /// Whether a 2D figure's raster layers make it multisampled where one of their edges
+    /// lies in the plot area (off only in the tests' control: then never).
+    raster_edge_check: bool,
     /// Where the time of the frames drawn so far went.
     stats: WgpuStats,
     /// Errors reported outside any error scope (e.g. by the device itself).
@@ -212,6 +220,13 @@ impl WgpuRenderer {
     #[doc(hidden)]
     pub fn set_depth_rect_check(&mut self, on: bool) {
         self.depth_rect_check = on;
+    }
+
+    /// For the tests' negative control only: off, a 2D raster layer never makes its figure
+    /// multisampled, even where its quad's edges lie in the plot area (on by default).
+    #[doc(hidden)]
+    pub fn set_raster_edge_check(&mut self, on: bool) {
+        self.raster_edge_check = on;
     }
 
     /// Bytes written into the instance buffers since the renderer was made: only what
