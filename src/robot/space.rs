@@ -91,7 +91,7 @@ pub struct ArmSpace<const N: usize> {
     self_pairs: Vec<(usize, usize)>,
     /// Rounding margin of every certified comparison, in workspace units.
     margin: f64,
-    /// How many distances a configuration has ([`ArmSpace::gaps_known`]' numbering).
+    /// How many distances a configuration has ([`ArmSpace::gaps`]' numbering).
     gap_count: usize,
     /// The checks' forward kinematics.
     chain: chain::Chain,
@@ -155,7 +155,7 @@ impl<const N: usize> ArmSpace<N> {
         // needs no exact distance.
         let mut pose = chain::Frames::default();
         self.chain.frames_into(q.as_slice(), &mut pose);
-        self.gaps_known(&pose, |_| true, &mut gaps::Valid(self.margin), &mut [])
+        self.gaps(&pose, |_| true, &mut gaps::Valid(self.margin))
     }
 
     /// The capsule pieces at `q`.

@@ -40,10 +40,9 @@ impl<const N: usize> ArmSpace<N> {
     /// `j` relative to link `i` take only the joints between them (in `B_(i+1)`'s frame,
     /// where piece `i` is still).
     ///
-    /// Only the distances that `live` takes are looked at ([`ArmSpace::gaps_known`]' numbering);
+    /// Only the distances that `live` takes are looked at ([`ArmSpace::gaps`]' numbering);
     /// `seen` is told the fraction each visited distance allows (all fractions multiplied by
-    /// `scale`, see [`Self::certify_motion_scaled`]); exact distances already computed at
-    /// this configuration may be in `known` ([`ArmSpace::gaps_known`]).
+    /// `scale`, see [`Self::certify_motion_scaled`]).
     #[allow(clippy::too_many_arguments)]
     fn safe_fraction(
         &self,
@@ -54,10 +53,9 @@ impl<const N: usize> ArmSpace<N> {
         live: impl Fn(usize) -> bool,
         seen: impl FnMut(usize, f64),
         scale: f64,
-        known: &mut [f64],
     ) -> Option<f64> {
         let mut look = Fraction::new(self, pose, (dq, growth), need, scale, seen);
-        if self.gaps_known(pose, live, &mut look, known).is_some() {
+        if self.gaps(pose, live, &mut look).is_some() {
             return None;
         }
         Some(look.frac * scale)
@@ -68,25 +66,23 @@ impl<const N: usize> ArmSpace<N> {
     ///
     /// An evaluation at `s` ([`Self::safe_fraction`]) certifies the whole interval
     /// `[s − δ, s + δ]`: the movement bound depends on `|Δq|` only, so it holds in both
-    /// directions. The end `b` is looked at first (a colliding end is a definite and common
-    /// answer); then, for a long motion and where recent long motions were often blocked,
-    /// dyadic probes look for a colliding configuration before any bound is computed (much
-    /// cheaper than certifying toward it; on a free motion they are wasted); then `b` is
-    /// evaluated. What `b` leaves uncovered, `[0, 1 − δ_b]`, is a list of gaps, taken first
-    /// in, first out (so that a collision ahead is met early): each is evaluated at its
+    /// directions. Where ends often collide, the end `b` is looked at first (a colliding end
+    /// is a definite and common answer); then, for a long motion and where recent long
+    /// motions were often blocked, dyadic probes look for a colliding configuration before
+    /// any bound is computed (much cheaper than certifying toward it; on a free motion they
+    /// are wasted). The motion is then a list of gaps, first `[0, 1]`, taken first in,
+    /// first out (so that a collision ahead is met early): each is evaluated at its
     /// midpoint, where one evaluation covers twice what a step from the gap's edge covers,
     /// and split into the parts that stay uncovered. The motion is invalid when an evaluated
     /// configuration is invalid (a definite answer), when a certified half-width is shorter
     /// than [`FLOOR_RAD`], or after [`MAX_CERTIFY_STEPS`] evaluations besides the probes.
-    /// The probes find only collisions that the certification would also end on, so they
-    /// change the number of evaluations, never the answer.
+    /// The quick look and the probes find only collisions that the certification would
+    /// also end on, so they change the number of evaluations, never the answer.
     ///
     /// Each distance (a piece's bounds, a piece and an obstacle, a self-collision pair) is
-    /// certified on its own as well: one that the evaluation at `b` lets through the whole
-    /// motion (a fraction of 1 or more), or that the evaluations at `b` and at the first
-    /// gap's midpoint together cover, stays clear over all of it, so the later evaluations
-    /// skip it (obstacles far from the motion's swept pieces are culled after one
-    /// evaluation).
+    /// certified on its own as well: one that the evaluation at a gap's midpoint lets
+    /// through the whole gap is skipped in the parts it leaves (obstacles far from the
+    /// motion's swept pieces are culled after the first evaluation).
     pub fn certify_motion(&self, a: &Point<N>, b: &Point<N>) -> (bool, usize) {
         self.certify_motion_scaled(a, b, 1.0)
     }
@@ -121,8 +117,7 @@ impl<const N: usize> ArmSpace<N> {
         let dq = b - a;
         let len = dq.norm();
         let at = |s: f64| a + dq * s;
-        let mut steps = 1;
-        self.chain.frames_into(b.as_slice(), &mut last.end);
+        let mut steps = 0;
         // A long motion is often blocked (RRT*'s neighbours, shortcuts, RRT-Connect among
         // obstacles): where recent ones were, dyadic probes look for a colliding
         // configuration before any bound is computed (below).
@@ -130,111 +125,86 @@ impl<const N: usize> ArmSpace<N> {
         let long = probes >= 2;
         let probing = long && last.probe();
         // Where ends often collide, or before the probes (cheaper than one of them), a
-        // colliding end is looked for first; the exact distances this needs are kept for the
-        // certification at `b`, which visits a superset. The answers are the same either way.
+        // colliding end is looked for first. The answers are the same either way.
         let look_first = probing || last.look_first();
-        let n = if look_first { self.gap_count } else { 0 };
-        let known = filled(&mut per_gap.known, n, f64::NAN);
-        if look_first && self.collides_quick(&last.end, known) {
-            last.end_was(true);
-            return (false, steps);
+        if look_first {
+            steps += 1;
+            self.chain.frames_into(b.as_slice(), &mut last.first);
+            if self.collides_quick(&last.first) {
+                last.end_was(true);
+                return (false, steps);
+            }
+            last.end_was(false);
         }
-        // The probes: a colliding configuration is a definite answer.
+        // The probes: a colliding configuration is a definite answer. The first, at the
+        // middle, is kept for the certification's first evaluation.
         let mut probed = 0;
         if probing {
             let levels = probes
                 .next_power_of_two()
                 .trailing_zeros()
                 .min(MAX_PROBE_LEVELS);
-            let pose = &mut *last.scratch;
             for level in 1..=levels {
                 let n = 1u32 << level;
                 for i in (1..n).step_by(2) {
                     (steps, probed) = (steps + 1, probed + 1);
+                    let pose = if level == 1 {
+                        &mut *last.first
+                    } else {
+                        &mut *last.scratch
+                    };
                     self.chain
                         .frames_into(at(f64::from(i) / f64::from(n)).as_slice(), pose);
-                    if self
-                        .gaps_known(pose, |_| true, &mut Valid(self.margin), &mut [])
-                        .is_some()
-                    {
-                        // (The end's quick look found it free.)
-                        last.end_was(false);
+                    if self.gaps(pose, |_| true, &mut Valid(self.margin)).is_some() {
                         last.probed_was(true);
                         return (false, steps);
                     }
                 }
             }
         }
-        let pose_b = &*last.end;
-        // Per distance, the fraction the evaluation at `b` allows (infinite: skipped there,
-        // so at least 1).
-        let from_b_each = filled(&mut per_gap.from_b, self.gap_count, f64::INFINITY);
         let growth = self.growth(&dq);
-        let Some(from_b) = self.safe_fraction(
-            pose_b,
-            1.0,
-            &dq,
-            &growth,
-            |_| true,
-            |id, f| from_b_each[id] = from_b_each[id].min(f),
-            scale,
-            known,
-        ) else {
-            last.end_was(true);
-            if long {
-                last.probed_was(true);
-            }
-            return (false, steps);
-        };
-        last.end_was(false);
-        if from_b >= 1.0 {
-            if long {
-                last.probed_was(false);
-            }
-            return (true, steps);
-        }
+        // The motion is a list of gaps, evaluated at their midpoints, the first `[0, 1]`.
+        // Each gap holds a set of the distances still to be looked at in it (bits, `words`
+        // words, in `per_gap.sets`): those not certified over the whole gap it was split
+        // from (all, for the first).
+        let words = self.gap_count.div_ceil(64);
+        let sets = &mut per_gap.sets;
+        sets.clear();
+        sets.resize(words, u64::MAX);
+        let mut gaps: VecDeque<(f64, f64, usize)> = VecDeque::new();
+        gaps.push_back((0.0, 1.0, 0));
+        let child = &mut per_gap.child;
+        let mut first = true;
         let free = 'cover: {
-            steps += 1;
-            let from_m_each = filled(&mut per_gap.from_m, self.gap_count, f64::INFINITY);
-            // The first evaluation after `b`'s: at the middle `m` of what it leaves, where
-            // one evaluation needs to cover half as far as from `a` (measured: fewer
-            // instructions per plan than at `a`, even where `a`'s pose was known).
-            let rest = 1.0 - from_b;
-            let m = 0.5 * rest;
-            self.chain.frames_into(at(m).as_slice(), &mut last.scratch);
-            let Some(from_m) = self.safe_fraction(
-                &last.scratch,
-                m,
-                &dq,
-                &growth,
-                |id| from_b_each[id] < 1.0,
-                |id, f| from_m_each[id] = from_m_each[id].min(f),
-                scale,
-                &mut [],
-            ) else {
-                break 'cover false;
-            };
-            // The distances that the two evaluations do not cover over the whole motion
-            // (`[m − f, m + f]` and `[1 − f_b, 1]` leave some of `[0, 1]`).
-            let live =
-                |id: usize| !(from_m_each[id] >= m && m + from_m_each[id] >= 1.0 - from_b_each[id]);
-            let mut gaps: VecDeque<(f64, f64)> = VecDeque::new();
-            if from_m < m {
-                gaps.push_back((0.0, m - from_m));
-            }
-            if m + from_m < rest {
-                gaps.push_back((m + from_m, rest));
-            }
-            while let Some((lo, hi)) = gaps.pop_front() {
+            while let Some((lo, hi, set)) = gaps.pop_front() {
                 steps += 1;
                 if steps - probed > MAX_CERTIFY_STEPS {
                     break 'cover false;
                 }
                 let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
-                let pose = &mut *last.scratch;
-                self.chain.frames_into(at(mid).as_slice(), pose);
-                let Some(delta) =
-                    self.safe_fraction(pose, half, &dq, &growth, live, |_, _| {}, scale, &mut [])
+                // (The first gap's midpoint is the first probe's pose.)
+                let pose = if std::mem::take(&mut first) {
+                    if probed == 0 {
+                        self.chain.frames_into(at(mid).as_slice(), &mut last.first);
+                    }
+                    &*last.first
+                } else {
+                    self.chain
+                        .frames_into(at(mid).as_slice(), &mut last.scratch);
+                    &*last.scratch
+                };
+                let bits = &sets[set..set + words];
+                let live = |id: usize| bits[id / 64] & (1 << (id % 64)) != 0;
+                child.clear();
+                child.resize(words, 0);
+                // A distance that this evaluation lets through the whole gap stays clear over
+                // both parts that it leaves: only the others are looked at there.
+                let keep = |id: usize, f: f64| {
+                    if f < half {
+                        child[id / 64] |= 1 << (id % 64);
+                    }
+                };
+                let Some(delta) = self.safe_fraction(pose, half, &dq, &growth, live, keep, scale)
                 else {
                     break 'cover false;
                 };
@@ -244,11 +214,23 @@ impl<const N: usize> ArmSpace<N> {
                 if delta * len < FLOOR_RAD {
                     break 'cover false;
                 }
-                gaps.push_back((lo, mid - delta));
-                gaps.push_back((mid + delta, hi));
+                // (Past a bound on their memory, the parts keep the gap's set: a superset.)
+                let part = if sets.len() < MAX_SET_WORDS {
+                    sets.extend_from_slice(child);
+                    sets.len() - words
+                } else {
+                    set
+                };
+                gaps.push_back((lo, mid - delta, part));
+                gaps.push_back((mid + delta, hi, part));
             }
             true
         };
+        if !look_first {
+            // (An end not looked at: a blocked motion counts as one whose end collides, so
+            // that ends that start to collide are looked at again.)
+            last.end_was(!free);
+        }
         if long {
             last.probed_was(!free);
         }
@@ -256,13 +238,9 @@ impl<const N: usize> ArmSpace<N> {
     }
 }
 
-/// `buffer` as `n` values, all `fill` (only those `n` written).
-#[inline(always)]
-fn filled(buffer: &mut Vec<f64>, n: usize, fill: f64) -> &mut [f64] {
-    buffer.clear();
-    buffer.resize(n, fill);
-    buffer
-}
+/// Words of the gaps' distance sets one motion check keeps at most (a set per split gap;
+/// past it, the parts of a gap share its set).
+const MAX_SET_WORDS: usize = 1 << 20;
 
 mod bounds;
 mod ends;

@@ -1,5 +1,5 @@
 //! The distances that validity and certification are made of, visited one by one
-//! ([`ArmSpace::gaps_known`]) for a caller that says which of them matter ([`Look`]).
+//! ([`ArmSpace::gaps`]) for a caller that says which of them matter ([`Look`]).
 
 use super::chain::Frames;
 use super::{ArmSpace, Collision};
@@ -7,7 +7,7 @@ use crate::geometry::Obstacle;
 use crate::robot::V3;
 use crate::robot::capsule::segment_segment_distance;
 
-/// What a caller of [`ArmSpace::gaps_known`] wants of a configuration's distances.
+/// What a caller of [`ArmSpace::gaps`] wants of a configuration's distances.
 pub(super) trait Look {
     /// What the visits of one piece's distances (or of one pair's) share.
     type Part;
@@ -56,19 +56,12 @@ impl<const N: usize> ArmSpace<N> {
     /// the piece's midpoint less its half-length; 1-Lipschitz, so never above the exact
     /// distance) already exceeds it. A piece's bounds are visited once, with its smallest
     /// slack.
-    ///
-    /// The exact distances at this pose are kept in `known` (by number; NaN: not computed
-    /// yet) when that holds [`ArmSpace::gap_count`] entries: a distance computed earlier
-    /// ([`ArmSpace::collides_quick`]) is taken from there, one computed now is put there. The
-    /// same comparisons of the same values decide what is visited, so the visits are the
-    /// same.
     #[inline(always)]
-    pub(super) fn gaps_known<L: Look>(
+    pub(super) fn gaps<L: Look>(
         &self,
         pose: &Frames,
         live: impl Fn(usize) -> bool,
         look: &mut L,
-        known: &mut [f64],
     ) -> Option<Collision> {
         let (pieces, mids) = (pose.pieces(), pose.mids());
         let (np, no) = (pieces.len(), self.inflated.len());
@@ -114,7 +107,7 @@ impl<const N: usize> ArmSpace<N> {
                 if far {
                     continue;
                 }
-                let d = exact(known, id, || o.segment_distance(&p.a, &p.b) - r);
+                let d = o.segment_distance(&p.a, &p.b) - r;
                 if d <= 0.0 || d.is_nan() {
                     return Some(Collision::Obstacle {
                         link: p.body,
@@ -139,9 +132,7 @@ impl<const N: usize> ArmSpace<N> {
             if (ci - cj).norm_squared() > reach * reach {
                 continue;
             }
-            let d = exact(known, id, || {
-                segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - r
-            });
+            let d = segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - r;
             if d <= 0.0 || d.is_nan() {
                 return Some(Collision::SelfCollision {
                     link: p.body,
@@ -153,19 +144,5 @@ impl<const N: usize> ArmSpace<N> {
             }
         }
         None
-    }
-}
-
-/// Distance number `id`: from `known` when it holds it (not NaN), else `d()`, kept there
-/// when `known` has room for it.
-#[inline(always)]
-pub(super) fn exact(known: &mut [f64], id: usize, d: impl FnOnce() -> f64) -> f64 {
-    match known.get_mut(id) {
-        Some(k) if !k.is_nan() => *k,
-        Some(k) => {
-            *k = d();
-            *k
-        }
-        None => d(),
     }
 }

@@ -5,21 +5,20 @@
 
 use super::ArmSpace;
 use super::chain::Frames;
-use super::gaps::exact;
 use crate::geometry::Obstacle;
 use crate::robot::V3;
 use crate::robot::capsule::segment_segment_distance;
 
 impl<const N: usize> ArmSpace<N> {
-    /// Whether the pieces of `pose` surely collide: a piece outside the bounds, or an exact distance
-    /// ([`ArmSpace::gaps_known`]' numbering and values, radii subtracted) of zero or less (or
-    /// NaN). Exact distances are taken only where a piece's bounding ball (and for a box,
-    /// its bounding box) comes within the rounding margin of an obstacle or of the other
-    /// piece's ball (compared squared, which may round either way: a collision it misses is
-    /// still found later), and kept in `known` for [`ArmSpace::gaps_known`].
-    pub(super) fn collides_quick(&self, pose: &Frames, known: &mut [f64]) -> bool {
+    /// Whether the pieces of `pose` surely collide: a piece outside the bounds, or an exact
+    /// distance ([`ArmSpace::gaps`]' values, radii subtracted) of zero or less (or NaN).
+    /// Exact distances are taken only where a piece's bounding ball (and for a box, its
+    /// bounding box) comes within the rounding margin of an obstacle or of the other piece's
+    /// ball (compared squared, which may round either way: a collision it misses is still
+    /// found later).
+    pub(super) fn collides_quick(&self, pose: &Frames) -> bool {
         let (pieces, mids) = (pose.pieces(), pose.mids());
-        let (np, no, m) = (pieces.len(), self.inflated.len(), self.margin);
+        let m = self.margin;
         for (i, p) in pieces.iter().enumerate() {
             let r = p.radius;
             if self.bounds_slack(p).is_none() {
@@ -27,7 +26,7 @@ impl<const N: usize> ArmSpace<N> {
             }
             let (mid, half) = mids[i];
             let reach = m + half + r;
-            for (k, o) in self.inflated.iter().enumerate() {
+            for o in &self.inflated {
                 let near = match o {
                     // And the segment's bounding box within the margin of the box.
                     Obstacle::Box { min, max } => {
@@ -46,14 +45,13 @@ impl<const N: usize> ArmSpace<N> {
                 if !near {
                     continue;
                 }
-                let id = np + i * no + k;
-                let d = exact(known, id, || o.segment_distance(&p.a, &p.b) - r);
+                let d = o.segment_distance(&p.a, &p.b) - r;
                 if d <= 0.0 || d.is_nan() {
                     return true;
                 }
             }
         }
-        for (n, &(i, j)) in self.self_pairs.iter().enumerate() {
+        for &(i, j) in &self.self_pairs {
             let (p, o) = (&pieces[i], &pieces[j]);
             let ((ci, hi), (cj, hj)) = (mids[i], mids[j]);
             let r = p.radius + o.radius;
@@ -61,10 +59,7 @@ impl<const N: usize> ArmSpace<N> {
             if (ci - cj).norm_squared() > reach * reach {
                 continue;
             }
-            let id = np * (1 + no) + n;
-            let d = exact(known, id, || {
-                segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - r
-            });
+            let d = segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - r;
             if d <= 0.0 || d.is_nan() {
                 return true;
             }

@@ -1,5 +1,5 @@
-//! What the motion checks keep per thread: the pose buffers (a motion's end, and a scratch
-//! pose for the probes and the later evaluations), and two moving averages of recent
+//! What the motion checks keep per thread: the pose buffers (a motion's end, then its
+//! middle, and a scratch pose), the gaps' distance sets, and two moving averages of recent
 //! outcomes that decide the order of the work (a colliding end looked for first, dyadic
 //! probes). Neither average changes an answer, only how many evaluations it takes, so the
 //! answers do not depend on which motions a thread checked before.
@@ -8,25 +8,26 @@ use std::cell::RefCell;
 
 use crate::robot::space::chain::Frames;
 
-/// Per-distance values of one motion ([`ArmSpace::gaps_known`]' numbering), kept between
-/// motions so that only as many as a space has distances are written each time.
+/// Per-distance sets of one motion (bits in [`ArmSpace::gaps`]' numbering), kept between
+/// motions so that their memory is reused.
 ///
-/// [`ArmSpace::gaps_known`]: crate::robot::ArmSpace
+/// [`ArmSpace::gaps`]: crate::robot::ArmSpace
 #[derive(Default)]
 pub(in crate::robot::space) struct PerGap {
-    /// The exact distances at the end, where its quick look computed them.
-    pub(super) known: Vec<f64>,
-    /// The fraction each distance allows at the end.
-    pub(super) from_b: Vec<f64>,
-    /// And at the first gap's midpoint.
-    pub(super) from_m: Vec<f64>,
+    /// The distance sets of the certification's gaps ([`ArmSpace::certify_motion`]).
+    ///
+    /// [`ArmSpace::certify_motion`]: crate::robot::ArmSpace::certify_motion
+    pub(super) sets: Vec<u64>,
+    /// The set of the parts of the gap being evaluated.
+    pub(super) child: Vec<u64>,
 }
 
 /// The pose buffers, the per-distance buffers and the moving averages.
 pub(in crate::robot::space) struct LastEnd {
-    /// The motion's end.
-    pub(super) end: Box<Frames>,
-    /// The probes' and the later evaluations' pose.
+    /// The motion's end (its quick look), then its middle (the first probe and the first
+    /// evaluation).
+    pub(super) first: Box<Frames>,
+    /// The other probes' and evaluations' pose.
     pub(super) scratch: Box<Frames>,
     /// The per-distance buffers.
     pub(super) per_gap: PerGap,
@@ -34,8 +35,8 @@ pub(in crate::robot::space) struct LastEnd {
     /// [`RATE_WEIGHT`]): it decides whether the next end is first looked at for a
     /// collision alone ([`LastEnd::look_first`]).
     end_collides: f64,
-    /// How often the recent motions that reached the probes ([`ArmSpace::certify_motion`]:
-    /// long, and their end not found colliding) were blocked (a moving average, weight
+    /// How often the recent long motions whose end was not found colliding
+    /// ([`ArmSpace::certify_motion`]) were blocked (a moving average, weight
     /// [`RATE_WEIGHT`]): it decides whether the next such motion is probed
     /// ([`LastEnd::probe`]). The answer is the same either way, so it does not depend on
     /// whether the probes were made.
@@ -47,8 +48,8 @@ pub(in crate::robot::space) struct LastEnd {
 /// The weight of the newest motion in [`LastEnd`]'s averages.
 const RATE_WEIGHT: f64 = 1.0 / 16.0;
 /// The share of colliding ends above which an end is first looked at for a collision alone:
-/// that look costs a free end about a fifth of what it spares a colliding one (the movement
-/// bounds' tables and rates), measured by instructions per plan on the arm bench scenes.
+/// that look spares a colliding end the certification's approach to it (measured by
+/// instructions per plan on the arm bench scenes, with the end evaluated first).
 const LOOK_FIRST_RATE: f64 = 0.2;
 /// The share of blocked motions among those that reached the probes above which a motion
 /// is probed: on a free motion the probes are wasted evaluations, on a blocked one they
@@ -87,7 +88,7 @@ fn average(rate: &mut f64, yes: bool) {
 
 thread_local! {
     static LAST_END: RefCell<LastEnd> = RefCell::new(LastEnd {
-        end: Box::default(),
+        first: Box::default(),
         scratch: Box::default(),
         per_gap: PerGap::default(),
         end_collides: 0.0,

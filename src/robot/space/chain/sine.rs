@@ -38,12 +38,16 @@ pub(super) fn sin_cos(x: f64) -> (f64, f64) {
     let y0 = r - w;
     let y1 = (r - y0) - w;
     let (s, c) = (kernel_sin(y0, y1), kernel_cos(y0, y1));
-    match (n as i64) & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    quadrant((n as i64 & 3) as u64, s, c)
+}
+
+/// `(sin, cos)` of `x + q·π/2` from `(s, c) = (sin x, cos x)`: `(s, c)`, `(c, −s)`,
+/// `(−s, −c)`, `(−c, s)` for `q` = 0 … 3, without a branch (a sign flip is the negation).
+#[inline(always)]
+pub(super) fn quadrant(q: u64, s: f64, c: f64) -> (f64, f64) {
+    let (a, b) = if q & 1 == 1 { (c, s) } else { (s, c) };
+    let flip = |x: f64, negative: u64| f64::from_bits(x.to_bits() ^ (negative << 62));
+    (flip(a, q & 2), flip(b, (q + 1) & 2))
 }
 
 /// musl's `__sin(x, y, 1)`: `sin(x + y)` for `|x| ≤ π/4`, `|y|` below half an ulp of `x`.

@@ -1,4 +1,4 @@
-use super::sine::{kernel_cos, kernel_sin, sin_cos};
+use super::sine::{kernel_cos, kernel_sin, quadrant, sin_cos};
 use super::*;
 use crate::robot::dh::tests::ur5;
 use crate::robot::{Body, DhJoint, Iso, Joint, Pose};
@@ -174,4 +174,26 @@ fn quick_sine_and_cosine_are_within_an_ulp_or_two_of_the_library_s() {
     // Control: the kernels without the reduction are off beyond π/4.
     assert!((kernel_sin(3.0, 0.0) - 3f64.sin()).abs() > 1e-7);
     assert!((kernel_cos(3.0, 0.0) - 3f64.cos()).abs() > 1e-7);
+}
+
+#[test]
+fn the_quadrant_without_a_branch_is_the_match() {
+    let same = |x: (f64, f64), y: (f64, f64)| {
+        x.0.to_bits() == y.0.to_bits() && x.1.to_bits() == y.1.to_bits()
+    };
+    let mut differs = 0;
+    for (s, c) in [(0.3, -0.9), (-0.0, 1.0), (0.0, -0.0), (f64::NAN, 2.0)] {
+        for q in 0..4u64 {
+            let want = match q {
+                0 => (s, c),
+                1 => (c, -s),
+                2 => (-s, -c),
+                _ => (-c, s),
+            };
+            assert!(same(quadrant(q, s, c), want), "{q} {s} {c}");
+            // Control: the quadrant before is another pair.
+            differs += usize::from(!same(quadrant((q + 3) % 4, s, c), want));
+        }
+    }
+    assert_eq!(differs, 16);
 }
