@@ -150,23 +150,44 @@ pub fn composite(under: &mut RgbImage, over: &RgbaImage) -> Result<(), RenderErr
             under.height()
         )));
     }
-    for (u, o) in under.pixels_mut().zip(over.pixels()) {
-        // The two common cases, exactly as the formula gives them: nothing drawn, or opaque.
-        match o.0 {
-            [0, 0, 0, 0] => continue,
-            [r, g, b, 255] => {
-                u.0 = [r, g, b];
-                continue;
-            }
-            _ => {}
+    // Four pixels at a time: most of a geometry layer is nothing drawn (outside the plot
+    // area, between the lines), which one 16-byte comparison skips.
+    let (u, o) = (under.as_mut(), over.as_raw());
+    let mut unders = u.chunks_exact_mut(12);
+    let mut overs = o.chunks_exact(16);
+    for (u4, o4) in (&mut unders).zip(&mut overs) {
+        let group: [u8; 16] = o4.try_into().expect("16 bytes");
+        if u128::from_ne_bytes(group) == 0 {
+            continue;
         }
-        let inv = 255 - u32::from(o[3]);
-        for c in 0..3 {
-            let v = u32::from(o[c]) + (u32::from(u[c]) * inv + 127) / 255;
-            u[c] = v.min(255) as u8;
+        for (u, o) in u4.chunks_exact_mut(3).zip(o4.chunks_exact(4)) {
+            over_pixel(u, o);
         }
     }
+    let rest = unders.into_remainder().chunks_exact_mut(3);
+    for (u, o) in rest.zip(overs.remainder().chunks_exact(4)) {
+        over_pixel(u, o);
+    }
     Ok(())
+}
+
+/// One premultiplied RGBA pixel `o` over the RGB pixel `u`, in place.
+#[inline(always)]
+fn over_pixel(u: &mut [u8], o: &[u8]) {
+    // The two common cases, exactly as the formula gives them: nothing drawn, or opaque.
+    match *o {
+        [0, 0, 0, 0] => return,
+        [r, g, b, 255] => {
+            u.copy_from_slice(&[r, g, b]);
+            return;
+        }
+        _ => {}
+    }
+    let inv = 255 - u32::from(o[3]);
+    for c in 0..3 {
+        let v = u32::from(o[c]) + (u32::from(u[c]) * inv + 127) / 255;
+        u[c] = v.min(255) as u8;
+    }
 }
 
 /// Full PNG from a geometry renderer's premultiplied RGBA image: underlay, composite,

@@ -53,6 +53,60 @@ fn the_fast_cases_are_the_formula() {
     assert_ne!(formula([0, 0, 0], [5, 0, 0, 0]), [0, 0, 0]);
 }
 
+/// The four-pixel skip gives every pixel of an image what the per-pixel formula gives it:
+/// images of 1 to 9 pixels a row (whole groups of four and a remainder), each pixel at
+/// random one of the fast or general cases. Control: a group whose only drawn pixel is its
+/// last (not skipped as empty) changes that pixel.
+#[test]
+fn compositing_in_groups_of_four_is_pixel_by_pixel() {
+    let formula = |u: [u8; 3], o: [u8; 4]| {
+        if o == [0; 4] {
+            return u;
+        }
+        let inv = 255 - u32::from(o[3]);
+        let mut out = u;
+        for c in 0..3 {
+            out[c] = (u32::from(o[c]) + (u32::from(u[c]) * inv + 127) / 255).min(255) as u8;
+        }
+        out
+    };
+    let mut state = 0x9e37_79b9_u32;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        state
+    };
+    for width in 1..=9 {
+        for height in 1..=3 {
+            let under = RgbImage::from_fn(width, height, |_, _| {
+                image::Rgb([next() as u8, next() as u8, next() as u8])
+            });
+            let over = RgbaImage::from_fn(width, height, |_, _| {
+                let a = next() as u8;
+                let px = match next() % 4 {
+                    0 => [0, 0, 0, 0],
+                    1 => [a, a / 2, a / 3, 255],
+                    _ => [a / 2, a / 3, a / 4, a],
+                };
+                image::Rgba(px)
+            });
+            let mut out = under.clone();
+            composite(&mut out, &over).unwrap();
+            for (x, y, p) in out.enumerate_pixels() {
+                let expect = formula(under.get_pixel(x, y).0, over.get_pixel(x, y).0);
+                assert_eq!(p.0, expect, "{width}x{height} at ({x}, {y})");
+            }
+        }
+    }
+    let mut under = RgbImage::from_pixel(4, 1, image::Rgb([9, 9, 9]));
+    let mut over = RgbaImage::new(4, 1);
+    over.put_pixel(3, 0, image::Rgba([1, 2, 3, 255]));
+    composite(&mut under, &over).unwrap();
+    assert_eq!(under.get_pixel(3, 0).0, [1, 2, 3]);
+    assert_eq!(under.get_pixel(2, 0).0, [9, 9, 9]);
+}
+
 #[test]
 fn choices_parse() {
     assert_eq!("auto".parse::<RendererChoice>(), Ok(RendererChoice::Auto));
