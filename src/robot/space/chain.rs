@@ -105,13 +105,64 @@ enum Motion {
     Slide,
 }
 
+/// A joint origin's rotation, in the frame of the body before it.
+#[derive(Debug, Clone, Copy)]
+enum Rotation {
+    /// The identity.
+    Identity,
+    /// About a coordinate axis, which it leaves alone: the frame's two other columns `i < j`
+    /// become `col_i·m[0] + col_j·m[1]` and `col_i·m[2] + col_j·m[3]`, the product's
+    /// entries `(i, i)`, `(j, i)`, `(i, j)`, `(j, j)` (its other terms are exact zeros).
+    About { i: usize, j: usize, m: [f64; 4] },
+    /// Any other.
+    General(Matrix3<f64>),
+}
+
+impl Rotation {
+    /// The rotation `rot`, as the simplest of the kinds that it is.
+    fn of(rot: &Matrix3<f64>) -> Self {
+        if *rot == Matrix3::identity() {
+            return Rotation::Identity;
+        }
+        for a in 0..3 {
+            let alone = rot[(a, a)] == 1.0
+                && (0..3).all(|k| k == a || (rot[(a, k)] == 0.0 && rot[(k, a)] == 0.0));
+            if alone {
+                let (i, j) = match a {
+                    0 => (1, 2),
+                    1 => (0, 2),
+                    _ => (0, 1),
+                };
+                let m = [rot[(i, i)], rot[(j, i)], rot[(i, j)], rot[(j, j)]];
+                return Rotation::About { i, j, m };
+            }
+        }
+        Rotation::General(*rot)
+    }
+
+    /// `r · self`: the same operations as the full product less the terms with an exact
+    /// zero (the same values, up to the sign of a zero).
+    #[inline(always)]
+    fn apply(&self, r: &mut Matrix3<f64>) {
+        match self {
+            Rotation::Identity => {}
+            &Rotation::About { i, j, m } => {
+                let (x, y) = (r.column(i).into_owned(), r.column(j).into_owned());
+                r.set_column(i, &(x * m[0] + y * m[1]));
+                r.set_column(j, &(x * m[2] + y * m[3]));
+            }
+            Rotation::General(rot) => *r *= rot,
+        }
+    }
+}
+
 /// One joint and the body it moves.
 #[derive(Debug, Clone)]
 struct Link {
     /// The joint origin's translation, in the frame of the body before it.
     offset: V3,
-    /// Its rotation; `None` when it is the identity.
-    rotation: Option<Matrix3<f64>>,
+    /// Its rotation.
+    rotation: Rotation,
     /// The joint's unit axis in its frame.
     axis: V3,
     motion: Motion,
@@ -155,7 +206,7 @@ impl Chain {
                 };
                 Link {
                     offset: j.origin.translation.vector,
-                    rotation: (rot != Matrix3::identity()).then_some(rot),
+                    rotation: Rotation::of(&rot),
                     axis: u,
                     motion,
                     capsules: body.capsules.clone(),
@@ -164,9 +215,10 @@ impl Chain {
             .collect();
         let base_rotation = *arm.base.rotation.matrix();
         let planar = base_rotation == Matrix3::identity()
-            && links
-                .iter()
-                .all(|l| l.rotation.is_none() && matches!(l.motion, Motion::Turn { axis: 2, .. }));
+            && links.iter().all(|l| {
+                matches!(l.rotation, Rotation::Identity)
+                    && matches!(l.motion, Motion::Turn { axis: 2, .. })
+            });
         Chain {
             base_rotation,
             base_offset: arm.base.translation.vector,
@@ -217,9 +269,7 @@ impl Chain {
         let mut count = place(&self.base_capsules, 0, &r, &p, out, 0);
         for (k, (link, qk)) in self.links.iter().zip(q).enumerate() {
             p += rotate(&r, &link.offset);
-            if let Some(rot) = &link.rotation {
-                r *= rot;
-            }
+            link.rotation.apply(&mut r);
             let axis = match link.motion {
                 Motion::Turn { axis, sign, .. } => r.column(axis) * sign,
                 _ => rotate(&r, &link.axis),

@@ -108,7 +108,29 @@ fn odd() -> Arm {
 #[test]
 fn the_chain_is_the_arm_s_forward_kinematics_to_the_bit_with_the_same_sine() {
     let mut rng = ChaCha8Rng::seed_from_u64(3);
-    for (arm, planar) in [(ur5(), false), (odd(), false), (planar(), true)] {
+    // Joint origins turned about x, y and z (the rotations kept as two columns' turn).
+    let turned = |k: usize, rpy: (f64, f64, f64)| {
+        let mut arm = planar();
+        arm.joints[k].origin.rotation = nalgebra::Rotation3::from_euler_angles(rpy.0, rpy.1, rpy.2);
+        arm
+    };
+    let about = [
+        (turned(2, (0.1, 0.0, 0.0)), (1, 2)),
+        (turned(1, (0.0, -0.7, 0.0)), (0, 2)),
+        (turned(3, (0.0, 0.0, 2.5)), (0, 1)),
+    ];
+    for (arm, (i, j)) in &about {
+        let kinds: Vec<_> = Chain::new(arm).links.iter().map(|l| l.rotation).collect();
+        let n = kinds
+            .iter()
+            .filter(|r| matches!(r, Rotation::About { i: a, j: b, .. } if (*a, *b) == (*i, *j)))
+            .count();
+        assert_eq!(n, 1, "{kinds:?}");
+    }
+    let arms = [(ur5(), false), (odd(), false), (planar(), true)]
+        .into_iter()
+        .chain(about.into_iter().map(|(arm, _)| (arm, false)));
+    for (arm, planar) in arms {
         let chain = Chain::new(&arm);
         assert_eq!(chain.planar, planar);
         let mut want = Pose::default();
