@@ -243,7 +243,14 @@ impl Chain {
     fn planar_with<S: SinCos>(&self, q: &[f64], out: &mut Frames) {
         let (mut c, mut s) = (1.0, 0.0);
         let mut p = self.base_offset;
-        let mut count = place_planar(&self.base_capsules, 0, c, s, &p, out, 0);
+        let mut count = place(
+            &self.base_capsules,
+            0,
+            |x| rotate_planar(c, s, x),
+            &p,
+            out,
+            0,
+        );
         for (k, (link, qk)) in self.links.iter().zip(q).enumerate() {
             p += rotate_planar(c, s, &link.offset);
             // (Every motion of a planar chain is a turn.)
@@ -255,7 +262,14 @@ impl Chain {
             out.axes[k] = V3::new(0.0, 0.0, sign);
             let (sn, cs) = S::sin_cos(*qk * sign);
             (c, s) = (c * cs - s * sn, s * cs + c * sn);
-            count = place_planar(&link.capsules, k + 1, c, s, &p, out, count);
+            count = place(
+                &link.capsules,
+                k + 1,
+                |x| rotate_planar(c, s, x),
+                &p,
+                out,
+                count,
+            );
         }
         out.joints = self.links.len().min(q.len());
         out.count = count;
@@ -266,7 +280,7 @@ impl Chain {
     fn frames_with<S: SinCos>(&self, q: &[f64], out: &mut Frames) {
         let mut r = self.base_rotation;
         let mut p = self.base_offset;
-        let mut count = place(&self.base_capsules, 0, &r, &p, out, 0);
+        let mut count = place(&self.base_capsules, 0, |x| rotate(&r, x), &p, out, 0);
         for (k, (link, qk)) in self.links.iter().zip(q).enumerate() {
             p += rotate(&r, &link.offset);
             link.rotation.apply(&mut r);
@@ -292,51 +306,27 @@ impl Chain {
                 }
                 Motion::Slide => p += axis * *qk,
             }
-            count = place(&link.capsules, k + 1, &r, &p, out, count);
+            count = place(&link.capsules, k + 1, |x| rotate(&r, x), &p, out, count);
         }
         out.joints = self.links.len().min(q.len());
         out.count = count;
     }
 }
 
-/// The capsules of body `body`, whose frame is `(r, p)`, into `out` from piece `count` on;
-/// returns the count after them.
+/// The capsules of body `body`, whose frame turns a point by `turn` and sits at `p`, into
+/// `out` from piece `count` on; returns the count after them. (`turn` is the frame's
+/// rotation: the full product, or a planar chain's cosine and sine.)
 #[inline(always)]
 fn place(
     capsules: &[Capsule],
     body: usize,
-    r: &Matrix3<f64>,
+    turn: impl Fn(&V3) -> V3,
     p: &V3,
     out: &mut Frames,
     count: usize,
 ) -> usize {
     let at = |x: &V3| {
-        if *x == V3::zeros() {
-            *p
-        } else {
-            rotate(r, x) + p
-        }
-    };
-    put(capsules, body, at, out, count)
-}
-
-/// [`place`] in a planar chain's frame `(c, s, p)`.
-#[inline(always)]
-fn place_planar(
-    capsules: &[Capsule],
-    body: usize,
-    c: f64,
-    s: f64,
-    p: &V3,
-    out: &mut Frames,
-    count: usize,
-) -> usize {
-    let at = |x: &V3| {
-        if *x == V3::zeros() {
-            *p
-        } else {
-            rotate_planar(c, s, x) + p
-        }
+        if *x == V3::zeros() { *p } else { turn(x) + p }
     };
     put(capsules, body, at, out, count)
 }
