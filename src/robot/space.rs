@@ -23,7 +23,6 @@
 mod certify;
 mod chain;
 mod gaps;
-mod quick;
 
 use super::{Arm, JointKind, MAX_CAPSULES, Piece, Pieces, V3};
 use crate::geometry::{Obstacle, Point, Space};

@@ -2,10 +2,7 @@
 //! module above, the largest certified interval around a configuration, and the covering
 //! of the motion by such intervals.
 
-use std::collections::VecDeque;
-
 use super::chain::Frames;
-use super::gaps::Valid;
 use super::{ArmSpace, FLOOR_RAD, MAX_CERTIFY_STEPS, MAX_PROBE_LEVELS, PROBE_SPACING_RAD};
 use crate::geometry::{Point, Space};
 use bounds::{Fraction, Growth};
@@ -130,7 +127,7 @@ impl<const N: usize> ArmSpace<N> {
         if look_first {
             steps += 1;
             self.chain.frames_into(b.as_slice(), &mut last.first);
-            if self.collides_quick(&last.first) {
+            if self.collides(&last.first) {
                 last.end_was(true);
                 return (false, steps);
             }
@@ -155,7 +152,7 @@ impl<const N: usize> ArmSpace<N> {
                     };
                     self.chain
                         .frames_into(at(f64::from(i) / f64::from(n)).as_slice(), pose);
-                    if self.gaps(pose, |_| true, &mut Valid(self.margin)).is_some() {
+                    if self.collides(pose) {
                         last.probed_was(true);
                         return (false, steps);
                     }
@@ -171,7 +168,8 @@ impl<const N: usize> ArmSpace<N> {
         let sets = &mut per_gap.sets;
         sets.clear();
         sets.resize(words, u64::MAX);
-        let mut gaps: VecDeque<(f64, f64, usize)> = VecDeque::new();
+        let gaps = &mut per_gap.queue;
+        gaps.clear();
         gaps.push_back((0.0, 1.0, 0));
         let child = &mut per_gap.child;
         let mut first = true;

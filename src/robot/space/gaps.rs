@@ -43,6 +43,16 @@ impl Look for Valid {
 }
 
 impl<const N: usize> ArmSpace<N> {
+    /// Whether the configuration `pose` is invalid: a piece outside the bounds, or a
+    /// distance of zero or less (or NaN). The quick look at a motion's end and the dyadic
+    /// probes ask only this: most ends that a planner proposes among obstacles collide, and
+    /// finding that first spares the movement bounds. It decides nothing on its own: what it
+    /// does not find, the certification's complete visits find.
+    #[inline(always)]
+    pub(super) fn collides(&self, pose: &Frames) -> bool {
+        self.gaps(pose, |_| true, &mut Valid(self.margin)).is_some()
+    }
+
     /// Visits every distance of the configuration `pose` that `live` takes (by its number:
     /// piece `i`'s bounds are `i`, its distance to inflated obstacle `k` is `P + i·K + k` for
     /// `P` pieces and `K` obstacles, self-collision pair `n` is `P·(1 + K) + n`;

@@ -5,6 +5,7 @@
 //! answers do not depend on which motions a thread checked before.
 
 use std::cell::RefCell;
+use std::collections::VecDeque;
 
 use crate::robot::space::chain::Frames;
 
@@ -20,6 +21,9 @@ pub(in crate::robot::space) struct PerGap {
     pub(super) sets: Vec<u64>,
     /// The set of the parts of the gap being evaluated.
     pub(super) child: Vec<u64>,
+    /// The gaps still to be evaluated, as `(start, end, set)`: `set` is where its distance
+    /// set starts in `sets`.
+    pub(super) queue: VecDeque<(f64, f64, usize)>,
 }
 
 /// The pose buffers, the per-distance buffers and the moving averages.
