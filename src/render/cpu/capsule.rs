@@ -24,10 +24,15 @@ pub const MAX_FACET_ERROR_PX: f64 = 0.25;
 pub fn segments_for(radius_px: f64) -> usize {
     (MIN_SEGMENTS..=SEGMENTS)
         .step_by(4)
-        .find(|&n| {
-            radius_px * (1.0 - (std::f64::consts::PI / n as f64).cos()) <= MAX_FACET_ERROR_PX
-        })
+        .find(|&n| sagitta_px(radius_px, n as f64) <= MAX_FACET_ERROR_PX)
         .unwrap_or(SEGMENTS)
+}
+
+/// The distance in pixels between a circle of `radius_px` pixels and its inscribed polygon
+/// of `segments` sides (the sagitta `r·(1 − cos(π/n))`): how far a tessellated outline
+/// strays, for the CPU renderer's facets and the wgpu meshes' levels of detail.
+pub fn sagitta_px(radius_px: f64, segments: f64) -> f64 {
+    radius_px * (1.0 - (std::f64::consts::PI / segments).cos())
 }
 
 /// Parameters `(s, t)` of the closest points `p1 + s·(q1 − p1)` and `p2 + t·(q2 − p2)` of

@@ -23,24 +23,19 @@ pub const MESH_LODS: [u32; 27] = [
     160, 192, 224, 256,
 ];
 
-/// The distance in pixels between a circle of `radius_px` pixels and its inscribed polygon
-/// of `segments` sides (the sagitta `r·(1 − cos(π/n))`).
-fn sagitta_px(radius_px: f64, segments: u32) -> f64 {
-    radius_px * (1.0 - (std::f64::consts::PI / f64::from(segments)).cos())
-}
-
-/// Index into `lods` of the coarsest mesh whose silhouette stays within
-/// [`MAX_SILHOUETTE_ERROR_PX`] at a projected radius in pixels (the finest when none does).
-fn coarsest(lods: &[u32], radius_px: f64) -> usize {
-    lods.iter()
-        .position(|&seg| sagitta_px(radius_px, seg) <= MAX_SILHOUETTE_ERROR_PX)
-        .unwrap_or(lods.len() - 1)
-}
-
-/// Index into [`MESH_LODS`] of the coarsest sphere or capsule mesh for a projected radius
-/// in pixels (a capsule's: the larger of its two ends').
+/// Index into [`MESH_LODS`] of the coarsest sphere or capsule mesh whose silhouette stays
+/// within [`MAX_SILHOUETTE_ERROR_PX`] at a projected radius in pixels (a capsule's: the
+/// larger of its two ends'; the finest when none does).
 pub fn mesh_lod(radius_px: f64) -> usize {
-    coarsest(&MESH_LODS, radius_px)
+    MESH_LODS
+        .iter()
+        .position(|&seg| sagitta_px(radius_px, seg) <= MAX_SILHOUETTE_ERROR_PX)
+        .unwrap_or(MESH_LODS.len() - 1)
+}
+
+/// [`crate::render::cpu::capsule::sagitta_px`] for a level's segments.
+fn sagitta_px(radius_px: f64, segments: u32) -> f64 {
+    crate::render::cpu::capsule::sagitta_px(radius_px, f64::from(segments))
 }
 
 /// A mesh vertex: position and unit normal.
