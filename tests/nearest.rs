@@ -434,3 +434,49 @@ fn k_nearest_with_non_finite_nodes_equals_brute_force() {
         }
     }
 }
+
+/// 6D node lists as an arm's joint space gives them: the same colliding coordinates.
+fn nodes6(max: usize) -> impl Strategy<Value = Vec<Point<6>>> {
+    nodes::<6>(max)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+
+    /// The linear phase (no k-d tree: the vector scan over the copied nodes, four to a
+    /// block, with the half-way give-up of 6 axes) against the plain scan, in 2D and 6D.
+    #[test]
+    fn the_linear_phase_equals_the_plain_scan(
+        all6 in nodes6(300),
+        q6 in prop::collection::vec(point::<6>(), 1..16),
+        all2 in nodes::<2>(300),
+        q2 in prop::collection::vec(point::<2>(), 1..16),
+    ) {
+        let e = first_disagreement(&all6, &q6, usize::MAX, indexed);
+        prop_assert!(e.is_none(), "{}", e.unwrap_or_default());
+        let e = first_disagreement(&all2, &q2, usize::MAX, indexed);
+        prop_assert!(e.is_none(), "{}", e.unwrap_or_default());
+    }
+}
+
+/// Negative control of the linear phase's property: on the same kind of 6D data, the wrong
+/// tie rule is caught (the lists hold ties across the scan's lanes to get wrong).
+#[test]
+fn the_linear_phase_property_catches_a_wrong_tie_rule() {
+    let mut runner = TestRunner::deterministic();
+    let strategy = (nodes6(300), prop::collection::vec(point::<6>(), 1..16));
+    let mut caught = 0;
+    for _ in 0..20 {
+        let (all, queries) = strategy.new_tree(&mut runner).unwrap().current();
+        assert_eq!(
+            first_disagreement(&all, &queries, usize::MAX, indexed),
+            None
+        );
+        let wrong = first_disagreement(&all, &queries, usize::MAX, last_at_minimum);
+        caught += usize::from(wrong.is_some());
+    }
+    assert!(
+        caught >= 15,
+        "only {caught} of 20 cases had a tie to get wrong"
+    );
+}

@@ -2,7 +2,9 @@
 //! exactly what a linear scan returns.
 //!
 //! Small trees (the common case: improved RRT finishes in tens of nodes) are scanned
-//! linearly, which beats any index at that size. Once the tree reaches
+//! linearly, which beats any index at that size: over a copy of the nodes four to a block,
+//! axis by axis, with vector instructions where the CPU has AVX (the private module
+//! `scan`: four interleaved linear scans in the same operations). Once the tree reaches
 //! [`KD_TREE_THRESHOLD`] nodes, a bucket k-d tree (the private module `kdtree`) takes over.
 //! The threshold was chosen with `cargo bench --bench planning -- nearest` (see the README).
 //!
@@ -15,6 +17,7 @@
 
 mod kdtree;
 mod knn;
+mod scan;
 mod select;
 
 use crate::geometry::Point;
@@ -22,6 +25,7 @@ use crate::total_order;
 use kdtree::KdTree;
 pub use knn::K_LINEAR_FACTOR;
 use knn::Ring;
+use scan::Blocks;
 use select::{Candidates, SelectScratch};
 
 /// Tree size at which the k-d tree replaces the linear scan: where one planner step (insert
@@ -66,6 +70,9 @@ pub struct NearestIndex<const D: usize> {
     dist2_scratch: Vec<f64>,
     /// Squared radius for the next k-nearest radius query (0: none yet).
     k_radius2: f64,
+    /// While there is no k-d tree, the nodes told so far, copied for the vector scan
+    /// (`scan`).
+    blocks: Blocks<D>,
 }
 
 impl<const D: usize> Default for NearestIndex<D> {
@@ -86,6 +93,7 @@ impl<const D: usize> NearestIndex<D> {
             select: SelectScratch::default(),
             dist2_scratch: Vec::new(),
             k_radius2: 0.0,
+            blocks: Blocks::default(),
         }
     }
 
@@ -117,8 +125,18 @@ impl<const D: usize> NearestIndex<D> {
                 self.odd = odd.into_iter().map(|(_, i)| i).collect();
                 self.tree = Some(KdTree::build(items));
             }
-            None => return,
+            None => {
+                // The linear phase: the new nodes copied for the vector scan.
+                if n < self.blocks.len() {
+                    self.blocks.clear();
+                }
+                for p in &nodes[self.blocks.len()..n] {
+                    self.blocks.push(p);
+                }
+                return;
+            }
         }
+        self.blocks.clear();
         self.indexed = n;
     }
 
@@ -133,6 +151,15 @@ impl<const D: usize> NearestIndex<D> {
                     best.offer(dist2(&nodes[i as usize], q), i as usize);
                 }
                 for (i, p) in nodes.iter().enumerate().skip(self.indexed) {
+                    best.offer(dist2(p, q), i);
+                }
+                best.index
+            }
+            // The linear phase: the copied nodes four at a time, then any not told yet.
+            None if self.blocks.len() <= nodes.len() => {
+                let (dist, index) = self.blocks.nearest(q);
+                let mut best = Best { dist, index };
+                for (i, p) in nodes.iter().enumerate().skip(self.blocks.len()) {
                     best.offer(dist2(p, q), i);
                 }
                 best.index
