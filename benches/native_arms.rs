@@ -3,17 +3,20 @@
 //! and RRT (`benches/native/ompl_arm.cpp`: the same joint space and limits, the same capsule
 //! chain and obstacles, the same range and goal tolerance, OMPL's DiscreteMotionValidator
 //! at `--resolution` rad), in one run of this bench, with median plan times and raw path
-//! lengths printed side by side and planfig's time as a multiple of OMPL's.
+//! lengths printed side by side and planfig's time as a multiple of OMPL's. Within a row the
+//! two sides take turns, one query each (planfig first on even runs, OMPL first on odd ones),
+//! so that a drift in the machine's speed during the row falls on both.
 //!
 //! `cargo bench --bench native_arms -- [--runs N] [--resolution RAD] [--steps LIST]
 //! [--planners connect,rrt] [SCENE...]`: `--steps` takes numbers (radians), `scene` (the
 //! scene's own step) and `default` (an arm's default, 0.2 × the diagonal of the joint limits,
-//! OMPL's default range); default `0.3,scene,default`, 21 runs, 0.03 rad, both planners, and
-//! the UR5, pillar and untuned arm scenes. Needs g++ and libompl-dev (the binary is built by `benches/native/build.sh`).
+//! OMPL's default range); default `0.3,scene,default`, 101 runs per row for RRT-Connect and
+//! 11 for RRT (`--runs` sets both), 0.03 rad, both planners, and the UR5, pillar and untuned
+//! arm scenes. Needs g++ and libompl-dev (the binary is built by `benches/native/build.sh`).
 
-use std::io::Write;
+use std::io::{BufRead, BufReader, Read, Write};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use planfig::experiment::solve;
@@ -89,18 +92,107 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-fn planfig_side<const N: usize>(sc: &Scene, kind: PlannerId, runs: u32) -> Side {
+/// OMPL's side of one row: `ompl_arm` in its `paced` mode, one query per [`Ompl::run`], so
+/// that OMPL's queries take turns with planfig's and a drift in the machine's speed falls on
+/// both sides alike.
+struct Ompl {
+    child: Child,
+    stdin: Option<ChildStdin>,
+    stdout: BufReader<ChildStdout>,
+}
+
+impl Ompl {
+    fn start(bin: &Path, text: &str, which: &str, runs: u32, resolution: f64) -> Self {
+        let mut child = Command::new(bin)
+            .args([
+                which,
+                &runs.to_string(),
+                &resolution.to_string(),
+                "1",
+                "20",
+                "paced",
+            ])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .spawn()
+            .expect("run ompl_arm");
+        let mut stdin = child.stdin.take().expect("stdin");
+        stdin.write_all(text.as_bytes()).expect("write the scene");
+        stdin.write_all(b"end\n").expect("write the scene");
+        let stdout = BufReader::new(child.stdout.take().expect("stdout"));
+        Ompl {
+            child,
+            stdin: Some(stdin),
+            stdout,
+        }
+    }
+
+    /// One query: its plan time (s) and raw length (infinite when unsolved).
+    fn run(&mut self) -> (f64, f64) {
+        let stdin = self.stdin.as_mut().expect("running");
+        stdin.write_all(b"go\n").expect("ask ompl_arm for a run");
+        stdin.flush().expect("ask ompl_arm for a run");
+        let mut line = String::new();
+        self.stdout
+            .read_line(&mut line)
+            .expect("ompl_arm's run line");
+        let w: Vec<&str> = line.split_whitespace().collect();
+        assert!(w.first() == Some(&"run"), "ompl_arm: {line:?}");
+        let num = |key: &str| -> f64 {
+            let i = w.iter().position(|x| *x == key).expect(key);
+            w[i + 1].parse().expect(key)
+        };
+        (num("time_s"), num("length"))
+    }
+
+    fn finish(mut self) {
+        drop(self.stdin.take());
+        let mut rest = String::new();
+        self.stdout
+            .read_to_string(&mut rest)
+            .expect("ompl_arm's summary");
+        let status = self.child.wait().expect("ompl_arm");
+        assert!(status.success(), "ompl_arm failed: {status:?}");
+    }
+}
+
+fn side(times: Vec<f64>, lengths: Vec<f64>) -> Side {
+    Side {
+        solved: lengths.iter().filter(|l| l.is_finite()).count(),
+        runs: times.len(),
+        time_s: median(times),
+        length: median(lengths),
+        motions: f64::NAN,
+        evals: f64::NAN,
+    }
+}
+
+/// planfig's and OMPL's runs of one row, taking turns (planfig first on even runs, OMPL first
+/// on odd ones); then planfig's motion checks and evaluations, counted in a second, untimed
+/// pass of the same seeded runs.
+fn row<const N: usize>(sc: &Scene, kind: PlannerId, runs: u32, ompl: &mut Ompl) -> (Side, Side) {
     let space = sc.arm_space::<N>();
-    let (mut times, mut lengths, mut solved) = (Vec::new(), Vec::new(), 0);
+    let mut ours = (Vec::new(), Vec::new());
+    let mut theirs = (Vec::new(), Vec::new());
     for run in 0..runs {
-        let s = solve(sc, &space, kind, run, sc.experiment.seed);
-        times.push(s.plan_time_s);
-        match &s.outcome.path {
-            Some(p) => {
-                solved += 1;
-                lengths.push(planfig::path::polyline_length(p));
-            }
-            None => lengths.push(f64::INFINITY),
+        let mut planfig = || {
+            let s = solve(sc, &space, kind, run, sc.experiment.seed);
+            ours.0.push(s.plan_time_s);
+            ours.1.push(match &s.outcome.path {
+                Some(p) => planfig::path::polyline_length(p),
+                None => f64::INFINITY,
+            });
+        };
+        if run % 2 == 0 {
+            planfig();
+            let (t, l) = ompl.run();
+            theirs.0.push(t);
+            theirs.1.push(l);
+        } else {
+            let (t, l) = ompl.run();
+            theirs.0.push(t);
+            theirs.1.push(l);
+            planfig();
         }
     }
     let counting = Counting {
@@ -115,74 +207,37 @@ fn planfig_side<const N: usize>(sc: &Scene, kind: PlannerId, runs: u32) -> Side 
         solve(&plan_only, &counting, kind, run, sc.experiment.seed);
     }
     let motions = counting.motions.load(Ordering::Relaxed) as f64;
-    Side {
-        solved,
-        runs: runs as usize,
-        time_s: median(times),
-        length: median(lengths),
-        motions: motions / f64::from(runs.max(1)),
-        evals: counting.evals.load(Ordering::Relaxed) as f64 / motions.max(1.0),
-    }
+    let mut planfig = side(ours.0, ours.1);
+    planfig.motions = motions / f64::from(runs.max(1));
+    planfig.evals = counting.evals.load(Ordering::Relaxed) as f64 / motions.max(1.0);
+    (planfig, side(theirs.0, theirs.1))
 }
 
-fn planfig_any(sc: &Scene, kind: PlannerId, runs: u32) -> Side {
+fn row_any(sc: &Scene, kind: PlannerId, runs: u32, ompl: &mut Ompl) -> (Side, Side) {
     match sc.state_dim() {
-        2 => planfig_side::<2>(sc, kind, runs),
-        3 => planfig_side::<3>(sc, kind, runs),
-        4 => planfig_side::<4>(sc, kind, runs),
-        5 => planfig_side::<5>(sc, kind, runs),
-        6 => planfig_side::<6>(sc, kind, runs),
-        7 => planfig_side::<7>(sc, kind, runs),
+        2 => row::<2>(sc, kind, runs, ompl),
+        3 => row::<3>(sc, kind, runs, ompl),
+        4 => row::<4>(sc, kind, runs, ompl),
+        5 => row::<5>(sc, kind, runs, ompl),
+        6 => row::<6>(sc, kind, runs, ompl),
+        7 => row::<7>(sc, kind, runs, ompl),
         n => panic!("{n} joints"),
-    }
-}
-
-fn ompl_side(bin: &Path, text: &str, which: &str, runs: u32, resolution: f64) -> Side {
-    let mut child = Command::new(bin)
-        .args([which, &runs.to_string(), &resolution.to_string(), "1", "20"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .expect("run ompl_arm");
-    child
-        .stdin
-        .take()
-        .expect("stdin")
-        .write_all(text.as_bytes())
-        .expect("write the scene");
-    let out = child.wait_with_output().expect("ompl_arm output");
-    assert!(out.status.success(), "ompl_arm failed: {:?}", out.status);
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let summary = stdout
-        .lines()
-        .find(|l| l.starts_with("summary "))
-        .expect("a summary line");
-    let w: Vec<&str> = summary.split_whitespace().collect();
-    let num = |key: &str| -> f64 {
-        let i = w.iter().position(|x| *x == key).expect(key);
-        w[i + 1].parse().expect(key)
-    };
-    Side {
-        solved: num("solved") as usize,
-        runs: num("runs") as usize,
-        time_s: num("median_time_s"),
-        length: num("median_length"),
-        motions: f64::NAN,
-        evals: f64::NAN,
     }
 }
 
 fn main() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let mut args = std::env::args().skip(1);
-    let (mut runs, mut resolution) = (21u32, 0.03f64);
+    // Runs per row: 101 for RRT-Connect (plans of 0.03-2 ms: a stable median), 11 for RRT
+    // (OMPL's RRT needs up to its 20 s limit per run at 0.3 rad); `--runs` sets both.
+    let (mut runs, mut resolution) = (None::<u32>, 0.03f64);
     let mut steps = vec!["0.3".to_string(), "scene".into(), "default".into()];
     let mut scenes: Vec<PathBuf> = Vec::new();
     let mut planners = vec![(PlannerId::RRT_CONNECT, "connect"), (PlannerId::RRT, "rrt")];
     while let Some(a) = args.next() {
         match a.as_str() {
             "--bench" => {}
-            "--runs" => runs = args.next().and_then(|v| v.parse().ok()).expect("--runs N"),
+            "--runs" => runs = Some(args.next().and_then(|v| v.parse().ok()).expect("--runs N")),
             "--resolution" => {
                 resolution = args
                     .next()
@@ -218,7 +273,8 @@ fn main() {
     );
     let bin = PathBuf::from(String::from_utf8_lossy(&built.stdout).trim());
     println!(
-        "{runs} runs each; OMPL: DiscreteMotionValidator at {resolution} rad; plan time \
+        "planfig's and OMPL's runs of a row take turns; OMPL: DiscreteMotionValidator at \
+         {resolution} rad; plan time \
          (median ms) and raw joint-space length (median rad); ratio = planfig / OMPL time"
     );
     println!(
@@ -260,8 +316,10 @@ fn main() {
                 n => panic!("{n} joints"),
             };
             for &(kind, which) in &planners {
-                let ours = planfig_any(&sc, kind, runs);
-                let theirs = ompl_side(&bin, &text, which, runs, resolution);
+                let runs = runs.unwrap_or(if which == "connect" { 101 } else { 11 });
+                let mut ompl = Ompl::start(&bin, &text, which, runs, resolution);
+                let (ours, theirs) = row_any(&sc, kind, runs, &mut ompl);
+                ompl.finish();
                 println!(
                     "| {} | {step:.3} | {kind} | {}/{} | {:.3} | {:.2} | {}/{} | {:.3} | {:.2} | {:.2} | {:.0} | {:.2} |",
                     sc.name,

@@ -8,7 +8,11 @@
 // (RRT's goal bias 0.05, as planfig's arm scenes).
 //
 //   cargo bench --bench native_arms      (writes the scene text and runs this, side by side)
-//   ./ompl_arm connect|rrt RUNS RESOLUTION_RAD [SEED] [MAX_SECONDS] < arm.txt
+//   ./ompl_arm connect|rrt RUNS RESOLUTION_RAD [SEED] [MAX_SECONDS] [paced] < arm.txt
+//
+// `paced` (how the bench runs it): the scene text ends at a line `end`, and each run waits for
+// a line `go` on standard input and prints its line at once, so that the bench can take turns
+// with planfig's runs of the same query (a drift in the machine's speed then falls on both).
 //
 // The scene text (planfig::export::native_arm writes it) has the lines
 //   arm JOINTS AXES / lo q.. / hi q.. / start q.. / goal q.. / wlo x y z / whi x y z /
@@ -303,6 +307,7 @@ static Arm read_arm(std::istream &in) {
         std::istringstream ss(line);
         std::string key;
         ss >> key;
+        if (key == "end") break;
         if (key == "arm") ss >> a.n >> a.axes;
         else if (key == "lo") a.lo = vec(ss, a.n);
         else if (key == "hi") a.hi = vec(ss, a.n);
@@ -374,7 +379,7 @@ static Arm read_arm(std::istream &in) {
 
 int main(int argc, char **argv) {
     if (argc < 4) {
-        std::fprintf(stderr, "usage: %s connect|rrt RUNS RESOLUTION_RAD [SEED] [MAX_SECONDS] < arm.txt\n",
+        std::fprintf(stderr, "usage: %s connect|rrt RUNS RESOLUTION_RAD [SEED] [MAX_SECONDS] [paced] < arm.txt\n",
                      argv[0]);
         return 2;
     }
@@ -383,6 +388,7 @@ int main(int argc, char **argv) {
     const double resolution = std::atof(argv[3]);
     ompl::RNG::setSeed(argc > 4 ? std::strtoul(argv[4], nullptr, 10) : 1);
     const double max_seconds = argc > 5 ? std::atof(argv[5]) : 10.0;
+    const bool paced = argc > 6 && std::string(argv[6]) == "paced";
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     const Arm arm = read_arm(std::cin);
     if (!bad_line.empty()) {
@@ -422,6 +428,10 @@ int main(int argc, char **argv) {
     std::vector<double> times, lengths;
     int solved = 0;
     for (int run = 0; run < runs; ++run) {
+        if (paced) {
+            std::string go;
+            if (!std::getline(std::cin, go) || go != "go") break;
+        }
         ob::ScopedState<> start(space), goal(space);
         for (int i = 0; i < arm.n; ++i) { start[i] = arm.start[i]; goal[i] = arm.goal[i]; }
         auto pdef = std::make_shared<ob::ProblemDefinition>(si);
@@ -458,6 +468,7 @@ int main(int argc, char **argv) {
         times.push_back(secs);
         lengths.push_back(len);
         std::printf("run %d time_s %.6f length %.4f\n", run, secs, len);
+        if (paced) std::fflush(stdout);
     }
     std::sort(times.begin(), times.end());
     std::sort(lengths.begin(), lengths.end());
@@ -465,7 +476,8 @@ int main(int argc, char **argv) {
         size_t n = v.size();
         return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
     };
+    const int done = int(times.size());
     std::printf("summary %s solved %d runs %d median_time_s %.6f median_length %.4f\n",
-                which.c_str(), solved, runs, med(times), med(lengths));
+                which.c_str(), solved, done, done ? med(times) : NAN, done ? med(lengths) : NAN);
     return 0;
 }
