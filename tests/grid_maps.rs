@@ -432,7 +432,14 @@ fn map_files_are_read_by_their_formats_rules() {
         "neg.map",
         b"type octile\nheight -20\nwidth 3\nmap\n...\n",
     );
+    // Contradicting header lines (38e5b7f kept the last one).
+    write(
+        d,
+        "two.map",
+        b"type octile\nheight 9\nheight 1\nwidth 3\nmap\n...\n",
+    );
     for (map, says) in [
+        ("two.map", "two.map: height: is given twice in the header"),
         (
             "over.yaml",
             "pixel (column 2, row 0) is 101, above the header's maxval 100",

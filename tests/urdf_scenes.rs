@@ -275,3 +275,77 @@ fn srdf_pairs_are_skipped_and_padding_grows_the_capsules() {
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("collides"), "{err}");
 }
+
+/// Hostile URDFs: each is exit 2 naming the file, the element and the problem, never a panic
+/// (101) or a stack-overflow abort (134). On 38e5b7f the deep file aborted, the huge box and
+/// mesh scale panicked, the NaN origin was blamed on the start pose, the second joint of the
+/// same name and a NaN off-chain axis passed, and ±200 rad limits passed `check` but made the
+/// results file unreadable for `report`.
+#[test]
+fn hostile_urdfs_are_exit_2_never_a_panic() {
+    let lim = r#"<limit lower="-1.5" upper="1.5""#;
+    let deep = |n: usize| {
+        let body = format!("{}{}", "<a>".repeat(n), "</a>".repeat(n));
+        URDF.replace(
+            r#"<link name="tool"/>"#,
+            &format!(r#"<link name="tool">{body}</link>"#),
+        )
+    };
+    let off = r#"<link name="tool"/><link name="f"/><joint name="fj" type="prismatic"><parent link="slide"/><child link="f"/><axis xyz="nan 0 1"/><limit lower="1" upper="2" effort="1" velocity="1"/></joint>"#;
+    let cases = [
+        (deep(30_000), r#"<a>: at line 7, column 315: elements nest 101 deep, at most 100"#),
+        (
+            URDF.replace(r#"size="0.2 0.04 0.04""#, r#"size="1e300 1e300 1e300""#),
+            r#"link "fore" collision[0] box: sizes must be finite, within ±1e12 m, got [1e300, 1e300, 1e300]"#,
+        ),
+        (
+            URDF.replace(r#"filename="meshes/tip.stl""#, r#"filename="meshes/tip.stl" scale="1e200 1 1""#),
+            r#"link "slide" collision[0] mesh: scale must be finite, within ±1e12 m, got [1e200, 1, 1]"#,
+        ),
+        (
+            URDF.replace(r#"<origin xyz="0 0 0.1"/>"#, r#"<origin xyz="nan 0 0.1"/>"#),
+            r#"joint "shoulder": <origin xyz>: must be finite, within ±1e12 m, got [NaN, 0, 0.1]"#,
+        ),
+        (
+            URDF.replace(r#"<origin xyz="0 0 0.15"/>"#, r#"<origin xyz="0 0 0.15" rpy="inf 0 0"/>"#),
+            r#"link "upper" collision[0] origin: <origin rpy>: must be finite, got [inf, 0, 0]"#,
+        ),
+        (
+            URDF.replace("</robot>", r#"<link name="x"/><joint name="shoulder" type="fixed"><parent link="tool"/><child link="x"/></joint></robot>"#),
+            r#"joint "shoulder": is defined twice"#,
+        ),
+        (URDF.replace(r#"<link name="tool"/>"#, off), r#"joint "fj": <axis xyz>: must be finite, got [NaN, 0, 1]"#),
+        (
+            URDF.replace(lim, r#"<limit lower="nan" upper="1.5""#),
+            r#"joint "shoulder": <limit>: lower and upper must be finite, got NaN and 1.5"#,
+        ),
+        (
+            URDF.replace(lim, r#"<limit lower="-200" upper="200""#),
+            r#"joint "shoulder": <limit> [-200, 200] reaches beyond ±100.5310"#,
+        ),
+    ];
+    for (urdf, says) in cases {
+        let (_tmp, p) = setup(&urdf, SCENE);
+        let (code, err) = check(&p);
+        assert_eq!(code, Some(2), "{says}: {err}");
+        assert!(
+            err.contains("probe.urdf") && err.contains(says),
+            "expected {says:?} in {err}"
+        );
+    }
+    // Neighbours that load: 90 levels of an element planfig ignores, limits of ±100 rad, and
+    // an axis of huge (or tiny) components, which is the unit y axis, not a zero vector.
+    for urdf in [
+        deep(90),
+        URDF.replace(lim, r#"<limit lower="-100" upper="100""#),
+        URDF.replace(r#"<axis xyz="0 1 0"/>"#, r#"<axis xyz="0 1e300 0"/>"#),
+        URDF.replace(r#"<axis xyz="0 1 0"/>"#, r#"<axis xyz="0 1e-200 0"/>"#),
+    ] {
+        let (_tmp, p) = setup(&urdf, SCENE);
+        let (code, err) = check(&p);
+        assert_eq!(code, Some(0), "{err}");
+        let scene = Scene::load(&p).unwrap();
+        let arm = scene.robot.as_ref().unwrap().arm();
+        assert_eq!(arm.joints[0].axis, planfig::robot::V3::y(), "{urdf}");
+    }
+}

@@ -18,6 +18,7 @@
 
 pub mod fit;
 mod load;
+pub mod sane;
 pub mod srdf;
 
 use std::path::PathBuf;

@@ -38,9 +38,9 @@ planners = ["rrt"]
     )
 }
 
-/// Runs the binary with `args`.
+/// Runs the binary under test ([`bin`]) with `args`.
 pub fn planfig(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_planfig"))
+    Command::new(bin())
         .args(args)
         .output()
         .expect("planfig runs")

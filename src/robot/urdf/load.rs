@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Rotation3, Translation3};
 use urdf_rs::{Geometry, JointLimit, JointType};
 
+use super::sane::{self, MAX_LENGTH};
 use super::{Approximation, MAX_ROBOT_FILE_BYTES, UrdfError, UrdfRequest, UrdfRobot, fit, srdf};
 use crate::robot::{Arm, Body, Capsule, Iso, Joint, JointKind, V3};
 
@@ -31,18 +32,30 @@ fn frozen(j: &urdf_rs::Joint) -> Iso {
     } else {
         0.0
     };
-    let axis = V3::from(j.axis.xyz.0);
-    let motion = match j.joint_type {
-        JointType::Revolute | JointType::Continuous if axis.norm() > 0.0 => {
-            Iso::rotation(axis.normalize() * q)
+    let motion = match (j.joint_type.clone(), unit(&j.axis.xyz.0)) {
+        (JointType::Revolute | JointType::Continuous, Some(axis)) => Iso::rotation(axis * q),
+        (JointType::Prismatic, Some(axis)) => {
+            Iso::from_parts(Translation3::from(axis * q), Rotation3::identity())
         }
-        JointType::Prismatic if axis.norm() > 0.0 => Iso::from_parts(
-            Translation3::from(axis.normalize() * q),
-            Rotation3::identity(),
-        ),
         _ => Iso::identity(),
     };
     iso(&j.origin) * motion
+}
+
+/// The unit vector along `v` (scaled first where a huge or tiny component would overflow or
+/// underflow the norm); `None` for a zero or non-finite vector.
+fn unit(v: &[f64; 3]) -> Option<V3> {
+    let v = V3::from(*v);
+    let m = v.amax();
+    if !(m > 0.0 && m.is_finite()) {
+        return None;
+    }
+    let n = v.norm();
+    Some(if n.is_normal() && n.is_finite() {
+        v / n
+    } else {
+        (v / m).normalize()
+    })
 }
 
 /// Where a mesh's file name points (module docs).
@@ -115,10 +128,19 @@ fn read_stl(
             )
         })
         .collect();
-    if vertices.is_empty() || vertices.iter().any(|v| !v.iter().all(|x| x.is_finite())) {
+    if vertices.is_empty() {
+        return Err(invalid(format!("{} has no vertices", file.display())));
+    }
+    if let Some(v) = vertices
+        .iter()
+        .find(|v| !v.iter().all(|x| x.is_finite() && x.abs() <= MAX_LENGTH))
+    {
         return Err(invalid(format!(
-            "{} has no vertices or a non-finite one",
-            file.display()
+            "{} has a vertex ({}, {}, {}) that, with <mesh scale> applied, is not finite or beyond ±{MAX_LENGTH:e} m",
+            file.display(),
+            v[0],
+            v[1],
+            v[2]
         )));
     }
     let faces = mesh.faces.iter().map(|f| f.vertices).collect();
@@ -150,6 +172,9 @@ fn capsule_of(
             ))
         }
     };
+    let unfit = |what: &'static str| {
+        move || invalid(what, "no enclosing capsule found for its sizes".into())
+    };
     let (cap, shape) = match &col.geometry {
         Geometry::Sphere { radius } => {
             positive("sphere", *radius)?;
@@ -178,7 +203,7 @@ fn capsule_of(
             positive("cylinder", *length)?;
             let v = std::f64::consts::PI * radius * radius * length;
             (
-                fit::fit_cylinder(*radius, *length).expect("a profile"),
+                fit::fit_cylinder(*radius, *length).ok_or_else(unfit("cylinder"))?,
                 Some(("cylinder", v)),
             )
         }
@@ -187,7 +212,10 @@ fn capsule_of(
                 positive("box", v)?;
             }
             let v = size.0.iter().product::<f64>();
-            (fit::fit_box(size.0).expect("a profile"), Some(("box", v)))
+            (
+                fit::fit_box(size.0).ok_or_else(unfit("box"))?,
+                Some(("box", v)),
+            )
         }
         Geometry::Mesh { filename, scale } => {
             let (vertices, faces) = read_stl(
@@ -198,7 +226,7 @@ fn capsule_of(
             )?;
             let v = fit::mesh_volume(&vertices, &faces);
             (
-                fit::fit_points(&vertices).expect("vertices"),
+                fit::fit_points(&vertices).ok_or_else(unfit("mesh"))?,
                 Some(("mesh", v)),
             )
         }
@@ -230,11 +258,17 @@ fn limits(path: &Path, j: &urdf_rs::Joint) -> Result<(f64, f64), UrdfError> {
         return Ok((-std::f64::consts::PI, std::f64::consts::PI));
     }
     let lim = &j.limit;
-    if *lim == JointLimit::default() || !(lim.lower.is_finite() && lim.upper.is_finite()) {
+    if *lim == JointLimit::default() {
         return Err(invalid(
             "has no <limit lower=... upper=...>: a revolute or prismatic joint needs its limits"
                 .into(),
         ));
+    }
+    if !(lim.lower.is_finite() && lim.upper.is_finite()) {
+        return Err(invalid(format!(
+            "<limit>: lower and upper must be finite, got {} and {}",
+            lim.lower, lim.upper
+        )));
     }
     if lim.lower >= lim.upper {
         return Err(invalid(format!(
@@ -262,8 +296,10 @@ pub fn load(req: &UrdfRequest) -> Result<UrdfRobot, UrdfError> {
             ),
         )
     })?;
+    sane::nesting(path, &text)?;
     let robot = urdf_rs::read_from_string(&text)
         .map_err(|e| invalid("robot".into(), format!("not a readable URDF: {e}")))?;
+    sane::numbers(path, &robot)?;
     let mut links: HashMap<&str, &urdf_rs::Link> = HashMap::new();
     for l in &robot.links {
         if links.insert(&l.name, l).is_some() {
@@ -364,19 +400,18 @@ pub fn load(req: &UrdfRequest) -> Result<UrdfRobot, UrdfError> {
         match kind {
             None => frame = origin,
             Some(kind) => {
-                let axis = V3::from(j.axis.xyz.0);
-                if !(axis.norm() > 0.0 && axis.iter().all(|x| x.is_finite())) {
+                let Some(axis) = unit(&j.axis.xyz.0) else {
                     return Err(invalid(
                         format!("joint {:?}", j.name),
                         "<axis> must be a non-zero vector".into(),
                     ));
-                }
+                };
                 let (min, max) = limits(path, j)?;
                 joints.push(Joint {
                     name: j.name.clone(),
                     kind,
                     origin,
-                    axis: axis.normalize(),
+                    axis,
                     min,
                     max,
                 });

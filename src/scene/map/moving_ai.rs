@@ -36,10 +36,13 @@ pub(super) fn moving_ai(text: &str, file: &Path, resolution: f64) -> Result<MapS
             }
             (Some(k @ ("height" | "width")), Some(v), None) => {
                 let n = cells(file, k, v)?;
-                if k == "height" {
-                    height = Some(n);
+                let slot = if k == "height" {
+                    &mut height
                 } else {
-                    width = Some(n);
+                    &mut width
+                };
+                if slot.replace(n).is_some() {
+                    return Err(invalid(file, k, "is given twice in the header".into()));
                 }
             }
             (Some("map"), None, _) => break,

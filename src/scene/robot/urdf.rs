@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::super::SceneError;
 use super::super::validate::Ctx;
 use super::{MAX_JOINT_LIMIT, RobotSpec};
+use crate::number::shortest;
 use crate::robot::urdf::{Approximation, UrdfError, UrdfRequest};
 use crate::robot::{
     Arm, Body, Capsule, Iso, Joint, JointKind, MAX_CAPSULES, MAX_JOINTS, MIN_JOINTS, V3,
@@ -301,6 +302,24 @@ pub(in crate::scene) fn load(cx: &Ctx, r: &mut RobotSpec, path: &Path) -> Result
             format!("{caps} collision shapes on the chain, at most {MAX_CAPSULES}"),
         ));
     }
-    r.model = Some(UrdfModel::of(&robot.arm, &robot.approximations));
+    for j in &robot.arm.joints {
+        if j.min.abs().max(j.max.abs()) > MAX_JOINT_LIMIT {
+            return Err(cx.err(
+                "robot.urdf",
+                format!(
+                    "{}: joint {:?}: <limit> [{}, {}] reaches beyond ±{MAX_JOINT_LIMIT:.4}",
+                    req.urdf.display(),
+                    j.name,
+                    shortest(j.min),
+                    shortest(j.max)
+                ),
+            ));
+        }
+    }
+    let model = UrdfModel::of(&robot.arm, &robot.approximations);
+    // The rules a results file's model is read back under (`report`, `merge`): what `run`
+    // accepts, they accept.
+    model.check(cx)?;
+    r.model = Some(model);
     Ok(())
 }
