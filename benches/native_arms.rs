@@ -11,8 +11,8 @@
 //! [--planners connect,rrt] [SCENE...]`: `--steps` takes numbers (radians), `scene` (the
 //! scene's own step) and `default` (an arm's default, 0.2 × the diagonal of the joint limits,
 //! OMPL's default range); default `0.3,scene,default`, 101 runs per row for RRT-Connect and
-//! 11 for RRT (`--runs` sets both), 0.03 rad, both planners, and the UR5, pillar and untuned
-//! arm scenes. Needs g++ and libompl-dev (the binary is built by `benches/native/build.sh`).
+//! 11 for RRT (`--runs` sets both), 0.03 rad, both planners, and the UR5, Panda (URDF),
+//! pillar and untuned arm scenes. Needs g++ and libompl-dev (the binary is built by `benches/native/build.sh`).
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::{Path, PathBuf};
@@ -27,8 +27,9 @@ use planfig::robot::ArmSpace;
 use planfig::scene::Scene;
 use planfig::scene::robot::ARM_STEP_FRACTION;
 
-const DEFAULT_SCENES: [&str; 6] = [
+const DEFAULT_SCENES: [&str; 7] = [
     "scenes/arm-ur5-table.toml",
+    "scenes/arm-panda-shelf.toml",
     "benches/scenes/arm-6dof-pillar.toml",
     "benches/scenes/arm-6dof-small-step.toml",
     "benches/scenes/arm-6dof-ball.toml",
@@ -288,9 +289,9 @@ fn main() {
             .robot
             .as_ref()
             .expect("an arm scene")
-            .joint
+            .limits()
             .iter()
-            .map(|j| (j.max - j.min).powi(2))
+            .map(|(min, max)| (max - min).powi(2))
             .sum::<f64>()
             .sqrt();
         let mut done: Vec<f64> = Vec::new();

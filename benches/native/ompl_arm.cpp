@@ -395,13 +395,21 @@ int main(int argc, char **argv) {
         std::fprintf(stderr, "ompl_arm: cannot read the scene line \"%s\"\n", bad_line.c_str());
         return 2;
     }
-    bool ok = arm.n >= 1 && arm.n <= 16 && int(arm.fixed.size()) == arm.n &&
-              int(arm.lo.size()) == arm.n && arm.capsules.size() <= 64 && arm.step > 0 &&
-              runs > 0 && resolution > 0 && (which == "connect" || which == "rrt");
-    for (const auto &c : arm.capsules) ok = ok && c.body >= 0 && c.body <= arm.n;
-    for (auto [i, j] : arm.pairs) ok = ok && i >= 0 && j >= 0 && i < int(arm.capsules.size()) && j < int(arm.capsules.size());
-    if (!ok) {
-        std::fprintf(stderr, "ompl_arm: no usable arm scene on standard input or bad arguments\n");
+    std::string why;
+    if (arm.n < 1 || arm.n > 16) why = "the arm needs 1 to 16 joints";
+    else if (int(arm.fixed.size()) != arm.n) why = "one joint line per joint";
+    else if (int(arm.lo.size()) != arm.n || int(arm.hi.size()) != arm.n) why = "lo and hi need a value per joint";
+    else if (arm.capsules.size() > 64) why = "at most 64 capsules";
+    else if (!(arm.step > 0)) why = "the step must be positive";
+    else if (runs <= 0 || !(resolution > 0)) why = "RUNS and RESOLUTION_RAD must be positive";
+    else if (which != "connect" && which != "rrt") why = "the planner is connect or rrt";
+    for (const auto &c : arm.capsules)
+        if (why.empty() && (c.body < 0 || c.body > arm.n)) why = "a capsule's body is out of range";
+    for (auto [i, j] : arm.pairs)
+        if (why.empty() && (i < 0 || j < 0 || i >= int(arm.capsules.size()) || j >= int(arm.capsules.size())))
+            why = "a pair names a capsule that is not there";
+    if (!why.empty()) {
+        std::fprintf(stderr, "ompl_arm: no usable arm scene on standard input or bad arguments: %s\n", why.c_str());
         return 2;
     }
 
