@@ -172,18 +172,18 @@ impl<const N: usize> ArmSpace<N> {
     /// bounds).
     #[inline(always)]
     fn bounds_slack(&self, p: &Piece) -> Option<f64> {
-        let mut least = f64::INFINITY;
+        // Every slack computed, then one test (the same answer as stopping at the first
+        // negative or NaN one: the least of the others is not asked for then).
+        let (mut least, mut bad) = (f64::INFINITY, false);
         for axis in 0..self.axes {
             for x in [p.a, p.b] {
                 let slack =
                     (x[axis] - self.bounds.0[axis]).min(self.bounds.1[axis] - x[axis]) - p.radius;
-                if slack < 0.0 || slack.is_nan() {
-                    return None;
-                }
+                bad |= !(slack >= 0.0);
                 least = least.min(slack);
             }
         }
-        Some(least)
+        (!bad).then_some(least)
     }
 
     /// Workspace clearance at `q`: the smallest distance from a capsule to an obstacle as

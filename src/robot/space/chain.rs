@@ -168,6 +168,9 @@ struct Link {
     motion: Motion,
     /// The capsules of the body after the joint.
     capsules: Vec<Capsule>,
+    /// Whether the joint origin is the last capsule end point of the body before it (a DH
+    /// link's end): that point as placed is the origin (the same sum, its terms swapped).
+    at_last_end: bool,
 }
 
 /// An arm's chain prepared for [`Chain::frames_into`].
@@ -210,9 +213,20 @@ impl Chain {
                     axis: u,
                     motion,
                     capsules: body.capsules.clone(),
+                    at_last_end: false,
                 }
             })
             .collect();
+        let mut links = links;
+        for k in 0..links.len() {
+            let before = match k {
+                0 => &arm.bodies[0].capsules,
+                _ => &links[k - 1].capsules,
+            };
+            let offset = links[k].offset;
+            links[k].at_last_end =
+                offset != V3::zeros() && before.last().is_some_and(|c| c.b == offset);
+        }
         let base_rotation = *arm.base.rotation.matrix();
         let planar = base_rotation == Matrix3::identity()
             && links.iter().all(|l| {
@@ -252,7 +266,11 @@ impl Chain {
             0,
         );
         for (k, (link, qk)) in self.links.iter().zip(q).enumerate() {
-            p += rotate_planar(c, s, &link.offset);
+            p = if link.at_last_end {
+                out.pieces[count - 1].b
+            } else {
+                p + rotate_planar(c, s, &link.offset)
+            };
             // (Every motion of a planar chain is a turn.)
             let sign = match link.motion {
                 Motion::Turn { sign, .. } => sign,
@@ -282,7 +300,11 @@ impl Chain {
         let mut p = self.base_offset;
         let mut count = place(&self.base_capsules, 0, |x| rotate(&r, x), &p, out, 0);
         for (k, (link, qk)) in self.links.iter().zip(q).enumerate() {
-            p += rotate(&r, &link.offset);
+            p = if link.at_last_end {
+                out.pieces[count - 1].b
+            } else {
+                p + rotate(&r, &link.offset)
+            };
             link.rotation.apply(&mut r);
             let axis = match link.motion {
                 Motion::Turn { axis, sign, .. } => r.column(axis) * sign,
