@@ -137,6 +137,120 @@ fn bad_input_exits_2_and_leaves_the_output_folder_alone() {
     assert_eq!(o.status.code(), Some(2), "a FILE is required");
 }
 
+/// A negative or huge time or length is refused by property and line. On 38e5b7f a negative
+/// time or length was imported as data, and a time and simplification time of 1e308 (summing
+/// to infinity) ended in an error about an unreadable run record in the staging folder.
+#[test]
+fn times_and_lengths_outside_their_range_are_refused_by_property() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(fixtures().join("circles2d.open.log")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    // The first run line of the first planner block (23 properties: time is the 22nd,
+    // simplification time the 8th, solution length the 17th).
+    let at = lines.iter().position(|l| *l == "10 runs").unwrap() + 1;
+    let edit = |edits: &[(usize, &str)]| {
+        let mut fields: Vec<&str> = lines[at].split("; ").collect();
+        for &(i, v) in edits {
+            fields[i] = v;
+        }
+        let mut l = lines.clone();
+        let run = fields.join("; ");
+        l[at] = &run;
+        l.join("\n") + "\n"
+    };
+    let bad = tmp.path().join("bad.log");
+    for (edits, says) in [
+        (vec![(21, "-5")], "property time: -5 is outside [0, 1e9]"),
+        (
+            vec![(21, "1e308"), (7, "1e308")],
+            "property time: 1e308 is outside [0, 1e9]",
+        ),
+        (
+            vec![(7, "-0.5")],
+            "property simplification_time: -0.5 is outside [0, 1e9]",
+        ),
+        (
+            vec![(16, "-12")],
+            "property solution_length: -12 is outside [0, 1e12]",
+        ),
+        (
+            vec![(11, "1e300")],
+            "property simplified_solution_length: 1e300 is outside [0, 1e12]",
+        ),
+    ] {
+        std::fs::write(&bad, edit(&edits)).unwrap();
+        let o = planfig(&["import-ompl", s(&bad), "--out", s(&tmp.path().join("out"))]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{says}: {err}");
+        let head = format!("{}: line {}: {says}", bad.display(), at + 1);
+        assert!(err.contains(&head), "expected {head:?} in {err}");
+    }
+    // The ends of the ranges are read.
+    std::fs::write(&bad, edit(&[(21, "1e9"), (7, "0"), (16, "1e12")])).unwrap();
+    ok(&planfig(&[
+        "import-ompl",
+        s(&bad),
+        "--out",
+        s(&tmp.path().join("out")),
+    ]));
+}
+
+/// A database run whose experiment is not in `experiments` is refused by row (38e5b7f left it
+/// out without a word); a database without the optional `progress` table is read (38e5b7f
+/// refused it: "no such table: progress").
+#[test]
+fn database_runs_of_no_experiment_are_refused_and_progress_is_optional() {
+    let tmp = tempfile::tempdir().unwrap();
+    let changed = |name: &str, sql: &str| {
+        let path = tmp.path().join(name);
+        std::fs::copy(fixtures().join("fixtures.db"), &path).unwrap();
+        let c = rusqlite::Connection::open(&path).unwrap();
+        c.execute_batch(sql).unwrap();
+        path
+    };
+    let out = tmp.path().join("out");
+    let orphan = changed(
+        "orphan.db",
+        "PRAGMA foreign_keys = OFF; UPDATE runs SET experimentid = 999 WHERE id = 4;",
+    );
+    let o = planfig(&["import-ompl", s(&orphan), "--out", s(&out)]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    let says = format!(
+        "{}: table runs, id 4: experimentid 999, which experiments does not hold",
+        orphan.display()
+    );
+    assert!(err.contains(&says), "expected {says:?} in {err}");
+    let bare = changed(
+        "bare.db",
+        "DROP VIEW IF EXISTS bestPlannerConfigsPerExperiment; \
+         DROP VIEW IF EXISTS bestPlannerConfigs; DROP TABLE progress;",
+    );
+    ok(&planfig(&["import-ompl", s(&bare), "--out", s(&out)]));
+    let full = tmp.path().join("full");
+    ok(&planfig(&[
+        "import-ompl",
+        s(&fixtures().join("fixtures.db")),
+        "--out",
+        s(&full),
+    ]));
+    // The same runs and times; only the cost traces (progress) are gone.
+    let strip = |d: &Path| -> Vec<(String, String, f64)> {
+        summaries(d)
+            .iter()
+            .map(|v| {
+                let t = &v["metrics"]["time_s"]["median"];
+                (
+                    v["scene"].to_string(),
+                    v["planner"].to_string(),
+                    t.as_f64().unwrap(),
+                )
+            })
+            .collect()
+    };
+    assert_eq!(strip(&out), strip(&full));
+}
+
 const SCENE: &str = r#"
 name = "trip"
 dim = 2

@@ -10,7 +10,7 @@ use std::collections::BTreeSet;
 use std::path::Path;
 
 use rusqlite::types::ValueRef;
-use rusqlite::{Connection, OpenFlags};
+use rusqlite::{Connection, OpenFlags, OptionalExtension};
 
 use super::{EnumType, Experiment, Planner, Property, PropertyType, Run, Sink, Value};
 use crate::import::{ImportError, Location};
@@ -212,6 +212,24 @@ pub fn read(path: &Path, sink: &mut dyn Sink) -> Result<(), ImportError> {
     };
     if ids.is_empty() {
         return Err(db.error(Location::Table("experiments"), "no experiments"));
+    }
+    // A run of no experiment would be left out without a word.
+    let orphan: Option<(i64, Option<i64>)> = db
+        .conn
+        .query_row(
+            "SELECT id, experimentid FROM runs WHERE experimentid IS NULL OR experimentid \
+             NOT IN (SELECT id FROM experiments) ORDER BY id LIMIT 1",
+            [],
+            |r| Ok((r.get(0)?, r.get(1)?)),
+        )
+        .optional()
+        .map_err(db.sql(Location::Table("runs")))?;
+    if let Some((id, e)) = orphan {
+        let problem = match e {
+            Some(e) => format!("experimentid {e}, which experiments does not hold"),
+            None => "a run without an experimentid".to_string(),
+        };
+        return Err(db.error(Location::Row { table: "runs", id }, problem));
     }
     for id in ids {
         let mut e = read_experiment(&db, id, &exp_columns)?;

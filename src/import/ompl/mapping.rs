@@ -9,7 +9,9 @@
 //!   (the solution length when the run was not simplified);
 //! - `tree_nodes` = `graph states`; `iterations` = `iterations`;
 //! - `cost_trace` from the progress properties `time`, `best cost` (and `iterations`);
-//! - every other property under `extra`, by its database name.
+//! - every other property under `extra`, by its database name;
+//! - a time read is from 0 to [`MAX_TIME_S`], a length from 0 to [`MAX_LENGTH`]: a negative
+//!   or larger one is refused, naming the property.
 //!
 //! A log that planfig's `export-ompl` wrote (library `planfig`) maps its own properties back
 //! as well ([`PLANFIG_PROPERTIES`]), so that an export read back gives the same summaries.
@@ -18,6 +20,7 @@ use std::collections::BTreeMap;
 
 use super::{Experiment, Property, PropertyType, Run, Value};
 use crate::experiment::{PathMetrics, RunRecord};
+use crate::number::shortest;
 use crate::planner::{PlanStatus, PlannerId, TracePoint};
 
 /// OMPL's `PlannerStatus::TIMEOUT`.
@@ -78,6 +81,12 @@ impl Dialect {
 }
 
 /// One run's values by property name.
+/// Largest time read (seconds), as a scene's `max_time_s`.
+pub const MAX_TIME_S: f64 = 1e9;
+
+/// Largest path length read, as a scene's coordinates.
+pub const MAX_LENGTH: f64 = 1e12;
+
 struct Values<'a> {
     names: &'a [Property],
     values: &'a [Option<Value>],
@@ -96,6 +105,19 @@ impl Values<'_> {
                 .as_f64()
                 .map(Some)
                 .ok_or_else(|| format!("property {name}: {v} is not a number")),
+        }
+    }
+
+    /// A time (`max` [`MAX_TIME_S`]) or a length ([`MAX_LENGTH`]): a number from 0 to `max`,
+    /// so that no sum of them overflows.
+    fn measure(&self, name: &str, max: f64) -> Result<Option<f64>, String> {
+        match self.real(name)? {
+            Some(x) if !(0.0..=max).contains(&x) => Err(format!(
+                "property {name}: {} is outside [0, {}]",
+                shortest(x),
+                shortest(max)
+            )),
+            x => Ok(x),
         }
     }
 
@@ -189,9 +211,9 @@ pub fn record(cx: &RunContext<'_>, run: &Run<'_>) -> Result<RunRecord, String> {
     };
     let planfig = cx.dialect == Dialect::Planfig;
     let plan_time_s = v
-        .real("time")?
+        .measure("time", MAX_TIME_S)?
         .ok_or("the run has no time (property time)")?;
-    let post_time_s = v.real("simplification_time")?.unwrap_or(0.0);
+    let post_time_s = v.measure("simplification_time", MAX_TIME_S)?.unwrap_or(0.0);
     let solved = v.flag("solved")?.ok_or("the run has no property solved")?;
     let approximate = v.flag("approximate_solution")?.unwrap_or(false);
     let success = solved && !approximate;
@@ -209,7 +231,7 @@ pub fn record(cx: &RunContext<'_>, run: &Run<'_>) -> Result<RunRecord, String> {
     };
     let path = if success {
         let length_raw = v
-            .real("solution_length")?
+            .measure("solution_length", MAX_LENGTH)?
             .ok_or("a solved run without a solution length")?;
         let segments = |n: &str| -> Result<Option<usize>, String> {
             Ok(if planfig {
@@ -223,16 +245,18 @@ pub fn record(cx: &RunContext<'_>, run: &Run<'_>) -> Result<RunRecord, String> {
             path_nodes_pruned: segments("pruned_solution_segments")?,
             length_raw,
             length_pruned: if planfig {
-                v.real("pruned_solution_length")?
+                v.measure("pruned_solution_length", MAX_LENGTH)?
             } else {
                 None
             },
             length_shortcut: if planfig {
-                v.real("shortcut_solution_length")?
+                v.measure("shortcut_solution_length", MAX_LENGTH)?
             } else {
                 None
             },
-            length_smoothed: v.real("simplified_solution_length")?.unwrap_or(length_raw),
+            length_smoothed: v
+                .measure("simplified_solution_length", MAX_LENGTH)?
+                .unwrap_or(length_raw),
             smoothed_collision_free: if planfig {
                 v.flag("simplified_correct_solution")?
             } else {
@@ -292,12 +316,12 @@ pub fn record(cx: &RunContext<'_>, run: &Run<'_>) -> Result<RunRecord, String> {
         post_time_s,
         time_s: plan_time_s + post_time_s,
         first_solution_time_s: if planfig {
-            v.real("first_solution_time")?
+            v.measure("first_solution_time", MAX_TIME_S)?
         } else {
             None
         },
         first_solution_length: if planfig {
-            v.real("first_solution_length")?
+            v.measure("first_solution_length", MAX_LENGTH)?
         } else {
             None
         },

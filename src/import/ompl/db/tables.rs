@@ -220,13 +220,25 @@ pub(super) fn read_planner(
             pcols.join(", ")
         }
     );
-    let mut pst = db.conn.prepare(&psql).map_err(&prog_at)?;
-    let mut prows = pst.query([experiment, id]).map_err(&prog_at)?;
+    // Without progress (or without the optional table) no progress query is made.
+    let mut pst = match has_progress {
+        true => Some(db.conn.prepare(&psql).map_err(&prog_at)?),
+        false => None,
+    };
+    let mut prows = match pst.as_mut() {
+        Some(st) => Some(st.query([experiment, id]).map_err(&prog_at)?),
+        None => None,
+    };
     // The next progress row not yet handed out: its run id and values.
-    let mut pending: Option<ProgressRow> = None;
     let read_progress =
-        |prows: &mut rusqlite::Rows<'_>| -> Result<Option<ProgressRow>, ImportError> {
-            let Some(row) = prows.next().map_err(&prog_at)? else {
+        |prows: &mut Option<rusqlite::Rows<'_>>| -> Result<Option<ProgressRow>, ImportError> {
+            let Some(row) = prows
+                .as_mut()
+                .map(|p| p.next())
+                .transpose()
+                .map_err(&prog_at)?
+                .flatten()
+            else {
                 return Ok(None);
             };
             let runid: i64 = row.get(0).map_err(&prog_at)?;
@@ -237,9 +249,7 @@ pub(super) fn read_planner(
             let vals = row_values(db, row, &planner.progress, &at)?;
             Ok(Some((runid, vals)))
         };
-    if has_progress {
-        pending = read_progress(&mut prows)?;
-    }
+    let mut pending: Option<ProgressRow> = read_progress(&mut prows)?;
     let mut index = 0u64;
     let mut samples: Vec<Vec<Option<Value>>> = Vec::new();
     while let Some(row) = rows.next().map_err(&runs_at)? {
