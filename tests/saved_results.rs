@@ -199,6 +199,17 @@ fn tampered_results_are_refused_naming_scene_planner_run_and_field() {
             }),
             "scene \"tiny\", planner rrt, run 0: path.path_raw[0]: has 1 coordinates",
         ),
+        // 38e5b7f read these as data (a negative time into the medians).
+        (
+            "time",
+            Box::new(|v| v["runs"][0]["time_s"] = json!(-1.0)),
+            "planner rrt, run 0: time_s: -1 is not a finite number of at least 0",
+        ),
+        (
+            "length",
+            Box::new(|v| v["runs"][0]["path"]["length_smoothed"] = json!(-5.0)),
+            "planner rrt, run 0: path.length_smoothed: -5 is not a finite number of at least 0",
+        ),
         (
             "bounds1",
             Box::new(|v| v["scenes"][0]["bounds_min"] = json!([0.0])),

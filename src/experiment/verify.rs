@@ -8,6 +8,7 @@ use std::path::Path;
 use anyhow::{Result, anyhow, bail};
 
 use super::{FigureRun, RecordedTree, Results, RunRecord};
+use crate::number::shortest;
 use crate::scene::{Scene, SceneError};
 
 /// Checks the scenes, the embedded run records and the figure runs of `results`, read from
@@ -137,7 +138,8 @@ fn check_points(field: &str, points: &[Vec<f64>], dim: usize) -> Result<(), Prob
 }
 
 /// A record's paths have the scene's state dimension (the end-effector path its workspace
-/// dimension), and its success, status and path agree.
+/// dimension), its times and lengths are finite and not negative, and
+/// its success, status and path agree.
 pub fn check_record(scene: &Scene, r: &RunRecord) -> Result<(), Problem> {
     if !r.is_consistent() {
         return Err((
@@ -150,7 +152,23 @@ pub fn check_record(scene: &Scene, r: &RunRecord) -> Result<(), Problem> {
             ),
         ));
     }
+    let measure = |field: &str, v: Option<f64>| match v {
+        Some(x) if !(x.is_finite() && x >= 0.0) => Err((
+            field.to_string(),
+            format!("{} is not a finite number of at least 0", shortest(x)),
+        )),
+        _ => Ok(()),
+    };
+    measure("plan_time_s", Some(r.plan_time_s))?;
+    measure("post_time_s", Some(r.post_time_s))?;
+    measure("time_s", Some(r.time_s))?;
+    measure("first_solution_time_s", r.first_solution_time_s)?;
+    measure("first_solution_length", r.first_solution_length)?;
     let Some(p) = &r.path else { return Ok(()) };
+    measure("path.length_raw", Some(p.length_raw))?;
+    measure("path.length_pruned", p.length_pruned)?;
+    measure("path.length_shortcut", p.length_shortcut)?;
+    measure("path.length_smoothed", Some(p.length_smoothed))?;
     let dim = scene.state_dim();
     check_points("path.path_raw", &p.path_raw, dim)?;
     check_points("path.path_pruned", &p.path_pruned, dim)?;
