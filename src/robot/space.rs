@@ -179,7 +179,7 @@ impl<const N: usize> ArmSpace<N> {
             for x in [p.a, p.b] {
                 let slack =
                     (x[axis] - self.bounds.0[axis]).min(self.bounds.1[axis] - x[axis]) - p.radius;
-                bad |= !(slack >= 0.0);
+                bad |= (slack < 0.0) | slack.is_nan();
                 least = least.min(slack);
             }
         }
