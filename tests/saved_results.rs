@@ -211,6 +211,14 @@ fn tampered_results_are_refused_naming_scene_planner_run_and_field() {
             "planner rrt, run 0: path.length_smoothed: -5 is not a finite number of at least 0",
         ),
         (
+            "twice",
+            Box::new(|v| {
+                let first = v["runs"][0].clone();
+                v["runs"].as_array_mut().unwrap().push(first);
+            }),
+            "scene \"tiny\", planner rrt, run 0: appears twice",
+        ),
+        (
             "bounds1",
             Box::new(|v| v["scenes"][0]["bounds_min"] = json!([0.0])),
             "scenes[0].bounds.min (scene \"tiny\"): has 1 components but dim = 2",

@@ -50,9 +50,19 @@ fn scene_of<'a>(results: &'a Results, scene: &str, what: &str, file: &Path) -> R
 
 /// Checks run records (embedded, or read from `runs.jsonl`) against the scenes of `results`.
 pub fn verify_runs(results: &Results, runs: &[RunRecord], file: &Path) -> Result<()> {
+    let mut seen = std::collections::HashSet::with_capacity(runs.len());
     for r in runs {
         let what = format!("run {} of {}", r.run, r.planner);
         let scene = scene_of(results, &r.scene, &what, file)?;
+        if !seen.insert((r.scene.as_str(), r.planner.name(), r.run)) {
+            bail!(
+                "{}: scene {:?}, planner {}, run {}: appears twice (a record is counted once)",
+                file.display(),
+                r.scene,
+                r.planner,
+                r.run
+            );
+        }
         check_record(scene, r).map_err(|(field, problem)| {
             anyhow!(
                 "{}: scene {:?}, planner {}, run {}: {field}: {problem}",
