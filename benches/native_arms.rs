@@ -27,7 +27,7 @@ use planfig::robot::ArmSpace;
 use planfig::scene::Scene;
 use planfig::scene::robot::ARM_STEP_FRACTION;
 
-const DEFAULT_SCENES: [&str; 7] = [
+const DEFAULT_SCENES: [&str; 8] = [
     "scenes/arm-ur5-table.toml",
     "scenes/arm-panda-shelf.toml",
     "benches/scenes/arm-6dof-pillar.toml",
@@ -35,6 +35,7 @@ const DEFAULT_SCENES: [&str; 7] = [
     "benches/scenes/arm-6dof-ball.toml",
     "benches/scenes/arm-7dof-cell.toml",
     "benches/scenes/arm-planar-3link-slot.toml",
+    "benches/scenes/arm-6dof-irb-shelf.toml",
 ];
 
 /// Solved runs, median plan time (s) and median raw length of one planner's runs, and

@@ -204,6 +204,9 @@ struct RawScene {
     /// Whether `[planner] step` was given (an arm scene's default depends on its limits).
     #[serde(skip)]
     step_given: bool,
+    /// Whether `[planner] max_iterations` was given (an arm scene's default is larger).
+    #[serde(skip)]
+    max_iterations_given: bool,
     /// The external planners the scene can run: its own and the command's.
     #[serde(skip)]
     declared: external::SceneDeclarations,
@@ -380,10 +383,9 @@ impl Scene {
         // An arm's step is in radians, and its default follows the joint limits.
         if raw.robot.is_some() {
             let table: toml::Table = toml::from_str(text).map_err(parse_error)?;
-            raw.step_given = table
-                .get("planner")
-                .and_then(|p| p.as_table())
-                .is_some_and(|p| p.contains_key("step"));
+            let planner = table.get("planner").and_then(|p| p.as_table());
+            raw.step_given = planner.is_some_and(|p| p.contains_key("step"));
+            raw.max_iterations_given = planner.is_some_and(|p| p.contains_key("max_iterations"));
         }
         Ok(raw)
     }

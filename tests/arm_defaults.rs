@@ -1,12 +1,14 @@
 //! Defaults for arms that nobody tuned: OMPL's goal bias for every planner, anytime budgets
-//! that count from the first solution (`[planner] budget_from`), the paper scenes' settings
-//! left as they were, and the untuned small-step arm solved by the planners that failed it.
+//! that count from the first solution (`[planner] budget_from`), up to a million samples per
+//! run, the paper scenes' settings left as they were, and the untuned small-step arm solved
+//! by the planners that failed it.
 
 use std::path::Path;
 
 use planfig::experiment::run_one;
 use planfig::planner::params::GOAL_BIAS;
 use planfig::planner::{BudgetFrom, PlanStatus, PlannerId};
+use planfig::scene::robot::ARM_MAX_ITERATIONS;
 use planfig::scene::{Scene, SceneError};
 
 fn load(rel: &str) -> Scene {
@@ -57,6 +59,27 @@ fn arm_scenes_default_to_ompls_goal_bias_and_budgets_from_the_first_solution() {
     assert_eq!(paper.planner.goal_bias, None);
     assert_eq!(paper.planner.goal_bias_for(PlannerId::RRT), 0.0);
     assert_eq!(paper.planner.budget_from(), BudgetFrom::Start);
+}
+
+#[test]
+fn arm_scenes_sample_up_to_a_million_times_unless_they_say() {
+    assert_eq!(
+        parse(ARM).unwrap().planner.max_iterations,
+        ARM_MAX_ITERATIONS
+    );
+    assert_eq!(ARM_MAX_ITERATIONS, 1_000_000);
+    // A scene's own value wins, larger or smaller.
+    for n in [3u64, 100_000, 5_000_000] {
+        let own = parse(&format!("{ARM}[planner]\nmax_iterations = {n}\n")).unwrap();
+        assert_eq!(own.planner.max_iterations, n);
+    }
+    // Control: a point-robot scene without the key keeps the paper's 100,000.
+    let point = parse(
+        "name = \"p\"\ndim = 2\nbounds = { min = [0.0, 0.0], max = [100.0, 100.0] }\n\
+         start = [1.0, 1.0]\ngoal = [90.0, 90.0]\n",
+    )
+    .unwrap();
+    assert_eq!(point.planner.max_iterations, 100_000);
 }
 
 #[test]

@@ -353,3 +353,55 @@ fn improved_needs_fewer_tree_nodes_than_standard() {
         );
     }
 }
+
+/// The longest parent edge of a tree.
+fn longest_edge<const D: usize>(tree: &planfig::planner::Tree<D>) -> f64 {
+    tree.nodes
+        .iter()
+        .zip(&tree.parents)
+        .map(|(p, &j)| (p - tree.nodes[j as usize]).norm())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn rrt_star_connects_no_farther_than_the_step() {
+    // OMPL's k-nearest RRT* chooses parents and rewires only among the neighbours nearer
+    // than its range, so no edge of the final tree is longer than the step: in a world with
+    // a wall, with k covering every node for hundreds of iterations.
+    let world = open_world(vec![Obstacle::Box {
+        min: SVector::from([40.0, 10.0]),
+        max: SVector::from([45.0, 95.0]),
+    }]);
+    let params = PlannerParams {
+        step: 6.0,
+        budget_iterations: 1500,
+        ..PlannerParams::default()
+    };
+    for kind in [Builtin::RrtStar, Builtin::InformedRrtStar] {
+        for seed in 0..4 {
+            let mut rng = run_rng(seed, PlannerId::RRT_STAR, 0);
+            let out = plan(
+                kind,
+                &world,
+                SVector::from([20.0, 50.0]),
+                SVector::from([60.0, 50.0]),
+                &params,
+                &mut rng,
+            );
+            let path = out.path.expect("RRT* gets around the wall");
+            assert!(world.polyline_free(&path));
+            let tree = &out.trees[0];
+            assert!(tree.nodes.len() > 100, "{kind:?}: a tree worth looking at");
+            let longest = longest_edge(tree);
+            assert!(
+                longest <= params.step * (1.0 + 1e-12),
+                "{kind:?}: edge {longest}"
+            );
+        }
+    }
+    // Negative control: a tree with one edge longer than the step is caught.
+    let mut tree = planfig::planner::Tree::rooted(SVector::from([0.0, 0.0]));
+    tree.nodes.push(SVector::from([6.5, 0.0]));
+    tree.parents.push(0);
+    assert!(longest_edge(&tree) > params.step);
+}

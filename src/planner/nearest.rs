@@ -19,6 +19,7 @@ mod kdtree;
 mod knn;
 mod scan;
 mod select;
+mod within;
 
 use crate::geometry::Point;
 use crate::total_order;

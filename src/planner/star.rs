@@ -286,16 +286,28 @@ pub fn plan<const D: usize, R: Recorder<D>>(
             continue;
         }
 
-        // Choose the parent of least cost among the k nearest.
+        // Choose the parent of least cost among the k nearest that are nearer than the
+        // step: OMPL's k-nearest RRT* connects no neighbour at or beyond its range (in
+        // `RRTstar::solve`, `si_->distance(nbh, motion) < maxDistance_` before each motion
+        // check, for the parent and for the rewiring), so only those are gathered.
         let k = k_nearest_count(D, t.nodes.len());
+        // (A slightly wider squared radius, then the exact `distance < step` below.)
+        let r2 = step * step * (1.0 + 1e-9);
         t.index
-            .k_nearest_with_dist2(&t.nodes, &q_new, k, &mut near, &mut near_d);
+            .k_nearest_within_with_dist2(&t.nodes, &q_new, k, r2, &mut near, &mut near_d);
         // Only candidates cheaper than through the nearest node can win; they are tried in
         // cost order (ties by index). The first is most often free, so the first few are
         // found by scanning for the least; only a longer search sorts the rest.
         let mut parent = (t.cost[near_i] + (q_near - q_new).norm(), near_i);
         // `dist2` sums the squares in the order `norm` does: the same distances.
         near_d.iter_mut().for_each(|d| *d = d.sqrt());
+        let mut within = 0;
+        for j in 0..near.len() {
+            (near[within], near_d[within]) = (near[j], near_d[j]);
+            within += usize::from(near_d[j] < step);
+        }
+        near.truncate(within);
+        near_d.truncate(within);
         // (Written without a branch: each at the end, the length advanced when it is kept.)
         if candidates.len() <= near.len() {
             candidates.resize(near.len() + 1, 0);

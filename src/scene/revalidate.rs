@@ -97,6 +97,7 @@ impl Scene {
             robot: self.robot.clone(),
             _external: Vec::new(),
             step_given: true,
+            max_iterations_given: true,
             // The stored list is what ran: kept as it is.
             declared: super::external::SceneDeclarations {
                 planners_given: true,

@@ -7,7 +7,8 @@
 //! default range ([`ARM_STEP_FRACTION`]), every planner samples the goal with probability
 //! [`crate::planner::params::GOAL_BIAS`] (`rrt` and `improved` too), and the anytime
 //! planners' budget counts from their first solution (`budget_from = "first-solution"`),
-//! so that they never end it without a path. A scene may set each of these itself.
+//! so that they never end it without a path, and a run samples at most
+//! [`ARM_MAX_ITERATIONS`] times. A scene may set each of these itself.
 
 pub mod urdf;
 
@@ -26,6 +27,12 @@ use crate::robot::{Arm, ArmSpace, Collision, DhJoint, MAX_JOINTS, MIN_JOINTS, V3
 /// space's maximum extent). The point robots' default of 20 scene units would be meaningless
 /// in joint space. The goal tolerance defaults to the step, as everywhere.
 pub const ARM_STEP_FRACTION: f64 = 0.2;
+
+/// An arm scene without a `[planner] max_iterations` samples at most this many times per
+/// run (a point scene 100,000, the paper's). OMPL bounds a run by time alone; in joint space
+/// at a small step, plain RRT (and the RRT* family before its first solution) may need a
+/// few hundred thousand samples: an untuned 6-joint arm at 0.3 rad took up to 180,000.
+pub const ARM_MAX_ITERATIONS: u64 = 1_000_000;
 
 /// Largest joint limit magnitude, radians (16 turns).
 pub const MAX_JOINT_LIMIT: f64 = 32.0 * std::f64::consts::PI;

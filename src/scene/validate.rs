@@ -410,6 +410,9 @@ pub(super) fn validate_with(
             if !raw.step_given {
                 raw.planner.step = super::robot::ARM_STEP_FRACTION * diag;
             }
+            if !raw.max_iterations_given {
+                raw.planner.max_iterations = super::robot::ARM_MAX_ITERATIONS;
+            }
             // OMPL's defaults where the paper says nothing (`scene::robot` docs).
             raw.planner
                 .goal_bias
