@@ -190,7 +190,7 @@ impl Ring {
 
 /// The radius query of `k_nearest` uses its estimates of the k-th distance (squared) times
 /// this.
-const K_RADIUS_SLACK: f64 = 1.25;
+pub(super) const K_RADIUS_SLACK: f64 = 1.25;
 
 /// Radius queries of one `k_nearest` before it falls back to a best-first search.
 const MAX_WIDENINGS: usize = 6;

@@ -2,7 +2,7 @@
 //! forms them in its k-nearest mode, the k nearest of the nodes nearer than the range.
 
 use super::kdtree::LEAF_ROOM;
-use super::knn::Ring;
+use super::knn::{K_RADIUS_SLACK, Ring};
 use super::select::{Candidates, select_k};
 use super::{NearestIndex, dist2};
 use crate::geometry::Point;
@@ -31,6 +31,20 @@ impl<const D: usize> NearestIndex<D> {
         if k == 0 || r2.is_nan() || r2 < 0.0 {
             return;
         }
+        if self.k_radius2 > 0.0 && self.k_radius2 < r2 {
+            // The last query's k nearest lay well inside the radius (many nodes in it, as
+            // in a small world with a long step): the k-nearest search gathers fewer, and
+            // its answer less those beyond `r2` is the same set.
+            self.k_nearest_with_dist2(nodes, q, k, out, dist2_out);
+            let mut kept = 0;
+            for j in 0..out.len() {
+                (out[kept], dist2_out[kept]) = (out[j], dist2_out[j]);
+                kept += usize::from(dist2_out[j] <= r2);
+            }
+            out.truncate(kept);
+            dist2_out.truncate(kept);
+            return;
+        }
         let ring = Ring {
             inner: -1.0,
             outer: r2,
@@ -54,11 +68,15 @@ impl<const D: usize> NearestIndex<D> {
         for (i, p) in nodes.iter().enumerate().skip(tail) {
             keep(cands, &mut len, ring, dist2(p, q), i as u32);
         }
+        // The next query's choice (and the k-nearest search's first radius) follows where
+        // the k-th nearest lay: beyond the radius when it held at most k.
         if len <= k {
             out.extend(cands.i[..len].iter().map(|&i| i as usize));
             dist2_out.extend_from_slice(&cands.d[..len]);
+            self.k_radius2 = r2 * K_RADIUS_SLACK;
         } else {
-            select_k(cands, len, k, r2, &mut self.select, out, dist2_out);
+            let kth = select_k(cands, len, k, r2, &mut self.select, out, dist2_out);
+            self.k_radius2 = kth * K_RADIUS_SLACK;
         }
     }
 }
