@@ -101,16 +101,18 @@ fn motion_checks<const N: usize>(name: &str) {
 }
 
 /// The arm scenes of `solve-rates` when none is named.
-const RATE_SCENES: [&str; 9] = [
+const RATE_SCENES: [&str; 11] = [
     "scenes/arm-planar-2link.toml",
     "scenes/arm-planar-4link.toml",
     "scenes/arm-ur5-table.toml",
+    "scenes/arm-panda-shelf.toml",
     "benches/scenes/arm-6dof-pillar.toml",
     "benches/scenes/arm-6dof-small-step.toml",
     "benches/scenes/arm-6dof-ball.toml",
     "benches/scenes/arm-7dof-cell.toml",
     "benches/scenes/arm-planar-3link-slot.toml",
     "benches/scenes/arm-6dof-irb-shelf.toml",
+    "benches/scenes/arm-ur5-urdf-pipes.toml",
 ];
 
 /// Solved runs, median plan time (s) and median iterations of one planner.

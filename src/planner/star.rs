@@ -300,11 +300,13 @@ pub fn plan<const D: usize, R: Recorder<D>>(
         // found by scanning for the least; only a longer search sorts the rest.
         let mut parent = (t.cost[near_i] + (q_near - q_new).norm(), near_i);
         // `dist2` sums the squares in the order `norm` does: the same distances.
-        near_d.iter_mut().for_each(|d| *d = d.sqrt());
+        // (One pass: each distance's root at the end, the length advanced when it is
+        // nearer than the step.)
         let mut within = 0;
         for j in 0..near.len() {
-            (near[within], near_d[within]) = (near[j], near_d[j]);
-            within += usize::from(near_d[j] < step);
+            let d = near_d[j].sqrt();
+            (near[within], near_d[within]) = (near[j], d);
+            within += usize::from(d < step);
         }
         near.truncate(within);
         near_d.truncate(within);

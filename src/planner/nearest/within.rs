@@ -36,6 +36,11 @@ impl<const D: usize> NearestIndex<D> {
             // in a small world with a long step): the k-nearest search gathers fewer, and
             // its answer less those beyond `r2` is the same set.
             self.k_nearest_with_dist2(nodes, q, k, out, dist2_out);
+            if k < nodes.len() && self.k_radius2 <= r2 {
+                // The search just set `k_radius2` to its k-th distance (the largest of
+                // the k) times the slack: inside, so are all k.
+                return;
+            }
             let mut kept = 0;
             for j in 0..out.len() {
                 (out[kept], dist2_out[kept]) = (out[j], dist2_out[j]);
