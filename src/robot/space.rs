@@ -155,6 +155,7 @@ impl<const N: usize> ArmSpace<N> {
         let mut pose = chain::Frames::default();
         self.chain.frames_into(q.as_slice(), &mut pose);
         self.gaps(&pose, |_| true, &mut gaps::Valid(self.margin))
+            .map(|(hit, _)| hit)
     }
 
     /// The capsule pieces at `q`.

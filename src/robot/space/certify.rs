@@ -126,12 +126,32 @@ impl<const N: usize> ArmSpace<N> {
         let look_first = probing || last.look_first();
         if look_first {
             steps += 1;
-            self.chain.frames_into(b.as_slice(), &mut last.first);
-            if self.collides(&last.first) {
-                last.end_was(true);
+            // The distance that stopped the last colliding pose first, on the pieces it
+            // needs (the same values as the full pose's), then the full look.
+            // (Tried where it has recently paid; otherwise only scored, on colliding ends.)
+            let tried = last.use_hint();
+            let hinted = tried.is_some_and(|id| {
+                let need = self.pieces_for(id);
+                self.chain.frames_upto(b.as_slice(), need, &mut last.first);
+                self.collides_at(&last.first, id)
+            });
+            let colliding = hinted || {
+                self.chain.frames_into(b.as_slice(), &mut last.first);
+                let id = self.collision_id(&last.first);
+                let would = tried.is_none()
+                    && id.is_some()
+                    && last.hint.is_some_and(|h| self.collides_at(&last.first, h));
+                last.hint_was(would);
+                last.hint = id.or(last.hint);
+                id.is_some()
+            };
+            if hinted {
+                last.hint_was(true);
+            }
+            last.end_was(colliding);
+            if colliding {
                 return (false, steps);
             }
-            last.end_was(false);
         }
         // The probes: a colliding configuration is a definite answer. The first, at the
         // middle, is kept for the certification's first evaluation.
@@ -152,7 +172,8 @@ impl<const N: usize> ArmSpace<N> {
                     };
                     self.chain
                         .frames_into(at(f64::from(i) / f64::from(n)).as_slice(), pose);
-                    if self.collides(pose) {
+                    if let Some(id) = self.collision_id(pose) {
+                        last.hint = Some(id);
                         last.probed_was(true);
                         return (false, steps);
                     }

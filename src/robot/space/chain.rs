@@ -245,16 +245,27 @@ impl Chain {
     /// The joint frames and capsule pieces at `q` into `out`, as [`Arm::frames_into`].
     pub(super) fn frames_into(&self, q: &[f64], out: &mut Frames) {
         if self.planar {
-            self.planar_with::<Quick>(q, out);
+            self.planar_with::<Quick>(q, out, usize::MAX);
         } else {
-            self.frames_with::<Quick>(q, out);
+            self.frames_with::<Quick>(q, out, usize::MAX);
+        }
+    }
+
+    /// [`Chain::frames_into`] only as far as the first `pieces` pieces need (the joints
+    /// before them, in the same operations: the same values); the rest of `out` is not
+    /// written, and its counts say how far it got.
+    pub(super) fn frames_upto(&self, q: &[f64], pieces: usize, out: &mut Frames) {
+        if self.planar {
+            self.planar_with::<Quick>(q, out, pieces);
+        } else {
+            self.frames_with::<Quick>(q, out, pieces);
         }
     }
 
     /// [`Chain::frames_into`] of a planar chain, with sine and cosine by `S`: the rotation
     /// `[[c, −s, 0], [s, c, 0], [0, 0, 1]]` as `(c, s)`.
     #[inline(always)]
-    fn planar_with<S: SinCos>(&self, q: &[f64], out: &mut Frames) {
+    fn planar_with<S: SinCos>(&self, q: &[f64], out: &mut Frames, limit: usize) {
         let (mut c, mut s) = (1.0, 0.0);
         let mut p = self.base_offset;
         let mut count = place(
@@ -265,7 +276,12 @@ impl Chain {
             out,
             0,
         );
+        let mut joints = self.links.len().min(q.len());
         for (k, (link, qk)) in self.links.iter().zip(q).enumerate() {
+            if count >= limit {
+                joints = k;
+                break;
+            }
             p = if link.at_last_end {
                 out.pieces[count - 1].b
             } else {
@@ -289,17 +305,23 @@ impl Chain {
                 count,
             );
         }
-        out.joints = self.links.len().min(q.len());
+        out.joints = joints;
         out.count = count;
     }
 
-    /// [`Chain::frames_into`] of any chain, with sine and cosine by `S`.
+    /// [`Chain::frames_into`] of any chain, with sine and cosine by `S`, stopping once
+    /// `limit` pieces are placed.
     #[inline(always)]
-    fn frames_with<S: SinCos>(&self, q: &[f64], out: &mut Frames) {
+    fn frames_with<S: SinCos>(&self, q: &[f64], out: &mut Frames, limit: usize) {
         let mut r = self.base_rotation;
         let mut p = self.base_offset;
         let mut count = place(&self.base_capsules, 0, |x| rotate(&r, x), &p, out, 0);
+        let mut joints = self.links.len().min(q.len());
         for (k, (link, qk)) in self.links.iter().zip(q).enumerate() {
+            if count >= limit {
+                joints = k;
+                break;
+            }
             p = if link.at_last_end {
                 out.pieces[count - 1].b
             } else {
@@ -330,7 +352,7 @@ impl Chain {
             }
             count = place(&link.capsules, k + 1, |x| rotate(&r, x), &p, out, count);
         }
-        out.joints = self.links.len().min(q.len());
+        out.joints = joints;
         out.count = count;
     }
 }

@@ -4,8 +4,8 @@
 use super::chain::Frames;
 use super::{ArmSpace, Collision};
 use crate::geometry::Obstacle;
-use crate::robot::V3;
 use crate::robot::capsule::segment_segment_distance;
+use crate::robot::{Piece, V3};
 
 /// What a caller of [`ArmSpace::gaps`] wants of a configuration's distances.
 pub(super) trait Look {
@@ -43,16 +43,6 @@ impl Look for Valid {
 }
 
 impl<const N: usize> ArmSpace<N> {
-    /// Whether the configuration `pose` is invalid: a piece outside the bounds, or a
-    /// distance of zero or less (or NaN). The quick look at a motion's end and the dyadic
-    /// probes ask only this: most ends that a planner proposes among obstacles collide, and
-    /// finding that first spares the movement bounds. It decides nothing on its own: what it
-    /// does not find, the certification's complete visits find.
-    #[inline(always)]
-    pub(super) fn collides(&self, pose: &Frames) -> bool {
-        self.gaps(pose, |_| true, &mut Valid(self.margin)).is_some()
-    }
-
     /// Visits every distance of the configuration `pose` that `live` takes (by its number:
     /// piece `i`'s bounds are `i`, its distance to inflated obstacle `k` is `P + i·K + k` for
     /// `P` pieces and `K` obstacles, self-collision pair `n` is `P·(1 + K) + n`;
@@ -72,16 +62,15 @@ impl<const N: usize> ArmSpace<N> {
         pose: &Frames,
         live: impl Fn(usize) -> bool,
         look: &mut L,
-    ) -> Option<Collision> {
+    ) -> Option<(Collision, usize)> {
         let (pieces, mids) = (pose.pieces(), pose.mids());
         let (np, no) = (pieces.len(), self.inflated.len());
         for (i, (p, &(mid, half))) in pieces.iter().zip(mids).enumerate() {
-            let r = p.radius;
             // What matters of piece `i`'s distances, asked when first needed.
             let mut part: Option<(L::Part, f64)> = None;
             if live(i) {
                 let Some(least) = self.bounds_slack(p) else {
-                    return Some(Collision::Bounds { link: p.body });
+                    return Some((Collision::Bounds { link: p.body }, i));
                 };
                 let (part, e) = part.get_or_insert_with(|| look.piece(i));
                 if least <= *e {
@@ -95,34 +84,15 @@ impl<const N: usize> ArmSpace<N> {
                 }
                 let (part, e) = part.get_or_insert_with(|| look.piece(i));
                 let e = *e;
-                // The midpoint's distance less the half-length, and a box's distance to the
-                // segment's bounding box: never above the exact distance (compared squared
-                // for boxes and balls).
-                let reach = e + half + r;
-                let far = match o {
-                    Obstacle::Box { min, max } => {
-                        let zero = V3::zeros();
-                        let ball = (min - mid).sup(&(mid - max)).sup(&zero);
-                        ball.norm_squared() > reach * reach || {
-                            let (lo, hi) = (p.a.inf(&p.b), p.a.sup(&p.b));
-                            let gap = (min - hi).sup(&(lo - max)).sup(&zero);
-                            gap.norm_squared() > (e + r) * (e + r)
-                        }
-                    }
-                    Obstacle::Ball { center, radius } => {
-                        (mid - center).norm_squared() > (reach + radius) * (reach + radius)
-                    }
-                    _ => o.distance(&mid) > reach,
-                };
-                if far {
+                let Some(d) = obstacle_gap(p, mid, half, o, e) else {
                     continue;
-                }
-                let d = o.segment_distance(&p.a, &p.b) - r;
+                };
                 if d <= 0.0 || d.is_nan() {
-                    return Some(Collision::Obstacle {
+                    let hit = Collision::Obstacle {
                         link: p.body,
                         obstacle: k,
-                    });
+                    };
+                    return Some((hit, id));
                 }
                 if d <= e {
                     look.visit(part, id, d);
@@ -136,18 +106,16 @@ impl<const N: usize> ArmSpace<N> {
             }
             let (p, o) = (&pieces[i], &pieces[j]);
             let ((ci, hi), (cj, hj)) = (mids[i], mids[j]);
-            let r = p.radius + o.radius;
             let (mut part, e) = look.pair(i, j);
-            let reach = e + hi + hj + r;
-            if (ci - cj).norm_squared() > reach * reach {
+            let Some(d) = pair_gap(p, o, (ci, hi), (cj, hj), e) else {
                 continue;
-            }
-            let d = segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - r;
+            };
             if d <= 0.0 || d.is_nan() {
-                return Some(Collision::SelfCollision {
+                let hit = Collision::SelfCollision {
                     link: p.body,
                     other: o.body,
-                });
+                };
+                return Some((hit, id));
             }
             if d <= e {
                 look.visit(&mut part, id, d);
@@ -155,4 +123,103 @@ impl<const N: usize> ArmSpace<N> {
         }
         None
     }
+
+    /// Whether the configuration `pose` is invalid (a piece outside the bounds, or a
+    /// distance of zero or less, or NaN), as the number of the first invalid distance (the
+    /// one [`ArmSpace::gaps`] stops at). The quick look at a motion's end and the dyadic
+    /// probes ask only this: most ends that a planner proposes among obstacles collide, and
+    /// finding that first spares the movement bounds. It decides nothing on its own: what it
+    /// does not find, the certification's complete visits find.
+    #[inline(always)]
+    pub(super) fn collision_id(&self, pose: &Frames) -> Option<usize> {
+        self.gaps(pose, |_| true, &mut Valid(self.margin))
+            .map(|(_, id)| id)
+    }
+
+    /// How many of a pose's first pieces distance number `id` needs.
+    pub(super) fn pieces_for(&self, id: usize) -> usize {
+        let (np, no) = self.piece_and_obstacle_counts();
+        match id {
+            i if i < np => i + 1,
+            i if i < np * (1 + no) => (i - np) / no + 1,
+            i => self
+                .self_pairs
+                .get(i - np * (1 + no))
+                .map_or(np, |&(_, j)| j + 1),
+        }
+    }
+
+    /// Whether distance number `id` of `pose` (whose first [`ArmSpace::pieces_for`] pieces
+    /// must be placed) makes it invalid, judged as [`ArmSpace::gaps`] judges it when it gets
+    /// there: so `true` means that [`ArmSpace::collision_id`] finds a collision too.
+    pub(super) fn collides_at(&self, pose: &Frames, id: usize) -> bool {
+        let (np, no) = self.piece_and_obstacle_counts();
+        let (pieces, mids) = (pose.pieces(), pose.mids());
+        let bad = |d: f64| d <= 0.0 || d.is_nan();
+        let e = self.margin;
+        if id < np {
+            return pieces
+                .get(id)
+                .is_some_and(|p| self.bounds_slack(p).is_none());
+        }
+        if id < np * (1 + no) {
+            let (i, k) = ((id - np) / no, (id - np) % no);
+            return match (pieces.get(i), mids.get(i)) {
+                (Some(p), Some(&(mid, half))) => {
+                    obstacle_gap(p, mid, half, &self.inflated[k], e).is_some_and(bad)
+                }
+                _ => false,
+            };
+        }
+        let Some(&(i, j)) = self.self_pairs.get(id - np * (1 + no)) else {
+            return false;
+        };
+        match (pieces.get(i), pieces.get(j)) {
+            (Some(p), Some(o)) => pair_gap(p, o, mids[i], mids[j], e).is_some_and(bad),
+            _ => false,
+        }
+    }
+
+    /// The number of pieces of a pose and of (inflated) obstacles.
+    fn piece_and_obstacle_counts(&self) -> (usize, usize) {
+        let no = self.inflated.len();
+        ((self.gap_count - self.self_pairs.len()) / (1 + no), no)
+    }
+}
+
+/// Piece `p`'s distance to obstacle `o` less its radius, or `None` where a cheap lower
+/// bound (the midpoint's distance less the half-length, and a box's distance to the
+/// segment's bounding box: never above the exact distance; compared squared for boxes and
+/// balls) already exceeds `e`.
+#[inline(always)]
+fn obstacle_gap(p: &Piece, mid: V3, half: f64, o: &Obstacle<3>, e: f64) -> Option<f64> {
+    let r = p.radius;
+    let reach = e + half + r;
+    let far = match o {
+        Obstacle::Box { min, max } => {
+            let zero = V3::zeros();
+            let ball = (min - mid).sup(&(mid - max)).sup(&zero);
+            ball.norm_squared() > reach * reach || {
+                let (lo, hi) = (p.a.inf(&p.b), p.a.sup(&p.b));
+                let gap = (min - hi).sup(&(lo - max)).sup(&zero);
+                gap.norm_squared() > (e + r) * (e + r)
+            }
+        }
+        Obstacle::Ball { center, radius } => {
+            (mid - center).norm_squared() > (reach + radius) * (reach + radius)
+        }
+        _ => o.distance(&mid) > reach,
+    };
+    (!far).then(|| o.segment_distance(&p.a, &p.b) - r)
+}
+
+/// The distance of the self-collision pair `p`, `o` less their radii (each piece with its
+/// midpoint and half-length), or `None` where their midpoints are farther apart than `e`
+/// plus the half-lengths and radii.
+#[inline(always)]
+fn pair_gap(p: &Piece, o: &Piece, (ci, hi): (V3, f64), (cj, hj): (V3, f64), e: f64) -> Option<f64> {
+    let r = p.radius + o.radius;
+    let reach = e + hi + hj + r;
+    ((ci - cj).norm_squared() <= reach * reach)
+        .then(|| segment_segment_distance(&p.a, &p.b, &o.a, &o.b) - r)
 }

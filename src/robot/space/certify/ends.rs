@@ -47,7 +47,22 @@ pub(in crate::robot::space) struct LastEnd {
     ///
     /// [`ArmSpace::certify_motion`]: crate::robot::ArmSpace::certify_motion
     probed_blocked: f64,
+    /// The distance (by [`ArmSpace::gaps`]' numbering) that made the last colliding end or
+    /// probe invalid: the next end's quick look tries it first, on only the pieces it
+    /// needs. A hint: what it finds, the full look finds too, so no answer depends on it.
+    ///
+    /// [`ArmSpace::gaps`]: crate::robot::ArmSpace
+    pub(super) hint: Option<usize>,
+    /// How often the hint would have found the recent ends colliding (a moving average,
+    /// weight [`RATE_WEIGHT`]): it decides whether the next end's look tries the hint first
+    /// ([`LastEnd::use_hint`]).
+    hint_hits: f64,
 }
+
+/// The share of ends that the hint finds colliding above which the hint is tried first: a
+/// miss costs the pose's first pieces and one distance, a hit spares the rest of the pose
+/// and of the look (measured by instructions per plan on the arm bench scenes).
+const HINT_RATE: f64 = 0.3;
 
 /// The weight of the newest motion in [`LastEnd`]'s averages.
 const RATE_WEIGHT: f64 = 1.0 / 16.0;
@@ -71,6 +86,16 @@ impl LastEnd {
     /// Tells the average whether this motion's end collided.
     pub(super) fn end_was(&mut self, colliding: bool) {
         average(&mut self.end_collides, colliding);
+    }
+
+    /// The hint to try first at the next end's look, if it is worth trying.
+    pub(super) fn use_hint(&self) -> Option<usize> {
+        self.hint.filter(|_| self.hint_hits >= HINT_RATE)
+    }
+
+    /// Tells the hint's average whether it found (or would have found) this end colliding.
+    pub(super) fn hint_was(&mut self, hit: bool) {
+        average(&mut self.hint_hits, hit);
     }
 
     /// Whether the next long motion that its end does not certify is probed.
@@ -97,6 +122,8 @@ thread_local! {
         per_gap: PerGap::default(),
         end_collides: 0.0,
         probed_blocked: 1.0,
+        hint: None,
+        hint_hits: 0.0,
     });
 }
 
@@ -170,5 +197,42 @@ mod tests {
         // Control: the averages did change the work on some motions (so the comparison
         // above saw both orders of it).
         assert!(other_work >= 5, "{other_work}");
+    }
+
+    /// The hint's check (`collides_at` on the pieces `pieces_for` asks for) finds only
+    /// collisions that the full look finds, and always finds the one the full look stopped at.
+    #[test]
+    fn a_hinted_collision_is_one_that_the_full_look_finds() {
+        use crate::robot::space::chain::Frames;
+        let space = space();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let (mut full, mut part) = (Frames::default(), Frames::default());
+        let (mut hits, mut misses) = (0, 0);
+        for _ in 0..400 {
+            let q = Point::<6>::from_fn(|_, _| rng.random_range(-3.0..3.0));
+            space.chain.frames_into(q.as_slice(), &mut full);
+            let found = space.collision_id(&full);
+            for id in 0..space.gap_count {
+                space
+                    .chain
+                    .frames_upto(q.as_slice(), space.pieces_for(id), &mut part);
+                let hinted = space.collides_at(&part, id);
+                assert_eq!(hinted, space.collides_at(&full, id), "{q:?} {id}");
+                if hinted {
+                    assert!(found.is_some(), "{q:?} {id}");
+                }
+                hits += usize::from(hinted);
+                misses += usize::from(found.is_some() && !hinted);
+            }
+            if let Some(id) = found {
+                space
+                    .chain
+                    .frames_upto(q.as_slice(), space.pieces_for(id), &mut part);
+                assert!(space.collides_at(&part, id), "{q:?} {id}");
+            }
+        }
+        // Control: both outcomes occur (hints that hit, and colliding poses where a given
+        // distance is clear).
+        assert!(hits > 100 && misses > 100, "{hits} {misses}");
     }
 }

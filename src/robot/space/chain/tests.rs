@@ -130,40 +130,58 @@ fn the_chain_is_the_arm_s_forward_kinematics_to_the_bit_with_the_same_sine() {
     let arms = [(ur5(), false), (odd(), false), (planar(), true)]
         .into_iter()
         .chain(about.into_iter().map(|(arm, _)| (arm, false)));
+    let mut partial_shorter = 0;
     for (arm, planar) in arms {
         let chain = Chain::new(&arm);
         assert_eq!(chain.planar, planar);
         let mut want = Pose::default();
-        let (mut got, mut fast, mut flat) =
-            (Frames::default(), Frames::default(), Frames::default());
+        let (mut got, mut fast, mut flat, mut part) = (
+            Frames::default(),
+            Frames::default(),
+            Frames::default(),
+            Frames::default(),
+        );
         for _ in 0..300 {
             let q: Vec<f64> = (0..arm.dof())
                 .map(|_| rng.random_range(-3.0..3.0))
                 .collect();
             arm.frames_into(&q, &mut want);
-            chain.frames_with::<Library>(&q, &mut got);
+            chain.frames_with::<Library>(&q, &mut got, usize::MAX);
             assert_eq!(apart(&want, &got), 0.0, "{q:?}");
             if planar {
                 // The planar chain's cosine and sine: the same values.
-                chain.planar_with::<Library>(&q, &mut flat);
+                chain.planar_with::<Library>(&q, &mut flat, usize::MAX);
                 assert_eq!(apart(&want, &flat), 0.0, "{q:?}");
             }
             // With the quick sine: within rounding of the library's.
             chain.frames_into(&q, &mut fast);
             assert!(apart(&want, &fast) < 1e-12, "{}", apart(&want, &fast));
+            // Part of the way: the first pieces to the bit, at least as many as asked for.
+            let limit = rng.random_range(0..=fast.pieces().len() + 1);
+            chain.frames_upto(&q, limit, &mut part);
+            let placed = part.pieces().len();
+            assert!(placed >= limit.min(fast.pieces().len()) && placed <= fast.pieces().len());
+            assert_eq!(part.pieces(), &fast.pieces()[..placed]);
+            assert_eq!(part.mids(), &fast.mids()[..placed]);
+            assert_eq!(part.origins(), &fast.origins()[..part.origins().len()]);
+            // Control: stopping early places fewer pieces than the whole chain has.
+            if limit < fast.pieces().len() && limit > 0 {
+                partial_shorter += usize::from(placed < fast.pieces().len());
+            }
         }
         // Control: another arm's chain is told apart.
         let mut other = arm.clone();
         other.joints[1].origin.translation.vector.x += 1e-9;
         let q = vec![0.5; arm.dof()];
         arm.frames_into(&q, &mut want);
-        Chain::new(&other).frames_with::<Library>(&q, &mut got);
+        Chain::new(&other).frames_with::<Library>(&q, &mut got, usize::MAX);
         assert!(apart(&want, &got) > 0.0);
         if planar {
-            Chain::new(&other).planar_with::<Library>(&q, &mut flat);
+            Chain::new(&other).planar_with::<Library>(&q, &mut flat, usize::MAX);
             assert!(apart(&want, &flat) > 0.0);
         }
     }
+    assert!(partial_shorter > 100, "{partial_shorter}");
     // Control: an arm whose joints are not all parallel is not planar.
     let mut tilted = planar();
     tilted.joints[2].origin.rotation = nalgebra::Rotation3::from_euler_angles(0.1, 0.0, 0.0);
