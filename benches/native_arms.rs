@@ -185,15 +185,16 @@ fn row<const N: usize>(sc: &Scene, kind: PlannerId, runs: u32, ompl: &mut Ompl) 
                 None => f64::INFINITY,
             });
         };
+        let mut native = || {
+            let (t, l) = ompl.run();
+            theirs.0.push(t);
+            theirs.1.push(l);
+        };
         if run % 2 == 0 {
             planfig();
-            let (t, l) = ompl.run();
-            theirs.0.push(t);
-            theirs.1.push(l);
+            native();
         } else {
-            let (t, l) = ompl.run();
-            theirs.0.push(t);
-            theirs.1.push(l);
+            native();
             planfig();
         }
     }

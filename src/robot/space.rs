@@ -90,6 +90,8 @@ pub struct ArmSpace<const N: usize> {
     self_pairs: Vec<(usize, usize)>,
     /// Rounding margin of every certified comparison, in workspace units.
     margin: f64,
+    /// How many capsule pieces a configuration has.
+    piece_count: usize,
     /// How many distances a configuration has ([`ArmSpace::gaps`]' numbering).
     gap_count: usize,
     /// The checks' forward kinematics.
@@ -122,7 +124,8 @@ impl<const N: usize> ArmSpace<N> {
         let self_pairs = arm.self_pairs();
         let scale = bounds.0.amax().max(bounds.1.amax()) + r[0][N - 1];
         let inflated: Vec<_> = obstacles.iter().map(|o| o.inflated(clearance)).collect();
-        let gap_count = arm.capsules().count() * (1 + inflated.len()) + self_pairs.len();
+        let piece_count = arm.capsules().count();
+        let gap_count = piece_count * (1 + inflated.len()) + self_pairs.len();
         ArmSpace {
             chain: chain::Chain::new(&arm),
             arm,
@@ -136,6 +139,7 @@ impl<const N: usize> ArmSpace<N> {
             revolute,
             self_pairs,
             margin: 1e-9 * (1.0 + scale),
+            piece_count,
             gap_count,
         }
     }

@@ -10,8 +10,12 @@
 //! - `tree_nodes` = `graph states`; `iterations` = `iterations`;
 //! - `cost_trace` from the progress properties `time`, `best cost` (and `iterations`);
 //! - every other property under `extra`, by its database name;
-//! - a time read is from 0 to [`MAX_TIME_S`], a length from 0 to [`MAX_LENGTH`]: a negative
-//!   or larger one is refused, naming the property.
+//! - a time read is from 0 to a scene's largest time ([`MAX_TIME_S`]), a length from 0 to its
+//!   largest coordinate ([`MAX_COORD`]): a negative or larger one is refused, naming the
+//!   property.
+//!
+//! [`MAX_TIME_S`]: crate::scene::limits::MAX_TIME_S
+//! [`MAX_COORD`]: crate::scene::limits::MAX_COORD
 //!
 //! A log that planfig's `export-ompl` wrote (library `planfig`) maps its own properties back
 //! as well ([`PLANFIG_PROPERTIES`]), so that an export read back gives the same summaries.
@@ -22,6 +26,7 @@ use super::{Experiment, Property, PropertyType, Run, Value};
 use crate::experiment::{PathMetrics, RunRecord};
 use crate::number::shortest;
 use crate::planner::{PlanStatus, PlannerId, TracePoint};
+use crate::scene::limits::{MAX_COORD as MAX_LENGTH, MAX_TIME_S};
 
 /// OMPL's `PlannerStatus::TIMEOUT`.
 const TIMEOUT: i64 = 4;
@@ -81,12 +86,6 @@ impl Dialect {
 }
 
 /// One run's values by property name.
-/// Largest time read (seconds), as a scene's `max_time_s`.
-pub const MAX_TIME_S: f64 = 1e9;
-
-/// Largest path length read, as a scene's coordinates.
-pub const MAX_LENGTH: f64 = 1e12;
-
 struct Values<'a> {
     names: &'a [Property],
     values: &'a [Option<Value>],

@@ -135,9 +135,7 @@ impl<const D: usize> NearestIndex<D> {
             let mut nan = false;
             for (i, p) in nodes.iter().enumerate().skip(tail) {
                 let d = dist2(p, q);
-                cands.d[len] = d;
-                cands.i[len] = i as u32;
-                len += usize::from(ring.holds(d));
+                cands.keep(&mut len, ring, d, i as u32);
                 nan |= d.is_nan();
             }
             if nan {

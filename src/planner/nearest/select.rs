@@ -1,6 +1,7 @@
 //! The exact selection of the k smallest `(dist2, index)` candidates of a k-nearest query.
 
 use super::KeyIndex;
+use super::knn::Ring;
 use crate::total_order;
 
 /// The order of k-nearest candidates: `dist2` under `total_cmp`, then index.
@@ -26,6 +27,15 @@ impl Candidates {
             self.d.resize(n, 0.0);
             self.i.resize(n, 0);
         }
+    }
+
+    /// Writes a candidate at `*len`, advancing `len` only when `ring` holds its distance
+    /// (room made by [`Candidates::reserve_slots`]).
+    #[inline(always)]
+    pub(super) fn keep(&mut self, len: &mut usize, ring: Ring, d: f64, i: u32) {
+        self.d[*len] = d;
+        self.i[*len] = i;
+        *len += usize::from(ring.holds(d));
     }
 }
 

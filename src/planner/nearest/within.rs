@@ -3,7 +3,7 @@
 
 use super::kdtree::LEAF_ROOM;
 use super::knn::{K_RADIUS_SLACK, Ring};
-use super::select::{Candidates, select_k};
+use super::select::select_k;
 use super::{NearestIndex, dist2};
 use crate::geometry::Point;
 
@@ -64,14 +64,14 @@ impl<const D: usize> NearestIndex<D> {
             Some(tree) if self.indexed <= nodes.len() && q.iter().all(|x| x.is_finite()) => {
                 tree.within_ring(q, ring, cands, &mut len);
                 for &i in &self.odd {
-                    keep(cands, &mut len, ring, dist2(&nodes[i as usize], q), i);
+                    cands.keep(&mut len, ring, dist2(&nodes[i as usize], q), i);
                 }
                 self.indexed
             }
             _ => 0,
         };
         for (i, p) in nodes.iter().enumerate().skip(tail) {
-            keep(cands, &mut len, ring, dist2(p, q), i as u32);
+            cands.keep(&mut len, ring, dist2(p, q), i as u32);
         }
         // The next query's choice (and the k-nearest search's first radius) follows where
         // the k-th nearest lay: beyond the radius when it held at most k.
@@ -84,14 +84,6 @@ impl<const D: usize> NearestIndex<D> {
             self.k_radius2 = kth * K_RADIUS_SLACK;
         }
     }
-}
-
-/// Writes a candidate at `*len`, advancing `len` only when `ring` holds its distance.
-#[inline]
-fn keep(cands: &mut Candidates, len: &mut usize, ring: Ring, d: f64, i: u32) {
-    cands.d[*len] = d;
-    cands.i[*len] = i;
-    *len += usize::from(ring.holds(d));
 }
 
 #[cfg(test)]

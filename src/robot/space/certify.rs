@@ -135,19 +135,19 @@ impl<const N: usize> ArmSpace<N> {
                 self.chain.frames_upto(b.as_slice(), need, &mut last.first);
                 self.collides_at(&last.first, id)
             });
-            let colliding = hinted || {
+            let (colliding, hit) = if hinted {
+                (true, true)
+            } else {
                 self.chain.frames_into(b.as_slice(), &mut last.first);
                 let id = self.collision_id(&last.first);
+                // A hint not tried is scored by whether it would have found this end.
                 let would = tried.is_none()
                     && id.is_some()
                     && last.hint.is_some_and(|h| self.collides_at(&last.first, h));
-                last.hint_was(would);
                 last.hint = id.or(last.hint);
-                id.is_some()
+                (id.is_some(), would)
             };
-            if hinted {
-                last.hint_was(true);
-            }
+            last.hint_was(hit);
             last.end_was(colliding);
             if colliding {
                 return (false, steps);

@@ -138,7 +138,7 @@ impl<const N: usize> ArmSpace<N> {
 
     /// How many of a pose's first pieces distance number `id` needs.
     pub(super) fn pieces_for(&self, id: usize) -> usize {
-        let (np, no) = self.piece_and_obstacle_counts();
+        let (np, no) = (self.piece_count, self.inflated.len());
         match id {
             i if i < np => i + 1,
             i if i < np * (1 + no) => (i - np) / no + 1,
@@ -153,7 +153,7 @@ impl<const N: usize> ArmSpace<N> {
     /// must be placed) makes it invalid, judged as [`ArmSpace::gaps`] judges it when it gets
     /// there: so `true` means that [`ArmSpace::collision_id`] finds a collision too.
     pub(super) fn collides_at(&self, pose: &Frames, id: usize) -> bool {
-        let (np, no) = self.piece_and_obstacle_counts();
+        let (np, no) = (self.piece_count, self.inflated.len());
         let (pieces, mids) = (pose.pieces(), pose.mids());
         let bad = |d: f64| d <= 0.0 || d.is_nan();
         let e = self.margin;
@@ -178,12 +178,6 @@ impl<const N: usize> ArmSpace<N> {
             (Some(p), Some(o)) => pair_gap(p, o, mids[i], mids[j], e).is_some_and(bad),
             _ => false,
         }
-    }
-
-    /// The number of pieces of a pose and of (inflated) obstacles.
-    fn piece_and_obstacle_counts(&self) -> (usize, usize) {
-        let no = self.inflated.len();
-        ((self.gap_count - self.self_pairs.len()) / (1 + no), no)
     }
 }
 

@@ -32,7 +32,7 @@ fn frozen(j: &urdf_rs::Joint) -> Iso {
     } else {
         0.0
     };
-    let motion = match (j.joint_type.clone(), unit(&j.axis.xyz.0)) {
+    let motion = match (&j.joint_type, unit(&j.axis.xyz.0)) {
         (JointType::Revolute | JointType::Continuous, Some(axis)) => Iso::rotation(axis * q),
         (JointType::Prismatic, Some(axis)) => {
             Iso::from_parts(Translation3::from(axis * q), Rotation3::identity())

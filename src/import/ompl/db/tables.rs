@@ -221,14 +221,15 @@ pub(super) fn read_planner(
         }
     );
     // Without progress (or without the optional table) no progress query is made.
-    let mut pst = match has_progress {
-        true => Some(db.conn.prepare(&psql).map_err(&prog_at)?),
-        false => None,
-    };
-    let mut prows = match pst.as_mut() {
-        Some(st) => Some(st.query([experiment, id]).map_err(&prog_at)?),
-        None => None,
-    };
+    let mut pst = has_progress
+        .then(|| db.conn.prepare(&psql))
+        .transpose()
+        .map_err(&prog_at)?;
+    let mut prows = pst
+        .as_mut()
+        .map(|st| st.query([experiment, id]))
+        .transpose()
+        .map_err(&prog_at)?;
     // The next progress row not yet handed out: its run id and values.
     let read_progress =
         |prows: &mut Option<rusqlite::Rows<'_>>| -> Result<Option<ProgressRow>, ImportError> {
